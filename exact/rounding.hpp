@@ -1,0 +1,214 @@
+// exact/rounding.hpp — internal to exact/: exact rationals from floats, and
+// correct rounding of an exact value (a rational, or a Root_of_2 in Q(√Δ)) to
+// nearest, ties to even, in float, double or long double.
+//
+// MPFR supplies the first guess; the decision is exact: the value is compared
+// with the rational midpoints between the guess and its two neighbours, and the
+// guess moves until the value lies between them (a tie at a midpoint goes to
+// the neighbour with the even significand). A guess that is off by more than
+// a few steps falls back to a bisection over the whole format, so a bad guess
+// costs time, never correctness.
+#pragma once
+
+#include <gmpxx.h>
+#include <mpfr.h>
+
+#include <CGAL/Root_of_traits.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "exact/oracle.hpp"
+#include "float/format.hpp"
+
+namespace graze::exact::detail {
+
+using Q = mpq_class;
+using Root = CGAL::Root_of_traits<Q>::Root_of_2;  // a0 + a1 √root, exact
+
+// The exact rational value of a finite float, double or long double.
+inline Q to_q(double x) { return Q(x); }
+inline Q to_q(float x) { return Q(static_cast<double>(x)); }
+inline Q to_q(long double x) {
+  if (x == 0) return Q(0);
+  int e = 0;
+  long double m = std::frexp(x, &e);  // |m| in [0.5, 1)
+  bool neg = m < 0;
+  unsigned long long M = static_cast<unsigned long long>(std::ldexp(neg ? -m : m, 64));
+  mpz_class z;
+  mpz_import(z.get_mpz_t(), 1, 1, sizeof M, 0, 0, &M);
+  Q q(z);
+  e -= 64;
+  if (e > 0) mpq_mul_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(e));
+  if (e < 0) mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(-e));
+  return neg ? Q(-q) : q;
+}
+
+inline int sign(const Q& q) { return sgn(q); }
+inline int compare(const Q& x, const Q& m) { return cmp(x, m); }
+inline int compare(const Root& x, const Q& m) { return static_cast<int>(CGAL::compare(x, Root(m))); }
+
+// An MPFR number with RAII, at a working precision ample for a first guess
+// in any format (f80 has 64 bits).
+constexpr mpfr_prec_t kGuessPrecision = 192;
+struct Mpfr {
+  mpfr_t v;
+  explicit Mpfr(mpfr_prec_t p = kGuessPrecision) { mpfr_init2(v, p); }
+  explicit Mpfr(const Q& q, mpfr_prec_t p = kGuessPrecision) {
+    mpfr_init2(v, p);
+    mpfr_set_q(v, q.get_mpq_t(), MPFR_RNDN);
+  }
+  ~Mpfr() { mpfr_clear(v); }
+  Mpfr(const Mpfr&) = delete;
+  Mpfr& operator=(const Mpfr&) = delete;
+};
+
+template <class F> F mpfr_get(const mpfr_t x);
+template <> inline float mpfr_get<float>(const mpfr_t x) { return mpfr_get_flt(x, MPFR_RNDN); }
+template <> inline double mpfr_get<double>(const mpfr_t x) { return mpfr_get_d(x, MPFR_RNDN); }
+template <> inline long double mpfr_get<long double>(const mpfr_t x) { return mpfr_get_ld(x, MPFR_RNDN); }
+
+// A rational correctly rounded to double (for reported figures: grazing
+// parameters and ratios; mpq_get_d truncates, this rounds to nearest).
+inline double to_double_rn(const Q& q) {
+  Mpfr m(q, 64);
+  return mpfr_get_d(m.v, MPFR_RNDN);
+}
+
+// log2 |q| for q ≠ 0, accurate to double rounding of the logarithm (the
+// ratio itself is exact).
+inline double log2_abs(const Q& q) {
+  long en = 0, ed = 0;
+  double mn = mpz_get_d_2exp(&en, q.get_num_mpz_t());
+  double md = mpz_get_d_2exp(&ed, q.get_den_mpz_t());
+  return (static_cast<double>(en) + std::log2(std::fabs(mn))) -
+         (static_cast<double>(ed) + std::log2(std::fabs(md)));
+}
+
+// Cancellation of the exact subtraction x − y, in bits:
+// log2(max(|x|, |y|) / |x − y|); +inf when x = y (and 0 when both are 0... of
+// no interest: reported as +inf too, the result is exactly 0).
+inline double cancellation_bits(const Q& x, const Q& y) {
+  Q diff = x - y;
+  if (sgn(diff) == 0) return std::numeric_limits<double>::infinity();
+  Q big = abs(x) > abs(y) ? Q(abs(x)) : Q(abs(y));
+  return log2_abs(big / diff);
+}
+
+// The threshold beyond which values round to +infinity in F:
+// max + ulp(max)/2 (a tie there rounds to infinity: max's significand is odd).
+template <class F>
+inline Q overflow_threshold() {
+  const F mx = std::numeric_limits<F>::max();
+  Q m = to_q(mx);
+  Q below = to_q(std::nextafter(mx, F(0)));
+  return m + (m - below) / 2;
+}
+
+template <class F>
+inline F neighbour(F x, bool up) {
+  return std::nextafter(x, up ? std::numeric_limits<F>::infinity() : -std::numeric_limits<F>::infinity());
+}
+
+// The rational midpoint between finite x and its neighbour (up or down);
+// beyond ±max it is the overflow threshold.
+template <class F>
+inline Q midpoint(F x, bool up) {
+  const F mx = std::numeric_limits<F>::max();
+  if (up && x == mx) return overflow_threshold<F>();
+  if (!up && x == -mx) return -overflow_threshold<F>();
+  Q a = to_q(x), b = to_q(neighbour(x, up));
+  return (a + b) / 2;
+}
+
+template <class F>
+inline F even_of(F x, F y) {
+  return graze::fp::is_even_significand(x) ? x : y;
+}
+
+// The sign of zero for a value that rounds to zero: +0 for 0 and positive.
+template <class F, class V>
+inline F signed_zero(const V& v) {
+  return compare(v, Q(0)) < 0 ? -F(0) : F(0);
+}
+
+// Decide the correctly rounded F of v, starting from the candidate x.
+// Returns true and sets out when decided within max_steps moves.
+template <class F, class V>
+bool settle(const V& v, F x, int max_steps, F& out) {
+  const F inf = std::numeric_limits<F>::infinity();
+  const F mx = std::numeric_limits<F>::max();
+  for (int step = 0; step <= max_steps; ++step) {
+    if (std::isnan(x)) return false;
+    if (std::isinf(x)) {
+      const Q th = overflow_threshold<F>();
+      if (x > 0) {
+        if (compare(v, th) >= 0) { out = inf; return true; }
+        x = mx;
+      } else {
+        if (compare(v, Q(-th)) <= 0) { out = -inf; return true; }
+        x = -mx;
+      }
+      continue;
+    }
+    const int lo = compare(v, midpoint(x, false));
+    if (lo < 0) { x = neighbour(x, false); continue; }
+    const int hi = compare(v, midpoint(x, true));
+    if (hi > 0) { x = neighbour(x, true); continue; }
+    F r;
+    if (lo == 0) r = even_of(x, neighbour(x, false));
+    else if (hi == 0) r = even_of(x, neighbour(x, true));
+    else r = x;
+    if (r == F(0)) r = signed_zero<F>(v);
+    out = r;
+    return true;
+  }
+  return false;
+}
+
+// Bisection over the ordinals of F: the fallback when the guess was poor.
+template <class F, class V>
+F bisect(const V& v) {
+  const F mx = std::numeric_limits<F>::max();
+  const Q th = overflow_threshold<F>();
+  if (compare(v, th) >= 0) return std::numeric_limits<F>::infinity();
+  if (compare(v, Q(-th)) <= 0) return -std::numeric_limits<F>::infinity();
+  // Smallest k with v ≤ midpoint(value(k), up).
+  __int128 lo = graze::fp::ordinal(-mx), hi = graze::fp::ordinal(mx);
+  while (lo < hi) {
+    __int128 mid = lo + (hi - lo) / 2;
+    if (compare(v, midpoint(graze::fp::from_ordinal<F>(mid), true)) <= 0) hi = mid;
+    else lo = mid + 1;
+  }
+  F out;
+  if (!settle(v, graze::fp::from_ordinal<F>(lo), 2, out))
+    throw std::logic_error("graze exact: rounding did not settle after bisection");
+  return out;
+}
+
+// The correctly rounded F of v, given a close approximation.
+template <class F, class V>
+F round_nearest(const V& v, const mpfr_t guess) {
+  F out;
+  if (settle(v, mpfr_get<F>(guess), 4, out)) return out;
+  return bisect<F>(v);
+}
+
+template <class V>
+Rounded round_all(const V& v, const mpfr_t guess, unsigned formats) {
+  Rounded r;
+  if (formats & kF32) r.f32 = round_nearest<float>(v, guess);
+  if (formats & kF64) r.f64 = round_nearest<double>(v, guess);
+  if (formats & kF80) r.f80 = round_nearest<long double>(v, guess);
+  return r;
+}
+
+// A rational, correctly rounded (MPFR's rounding of a rational is already
+// correct, but it goes through the same exact decision).
+inline Rounded round_all(const Q& q, unsigned formats) {
+  Mpfr g(q);
+  return round_all(q, g.v, formats);
+}
+
+}  // namespace graze::exact::detail

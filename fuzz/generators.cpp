@@ -1,0 +1,339 @@
+// fuzz/generators.cpp — the quadric family's generators.
+#include "fuzz/generators.hpp"
+
+#include <cmath>
+
+namespace graze::gen {
+
+namespace {
+
+using V = Vec3d;
+V add(V a, V b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+V sub(V a, V b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V scale(double s, V a) { return {s * a[0], s * a[1], s * a[2]}; }
+double dot(V a, V b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V cross(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+V normalize(V a) { return scale(1.0 / std::sqrt(dot(a, a)), a); }
+V box(Rng& g, double h) { return {g.uniform(-h, h), g.uniform(-h, h), g.uniform(-h, h)}; }
+
+// A unit vector perpendicular to u (u unit).
+V perpendicular(Rng& g, V u) {
+  for (;;) {
+    V w = cross(u, g.unit3());
+    double n2 = dot(w, w);
+    if (n2 > 0x1p-10) return scale(1.0 / std::sqrt(n2), w);
+  }
+}
+
+// 3×3 rotation from a random unit quaternion (only + − × ÷ √).
+using M3 = std::array<V, 3>;  // rows
+M3 random_rotation(Rng& g) {
+  double w, x, y, z, n2;
+  do {
+    w = g.uniform(-1, 1), x = g.uniform(-1, 1), y = g.uniform(-1, 1), z = g.uniform(-1, 1);
+    n2 = w * w + x * x + y * y + z * z;
+  } while (n2 > 1 || n2 < 0x1p-10);
+  const double s = 2.0 / n2;
+  return M3{V{1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)},
+            V{s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x)},
+            V{s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)}};
+}
+V mul(const M3& m, V v) { return {dot(m[0], v), dot(m[1], v), dot(m[2], v)}; }
+
+Case ray_case(Kind k, V o, V d) {
+  Case c;
+  c.kind = k;
+  c.ray = {o, d};
+  return c;
+}
+
+// ------------------------------------------------------------ sphere
+
+Case sphere_case(V o, V d, V center, double r) {
+  Case c = ray_case(Kind::sphere, o, d);
+  c.center = center;
+  c.radius = r;
+  return c;
+}
+
+// A ray from o that passes the centre at relative distance 1 + side·δ from it
+// (δ > 0 on the miss side), perpendicular to the line from o to the centre.
+V grazing_direction(Rng& g, V o, V center, double r, double rel) {
+  V u = normalize(sub(center, o));
+  V w = perpendicular(g, u);
+  V target = add(center, scale(r * (1.0 + rel), w));
+  return sub(target, o);
+}
+
+Case sphere_uniform(Rng& g) {
+  V center = box(g, 10);
+  double r = g.uniform(0.1, 4);
+  V o = box(g, 20);
+  V target = add(center, scale(2 * r, g.in_ball3()));
+  return sphere_case(o, sub(target, o), center, r);
+}
+
+Case sphere_grazing(Rng& g) {
+  const long k = g.range(1, 52);
+  const double side = g.sign();
+  const double rel = side * std::ldexp(1.0, static_cast<int>(-k));
+  V center = box(g, 4);
+  double r = g.uniform(0.5, 2);
+  V o = add(center, scale(r * g.uniform(2, 8), g.unit3()));
+  Case c = sphere_case(o, grazing_direction(g, o, center, r, rel), center, r);
+  c.grazing = rel;
+  c.sweep_name = "log2_delta";
+  c.sweep = static_cast<double>(-k);
+  return c;
+}
+
+Case sphere_far(Rng& g) {
+  const long k = g.range(0, 40);
+  double r = g.uniform(0.5, 2);
+  double L = std::ldexp(r, static_cast<int>(k));
+  V center = scale(L, g.unit3());
+  V o = box(g, 0.5);
+  Case c;
+  if (g.coin()) {
+    // Head on: aimed at a point well inside the ball.
+    V target = add(center, scale(0.9 * r, g.in_ball3()));
+    c = sphere_case(o, sub(target, o), center, r);
+  } else {
+    const double rel = g.sign() * std::ldexp(1.0, static_cast<int>(-g.range(1, 30)));
+    c = sphere_case(o, grazing_direction(g, o, center, r, rel), center, r);
+    c.grazing = rel;
+  }
+  c.sweep_name = "log2_L_over_r";
+  c.sweep = static_cast<double>(k);
+  return c;
+}
+
+// Step x by n ulps (n may be negative).
+double ulp_step(double x, long n) {
+  for (; n > 0; --n) x = std::nextafter(x, INFINITY);
+  for (; n < 0; ++n) x = std::nextafter(x, -INFINITY);
+  return x;
+}
+
+Case sphere_near_surface(Rng& g) {
+  V center = box(g, 8);
+  double r = std::ldexp(g.uniform(0.5, 4), static_cast<int>(g.range(-8, 8)));
+  center = scale(std::ldexp(1.0, static_cast<int>(g.range(-8, 8))), center);
+  V u = g.unit3();
+  V p = add(center, scale(r, u));
+  static const long offsets[] = {0, 1, 2, 4, 16};
+  const long n = offsets[g.below(5)];
+  for (double& x : p) x = ulp_step(x, g.range(-n, n));
+  V d;
+  switch (g.below(3)) {
+    case 0: {  // outward: a secondary ray leaving the surface
+      V w = g.unit3();
+      d = dot(w, u) >= 0 ? w : scale(-1, w);
+      break;
+    }
+    case 1: {  // inward: refraction into the sphere
+      V w = g.unit3();
+      d = dot(w, u) <= 0 ? w : scale(-1, w);
+      break;
+    }
+    default:  // along the tangent plane, tilted by 2^-k
+      d = add(perpendicular(g, u), scale(g.sign() * std::ldexp(1.0, static_cast<int>(-g.range(1, 40))), u));
+  }
+  Case c = sphere_case(p, d, center, r);
+  c.sweep_name = "ulps_off";
+  c.sweep = static_cast<double>(n);
+  return c;
+}
+
+// ------------------------------------------------------------ quadric
+
+// A quadric (x − c)ᵀ R Λ Rᵀ (x − c) + h·Rᵀ(x − c) + k0 = 0 as A..K, with
+// Λ = diag(l), h a linear term in the local frame (paraboloids).
+std::array<double, 10> quadric_coefficients(const M3& R, V c, V l, V h_local, double k0) {
+  // M = R diag(l) Rᵀ
+  double M[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      M[i][j] = R[i][0] * l[0] * R[j][0] + R[i][1] * l[1] * R[j][1] + R[i][2] * l[2] * R[j][2];
+  // linear term in world: h_w = R h_local; Q(x) = xᵀMx + (h_w − 2Mc)·x + cᵀMc − h_w·c + k0
+  V hw = mul(R, h_local);
+  V Mc = {M[0][0] * c[0] + M[0][1] * c[1] + M[0][2] * c[2], M[1][0] * c[0] + M[1][1] * c[1] + M[1][2] * c[2],
+          M[2][0] * c[0] + M[2][1] * c[1] + M[2][2] * c[2]};
+  V g = sub(hw, scale(2, Mc));
+  double k = dot(c, Mc) - dot(hw, c) + k0;
+  return {M[0][0], 2 * M[0][1], 2 * M[0][2], M[1][1], 2 * M[1][2], M[2][2], g[0], g[1], g[2], k};
+}
+
+Case quadric_case(V o, V d, const std::array<double, 10>& coef) {
+  Case c = ray_case(Kind::quadric, o, d);
+  c.quadric = coef;
+  return c;
+}
+
+enum class Shape { ellipsoid, hyperboloid1, hyperboloid2, cylinder, cone, paraboloid };
+
+// A quadric of the given shape in its local frame: x²/α² ± y²/β² ± z²/γ² …,
+// with a point P on it and the gradient there (all local).
+struct LocalQuadric {
+  V l{};        // diagonal
+  V h{};        // linear term
+  double k0 = 0;
+  V p{}, grad{};
+};
+LocalQuadric local_quadric(Rng& g, Shape s) {
+  const double al = g.uniform(0.5, 3), be = g.uniform(0.5, 3), ga = g.uniform(0.5, 3);
+  const double ia = 1 / (al * al), ib = 1 / (be * be), ic = 1 / (ga * ga);
+  LocalQuadric q;
+  auto c2 = g.unit2();
+  switch (s) {
+    case Shape::ellipsoid: {
+      V u = g.unit3();
+      q.l = {ia, ib, ic}; q.k0 = -1; q.p = {al * u[0], be * u[1], ga * u[2]};
+      break;
+    }
+    case Shape::hyperboloid1: {
+      double t = g.uniform(-1.5, 1.5), rho = std::sqrt(1 + t * t);
+      q.l = {ia, ib, -ic}; q.k0 = -1; q.p = {rho * al * c2[0], rho * be * c2[1], ga * t};
+      break;
+    }
+    case Shape::hyperboloid2: {
+      double px = g.uniform(-1, 1), py = g.uniform(-1, 1);
+      q.l = {-ia, -ib, ic}; q.k0 = -1;
+      q.p = {al * px, be * py, g.sign() * ga * std::sqrt(1 + px * px + py * py)};
+      break;
+    }
+    case Shape::cylinder:
+      q.l = {ia, ib, 0}; q.k0 = -1; q.p = {al * c2[0], be * c2[1], g.uniform(-3, 3)};
+      break;
+    case Shape::cone: {
+      double t = g.sign() * g.uniform(0.25, 1.5);
+      q.l = {ia, ib, -ic}; q.k0 = 0; q.p = {std::fabs(t) * al * c2[0], std::fabs(t) * be * c2[1], ga * t};
+      break;
+    }
+    case Shape::paraboloid: {
+      double px = g.uniform(-1, 1), py = g.uniform(-1, 1);
+      q.l = {ia, ib, 0}; q.h = {0, 0, -1}; q.k0 = 0; q.p = {al * px, be * py, px * px + py * py};
+      break;
+    }
+  }
+  q.grad = {2 * q.l[0] * q.p[0] + q.h[0], 2 * q.l[1] * q.p[1] + q.h[1], 2 * q.l[2] * q.p[2] + q.h[2]};
+  return q;
+}
+
+Case quadric_uniform(Rng& g) {
+  switch (g.below(5)) {
+    case 0: {  // general random coefficients
+      std::array<double, 10> coef;
+      for (double& x : coef) x = g.uniform(-1, 1);
+      return quadric_case(box(g, 3), g.unit3(), coef);
+    }
+    case 1: {  // axis-aligned specials with exact degeneracies
+      const double r = g.uniform(0.5, 2);
+      switch (g.below(4)) {
+        case 0:  // cylinder x² + y² = r², ray along the axis: a = 0, b = 0
+          return quadric_case({g.uniform(-3, 3), g.uniform(-3, 3), g.uniform(-3, 3)}, {0, 0, g.sign()},
+                              {1, 0, 0, 1, 0, 0, 0, 0, 0, -r * r});
+        case 1: {  // cone x² + y² = z², ray along a generator: a = b = c = 0 (on-surface)
+          const double s = g.uniform(0.5, 3);
+          return quadric_case({s, 0, s}, {1, 0, 1}, {1, 0, 0, 1, 0, -1, 0, 0, 0, 0});
+        }
+        case 2: {  // cone, ray parallel to a generator: a = 0, linear root
+          const double s = g.uniform(0.5, 3), off = g.uniform(-1, 1);
+          return quadric_case({s, 0, s + off}, {1, 0, 1}, {1, 0, 0, 1, 0, -1, 0, 0, 0, 0});
+        }
+        default:  // the plane x + y + z = s as a degenerate quadric
+          return quadric_case(box(g, 3), g.unit3(), {0, 0, 0, 0, 0, 0, 1, 1, 1, -g.uniform(-2, 2)});
+      }
+    }
+    default: {  // a rotated, translated shape, ray aimed near its centre
+      const Shape s = static_cast<Shape>(g.below(6));
+      LocalQuadric q = local_quadric(g, s);
+      const M3 R = random_rotation(g);
+      const V c = box(g, 5);
+      const V o = add(c, scale(g.uniform(4, 10), g.unit3()));
+      const V target = add(c, scale(3, g.in_ball3()));
+      return quadric_case(o, sub(target, o), quadric_coefficients(R, c, q.l, q.h, q.k0));
+    }
+  }
+}
+
+Case quadric_grazing(Rng& g) {
+  const long k = g.range(1, 52);
+  const double side = g.sign();
+  const double rel = side * std::ldexp(1.0, static_cast<int>(-k));
+  const Shape s = static_cast<Shape>(g.below(6));
+  LocalQuadric q = local_quadric(g, s);
+  // Tangent direction at P, origin offset along the normal by δ (relative
+  // to the shape's size), backed off along the tangent.
+  const V n = normalize(q.grad);
+  const V t = perpendicular(g, n);
+  const double size = 2.0;
+  const V p_off = add(q.p, scale(rel * size, n));
+  const V o_local = sub(p_off, scale(g.uniform(2, 6), t));
+  const M3 R = random_rotation(g);
+  const V c = box(g, 5);
+  Case cs = quadric_case(add(mul(R, o_local), c), mul(R, t), quadric_coefficients(R, c, q.l, q.h, q.k0));
+  cs.grazing = rel;
+  cs.sweep_name = "log2_delta";
+  cs.sweep = static_cast<double>(-k);
+  return cs;
+}
+
+// ------------------------------------------------------------ quadratic
+
+Case quadratic_case(double a, double b, double c) {
+  Case cs;
+  cs.kind = Kind::quadratic;
+  cs.quadratic = {a, b, c};
+  return cs;
+}
+
+Case quadratic_uniform(Rng& g) { return quadratic_case(g.uniform(-1, 1), g.uniform(-1, 1), g.uniform(-1, 1)); }
+
+Case quadratic_bitpattern(Rng& g) {
+  double a = g.finite_bits(), b = g.finite_bits(), c = g.finite_bits();
+  return quadratic_case(a, b, c);
+}
+
+std::vector<Generator> build() {
+  return {
+      {"quadratic/uniform", Kind::quadratic, "a, b, c uniform in [-1, 1)", quadratic_uniform},
+      {"quadratic/bitpattern", Kind::quadratic,
+       "a, b, c uniform over the bit patterns of finite doubles (Herbie's sampling)", quadratic_bitpattern},
+      {"sphere/uniform", Kind::sphere, "random spheres, rays aimed within 2r of the centre", sphere_uniform},
+      {"sphere/grazing", Kind::sphere,
+       "rays at relative distance 1 ± 2^-k from the centre, k = 1..52, both sides", sphere_grazing},
+      {"sphere/far", Kind::sphere, "sphere at L/r = 2^k (k = 0..40) from the origin, head-on and grazing",
+       sphere_far},
+      {"sphere/near-surface", Kind::sphere,
+       "origins on the surface or 1-16 ulps off it; outward, inward and tangent rays", sphere_near_surface},
+      {"quadric/uniform", Kind::quadric,
+       "random coefficients; rotated ellipsoids, hyperboloids, cylinders, cones, paraboloids; axis "
+       "and generator rays; planes",
+       quadric_uniform},
+      {"quadric/grazing", Kind::quadric,
+       "tangent rays of rotated quadrics moved 2^-k (k = 1..52) off the tangent plane", quadric_grazing},
+  };
+}
+
+}  // namespace
+
+const std::vector<Generator>& generators() {
+  static const std::vector<Generator> all = build();
+  return all;
+}
+
+const Generator* find_generator(const std::string& name) {
+  for (const auto& g : generators())
+    if (g.name == name) return &g;
+  return nullptr;
+}
+
+Case generate(const Generator& g, std::uint64_t seed, std::uint64_t index) {
+  Rng rng(seed, index);
+  Case c = g.make(rng);
+  c.id = g.name + ":" + std::to_string(seed) + ":" + std::to_string(index);
+  return c;
+}
+
+}  // namespace graze::gen

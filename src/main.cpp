@@ -1,0 +1,227 @@
+// src/main.cpp — the graze command line.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "fuzz/generators.hpp"
+#include "src/case.hpp"
+#include "src/metrics.hpp"
+#include "src/registry.hpp"
+#include "src/runner.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+// Exit statuses: 0 all fine, 1 some input lines had errors, 2 usage error.
+constexpr int kOk = 0, kSomeErrors = 1, kUsage = 2;
+
+struct Input {
+  std::ifstream file;
+  std::istream* in = nullptr;
+};
+bool open_input(const std::string& name, Input& input) {
+  if (name == "-") {
+    input.in = &std::cin;
+    return true;
+  }
+  input.file.open(name);
+  if (!input.file) return false;
+  input.in = &input.file;
+  return true;
+}
+
+json classify_json(const graze::Case& c) {
+  json j;
+  if (!c.id.empty()) j["id"] = c.id;
+  j["kind"] = std::string(graze::to_string(c.kind));
+  const graze::Exact e = graze::oracle(c, graze::exact::kF64);
+  j["verdict"] = e.verdict;
+  if (c.kind == graze::Kind::quadratic) {
+    json roots = json::array();
+    for (int i = 0; i < e.root_count; ++i) roots.push_back(graze::hex(e.roots[i].f64));
+    j["roots"] = roots;
+  } else {
+    j["t"] = e.has_t ? json(graze::hex(e.t.f64)) : json(nullptr);
+  }
+  j["cancellation_bits"] = std::isnan(e.cancellation_bits) ? json(nullptr)
+                           : std::isinf(e.cancellation_bits) ? json("inf")
+                                                             : json(e.cancellation_bits);
+  j["grazing"] = std::isnan(e.grazing) ? json(nullptr) : json(e.grazing);
+  return j;
+}
+
+int cmd_classify(const std::string& file) {
+  Input input;
+  if (!open_input(file, input)) {
+    std::cerr << "graze classify: cannot open '" << file << "'\n";
+    return kUsage;
+  }
+  std::string line;
+  long n = 0;
+  bool errors = false;
+  while (std::getline(*input.in, line)) {
+    ++n;
+    graze::ParsedLine p = graze::parse_case_line(line, n);
+    if (p.blank) continue;
+    json out;
+    if (!p.c) {
+      if (!p.id.empty()) out["id"] = p.id;
+      out["error"] = p.error;
+      errors = true;
+    } else if (p.c->kind != graze::Kind::quadratic && p.c->kind != graze::Kind::sphere &&
+               p.c->kind != graze::Kind::quadric) {
+      if (!p.id.empty()) out["id"] = p.id;
+      out["error"] = "line " + std::to_string(n) + ": kind \"" + std::string(graze::to_string(p.c->kind)) +
+                     "\" has no exact oracle in this build yet";
+      errors = true;
+    } else {
+      try {
+        out = classify_json(*p.c);
+      } catch (const std::exception& e) {
+        // The oracle never guesses; if it could not decide, that is a bug.
+        if (!p.id.empty()) out["id"] = p.id;
+        out["error"] = "line " + std::to_string(n) + ": internal error in the exact oracle (a bug): " + e.what();
+        errors = true;
+      }
+    }
+    std::cout << out.dump() << '\n';
+  }
+  std::cout.flush();
+  return errors ? kSomeErrors : kOk;
+}
+
+int cmd_list() {
+  std::cout << "routines (family/variant/type; each variant for f32, f64, f80):\n";
+  std::string last;
+  for (const auto& r : graze::routines()) {
+    std::string fv = std::string(graze::to_string(r.family)) + "/" + r.variant;
+    if (fv == last) continue;
+    last = fv;
+    std::printf("  %-28s %s\n", fv.c_str(), r.summary.c_str());
+  }
+  std::cout << "generators:\n";
+  for (const auto& g : graze::gen::generators()) std::printf("  %-28s %s\n", g.name.c_str(), g.summary.c_str());
+  return kOk;
+}
+
+struct RunArgs {
+  std::string routines = "*";
+  std::string generator;
+  std::string cases;
+  std::string count = "10000";
+  std::uint64_t seed = 1;
+  std::string json_out;
+  unsigned threads = 0;
+  bool quiet = false;
+};
+
+int cmd_run(const RunArgs& a) {
+  graze::RunOptions opt;
+  try {
+    opt.routines = graze::select_routines(a.routines);
+  } catch (const std::exception& e) {
+    std::cerr << "graze run: " << e.what() << '\n';
+    return kUsage;
+  }
+  if (a.generator.empty() == a.cases.empty()) {
+    std::cerr << "graze run: give exactly one of --generator NAME and --cases FILE\n";
+    return kUsage;
+  }
+  bool input_errors = false;
+  if (!a.generator.empty()) {
+    opt.generator = graze::gen::find_generator(a.generator);
+    if (!opt.generator) {
+      std::cerr << "graze run: unknown generator '" << a.generator << "' (see 'graze list')\n";
+      return kUsage;
+    }
+    double n = 0;
+    try {
+      std::size_t used = 0;
+      n = std::stod(a.count, &used);
+      if (used != a.count.size() || !(n >= 1) || n > 1e12 || n != std::floor(n)) throw std::invalid_argument("");
+    } catch (...) {
+      std::cerr << "graze run: --count must be a whole number ≥ 1 (e.g. 10000 or 1e6), got '" << a.count << "'\n";
+      return kUsage;
+    }
+    opt.count = static_cast<std::uint64_t>(n);
+  } else {
+    Input input;
+    if (!open_input(a.cases, input)) {
+      std::cerr << "graze run: cannot open '" << a.cases << "'\n";
+      return kUsage;
+    }
+    opt.cases_source = a.cases;
+    std::string line;
+    long n = 0;
+    while (std::getline(*input.in, line)) {
+      graze::ParsedLine p = graze::parse_case_line(line, ++n);
+      if (p.blank) continue;
+      if (!p.c) {
+        std::cerr << a.cases << ": " << p.error << '\n';
+        input_errors = true;
+        continue;
+      }
+      opt.cases.push_back(std::move(*p.c));
+    }
+  }
+  opt.seed = a.seed;
+  opt.threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  json summary = graze::run(opt, std::cerr);
+  if (!a.json_out.empty()) {
+    std::ofstream out(a.json_out);
+    if (!out) {
+      std::cerr << "graze run: cannot write '" << a.json_out << "'\n";
+      return kUsage;
+    }
+    out << summary.dump(1) << '\n';
+  }
+  if (!a.quiet) graze::print_table(summary, std::cout);
+  return input_errors ? kSomeErrors : kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graze: an exact-arithmetic robustness testbed for ray-intersection code"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "graze 0.1.0");
+
+  auto* list = app.add_subcommand("list", "routines and generators, by family");
+
+  std::string classify_file;
+  auto* classify = app.add_subcommand("classify", "exact verdicts of cases (JSON Lines) as JSON Lines");
+  classify->add_option("cases", classify_file, "a JSON Lines file of cases, or - for standard input")->required();
+
+  RunArgs ra;
+  auto* run = app.add_subcommand("run", "routines beside the exact oracle on generated or given cases");
+  run->add_option("--routines", ra.routines, "comma-separated names or glob patterns (default: all)");
+  run->add_option("--generator", ra.generator, "a generator name (see 'graze list')");
+  run->add_option("--cases", ra.cases, "a JSON Lines file of cases instead of a generator");
+  run->add_option("--count", ra.count, "number of generated cases (e.g. 1e6)");
+  run->add_option("--seed", ra.seed, "generator seed");
+  run->add_option("--json", ra.json_out, "write the JSON summary here");
+  run->add_option("--threads", ra.threads, "worker threads (default: all cores)");
+  run->add_flag("--quiet", ra.quiet, "no table on standard output");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kUsage;
+  }
+  if (*list) return cmd_list();
+  if (*classify) return cmd_classify(classify_file);
+  if (*run) return cmd_run(ra);
+  return kUsage;
+}

@@ -1,0 +1,99 @@
+// src/metrics.hpp — one routine's answer on one case against the exact one,
+// and the figures aggregated over a run (DESIGN.md, "Contract: metrics").
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "exact/oracle.hpp"
+#include "src/case.hpp"
+#include "src/registry.hpp"
+
+namespace graze {
+
+// The exact answer to a case, whatever its kind, rounded to the requested
+// formats.
+struct Exact {
+  bool supported = true;  // false: no oracle for this kind yet
+  std::string verdict;
+  bool boundary = false;  // tangent, on-surface; the quadratic's one, degenerate
+  bool has_t = false;     // ray kinds: hit, tangent, on-surface
+  exact::Rounded t;
+  int root_count = 0;
+  exact::Rounded roots[2];
+  double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+};
+
+Exact oracle(const Case& c, unsigned formats);
+
+// Bits of error log2(1 + ulps) and the ulps, of x against the exact y, both
+// of type T. A non-finite x where y is finite is the format's full width.
+struct Error {
+  double ulps = 0;
+  double bits = 0;
+};
+template <class T> Error error_of(T x, T y);
+Error error_of(Scalar s, long double x, long double y);
+long double rounded_in(const exact::Rounded& r, Scalar s);
+
+struct Outcome {
+  enum Class { invalid, boundary, strict } cls = invalid;
+  bool false_hit = false, false_miss = false, wrong_root = false;
+  bool has_error = false;  // ulps/bits below are meaningful
+  Error err;
+  long double routine_t = 0, exact_t = 0;  // the values compared, for reports
+  bool misclassified() const { return false_hit || false_miss || wrong_root; }
+};
+
+// `ex` is the oracle on the inputs rounded to the routine's type;
+// `expression` the exact value of a Herbie expression (when the routine is
+// one; nullopt where it is not real).
+Outcome evaluate(const Routine& r, const Answer& a, const Exact& ex,
+                 const std::optional<exact::Rounded>& expression);
+
+// A 95% Wilson score interval for k successes in n trials.
+struct Interval {
+  double rate = 0, lo = 0, hi = 0;
+};
+Interval wilson(std::uint64_t k, std::uint64_t n);
+
+// Figures over a run for one routine. Deterministic whatever the order in
+// which cases were added (shards merged in any order give the same figures).
+struct Bucket {
+  std::uint64_t cases = 0, strict = 0, misclassified = 0, false_hit = 0, false_miss = 0, errors = 0;
+  std::vector<double> bits;
+  void add(const Outcome& o);
+  void merge(const Bucket& b);
+};
+
+struct WorstCase {
+  std::uint64_t index = 0;  // order of the case in the run: ties go to the first
+  double bits = 0;
+  std::string reason;  // false_hit, false_miss, wrong_root, error
+  nlohmann::json item;
+};
+
+struct RoutineStats {
+  std::uint64_t cases = 0, strict = 0, boundary = 0, invalid = 0;
+  std::uint64_t false_hit = 0, false_miss = 0, wrong_root = 0;
+  std::vector<double> ulps, bits, cancellation;
+  std::vector<double> input_ulps;  // exact answer moved by rounding the inputs to the type
+  std::uint64_t input_verdict_changes = 0, input_compared = 0;
+  std::map<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
+  std::map<double, Bucket> by_sweep;
+  std::string sweep_name;
+  std::vector<WorstCase> worst_errors, worst_misclassified;
+
+  void add(std::uint64_t index, const Case& c, const Outcome& o, const Exact& ex, const Routine& r);
+  void merge(RoutineStats&& other);
+  nlohmann::json summary(const Routine& r) const;
+};
+
+inline constexpr std::size_t kWorstKept = 5;
+
+}  // namespace graze

@@ -1,0 +1,53 @@
+// src/runner.hpp — graze run: routines beside the oracle on generated or
+// given cases, aggregated into the JSON summary.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fuzz/generators.hpp"
+#include "src/case.hpp"
+#include "src/metrics.hpp"
+#include "src/registry.hpp"
+
+namespace graze {
+
+struct RunOptions {
+  std::vector<const Routine*> routines;
+  const gen::Generator* generator = nullptr;  // or cases:
+  std::vector<Case> cases;
+  std::string cases_source;  // the file name, for the summary
+  std::uint64_t count = 0;
+  std::uint64_t seed = 1;
+  unsigned threads = 1;
+};
+
+// The per-case work of a run, shared by `run` and `replay`: the oracle on the
+// inputs as given and on the inputs rounded to f32, each routine's answer and
+// its outcome.
+struct CaseResult {
+  Exact exact64;  // on the inputs as given (f32, f64, f80 roundings)
+  Exact exact32;  // on the inputs rounded to f32 (f32 rounding)
+  bool f32_valid = true;
+  std::string f32_error;
+  struct PerRoutine {
+    const Routine* routine;
+    Answer answer;
+    Outcome outcome;
+    std::optional<exact::Rounded> expression;
+  };
+  std::vector<PerRoutine> per_routine;
+};
+CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines);
+
+// The summary (schema graze.run/1). Progress and timing go to `log`.
+nlohmann::json run(const RunOptions& opt, std::ostream& log);
+
+// A fixed-width table of the summary, for people.
+void print_table(const nlohmann::json& summary, std::ostream& out);
+
+}  // namespace graze
