@@ -1,6 +1,7 @@
 // exact/numbers.cpp — exact conversion of hex-float text to double.
 #include <mpfr.h>
 
+#include <cctype>
 #include <cmath>
 #include <string>
 
@@ -12,6 +13,14 @@ ParsedHex parse_hex_double(std::string_view text) {
   ParsedHex out;
   std::string s(text);
   std::size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+  {
+    std::string w = s.substr(i);
+    for (char& ch : w) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (w == "nan" || w == "inf" || w == "infinity") {
+      out.error = "not finite (NaN or infinity)";
+      return out;
+    }
+  }
   if (s.size() < i + 3 || s[i] != '0' || (s[i + 1] != 'x' && s[i + 1] != 'X')) {
     out.error = "not a hex float (expected e.g. \"0x1.8p+1\")";
     return out;

@@ -56,13 +56,18 @@ Case sphere_case(V o, V d, V center, double r) {
   return c;
 }
 
-// A ray from o that passes the centre at relative distance 1 + side·δ from it
-// (δ > 0 on the miss side), perpendicular to the line from o to the centre.
+// A direction from o whose line passes the centre at distance r (1 + rel)
+// (rel > 0 on the miss side): at angle θ to the line from o to the centre,
+// with D sin θ = r (1 + rel), D = |centre − o| > r (1 + rel). The rounding of
+// d moves the line by about D·2^-53, so the nominal rel is only as good as
+// (D/r)·2^-53; the oracle measures the exact one.
 V grazing_direction(Rng& g, V o, V center, double r, double rel) {
-  V u = normalize(sub(center, o));
-  V w = perpendicular(g, u);
-  V target = add(center, scale(r * (1.0 + rel), w));
-  return sub(target, o);
+  const V to_c = sub(center, o);
+  const double D = std::sqrt(dot(to_c, to_c));
+  const V u = scale(1.0 / D, to_c);
+  const V w = perpendicular(g, u);
+  const double s = r * (1.0 + rel) / D;
+  return add(scale(std::sqrt((1.0 - s) * (1.0 + s)), u), scale(s, w));
 }
 
 Case sphere_uniform(Rng& g) {
@@ -88,11 +93,13 @@ Case sphere_grazing(Rng& g) {
 }
 
 Case sphere_far(Rng& g) {
-  const long k = g.range(0, 40);
+  // k ≥ 1 and an origin jittered by at most r/4 per axis keep the origin
+  // outside, at D ≥ 1.56 r > r (1 + rel) from the centre.
+  const long k = g.range(1, 40);
   double r = g.uniform(0.5, 2);
   double L = std::ldexp(r, static_cast<int>(k));
   V center = scale(L, g.unit3());
-  V o = box(g, 0.5);
+  V o = box(g, 0.25 * r);
   Case c;
   if (g.coin()) {
     // Head on: aimed at a point well inside the ball.
@@ -303,7 +310,7 @@ std::vector<Generator> build() {
       {"sphere/uniform", Kind::sphere, "random spheres, rays aimed within 2r of the centre", sphere_uniform},
       {"sphere/grazing", Kind::sphere,
        "rays at relative distance 1 ± 2^-k from the centre, k = 1..52, both sides", sphere_grazing},
-      {"sphere/far", Kind::sphere, "sphere at L/r = 2^k (k = 0..40) from the origin, head-on and grazing",
+      {"sphere/far", Kind::sphere, "sphere at L/r = 2^k (k = 1..40) from the origin, head-on and grazing",
        sphere_far},
       {"sphere/near-surface", Kind::sphere,
        "origins on the surface or 1-16 ulps off it; outward, inward and tangent rays", sphere_near_surface},

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# bootstrap.sh — set graze up on a fresh Debian 12 machine and run it.
+#
+#   ./bootstrap.sh audit   install what is missing, build, run the flagship audit
+#   ./bootstrap.sh test    install what is missing, build, run the whole test suite
+#
+# Installing needs root (apt-get); run as root, or with sudo available.
+set -euo pipefail
+
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+BUILD=${GRAZE_BUILD_DIR:-$ROOT/build}
+JOBS=${GRAZE_JOBS:-2}
+
+PACKAGES=(
+  g++ cmake make pkg-config ccache
+  libcgal-dev libgmp-dev libmpfr-dev libglm-dev
+  libcli11-dev nlohmann-json3-dev
+  libgtest-dev googletest libbenchmark-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "bootstrap: all packages present"
+    return
+  fi
+  echo "bootstrap: installing ${missing[*]}"
+  local SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "bootstrap: need root to apt-get install ${missing[*]}" >&2; exit 1; }
+    SUDO=sudo
+  fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
+  cmake --build "$BUILD" -j"$JOBS"
+}
+
+audit() {
+  local out=${GRAZE_AUDIT_DIR:-$ROOT/audit}
+  local count=${GRAZE_AUDIT_COUNT:-20000}
+  mkdir -p "$out"
+  local gens
+  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
+  for g in $gens; do
+    local f=${g//\//-}
+    echo
+    "$BUILD/bin/graze" run --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
+      --json "$out/$f.json"
+  done
+  echo
+  echo "bootstrap: audit summaries written to $out/"
+}
+
+case "${1:-}" in
+  audit) install_missing; build; audit ;;
+  test)
+    install_missing
+    build
+    ctest --test-dir "$BUILD" --output-on-failure --no-tests=error -j"$JOBS"
+    ;;
+  *) echo "usage: $0 audit|test" >&2; exit 2 ;;
+esac

@@ -1,0 +1,111 @@
+// The exact oracle's cost per case, beside the routine it judges and beside
+// straightforward exact evaluations, on uniform and on grazing spheres:
+//   textbook f64        the floating-point routine (the unit of cost)
+//   oracle/verdict      graze's oracle, verdict only (no rounding)
+//   oracle/f64          verdict and t correctly rounded to double
+//   oracle/all          t correctly rounded to f32, f64 and f80
+//   mpq discriminant    the sign of b² − 4ac in plain GMP rationals
+//   epeck do_intersect  CGAL Epeck Ray_3 × Sphere_3, built from doubles
+// Run: build/tests/graze_bench [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+#include <gmpxx.h>
+
+#include <vector>
+
+#include "exact/oracle.hpp"
+#include "float/quadric.hpp"
+#include "fuzz/generators.hpp"
+
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+
+const std::vector<graze::Case>& cases(const char* generator) {
+  static std::map<std::string, std::vector<graze::Case>> cache;
+  auto& v = cache[generator];
+  if (v.empty()) {
+    const auto* g = graze::gen::find_generator(generator);
+    for (int i = 0; i < 1024; ++i) v.push_back(graze::gen::generate(*g, 1, i));
+  }
+  return v;
+}
+
+graze::exact::SphereInput input(const graze::Case& c) {
+  graze::exact::SphereInput in{};
+  for (int k = 0; k < 3; ++k) {
+    in.o[k] = c.ray.o[k];
+    in.d[k] = c.ray.d[k];
+    in.center[k] = c.center[k];
+  }
+  in.radius = c.radius;
+  return in;
+}
+
+void textbook(benchmark::State& st, const char* gen) {
+  const auto& cs = cases(gen);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& c = cs[i++ & 1023];
+    graze::fp::Ray<double> r{{c.ray.o[0], c.ray.o[1], c.ray.o[2]}, {c.ray.d[0], c.ray.d[1], c.ray.d[2]}};
+    graze::fp::Sphere<double> s{{c.center[0], c.center[1], c.center[2]}, c.radius};
+    benchmark::DoNotOptimize(graze::fp::sphere_textbook(r, s));
+  }
+}
+
+void oracle(benchmark::State& st, const char* gen, unsigned formats) {
+  const auto& cs = cases(gen);
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(graze::exact::sphere(input(cs[i++ & 1023]), formats));
+}
+
+void mpq_discriminant(benchmark::State& st, const char* gen) {
+  const auto& cs = cases(gen);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& c = cs[i++ & 1023];
+    mpq_class f[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      f[k] = mpq_class(c.ray.o[k]) - mpq_class(c.center[k]);
+      d[k] = c.ray.d[k];
+    }
+    mpq_class a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    mpq_class b = 2 * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2]);
+    mpq_class r(c.radius);
+    mpq_class cc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - r * r;
+    benchmark::DoNotOptimize(sgn(mpq_class(b * b - 4 * a * cc)));
+  }
+}
+
+void epeck(benchmark::State& st, const char* gen) {
+  const auto& cs = cases(gen);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& c = cs[i++ & 1023];
+    K::Ray_3 ray(K::Point_3(c.ray.o[0], c.ray.o[1], c.ray.o[2]), K::Vector_3(c.ray.d[0], c.ray.d[1], c.ray.d[2]));
+    K::FT r(c.radius);
+    K::Sphere_3 s(K::Point_3(c.center[0], c.center[1], c.center[2]), r * r);
+    benchmark::DoNotOptimize(CGAL::do_intersect(ray, s));
+  }
+}
+
+using graze::exact::kAllFormats;
+using graze::exact::kF64;
+BENCHMARK_CAPTURE(textbook, uniform, "sphere/uniform");
+BENCHMARK_CAPTURE(textbook, grazing, "sphere/grazing");
+BENCHMARK_CAPTURE(oracle, verdict_uniform, "sphere/uniform", 0u);
+BENCHMARK_CAPTURE(oracle, verdict_grazing, "sphere/grazing", 0u);
+BENCHMARK_CAPTURE(oracle, f64_uniform, "sphere/uniform", kF64);
+BENCHMARK_CAPTURE(oracle, f64_grazing, "sphere/grazing", kF64);
+BENCHMARK_CAPTURE(oracle, all_uniform, "sphere/uniform", kAllFormats);
+BENCHMARK_CAPTURE(oracle, all_grazing, "sphere/grazing", kAllFormats);
+BENCHMARK_CAPTURE(mpq_discriminant, uniform, "sphere/uniform");
+BENCHMARK_CAPTURE(mpq_discriminant, grazing, "sphere/grazing");
+BENCHMARK_CAPTURE(epeck, uniform, "sphere/uniform");
+BENCHMARK_CAPTURE(epeck, grazing, "sphere/grazing");
+
+}  // namespace
+
+BENCHMARK_MAIN();

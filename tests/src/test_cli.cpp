@@ -1,0 +1,112 @@
+// The graze binary as a user runs it: output, errors and exit statuses.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;
+};
+
+Result sh(const std::string& args) {
+  Result r;
+  std::string cmd = std::string(GRAZE_BINARY) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::vector<nlohmann::json> lines(const std::string& s) {
+  std::vector<nlohmann::json> v;
+  std::istringstream in(s);
+  std::string l;
+  while (std::getline(in, l)) v.push_back(nlohmann::json::parse(l));
+  return v;
+}
+
+const std::string data = GRAZE_TEST_DATA;
+
+TEST(Cli, ClassifyMixedFile) {
+  auto r = sh("classify " + data + "/mixed.jsonl");
+  EXPECT_EQ(r.status, 0);
+  auto v = lines(r.out);
+  ASSERT_EQ(v.size(), 7u);  // the blank line is skipped
+  EXPECT_EQ(v[0]["verdict"], "hit");
+  EXPECT_EQ(v[0]["t"], "0x1p+2");
+  EXPECT_EQ(v[1]["verdict"], "tangent");
+  EXPECT_EQ(v[2]["verdict"], "miss");
+  EXPECT_TRUE(v[2]["t"].is_null());
+  EXPECT_EQ(v[3]["verdict"], "on-surface");
+  EXPECT_EQ(v[4]["t"], "0x1p+0");  // 1 + 2^-53 ties to even
+  EXPECT_EQ(v[5]["verdict"], "two");
+  EXPECT_EQ(v[5]["roots"][1], "0x1.6a09e667f3bcdp+0");
+  EXPECT_EQ(v[6]["verdict"], "linear");
+  EXPECT_EQ(v[6]["id"], "linear");
+}
+
+TEST(Cli, BadLinesGetErrorsAndTheRestGoesOn) {
+  auto r = sh("classify " + data + "/bad.jsonl");
+  EXPECT_EQ(r.status, 1);
+  auto v = lines(r.out);
+  ASSERT_EQ(v.size(), 7u);
+  EXPECT_EQ(v[0]["verdict"], "two");
+  EXPECT_NE(v[1]["error"].get<std::string>().find("line 2: invalid JSON"), std::string::npos);
+  EXPECT_EQ(v[2]["id"], "zero-d");
+  EXPECT_NE(v[2]["error"].get<std::string>().find("line 3:"), std::string::npos);
+  EXPECT_NE(v[3]["error"].get<std::string>().find("radius"), std::string::npos);
+  EXPECT_NE(v[4]["error"].get<std::string>().find("not finite"), std::string::npos);
+  EXPECT_NE(v[5]["error"].get<std::string>().find("line 6: field \"center\""), std::string::npos);
+  EXPECT_EQ(v[6]["verdict"], "degenerate");
+}
+
+TEST(Cli, ClassifyReadsStandardInput) {
+  auto r = sh("classify - < " + data + "/mixed.jsonl");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(lines(r.out).size(), 7u);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(sh("").status, 2);
+  EXPECT_EQ(sh("frobnicate").status, 2);
+  EXPECT_EQ(sh("classify /nonexistent/file").status, 2);
+  EXPECT_EQ(sh("run --generator nope/nope").status, 2);
+  EXPECT_EQ(sh("run --generator sphere/uniform --routines 'zzz/*'").status, 2);
+  EXPECT_EQ(sh("run --generator sphere/uniform --count abc").status, 2);
+}
+
+TEST(Cli, HelpExitsZero) { EXPECT_EQ(sh("run --help").status, 0); }
+
+TEST(Cli, RunOnGivenCases) {
+  auto r = sh("run --cases " + data + "/mixed.jsonl --routines 'sphere/*' --json /dev/stdout --quiet");
+  EXPECT_EQ(r.status, 0);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["count"], 7);
+  EXPECT_EQ(j["routines"].size(), 15u);
+  EXPECT_EQ(j["routines"][0]["cases"], 3);
+}
+
+TEST(Cli, RunAcceptsCountInExponentForm) {
+  auto r = sh("run --generator quadratic/uniform --count 1e2 --routines quadratic/stable/f64 --json /dev/stdout --quiet");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["count"], 100);
+}
+
+TEST(Cli, ListNamesRoutinesAndGenerators) {
+  auto r = sh("list");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("sphere/geometric-stable"), std::string::npos);
+  EXPECT_NE(r.out.find("quadratic/bitpattern"), std::string::npos);
+}
+
+}  // namespace

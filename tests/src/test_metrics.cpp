@@ -1,0 +1,130 @@
+// Metrics: errors in ulps and bits, the Wilson interval, outcome classes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "src/metrics.hpp"
+
+namespace {
+
+using namespace graze;
+
+TEST(Metrics, EqualValuesHaveNoError) {
+  EXPECT_EQ(error_of<double>(1.5, 1.5).bits, 0.0);
+  EXPECT_EQ(error_of<float>(0.0f, -0.0f).ulps, 0.0);
+}
+
+TEST(Metrics, OneUlpIsOneBit) {
+  EXPECT_EQ(error_of<double>(1.0, std::nextafter(1.0, 2.0)).bits, 1.0);
+  EXPECT_EQ(error_of<long double>(1.0L, std::nextafter(1.0L, 2.0L)).ulps, 1.0);
+  EXPECT_DOUBLE_EQ(error_of<double>(1.0, std::nextafter(std::nextafter(std::nextafter(1.0, 2.0), 2.0), 2.0)).bits, 2.0);
+}
+
+TEST(Metrics, NonFiniteAnswerIsTheFullWidth) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error_of<double>(nan, 1.0).bits, 64.0);
+  EXPECT_EQ(error_of<float>(INFINITY, 1.0f).bits, 32.0);
+  EXPECT_EQ(error_of<long double>(-INFINITY, 1.0L).bits, 80.0);
+  // Infinity where the exact answer is infinite too is exact.
+  EXPECT_EQ(error_of<double>(INFINITY, INFINITY).bits, 0.0);
+}
+
+TEST(Metrics, OppositeSignsAreFarApart) {
+  // From −1 to 1: twice the number of doubles in (0, 1], about 2^63.
+  EXPECT_NEAR(error_of<double>(-1.0, 1.0).bits, 63.0, 0.01);
+}
+
+TEST(Metrics, WilsonInterval) {
+  // Known values: 0 of 10 → [0, 0.2775]; 5 of 10 → [0.2366, 0.7634].
+  Interval a = wilson(0, 10);
+  EXPECT_EQ(a.rate, 0.0);
+  EXPECT_NEAR(a.lo, 0.0, 1e-12);
+  EXPECT_NEAR(a.hi, 0.2775, 1e-4);
+  Interval b = wilson(5, 10);
+  EXPECT_NEAR(b.lo, 0.2366, 1e-4);
+  EXPECT_NEAR(b.hi, 0.7634, 1e-4);
+  EXPECT_EQ(wilson(0, 0).hi, 0.0);
+}
+
+const Routine& routine(const std::string& name) {
+  for (const auto& r : routines())
+    if (r.name == name) return r;
+  throw std::runtime_error("no routine " + name);
+}
+
+Exact ray_exact(bool hit, double t, bool boundary = false) {
+  Exact e;
+  e.verdict = hit ? "hit" : "miss";
+  e.has_t = hit;
+  e.boundary = boundary;
+  e.t.f64 = t;
+  e.t.f32 = static_cast<float>(t);
+  e.t.f80 = t;
+  if (hit) {
+    e.root_count = 2;
+    e.roots[0] = e.t;
+    e.roots[1].f64 = e.roots[1].f80 = 2 * t + 10;
+    e.roots[1].f32 = static_cast<float>(2 * t + 10);
+  }
+  return e;
+}
+
+TEST(Metrics, FalseHitAndFalseMiss) {
+  const Routine& r = routine("sphere/textbook/f64");
+  Answer hit;
+  hit.hit = true;
+  hit.t = 1;
+  Answer miss;
+  EXPECT_TRUE(evaluate(r, hit, ray_exact(false, 0), std::nullopt).false_hit);
+  EXPECT_TRUE(evaluate(r, miss, ray_exact(true, 1), std::nullopt).false_miss);
+  auto ok = evaluate(r, hit, ray_exact(true, 1), std::nullopt);
+  EXPECT_FALSE(ok.misclassified());
+  EXPECT_EQ(ok.err.bits, 0.0);
+}
+
+TEST(Metrics, BoundaryVerdictsAreNotMisclassified) {
+  const Routine& r = routine("sphere/textbook/f64");
+  Answer miss;
+  auto o = evaluate(r, miss, ray_exact(true, 1, /*boundary=*/true), std::nullopt);
+  EXPECT_EQ(o.cls, Outcome::boundary);
+  EXPECT_FALSE(o.misclassified());
+}
+
+TEST(Metrics, WrongRootIsTheOtherRoot) {
+  const Routine& r = routine("sphere/textbook/f64");
+  Answer far;
+  far.hit = true;
+  far.t = 12;  // exact roots 1 and 12
+  auto o = evaluate(r, far, ray_exact(true, 1), std::nullopt);
+  EXPECT_TRUE(o.wrong_root);
+}
+
+TEST(Metrics, ExpressionInvalidWhereNotReal) {
+  const Routine& r = routine("quadratic/herbie-quadp/f64");
+  Answer a;
+  a.value = 1;
+  EXPECT_EQ(evaluate(r, a, Exact{}, std::nullopt).cls, Outcome::invalid);
+}
+
+TEST(Metrics, StatsAreIndependentOfMergeOrder) {
+  const Routine& r = routine("sphere/textbook/f64");
+  Case c;
+  c.kind = Kind::sphere;
+  RoutineStats a, b, ab, ba;
+  for (int i = 0; i < 50; ++i) {
+    Answer x;
+    x.hit = true;
+    x.t = 1.0 + i * 0x1p-52;
+    auto o = evaluate(r, x, ray_exact(true, 1), std::nullopt);
+    (i % 2 ? a : b).add(i, c, o, ray_exact(true, 1), r);
+  }
+  RoutineStats a2 = a, b2 = b;
+  ab.merge(std::move(a));
+  ab.merge(std::move(b));
+  ba.merge(std::move(b2));
+  ba.merge(std::move(a2));
+  EXPECT_EQ(ab.summary(r).dump(), ba.summary(r).dump());
+}
+
+}  // namespace

@@ -1,0 +1,73 @@
+// graze run: determinism across threads, the summary's fields, and worst
+// cases that read back as cases.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "fuzz/generators.hpp"
+#include "src/runner.hpp"
+
+namespace {
+
+using namespace graze;
+
+nlohmann::json run_with(const std::string& gen, const std::string& routines, unsigned threads, int count = 300) {
+  RunOptions o;
+  o.routines = select_routines(routines);
+  o.generator = gen::find_generator(gen);
+  o.count = count;
+  o.seed = 5;
+  o.threads = threads;
+  std::ostringstream log;
+  auto j = run(o, log);
+  j.erase("seconds");
+  j.erase("threads");
+  return j;
+}
+
+TEST(Runner, SameFiguresWhateverTheThreadCount) {
+  EXPECT_EQ(run_with("sphere/grazing", "sphere/*", 1).dump(), run_with("sphere/grazing", "sphere/*", 3).dump());
+}
+
+TEST(Runner, SummaryHasTheContractFields) {
+  auto j = run_with("quadratic/uniform", "quadratic/*", 2);
+  for (const char* k : {"schema", "generator", "seed", "count", "routines"}) EXPECT_TRUE(j.contains(k)) << k;
+  ASSERT_EQ(j["routines"].size(), 18u);
+  for (const auto& r : j["routines"]) {
+    for (const char* k : {"routine", "cases", "strict", "boundary", "invalid", "false_hit", "false_miss",
+                          "wrong_root", "misclassified", "ulps", "bits", "cancellation_bits", "worst"})
+      EXPECT_TRUE(r.contains(k)) << k;
+    for (const char* k : {"max", "median", "p99"}) EXPECT_TRUE(r["ulps"].contains(k));
+    for (const char* k : {"mean", "max", "p99"}) EXPECT_TRUE(r["bits"].contains(k));
+    EXPECT_EQ(r["cases"].get<int>(), 300);
+  }
+}
+
+TEST(Runner, WorstCasesReadBackAsCases) {
+  auto j = run_with("sphere/far", "sphere/textbook/f64", 1);
+  const auto& worst = j["routines"][0]["worst"];
+  ASSERT_FALSE(worst.empty());
+  for (const auto& w : worst) {
+    auto p = parse_case_line(w.dump(), 1);
+    ASSERT_TRUE(p.c) << p.error;
+  }
+}
+
+TEST(Runner, TextbookFailsWhereGeometricDoesNot) {
+  // The property the sphere/far generator exists for.
+  auto j = run_with("sphere/far", "sphere/textbook/f64,sphere/geometric-stable/f64", 2, 400);
+  // Mean bits (the p99 of both holds near-tangent roots, ill-conditioned for
+  // every method): textbook ≈ 16, geometric ≈ 2 on L/r = 2^1 … 2^40.
+  double tb = j["routines"][0]["bits"]["mean"], geo = j["routines"][1]["bits"]["mean"];
+  EXPECT_GT(tb, 10.0);
+  EXPECT_LT(geo, 4.0);
+}
+
+TEST(Runner, SelectRoutinesByGlob) {
+  EXPECT_EQ(select_routines("sphere/*/f32").size(), 5u);
+  EXPECT_EQ(select_routines("quadratic/herbie-*").size(), 6u);
+  EXPECT_EQ(select_routines("sphere/glm").size(), 3u);
+  EXPECT_THROW(select_routines("nothing/*"), std::invalid_argument);
+}
+
+}  // namespace
