@@ -16,6 +16,23 @@
 
 namespace graze::exact {
 
+// Which exact method answers. Both are exact and must agree on every case
+// (tests/exact/test_methods.cpp checks it):
+//  - fast: integers on doubles scaled to a common power of two (GMP mpz, no
+//    gcds), verdicts from exact signs (Vieta: the signs of a, b, c give the
+//    roots' signs), and rounding settled by a proven MPFR enclosure, falling
+//    back to exact comparison where the enclosure straddles a midpoint;
+//  - reference: GMP rationals throughout, roots as CGAL Root_of_2, signs and
+//    every rounding decision by exact comparison.
+enum class Method { fast, reference };
+
+// How often the fast method's rounding filter decided alone, and how often
+// it fell back to exact comparison (process-wide counters).
+struct FilterStats {
+  unsigned long long filtered = 0, exact = 0;
+};
+FilterStats filter_stats();
+
 // Which formats to round results to (a bit mask).
 enum Format : unsigned { kF32 = 1u, kF64 = 2u, kF80 = 4u, kAllFormats = 7u };
 
@@ -65,8 +82,8 @@ struct RayQuadricResult {
 // Preconditions (the case reader checks them): finite inputs, d ≠ 0,
 // radius > 0. The oracle does not guess: it throws std::logic_error if it
 // ever cannot decide, which is a bug.
-RayQuadricResult sphere(const SphereInput& in, unsigned formats = kAllFormats);
-RayQuadricResult quadric(const QuadricInput& in, unsigned formats = kAllFormats);
+RayQuadricResult sphere(const SphereInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+RayQuadricResult quadric(const QuadricInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
 
 // ------------------------------------------------------------ quadratic
 
@@ -80,13 +97,14 @@ struct QuadraticResult {
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
   double grazing = std::numeric_limits<double>::quiet_NaN();  // −Δ / max(b², |4ac|)
 };
-QuadraticResult quadratic(double a, double b, double c, unsigned formats = kAllFormats);
+QuadraticResult quadratic(double a, double b, double c, unsigned formats = kAllFormats,
+                          Method m = Method::fast);
 
 // The exact value of (−b + sign·√(b² − 4ac)) / (2a) (Herbie's quadp for
 // sign = +1, quadm for −1); nullopt where it is not a real number (a = 0 or
 // b² − 4ac < 0).
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign,
-                                        unsigned formats = kAllFormats);
+                                        unsigned formats = kAllFormats, Method m = Method::fast);
 
 // ------------------------------------------------------------ numbers
 

@@ -5,6 +5,9 @@
 // given doubles; the verdict follows from exact signs; roots live in Q(√Δ) as
 // CGAL Root_of_2 values (make_root_of_2), compared exactly with 0 and with
 // rounding midpoints.
+#include <algorithm>
+#include <atomic>
+#include <initializer_list>
 #include <stdexcept>
 
 #include "exact/oracle.hpp"
@@ -143,9 +146,9 @@ struct QVec {
 QVec qvec(const double v[3]) { return {Q(v[0]), Q(v[1]), Q(v[2])}; }
 Q qdot(const QVec& a, const QVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
-}  // namespace
+// ================================================================ reference
 
-RayQuadricResult sphere(const SphereInput& in, unsigned formats) {
+RayQuadricResult reference_sphere(const SphereInput& in, unsigned formats) {
   const QVec o = qvec(in.o), d = qvec(in.d), c = qvec(in.center);
   const QVec f{o.x - c.x, o.y - c.y, o.z - c.z};
   const Q r(in.radius);
@@ -161,7 +164,7 @@ RayQuadricResult sphere(const SphereInput& in, unsigned formats) {
   return res;
 }
 
-RayQuadricResult quadric(const QuadricInput& in, unsigned formats) {
+RayQuadricResult reference_quadric(const QuadricInput& in, unsigned formats) {
   const Q A(in.coef[0]), B(in.coef[1]), C(in.coef[2]), D(in.coef[3]), E(in.coef[4]),
       F(in.coef[5]), G(in.coef[6]), H(in.coef[7]), J(in.coef[8]), K(in.coef[9]);
   const Q ox(in.o[0]), oy(in.o[1]), oz(in.o[2]), dx(in.d[0]), dy(in.d[1]), dz(in.d[2]);
@@ -173,7 +176,7 @@ RayQuadricResult quadric(const QuadricInput& in, unsigned formats) {
   return solve_ray(ExactQuadratic(std::move(a), std::move(b), std::move(c)), formats);
 }
 
-QuadraticResult quadratic(double a, double b, double c, unsigned formats) {
+QuadraticResult reference_quadratic(double a, double b, double c, unsigned formats) {
   ExactQuadratic k{Q(a), Q(b), Q(c)};
   QuadraticResult r;
   if (sgn(k.a) == 0) {
@@ -204,7 +207,7 @@ QuadraticResult quadratic(double a, double b, double c, unsigned formats) {
   return r;
 }
 
-std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats) {
+std::optional<Rounded> reference_herbie(double a, double b, double c, int sign, unsigned formats) {
   ExactQuadratic k{Q(a), Q(b), Q(c)};
   if (sgn(k.a) == 0 || sgn(k.disc) < 0) return std::nullopt;
   if (sgn(k.disc) == 0) return detail::round_all(Q(-k.b / (2 * k.a)), formats);
@@ -215,6 +218,279 @@ std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, 
   guess_root(g.v, k, !larger);
   Rounded r = detail::round_all(value, g.v, formats);
   return r;
+}
+
+// ================================================================ fast
+//
+// Integers on scaled doubles. Every double is M 2^e with M a 53-bit integer;
+// over a common exponent E ≤ every e, each input is the integer x / 2^E and
+// a, b, c become integers A, B, C over one common power of two, which the
+// roots, the cancellation and the grazing parameter do not see (they are
+// ratios). No gcd is ever taken.
+
+std::atomic<unsigned long long> g_filtered{0}, g_exact{0};
+
+// The exponent of the last place of x ≠ 0: x = M 2^low with M an integer.
+long low_exponent(double x) {
+  int e = 0;
+  std::frexp(x, &e);
+  return static_cast<long>(e) - 53;
+}
+
+long common_exponent(std::initializer_list<double> xs) {
+  long E = 0;
+  bool any = false;
+  for (double x : xs)
+    if (x != 0) {
+      const long e = low_exponent(x);
+      E = any ? std::min(E, e) : e;
+      any = true;
+    }
+  return E;
+}
+
+// x / 2^E as an exact integer (E ≤ low_exponent(x)).
+mpz_class scaled(double x, long E) {
+  if (x == 0) return 0;
+  int e = 0;
+  const double m = std::frexp(x, &e);
+  mpz_class z(static_cast<long>(std::ldexp(m, 53)));  // exact: 53 bits
+  mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - 53 - E));
+  return z;
+}
+
+struct Z3 {
+  mpz_class x, y, z;
+};
+Z3 z3(const double v[3], long E) { return {scaled(v[0], E), scaled(v[1], E), scaled(v[2], E)}; }
+mpz_class zdot(const Z3& a, const Z3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+// MPFR copies of exact integers at the guess precision (relative error
+// ≤ u = 2^-192 each).
+struct Approx {
+  Mpfr A, B, C, D;
+  Approx(const mpz_class& a, const mpz_class& b, const mpz_class& c, const mpz_class& d) {
+    mpfr_set_z(A.v, a.get_mpz_t(), MPFR_RNDN);
+    mpfr_set_z(B.v, b.get_mpz_t(), MPFR_RNDN);
+    mpfr_set_z(C.v, c.get_mpz_t(), MPFR_RNDN);
+    mpfr_set_z(D.v, d.get_mpz_t(), MPFR_RNDN);
+  }
+};
+
+// Error bound of the stable-form guess. With u = 2^-192 and each of A, B, C,
+// Δ, √, +, /, / rounded to nearest once (relative error ≤ u), and b and √Δ
+// of the same sign (no cancellation in b + sign(b)√Δ), each root carries a
+// relative error below 8u. Near a double root the two approximations may be
+// ordered wrongly, but only when the roots are within 16u of each other, so
+// the one taken is within 24u of the one wanted. 2^-186 = 64u covers both.
+constexpr int kRootRelExp = -186;
+// A quotient of two integers rounded once from exact values: ≤ 3u.
+constexpr int kRatioRelExp = -189;
+
+struct IntQuadratic {
+  mpz_class A, B, C, D;  // D = B² − 4AC
+};
+
+void guess_simple_root(mpfr_t out, const IntQuadratic& k, const Approx& ap, bool smaller) {
+  Mpfr s, q, x1, x2;
+  mpfr_sqrt(s.v, ap.D.v, MPFR_RNDN);
+  if (sgn(k.B) >= 0) mpfr_add(q.v, ap.B.v, s.v, MPFR_RNDN);
+  else mpfr_sub(q.v, ap.B.v, s.v, MPFR_RNDN);
+  mpfr_div_si(q.v, q.v, -2, MPFR_RNDN);  // exact
+  mpfr_div(x1.v, q.v, ap.A.v, MPFR_RNDN);
+  mpfr_div(x2.v, ap.C.v, q.v, MPFR_RNDN);
+  const bool first_is_smaller = mpfr_lessequal_p(x1.v, x2.v);
+  mpfr_set(out, (first_is_smaller == smaller) ? x1.v : x2.v, MPFR_RNDN);
+}
+
+Rounded round_simple_root(const IntQuadratic& k, const Approx& ap, bool smaller, unsigned formats) {
+  if (formats == 0) return {};
+  Mpfr g;
+  guess_simple_root(g.v, k, ap, smaller);
+  return detail::round_all_filtered(g.v, kRootRelExp, formats, [&] {
+    return CGAL::make_root_of_2(Q(k.A), Q(k.B), Q(k.C), smaller);
+  });
+}
+
+// num / den exactly, rounded (den ≠ 0).
+Rounded round_ratio(const mpz_class& num, const mpz_class& den, unsigned formats) {
+  Mpfr n, d, g;
+  mpfr_set_z(n.v, num.get_mpz_t(), MPFR_RNDN);
+  mpfr_set_z(d.v, den.get_mpz_t(), MPFR_RNDN);
+  mpfr_div(g.v, n.v, d.v, MPFR_RNDN);
+  return detail::round_all_filtered(g.v, kRatioRelExp, formats, [&] {
+    Q q(num, den);
+    q.canonicalize();
+    return q;
+  });
+}
+
+double int_grazing(const IntQuadratic& k) {
+  mpz_class b2 = k.B * k.B, ac4 = 4 * k.A * k.C;
+  mpz_class big = abs(b2) > abs(ac4) ? mpz_class(abs(b2)) : mpz_class(abs(ac4));
+  if (sgn(big) == 0) return 0.0;
+  return detail::ratio_rn(mpz_class(-k.D), big);
+}
+
+RayQuadricResult fast_solve_ray(const IntQuadratic& k, unsigned formats) {
+  RayQuadricResult r;
+  if (sgn(k.A) == 0) {
+    if (sgn(k.B) == 0) {
+      if (sgn(k.C) == 0) {
+        r.verdict = RayVerdict::on_surface;
+        r.has_t = true;
+        r.t = detail::round_all(Q(0), formats);
+      }
+      return r;
+    }
+    r.root_count = 1;
+    r.roots[0] = round_ratio(mpz_class(-k.C), k.B, formats);
+    if (sgn(k.C) * sgn(k.B) <= 0) {  // −C/B ≥ 0
+      r.verdict = RayVerdict::hit;
+      r.has_t = true;
+      r.t = r.roots[0];
+    }
+    return r;
+  }
+  r.discriminant_sign = sgn(k.D);
+  r.cancellation_bits = detail::cancellation_bits(mpz_class(k.B * k.B), mpz_class(4 * k.A * k.C));
+  r.grazing = int_grazing(k);
+  if (r.discriminant_sign < 0) return r;
+  if (r.discriminant_sign == 0) {
+    r.root_count = 1;
+    r.roots[0] = round_ratio(mpz_class(-k.B), mpz_class(2 * k.A), formats);
+    if (sgn(k.B) * sgn(k.A) <= 0) {  // −B/2A ≥ 0
+      r.verdict = RayVerdict::tangent;
+      r.has_t = true;
+      r.t = r.roots[0];
+    }
+    return r;
+  }
+  // Two simple roots r1 < r2. Vieta: product P = C/A, sum S = −B/A.
+  // r1 ≥ 0 iff P ≥ 0 and S ≥ 0; r2 < 0 iff P > 0 and S < 0.
+  const int P = sgn(k.C) * sgn(k.A), S = -sgn(k.B) * sgn(k.A);
+  const bool first = P >= 0 && S >= 0;
+  const bool second = !(P > 0 && S < 0);
+  Approx ap(k.A, k.B, k.C, k.D);
+  r.root_count = 2;
+  r.roots[0] = round_simple_root(k, ap, true, formats);
+  r.roots[1] = round_simple_root(k, ap, false, formats);
+  if (first || second) {
+    r.verdict = RayVerdict::hit;
+    r.has_t = true;
+    r.t = first ? r.roots[0] : r.roots[1];
+  }
+  return r;
+}
+
+IntQuadratic int_quadratic(mpz_class A, mpz_class B, mpz_class C) {
+  IntQuadratic k{std::move(A), std::move(B), std::move(C), 0};
+  k.D = k.B * k.B - 4 * k.A * k.C;
+  return k;
+}
+
+RayQuadricResult fast_sphere(const SphereInput& in, unsigned formats) {
+  const long E = common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2], in.center[0],
+                                  in.center[1], in.center[2], in.radius});
+  const Z3 o = z3(in.o, E), d = z3(in.d, E), c = z3(in.center, E);
+  const Z3 f{o.x - c.x, o.y - c.y, o.z - c.z};
+  const mpz_class R = scaled(in.radius, E);
+  const mpz_class dd = zdot(d, d), rr = R * R;
+  IntQuadratic k = int_quadratic(dd, 2 * zdot(d, f), zdot(f, f) - rr);
+  RayQuadricResult res = fast_solve_ray(k, formats);
+  // e = h²/r² − 1 = −Δ / (4 a r²); δ = e / (√(1 + e) + 1), as in the reference.
+  const mpz_class den = 4 * dd * rr;
+  const double ed = detail::ratio_rn(mpz_class(-k.D), den);
+  const double h_over_r = std::sqrt(detail::ratio_rn(mpz_class(den - k.D), den));
+  res.grazing = ed / (h_over_r + 1.0);
+  return res;
+}
+
+RayQuadricResult fast_quadric(const QuadricInput& in, unsigned formats) {
+  const double* q = in.coef;
+  const long Ek = common_exponent({q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9]});
+  // Ex ≤ 0, so that the linear terms and K scale up by integer powers of 2.
+  const long Ex = std::min(0L, common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]}));
+  mpz_class K[10];
+  for (int i = 0; i < 10; ++i) K[i] = scaled(q[i], Ek);
+  const Z3 o = z3(in.o, Ex), d = z3(in.d, Ex);
+  mpz_class s;  // 2^-Ex
+  mpz_ui_pow_ui(s.get_mpz_t(), 2, static_cast<unsigned long>(-Ex));
+  const auto& [A, B, C, D, E, F, G, H, J, KK] = K;
+  const mpz_class &ox = o.x, &oy = o.y, &oz = o.z, &dx = d.x, &dy = d.y, &dz = d.z;
+  mpz_class a = A * dx * dx + B * dx * dy + C * dx * dz + D * dy * dy + E * dy * dz + F * dz * dz;
+  mpz_class b = 2 * (A * ox * dx + D * oy * dy + F * oz * dz) + B * (ox * dy + oy * dx) +
+                C * (ox * dz + oz * dx) + E * (oy * dz + oz * dy) + s * (G * dx + H * dy + J * dz);
+  mpz_class c = A * ox * ox + B * ox * oy + C * ox * oz + D * oy * oy + E * oy * oz + F * oz * oz +
+                s * (G * ox + H * oy + J * oz) + s * s * KK;
+  return fast_solve_ray(int_quadratic(std::move(a), std::move(b), std::move(c)), formats);
+}
+
+IntQuadratic int_quadratic_of(double a, double b, double c) {
+  const long E = common_exponent({a, b, c});
+  return int_quadratic(scaled(a, E), scaled(b, E), scaled(c, E));
+}
+
+QuadraticResult fast_quadratic(double a, double b, double c, unsigned formats) {
+  const IntQuadratic k = int_quadratic_of(a, b, c);
+  QuadraticResult r;
+  if (sgn(k.A) == 0) {
+    if (sgn(k.B) == 0) {
+      r.verdict = QuadraticVerdict::degenerate;
+      return r;
+    }
+    r.verdict = QuadraticVerdict::linear;
+    r.root_count = 1;
+    r.roots[0] = round_ratio(mpz_class(-k.C), k.B, formats);
+    return r;
+  }
+  r.cancellation_bits = detail::cancellation_bits(mpz_class(k.B * k.B), mpz_class(4 * k.A * k.C));
+  r.grazing = int_grazing(k);
+  const int s = sgn(k.D);
+  if (s < 0) {
+    r.verdict = QuadraticVerdict::none;
+  } else if (s == 0) {
+    r.verdict = QuadraticVerdict::one;
+    r.root_count = 1;
+    r.roots[0] = round_ratio(mpz_class(-k.B), mpz_class(2 * k.A), formats);
+  } else {
+    Approx ap(k.A, k.B, k.C, k.D);
+    r.verdict = QuadraticVerdict::two;
+    r.root_count = 2;
+    r.roots[0] = round_simple_root(k, ap, true, formats);
+    r.roots[1] = round_simple_root(k, ap, false, formats);
+  }
+  return r;
+}
+
+std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsigned formats) {
+  const IntQuadratic k = int_quadratic_of(a, b, c);
+  if (sgn(k.A) == 0 || sgn(k.D) < 0) return std::nullopt;
+  if (sgn(k.D) == 0) return round_ratio(mpz_class(-k.B), mpz_class(2 * k.A), formats);
+  const bool larger = (sign > 0) == (sgn(k.A) > 0);
+  Approx ap(k.A, k.B, k.C, k.D);
+  return round_simple_root(k, ap, !larger, formats);
+}
+
+}  // namespace
+
+namespace detail {
+void count_filtered(bool decided) { (decided ? g_filtered : g_exact).fetch_add(1, std::memory_order_relaxed); }
+}  // namespace detail
+
+FilterStats filter_stats() { return {g_filtered.load(), g_exact.load()}; }
+
+RayQuadricResult sphere(const SphereInput& in, unsigned formats, Method m) {
+  return m == Method::fast ? fast_sphere(in, formats) : reference_sphere(in, formats);
+}
+RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
+  return m == Method::fast ? fast_quadric(in, formats) : reference_quadric(in, formats);
+}
+QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method m) {
+  return m == Method::fast ? fast_quadratic(a, b, c, formats) : reference_quadratic(a, b, c, formats);
+}
+std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats, Method m) {
+  return m == Method::fast ? fast_herbie(a, b, c, sign, formats) : reference_herbie(a, b, c, sign, formats);
 }
 
 }  // namespace graze::exact

@@ -17,7 +17,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "exact/oracle.hpp"
 #include "float/format.hpp"
@@ -72,28 +74,8 @@ template <> inline long double mpfr_get<long double>(const mpfr_t x) { return mp
 // A rational correctly rounded to double (for reported figures: grazing
 // parameters and ratios; mpq_get_d truncates, this rounds to nearest).
 inline double to_double_rn(const Q& q) {
-  Mpfr m(q, 64);
+  Mpfr m(q, 53);  // one rounding, straight to 53 bits (not 64 then 53)
   return mpfr_get_d(m.v, MPFR_RNDN);
-}
-
-// log2 |q| for q ≠ 0, accurate to double rounding of the logarithm (the
-// ratio itself is exact).
-inline double log2_abs(const Q& q) {
-  long en = 0, ed = 0;
-  double mn = mpz_get_d_2exp(&en, q.get_num_mpz_t());
-  double md = mpz_get_d_2exp(&ed, q.get_den_mpz_t());
-  return (static_cast<double>(en) + std::log2(std::fabs(mn))) -
-         (static_cast<double>(ed) + std::log2(std::fabs(md)));
-}
-
-// Cancellation of the exact subtraction x − y, in bits:
-// log2(max(|x|, |y|) / |x − y|); +inf when x = y (and 0 when both are 0... of
-// no interest: reported as +inf too, the result is exactly 0).
-inline double cancellation_bits(const Q& x, const Q& y) {
-  Q diff = x - y;
-  if (sgn(diff) == 0) return std::numeric_limits<double>::infinity();
-  Q big = abs(x) > abs(y) ? Q(abs(x)) : Q(abs(y));
-  return log2_abs(big / diff);
 }
 
 // The threshold beyond which values round to +infinity in F:
@@ -202,6 +184,118 @@ Rounded round_all(const V& v, const mpfr_t guess, unsigned formats) {
   if (formats & kF64) r.f64 = round_nearest<double>(v, guess);
   if (formats & kF80) r.f80 = round_nearest<long double>(v, guess);
   return r;
+}
+
+// ---------------------------------------------------------------- filter
+//
+// The fast method's first stage: given an approximation v~ with a proven
+// bound |v − v~| ≤ 2^rel_exp |v~|, the candidate x = round(v~) is the correctly
+// rounded value of v if the enclosure [v~ − δ, v~ + δ] lies strictly between
+// x's two rounding midpoints (no tie is then possible). The midpoints of f32,
+// f64 and f80 values have at most 66 significant bits, so they are exact in
+// MPFR at kGuessPrecision; the enclosure is rounded outward. Zero, ±max and
+// infinity are left to the exact stage.
+template <class F>
+bool filtered_round(const mpfr_t approx, int rel_exp, F& out) {
+  const F x = mpfr_get<F>(approx);
+  if (!std::isfinite(x) || x == F(0) || std::fabs(x) == std::numeric_limits<F>::max()) return false;
+  Mpfr delta, lo, hi, a, b, mid;
+  mpfr_abs(delta.v, approx, MPFR_RNDU);
+  mpfr_mul_2si(delta.v, delta.v, rel_exp, MPFR_RNDU);
+  mpfr_sub(lo.v, approx, delta.v, MPFR_RNDD);
+  mpfr_add(hi.v, approx, delta.v, MPFR_RNDU);
+  auto set = [](mpfr_t m, F value) {
+    if constexpr (std::is_same_v<F, long double>) mpfr_set_ld(m, value, MPFR_RNDN);
+    else mpfr_set_d(m, static_cast<double>(value), MPFR_RNDN);
+  };
+  set(a.v, x);
+  set(b.v, neighbour(x, false));
+  mpfr_add(mid.v, a.v, b.v, MPFR_RNDN);  // exact: ≤ 66 bits
+  mpfr_div_2ui(mid.v, mid.v, 1, MPFR_RNDN);
+  if (mpfr_cmp(lo.v, mid.v) <= 0) return false;
+  set(b.v, neighbour(x, true));
+  mpfr_add(mid.v, a.v, b.v, MPFR_RNDN);
+  mpfr_div_2ui(mid.v, mid.v, 1, MPFR_RNDN);
+  if (mpfr_cmp(hi.v, mid.v) >= 0) return false;
+  out = x;
+  return true;
+}
+
+// Counters of the filter's work (exact/quadric.cpp).
+void count_filtered(bool decided);
+
+// Round to every requested format: the filter first, and only where it cannot
+// decide, the exact value (made once, on demand) and exact comparison.
+template <class MakeExact>
+Rounded round_all_filtered(const mpfr_t approx, int rel_exp, unsigned formats, MakeExact make_exact) {
+  Rounded r;
+  std::optional<decltype(make_exact())> exact;
+  auto one = [&](auto& slot) {
+    using F = std::remove_reference_t<decltype(slot)>;
+    F out;
+    const bool ok = filtered_round<F>(approx, rel_exp, out);
+    count_filtered(ok);
+    if (!ok) {
+      if (!exact) exact.emplace(make_exact());
+      out = round_nearest<F>(*exact, approx);
+    }
+    slot = out;
+  };
+  if (formats & kF32) one(r.f32);
+  if (formats & kF64) one(r.f64);
+  if (formats & kF80) one(r.f80);
+  return r;
+}
+
+// The quotient x / y of two exact integers, correctly rounded to double.
+inline double ratio_rn(const mpz_class& x, const mpz_class& y) {
+  auto bits = [](const mpz_class& z) {
+    return static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z.get_mpz_t(), 2), 2));
+  };
+  Mpfr X(bits(x)), Y(bits(y)), R(53);
+  mpfr_set_z(X.v, x.get_mpz_t(), MPFR_RNDN);  // exact
+  mpfr_set_z(Y.v, y.get_mpz_t(), MPFR_RNDN);  // exact
+  mpfr_div(R.v, X.v, Y.v, MPFR_RNDN);
+  return mpfr_get_d(R.v, MPFR_RNDN);
+}
+
+// log2(x / y) for x, y > 0 given exactly as MPFR numbers: the quotient
+// correctly rounded to 64 bits, q = m 2^e with m in [0.5, 1), and
+// e + log2(m) in double (within a few 1e-16 of the truth: a reported figure,
+// never a decision; mpfr_log2 cost a quarter of the oracle's time). Both
+// methods compute the cancellation through this one function, so they
+// report the same bits.
+inline double log2_ratio(const mpfr_t x, const mpfr_t y) {
+  Mpfr q(64);
+  mpfr_div(q.v, x, y, MPFR_RNDN);
+  long e = 0;
+  const double m = mpfr_get_d_2exp(&e, q.v, MPFR_RNDN);
+  return static_cast<double>(e) + std::log2(m);
+}
+
+// Cancellation of the exact subtraction x − y, in bits:
+// log2(max(|x|, |y|) / |x − y|); +inf when x = y.
+inline double cancellation_bits(const Q& x, const Q& y) {
+  const Q diff = abs(Q(x - y));
+  if (sgn(diff) == 0) return std::numeric_limits<double>::infinity();
+  const Q big = abs(x) > abs(y) ? Q(abs(x)) : Q(abs(y));
+  // big / diff as one exact rational, then through log2_ratio.
+  const Q ratio = big / diff;
+  Mpfr num(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(ratio.get_num_mpz_t(), 2), 2)));
+  Mpfr den(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(ratio.get_den_mpz_t(), 2), 2)));
+  mpfr_set_z(num.v, ratio.get_num_mpz_t(), MPFR_RNDN);
+  mpfr_set_z(den.v, ratio.get_den_mpz_t(), MPFR_RNDN);
+  return log2_ratio(num.v, den.v);
+}
+inline double cancellation_bits(const mpz_class& x, const mpz_class& y) {
+  const mpz_class diff = abs(mpz_class(x - y));
+  if (sgn(diff) == 0) return std::numeric_limits<double>::infinity();
+  const mpz_class big = abs(x) > abs(y) ? mpz_class(abs(x)) : mpz_class(abs(y));
+  Mpfr num(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(big.get_mpz_t(), 2), 2)));
+  Mpfr den(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(diff.get_mpz_t(), 2), 2)));
+  mpfr_set_z(num.v, big.get_mpz_t(), MPFR_RNDN);
+  mpfr_set_z(den.v, diff.get_mpz_t(), MPFR_RNDN);
+  return log2_ratio(num.v, den.v);
 }
 
 // A rational, correctly rounded (MPFR's rounding of a rational is already

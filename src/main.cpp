@@ -35,11 +35,11 @@ bool open_input(const std::string& name, Input& input) {
   return true;
 }
 
-json classify_json(const graze::Case& c) {
+json classify_json(const graze::Case& c, graze::exact::Method method) {
   json j;
   if (!c.id.empty()) j["id"] = c.id;
   j["kind"] = std::string(graze::to_string(c.kind));
-  const graze::Exact e = graze::oracle(c, graze::exact::kF64);
+  const graze::Exact e = graze::oracle(c, graze::exact::kF64, method);
   j["verdict"] = e.verdict;
   if (c.kind == graze::Kind::quadratic) {
     json roots = json::array();
@@ -55,7 +55,7 @@ json classify_json(const graze::Case& c) {
   return j;
 }
 
-int cmd_classify(const std::string& file) {
+int cmd_classify(const std::string& file, graze::exact::Method method) {
   Input input;
   if (!open_input(file, input)) {
     std::cerr << "graze classify: cannot open '" << file << "'\n";
@@ -81,7 +81,7 @@ int cmd_classify(const std::string& file) {
       errors = true;
     } else {
       try {
-        out = classify_json(*p.c);
+        out = classify_json(*p.c, method);
       } catch (const std::exception& e) {
         // The oracle never guesses; if it could not decide, that is a bug.
         if (!p.id.empty()) out["id"] = p.id;
@@ -118,7 +118,12 @@ struct RunArgs {
   std::string json_out;
   unsigned threads = 0;
   bool quiet = false;
+  std::string oracle = "fast";
 };
+
+graze::exact::Method method_of(const std::string& s) {
+  return s == "reference" ? graze::exact::Method::reference : graze::exact::Method::fast;
+}
 
 int cmd_run(const RunArgs& a) {
   graze::RunOptions opt;
@@ -170,6 +175,7 @@ int cmd_run(const RunArgs& a) {
     }
   }
   opt.seed = a.seed;
+  opt.method = method_of(a.oracle);
   opt.threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
   json summary = graze::run(opt, std::cerr);
   if (!a.json_out.empty()) {
@@ -193,9 +199,13 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("list", "routines and generators, by family");
 
-  std::string classify_file;
+  std::string classify_file, classify_oracle = "fast";
   auto* classify = app.add_subcommand("classify", "exact verdicts of cases (JSON Lines) as JSON Lines");
   classify->add_option("cases", classify_file, "a JSON Lines file of cases, or - for standard input")->required();
+  classify->add_option("--oracle", classify_oracle,
+                       "exact method: fast (filtered, default) or reference (CGAL/mpq, every decision exact); "
+                       "both give the same answers")
+      ->check(CLI::IsMember({"fast", "reference"}));
 
   RunArgs ra;
   auto* run = app.add_subcommand("run", "routines beside the exact oracle on generated or given cases");
@@ -207,6 +217,8 @@ int main(int argc, char** argv) {
   run->add_option("--json", ra.json_out, "write the JSON summary here");
   run->add_option("--threads", ra.threads, "worker threads (default: all cores)");
   run->add_flag("--quiet", ra.quiet, "no table on standard output");
+  run->add_option("--oracle", ra.oracle, "exact method: fast (default) or reference")
+      ->check(CLI::IsMember({"fast", "reference"}));
 
   try {
     app.parse(argc, argv);
@@ -221,7 +233,7 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   if (*list) return cmd_list();
-  if (*classify) return cmd_classify(classify_file);
+  if (*classify) return cmd_classify(classify_file, method_of(classify_oracle));
   if (*run) return cmd_run(ra);
   return kUsage;
 }

@@ -8,8 +8,6 @@
 
 namespace graze {
 
-namespace {
-
 exact::SphereInput sphere_input(const Case& c) {
   exact::SphereInput in{};
   for (int i = 0; i < 3; ++i) {
@@ -31,6 +29,8 @@ exact::QuadricInput quadric_input(const Case& c) {
   return in;
 }
 
+namespace {
+
 Exact from_ray(const exact::RayQuadricResult& r) {
   Exact e;
   e.verdict = std::string(exact::to_string(r.verdict));
@@ -47,12 +47,12 @@ Exact from_ray(const exact::RayQuadricResult& r) {
 
 }  // namespace
 
-Exact oracle(const Case& c, unsigned formats) {
+Exact oracle(const Case& c, unsigned formats, exact::Method method) {
   switch (c.kind) {
-    case Kind::sphere: return from_ray(exact::sphere(sphere_input(c), formats));
-    case Kind::quadric: return from_ray(exact::quadric(quadric_input(c), formats));
+    case Kind::sphere: return from_ray(exact::sphere(sphere_input(c), formats, method));
+    case Kind::quadric: return from_ray(exact::quadric(quadric_input(c), formats, method));
     case Kind::quadratic: {
-      auto q = exact::quadratic(c.quadratic[0], c.quadratic[1], c.quadratic[2], formats);
+      auto q = exact::quadratic(c.quadratic[0], c.quadratic[1], c.quadratic[2], formats, method);
       Exact e;
       e.verdict = std::string(exact::to_string(q.verdict));
       e.boundary = q.verdict == exact::QuadraticVerdict::one || q.verdict == exact::QuadraticVerdict::degenerate;

@@ -29,7 +29,11 @@ struct Exact {
   double grazing = std::numeric_limits<double>::quiet_NaN();
 };
 
-Exact oracle(const Case& c, unsigned formats);
+// The oracle's plain-struct inputs for a case.
+exact::SphereInput sphere_input(const Case& c);
+exact::QuadricInput quadric_input(const Case& c);
+
+Exact oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::fast);
 
 // Bits of error log2(1 + ulps) and the ulps, of x against the exact y, both
 // of type T. A non-finite x where y is finite is the format's full width.

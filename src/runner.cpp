@@ -31,17 +31,17 @@ unsigned formats_needed(const std::vector<const Routine*>& rs, Kind k, bool& any
 
 }  // namespace
 
-CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines) {
+CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method) {
   CaseResult cr;
   bool any_f32 = false;
   const unsigned formats = formats_needed(routines, c.kind, any_f32);
-  cr.exact64 = oracle(c, formats);
+  cr.exact64 = oracle(c, formats, method);
   Case c32;
   if (any_f32) {
     c32 = rounded_to_float(c);
     cr.f32_error = validate(c32);
     cr.f32_valid = cr.f32_error.empty();
-    if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32);
+    if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32, method);
   }
   for (const Routine* r : routines) {
     if (r->family != c.kind) continue;
@@ -55,7 +55,9 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     if (r->shape == Shape::expression) {
       const Case& in = f32 ? c32 : c;
       pr.expression = exact::herbie_quadratic(in.quadratic[0], in.quadratic[1], in.quadratic[2],
-                                              r->expression_sign, f32 ? exact::kF32 : (r->type == Scalar::f64 ? exact::kF64 : exact::kF80));
+                                              r->expression_sign,
+                                              f32 ? exact::kF32 : (r->type == Scalar::f64 ? exact::kF64 : exact::kF80),
+                                              method);
     }
     pr.outcome = evaluate(*r, pr.answer, f32 ? cr.exact32 : cr.exact64, pr.expression);
     cr.per_routine.push_back(pr);
@@ -93,7 +95,7 @@ void work(const RunOptions& opt, std::uint64_t begin, std::uint64_t end, unsigne
   shard.stats.resize(opt.routines.size());
   for (std::uint64_t i = begin; i < end; i += stride) {
     const Case c = opt.generator ? gen::generate(*opt.generator, opt.seed, i) : opt.cases[i];
-    CaseResult cr = evaluate_case(c, opt.routines);
+    CaseResult cr = evaluate_case(c, opt.routines, opt.method);
     if (cr.per_routine.empty()) {
       ++shard.skipped;
       continue;
@@ -138,6 +140,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   j["count"] = n;
   j["cases_without_routine"] = skipped;
   j["threads"] = threads;
+  j["oracle"] = opt.method == exact::Method::fast ? "fast" : "reference";
   j["seconds"] = secs;
   nlohmann::json rs = nlohmann::json::array();
   for (std::size_t k = 0; k < stats.size(); ++k)

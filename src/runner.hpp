@@ -24,6 +24,7 @@ struct RunOptions {
   std::uint64_t count = 0;
   std::uint64_t seed = 1;
   unsigned threads = 1;
+  exact::Method method = exact::Method::fast;
 };
 
 // The per-case work of a run, shared by `run` and `replay`: the oracle on the
@@ -42,7 +43,8 @@ struct CaseResult {
   };
   std::vector<PerRoutine> per_routine;
 };
-CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines);
+CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines,
+                         exact::Method method = exact::Method::fast);
 
 // The summary (schema graze.run/1). Progress and timing go to `log`.
 nlohmann::json run(const RunOptions& opt, std::ostream& log);

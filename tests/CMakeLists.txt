@@ -11,7 +11,7 @@ function(graze_test name)
 endfunction()
 
 graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_quadric.cpp)
-graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp)
+graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exact/test_methods.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp)
 add_dependencies(test_src graze)
 graze_test(test_fuzz fuzz/test_generators.cpp)

@@ -1,9 +1,11 @@
 // The exact oracle's cost per case, beside the routine it judges and beside
 // straightforward exact evaluations, on uniform and on grazing spheres:
 //   textbook f64        the floating-point routine (the unit of cost)
-//   oracle/verdict      graze's oracle, verdict only (no rounding)
-//   oracle/f64          verdict and t correctly rounded to double
-//   oracle/all          t correctly rounded to f32, f64 and f80
+//   oracle/M_verdict    graze's oracle, verdict only (no rounding), M = fast
+//                       (scaled integers + MPFR filter) or reference (mpq +
+//                       CGAL Root_of_2, every decision exact)
+//   oracle/M_f64        verdict and t correctly rounded to double
+//   oracle/M_all        t correctly rounded to f32, f64 and f80
 //   mpq discriminant    the sign of b² − 4ac in plain GMP rationals
 //   epeck do_intersect  CGAL Epeck Ray_3 × Sphere_3, built from doubles
 // Run: build/tests/graze_bench [--benchmark_filter=...]
@@ -18,6 +20,7 @@
 #include "exact/oracle.hpp"
 #include "float/quadric.hpp"
 #include "fuzz/generators.hpp"
+#include "src/metrics.hpp"
 
 namespace {
 
@@ -33,16 +36,7 @@ const std::vector<graze::Case>& cases(const char* generator) {
   return v;
 }
 
-graze::exact::SphereInput input(const graze::Case& c) {
-  graze::exact::SphereInput in{};
-  for (int k = 0; k < 3; ++k) {
-    in.o[k] = c.ray.o[k];
-    in.d[k] = c.ray.d[k];
-    in.center[k] = c.center[k];
-  }
-  in.radius = c.radius;
-  return in;
-}
+graze::exact::SphereInput input(const graze::Case& c) { return graze::sphere_input(c); }
 
 void textbook(benchmark::State& st, const char* gen) {
   const auto& cs = cases(gen);
@@ -55,10 +49,10 @@ void textbook(benchmark::State& st, const char* gen) {
   }
 }
 
-void oracle(benchmark::State& st, const char* gen, unsigned formats) {
+void oracle(benchmark::State& st, const char* gen, unsigned formats, graze::exact::Method m) {
   const auto& cs = cases(gen);
   std::size_t i = 0;
-  for (auto _ : st) benchmark::DoNotOptimize(graze::exact::sphere(input(cs[i++ & 1023]), formats));
+  for (auto _ : st) benchmark::DoNotOptimize(graze::exact::sphere(input(cs[i++ & 1023]), formats, m));
 }
 
 void mpq_discriminant(benchmark::State& st, const char* gen) {
@@ -95,12 +89,18 @@ using graze::exact::kAllFormats;
 using graze::exact::kF64;
 BENCHMARK_CAPTURE(textbook, uniform, "sphere/uniform");
 BENCHMARK_CAPTURE(textbook, grazing, "sphere/grazing");
-BENCHMARK_CAPTURE(oracle, verdict_uniform, "sphere/uniform", 0u);
-BENCHMARK_CAPTURE(oracle, verdict_grazing, "sphere/grazing", 0u);
-BENCHMARK_CAPTURE(oracle, f64_uniform, "sphere/uniform", kF64);
-BENCHMARK_CAPTURE(oracle, f64_grazing, "sphere/grazing", kF64);
-BENCHMARK_CAPTURE(oracle, all_uniform, "sphere/uniform", kAllFormats);
-BENCHMARK_CAPTURE(oracle, all_grazing, "sphere/grazing", kAllFormats);
+BENCHMARK_CAPTURE(oracle, fast_verdict_uniform, "sphere/uniform", 0u, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, fast_verdict_grazing, "sphere/grazing", 0u, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, fast_f64_uniform, "sphere/uniform", kF64, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, fast_f64_grazing, "sphere/grazing", kF64, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, fast_all_uniform, "sphere/uniform", kAllFormats, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, fast_all_grazing, "sphere/grazing", kAllFormats, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, reference_verdict_uniform, "sphere/uniform", 0u, graze::exact::Method::reference);
+BENCHMARK_CAPTURE(oracle, reference_verdict_grazing, "sphere/grazing", 0u, graze::exact::Method::reference);
+BENCHMARK_CAPTURE(oracle, reference_f64_uniform, "sphere/uniform", kF64, graze::exact::Method::reference);
+BENCHMARK_CAPTURE(oracle, reference_f64_grazing, "sphere/grazing", kF64, graze::exact::Method::reference);
+BENCHMARK_CAPTURE(oracle, reference_all_uniform, "sphere/uniform", kAllFormats, graze::exact::Method::reference);
+BENCHMARK_CAPTURE(oracle, reference_all_grazing, "sphere/grazing", kAllFormats, graze::exact::Method::reference);
 BENCHMARK_CAPTURE(mpq_discriminant, uniform, "sphere/uniform");
 BENCHMARK_CAPTURE(mpq_discriminant, grazing, "sphere/grazing");
 BENCHMARK_CAPTURE(epeck, uniform, "sphere/uniform");

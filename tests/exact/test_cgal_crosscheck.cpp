@@ -8,6 +8,7 @@
 
 #include "exact/oracle.hpp"
 #include "fuzz/generators.hpp"
+#include "src/metrics.hpp"
 
 namespace {
 
@@ -27,13 +28,7 @@ void agree_on(const std::string& generator, int n) {
   int hits = 0, misses = 0;
   for (int i = 0; i < n; ++i) {
     const graze::Case c = graze::gen::generate(*g, 3, i);
-    graze::exact::SphereInput in{};
-    for (int k = 0; k < 3; ++k) {
-      in.o[k] = c.ray.o[k];
-      in.d[k] = c.ray.d[k];
-      in.center[k] = c.center[k];
-    }
-    in.radius = c.radius;
+    const graze::exact::SphereInput in = graze::sphere_input(c);
     const auto ex = graze::exact::sphere(in, graze::exact::kF64);
     const bool oracle_hits = ex.verdict != graze::exact::RayVerdict::miss;
     ASSERT_EQ(oracle_hits, cgal_hits(c)) << graze::to_json_line(c);

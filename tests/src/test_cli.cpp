@@ -110,3 +110,13 @@ TEST(Cli, ListNamesRoutinesAndGenerators) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Cli, BothOraclesClassifyAlike) {
+  auto f = sh("classify --oracle fast " + data + "/mixed.jsonl");
+  auto r = sh("classify --oracle reference " + data + "/mixed.jsonl");
+  EXPECT_EQ(f.status, 0);
+  EXPECT_EQ(f.out, r.out);
+  EXPECT_EQ(sh("classify --oracle guess " + data + "/mixed.jsonl").status, 2);
+}
+}  // namespace

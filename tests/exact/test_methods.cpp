@@ -1,0 +1,128 @@
+// The fast and the reference exact methods must agree on every case, to the
+// bit: verdicts, every rounding, the cancellation and the grazing parameter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "exact/oracle.hpp"
+#include "fuzz/generators.hpp"
+#include "src/case.hpp"
+#include "src/metrics.hpp"
+
+namespace {
+
+namespace ex = graze::exact;
+
+template <class T>
+bool same_bits(T a, T b) {
+  if (std::isnan(a) && std::isnan(b)) return true;
+  return std::memcmp(&a, &b, sizeof(T) == 16 ? 10 : sizeof(T)) == 0;
+}
+
+void expect_same(const ex::Rounded& a, const ex::Rounded& b, const std::string& what) {
+  EXPECT_TRUE(same_bits(a.f32, b.f32)) << what << " f32 " << a.f32 << " vs " << b.f32;
+  EXPECT_TRUE(same_bits(a.f64, b.f64)) << what << " f64 " << std::hexfloat << a.f64 << " vs " << b.f64;
+  EXPECT_TRUE(same_bits(a.f80, b.f80)) << what << " f80 " << std::hexfloat << a.f80 << " vs " << b.f80;
+}
+
+void expect_same(const ex::RayQuadricResult& f, const ex::RayQuadricResult& r, const std::string& what) {
+  ASSERT_EQ(f.verdict, r.verdict) << what;
+  ASSERT_EQ(f.has_t, r.has_t) << what;
+  if (f.has_t) expect_same(f.t, r.t, what + " t");
+  ASSERT_EQ(f.root_count, r.root_count) << what;
+  for (int i = 0; i < f.root_count; ++i) expect_same(f.roots[i], r.roots[i], what + " root");
+  EXPECT_EQ(f.discriminant_sign, r.discriminant_sign) << what;
+  EXPECT_TRUE(same_bits(f.cancellation_bits, r.cancellation_bits)) << what;
+  EXPECT_TRUE(same_bits(f.grazing, r.grazing)) << what << " " << f.grazing << " vs " << r.grazing;
+}
+
+void check_case(const graze::Case& c) {
+  const std::string what = graze::to_json_line(c);
+  switch (c.kind) {
+    case graze::Kind::sphere: {
+      const ex::SphereInput in = graze::sphere_input(c);
+      expect_same(ex::sphere(in, ex::kAllFormats, ex::Method::fast),
+                  ex::sphere(in, ex::kAllFormats, ex::Method::reference), what);
+      break;
+    }
+    case graze::Kind::quadric: {
+      const ex::QuadricInput in = graze::quadric_input(c);
+      expect_same(ex::quadric(in, ex::kAllFormats, ex::Method::fast),
+                  ex::quadric(in, ex::kAllFormats, ex::Method::reference), what);
+      break;
+    }
+    case graze::Kind::quadratic: {
+      const auto& q = c.quadratic;
+      auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::fast);
+      auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
+      ASSERT_EQ(f.verdict, r.verdict) << what;
+      ASSERT_EQ(f.root_count, r.root_count) << what;
+      for (int i = 0; i < f.root_count; ++i) expect_same(f.roots[i], r.roots[i], what);
+      EXPECT_TRUE(same_bits(f.cancellation_bits, r.cancellation_bits)) << what;
+      EXPECT_TRUE(same_bits(f.grazing, r.grazing)) << what;
+      for (int s : {+1, -1}) {
+        auto hf = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::fast);
+        auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
+        ASSERT_EQ(hf.has_value(), hr.has_value()) << what;
+        if (hf) expect_same(*hf, *hr, what + " herbie");
+      }
+      break;
+    }
+    default: break;
+  }
+}
+
+class MethodsAgree : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MethodsAgree, OnGeneratedCases) {
+  const auto* g = graze::gen::find_generator(GetParam());
+  ASSERT_NE(g, nullptr);
+  for (int i = 0; i < 1500; ++i) check_case(graze::gen::generate(*g, 21, i));
+}
+
+INSTANTIATE_TEST_SUITE_P(Generators, MethodsAgree,
+                         ::testing::Values("quadratic/uniform", "quadratic/bitpattern", "sphere/uniform",
+                                           "sphere/grazing", "sphere/far", "sphere/near-surface",
+                                           "quadric/uniform", "quadric/grazing"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& ch : n)
+                             if (ch == '/' || ch == '-') ch = '_';
+                           return n;
+                         });
+
+graze::Case quadratic(double a, double b, double c) {
+  graze::Case k;
+  k.kind = graze::Kind::quadratic;
+  k.quadratic = {a, b, c};
+  return k;
+}
+
+TEST(MethodsAgree, OnTiesOverflowAndUnderflow) {
+  const double mx = std::numeric_limits<double>::max(), dm = std::numeric_limits<double>::denorm_min();
+  for (auto c : {quadratic(0, 1, -(1 + 0x1p-24)), quadratic(0, 1, -(1 + 3 * 0x1p-24)), quadratic(0, dm, -1e300),
+                 quadratic(0, 1e300, -1e-300), quadratic(1, 0, -2), quadratic(94906265.625, -2 * 94906267.0, 94906268.375),
+                 quadratic(dm, mx, dm), quadratic(mx, mx, -mx), quadratic(1, 2, 1), quadratic(-dm, 0, dm),
+                 quadratic(1, -2, 1 - 0x1p-52), quadratic(0x1p-1000, 0x1p+1000, 0x1p-1000)})
+    check_case(c);
+  graze::Case p;  // the plane x = 1 + 2^-53 as a quadric: a tie in f64
+  p.kind = graze::Kind::quadric;
+  p.ray = {{-1.0, 0, 0}, {1, 0, 0}};
+  p.quadric = {0, 0, 0, 0, 0, 0, 1, 0, 0, -0x1p-53};
+  check_case(p);
+  p.quadric = {0, 0, 0, 0, 0, 0, 1, 0, 0, -0x1p-64};  // a tie in f80
+  check_case(p);
+}
+
+TEST(MethodsAgree, FilterDecidesMostRoundings) {
+  const auto before = ex::filter_stats();
+  const auto* g = graze::gen::find_generator("sphere/uniform");
+  for (int i = 0; i < 500; ++i) check_case(graze::gen::generate(*g, 2, i));
+  const auto after = ex::filter_stats();
+  const auto filtered = after.filtered - before.filtered, exact = after.exact - before.exact;
+  EXPECT_GT(filtered, 50 * exact + 100);  // ties and zeros only fall through
+}
+
+}  // namespace
