@@ -45,7 +45,7 @@ build() {
 
 audit() {
   local out=${GRAZE_AUDIT_DIR:-$ROOT/audit}
-  local count=${GRAZE_AUDIT_COUNT:-20000}
+  local count=${GRAZE_AUDIT_COUNT:-100000}
   mkdir -p "$out"
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
