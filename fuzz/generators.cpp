@@ -302,11 +302,21 @@ Case quadratic_bitpattern(Rng& g) {
   return quadratic_case(a, b, c);
 }
 
+// Herbie's sampling for single precision: the f32 routines then see their
+// inputs exactly (over double bit patterns, most inputs overflow f32).
+Case quadratic_bitpattern32(Rng& g) {
+  const float a = g.finite_bits32(), b = g.finite_bits32(), c = g.finite_bits32();
+  return quadratic_case(a, b, c);
+}
+
 std::vector<Generator> build() {
   return {
       {"quadratic/uniform", Kind::quadratic, "a, b, c uniform in [-1, 1)", quadratic_uniform},
       {"quadratic/bitpattern", Kind::quadratic,
        "a, b, c uniform over the bit patterns of finite doubles (Herbie's sampling)", quadratic_bitpattern},
+      {"quadratic/bitpattern32", Kind::quadratic,
+       "a, b, c uniform over the bit patterns of finite floats (Herbie's sampling for f32)",
+       quadratic_bitpattern32},
       {"sphere/uniform", Kind::sphere, "random spheres, rays aimed within 2r of the centre", sphere_uniform},
       {"sphere/grazing", Kind::sphere,
        "rays at relative distance 1 ± 2^-k from the centre, k = 1..52, both sides", sphere_grazing},

@@ -77,4 +77,13 @@ double Rng::finite_bits() {
   }
 }
 
+float Rng::finite_bits32() {
+  for (;;) {
+    const std::uint32_t u = static_cast<std::uint32_t>(next() >> 32);
+    float f;
+    std::memcpy(&f, &u, sizeof f);
+    if (std::isfinite(f)) return f;
+  }
+}
+
 }  // namespace graze::gen

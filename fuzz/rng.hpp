@@ -27,6 +27,7 @@ class Rng {
   std::array<double, 3> in_ball3();         // uniform in the unit ball
   std::array<double, 2> unit2();
   double finite_bits();                     // uniform over finite double bit patterns
+  float finite_bits32();                    // uniform over finite float bit patterns
 
  private:
   std::uint64_t s_[4];

@@ -83,7 +83,7 @@ TEST_P(MethodsAgree, OnGeneratedCases) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Generators, MethodsAgree,
-                         ::testing::Values("quadratic/uniform", "quadratic/bitpattern", "sphere/uniform",
+                         ::testing::Values("quadratic/uniform", "quadratic/bitpattern", "quadratic/bitpattern32", "sphere/uniform",
                                            "sphere/grazing", "sphere/far", "sphere/near-surface",
                                            "quadric/uniform", "quadric/grazing"),
                          [](const auto& info) {
