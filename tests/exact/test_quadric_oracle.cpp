@@ -243,3 +243,23 @@ TEST(HerbieExpression, IrrationalValueMatchesSqrt) {
 }
 
 }  // namespace
+
+namespace {
+
+// Regression (found by the fast-vs-reference test): the reference rounded
+// h²/r² to 64 bits and then to 53, which gave 0x1.a6fcd9a599ad4p+1 here; the
+// exact value rounds once to 0x1.a6fcd9a599ad3p+1 (checked with a 53-bit MPFR
+// rounding of the exact rational). With x = h²/r², e = x − 1 is exact in
+// the same binade, and the grazing parameter is e / (√x + 1).
+TEST(Regression, GrazingRoundsOnceNotTwice) {
+  ex::SphereInput in{{-0x1.3b4304d4d9dap+3, 0x1.ec7db9955632p+0, 0x1.e85e2c276be5cp+3},
+                     {0x1.5ab2beb265469p+3, -0x1.61980d3a751e5p+1, -0x1.23d961b749569p+4},
+                     {0x1.a6e51a7c463p-3, 0x1.1ba4d699e979cp+1, -0x1.a245a7e8835e8p+1},
+                     0x1.b71f4d4fa0ee1p+0};
+  const double x = 0x1.a6fcd9a599ad3p+1;
+  const double expected = (x - 1) / (std::sqrt(x) + 1);
+  EXPECT_EQ(ex::sphere(in, ex::kF64, ex::Method::reference).grazing, expected);
+  EXPECT_EQ(ex::sphere(in, ex::kF64, ex::Method::fast).grazing, expected);
+}
+
+}  // namespace
