@@ -42,6 +42,7 @@ target_link_libraries(graze_float INTERFACE graze::fpmodel glm::glm)
 # an interface of plain structs (exact/oracle.hpp).
 add_library(graze_exact STATIC
   exact/quadric.cpp
+  exact/polyhedron.cpp
   exact/numbers.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR})
@@ -57,7 +58,8 @@ add_library(graze_core STATIC
   src/metrics.cpp
   src/runner.cpp
   fuzz/rng.cpp
-  fuzz/generators.cpp)
+  fuzz/generators.cpp
+  fuzz/generators_polyhedron.cpp)
 add_library(graze::core ALIAS graze_core)
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json)

@@ -8,11 +8,13 @@
 // No CGAL or GMP type crosses this header.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace graze::exact {
 
@@ -105,6 +107,60 @@ QuadraticResult quadratic(double a, double b, double c, unsigned formats = kAllF
 // b² − 4ac < 0).
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign,
                                         unsigned formats = kAllFormats, Method m = Method::fast);
+
+// ------------------------------------------------------------ polyhedron
+
+// The ray against the intersection of the closed halfspaces
+// a x + b y + c z + d ≤ 0. Along the line o + t u each halfspace reads
+// N + t D ≤ 0 with N = n·o + d, D = n·u: D < 0 bounds t from below at
+// t* = −N/D (the ray enters), D > 0 from above (it leaves), D = 0 with N > 0
+// empties it. T0 = max of the lower bounds (−∞ if none), T1 = min of the
+// upper bounds (+∞ if none), intersected with t ≥ 0.
+enum class PolyVerdict { miss, hit, touch, inside, inside_unbounded };
+std::string_view to_string(PolyVerdict v);  // "miss", "hit", "touch", "inside", "inside-unbounded"
+
+// Where the ray crosses the boundary: on one face, an edge (the planes tied
+// there have normals of rank 2), or a vertex (rank 3).
+enum class Contact { none, face, edge, vertex };
+std::string_view to_string(Contact c);
+
+struct PolyhedronInput {
+  double o[3], d[3];
+  const std::array<double, 4>* halfspaces;  // a, b, c, d each
+  int count;
+};
+
+struct PolyhedronResult {
+  PolyVerdict verdict = PolyVerdict::miss;
+  // hit, touch: t0 = T0 > 0 (and t1 = T1, +inf when unbounded); inside,
+  // inside-unbounded: t1 = T1 (+inf for inside-unbounded).
+  bool has_t0 = false, has_t1 = false;
+  Rounded t0, t1;
+  // The halfspaces through which the ray enters (at T0 > 0) and leaves (at
+  // T1 < ∞), all of them where several tie (an edge or vertex), and the kind
+  // of contact there.
+  std::vector<int> enter, leave;
+  Contact enter_on = Contact::none, leave_on = Contact::none;
+  // A boundary case, where a floating-point routine may answer either way:
+  // touch; the ray lying in a face plane (D = 0, N = 0) of a polyhedron it
+  // meets; the ray meeting it only at its origin (inside with T1 = 0).
+  // An origin on the boundary with the ray going in (T0 = 0 < T1) is not
+  // one: "inside" and "hit at t0 = 0" are both right there, and t1 is
+  // measured (origin_on_boundary says so).
+  bool boundary = false;
+  bool in_face_plane = false, origin_on_boundary = false;
+  // Exact cancellation, in bits, of N = a ox + b oy + c oz + d and of
+  // D = a ux + b uy + c uz (log2(max |term| / |sum|)) over the halfspaces
+  // that decide t0 and t1; +inf when one of them is exactly 0 with nonzero
+  // terms (the ray parallel to a face, the origin on it).
+  double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  // Signed relative gap (T0 − T1) / max(|T0|, |T1|): 0 at a touch, < 0 when
+  // the line crosses the polyhedron, > 0 when it misses; NaN when T0 or T1
+  // is infinite or the line is cut off by a parallel halfspace.
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+};
+
+PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats);
 
 // ------------------------------------------------------------ numbers
 

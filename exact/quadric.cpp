@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "exact/oracle.hpp"
+#include "exact/integers.hpp"
 #include "exact/rounding.hpp"
 
 namespace graze::exact {
@@ -230,34 +231,9 @@ std::optional<Rounded> reference_herbie(double a, double b, double c, int sign, 
 
 std::atomic<unsigned long long> g_filtered{0}, g_exact{0};
 
-// The exponent of the last place of x ≠ 0: x = M 2^low with M an integer.
-long low_exponent(double x) {
-  int e = 0;
-  std::frexp(x, &e);
-  return static_cast<long>(e) - 53;
-}
-
-long common_exponent(std::initializer_list<double> xs) {
-  long E = 0;
-  bool any = false;
-  for (double x : xs)
-    if (x != 0) {
-      const long e = low_exponent(x);
-      E = any ? std::min(E, e) : e;
-      any = true;
-    }
-  return E;
-}
-
-// x / 2^E as an exact integer (E ≤ low_exponent(x)).
-mpz_class scaled(double x, long E) {
-  if (x == 0) return 0;
-  int e = 0;
-  const double m = std::frexp(x, &e);
-  mpz_class z(static_cast<long>(std::ldexp(m, 53)));  // exact: 53 bits
-  mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - 53 - E));
-  return z;
-}
+using detail::common_exponent;
+using detail::round_ratio;
+using detail::scaled;
 
 struct Z3 {
   mpz_class x, y, z;
@@ -284,9 +260,6 @@ struct Approx {
 // ordered wrongly, but only when the roots are within 16u of each other, so
 // the one taken is within 24u of the one wanted. 2^-186 = 64u covers both.
 constexpr int kRootRelExp = -186;
-// A quotient of two integers rounded once from exact values: ≤ 3u.
-constexpr int kRatioRelExp = -189;
-
 struct IntQuadratic {
   mpz_class A, B, C, D;  // D = B² − 4AC
 };
@@ -309,19 +282,6 @@ Rounded round_simple_root(const IntQuadratic& k, const Approx& ap, bool smaller,
   guess_simple_root(g.v, k, ap, smaller);
   return detail::round_all_filtered(g.v, kRootRelExp, formats, [&] {
     return CGAL::make_root_of_2(Q(k.A), Q(k.B), Q(k.C), smaller);
-  });
-}
-
-// num / den exactly, rounded (den ≠ 0).
-Rounded round_ratio(const mpz_class& num, const mpz_class& den, unsigned formats) {
-  Mpfr n, d, g;
-  mpfr_set_z(n.v, num.get_mpz_t(), MPFR_RNDN);
-  mpfr_set_z(d.v, den.get_mpz_t(), MPFR_RNDN);
-  mpfr_div(g.v, n.v, d.v, MPFR_RNDN);
-  return detail::round_all_filtered(g.v, kRatioRelExp, formats, [&] {
-    Q q(num, den);
-    q.canonicalize();
-    return q;
   });
 }
 
@@ -414,8 +374,7 @@ RayQuadricResult fast_quadric(const QuadricInput& in, unsigned formats) {
   mpz_class K[10];
   for (int i = 0; i < 10; ++i) K[i] = scaled(q[i], Ek);
   const Z3 o = z3(in.o, Ex), d = z3(in.d, Ex);
-  mpz_class s;  // 2^-Ex
-  mpz_ui_pow_ui(s.get_mpz_t(), 2, static_cast<unsigned long>(-Ex));
+  const mpz_class s = detail::pow2(-Ex);
   const auto& [A, B, C, D, E, F, G, H, J, KK] = K;
   const mpz_class &ox = o.x, &oy = o.y, &oz = o.z, &dx = d.x, &dy = d.y, &dz = d.z;
   mpz_class a = A * dx * dx + B * dx * dy + C * dx * dz + D * dy * dy + E * dy * dz + F * dz * dz;

@@ -1,29 +1,15 @@
 // fuzz/generators.cpp — the quadric family's generators.
 #include "fuzz/generators.hpp"
 
+#include "fuzz/geometry.hpp"
+
 #include <cmath>
 
 namespace graze::gen {
 
 namespace {
 
-using V = Vec3d;
-V add(V a, V b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-V sub(V a, V b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V scale(double s, V a) { return {s * a[0], s * a[1], s * a[2]}; }
-double dot(V a, V b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V cross(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-V normalize(V a) { return scale(1.0 / std::sqrt(dot(a, a)), a); }
-V box(Rng& g, double h) { return {g.uniform(-h, h), g.uniform(-h, h), g.uniform(-h, h)}; }
-
-// A unit vector perpendicular to u (u unit).
-V perpendicular(Rng& g, V u) {
-  for (;;) {
-    V w = cross(u, g.unit3());
-    double n2 = dot(w, w);
-    if (n2 > 0x1p-10) return scale(1.0 / std::sqrt(n2), w);
-  }
-}
+using namespace geom;
 
 // 3×3 rotation from a random unit quaternion (only + − × ÷ √).
 using M3 = std::array<V, 3>;  // rows
@@ -39,13 +25,6 @@ M3 random_rotation(Rng& g) {
             V{s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)}};
 }
 V mul(const M3& m, V v) { return {dot(m[0], v), dot(m[1], v), dot(m[2], v)}; }
-
-Case ray_case(Kind k, V o, V d) {
-  Case c;
-  c.kind = k;
-  c.ray = {o, d};
-  return c;
-}
 
 // ------------------------------------------------------------ sphere
 
@@ -113,13 +92,6 @@ Case sphere_far(Rng& g) {
   c.sweep_name = "log2_L_over_r";
   c.sweep = static_cast<double>(k);
   return c;
-}
-
-// Step x by n ulps (n may be negative).
-double ulp_step(double x, long n) {
-  for (; n > 0; --n) x = std::nextafter(x, INFINITY);
-  for (; n < 0; ++n) x = std::nextafter(x, -INFINITY);
-  return x;
 }
 
 Case sphere_near_surface(Rng& g) {
@@ -310,7 +282,7 @@ Case quadratic_bitpattern32(Rng& g) {
 }
 
 std::vector<Generator> build() {
-  return {
+  std::vector<Generator> all = {
       {"quadratic/uniform", Kind::quadratic, "a, b, c uniform in [-1, 1)", quadratic_uniform},
       {"quadratic/bitpattern", Kind::quadratic,
        "a, b, c uniform over the bit patterns of finite doubles (Herbie's sampling)", quadratic_bitpattern},
@@ -331,6 +303,8 @@ std::vector<Generator> build() {
       {"quadric/grazing", Kind::quadric,
        "tangent rays of rotated quadrics moved 2^-k (k = 1..52) off the tangent plane", quadric_grazing},
   };
+  for (auto& g : polyhedron_generators()) all.push_back(std::move(g));
+  return all;
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ struct Generator {
 };
 
 const std::vector<Generator>& generators();
+std::vector<Generator> polyhedron_generators();  // fuzz/generators_polyhedron.cpp
 const Generator* find_generator(const std::string& name);
 
 // Case `index` of the run with `seed`, with id "<generator>:<seed>:<index>".

@@ -41,7 +41,22 @@ json classify_json(const graze::Case& c, graze::exact::Method method) {
   j["kind"] = std::string(graze::to_string(c.kind));
   const graze::Exact e = graze::oracle(c, graze::exact::kF64, method);
   j["verdict"] = e.verdict;
-  if (c.kind == graze::Kind::quadratic) {
+  if (c.kind == graze::Kind::polyhedron) {
+    const auto& p = e.poly;
+    // The contract's t: t0 for hit and touch, t1 for inside.
+    j["t"] = p.has_t0 ? json(graze::hex(p.t0.f64)) : p.has_t1 ? json(graze::hex(p.t1.f64)) : json(nullptr);
+    j["t1"] = p.has_t1 ? json(graze::hex(p.t1.f64)) : json(nullptr);
+    if (!p.enter.empty()) {
+      j["enter"] = p.enter;
+      j["enter_on"] = std::string(graze::exact::to_string(p.enter_on));
+    }
+    if (!p.leave.empty()) {
+      j["leave"] = p.leave;
+      j["leave_on"] = std::string(graze::exact::to_string(p.leave_on));
+    }
+    if (p.in_face_plane) j["in_face_plane"] = true;
+    if (p.origin_on_boundary) j["origin_on_boundary"] = true;
+  } else if (c.kind == graze::Kind::quadratic) {
     json roots = json::array();
     for (int i = 0; i < e.root_count; ++i) roots.push_back(graze::hex(e.roots[i].f64));
     j["roots"] = roots;
@@ -73,8 +88,7 @@ int cmd_classify(const std::string& file, graze::exact::Method method) {
       if (!p.id.empty()) out["id"] = p.id;
       out["error"] = p.error;
       errors = true;
-    } else if (p.c->kind != graze::Kind::quadratic && p.c->kind != graze::Kind::sphere &&
-               p.c->kind != graze::Kind::quadric) {
+    } else if (p.c->kind == graze::Kind::polygon || p.c->kind == graze::Kind::mesh) {
       if (!p.id.empty()) out["id"] = p.id;
       out["error"] = "line " + std::to_string(n) + ": kind \"" + std::string(graze::to_string(p.c->kind)) +
                      "\" has no exact oracle in this build yet";

@@ -29,7 +29,34 @@ exact::QuadricInput quadric_input(const Case& c) {
   return in;
 }
 
+exact::PolyhedronInput polyhedron_input(const Case& c) {
+  exact::PolyhedronInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  in.halfspaces = c.halfspaces.data();
+  in.count = static_cast<int>(c.halfspaces.size());
+  return in;
+}
+
 namespace {
+
+Exact from_poly(exact::PolyhedronResult r) {
+  Exact e;
+  e.verdict = std::string(exact::to_string(r.verdict));
+  e.boundary = r.boundary;
+  e.has_t = r.has_t0;
+  e.t = r.t0;
+  e.has_t1 = r.has_t1;
+  e.t1 = r.t1;
+  e.inside = r.verdict == exact::PolyVerdict::inside || r.verdict == exact::PolyVerdict::inside_unbounded;
+  e.either = e.inside && r.origin_on_boundary;
+  e.cancellation_bits = r.cancellation_bits;
+  e.grazing = r.grazing;
+  e.poly = std::move(r);
+  return e;
+}
 
 Exact from_ray(const exact::RayQuadricResult& r) {
   Exact e;
@@ -63,6 +90,7 @@ Exact oracle(const Case& c, unsigned formats, exact::Method method) {
       e.grazing = q.grazing;
       return e;
     }
+    case Kind::polyhedron: return from_poly(exact::polyhedron(polyhedron_input(c), formats));
     default: {
       Exact e;
       e.supported = false;
@@ -121,11 +149,43 @@ Outcome evaluate(const Routine& r, const Answer& a, const Exact& ex,
     o.err = error_of(s, a.value, o.exact_t);
     return o;
   }
+  if (!a.applicable) return o;  // invalid: the routine does not apply here
   if (ex.boundary) {
     o.cls = Outcome::boundary;
+    o.boundary_hit = a.hit;
     return o;
   }
   o.cls = Outcome::strict;
+  if (r.shape == Shape::interval) {
+    const bool exact_hit = ex.has_t || ex.inside;
+    if (!exact_hit) {
+      o.false_hit = a.hit;
+      return o;
+    }
+    if (!a.hit) {
+      o.false_miss = true;
+      return o;
+    }
+    if (a.inside != ex.inside && !ex.either) {
+      o.wrong_root = true;  // entering taken for inside, or the reverse
+      return o;
+    }
+    // The worse of t0 (hits) and t1.
+    o.has_error = true;
+    o.exact_t = rounded_in(ex.t1, s);
+    o.routine_t = a.t1;
+    o.err = error_of(s, a.t1, o.exact_t);
+    if (!ex.inside && !a.inside) {
+      const long double e0 = rounded_in(ex.t, s);
+      const Error err0 = error_of(s, a.t, e0);
+      if (err0.ulps >= o.err.ulps) {
+        o.err = err0;
+        o.exact_t = e0;
+        o.routine_t = a.t;
+      }
+    }
+    return o;
+  }
   if (r.shape == Shape::ray) {
     if (!ex.has_t) {
       o.false_hit = a.hit;
@@ -190,6 +250,10 @@ Interval wilson(std::uint64_t k, std::uint64_t n) {
 
 void Bucket::add(const Outcome& o) {
   ++cases;
+  if (o.cls == Outcome::boundary) {
+    ++boundary;
+    boundary_hits += o.boundary_hit;
+  }
   if (o.cls != Outcome::strict) return;
   ++strict;
   if (o.misclassified()) ++misclassified;
@@ -208,6 +272,8 @@ void Bucket::merge(const Bucket& b) {
   false_hit += b.false_hit;
   false_miss += b.false_miss;
   errors += b.errors;
+  boundary += b.boundary;
+  boundary_hits += b.boundary_hits;
   bits.insert(bits.end(), b.bits.begin(), b.bits.end());
 }
 
@@ -259,7 +325,8 @@ std::string value_hex(Scalar s, long double v) {
 nlohmann::json bucket_json(const Bucket& b) {
   const auto bs = sorted(b.bits);
   nlohmann::json j = {{"cases", b.cases}, {"strict", b.strict}, {"misclassified", b.misclassified},
-                      {"false_hit", b.false_hit}, {"false_miss", b.false_miss}};
+                      {"false_hit", b.false_hit}, {"false_miss", b.false_miss},
+                      {"boundary", b.boundary}, {"boundary_hits", b.boundary_hits}};
   const Interval iv = wilson(b.misclassified, b.strict);
   j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
   j["bits"] = {{"mean", mean_sorted(bs)}, {"max", bs.empty() ? 0.0 : bs.back()}, {"p99", quantile(bs, 0.99)}};
@@ -273,7 +340,10 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   if (!c.sweep_name.empty()) sweep_name = c.sweep_name;
   switch (o.cls) {
     case Outcome::invalid: ++invalid; return;
-    case Outcome::boundary: ++boundary; break;
+    case Outcome::boundary:
+      ++boundary;
+      boundary_hits += o.boundary_hit;
+      break;
     case Outcome::strict: ++strict; break;
   }
   if (o.false_hit) ++false_hit;
@@ -321,6 +391,7 @@ void RoutineStats::merge(RoutineStats&& b) {
   cases += b.cases;
   strict += b.strict;
   boundary += b.boundary;
+  boundary_hits += b.boundary_hits;
   invalid += b.invalid;
   false_hit += b.false_hit;
   false_miss += b.false_miss;
@@ -350,6 +421,7 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   j["cases"] = cases;
   j["strict"] = strict;
   j["boundary"] = boundary;
+  j["boundary_hits"] = boundary_hits;
   j["invalid"] = invalid;
   j["false_hit"] = false_hit;
   j["false_miss"] = false_miss;

@@ -27,11 +27,19 @@ struct Exact {
   exact::Rounded roots[2];
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
   double grazing = std::numeric_limits<double>::quiet_NaN();
+  // Polyhedra: t is t0 (hit, touch); inside: the origin is inside, and t1
+  // is where the ray leaves (also for hits; +inf when unbounded).
+  bool inside = false;
+  bool either = false;  // origin on the boundary going in: inside or hit at 0 are both right
+  bool has_t1 = false;
+  exact::Rounded t1;
+  exact::PolyhedronResult poly;  // the whole answer, for classify
 };
 
 // The oracle's plain-struct inputs for a case.
 exact::SphereInput sphere_input(const Case& c);
 exact::QuadricInput quadric_input(const Case& c);
+exact::PolyhedronInput polyhedron_input(const Case& c);
 
 Exact oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::fast);
 
@@ -51,6 +59,7 @@ struct Outcome {
   bool has_error = false;  // ulps/bits below are meaningful
   Error err;
   long double routine_t = 0, exact_t = 0;  // the values compared, for reports
+  bool boundary_hit = false;  // on a boundary case, the routine answered hit
   bool misclassified() const { return false_hit || false_miss || wrong_root; }
 };
 
@@ -70,6 +79,7 @@ Interval wilson(std::uint64_t k, std::uint64_t n);
 // which cases were added (shards merged in any order give the same figures).
 struct Bucket {
   std::uint64_t cases = 0, strict = 0, misclassified = 0, false_hit = 0, false_miss = 0, errors = 0;
+  std::uint64_t boundary = 0, boundary_hits = 0;
   std::vector<double> bits;
   void add(const Outcome& o);
   void merge(const Bucket& b);
@@ -85,6 +95,7 @@ struct WorstCase {
 struct RoutineStats {
   std::uint64_t cases = 0, strict = 0, boundary = 0, invalid = 0;
   std::uint64_t false_hit = 0, false_miss = 0, wrong_root = 0;
+  std::uint64_t boundary_hits = 0;  // boundary cases the routine called a hit
   std::vector<double> ulps, bits, cancellation;
   std::vector<double> input_ulps;  // exact answer moved by rounding the inputs to the type
   std::uint64_t input_verdict_changes = 0, input_compared = 0;

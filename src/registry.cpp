@@ -5,6 +5,7 @@
 
 #include "float/format.hpp"
 #include "float/glm_adapters.hpp"
+#include "float/polyhedron.hpp"
 #include "float/quadratic.hpp"
 #include "float/quadric.hpp"
 
@@ -47,6 +48,35 @@ template <class T> fp::Quadric<T> quadric_of(const Case& c) {
   fp::Quadric<T> q;
   for (int i = 0; i < 10; ++i) q.coef[i] = static_cast<T>(c.quadric[i]);
   return q;
+}
+
+template <class T> std::vector<fp::Halfspace<T>> halfspaces_of(const Case& c) {
+  std::vector<fp::Halfspace<T>> hs;
+  hs.reserve(c.halfspaces.size());
+  for (const auto& h : c.halfspaces)
+    hs.push_back({static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])});
+  return hs;
+}
+
+template <class T>
+Answer interval_answer(const fp::PolyAnswer<T>& p) {
+  Answer a;
+  a.hit = p.kind != fp::PolyAnswer<T>::miss;
+  a.inside = p.kind == fp::PolyAnswer<T>::inside;
+  if (a.hit) {
+    a.t = p.t0;
+    a.t1 = p.t1;
+  }
+  return a;
+}
+template <class T>
+Answer interval_answer(const std::optional<fp::PolyAnswer<T>>& p) {
+  if (!p) {
+    Answer a;
+    a.applicable = false;
+    return a;
+  }
+  return interval_answer(*p);
 }
 
 template <class T>
@@ -99,6 +129,14 @@ struct Builder {
     each_type([&]<class T>() {
       add_one<T>(Kind::quadric, variant, Shape::ray, summary,
                  [fn](const Case& c) { return ray_answer<T>(fn(ray_of<T>(c), quadric_of<T>(c))); });
+    });
+  }
+  template <class Fn>
+  void polyhedron(const std::string& variant, const std::string& summary, Fn fn) {
+    each_type([&]<class T>() {
+      add_one<T>(Kind::polyhedron, variant, Shape::interval, summary, [fn](const Case& c) {
+        return interval_answer<T>(fn(ray_of<T>(c), halfspaces_of<T>(c)));
+      });
     });
   }
   template <class Fn>
@@ -168,6 +206,19 @@ std::vector<Routine> build() {
            [](const auto& r, const auto& s) { return fp::sphere_geometric_stable(r, s); });
   b.sphere("glm", "glm::intersectRaySphere on normalize(d), r²; t = distance/|d|",
            [](const auto& r, const auto& s) { return fp::sphere_glm(r, s); });
+  // polyhedron/ (float/polyhedron.hpp)
+  b.polyhedron("lecture", "clip [0, ∞) by each halfspace: H·u > 0 trims t1, < 0 trims t0, = 0 tests the origin",
+               [](const auto& r, const auto& h) { return fp::polyhedron_lecture(r, h); });
+  b.polyhedron("lecture-as-printed", "the lecture as printed: H·u < 0 also trims t1 (a typo; known bad)",
+               [](const auto& r, const auto& h) { return fp::polyhedron_lecture_as_printed(r, h); });
+  b.polyhedron("tolerance", "as lecture, |H·u| < ε (1e-6 f32, 1e-9 f64/f80) taken as parallel",
+               [](const auto& r, const auto& h) { return fp::polyhedron_tolerance(r, h); });
+  b.polyhedron("division-free", "bounds as fractions compared by cross-multiplication (Haines, GG II)",
+               [](const auto& r, const auto& h) { return fp::polyhedron_division_free(r, h); });
+  b.polyhedron("slabs", "Kay–Kajiya slabs with 1/u = ±inf, std::min/max (boxes only; 0·inf = NaN in face planes)",
+               [](const auto& r, const auto& h) { return fp::polyhedron_slabs(r, h); });
+  b.polyhedron("slabs-robust", "slabs with u_i = 0 tested on the origin and NaN-free ordering (boxes only)",
+               [](const auto& r, const auto& h) { return fp::polyhedron_slabs_robust(r, h); });
   return std::move(b.list);
 }
 

@@ -26,6 +26,7 @@ enum class Shape {
   ray,         // first t ≥ 0 or miss (sphere, quadric)
   roots,       // the real roots of a quadratic (quadratic solvers)
   expression,  // one value of a fixed expression (Herbie's quadp, quadm)
+  interval,    // miss, hit at t0 (leaving at t1), or inside (leaving at t1) — polyhedra
 };
 
 struct Answer {
@@ -34,6 +35,9 @@ struct Answer {
   int root_count = 0;
   long double roots[2] = {0, 0};
   long double value = std::numeric_limits<long double>::quiet_NaN();  // expression
+  bool inside = false;  // interval: the origin is inside (then t is unused)
+  long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
+  bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
 };
 
 struct Routine {

@@ -159,7 +159,12 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
   std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s\n", "routine", "strict", "bndry",
                 "f.hit", "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max");
   out << line;
+  std::string not_applicable;
   for (const auto& r : s["routines"]) {
+    if (r["invalid"] == r["cases"]) {
+      not_applicable += " " + r["routine"].get<std::string>();
+      continue;
+    }
     std::snprintf(line, sizeof line, "%-34s %7llu %6llu %7llu %7llu %7llu %9.2e %7.2f %7.2f %7.2f\n",
                   r["routine"].get<std::string>().c_str(), r["strict"].get<unsigned long long>(),
                   r["boundary"].get<unsigned long long>(), r["false_hit"].get<unsigned long long>(),
@@ -168,6 +173,7 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
                   r["bits"]["p99"].get<double>(), r["bits"]["max"].get<double>());
     out << line;
   }
+  if (!not_applicable.empty()) out << "no valid case for:" << not_applicable << '\n';
 }
 
 }  // namespace graze

@@ -120,3 +120,25 @@ TEST(Cli, BothOraclesClassifyAlike) {
   EXPECT_EQ(sh("classify --oracle guess " + data + "/mixed.jsonl").status, 2);
 }
 }  // namespace
+
+namespace {
+TEST(Cli, ClassifyPolyhedra) {
+  auto r = sh("classify " + data + "/polyhedra.jsonl");
+  EXPECT_EQ(r.status, 1);
+  auto v = lines(r.out);
+  ASSERT_EQ(v.size(), 6u);
+  EXPECT_EQ(v[0]["verdict"], "hit");
+  EXPECT_EQ(v[0]["t"], "0x1p+1");
+  EXPECT_EQ(v[0]["t1"], "0x1.8p+1");
+  EXPECT_EQ(v[0]["enter_on"], "face");
+  EXPECT_EQ(v[1]["verdict"], "inside");
+  EXPECT_EQ(v[1]["t"], "0x1.5555555555555p-3");  // 1/6, correctly rounded
+  EXPECT_EQ(v[1]["t1"], v[1]["t"]);
+  EXPECT_EQ(v[2]["verdict"], "touch");
+  EXPECT_EQ(v[2]["enter_on"], "edge");
+  EXPECT_EQ(v[3]["verdict"], "inside-unbounded");
+  EXPECT_EQ(v[3]["t1"], "inf");
+  EXPECT_NE(v[4]["error"].get<std::string>().find("at least one halfspace"), std::string::npos);
+  EXPECT_NE(v[5]["error"].get<std::string>().find("zero normal"), std::string::npos);
+}
+}  // namespace

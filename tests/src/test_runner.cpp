@@ -71,3 +71,23 @@ TEST(Runner, SelectRoutinesByGlob) {
 }
 
 }  // namespace
+
+namespace {
+
+// The acceptance property of the polyhedron family: the fuzzers catch an
+// algorithmic bug, not only rounding.
+TEST(Runner, LecturesTypoIsCaughtWithin10000Cases) {
+  auto j = run_with("polyhedron/uniform", "polyhedron/lecture/f64,polyhedron/lecture-as-printed/f64", 2, 10000);
+  ASSERT_EQ(j["routines"].size(), 2u);
+  EXPECT_EQ(j["routines"][0]["misclassified"], 0);
+  EXPECT_GT(j["routines"][1]["misclassified"].get<int>(), 1000);
+}
+
+TEST(Runner, SlabsApplyToBoxesOnly) {
+  auto j = run_with("polyhedron/uniform", "polyhedron/slabs/f64", 1, 200);
+  EXPECT_EQ(j["routines"][0]["invalid"], 200);
+  auto k = run_with("polyhedron/boxes", "polyhedron/slabs/f64", 1, 200);
+  EXPECT_EQ(k["routines"][0]["invalid"], 0);
+}
+
+}  // namespace

@@ -1,0 +1,208 @@
+// exact/polyhedron.cpp — the exact oracle for convex polyhedra: the ray
+// clipped halfspace by halfspace in exact integers.
+//
+// Coefficients are scaled to integers over one power of two 2^Ek, the ray's
+// coordinates over 2^Ex (Ex ≤ 0), so that for every halfspace
+//   N = n·o + d = (A X + B Y + C Z + D' 2^-Ex) 2^(Ek+Ex),
+//   D = n·u     = (A UX + B UY + C UZ) 2^(Ek+Ex)
+// share one power of two and t* = −N/D is a ratio of integers. Bounds are
+// compared by cross-multiplication, never divided.
+#include <stdexcept>
+#include <vector>
+
+#include "exact/integers.hpp"
+#include "exact/oracle.hpp"
+#include "exact/rounding.hpp"
+
+namespace graze::exact {
+
+std::string_view to_string(PolyVerdict v) {
+  switch (v) {
+    case PolyVerdict::miss: return "miss";
+    case PolyVerdict::hit: return "hit";
+    case PolyVerdict::touch: return "touch";
+    case PolyVerdict::inside: return "inside";
+    case PolyVerdict::inside_unbounded: return "inside-unbounded";
+  }
+  return "?";
+}
+
+std::string_view to_string(Contact c) {
+  switch (c) {
+    case Contact::none: return "none";
+    case Contact::face: return "face";
+    case Contact::edge: return "edge";
+    case Contact::vertex: return "vertex";
+  }
+  return "?";
+}
+
+namespace {
+
+using detail::Mpfr;
+
+// A ray parameter p / q with q > 0.
+struct Frac {
+  mpz_class p, q;
+};
+int compare(const Frac& a, const Frac& b) { return sgn(mpz_class(a.p * b.q - b.p * a.q)); }
+
+struct Plane {
+  mpz_class a, b, c;  // the normal, scaled
+  mpz_class N, D;     // N + t D ≤ 0 along the ray, scaled
+  double cancel_N, cancel_D;
+};
+
+// log2(max |term| / |sum|): +inf for a zero sum of nonzero terms, 0 when
+// every term is 0.
+double sum_cancellation(std::initializer_list<mpz_class> terms) {
+  mpz_class sum = 0, big = 0;
+  for (const auto& t : terms) {
+    sum += t;
+    if (abs(t) > big) big = abs(t);
+  }
+  if (sgn(big) == 0) return 0.0;
+  if (sgn(sum) == 0) return std::numeric_limits<double>::infinity();
+  sum = abs(sum);
+  auto bits = [](const mpz_class& z) {
+    return static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z.get_mpz_t(), 2), 2));
+  };
+  Mpfr x(bits(big)), y(bits(sum));
+  mpfr_set_z(x.v, big.get_mpz_t(), MPFR_RNDN);
+  mpfr_set_z(y.v, sum.get_mpz_t(), MPFR_RNDN);
+  return detail::log2_ratio(x.v, y.v);
+}
+
+// The rank of the normals of a set of planes: 1, 2 or 3.
+int normal_rank(const std::vector<Plane>& pl, const std::vector<int>& idx) {
+  int rank = idx.empty() ? 0 : 1;
+  for (std::size_t i = 0; i < idx.size(); ++i)
+    for (std::size_t j = i + 1; j < idx.size(); ++j) {
+      const Plane &p = pl[idx[i]], &q = pl[idx[j]];
+      const mpz_class cx = p.b * q.c - p.c * q.b, cy = p.c * q.a - p.a * q.c, cz = p.a * q.b - p.b * q.a;
+      if (sgn(cx) == 0 && sgn(cy) == 0 && sgn(cz) == 0) continue;
+      rank = std::max(rank, 2);
+      for (std::size_t k = j + 1; k < idx.size(); ++k) {
+        const Plane& r = pl[idx[k]];
+        if (sgn(mpz_class(cx * r.a + cy * r.b + cz * r.c)) != 0) return 3;
+      }
+    }
+  return rank;
+}
+
+Contact contact_of(int rank) {
+  return rank >= 3 ? Contact::vertex : rank == 2 ? Contact::edge : rank == 1 ? Contact::face : Contact::none;
+}
+
+Rounded infinite(unsigned formats) {
+  Rounded r;
+  if (formats & kF32) r.f32 = std::numeric_limits<float>::infinity();
+  if (formats & kF64) r.f64 = std::numeric_limits<double>::infinity();
+  if (formats & kF80) r.f80 = std::numeric_limits<long double>::infinity();
+  return r;
+}
+
+}  // namespace
+
+PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
+  if (in.count <= 0) throw std::invalid_argument("graze exact: a polyhedron needs at least one halfspace");
+  // Step 1: integers over common powers of two.
+  std::vector<double> coefs;
+  coefs.reserve(4 * in.count);
+  for (int i = 0; i < in.count; ++i)
+    for (int k = 0; k < 4; ++k) coefs.push_back(in.halfspaces[i][k]);
+  const long Ek = detail::common_exponent(coefs.begin(), coefs.end());
+  const long Ex = std::min(0L, detail::common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]}));
+  const mpz_class s = detail::pow2(-Ex);
+  const mpz_class ox = detail::scaled(in.o[0], Ex), oy = detail::scaled(in.o[1], Ex), oz = detail::scaled(in.o[2], Ex);
+  const mpz_class ux = detail::scaled(in.d[0], Ex), uy = detail::scaled(in.d[1], Ex), uz = detail::scaled(in.d[2], Ex);
+
+  // Step 2: N and D for every halfspace; the lower bounds (D < 0), the upper
+  // bounds (D > 0), the parallel ones (D = 0).
+  std::vector<Plane> pl(in.count);
+  std::vector<int> lower, upper, cutting;
+  bool in_face_plane = false;
+  std::optional<Frac> T0, T1;
+  for (int i = 0; i < in.count; ++i) {
+    Plane& p = pl[i];
+    p.a = detail::scaled(in.halfspaces[i][0], Ek);
+    p.b = detail::scaled(in.halfspaces[i][1], Ek);
+    p.c = detail::scaled(in.halfspaces[i][2], Ek);
+    const mpz_class d = detail::scaled(in.halfspaces[i][3], Ek) * s;
+    const mpz_class nx = p.a * ox, ny = p.b * oy, nz = p.c * oz;
+    const mpz_class dx = p.a * ux, dy = p.b * uy, dz = p.c * uz;
+    p.N = nx + ny + nz + d;
+    p.D = dx + dy + dz;
+    p.cancel_N = sum_cancellation({nx, ny, nz, d});
+    p.cancel_D = sum_cancellation({dx, dy, dz});
+    const int sd = sgn(p.D);
+    if (sd == 0) {
+      if (sgn(p.N) > 0) cutting.push_back(i);
+      else if (sgn(p.N) == 0) in_face_plane = true;
+      continue;
+    }
+    // t* = −N / D, as p / q with q = |D| > 0.
+    Frac t{sd > 0 ? mpz_class(-p.N) : p.N, abs(p.D)};
+    auto& set = sd < 0 ? lower : upper;
+    auto& best = sd < 0 ? T0 : T1;
+    const int c = best ? compare(t, *best) : (sd < 0 ? 1 : -1);
+    if ((sd < 0 && c > 0) || (sd > 0 && c < 0)) {
+      best = t;
+      set.assign(1, i);
+    } else if (c == 0) {
+      set.push_back(i);
+    }
+  }
+
+  // Step 3: the verdict.
+  PolyhedronResult r;
+  const Frac zero{0, 1};
+  auto deciding_cancellation = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    double m = 0;
+    for (const auto* set : {&a, &b})
+      for (int i : *set) m = std::max({m, pl[i].cancel_N, pl[i].cancel_D});
+    return m;
+  };
+  if (!cutting.empty()) {
+    r.cancellation_bits = deciding_cancellation(cutting, {});
+    return r;  // a parallel halfspace excludes the whole line
+  }
+  if (T0 && T1) {
+    const Frac gap_num{mpz_class(T0->p * T1->q - T1->p * T0->q), 1};
+    const mpz_class scale = std::max(mpz_class(abs(T0->p) * T1->q), mpz_class(abs(T1->p) * T0->q));
+    r.grazing = sgn(scale) == 0 ? 0.0 : detail::ratio_rn(gap_num.p, scale);
+  }
+  r.cancellation_bits = deciding_cancellation(lower, upper);
+  if ((T0 && T1 && compare(*T0, *T1) > 0) || (T1 && compare(*T1, zero) < 0)) return r;  // empty, or behind
+  if (T0 && compare(*T0, zero) > 0) {
+    const bool touch = T1 && compare(*T0, *T1) == 0;
+    r.verdict = touch ? PolyVerdict::touch : PolyVerdict::hit;
+    r.has_t0 = true;
+    r.t0 = detail::round_ratio(T0->p, T0->q, formats);
+    r.enter = lower;
+    if (touch) {
+      std::vector<int> both = lower;
+      both.insert(both.end(), upper.begin(), upper.end());
+      r.enter_on = r.leave_on = contact_of(normal_rank(pl, both));
+    } else {
+      r.enter_on = contact_of(normal_rank(pl, lower));
+    }
+  } else {
+    r.verdict = T1 ? PolyVerdict::inside : PolyVerdict::inside_unbounded;
+    r.origin_on_boundary = (T0 && compare(*T0, zero) == 0) || (T1 && compare(*T1, zero) == 0);
+  }
+  r.has_t1 = true;
+  if (T1) {
+    r.t1 = detail::round_ratio(T1->p, T1->q, formats);
+    r.leave = upper;
+    if (r.leave_on == Contact::none) r.leave_on = contact_of(normal_rank(pl, upper));
+  } else {
+    r.t1 = infinite(formats);
+  }
+  r.in_face_plane = in_face_plane;
+  const bool only_origin = r.verdict == PolyVerdict::inside && T1 && compare(*T1, zero) == 0;
+  r.boundary = r.verdict == PolyVerdict::touch || in_face_plane || only_origin;
+  return r;
+}
+
+}  // namespace graze::exact

@@ -1,0 +1,166 @@
+// The polyhedron oracle on cases whose answers are stated by hand: the unit
+// cube [0, 1]³ unless said otherwise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "exact/oracle.hpp"
+
+namespace {
+
+namespace ex = graze::exact;
+using PV = ex::PolyVerdict;
+using H = std::array<double, 4>;
+
+const std::vector<H> kCube = {{1, 0, 0, -1}, {-1, 0, 0, 0}, {0, 1, 0, -1}, {0, -1, 0, 0}, {0, 0, 1, -1}, {0, 0, -1, 0}};
+
+ex::PolyhedronResult shoot(std::array<double, 3> o, std::array<double, 3> d, const std::vector<H>& hs = kCube) {
+  ex::PolyhedronInput in{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, hs.data(), static_cast<int>(hs.size())};
+  return ex::polyhedron(in);
+}
+
+TEST(PolyhedronOracle, HitThroughAFace) {
+  auto r = shoot({-2, 0.5, 0.5}, {1, 0, 0});
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.t0.f64, 2.0);
+  EXPECT_EQ(r.t1.f64, 3.0);
+  EXPECT_EQ(r.enter, std::vector<int>{1});
+  EXPECT_EQ(r.leave, std::vector<int>{0});
+  EXPECT_EQ(r.enter_on, ex::Contact::face);
+  EXPECT_FALSE(r.boundary);
+}
+
+TEST(PolyhedronOracle, InsideLeavesAtT1) {
+  auto r = shoot({0.5, 0.5, 0.5}, {1, 0, 0});
+  EXPECT_EQ(r.verdict, PV::inside);
+  EXPECT_FALSE(r.has_t0);
+  EXPECT_EQ(r.t1.f64, 0.5);
+}
+
+TEST(PolyhedronOracle, Misses) {
+  EXPECT_EQ(shoot({-2, 2, 0.5}, {1, 0, 0}).verdict, PV::miss);    // beside (parallel to y planes, outside one)
+  EXPECT_EQ(shoot({3, 0.5, 0.5}, {1, 0, 0}).verdict, PV::miss);   // behind
+  EXPECT_EQ(shoot({-2, -2, 0.5}, {1, 2, 0}).verdict, PV::miss);   // the line passes beside the corner
+}
+
+TEST(PolyhedronOracle, TouchAtAnEdge) {
+  // (−1, 0.5, 0) + t (1, 0, 1) meets the edge x = 0, z = 1 at t = 1 only.
+  auto r = shoot({-1, 0.5, 0}, {1, 0, 1});
+  EXPECT_EQ(r.verdict, PV::touch);
+  EXPECT_EQ(r.t0.f64, 1.0);
+  EXPECT_EQ(r.t1.f64, 1.0);
+  EXPECT_EQ(r.enter_on, ex::Contact::edge);
+  EXPECT_TRUE(r.boundary);
+  EXPECT_EQ(r.grazing, 0.0);
+}
+
+TEST(PolyhedronOracle, TouchAtAVertex) {
+  auto r = shoot({-1, -1, 0}, {1, 1, 1});  // the corner (0, 0, 1) at t = 1
+  EXPECT_EQ(r.verdict, PV::touch);
+  EXPECT_EQ(r.enter_on, ex::Contact::vertex);
+}
+
+TEST(PolyhedronOracle, EnterThroughAVertexIsAHit) {
+  auto r = shoot({-1, -1, -1}, {1, 1, 1});
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.enter_on, ex::Contact::vertex);
+  EXPECT_EQ(r.enter.size(), 3u);
+  EXPECT_EQ(r.leave_on, ex::Contact::vertex);
+  EXPECT_FALSE(r.boundary);
+}
+
+TEST(PolyhedronOracle, DuplicatePlanesAreOneFace) {
+  std::vector<H> hs = kCube;
+  hs.push_back({2, 0, 0, -2});  // x ≤ 1 again
+  auto r = shoot({0.5, 0.5, 0.5}, {1, 0, 0}, hs);
+  EXPECT_EQ(r.leave.size(), 2u);
+  EXPECT_EQ(r.leave_on, ex::Contact::face);
+}
+
+TEST(PolyhedronOracle, RayInAFacePlaneIsBoundary) {
+  auto r = shoot({-1, 0.5, 1}, {1, 0, 0});  // along the top face z = 1
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_TRUE(r.in_face_plane);
+  EXPECT_TRUE(r.boundary);
+}
+
+TEST(PolyhedronOracle, ParallelOutsideIsEmpty) {
+  auto r = shoot({0.5, 2, 0.5}, {1, 0, 0});
+  EXPECT_EQ(r.verdict, PV::miss);
+}
+
+TEST(PolyhedronOracle, OriginOnAFaceGoingIn) {
+  auto r = shoot({0, 0.5, 0.5}, {1, 0, 0});
+  EXPECT_EQ(r.verdict, PV::inside);
+  EXPECT_TRUE(r.origin_on_boundary);
+  EXPECT_FALSE(r.boundary);  // t1 = 1 is well defined; inside or hit at 0 are both right
+  EXPECT_EQ(r.t1.f64, 1.0);
+}
+
+TEST(PolyhedronOracle, OriginOnAFaceGoingOutMeetsOnlyTheOrigin) {
+  auto r = shoot({1, 0.5, 0.5}, {1, 0, 0});
+  EXPECT_EQ(r.verdict, PV::inside);
+  EXPECT_EQ(r.t1.f64, 0.0);
+  EXPECT_TRUE(r.boundary);
+}
+
+TEST(PolyhedronOracle, EmptyPolyhedronAlwaysMisses) {
+  const std::vector<H> empty = {{1, 0, 0, 0}, {-1, 0, 0, 1}};  // x ≤ 0 and x ≥ 1
+  EXPECT_EQ(shoot({-2, 0, 0}, {1, 0, 0}, empty).verdict, PV::miss);
+  EXPECT_EQ(shoot({0.5, 0, 0}, {0, 1, 0}, empty).verdict, PV::miss);
+}
+
+TEST(PolyhedronOracle, Unbounded) {
+  const std::vector<H> wedge = {{-1, 1, 0, 0}, {-1, -1, 0, 0}};  // x ≥ |y|
+  auto in = shoot({-1, 0, 0}, {1, 0, 0}, wedge);
+  EXPECT_EQ(in.verdict, PV::hit);
+  EXPECT_EQ(in.t0.f64, 1.0);
+  EXPECT_EQ(in.t1.f64, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(in.enter_on, ex::Contact::edge);
+  auto out = shoot({2, 0, 0}, {0, 1, 0}, wedge);
+  EXPECT_EQ(out.verdict, PV::inside);
+  EXPECT_EQ(out.t1.f64, 2.0);
+  auto along = shoot({2, 0, 0}, {1, 0.5, 7}, wedge);
+  EXPECT_EQ(along.verdict, PV::inside_unbounded);
+  EXPECT_EQ(along.t1.f64, std::numeric_limits<double>::infinity());
+  const std::vector<H> half = {{0, 0, 1, 0}};  // z ≤ 0
+  EXPECT_EQ(shoot({0, 0, 1}, {0, 0, -1}, half).verdict, PV::hit);
+  EXPECT_EQ(shoot({0, 0, -1}, {1, 0, 0}, half).verdict, PV::inside_unbounded);
+}
+
+TEST(PolyhedronOracle, TIsCorrectlyRounded) {
+  // x ≤ 1 from the origin along (3, 0, 0): t1 = 1/3, IEEE division's answer.
+  auto r = shoot({0.5, 0.5, 0.5}, {3, 0, 0});
+  EXPECT_EQ(r.t1.f64, 0.5 / 3.0);
+  EXPECT_EQ(r.t1.f32, 0.5f / 3.0f);
+  EXPECT_EQ(r.t1.f80, 0.5L / 3.0L);
+}
+
+TEST(PolyhedronOracle, HugeAndTinyCoefficients) {
+  // The cube scaled by 2^-600 and its planes' coefficients by 2^+500.
+  const double s = 0x1p-600, k = 0x1p+500;
+  const std::vector<H> hs = {{k, 0, 0, -k * s}, {-k, 0, 0, 0}, {0, k, 0, -k * s},
+                             {0, -k, 0, 0},     {0, 0, k, -k * s}, {0, 0, -k, 0}};
+  auto r = shoot({-2 * s, 0.5 * s, 0.5 * s}, {s, 0, 0}, hs);
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.t0.f64, 2.0);
+  EXPECT_EQ(r.t1.f64, 3.0);
+}
+
+TEST(PolyhedronOracle, CancellationOfTheNumerator) {
+  // x ≤ 1 + 2^-40 from o = (1, ...): N = 1 − (1 + 2^-40) = −2^-40 against
+  // terms of size 1: 40 bits cancel.
+  const std::vector<H> hs = {{1, 0, 0, -(1 + 0x1p-40)}};
+  auto r = shoot({1, 0, 0}, {1, 0, 0}, hs);
+  EXPECT_EQ(r.verdict, PV::inside);
+  EXPECT_NEAR(r.cancellation_bits, 40.0, 1e-9);
+}
+
+TEST(PolyhedronOracle, NoHalfspacesIsAnError) {
+  ex::PolyhedronInput in{{0, 0, 0}, {1, 0, 0}, nullptr, 0};
+  EXPECT_THROW(ex::polyhedron(in), std::invalid_argument);
+}
+
+}  // namespace
