@@ -52,27 +52,38 @@ inline PolyAnswer<T> classify_interval(bool empty, T t0, T t1) {
 
 }  // namespace detail
 
-// polyhedron/lecture: the lecture's clipping as it is meant. [t0, t1] =
-// [0, ∞); for each halfspace, with t* = −(H·P)/(H·u): H·u > 0 trims the high
-// end, t1 = min(t1, t*); H·u < 0 the low end, t0 = max(t0, t*); H·u = 0
-// tests the origin (H·P > 0: empty). Known to fail: H·u ≈ 0 (t* huge and
-// wrongly signed when H·u has the wrong sign), rays through edges and
-// vertices, origins on a face (H·P rounding either way).
-template <class T>
-inline PolyAnswer<T> polyhedron_lecture(const Ray<T>& r, const std::vector<Halfspace<T>>& hs) {
+// The lecture's clipping loop, shared by the variants that differ only in
+// when a halfspace counts as parallel and in how t* trims [t0, t1]:
+// [t0, t1] = [0, ∞); for each halfspace, num + t den ≤ 0 along the ray;
+// a parallel one tests the origin (num > 0: empty); otherwise
+// t* = −num/den trims the interval.
+template <class T, class Parallel, class Trim>
+inline PolyAnswer<T> clip(const Ray<T>& r, const std::vector<Halfspace<T>>& hs, Parallel parallel, Trim trim) {
   T t0 = T(0), t1 = std::numeric_limits<T>::infinity();
   for (const auto& h : hs) {
     const T num = detail::plane_num(h, r), den = detail::plane_den(h, r);
-    if (den == T(0)) {
+    if (parallel(den)) {
       if (num > T(0)) return {};
       continue;
     }
-    const T t = -num / den;
-    if (den > T(0)) t1 = std::min(t1, t);
-    else t0 = std::max(t0, t);
+    trim(den, -num / den, t0, t1);
     if (t0 > t1) return {};
   }
   return detail::classify_interval(false, t0, t1);
+}
+
+// polyhedron/lecture: the lecture's clipping as it is meant: H·u > 0 trims
+// the high end, t1 = min(t1, t*); H·u < 0 the low end, t0 = max(t0, t*);
+// H·u = 0 tests the origin. Known to fail: H·u ≈ 0 (t* huge, and on the
+// wrong side when H·u rounds to the wrong sign), rays through edges and
+// vertices, origins on a face (H·P rounding either way).
+template <class T>
+inline PolyAnswer<T> polyhedron_lecture(const Ray<T>& r, const std::vector<Halfspace<T>>& hs) {
+  return clip(r, hs, [](T den) { return den == T(0); },
+              [](T den, T t, T& t0, T& t1) {
+                if (den > T(0)) t1 = std::min(t1, t);
+                else t0 = std::max(t0, t);
+              });
 }
 
 // polyhedron/lecture-as-printed: the lecture's text as printed, whose
@@ -80,18 +91,8 @@ inline PolyAnswer<T> polyhedron_lecture(const Ray<T>& r, const std::vector<Halfs
 // known-bad routine, so that the fuzzers show they catch an algorithmic bug.
 template <class T>
 inline PolyAnswer<T> polyhedron_lecture_as_printed(const Ray<T>& r, const std::vector<Halfspace<T>>& hs) {
-  T t0 = T(0), t1 = std::numeric_limits<T>::infinity();
-  for (const auto& h : hs) {
-    const T num = detail::plane_num(h, r), den = detail::plane_den(h, r);
-    if (den == T(0)) {
-      if (num > T(0)) return {};
-      continue;
-    }
-    const T t = -num / den;
-    t1 = std::min(t1, t);  // both cases, as printed
-    if (t0 > t1) return {};
-  }
-  return detail::classify_interval(false, t0, t1);
+  return clip(r, hs, [](T den) { return den == T(0); },
+              [](T, T t, T&, T& t1) { t1 = std::min(t1, t); });  // both cases, as printed
 }
 
 // The tolerance used by polyhedron/tolerance: the constants most often
@@ -105,19 +106,11 @@ template <> constexpr float parallel_epsilon<float>() { return 1e-6f; }
 // means different angles for differently scaled planes.
 template <class T>
 inline PolyAnswer<T> polyhedron_tolerance(const Ray<T>& r, const std::vector<Halfspace<T>>& hs) {
-  T t0 = T(0), t1 = std::numeric_limits<T>::infinity();
-  for (const auto& h : hs) {
-    const T num = detail::plane_num(h, r), den = detail::plane_den(h, r);
-    if (std::fabs(den) < parallel_epsilon<T>()) {
-      if (num > T(0)) return {};
-      continue;
-    }
-    const T t = -num / den;
-    if (den > T(0)) t1 = std::min(t1, t);
-    else t0 = std::max(t0, t);
-    if (t0 > t1) return {};
-  }
-  return detail::classify_interval(false, t0, t1);
+  return clip(r, hs, [](T den) { return std::fabs(den) < parallel_epsilon<T>(); },
+              [](T den, T t, T& t0, T& t1) {
+                if (den > T(0)) t1 = std::min(t1, t);
+                else t0 = std::max(t0, t);
+              });
 }
 
 // polyhedron/division-free: in the style of Haines' ray/convex polyhedron
