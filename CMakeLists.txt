@@ -43,6 +43,7 @@ target_link_libraries(graze_float INTERFACE graze::fpmodel glm::glm)
 add_library(graze_exact STATIC
   exact/quadric.cpp
   exact/polyhedron.cpp
+  exact/polygon.cpp
   exact/numbers.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR})

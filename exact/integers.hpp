@@ -72,4 +72,24 @@ inline Rounded round_ratio(const mpz_class& num, const mpz_class& den, unsigned 
   });
 }
 
+// log2(max |term| / |sum|): +inf for a zero sum of nonzero terms, 0 when
+// every term is 0.
+inline double sum_cancellation(std::initializer_list<mpz_class> terms) {
+  mpz_class sum = 0, big = 0;
+  for (const auto& t : terms) {
+    sum += t;
+    if (abs(t) > big) big = abs(t);
+  }
+  if (sgn(big) == 0) return 0.0;
+  if (sgn(sum) == 0) return std::numeric_limits<double>::infinity();
+  sum = abs(sum);
+  auto bits = [](const mpz_class& z) {
+    return static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z.get_mpz_t(), 2), 2));
+  };
+  Mpfr x(bits(big)), y(bits(sum));
+  mpfr_set_z(x.v, big.get_mpz_t(), MPFR_RNDN);
+  mpfr_set_z(y.v, sum.get_mpz_t(), MPFR_RNDN);
+  return detail::log2_ratio(x.v, y.v);
+}
+
 }  // namespace graze::exact::detail

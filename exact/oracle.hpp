@@ -162,6 +162,65 @@ struct PolyhedronResult {
 
 PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats);
 
+// ------------------------------------------------------------ polygon, mesh
+
+// The ray against a planar polygon (closed: its boundary belongs to it).
+// The polygon must be exactly planar, not degenerate and simple; otherwise
+// the result is invalid with an error that says why.
+enum class PolygonVerdict { miss, hit, edge, vertex, in_plane };
+std::string_view to_string(PolygonVerdict v);  // "miss", "hit", "edge", "vertex", "in-plane"
+inline bool is_boundary(PolygonVerdict v) {
+  return v == PolygonVerdict::edge || v == PolygonVerdict::vertex || v == PolygonVerdict::in_plane;
+}
+
+struct PolygonInput {
+  double o[3], d[3];
+  const std::array<double, 3>* vertices;
+  int count;
+};
+
+struct PolygonResult {
+  bool valid = true;
+  std::string error;  // "not planar: vertex 3 is off the plane of the others"
+  PolygonVerdict verdict = PolygonVerdict::miss;
+  bool has_t = false;  // hit, edge, vertex: the plane parameter
+  Rounded t;
+  int where = -1;      // edge i (v_i to v_i+1) or vertex i
+  bool convex = false;
+  // Exact cancellation of the plane numerator n·(v0 − o) and of n·u, in
+  // bits (n: Newell's normal), the larger of the two.
+  double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  // Signed distance of the plane point from the polygon's boundary,
+  // relative to its longest edge (in the dominant-axis projection), < 0
+  // inside; NaN for a ray parallel to the plane. Rounded to double.
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+};
+PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats);
+
+// An indexed triangle mesh; shared vertices are shared by index.
+struct MeshInput {
+  double o[3], d[3];
+  const std::array<double, 3>* vertices;
+  int vertex_count;
+  const std::array<long long, 3>* triangles;
+  int triangle_count;
+};
+
+struct MeshResult {
+  bool valid = true;
+  std::string error;
+  bool hit = false;
+  Rounded t;                       // the first hit
+  Contact on = Contact::none;      // face, edge or vertex of the mesh
+  bool border = false;             // that edge or vertex lies on the mesh's open border
+  int triangle = -1;               // the first (lowest-index) triangle hit at t
+  std::vector<int> first_hits;     // every triangle whose closure holds the first hit point
+  bool in_plane = false;           // the ray lies in the plane of a triangle it meets
+  double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+};
+MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats);
+
 // ------------------------------------------------------------ numbers
 
 // A hex-float string ("0x1.8p+1", "-0x1p-1074") as the double it denotes,

@@ -53,26 +53,6 @@ struct Plane {
   double cancel_N, cancel_D;
 };
 
-// log2(max |term| / |sum|): +inf for a zero sum of nonzero terms, 0 when
-// every term is 0.
-double sum_cancellation(std::initializer_list<mpz_class> terms) {
-  mpz_class sum = 0, big = 0;
-  for (const auto& t : terms) {
-    sum += t;
-    if (abs(t) > big) big = abs(t);
-  }
-  if (sgn(big) == 0) return 0.0;
-  if (sgn(sum) == 0) return std::numeric_limits<double>::infinity();
-  sum = abs(sum);
-  auto bits = [](const mpz_class& z) {
-    return static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z.get_mpz_t(), 2), 2));
-  };
-  Mpfr x(bits(big)), y(bits(sum));
-  mpfr_set_z(x.v, big.get_mpz_t(), MPFR_RNDN);
-  mpfr_set_z(y.v, sum.get_mpz_t(), MPFR_RNDN);
-  return detail::log2_ratio(x.v, y.v);
-}
-
 // The rank of the normals of a set of planes: 1, 2 or 3.
 int normal_rank(const std::vector<Plane>& pl, const std::vector<int>& idx) {
   int rank = idx.empty() ? 0 : 1;
@@ -133,8 +113,8 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
     const mpz_class dx = p.a * ux, dy = p.b * uy, dz = p.c * uz;
     p.N = nx + ny + nz + d;
     p.D = dx + dy + dz;
-    p.cancel_N = sum_cancellation({nx, ny, nz, d});
-    p.cancel_D = sum_cancellation({dx, dy, dz});
+    p.cancel_N = detail::sum_cancellation({nx, ny, nz, d});
+    p.cancel_D = detail::sum_cancellation({dx, dy, dz});
     const int sd = sgn(p.D);
     if (sd == 0) {
       if (sgn(p.N) > 0) cutting.push_back(i);

@@ -38,3 +38,36 @@ inline std::optional<T> sphere_glm(const Ray<T>& r, const Sphere<T>& s) {
 }
 
 }  // namespace graze::fp
+
+namespace graze::fp {
+
+// triangle/glm-ray: glm::intersectRayTriangle(orig, dir, v0, v1, v2, bary,
+// distance). In 0.9.9.8 `distance` is the parameter along dir (not a unit
+// distance) and is returned whatever its sign: hits behind the origin come
+// back as hits with t < 0. The adapter passes that on (a routine named "Ray"
+// should not need the caller to check), so they count as false hits. |det| ≤
+// machine ε (absolute) is taken as parallel: small triangles are missed.
+template <class T>
+inline std::optional<T> triangle_glm_ray(const Ray<T>& r, Vec3<T> v0, Vec3<T> v1, Vec3<T> v2) {
+  glm::vec<2, T, glm::defaultp> bary;
+  T distance = T(0);
+  if (!glm::intersectRayTriangle(to_glm(r.o), to_glm(r.d), to_glm(v0), to_glm(v1), to_glm(v2), bary, distance))
+    return std::nullopt;
+  return distance;
+}
+
+// triangle/glm-line: glm::intersectLineTriangle(orig, dir, v0, v1, v2,
+// position), which returns (t, u, v) in `position` for the whole line; the
+// adapter keeps t ≥ 0, as a user of a line test for a ray must. In 0.9.9.8
+// the determinant is stored in a `float` whatever T is, so for f64 and f80
+// it is rounded to single precision (and underflows for tiny triangles).
+template <class T>
+inline std::optional<T> triangle_glm_line(const Ray<T>& r, Vec3<T> v0, Vec3<T> v1, Vec3<T> v2) {
+  glm::vec<3, T, glm::defaultp> position;
+  if (!glm::intersectLineTriangle(to_glm(r.o), to_glm(r.d), to_glm(v0), to_glm(v1), to_glm(v2), position))
+    return std::nullopt;
+  if (!(position.x >= T(0))) return std::nullopt;
+  return position.x;
+}
+
+}  // namespace graze::fp

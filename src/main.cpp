@@ -41,7 +41,29 @@ json classify_json(const graze::Case& c, graze::exact::Method method) {
   j["kind"] = std::string(graze::to_string(c.kind));
   const graze::Exact e = graze::oracle(c, graze::exact::kF64, method);
   j["verdict"] = e.verdict;
-  if (c.kind == graze::Kind::polyhedron) {
+  if (!e.valid) {
+    json err;
+    if (!c.id.empty()) err["id"] = c.id;
+    err["error"] = e.error;
+    return err;
+  }
+  if (c.kind == graze::Kind::polygon) {
+    const auto& p = e.polygon;
+    j["t"] = p.has_t ? json(graze::hex(p.t.f64)) : json(nullptr);
+    if (p.verdict == graze::exact::PolygonVerdict::edge) j["edge"] = p.where;
+    if (p.verdict == graze::exact::PolygonVerdict::vertex) j["vertex"] = p.where;
+    j["convex"] = p.convex;
+  } else if (c.kind == graze::Kind::mesh) {
+    const auto& m = e.mesh;
+    j["t"] = m.hit ? json(graze::hex(m.t.f64)) : json(nullptr);
+    if (m.hit) {
+      j["on"] = std::string(graze::exact::to_string(m.on));
+      j["border"] = m.border;
+      j["triangle"] = m.triangle;
+      j["triangles_at_hit"] = m.first_hits;
+    }
+    if (m.in_plane) j["in_plane"] = true;
+  } else if (c.kind == graze::Kind::polyhedron) {
     const auto& p = e.poly;
     // The contract's t: t0 for hit and touch, t1 for inside.
     j["t"] = p.has_t0 ? json(graze::hex(p.t0.f64)) : p.has_t1 ? json(graze::hex(p.t1.f64)) : json(nullptr);
@@ -88,14 +110,13 @@ int cmd_classify(const std::string& file, graze::exact::Method method) {
       if (!p.id.empty()) out["id"] = p.id;
       out["error"] = p.error;
       errors = true;
-    } else if (p.c->kind == graze::Kind::polygon || p.c->kind == graze::Kind::mesh) {
-      if (!p.id.empty()) out["id"] = p.id;
-      out["error"] = "line " + std::to_string(n) + ": kind \"" + std::string(graze::to_string(p.c->kind)) +
-                     "\" has no exact oracle in this build yet";
-      errors = true;
     } else {
       try {
         out = classify_json(*p.c, method);
+        if (out.contains("error")) {
+          out["error"] = "line " + std::to_string(n) + ": " + out["error"].get<std::string>();
+          errors = true;
+        }
       } catch (const std::exception& e) {
         // The oracle never guesses; if it could not decide, that is a bug.
         if (!p.id.empty()) out["id"] = p.id;

@@ -40,7 +40,62 @@ exact::PolyhedronInput polyhedron_input(const Case& c) {
   return in;
 }
 
+exact::PolygonInput polygon_input(const Case& c) {
+  exact::PolygonInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  in.vertices = c.vertices.data();
+  in.count = static_cast<int>(c.vertices.size());
+  return in;
+}
+
+exact::MeshInput mesh_input(const Case& c) {
+  exact::MeshInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  in.vertices = c.vertices.data();
+  in.vertex_count = static_cast<int>(c.vertices.size());
+  in.triangles = c.triangles.data();
+  in.triangle_count = static_cast<int>(c.triangles.size());
+  return in;
+}
+
 namespace {
+
+Exact from_polygon(exact::PolygonResult r) {
+  Exact e;
+  e.valid = r.valid;
+  e.error = r.error;
+  e.verdict = r.valid ? std::string(exact::to_string(r.verdict)) : "invalid";
+  e.boundary = exact::is_boundary(r.verdict);
+  e.has_t = r.has_t;
+  e.t = r.t;
+  e.convex = r.convex;
+  e.cancellation_bits = r.cancellation_bits;
+  e.grazing = r.grazing;
+  e.polygon = std::move(r);
+  return e;
+}
+
+Exact from_mesh(exact::MeshResult r) {
+  Exact e;
+  e.valid = r.valid;
+  e.error = r.error;
+  e.verdict = r.valid ? (r.hit ? "hit" : "miss") : "invalid";
+  e.has_t = r.hit;
+  e.t = r.t;
+  const bool shared = r.hit && (r.on == exact::Contact::edge || r.on == exact::Contact::vertex);
+  e.boundary = r.in_plane || (shared && r.border);
+  e.seam = shared && !r.border && !r.in_plane;
+  e.cancellation_bits = r.cancellation_bits;
+  e.grazing = r.grazing;
+  e.mesh = std::move(r);
+  return e;
+}
 
 Exact from_poly(exact::PolyhedronResult r) {
   Exact e;
@@ -91,12 +146,8 @@ Exact oracle(const Case& c, unsigned formats, exact::Method method) {
       return e;
     }
     case Kind::polyhedron: return from_poly(exact::polyhedron(polyhedron_input(c), formats));
-    default: {
-      Exact e;
-      e.supported = false;
-      e.verdict = "unsupported";
-      return e;
-    }
+    case Kind::polygon: return from_polygon(exact::polygon(polygon_input(c), formats));
+    case Kind::mesh: return from_mesh(exact::mesh(mesh_input(c), formats));
   }
 }
 
@@ -149,7 +200,8 @@ Outcome evaluate(const Routine& r, const Answer& a, const Exact& ex,
     o.err = error_of(s, a.value, o.exact_t);
     return o;
   }
-  if (!a.applicable) return o;  // invalid: the routine does not apply here
+  if (!a.applicable || !ex.valid) return o;  // invalid: the routine does not apply here
+  if (r.convex_only && !ex.convex) return o;
   if (ex.boundary) {
     o.cls = Outcome::boundary;
     o.boundary_hit = a.hit;
@@ -185,6 +237,14 @@ Outcome evaluate(const Routine& r, const Answer& a, const Exact& ex,
       }
     }
     return o;
+  }
+  if (r.family == Kind::mesh && ex.seam) {
+    o.seam = true;
+    o.crack = !a.hit;
+    int n = 0;
+    for (int t : a.hit_triangles)
+      for (int f : ex.mesh.first_hits) n += t == f;
+    o.double_hit = n >= 2;
   }
   if (r.shape == Shape::ray) {
     if (!ex.has_t) {
@@ -349,6 +409,9 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   if (o.false_hit) ++false_hit;
   if (o.false_miss) ++false_miss;
   if (o.wrong_root) ++wrong_root;
+  seams += o.seam;
+  cracks += o.crack;
+  double_hits += o.double_hit;
   if (o.cls == Outcome::strict && std::isfinite(ex.cancellation_bits)) cancellation.push_back(ex.cancellation_bits);
   if (o.has_error) {
     ulps.push_back(o.err.ulps);
@@ -381,7 +444,10 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
     return w;
   };
   if (o.misclassified())
-    keep(worst_misclassified, item(o.false_hit ? "false_hit" : o.false_miss ? "false_miss" : "wrong_root"), earlier);
+    keep(worst_misclassified,
+         item(o.crack ? "crack" : o.false_hit ? "false_hit" : o.false_miss ? "false_miss" : "wrong_root"), earlier);
+  else if (o.double_hit)
+    keep(worst_misclassified, item("double_hit"), earlier);
   else if (o.has_error && o.err.bits > 0 &&
            (worst_errors.size() < kWorstKept || o.err.bits >= worst_errors.back().bits))
     keep(worst_errors, item("error"), worse);
@@ -392,6 +458,9 @@ void RoutineStats::merge(RoutineStats&& b) {
   strict += b.strict;
   boundary += b.boundary;
   boundary_hits += b.boundary_hits;
+  seams += b.seams;
+  cracks += b.cracks;
+  double_hits += b.double_hits;
   invalid += b.invalid;
   false_hit += b.false_hit;
   false_miss += b.false_miss;
@@ -429,6 +498,14 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   j["misclassified"] = mis;
   const Interval iv = wilson(mis, strict);
   j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+  if (r.family == Kind::mesh) {
+    const Interval c = wilson(cracks, seams), d = wilson(double_hits, seams);
+    j["seams"] = seams;
+    j["cracks"] = cracks;
+    j["double_hits"] = double_hits;
+    j["crack_rate"] = {{"rate", c.rate}, {"lo", c.lo}, {"hi", c.hi}};
+    j["double_hit_rate"] = {{"rate", d.rate}, {"lo", d.lo}, {"hi", d.hi}};
+  }
   j["errors_measured"] = us.size();
   j["ulps"] = {{"max", us.empty() ? 0.0 : us.back()}, {"median", quantile(us, 0.5)}, {"p99", quantile(us, 0.99)}};
   j["bits"] = {{"mean", mean_sorted(bs)}, {"max", bs.empty() ? 0.0 : bs.back()}, {"p99", quantile(bs, 0.99)},

@@ -34,12 +34,21 @@ struct Exact {
   bool has_t1 = false;
   exact::Rounded t1;
   exact::PolyhedronResult poly;  // the whole answer, for classify
+  // Polygons and meshes.
+  bool valid = true;  // false: the input is not a valid polygon/mesh (error says why)
+  std::string error;
+  bool convex = true;
+  bool seam = false;  // mesh: hit on a shared (non-border) edge or vertex
+  exact::PolygonResult polygon;
+  exact::MeshResult mesh;
 };
 
 // The oracle's plain-struct inputs for a case.
 exact::SphereInput sphere_input(const Case& c);
 exact::QuadricInput quadric_input(const Case& c);
 exact::PolyhedronInput polyhedron_input(const Case& c);
+exact::PolygonInput polygon_input(const Case& c);
+exact::MeshInput mesh_input(const Case& c);
 
 Exact oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::fast);
 
@@ -60,6 +69,9 @@ struct Outcome {
   Error err;
   long double routine_t = 0, exact_t = 0;  // the values compared, for reports
   bool boundary_hit = false;  // on a boundary case, the routine answered hit
+  bool seam = false;          // mesh: the exact hit is on a shared edge or vertex
+  bool crack = false;         // ... and the routine missed every triangle
+  bool double_hit = false;    // ... and the routine hit two or more of the triangles there
   bool misclassified() const { return false_hit || false_miss || wrong_root; }
 };
 
@@ -96,6 +108,7 @@ struct RoutineStats {
   std::uint64_t cases = 0, strict = 0, boundary = 0, invalid = 0;
   std::uint64_t false_hit = 0, false_miss = 0, wrong_root = 0;
   std::uint64_t boundary_hits = 0;  // boundary cases the routine called a hit
+  std::uint64_t seams = 0, cracks = 0, double_hits = 0;  // meshes
   std::vector<double> ulps, bits, cancellation;
   std::vector<double> input_ulps;  // exact answer moved by rounding the inputs to the type
   std::uint64_t input_verdict_changes = 0, input_compared = 0;

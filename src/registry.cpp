@@ -5,6 +5,7 @@
 
 #include "float/format.hpp"
 #include "float/glm_adapters.hpp"
+#include "float/polygon.hpp"
 #include "float/polyhedron.hpp"
 #include "float/quadratic.hpp"
 #include "float/quadric.hpp"
@@ -56,6 +57,13 @@ template <class T> std::vector<fp::Halfspace<T>> halfspaces_of(const Case& c) {
   for (const auto& h : c.halfspaces)
     hs.push_back({static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])});
   return hs;
+}
+
+template <class T> fp::Polygon<T> polygon_of(const Case& c) {
+  fp::Polygon<T> p;
+  p.reserve(c.vertices.size());
+  for (const auto& v : c.vertices) p.push_back(vec_of<T>(v));
+  return p;
 }
 
 template <class T>
@@ -140,6 +148,48 @@ struct Builder {
     });
   }
   template <class Fn>
+  void polygon(const std::string& variant, const std::string& summary, bool convex_only, Fn fn) {
+    each_type([&]<class T>() {
+      add_one<T>(Kind::polygon, variant, Shape::ray, summary,
+                 [fn](const Case& c) { return ray_answer<T>(fn(ray_of<T>(c), polygon_of<T>(c))); });
+      list.back().convex_only = convex_only;
+    });
+  }
+  // A triangle routine fn(ray, v0, v1, v2), registered twice: as
+  // polygon/<variant> (3-vertex polygons only) and as mesh/<variant> (every
+  // triangle, the closest hit kept, every hit recorded).
+  template <class Fn>
+  void triangle(const std::string& variant, const std::string& summary, Fn fn) {
+    each_type([&]<class T>() {
+      add_one<T>(Kind::polygon, variant, Shape::ray, summary + " (triangles only)", [fn](const Case& c) {
+        if (c.vertices.size() != 3) {
+          Answer a;
+          a.applicable = false;
+          return a;
+        }
+        const auto p = polygon_of<T>(c);
+        return ray_answer<T>(fn(ray_of<T>(c), p[0], p[1], p[2]));
+      });
+    });
+    each_type([&]<class T>() {
+      add_one<T>(Kind::mesh, variant, Shape::ray, summary + ", over every triangle, closest hit",
+                 [fn](const Case& c) {
+                   const auto v = polygon_of<T>(c);
+                   const auto r = ray_of<T>(c);
+                   Answer a;
+                   for (std::size_t i = 0; i < c.triangles.size(); ++i) {
+                     const auto& t = c.triangles[i];
+                     auto hit = fn(r, v[t[0]], v[t[1]], v[t[2]]);
+                     if (!hit) continue;
+                     a.hit_triangles.push_back(static_cast<int>(i));
+                     if (!a.hit || *hit < a.t) a.t = *hit;
+                     a.hit = true;
+                   }
+                   return a;
+                 });
+    });
+  }
+  template <class Fn>
   void quadratic(const std::string& variant, const std::string& summary, Fn fn) {
     each_type([&]<class T>() {
       add_one<T>(Kind::quadratic, variant, Shape::roots, summary, [fn](const Case& c) {
@@ -206,6 +256,31 @@ std::vector<Routine> build() {
            [](const auto& r, const auto& s) { return fp::sphere_geometric_stable(r, s); });
   b.sphere("glm", "glm::intersectRaySphere on normalize(d), r²; t = distance/|d|",
            [](const auto& r, const auto& s) { return fp::sphere_glm(r, s); });
+  // polygon/ and mesh/ (float/polygon.hpp, float/glm_adapters.hpp)
+  b.polygon("lecture", "plane from v0 v1 v2 (normal at v1), planar coordinates, clip against the edges", true,
+            [](const auto& r, const auto& p) { return fp::polygon_lecture(r, p); });
+  b.polygon("lecture-best", "as lecture, the best-conditioned triple of successive vertices", true,
+            [](const auto& r, const auto& p) { return fp::polygon_lecture_best(r, p); });
+  b.polygon("lecture-newell", "as lecture, Newell's normal", true,
+            [](const auto& r, const auto& p) { return fp::polygon_lecture_newell(r, p); });
+  b.polygon("crossing", "Newell's plane; even-odd crossing test (pnpoly) on the dominant-axis projection", false,
+            [](const auto& r, const auto& p) { return fp::polygon_crossing(r, p); });
+  b.polygon("winding", "Newell's plane; Sunday's winding number on the dominant-axis projection", false,
+            [](const auto& r, const auto& p) { return fp::polygon_winding(r, p); });
+  b.polygon("edge-function", "Newell's plane; closed edge half-planes on the projection (convex only)", true,
+            [](const auto& r, const auto& p) { return fp::polygon_edge_function(r, p); });
+  b.triangle("moller-trumbore", "Möller–Trumbore, only det = 0 rejected",
+             [](const auto& r, auto a, auto bb, auto c) { return fp::triangle_moller_trumbore(r, a, bb, c); });
+  b.triangle("moller-trumbore-eps", "Möller–Trumbore with |det| < 1e-6 rejected, as commonly written",
+             [](const auto& r, auto a, auto bb, auto c) { return fp::triangle_moller_trumbore_eps(r, a, bb, c); });
+  b.triangle("watertight", "Woop–Benthin–Wald (JCGT 2013): shear, edge functions, wider fallback at 0",
+             [](const auto& r, auto a, auto bb, auto c) { return fp::triangle_watertight(r, a, bb, c); });
+  b.triangle("plucker", "Plücker side products of the ray and the edges, then the plane",
+             [](const auto& r, auto a, auto bb, auto c) { return fp::triangle_plucker(r, a, bb, c); });
+  b.triangle("glm-ray", "GLM 0.9.9.8 glm::intersectRayTriangle as is (hits behind the origin kept)",
+             [](const auto& r, auto a, auto bb, auto c) { return fp::triangle_glm_ray(r, a, bb, c); });
+  b.triangle("glm-line", "GLM 0.9.9.8 glm::intersectLineTriangle, t ≥ 0 kept (its det is a float)",
+             [](const auto& r, auto a, auto bb, auto c) { return fp::triangle_glm_line(r, a, bb, c); });
   // polyhedron/ (float/polyhedron.hpp)
   b.polyhedron("lecture", "clip [0, ∞) by each halfspace: H·u > 0 trims t1, < 0 trims t0, = 0 tests the origin",
                [](const auto& r, const auto& h) { return fp::polyhedron_lecture(r, h); });

@@ -38,6 +38,7 @@ struct Answer {
   bool inside = false;  // interval: the origin is inside (then t is unused)
   long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
+  std::vector<int> hit_triangles;  // mesh: every triangle the routine reported a hit on
 };
 
 struct Routine {
@@ -48,6 +49,7 @@ struct Routine {
   Shape shape;
   std::string summary;  // one line: the formula and where it fails
   int expression_sign = 0;  // expression: +1 quadp, −1 quadm
+  bool convex_only = false;  // polygon: correct for convex polygons only (others: invalid)
   std::function<Answer(const Case&)> run;
 };
 

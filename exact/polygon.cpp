@@ -1,0 +1,363 @@
+// exact/polygon.cpp — the exact oracle for planar polygons and triangle
+// meshes.
+//
+// All coordinates (vertices, origin, direction) become integers over one
+// power of two 2^E. Newell's normal N = Σ v_i × v_i+1 is then an integer
+// vector (twice the area vector), the plane parameter t = N·(v0 − o) / N·u
+// a ratio of integers p/q, and the hit point P = o + (p/q) u is handled as
+// the integer vector P q = o q + p u. Every test on it — on an edge, at a
+// vertex, inside — is an integer orientation sign in the dominant-axis
+// projection, which is exact and one-to-one on the polygon's plane.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "exact/integers.hpp"
+#include "exact/oracle.hpp"
+#include "exact/rounding.hpp"
+
+namespace graze::exact {
+
+std::string_view to_string(PolygonVerdict v) {
+  switch (v) {
+    case PolygonVerdict::miss: return "miss";
+    case PolygonVerdict::hit: return "hit";
+    case PolygonVerdict::edge: return "edge";
+    case PolygonVerdict::vertex: return "vertex";
+    case PolygonVerdict::in_plane: return "in-plane";
+  }
+  return "?";
+}
+
+namespace {
+
+using Z = mpz_class;
+using Z3 = std::array<Z, 3>;
+struct Z2 {
+  Z x, y;
+};
+
+Z3 sub3(const Z3& a, const Z3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Z dot3(const Z3& a, const Z3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Z3 cross3(const Z3& a, const Z3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+bool is_zero(const Z3& a) { return sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0; }
+Z orient(const Z2& a, const Z2& b, const Z2& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+bool between(const Z& a, const Z& b, const Z& x) { return (a <= x && x <= b) || (b <= x && x <= a); }
+// c on the closed segment [a, b], given orient(a, b, c) = 0.
+bool on_segment(const Z2& a, const Z2& b, const Z2& c) { return between(a.x, b.x, c.x) && between(a.y, b.y, c.y); }
+
+// Closed segments [a, b] and [c, d] meet.
+bool segments_meet(const Z2& a, const Z2& b, const Z2& c, const Z2& d) {
+  const int o1 = sgn(orient(a, b, c)), o2 = sgn(orient(a, b, d)), o3 = sgn(orient(c, d, a)), o4 = sgn(orient(c, d, b));
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
+         (o4 == 0 && on_segment(c, d, b));
+}
+
+// The scaled integer geometry of a ray and a set of vertices.
+struct Scaled {
+  Z3 o, u;
+  std::vector<Z3> v;
+};
+Scaled scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n) {
+  std::vector<double> all = {o[0], o[1], o[2], d[0], d[1], d[2]};
+  for (int i = 0; i < n; ++i) all.insert(all.end(), vs[i].begin(), vs[i].end());
+  const long E = detail::common_exponent(all.begin(), all.end());
+  Scaled s;
+  for (int k = 0; k < 3; ++k) {
+    s.o[k] = detail::scaled(o[k], E);
+    s.u[k] = detail::scaled(d[k], E);
+  }
+  s.v.resize(n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) s.v[i][k] = detail::scaled(vs[i][k], E);
+  return s;
+}
+
+int dominant_axis(const Z3& n) {
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (abs(n[i]) > abs(n[k])) k = i;
+  return k;
+}
+Z2 project(const Z3& p, int k) { return k == 0 ? Z2{p[1], p[2]} : k == 1 ? Z2{p[2], p[0]} : Z2{p[0], p[1]}; }
+
+// Where the plane point lies, for a polygon given by its projected vertices
+// and the projected point P q (all over the common factor q).
+struct Where {
+  PolygonVerdict verdict = PolygonVerdict::miss;
+  int index = -1;
+};
+Where locate(const std::vector<Z2>& poly, const Z2& pq, const Z& q) {
+  const int n = static_cast<int>(poly.size());
+  int winding = 0;
+  for (int i = 0; i < n; ++i) {
+    const Z2 a{poly[i].x * q, poly[i].y * q}, b{poly[(i + 1) % n].x * q, poly[(i + 1) % n].y * q};
+    const Z o = orient(a, b, pq);
+    if (sgn(o) == 0 && on_segment(a, b, pq)) {
+      if (a.x == pq.x && a.y == pq.y) return {PolygonVerdict::vertex, i};
+      if (b.x == pq.x && b.y == pq.y) return {PolygonVerdict::vertex, (i + 1) % n};
+      return {PolygonVerdict::edge, i};
+    }
+    // Sunday's winding number: upward crossings with P left of the edge,
+    // downward crossings with P right of it.
+    if (a.y <= pq.y) {
+      if (b.y > pq.y && sgn(o) > 0) ++winding;
+    } else if (b.y <= pq.y && sgn(o) < 0) {
+      --winding;
+    }
+  }
+  return {winding != 0 ? PolygonVerdict::hit : PolygonVerdict::miss, -1};
+}
+
+double to_d(const Z& num, const Z& den) { return detail::ratio_rn(num, den); }
+
+// Signed distance of the point from the polygon's boundary relative to its
+// longest edge, in double from the exact point (a label for plots).
+double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool inside) {
+  const double px = to_d(pq.x, q), py = to_d(pq.y, q);
+  const int n = static_cast<int>(poly.size());
+  double best = INFINITY, longest = 0;
+  for (int i = 0; i < n; ++i) {
+    const double ax = poly[i].x.get_d(), ay = poly[i].y.get_d();
+    const double bx = poly[(i + 1) % n].x.get_d(), by = poly[(i + 1) % n].y.get_d();
+    const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+    longest = std::max(longest, std::sqrt(l2));
+    double s = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0;
+    s = std::min(1.0, std::max(0.0, s));
+    const double dx = px - (ax + s * ex), dy = py - (ay + s * ey);
+    best = std::min(best, std::sqrt(dx * dx + dy * dy));
+  }
+  if (!(longest > 0) || !std::isfinite(longest)) return std::numeric_limits<double>::quiet_NaN();
+  return (inside ? -best : best) / longest;
+}
+
+// A polygon's validity, normal and projection.
+struct Prepared {
+  std::string error;
+  Z3 normal;
+  int axis = 2;
+  std::vector<Z2> proj;
+  bool convex = false;
+};
+Prepared prepare(const std::vector<Z3>& v) {
+  Prepared p;
+  const int n = static_cast<int>(v.size());
+  if (n < 3) {
+    p.error = "a polygon needs at least 3 vertices";
+    return p;
+  }
+  for (int i = 0; i < n; ++i)
+    if (v[i] == v[(i + 1) % n]) {
+      p.error = "degenerate: vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";
+      return p;
+    }
+  // A non-collinear triple v0, v1, vk gives the plane every vertex must lie on.
+  int k3 = -1;
+  Z3 tri{0, 0, 0};
+  for (int k = 2; k < n && k3 < 0; ++k) {
+    tri = cross3(sub3(v[1], v[0]), sub3(v[k], v[0]));
+    if (!is_zero(tri)) k3 = k;
+  }
+  if (k3 < 0) {
+    p.error = "degenerate: all vertices are collinear (zero area)";
+    return p;
+  }
+  for (int i = 2; i < n; ++i)
+    if (sgn(dot3(tri, sub3(v[i], v[0]))) != 0) {
+      p.error = "not planar: vertex " + std::to_string(i) + " is off the plane of vertices 0, 1 and " +
+                std::to_string(k3);
+      return p;
+    }
+  p.axis = dominant_axis(tri);
+  for (const auto& x : v) p.proj.push_back(project(x, p.axis));
+  // Simple: no two non-adjacent edges meet; adjacent ones do not fold back.
+  for (int i = 0; i < n; ++i) {
+    const Z2 &a = p.proj[i], &b = p.proj[(i + 1) % n], &c = p.proj[(i + 2) % n];
+    if (sgn(orient(a, b, c)) == 0 && sgn((b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y)) < 0) {
+      p.error = "self-intersecting: edges " + std::to_string(i) + " and " + std::to_string((i + 1) % n) +
+                " fold back at vertex " + std::to_string((i + 1) % n);
+      return p;
+    }
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through vertex 0
+      if (segments_meet(p.proj[i], p.proj[(i + 1) % n], p.proj[j], p.proj[(j + 1) % n])) {
+        p.error = "self-intersecting: edges " + std::to_string(i) + " and " + std::to_string(j) + " meet";
+        return p;
+      }
+    }
+  }
+  // Newell's normal: twice the area vector; nonzero for a simple polygon.
+  p.normal = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    const Z3 c = cross3(v[i], v[(i + 1) % n]);
+    for (int k = 0; k < 3; ++k) p.normal[k] += c[k];
+  }
+  if (is_zero(p.normal)) {
+    p.error = "degenerate: zero area";
+    return p;
+  }
+  p.axis = dominant_axis(p.normal);
+  p.proj.clear();
+  for (const auto& x : v) p.proj.push_back(project(x, p.axis));
+  int pos = 0, neg = 0;
+  for (int i = 0; i < n; ++i) {
+    const int s = sgn(orient(p.proj[i], p.proj[(i + 1) % n], p.proj[(i + 2) % n]));
+    pos += s > 0;
+    neg += s < 0;
+  }
+  p.convex = pos == 0 || neg == 0;
+  return p;
+}
+
+// The ray against a prepared polygon: the plane parameter p / q (q > 0) and
+// where the point lies.
+struct Shot {
+  PolygonVerdict verdict = PolygonVerdict::miss;
+  int where = -1;
+  bool has_t = false;
+  Z p, q;
+  double cancellation = std::numeric_limits<double>::quiet_NaN();
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+};
+Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
+  Shot sh;
+  const Z3 w = sub3(v[0], s.o);
+  const Z3& n = pr.normal;
+  const Z num = dot3(n, w), den = dot3(n, s.u);
+  sh.cancellation = std::max(detail::sum_cancellation({n[0] * w[0], n[1] * w[1], n[2] * w[2]}),
+                             detail::sum_cancellation({n[0] * s.u[0], n[1] * s.u[1], n[2] * s.u[2]}));
+  if (sgn(den) == 0) {
+    sh.verdict = sgn(num) == 0 ? PolygonVerdict::in_plane : PolygonVerdict::miss;
+    return sh;
+  }
+  sh.p = sgn(den) > 0 ? num : Z(-num);
+  sh.q = abs(den);
+  const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
+  const Z2 p2 = project(pq, pr.axis);
+  const Where w2 = locate(pr.proj, p2, sh.q);
+  sh.grazing = grazing_of(pr.proj, p2, sh.q, w2.verdict != PolygonVerdict::miss);
+  if (sgn(sh.p) < 0) return sh;  // behind the origin
+  sh.verdict = w2.verdict;
+  sh.where = w2.index;
+  sh.has_t = w2.verdict != PolygonVerdict::miss;
+  return sh;
+}
+
+}  // namespace
+
+PolygonResult polygon(const PolygonInput& in, unsigned formats) {
+  PolygonResult r;
+  const Scaled s = scale_all(in.o, in.d, in.vertices, in.count);
+  const Prepared pr = prepare(s.v);
+  if (!pr.error.empty()) {
+    r.valid = false;
+    r.error = pr.error;
+    return r;
+  }
+  r.convex = pr.convex;
+  const Shot sh = shoot(s, s.v, pr);
+  r.verdict = sh.verdict;
+  r.where = sh.where;
+  r.cancellation_bits = sh.cancellation;
+  r.grazing = sh.grazing;
+  if (sh.has_t) {
+    r.has_t = true;
+    r.t = detail::round_ratio(sh.p, sh.q, formats);
+  }
+  return r;
+}
+
+MeshResult mesh(const MeshInput& in, unsigned formats) {
+  MeshResult r;
+  const Scaled s = scale_all(in.o, in.d, in.vertices, in.vertex_count);
+  struct Hit {
+    int tri;
+    Shot shot;
+  };
+  std::vector<Hit> hits;
+  for (int i = 0; i < in.triangle_count; ++i) {
+    const auto& t = in.triangles[i];
+    const std::vector<Z3> v = {s.v[t[0]], s.v[t[1]], s.v[t[2]]};
+    const Prepared pr = prepare(v);
+    if (!pr.error.empty()) {
+      r.valid = false;
+      r.error = "triangle " + std::to_string(i) + ": " + pr.error;
+      return r;
+    }
+    Shot sh = shoot(s, v, pr);
+    if (sh.verdict == PolygonVerdict::in_plane) {
+      // Does the ray, lying in this plane, meet the triangle? Test its
+      // projected segment [o, o + L u] for a far enough L against the edges.
+      const Z2 o2 = project(s.o, pr.axis), u2 = project(s.u, pr.axis);
+      bool meets = locate(pr.proj, o2, Z(1)).verdict != PolygonVerdict::miss;
+      for (int e = 0; e < 3 && !meets; ++e) {
+        const Z2 &a = pr.proj[e], &b = pr.proj[(e + 1) % 3];
+        // far point: o + K u with K beyond every vertex (a bound from sizes)
+        Z K = 1;
+        for (const auto& x : pr.proj) K += abs(x.x) + abs(x.y) + abs(o2.x) + abs(o2.y);
+        const Z2 far{o2.x + K * u2.x, o2.y + K * u2.y};
+        meets = segments_meet(o2, far, a, b);
+      }
+      r.in_plane = r.in_plane || meets;
+      continue;
+    }
+    if (sh.has_t) hits.push_back({i, std::move(sh)});
+  }
+  if (hits.empty()) return r;
+  // The first hit: the smallest p/q; every triangle at it.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < hits.size(); ++i)
+    if (sgn(Z(hits[i].shot.p * hits[best].shot.q - hits[best].shot.p * hits[i].shot.q)) < 0) best = i;
+  const Shot& b = hits[best].shot;
+  r.hit = true;
+  r.t = detail::round_ratio(b.p, b.q, formats);
+  r.cancellation_bits = b.cancellation;
+  r.grazing = b.grazing;
+  std::vector<const Hit*> first;
+  for (const auto& h : hits)
+    if (sgn(Z(h.shot.p * b.q - b.p * h.shot.q)) == 0) first.push_back(&h);
+  r.triangle = first.front()->tri;
+  for (const auto* h : first) r.first_hits.push_back(h->tri);
+  // On: the contact as the triangles see it, in mesh (global) indices.
+  auto global_vertex = [&](const Hit& h, int local) { return in.triangles[h.tri][local]; };
+  auto global_edge = [&](const Hit& h, int local) {
+    long long a = in.triangles[h.tri][local], c = in.triangles[h.tri][(local + 1) % 3];
+    return std::pair<long long, long long>{std::min(a, c), std::max(a, c)};
+  };
+  bool all_edge = true, all_vertex = true;
+  for (const auto* h : first) {
+    all_edge = all_edge && h->shot.verdict == PolygonVerdict::edge && global_edge(*h, h->shot.where) == global_edge(*first[0], first[0]->shot.where);
+    all_vertex = all_vertex && h->shot.verdict == PolygonVerdict::vertex &&
+                 global_vertex(*h, h->shot.where) == global_vertex(*first[0], first[0]->shot.where);
+  }
+  // Edge use counts, for the border.
+  auto edge_uses = [&](std::pair<long long, long long> e) {
+    int n = 0;
+    for (int i = 0; i < in.triangle_count; ++i)
+      for (int k = 0; k < 3; ++k) {
+        long long a = in.triangles[i][k], c = in.triangles[i][(k + 1) % 3];
+        if (std::pair<long long, long long>{std::min(a, c), std::max(a, c)} == e) ++n;
+      }
+    return n;
+  };
+  if (all_edge) {
+    r.on = Contact::edge;
+    r.border = edge_uses(global_edge(*first[0], first[0]->shot.where)) == 1;
+  } else if (all_vertex) {
+    r.on = Contact::vertex;
+    const long long vtx = global_vertex(*first[0], first[0]->shot.where);
+    for (int i = 0; i < in.triangle_count && !r.border; ++i)
+      for (int k = 0; k < 3 && !r.border; ++k) {
+        long long a = in.triangles[i][k], c = in.triangles[i][(k + 1) % 3];
+        if ((a == vtx || c == vtx) && edge_uses({std::min(a, c), std::max(a, c)}) == 1) r.border = true;
+      }
+  } else {
+    r.on = Contact::face;
+  }
+  return r;
+}
+
+}  // namespace graze::exact
