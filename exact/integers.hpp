@@ -89,7 +89,8 @@ inline double sum_cancellation(std::initializer_list<mpz_class> terms) {
   Mpfr x(bits(big)), y(bits(sum));
   mpfr_set_z(x.v, big.get_mpz_t(), MPFR_RNDN);
   mpfr_set_z(y.v, sum.get_mpz_t(), MPFR_RNDN);
-  return detail::log2_ratio(x.v, y.v);
+  // Terms that add rather than cancel (|sum| > max |term|) lose no bits.
+  return std::max(0.0, log2_ratio(x.v, y.v));
 }
 
 }  // namespace graze::exact::detail

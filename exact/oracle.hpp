@@ -213,6 +213,12 @@ struct MeshResult {
   Rounded t;                       // the first hit
   Contact on = Contact::none;      // face, edge or vertex of the mesh
   bool border = false;             // that edge or vertex lies on the mesh's open border
+  // The ray crosses the surface there. False where it only grazes: an edge
+  // whose two triangles lie on the same side of the plane through the edge
+  // and the ray (a fold or silhouette), a vertex whose triangles, seen
+  // along the ray, do not wind once around it. Missing every triangle is
+  // a crack only where the ray crosses.
+  bool crossing = true;
   int triangle = -1;               // the first (lowest-index) triangle hit at t
   std::vector<int> first_hits;     // every triangle whose closure holds the first hit point
   bool in_plane = false;           // the ray lies in the plane of a triangle it meets

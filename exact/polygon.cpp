@@ -270,6 +270,57 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   return r;
 }
 
+// The ray through mesh vertex vtx crosses the surface: every triangle around
+// it faces the same way along u (nonzero triple products), their opposite
+// edges form one cycle, and that cycle, projected along u, winds exactly
+// once around the vertex.
+bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
+  const Z3& V = s.v[vtx];
+  std::vector<std::pair<long long, long long>> link;
+  int sign = 0;
+  for (int i = 0; i < in.triangle_count; ++i) {
+    const auto& t = in.triangles[i];
+    for (int j = 0; j < 3; ++j)
+      if (t[j] == vtx) {
+        const long long x = t[(j + 1) % 3], y = t[(j + 2) % 3];
+        const int o = sgn(dot3(sub3(s.v[x], V), cross3(sub3(s.v[y], V), s.u)));
+        if (o == 0 || (sign != 0 && o != sign)) return false;
+        sign = o;
+        link.push_back({x, y});
+      }
+  }
+  if (link.size() < 3) return false;
+  for (const auto& e : link) {  // one cycle: every start is exactly one end
+    int ends = 0;
+    for (const auto& f : link) ends += f.second == e.first;
+    if (ends != 1) return false;
+  }
+  // 2D coordinates in the plane ⟂ u: e1 = u × axis, e2 = u × e1.
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (abs(s.u[i]) < abs(s.u[k])) k = i;
+  Z3 axis{0, 0, 0};
+  axis[k] = 1;
+  const Z3 e1 = cross3(s.u, axis), e2 = cross3(s.u, e1);
+  auto flat = [&](long long i) {
+    const Z3 w = sub3(s.v[i], V);
+    return Z2{dot3(w, e1), dot3(w, e2)};
+  };
+  int winding = 0;
+  const Z2 origin{0, 0};
+  for (const auto& e : link) {
+    const Z2 a = flat(e.first), b = flat(e.second);
+    const int o = sgn(orient(a, b, origin));
+    if (o == 0 && on_segment(a, b, origin)) return false;
+    if (sgn(a.y) <= 0) {
+      if (sgn(b.y) > 0 && o > 0) ++winding;
+    } else if (sgn(b.y) <= 0 && o < 0) {
+      --winding;
+    }
+  }
+  return winding == 1 || winding == -1;
+}
+
 MeshResult mesh(const MeshInput& in, unsigned formats) {
   MeshResult r;
   const Scaled s = scale_all(in.o, in.d, in.vertices, in.vertex_count);
@@ -343,9 +394,29 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
       }
     return n;
   };
+  auto V3 = [&](long long i) { return s.v[i]; };
   if (all_edge) {
     r.on = Contact::edge;
-    r.border = edge_uses(global_edge(*first[0], first[0]->shot.where)) == 1;
+    const auto e = global_edge(*first[0], first[0]->shot.where);
+    const int uses = edge_uses(e);
+    r.border = uses == 1;
+    r.crossing = false;
+    if (uses == 2) {
+      // The third vertices of the two triangles on the edge, on opposite
+      // sides of the plane through the edge and u.
+      int side[2], k = 0;
+      for (int i = 0; i < in.triangle_count && k < 2; ++i) {
+        const auto& t = in.triangles[i];
+        for (int j = 0; j < 3; ++j) {
+          const long long a = t[j], c = t[(j + 1) % 3];
+          if (std::min(a, c) == e.first && std::max(a, c) == e.second) {
+            const long long third = t[(j + 2) % 3];
+            side[k++] = sgn(dot3(sub3(V3(e.second), V3(e.first)), cross3(sub3(V3(third), V3(e.first)), s.u)));
+          }
+        }
+      }
+      r.crossing = k == 2 && side[0] * side[1] < 0;
+    }
   } else if (all_vertex) {
     r.on = Contact::vertex;
     const long long vtx = global_vertex(*first[0], first[0]->shot.where);
@@ -354,6 +425,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
         long long a = in.triangles[i][k], c = in.triangles[i][(k + 1) % 3];
         if ((a == vtx || c == vtx) && edge_uses({std::min(a, c), std::max(a, c)}) == 1) r.border = true;
       }
+    r.crossing = !r.border && vertex_crossing(in, s, vtx);
   } else {
     r.on = Contact::face;
   }

@@ -285,7 +285,7 @@ inline double cancellation_bits(const Q& x, const Q& y) {
   Mpfr den(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(ratio.get_den_mpz_t(), 2), 2)));
   mpfr_set_z(num.v, ratio.get_num_mpz_t(), MPFR_RNDN);
   mpfr_set_z(den.v, ratio.get_den_mpz_t(), MPFR_RNDN);
-  return log2_ratio(num.v, den.v);
+  return std::max(0.0, log2_ratio(num.v, den.v));  // x − y of opposite signs loses no bits
 }
 inline double cancellation_bits(const mpz_class& x, const mpz_class& y) {
   const mpz_class diff = abs(mpz_class(x - y));
@@ -295,7 +295,7 @@ inline double cancellation_bits(const mpz_class& x, const mpz_class& y) {
   Mpfr den(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(diff.get_mpz_t(), 2), 2)));
   mpfr_set_z(num.v, big.get_mpz_t(), MPFR_RNDN);
   mpfr_set_z(den.v, diff.get_mpz_t(), MPFR_RNDN);
-  return log2_ratio(num.v, den.v);
+  return std::max(0.0, log2_ratio(num.v, den.v));  // x − y of opposite signs loses no bits
 }
 
 // A rational, correctly rounded (MPFR's rounding of a rational is already

@@ -303,6 +303,7 @@ std::vector<Generator> build() {
       {"quadric/grazing", Kind::quadric,
        "tangent rays of rotated quadrics moved 2^-k (k = 1..52) off the tangent plane", quadric_grazing},
   };
+  for (auto& g : polygon_generators()) all.push_back(std::move(g));
   for (auto& g : polyhedron_generators()) all.push_back(std::move(g));
   return all;
 }

@@ -25,6 +25,7 @@ struct Generator {
 
 const std::vector<Generator>& generators();
 std::vector<Generator> polyhedron_generators();  // fuzz/generators_polyhedron.cpp
+std::vector<Generator> polygon_generators();     // fuzz/generators_polygon.cpp
 const Generator* find_generator(const std::string& name);
 
 // Case `index` of the run with `seed`, with id "<generator>:<seed>:<index>".

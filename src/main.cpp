@@ -59,6 +59,7 @@ json classify_json(const graze::Case& c, graze::exact::Method method) {
     if (m.hit) {
       j["on"] = std::string(graze::exact::to_string(m.on));
       j["border"] = m.border;
+      j["crossing"] = m.crossing;
       j["triangle"] = m.triangle;
       j["triangles_at_hit"] = m.first_hits;
     }

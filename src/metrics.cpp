@@ -89,8 +89,8 @@ Exact from_mesh(exact::MeshResult r) {
   e.has_t = r.hit;
   e.t = r.t;
   const bool shared = r.hit && (r.on == exact::Contact::edge || r.on == exact::Contact::vertex);
-  e.boundary = r.in_plane || (shared && r.border);
-  e.seam = shared && !r.border && !r.in_plane;
+  e.boundary = r.in_plane || (shared && (r.border || !r.crossing));
+  e.seam = shared && !r.border && r.crossing && !r.in_plane;
   e.cancellation_bits = r.cancellation_bits;
   e.grazing = r.grazing;
   e.mesh = std::move(r);
