@@ -170,17 +170,60 @@ V plane_target(Rng& g, const GridPolygon& q) {
   return q.plane.embed({g.uniform(lo[0], hi[0]), g.uniform(lo[1], hi[1])});
 }
 
+// A random dyadic affine map of the plane (entries multiples of 2^-10, a
+// translation on a 2^-20 grid): it keeps the shape's near-degeneracy within
+// a constant factor and gives the coordinates enough bits that the routines'
+// products round, while the embedding stays exact.
+struct Affine {
+  double m[2][2], t[2];
+  P2 operator()(P2 p) const { return {m[0][0] * p[0] + m[0][1] * p[1] + t[0], m[1][0] * p[0] + m[1][1] * p[1] + t[1]}; }
+};
+Affine random_affine(Rng& g) {
+  for (;;) {
+    Affine a;
+    for (auto& row : a.m)
+      for (double& x : row) x = g.range(-1024, 1024) / 1024.0;
+    const double det = a.m[0][0] * a.m[1][1] - a.m[0][1] * a.m[1][0];
+    if (std::fabs(det) < 0.25) continue;
+    a.t[0] = g.range(-1 << 21, 1 << 21) / 1048576.0;
+    a.t[1] = g.range(-1 << 21, 1 << 21) / 1048576.0;
+    return a;
+  }
+}
+// A plane with coefficients on a 2^-10 grid (more bits than grid_plane).
+GridPlane fine_plane(Rng& g) {
+  return {g.range(-1024, 1024) / 1024.0, g.range(-1024, 1024) / 1024.0, g.range(-1 << 20, 1 << 20) / 262144.0,
+          static_cast<int>(g.below(3))};
+}
+
 Case polygon_near_degenerate(Rng& g) {
-  const long k = g.range(1, 40);
+  const long k = g.range(1, 30);
   GridPolygon q;
-  q.plane = grid_plane(g);
-  const double s = 2.0, h = std::ldexp(s, static_cast<int>(-k));
-  // v0, v1, v2 at an angle ~2^-k from collinear (v1 bulges outward), then a
-  // convex tail: the lecture's plane from the first three is ill-conditioned.
-  q.p2 = {{-s, 0}, {0, h}, {s, 0}, {0.75 * s, -s}, {-0.75 * s, -s}};
-  if (g.coin()) q.p2 = {{-s, 0}, {0, h}, {s, 0}, {0, -s}};
-  for (auto p : q.p2) q.v.push_back(q.plane.embed(p));
-  const V target = plane_target(g, q);
+  for (;;) {
+    q.plane = fine_plane(g);
+    const Affine A = random_affine(g);
+    const double s = 2.0, h = std::ldexp(s, static_cast<int>(-k));
+    // v0, v1, v2 at an angle ~2^-k from collinear (v1 bulges outward), then
+    // a convex tail: the lecture's plane from the first three is
+    // ill-conditioned.
+    std::vector<P2> shape = {{-s, 0}, {0, h}, {s, 0}, {0.75 * s, -s}, {-0.75 * s, -s}};
+    if (g.coin()) shape = {{-s, 0}, {0, h}, {s, 0}, {0, -s}};
+    q.p2.clear();
+    q.v.clear();
+    for (auto p : shape) q.p2.push_back(A(p));
+    for (auto p : q.p2) q.v.push_back(q.plane.embed(p));
+    if (valid_polygon(q.v)) break;  // exactly planar and simple (almost always at once)
+  }
+  // Half the rays at a point just off an edge (in the plane, at relative
+  // distance ±2^-m from it), where a tilted plane shows as a wrong answer.
+  V target = plane_target(g, q);
+  if (g.coin()) {
+    const std::size_t n = q.p2.size(), i = g.below(n);
+    const P2 a = q.p2[i], b = q.p2[(i + 1) % n];
+    const double s = g.uniform(0.1, 0.9), off = g.sign() * std::ldexp(1.0, -static_cast<int>(g.range(8, 40)));
+    const P2 e = {b[0] - a[0], b[1] - a[1]};
+    target = q.plane.embed({a[0] + s * e[0] - off * e[1], a[1] + s * e[1] + off * e[0]});
+  }
   const V o = add(target, scale(g.uniform(1, 10), g.unit3()));
   Case c = polygon_case(o, sub(target, o), q.v);
   c.sweep_name = "log2_angle";
@@ -358,7 +401,8 @@ std::vector<Generator> polygon_generators() {
       {"polygon/uniform", Kind::polygon, "arbitrary triangles; convex and star-shaped grid polygons in tilted planes",
        polygon_uniform},
       {"polygon/edges", Kind::polygon, "rays exactly through edge points and vertices, and 1-16 ulps off", polygon_edges},
-      {"polygon/near-degenerate", Kind::polygon, "v0, v1, v2 at an angle ~2^-k (k = 1..40) from collinear",
+      {"polygon/near-degenerate", Kind::polygon,
+       "v0, v1, v2 at an angle ~2^-k (k = 1..30) from collinear, full-bit coordinates in an exact plane",
        polygon_near_degenerate},
       {"polygon/skinny", Kind::polygon, "triangles of aspect ratio 2^k (k = 1..40), rays across them", polygon_skinny},
       {"polygon/near-parallel", Kind::polygon, "rays at an angle ~2^-k (k = 1..52) to the plane", polygon_near_parallel},
