@@ -10,16 +10,17 @@ function(graze_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_quadric.cpp float/test_polyhedron.cpp)
+graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_quadric.cpp float/test_polyhedron.cpp float/test_polygon.cpp)
 graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exact/test_methods.cpp
-           exact/test_polyhedron_oracle.cpp)
+           exact/test_polyhedron_oracle.cpp exact/test_polygon_oracle.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp)
 add_dependencies(test_src graze)
 graze_test(test_fuzz fuzz/test_generators.cpp)
 
 # The one test unit that includes CGAL's kernels: an independent cross-check
 # of the oracle against CGAL::do_intersect in the exact kernel.
-graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp)
+graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp
+           exact/test_polygon_cgal.cpp)
 target_link_libraries(test_exact_cgal PRIVATE CGAL::CGAL)
 
 if(GRAZE_BUILD_BENCH)

@@ -142,3 +142,25 @@ TEST(Cli, ClassifyPolyhedra) {
   EXPECT_NE(v[5]["error"].get<std::string>().find("zero normal"), std::string::npos);
 }
 }  // namespace
+
+namespace {
+TEST(Cli, ClassifyPolygonsAndMeshes) {
+  auto r = sh("classify " + data + "/polygons.jsonl");
+  EXPECT_EQ(r.status, 1);
+  auto v = lines(r.out);
+  ASSERT_EQ(v.size(), 8u);
+  EXPECT_EQ(v[0]["verdict"], "hit");
+  EXPECT_EQ(v[0]["t"], "0x1p+0");
+  EXPECT_EQ(v[1]["verdict"], "edge");
+  EXPECT_EQ(v[1]["edge"], 1);
+  EXPECT_EQ(v[2]["verdict"], "vertex");
+  EXPECT_EQ(v[2]["vertex"], 1);
+  EXPECT_EQ(v[3]["verdict"], "in-plane");
+  EXPECT_NE(v[4]["error"].get<std::string>().find("line 5: not planar"), std::string::npos);
+  EXPECT_NE(v[5]["error"].get<std::string>().find("self-intersecting"), std::string::npos);
+  EXPECT_EQ(v[6]["on"], "edge");
+  EXPECT_EQ(v[6]["border"], false);
+  EXPECT_EQ(v[6]["triangles_at_hit"].size(), 2u);
+  EXPECT_EQ(v[7]["border"], true);
+}
+}  // namespace

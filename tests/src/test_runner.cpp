@@ -91,3 +91,23 @@ TEST(Runner, SlabsApplyToBoxesOnly) {
 }
 
 }  // namespace
+
+namespace {
+
+// The acceptance properties of the mesh family on mesh/seams.
+TEST(Runner, WatertightHasNoCracksMollerTrumboreF32Has) {
+  auto j = run_with("mesh/seams", "mesh/watertight/f32,mesh/watertight/f64,mesh/moller-trumbore/f32", 2, 3000);
+  ASSERT_EQ(j["routines"].size(), 3u);
+  EXPECT_GT(j["routines"][0]["seams"].get<int>(), 1000);
+  EXPECT_EQ(j["routines"][0]["cracks"], 0);
+  EXPECT_EQ(j["routines"][1]["cracks"], 0);
+  EXPECT_GT(j["routines"][2]["cracks"].get<int>(), 0);
+}
+
+TEST(Runner, ConvexOnlyRoutinesSkipConcavePolygons) {
+  auto j = run_with("polygon/uniform", "polygon/edge-function/f64,polygon/winding/f64", 1, 500);
+  EXPECT_GT(j["routines"][0]["invalid"].get<int>(), 0);
+  EXPECT_EQ(j["routines"][1]["invalid"], 0);
+}
+
+}  // namespace

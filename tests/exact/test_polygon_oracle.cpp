@@ -1,0 +1,205 @@
+// The polygon and mesh oracle on cases whose answers are stated by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "exact/oracle.hpp"
+
+namespace {
+
+namespace ex = graze::exact;
+using PV = ex::PolygonVerdict;
+using V = std::array<double, 3>;
+
+const std::vector<V> kTri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+
+ex::PolygonResult shoot(V o, V d, const std::vector<V>& vs = kTri) {
+  ex::PolygonInput in{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, vs.data(), static_cast<int>(vs.size())};
+  return ex::polygon(in);
+}
+
+TEST(PolygonOracle, Interior) {
+  auto r = shoot({0.25, 0.25, -1}, {0, 0, 2});
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.t.f64, 0.5);
+  EXPECT_TRUE(r.convex);
+}
+
+TEST(PolygonOracle, EdgeAndVertex) {
+  auto e = shoot({0.5, 0.5, -1}, {0, 0, 1});  // on the hypotenuse, edge 1 (v1 to v2)
+  EXPECT_EQ(e.verdict, PV::edge);
+  EXPECT_EQ(e.where, 1);
+  EXPECT_EQ(e.t.f64, 1.0);
+  auto v = shoot({0, 1, 3}, {0, 0, -1});
+  EXPECT_EQ(v.verdict, PV::vertex);
+  EXPECT_EQ(v.where, 2);
+  EXPECT_TRUE(ex::is_boundary(e.verdict));
+}
+
+TEST(PolygonOracle, JustOffTheEdge) {
+  // One ulp beyond the hypotenuse x + y = 1 along x.
+  auto r = shoot({std::nextafter(0.5, 1.0), 0.5, -1}, {0, 0, 1});
+  EXPECT_EQ(r.verdict, PV::miss);
+  auto s = shoot({std::nextafter(0.5, 0.0), 0.5, -1}, {0, 0, 1});
+  EXPECT_EQ(s.verdict, PV::hit);
+}
+
+TEST(PolygonOracle, OutsideBehindParallelInPlane) {
+  EXPECT_EQ(shoot({0.75, 0.75, -1}, {0, 0, 1}).verdict, PV::miss);
+  EXPECT_FALSE(shoot({0.75, 0.75, -1}, {0, 0, 1}).has_t);
+  EXPECT_EQ(shoot({0.25, 0.25, 1}, {0, 0, 1}).verdict, PV::miss);    // the plane is behind
+  EXPECT_EQ(shoot({0.25, 0.25, 1}, {1, 0, 0}).verdict, PV::miss);    // parallel above it
+  EXPECT_EQ(shoot({-1, 0.25, 0}, {1, 0, 0}).verdict, PV::in_plane);  // in its plane
+}
+
+TEST(PolygonOracle, OriginOnThePolygonIsAHitAtZero) {
+  auto r = shoot({0.25, 0.25, 0}, {0, 0, 1});
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.t.f64, 0.0);
+}
+
+TEST(PolygonOracle, ConcavePolygon) {
+  // An arrow notch: the point (1, 1.5) is in the notch, outside.
+  const std::vector<V> notch = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 1, 0}, {0, 2, 0}};
+  EXPECT_EQ(shoot({1, 1.5, 5}, {0, 0, -1}, notch).verdict, PV::miss);
+  EXPECT_EQ(shoot({1, 0.5, 5}, {0, 0, -1}, notch).verdict, PV::hit);
+  EXPECT_EQ(shoot({1.5, 1.5, 5}, {0, 0, -1}, notch).verdict, PV::edge);  // on the notch edge
+  EXPECT_FALSE(shoot({1, 0.5, 5}, {0, 0, -1}, notch).convex);
+}
+
+TEST(PolygonOracle, TiltedPlaneAndEveryDominantAxis) {
+  // The triangle of kTri mapped to the plane x = 1 + y/2 + z/4, in three
+  // coordinate orders.
+  const std::vector<V> tri = {{1, 0, 0}, {1.5, 1, 0}, {1.25, 0, 1}};
+  auto r = shoot({-3, 0.25, 0.25}, {1, 0, 0}, tri);  // x = 1 + 1/8 + 1/16 at y = z = 1/4
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.t.f64, 4 + 0.1875);
+  const std::vector<V> yz = {{0, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  EXPECT_EQ(shoot({5, 0.25, 0.25}, {-1, 0, 0}, yz).verdict, PV::hit);
+  const std::vector<V> xz = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
+  EXPECT_EQ(shoot({0.25, 5, 0.25}, {0, -1, 0}, xz).verdict, PV::hit);
+}
+
+TEST(PolygonOracle, TIsCorrectlyRounded) {
+  auto r = shoot({0.25, 0.25, -1}, {0, 0, 3});  // t = 1/3
+  EXPECT_EQ(r.t.f64, 1.0 / 3.0);
+  EXPECT_EQ(r.t.f32, 1.0f / 3.0f);
+}
+
+struct BadPolygon {
+  std::vector<V> v;
+  const char* expect;
+};
+class InvalidPolygons : public ::testing::TestWithParam<BadPolygon> {};
+TEST_P(InvalidPolygons, AreRejectedWithAReason) {
+  auto r = shoot({0, 0, -1}, {0, 0, 1}, GetParam().v);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.error.find(GetParam().expect), std::string::npos) << r.error;
+}
+INSTANTIATE_TEST_SUITE_P(
+    Cases, InvalidPolygons,
+    ::testing::Values(BadPolygon{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0x1p-40}, {0, 1, 0}}, "not planar: vertex 3"},
+                      BadPolygon{{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, "collinear"},
+                      BadPolygon{{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, "self-intersecting"},
+                      BadPolygon{{{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "coincide"},
+                      BadPolygon{{{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {1, 1, 0}}, "fold back"},
+                      BadPolygon{{{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}}, "self-intersecting"}));
+
+// ---------------------------------------------------------------- meshes
+
+ex::MeshResult mesh(V o, V d, const std::vector<V>& vs, const std::vector<std::array<long long, 3>>& ts) {
+  ex::MeshInput in{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, vs.data(), static_cast<int>(vs.size()),
+                   ts.data(), static_cast<int>(ts.size())};
+  return ex::mesh(in);
+}
+
+const std::vector<V> kQuad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+const std::vector<std::array<long long, 3>> kSplit = {{0, 1, 2}, {0, 2, 3}};
+
+TEST(MeshOracle, ThroughTheSharedDiagonal) {
+  auto r = mesh({0.5, 0.5, -1}, {0, 0, 1}, kQuad, kSplit);
+  EXPECT_TRUE(r.hit);
+  EXPECT_EQ(r.on, ex::Contact::edge);
+  EXPECT_FALSE(r.border);
+  EXPECT_TRUE(r.crossing);
+  EXPECT_EQ(r.triangle, 0);
+  EXPECT_EQ(r.first_hits, (std::vector<int>{0, 1}));
+}
+
+TEST(MeshOracle, BorderEdgeAndVertex) {
+  auto e = mesh({0.5, 0, -1}, {0, 0, 1}, kQuad, kSplit);
+  EXPECT_EQ(e.on, ex::Contact::edge);
+  EXPECT_TRUE(e.border);
+  auto v = mesh({0, 0, -1}, {0, 0, 1}, kQuad, kSplit);
+  EXPECT_EQ(v.on, ex::Contact::vertex);
+  EXPECT_TRUE(v.border);
+}
+
+TEST(MeshOracle, FaceHitAndMiss) {
+  auto f = mesh({0.75, 0.25, -1}, {0, 0, 1}, kQuad, kSplit);
+  EXPECT_EQ(f.on, ex::Contact::face);
+  EXPECT_EQ(f.triangle, 0);
+  EXPECT_FALSE(mesh({2, 2, -1}, {0, 0, 1}, kQuad, kSplit).hit);
+}
+
+TEST(MeshOracle, FirstHitOfTwoLayers) {
+  std::vector<V> vs = kQuad;
+  for (const auto& v : kQuad) vs.push_back({v[0], v[1], 1});
+  const std::vector<std::array<long long, 3>> ts = {{4, 5, 6}, {0, 1, 2}};
+  auto r = mesh({0.75, 0.25, 3}, {0, 0, -1}, vs, ts);
+  EXPECT_EQ(r.t.f64, 2.0);
+  EXPECT_EQ(r.triangle, 0);
+}
+
+TEST(MeshOracle, InteriorVertexOfAClosedFan) {
+  // Four triangles around (0, 0, 0): the centre is not on the border.
+  const std::vector<V> vs = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+  const std::vector<std::array<long long, 3>> ts = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}};
+  auto r = mesh({0.25, 0.5, 1}, {-0.25, -0.5, -1}, vs, ts);
+  EXPECT_EQ(r.on, ex::Contact::vertex);
+  EXPECT_FALSE(r.border);
+  EXPECT_TRUE(r.crossing);
+  EXPECT_EQ(r.first_hits.size(), 4u);
+}
+
+TEST(MeshOracle, FoldedSeamIsAGrazeNotACrossing) {
+  // A quad folded along its diagonal 0-2 like a roof, ridge at z = 0.
+  const std::vector<V> roof = {{0, 0, 0}, {1, 0, -1}, {1, 1, 0}, {0, 1, -1}};
+  // From above, through the ridge: the ray crosses the roof.
+  auto down = mesh({0.5, 0.5, 1}, {0, 0, -1}, roof, kSplit);
+  EXPECT_EQ(down.on, ex::Contact::edge);
+  EXPECT_TRUE(down.crossing);
+  // Level with the ridge and across it: both halves fall away below the
+  // ray, which only touches the ridge (missing both triangles is right).
+  auto across = mesh({-1.5, 2.5, 0}, {1, -1, 0}, roof, kSplit);
+  EXPECT_EQ(across.on, ex::Contact::edge);
+  EXPECT_EQ(across.t.f64, 2.0);
+  EXPECT_FALSE(across.crossing);
+}
+
+TEST(MeshOracle, DegenerateTriangleIsAnError) {
+  const std::vector<V> vs = {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}};
+  auto r = mesh({0, 0, -1}, {0, 0, 1}, vs, {{0, 1, 2}});
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.error.find("triangle 0"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// The oracle's side of the crack regression (tests/float/test_polygon.cpp):
+// the ray hits the shared diagonal exactly, at t = 1, and crosses there.
+TEST(MeshOracle, TheMollerTrumboreCrackIsASeamHit) {
+  const std::vector<V> vs = {{-0x1.9279p+0, -0x1.9c9a8p+0, 0x1.4254p-3}, {0x1.fbc4p+0, -0x1.662f8p+0, -0x1.2a22p-1},
+                             {0x1.ce918p+0, 0x1.d9f28p+0, -0x1.414fp-1}, {-0x1.671p+0, 0x1.b91cp+0, -0x1.d629p-1}};
+  auto r = mesh({0x1.189c0cp+2, 0x1.ac838p-2, 0x1.3c3b6p+1}, {-0x1.8p+1, 0x1p+0, -0x1.8p+1}, vs, kSplit);
+  EXPECT_TRUE(r.hit);
+  EXPECT_EQ(r.t.f64, 1.0);
+  EXPECT_EQ(r.on, ex::Contact::edge);
+  EXPECT_FALSE(r.border);
+  EXPECT_TRUE(r.crossing);
+}
+
+}  // namespace
