@@ -207,16 +207,17 @@ inline std::optional<T> polygon_edge_function(const Ray<T>& r, const Polygon<T>&
 
 // ---------------------------------------------------------------- triangles
 
-// triangle/moller-trumbore: Möller & Trumbore (1997), with no epsilon: only
-// det = 0 is rejected. Not watertight: the barycentric tests of two
-// triangles sharing an edge round independently, so a ray through the edge
-// can miss both (a crack) or hit both.
-template <class T>
-inline std::optional<T> triangle_moller_trumbore(const Ray<T>& r, Vec3<T> v0, Vec3<T> v1, Vec3<T> v2) {
+namespace detail {
+
+// Möller & Trumbore (1997): e1 = v1 − v0, e2 = v2 − v0, p = d × e2,
+// det = e1·p; u, v barycentric by Cramer's rule, t = e2·q / det. `reject`
+// decides which determinants count as parallel.
+template <class T, class Reject>
+inline std::optional<T> moller_trumbore(const Ray<T>& r, Vec3<T> v0, Vec3<T> v1, Vec3<T> v2, Reject reject) {
   const Vec3<T> e1 = v1 - v0, e2 = v2 - v0;
   const Vec3<T> p = cross(r.d, e2);
   const T det = dot(e1, p);
-  if (det == T(0)) return std::nullopt;
+  if (reject(det)) return std::nullopt;
   const T inv = T(1) / det;
   const Vec3<T> s = r.o - v0;
   const T u = dot(s, p) * inv;
@@ -229,25 +230,23 @@ inline std::optional<T> triangle_moller_trumbore(const Ray<T>& r, Vec3<T> v0, Ve
   return t;
 }
 
-// triangle/moller-trumbore-eps: as commonly written, |det| < ε = 1e-6
-// (the paper's EPSILON 0.000001, absolute) is taken as parallel: small or
-// thin triangles are missed altogether.
+}  // namespace detail
+
+// triangle/moller-trumbore: with no epsilon, only det = 0 rejected. Not
+// watertight: the barycentric tests of two triangles sharing an edge round
+// independently, so a ray through the edge can miss both (a crack) or hit
+// both.
+template <class T>
+inline std::optional<T> triangle_moller_trumbore(const Ray<T>& r, Vec3<T> v0, Vec3<T> v1, Vec3<T> v2) {
+  return detail::moller_trumbore(r, v0, v1, v2, [](T det) { return det == T(0); });
+}
+
+// triangle/moller-trumbore-eps: as commonly written, |det| < ε = 1e-6 (the
+// paper's EPSILON 0.000001, absolute) taken as parallel: small or thin
+// triangles are missed altogether.
 template <class T>
 inline std::optional<T> triangle_moller_trumbore_eps(const Ray<T>& r, Vec3<T> v0, Vec3<T> v1, Vec3<T> v2) {
-  const Vec3<T> e1 = v1 - v0, e2 = v2 - v0;
-  const Vec3<T> p = cross(r.d, e2);
-  const T det = dot(e1, p);
-  if (std::fabs(det) < T(0.000001)) return std::nullopt;
-  const T inv = T(1) / det;
-  const Vec3<T> s = r.o - v0;
-  const T u = dot(s, p) * inv;
-  if (u < T(0) || u > T(1)) return std::nullopt;
-  const Vec3<T> q = cross(s, e1);
-  const T w = dot(r.d, q) * inv;
-  if (w < T(0) || u + w > T(1)) return std::nullopt;
-  const T t = dot(e2, q) * inv;
-  if (!(t >= T(0))) return std::nullopt;
-  return t;
+  return detail::moller_trumbore(r, v0, v1, v2, [](T det) { return std::fabs(det) < T(0.000001); });
 }
 
 // The wider type the watertight test falls back to when an edge function

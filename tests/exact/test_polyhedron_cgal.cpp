@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "exact/oracle.hpp"
+#include "cgal_test_util.hpp"
 #include "fuzz/generators.hpp"
 #include "src/metrics.hpp"
 
@@ -21,15 +22,7 @@ namespace {
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
 using Polyhedron = CGAL::Polyhedron_3<K>;
 
-double round_to_double(const K::FT& x) {
-  const mpq_class q = CGAL::exact(x);
-  mpfr_t m;
-  mpfr_init2(m, 53);
-  mpfr_set_q(m, q.get_mpq_t(), MPFR_RNDN);
-  const double d = mpfr_get_d(m, MPFR_RNDN);
-  mpfr_clear(m);
-  return d;
-}
+using graze::test::round_to_double;
 
 struct Shot {
   bool origin_inside = false;
