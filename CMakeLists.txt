@@ -44,6 +44,7 @@ add_library(graze_exact STATIC
   exact/quadric.cpp
   exact/polyhedron.cpp
   exact/polygon.cpp
+  exact/intermediates.cpp
   exact/numbers.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR})
@@ -58,6 +59,7 @@ add_library(graze_core STATIC
   src/registry.cpp
   src/metrics.cpp
   src/runner.cpp
+  src/replay.cpp
   fuzz/rng.cpp
   fuzz/generators.cpp
   fuzz/generators_polyhedron.cpp

@@ -227,6 +227,23 @@ struct MeshResult {
 };
 MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats);
 
+// ------------------------------------------------------------ intermediates
+
+// A named exact intermediate quantity, for `graze replay`: its sign, its
+// value correctly rounded to double (±inf or 0 beyond the range) and the
+// bits its final subtraction cancels.
+struct Quantity {
+  std::string name;  // "a", "b", "c", "discriminant", "numerator", "N[3]", …
+  int sign = 0;
+  double value = 0;
+  double cancellation_bits = 0;
+};
+std::vector<Quantity> sphere_intermediates(const SphereInput& in);
+std::vector<Quantity> quadric_intermediates(const QuadricInput& in);
+std::vector<Quantity> quadratic_intermediates(double a, double b, double c);
+std::vector<Quantity> polygon_intermediates(const PolygonInput& in);      // Newell plane
+std::vector<Quantity> polyhedron_intermediates(const PolyhedronInput& in);  // N and D per halfspace
+
 // ------------------------------------------------------------ numbers
 
 // A hex-float string ("0x1.8p+1", "-0x1p-1074") as the double it denotes,

@@ -11,6 +11,7 @@
 #include "src/case.hpp"
 #include "src/metrics.hpp"
 #include "src/registry.hpp"
+#include "src/replay.hpp"
 #include "src/runner.hpp"
 
 namespace {
@@ -145,6 +146,61 @@ int cmd_list() {
   return kOk;
 }
 
+// A case from the command line: a JSON object, or a file whose line N
+// (default: the first case line) is taken.
+bool read_case_arg(const std::string& arg, long line_no, graze::Case& out, std::string& error) {
+  if (!arg.empty() && arg.front() == '{') {
+    auto p = graze::parse_case_line(arg, 1);
+    if (!p.c) {
+      error = p.error;
+      return false;
+    }
+    out = *p.c;
+    return true;
+  }
+  Input input;
+  if (!open_input(arg, input)) {
+    error = "cannot open '" + arg + "'";
+    return false;
+  }
+  std::string line;
+  long n = 0;
+  while (std::getline(*input.in, line)) {
+    ++n;
+    if (line_no > 0 && n != line_no) continue;
+    auto p = graze::parse_case_line(line, n);
+    if (p.blank) continue;
+    if (!p.c) {
+      error = arg + ": " + p.error;
+      return false;
+    }
+    out = *p.c;
+    return true;
+  }
+  error = arg + ": no case" + (line_no > 0 ? " at line " + std::to_string(line_no) : std::string(""));
+  return false;
+}
+
+int cmd_replay(const std::string& arg, long line_no, const std::string& routines, bool as_json) {
+  graze::Case c;
+  std::string error;
+  if (!read_case_arg(arg, line_no, c, error)) {
+    std::cerr << "graze replay: " << error << '\n';
+    return kSomeErrors;
+  }
+  std::vector<const graze::Routine*> rs;
+  try {
+    rs = graze::select_routines(routines);
+  } catch (const std::exception& e) {
+    std::cerr << "graze replay: " << e.what() << '\n';
+    return kUsage;
+  }
+  const json r = graze::replay(c, rs);
+  if (as_json) std::cout << r.dump(1) << '\n';
+  else graze::print_replay(r, std::cout);
+  return kOk;
+}
+
 struct RunArgs {
   std::string routines = "*";
   std::string generator;
@@ -256,6 +312,17 @@ int main(int argc, char** argv) {
   run->add_option("--oracle", ra.oracle, "exact method: fast (default) or reference")
       ->check(CLI::IsMember({"fast", "reference"}));
 
+  std::string replay_case, replay_routines = "*";
+  long replay_line = 0;
+  bool replay_json = false;
+  auto* replay = app.add_subcommand("replay", "one case: every routine's answer beside the exact one, and the "
+                                              "intermediate quantities in each type");
+  replay->add_option("case", replay_case, "a case as JSON, or a JSON Lines file (its first case, or --line)")
+      ->required();
+  replay->add_option("--line", replay_line, "the line of the file to replay");
+  replay->add_option("--routines", replay_routines, "routines to show (default: all of the case's family)");
+  replay->add_flag("--json", replay_json, "JSON instead of the tables");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -271,5 +338,6 @@ int main(int argc, char** argv) {
   if (*list) return cmd_list();
   if (*classify) return cmd_classify(classify_file, method_of(classify_oracle));
   if (*run) return cmd_run(ra);
+  if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json);
   return kUsage;
 }

@@ -164,3 +164,25 @@ TEST(Cli, ClassifyPolygonsAndMeshes) {
   EXPECT_EQ(v[7]["border"], true);
 }
 }  // namespace
+
+namespace {
+TEST(Cli, ReplayShowsEveryRoutineAndTheIntermediates) {
+  const std::string c =
+      R"('{"id":"far","kind":"sphere","ray":{"o":[0,0,0],"d":["0x1.3p+26","0x1p-2",0]},"center":["0x1.3p+26",0,0],"radius":1}')";
+  auto r = sh("replay " + c + " --json");
+  EXPECT_EQ(r.status, 0);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["exact"]["verdict"], "hit");
+  EXPECT_EQ(j["routines"].size(), 15u);
+  bool has_disc = false;
+  for (const auto& q : j["intermediates"])
+    if (q["name"] == "discriminant") {
+      has_disc = true;
+      EXPECT_GT(q["cancellation_bits"].get<double>(), 50.0);
+      EXPECT_TRUE(q.contains("f32") && q.contains("f64") && q.contains("f80"));
+    }
+  EXPECT_TRUE(has_disc);
+  EXPECT_EQ(sh("replay " + data + "/polyhedra.jsonl --line 3").status, 0);
+  EXPECT_EQ(sh("replay '{\"kind\":\"sphere\"}'").status, 1);
+}
+}  // namespace

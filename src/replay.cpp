@@ -1,0 +1,260 @@
+// src/replay.cpp
+#include "src/replay.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "exact/oracle.hpp"
+#include "float/kernels.hpp"
+#include "float/polygon.hpp"
+#include "float/polyhedron.hpp"
+#include "float/quadric.hpp"
+#include "src/metrics.hpp"
+#include "src/runner.hpp"
+
+namespace graze {
+
+namespace {
+
+using nlohmann::json;
+
+std::string hex_in(Scalar s, long double v) {
+  switch (s) {
+    case Scalar::f32: return hex(static_cast<float>(v));
+    case Scalar::f64: return hex(static_cast<double>(v));
+    case Scalar::f80: return hex(v);
+  }
+  return "";
+}
+
+// The same quantities as the exact intermediates, computed in T on the inputs
+// rounded to T, the way the routines compute them.
+template <class T>
+std::vector<std::pair<std::string, long double>> float_intermediates(const Case& c) {
+  std::vector<std::pair<std::string, long double>> out;
+  auto v3 = [](const Vec3d& v) { return fp::Vec3<T>{static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])}; };
+  const fp::Ray<T> r{v3(c.ray.o), v3(c.ray.d)};
+  auto abc = [&](T a, T b, T cc) {
+    out.push_back({"a", a});
+    out.push_back({"b", b});
+    out.push_back({"c", cc});
+    out.push_back({"b^2", b * b});
+    out.push_back({"4ac", T(4) * a * cc});
+    out.push_back({"discriminant", b * b - T(4) * a * cc});
+    out.push_back({"discriminant (fma)", fp::difference_of_products(b, b, T(4) * a, cc)});
+  };
+  switch (c.kind) {
+    case Kind::sphere: {
+      const fp::Sphere<T> s{v3(c.center), static_cast<T>(c.radius)};
+      const auto k = fp::sphere_coefficients(r, s);
+      abc(k.a, k.b, k.c);
+      out.push_back({"discriminant (geometric)", fp::sphere_geometric_discriminant(r, s, k)});
+      break;
+    }
+    case Kind::quadric: {
+      fp::Quadric<T> q;
+      for (int i = 0; i < 10; ++i) q.coef[i] = static_cast<T>(c.quadric[i]);
+      const auto k = fp::quadric_coefficients(r, q);
+      abc(k.a, k.b, k.c);
+      break;
+    }
+    case Kind::quadratic:
+      abc(static_cast<T>(c.quadratic[0]), static_cast<T>(c.quadratic[1]), static_cast<T>(c.quadratic[2]));
+      out.erase(out.begin(), out.begin() + 3);  // a, b, c are the inputs themselves
+      out.insert(out.begin(), {{"a", static_cast<T>(c.quadratic[0])}, {"b", static_cast<T>(c.quadratic[1])},
+                               {"c", static_cast<T>(c.quadratic[2])}});
+      break;
+    case Kind::polygon: {
+      fp::Polygon<T> p;
+      for (const auto& v : c.vertices) p.push_back(v3(v));
+      const auto n = fp::detail::newell_normal(p);
+      const T num = fp::dot(n, p[0] - r.o), den = fp::dot(n, r.d);
+      out.push_back({"n.x", n.x});
+      out.push_back({"n.y", n.y});
+      out.push_back({"n.z", n.z});
+      out.push_back({"numerator n.(v0-o)", num});
+      out.push_back({"denominator n.u", den});
+      if (den != T(0)) out.push_back({"t", num / den});
+      break;
+    }
+    case Kind::polyhedron:
+      for (std::size_t i = 0; i < c.halfspaces.size(); ++i) {
+        const auto& h = c.halfspaces[i];
+        const fp::Halfspace<T> H{static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])};
+        const T N = fp::detail::plane_num(H, r), D = fp::detail::plane_den(H, r);
+        const std::string k = "[" + std::to_string(i) + "]";
+        out.push_back({"N" + k + " = H.o", N});
+        out.push_back({"D" + k + " = H.u", D});
+        if (D != T(0)) out.push_back({"t*" + k, -N / D});
+      }
+      break;
+    case Kind::mesh: break;
+  }
+  return out;
+}
+
+std::vector<exact::Quantity> exact_intermediates(const Case& c) {
+  switch (c.kind) {
+    case Kind::sphere: return exact::sphere_intermediates(sphere_input(c));
+    case Kind::quadric: return exact::quadric_intermediates(quadric_input(c));
+    case Kind::quadratic: return exact::quadratic_intermediates(c.quadratic[0], c.quadratic[1], c.quadratic[2]);
+    case Kind::polygon: return exact::polygon_intermediates(polygon_input(c));
+    case Kind::polyhedron: return exact::polyhedron_intermediates(polyhedron_input(c));
+    case Kind::mesh: return {};
+  }
+  return {};
+}
+
+const char* class_name(const Outcome& o) {
+  if (o.cls == Outcome::invalid) return "invalid";
+  if (o.crack) return "CRACK";
+  if (o.false_hit) return "FALSE HIT";
+  if (o.false_miss) return "FALSE MISS";
+  if (o.wrong_root) return "WRONG ROOT";
+  if (o.double_hit) return "double hit";
+  if (o.cls == Outcome::boundary) return "boundary";
+  return "ok";
+}
+
+}  // namespace
+
+json replay(const Case& c, const std::vector<const Routine*>& all) {
+  std::vector<const Routine*> rs;
+  for (const Routine* r : all)
+    if (r->family == c.kind) rs.push_back(r);
+  const CaseResult cr = evaluate_case(c, rs);
+  json j;
+  j["case"] = to_json(c);
+  j["exact"] = {{"verdict", cr.exact64.verdict}, {"boundary", cr.exact64.boundary}};
+  if (!cr.exact64.valid) j["exact"]["error"] = cr.exact64.error;
+  if (cr.exact64.has_t)
+    j["exact"]["t"] = {{"f32", hex(cr.exact64.t.f32)}, {"f64", hex(cr.exact64.t.f64)}, {"f80", hex(cr.exact64.t.f80)}};
+  if (cr.exact64.has_t1) j["exact"]["t1"] = hex(cr.exact64.t1.f64);
+  if (cr.exact64.root_count > 0 && !cr.exact64.has_t) {
+    json roots = json::array();
+    for (int i = 0; i < cr.exact64.root_count; ++i) roots.push_back(hex(cr.exact64.roots[i].f64));
+    j["exact"]["roots"] = roots;
+  }
+  if (!cr.f32_valid) j["exact"]["f32_inputs"] = "invalid: " + cr.f32_error;
+  else if (cr.exact32.verdict != cr.exact64.verdict) j["exact"]["f32_inputs"] = "verdict " + cr.exact32.verdict;
+  if (std::isfinite(cr.exact64.cancellation_bits)) j["exact"]["cancellation_bits"] = cr.exact64.cancellation_bits;
+  if (!std::isnan(cr.exact64.grazing)) j["exact"]["grazing"] = cr.exact64.grazing;
+
+  // Intermediates: exact (on the inputs as given) beside each type's value.
+  json im = json::array();
+  if (cr.exact64.valid) {
+    const auto ex = exact_intermediates(c);
+    const auto f32 = float_intermediates<float>(c), f64 = float_intermediates<double>(c),
+               f80 = float_intermediates<long double>(c);
+    auto find = [](const auto& v, const std::string& name) -> std::optional<long double> {
+      for (const auto& [n, x] : v)
+        if (n == name) return x;
+      return std::nullopt;
+    };
+    auto row = [&](const std::string& name, std::optional<exact::Quantity> e) {
+      json r = {{"name", name}};
+      if (e) {
+        r["exact"] = e->value;
+        r["exact_sign"] = e->sign;
+        if (std::isfinite(e->cancellation_bits)) r["cancellation_bits"] = e->cancellation_bits;
+        else r["cancellation_bits"] = "inf";
+      }
+      if (auto x = find(f32, name)) r["f32"] = hex(static_cast<float>(*x));
+      if (auto x = find(f64, name)) r["f64"] = hex(static_cast<double>(*x));
+      if (auto x = find(f80, name)) r["f80"] = hex(*x);
+      im.push_back(r);
+    };
+    for (const auto& q : ex) row(q.name, q);
+    for (const auto& [n, x] : f64) {  // float-only forms (fma, geometric)
+      bool known = false;
+      for (const auto& q : ex) known = known || q.name == n;
+      if (!known) row(n, std::nullopt);
+    }
+  }
+  j["intermediates"] = im;
+
+  json answers = json::array();
+  for (const auto& pr : cr.per_routine) {
+    const Routine& r = *pr.routine;
+    json a = {{"routine", r.name}, {"outcome", class_name(pr.outcome)}};
+    const Answer& an = pr.answer;
+    if (!an.applicable) {
+      a["answer"] = "not applicable";
+    } else if (r.shape == Shape::expression) {
+      a["answer"] = hex_in(r.type, an.value);
+    } else if (r.shape == Shape::roots) {
+      json roots = json::array();
+      for (int i = 0; i < an.root_count; ++i) roots.push_back(hex_in(r.type, an.roots[i]));
+      a["answer"] = roots;
+    } else if (r.shape == Shape::interval) {
+      a["answer"] = !an.hit ? "miss" : an.inside ? "inside" : "hit";
+      if (an.hit && !an.inside) a["t0"] = hex_in(r.type, an.t);
+      if (an.hit) a["t1"] = hex_in(r.type, an.t1);
+    } else {
+      a["answer"] = an.hit ? "hit" : "miss";
+      if (an.hit) a["t"] = hex_in(r.type, an.t);
+      if (r.family == Kind::mesh) a["triangles_hit"] = an.hit_triangles;
+    }
+    if (pr.outcome.has_error) {
+      a["exact_t"] = hex_in(r.type, pr.outcome.exact_t);
+      a["ulps"] = pr.outcome.err.ulps;
+      a["bits"] = pr.outcome.err.bits;
+    }
+    answers.push_back(a);
+  }
+  j["routines"] = answers;
+  return j;
+}
+
+void print_replay(const json& r, std::ostream& out) {
+  const json& c = r["case"];
+  out << "case " << (c.contains("id") ? c["id"].get<std::string>() : std::string("(no id)")) << " ("
+      << c["kind"].get<std::string>() << ")\n  " << c.dump() << "\n";
+  const json& e = r["exact"];
+  out << "exact: " << e["verdict"].get<std::string>();
+  if (e.contains("t")) out << ", t = " << e["t"]["f64"].get<std::string>() << " (f32 " << e["t"]["f32"].get<std::string>()
+                           << ", f80 " << e["t"]["f80"].get<std::string>() << ")";
+  if (e.contains("t1")) out << ", t1 = " << e["t1"].get<std::string>();
+  if (e.contains("roots")) out << ", roots " << e["roots"].dump();
+  if (e.contains("grazing")) out << ", grazing " << e["grazing"].get<double>();
+  if (e.contains("error")) out << " — " << e["error"].get<std::string>();
+  if (e.contains("f32_inputs")) out << "\n  (rounded to f32, the inputs give: " << e["f32_inputs"].get<std::string>() << ")";
+  out << "\n";
+  if (!r["intermediates"].empty()) {
+    char line[512];
+    std::snprintf(line, sizeof line, "\n%-26s %24s %7s  %-17s %-24s %s\n", "quantity", "exact", "cancel", "f32", "f64",
+                  "f80");
+    out << line;
+    for (const auto& q : r["intermediates"]) {
+      std::string ex = q.contains("exact") ? (std::ostringstream() << q["exact"].get<double>()).str() : "";
+      std::string cb = !q.contains("cancellation_bits") ? ""
+                       : q["cancellation_bits"].is_string() ? "inf"
+                                                            : (std::ostringstream() << std::fixed << std::setprecision(1)
+                                                                                    << q["cancellation_bits"].get<double>())
+                                                                  .str();
+      std::snprintf(line, sizeof line, "%-26s %24s %7s  %-17s %-24s %s\n", q["name"].get<std::string>().c_str(),
+                    ex.c_str(), cb.c_str(), q.value("f32", "").c_str(), q.value("f64", "").c_str(),
+                    q.value("f80", "").c_str());
+      out << line;
+    }
+  }
+  out << "\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%-34s %-11s %-26s %-26s %8s\n", "routine", "outcome", "answer", "exact t", "bits");
+  out << line;
+  for (const auto& a : r["routines"]) {
+    std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
+    if (a.contains("t")) ans += " " + a["t"].get<std::string>();
+    if (a.contains("t0")) ans += " " + a["t0"].get<std::string>();
+    if (a.contains("t1") && a["answer"] == "inside") ans += " " + a["t1"].get<std::string>();
+    std::string bits = a.contains("bits") ? (std::ostringstream() << std::fixed << std::setprecision(2) << a["bits"].get<double>()).str() : "";
+    std::snprintf(line, sizeof line, "%-34s %-11s %-26s %-26s %8s\n", a["routine"].get<std::string>().c_str(),
+                  a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str());
+    out << line;
+  }
+}
+
+}  // namespace graze
