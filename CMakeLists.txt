@@ -63,7 +63,8 @@ add_library(graze_core STATIC
   fuzz/rng.cpp
   fuzz/generators.cpp
   fuzz/generators_polyhedron.cpp
-  fuzz/generators_polygon.cpp)
+  fuzz/generators_polygon.cpp
+  fuzz/search.cpp)
 add_library(graze::core ALIAS graze_core)
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@
 #include "src/metrics.hpp"
 #include "src/registry.hpp"
 #include "src/replay.hpp"
+#include "fuzz/search.hpp"
 #include "src/runner.hpp"
 
 namespace {
@@ -201,6 +202,68 @@ int cmd_replay(const std::string& arg, long line_no, const std::string& routines
   return kOk;
 }
 
+const graze::Routine* one_routine(const std::string& name) {
+  for (const auto& r : graze::routines())
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+json scored_json(const graze::gen::Scored& s) {
+  json j = {{"score", s.score}, {"case", graze::to_json(s.c)}};
+  if (s.outcome.has_error) j["bits"] = s.outcome.err.bits;
+  if (s.outcome.misclassified()) j["misclassified"] = true;
+  return j;
+}
+
+int cmd_search(const std::string& routine, const std::string& generator, std::uint64_t budget, std::uint64_t seed,
+               const std::string& objective, bool compare, const std::string& json_out) {
+  const graze::Routine* r = one_routine(routine);
+  const auto* g = graze::gen::find_generator(generator);
+  if (!r || !g || r->family != g->kind) {
+    std::cerr << "graze search: need one routine and a generator of its family (see 'graze list')\n";
+    return kUsage;
+  }
+  const auto obj = objective == "misclassify" ? graze::gen::Objective::misclassify : graze::gen::Objective::bits;
+  const auto s = graze::gen::search(*r, *g, seed, budget, obj);
+  json j = {{"routine", routine}, {"generator", generator}, {"seed", seed}, {"budget", budget}, {"objective", objective}};
+  j["search"] = scored_json(s.best);
+  j["search"]["trace"] = s.trace;
+  std::printf("search   (%llu evaluations): best score %.2f%s\n", static_cast<unsigned long long>(s.evaluations),
+              s.best.score, s.best.outcome.misclassified() ? " (misclassified)" : "");
+  if (compare) {
+    const auto b = graze::gen::sample(*r, *g, seed, budget, obj);
+    j["sampling"] = scored_json(b.best);
+    std::printf("sampling (%llu evaluations): best score %.2f%s\n", static_cast<unsigned long long>(b.evaluations),
+                b.best.score, b.best.outcome.misclassified() ? " (misclassified)" : "");
+  }
+  std::cout << graze::to_json_line(s.best.c) << '\n';
+  if (!json_out.empty()) std::ofstream(json_out) << j.dump(1) << '\n';
+  return kOk;
+}
+
+int cmd_shrink(const std::string& routine, const std::string& arg, long line_no, double min_bits) {
+  const graze::Routine* r = one_routine(routine);
+  if (!r) {
+    std::cerr << "graze shrink: unknown routine '" << routine << "'\n";
+    return kUsage;
+  }
+  graze::Case c;
+  std::string error;
+  if (!read_case_arg(arg, line_no, c, error)) {
+    std::cerr << "graze shrink: " << error << '\n';
+    return kSomeErrors;
+  }
+  const auto s = graze::gen::shrink(c, *r, min_bits);
+  if (!s.failed_initially) {
+    std::cerr << "graze shrink: the case does not fail for " << routine << " (nothing to shrink)\n";
+    return kSomeErrors;
+  }
+  std::printf("failure %s; complexity %.0f -> %.0f (%llu evaluations)\n", s.failure.c_str(), s.before, s.after,
+              static_cast<unsigned long long>(s.evaluations));
+  std::cout << graze::to_json_line(s.shrunk) << '\n';
+  return kOk;
+}
+
 struct RunArgs {
   std::string routines = "*";
   std::string generator;
@@ -323,6 +386,32 @@ int main(int argc, char** argv) {
   replay->add_option("--routines", replay_routines, "routines to show (default: all of the case's family)");
   replay->add_flag("--json", replay_json, "JSON instead of the tables");
 
+  std::string search_routine, search_generator, search_objective = "bits", search_json;
+  std::uint64_t search_budget = 2000, search_seed = 1;
+  bool search_compare = false;
+  auto* search = app.add_subcommand("search", "error-maximising search from a generator's cases (mutations of "
+                                              "their inputs), for one routine");
+  search->add_option("--routine", search_routine, "one routine, e.g. sphere/textbook/f64")->required();
+  search->add_option("--generator", search_generator, "a generator of the routine's family")->required();
+  search->add_option("--budget", search_budget, "evaluations (default 2000)");
+  search->add_option("--seed", search_seed, "seed");
+  search->add_option("--objective", search_objective, "bits (bits of error) or misclassify (closeness to a wrong "
+                                                      "verdict)")
+      ->check(CLI::IsMember({"bits", "misclassify"}));
+  search->add_flag("--compare", search_compare, "also spend the same budget on sampling, and report both");
+  search->add_option("--json", search_json, "write the result here");
+
+  std::string shrink_routine, shrink_case;
+  long shrink_line = 0;
+  double shrink_min_bits = -1;
+  auto* shrinkc = app.add_subcommand("shrink", "reduce a failing case to a simpler one that fails the same way");
+  shrinkc->add_option("--routine", shrink_routine, "the routine it fails for")->required();
+  shrinkc->add_option("case", shrink_case, "a case as JSON, or a JSON Lines file (its first case, or --line)")
+      ->required();
+  shrinkc->add_option("--line", shrink_line, "the line of the file");
+  shrinkc->add_option("--min-bits", shrink_min_bits, "for an error (not a misclassification): keep at least this "
+                                                     "many bits of error (default: half of the case's)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -338,6 +427,10 @@ int main(int argc, char** argv) {
   if (*list) return cmd_list();
   if (*classify) return cmd_classify(classify_file, method_of(classify_oracle));
   if (*run) return cmd_run(ra);
+  if (*search)
+    return cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
+                      search_json);
+  if (*shrinkc) return cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
   if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json);
   return kUsage;
 }

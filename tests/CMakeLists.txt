@@ -15,7 +15,7 @@ graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exac
            exact/test_polyhedron_oracle.cpp exact/test_polygon_oracle.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp)
 add_dependencies(test_src graze)
-graze_test(test_fuzz fuzz/test_generators.cpp)
+graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp)
 
 # The one test unit that includes CGAL's kernels: an independent cross-check
 # of the oracle against CGAL::do_intersect in the exact kernel.

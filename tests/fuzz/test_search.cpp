@@ -1,0 +1,91 @@
+// Search beats sampling on a stated budget; the shrinker keeps the failure
+// and simplifies.
+#include <gtest/gtest.h>
+
+#include "fuzz/search.hpp"
+
+namespace {
+
+using namespace graze;
+
+const Routine& routine(const std::string& name) {
+  for (const auto& r : routines())
+    if (r.name == name) return r;
+  throw std::runtime_error(name);
+}
+
+struct Budgeted {
+  const char* routine;
+  const char* generator;
+  gen::Objective objective;
+};
+class SearchBeatsSampling : public ::testing::TestWithParam<Budgeted> {};
+
+// 1500 evaluations each, seed 1: the search's worst case scores higher
+// than the worst of 1500 samples.
+TEST_P(SearchBeatsSampling, OnTheSameBudget) {
+  const auto& p = GetParam();
+  const auto* g = gen::find_generator(p.generator);
+  const auto s = gen::search(routine(p.routine), *g, 1, 1500, p.objective);
+  const auto b = gen::sample(routine(p.routine), *g, 1, 1500, p.objective);
+  EXPECT_EQ(s.evaluations, 1500u);
+  EXPECT_GT(s.best.score, b.best.score) << "search " << s.best.score << " sampling " << b.best.score;
+}
+
+INSTANTIATE_TEST_SUITE_P(Routines, SearchBeatsSampling,
+                         ::testing::Values(Budgeted{"sphere/textbook/f64", "sphere/uniform", gen::Objective::bits},
+                                           Budgeted{"quadratic/stable/f64", "quadratic/uniform", gen::Objective::bits},
+                                           Budgeted{"sphere/textbook/f64", "sphere/uniform", gen::Objective::misclassify},
+                                           Budgeted{"polyhedron/lecture/f64", "polyhedron/uniform",
+                                                    gen::Objective::misclassify}));
+
+TEST(Shrink, KeepsTheFailureAndSimplifies) {
+  const Routine& r = routine("sphere/textbook/f64");
+  const auto found = gen::search(r, *gen::find_generator("sphere/uniform"), 1, 2000, gen::Objective::misclassify);
+  ASSERT_TRUE(found.best.outcome.misclassified());
+  const auto s = gen::shrink(found.best.c, r);
+  ASSERT_TRUE(s.failed_initially);
+  EXPECT_LT(s.after, s.before);
+  const auto again = gen::score(s.shrunk, r, gen::Objective::bits);
+  EXPECT_TRUE(again.outcome.misclassified());
+  EXPECT_EQ(s.failure, found.best.outcome.false_hit ? "false_hit" : found.best.outcome.false_miss ? "false_miss" : "wrong_root");
+}
+
+TEST(Shrink, ErrorsKeepTheirBits) {
+  // The first sphere/far case (seed 2) where textbook f64 hits with ≥ 12
+  // bits of error but is not misclassified.
+  const Routine& r = routine("sphere/textbook/f64");
+  gen::Scored found;
+  auto wanted = [](const gen::Scored& f) {
+    return f.outcome.has_error && f.outcome.err.bits >= 12 && !f.outcome.misclassified();
+  };
+  for (int i = 0; i < 2000 && !wanted(found); ++i)
+    found = gen::score(gen::generate(*gen::find_generator("sphere/far"), 2, i), r, gen::Objective::bits);
+  ASSERT_TRUE(wanted(found));
+  const auto s = gen::shrink(found.c, r, 8.0);
+  EXPECT_EQ(s.failure, "bits>=8");
+  EXPECT_LE(s.after, s.before);
+  EXPECT_GE(gen::score(s.shrunk, r, gen::Objective::bits).outcome.err.bits, 8.0);
+}
+
+TEST(Shrink, ACaseThatDoesNotFailIsLeftAlone) {
+  Case c;
+  c.kind = Kind::sphere;
+  c.ray = {{0, 0, -5}, {0, 0, 1}};
+  c.radius = 1;
+  const auto s = gen::shrink(c, routine("sphere/textbook/f64"));
+  EXPECT_FALSE(s.failed_initially);
+}
+
+TEST(Complexity, CountsSignificantBitsAndExponents) {
+  Case c;
+  c.kind = Kind::quadratic;
+  c.quadratic = {1, 0, 0};  // 1 bit, exponent 0
+  EXPECT_EQ(gen::complexity(c), 1);
+  c.quadratic = {1.0 / 3, 0, 8};  // 0x1.5555555555555p-2: 53 bits, exponent -2; 8: 1 bit, exponent 3
+  EXPECT_EQ(gen::complexity(c), 53 + 2 + 1 + 3);
+  c.quadratic = {0.1, 0, 0};  // 0x1.999999999999ap-4: 52 bits (one trailing zero), exponent -4
+  EXPECT_EQ(gen::complexity(c), 52 + 4);
+}
+
+}  // namespace
