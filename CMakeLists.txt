@@ -60,6 +60,7 @@ add_library(graze_core STATIC
   src/metrics.cpp
   src/runner.cpp
   src/replay.cpp
+  src/diff.cpp
   fuzz/rng.cpp
   fuzz/generators.cpp
   fuzz/generators_polyhedron.cpp

@@ -12,6 +12,7 @@
 #include "src/metrics.hpp"
 #include "src/registry.hpp"
 #include "src/replay.hpp"
+#include "src/diff.hpp"
 #include "fuzz/search.hpp"
 #include "src/runner.hpp"
 
@@ -264,6 +265,38 @@ int cmd_shrink(const std::string& routine, const std::string& arg, long line_no,
   return kOk;
 }
 
+int cmd_diff(const std::string& old_file, const std::string& new_file, const std::string& fail_if) {
+  json s[2];
+  const std::string files[2] = {old_file, new_file};
+  for (int i = 0; i < 2; ++i) {
+    std::ifstream in(files[i]);
+    if (!in) {
+      std::cerr << "graze diff: cannot open '" << files[i] << "'\n";
+      return kUsage;
+    }
+    try {
+      s[i] = json::parse(in);
+    } catch (const std::exception& e) {
+      std::cerr << "graze diff: '" << files[i] << "' is not JSON: " << e.what() << '\n';
+      return kUsage;
+    }
+    if (!s[i].is_object() || s[i].value("schema", "") != "graze.run/1" || !s[i]["routines"].is_array()) {
+      std::cerr << "graze diff: '" << files[i] << "' is not a graze run summary (schema graze.run/1)\n";
+      return kUsage;
+    }
+  }
+  std::vector<graze::Condition> conds;
+  try {
+    conds = graze::parse_conditions(fail_if);
+  } catch (const std::exception& e) {
+    std::cerr << "graze diff: --fail-if: " << e.what() << '\n';
+    return kUsage;
+  }
+  const auto r = graze::diff(s[0], s[1], conds, std::cout);
+  for (const auto& v : r.violations) std::cout << "FAIL " << v << '\n';
+  return r.violations.empty() ? kOk : kSomeErrors;
+}
+
 struct RunArgs {
   std::string routines = "*";
   std::string generator;
@@ -412,6 +445,14 @@ int main(int argc, char** argv) {
   shrinkc->add_option("--min-bits", shrink_min_bits, "for an error (not a misclassification): keep at least this "
                                                      "many bits of error (default: half of the case's)");
 
+  std::string diff_old, diff_new, diff_fail_if;
+  auto* diffc = app.add_subcommand("diff", "compare two run summaries; with --fail-if, exit 1 when a condition "
+                                           "holds (a CI gate)");
+  diffc->add_option("old", diff_old, "the earlier summary (graze run --json)")->required();
+  diffc->add_option("new", diff_new, "the later summary")->required();
+  diffc->add_option("--fail-if", diff_fail_if,
+                    "comma-separated conditions, e.g. 'misclassified>0,bits.p99>+2' (+/- values: new − old)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -431,6 +472,7 @@ int main(int argc, char** argv) {
     return cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
                       search_json);
   if (*shrinkc) return cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
+  if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
   if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json);
   return kUsage;
 }
