@@ -8,6 +8,7 @@ endif()
 
 option(GRAZE_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(GRAZE_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(GRAZE_FUZZ "Build the libFuzzer harnesses (clang; see fuzz/build.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -73,7 +74,30 @@ target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json:
 add_executable(graze src/main.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11)
 
+# fuzz/: one libFuzzer harness per family, each also built as a replay
+# binary that runs saved inputs (the seed corpus) without libFuzzer.
+set(GRAZE_FUZZERS quadric polyhedron polygon cases)
+foreach(f IN LISTS GRAZE_FUZZERS)
+  if(GRAZE_FUZZ)
+    add_executable(fuzz_${f} fuzz/fuzz_${f}.cpp)
+    target_link_libraries(fuzz_${f} PRIVATE graze::core)
+    target_link_options(fuzz_${f} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
+
 if(GRAZE_BUILD_TESTS)
   enable_testing()
+  foreach(f IN LISTS GRAZE_FUZZERS)
+    add_executable(fuzz_${f}_replay fuzz/fuzz_${f}.cpp fuzz/replay_main.cpp)
+    target_link_libraries(fuzz_${f}_replay PRIVATE graze::core)
+    add_test(NAME fuzz.${f}.corpus COMMAND fuzz_${f}_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/${f})
+  endforeach()
+  # A short real libFuzzer run of every harness, where clang is installed.
+  find_program(GRAZE_CLANGXX clang++)
+  if(GRAZE_CLANGXX AND NOT GRAZE_FUZZ)
+    add_test(NAME fuzz.libfuzzer.smoke
+             COMMAND ${PROJECT_SOURCE_DIR}/fuzz/smoke.sh ${PROJECT_BINARY_DIR}/fuzz-clang 10)
+    set_tests_properties(fuzz.libfuzzer.smoke PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+  endif()
   add_subdirectory(tests)
 endif()

@@ -1,0 +1,84 @@
+// fuzz/fuzz_quadric.cpp — the quadric family's oracle under libFuzzer.
+// Properties: the oracle never gives up (no exception), and its fast and
+// reference methods agree to the bit on every answer (verdict, every
+// rounding, cancellation, grazing); the quadratic's roots are ordered.
+#include <cstring>
+#include <stdexcept>
+
+#include "exact/oracle.hpp"
+#include "fuzz/harness.hpp"
+#include "src/case.hpp"
+#include "src/metrics.hpp"
+
+namespace {
+
+using namespace graze;
+namespace ex = graze::exact;
+
+bool same(double a, double b) { return (a != a && b != b) || std::memcmp(&a, &b, sizeof a) == 0; }
+bool same(const ex::Rounded& a, const ex::Rounded& b) {
+  return same(a.f64, b.f64) && same(static_cast<double>(a.f32), static_cast<double>(b.f32)) &&
+         std::memcmp(&a.f80, &b.f80, 10) == 0;
+}
+bool same(const ex::RayQuadricResult& a, const ex::RayQuadricResult& b) {
+  if (a.verdict != b.verdict || a.has_t != b.has_t || a.root_count != b.root_count) return false;
+  if (a.has_t && !same(a.t, b.t)) return false;
+  for (int i = 0; i < a.root_count; ++i)
+    if (!same(a.roots[i], b.roots[i])) return false;
+  return same(a.cancellation_bits, b.cancellation_bits) && same(a.grazing, b.grazing);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  graze::fuzz::Bytes in(data, size);
+  Case c;
+  switch (in.byte() % 3) {
+    case 0:
+      c.kind = Kind::quadratic;
+      for (double& x : c.quadratic) x = in.real(false);
+      break;
+    case 1:
+      c.kind = Kind::sphere;
+      for (double& x : c.ray.o) x = in.real();
+      for (double& x : c.ray.d) x = in.real();
+      for (double& x : c.center) x = in.real();
+      c.radius = in.real();
+      break;
+    default:
+      c.kind = Kind::quadric;
+      for (double& x : c.ray.o) x = in.real();
+      for (double& x : c.ray.d) x = in.real();
+      for (double& x : c.quadric) x = in.real();
+  }
+  if (!validate(c).empty()) return 0;
+  const std::string what = to_json_line(c);
+  try {
+    if (c.kind == Kind::quadratic) {
+      const auto& q = c.quadratic;
+      const auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::fast);
+      const auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
+      graze::fuzz::check(f.verdict == r.verdict && f.root_count == r.root_count, "quadratic verdicts differ: " + what);
+      for (int i = 0; i < f.root_count; ++i) graze::fuzz::check(same(f.roots[i], r.roots[i]), "roots differ: " + what);
+      if (f.root_count == 2) graze::fuzz::check(!(f.roots[0].f64 > f.roots[1].f64), "roots out of order: " + what);
+      for (int s : {1, -1}) {
+        auto hf = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::fast);
+        auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
+        graze::fuzz::check(hf.has_value() == hr.has_value() && (!hf || same(*hf, *hr)), "herbie differs: " + what);
+      }
+    } else if (c.kind == Kind::sphere) {
+      const auto in2 = sphere_input(c);
+      graze::fuzz::check(same(ex::sphere(in2, ex::kAllFormats, ex::Method::fast),
+                              ex::sphere(in2, ex::kAllFormats, ex::Method::reference)),
+                         "sphere methods differ: " + what);
+    } else {
+      const auto in2 = quadric_input(c);
+      graze::fuzz::check(same(ex::quadric(in2, ex::kAllFormats, ex::Method::fast),
+                              ex::quadric(in2, ex::kAllFormats, ex::Method::reference)),
+                         "quadric methods differ: " + what);
+    }
+  } catch (const std::exception& e) {
+    graze::fuzz::check(false, std::string("the oracle gave up (") + e.what() + "): " + what);
+  }
+  return 0;
+}
