@@ -308,6 +308,89 @@ Interval wilson(std::uint64_t k, std::uint64_t n) {
   return iv;
 }
 
+// ---------------------------------------------------------------- Hist
+
+namespace {
+constexpr double kExactUlps = 65536;  // below: one bin per ulp count
+constexpr double kBinsPerBit = 64;
+constexpr double kFixed = 4294967296.0;  // 2^32
+}  // namespace
+
+std::int64_t Hist::key_of(double ulps, double bits) const {
+  if (mode_ == Hist::ulps && ulps < kExactUlps) return static_cast<std::int64_t>(ulps);
+  const double base = mode_ == Hist::ulps ? 16.0 : 0.0;
+  const std::int64_t k = static_cast<std::int64_t>(std::floor((bits - base) * kBinsPerBit));
+  return (mode_ == Hist::ulps ? static_cast<std::int64_t>(kExactUlps) : 0) + std::max<std::int64_t>(k, 0);
+}
+double Hist::bits_of(std::int64_t key) const {
+  if (mode_ == Hist::ulps) {
+    if (key < static_cast<std::int64_t>(kExactUlps)) return std::log2(1.0 + static_cast<double>(key));
+    return 16.0 + static_cast<double>(key - static_cast<std::int64_t>(kExactUlps)) / kBinsPerBit;
+  }
+  return static_cast<double>(key) / kBinsPerBit;
+}
+double Hist::ulps_of(std::int64_t key) const {
+  if (key < static_cast<std::int64_t>(kExactUlps)) return static_cast<double>(key);
+  return std::exp2(bits_of(key)) - 1;
+}
+void Hist::add_ulps(double ulps, double bits) {
+  ++bins_[key_of(ulps, bits)];
+  ++n_;
+  sum_ += static_cast<__int128>(std::llround(bits * kFixed));
+  max_bits_ = std::max(max_bits_, bits);
+  max_ulps_ = std::max(max_ulps_, ulps);
+}
+void Hist::add_bits(double bits) { add_ulps(0, bits); }
+void Hist::merge(const Hist& h) {
+  for (const auto& [k, c] : h.bins_) bins_[k] += c;
+  n_ += h.n_;
+  sum_ += h.sum_;
+  max_bits_ = std::max(max_bits_, h.max_bits_);
+  max_ulps_ = std::max(max_ulps_, h.max_ulps_);
+}
+double Hist::mean_bits() const {
+  return n_ == 0 ? 0.0 : static_cast<double>(static_cast<long double>(sum_) / kFixed / static_cast<long double>(n_));
+}
+// Nearest rank: the key holding the ceil(q n)-th value.
+std::int64_t Hist::quantile_key(double q) const {
+  std::uint64_t rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(n_)));
+  rank = std::max<std::uint64_t>(rank, 1);
+  std::uint64_t seen = 0;
+  for (const auto& [k, c] : bins_) {
+    seen += c;
+    if (seen >= rank) return k;
+  }
+  return bins_.empty() ? 0 : bins_.rbegin()->first;
+}
+double Hist::quantile_bits(double q) const {
+  if (n_ == 0) return 0;
+  const std::int64_t k = quantile_key(q);
+  return mode_ == Hist::ulps && k < static_cast<std::int64_t>(kExactUlps) ? bits_of(k) : std::min(bits_of(k), max_bits_);
+}
+double Hist::quantile_ulps(double q) const {
+  if (n_ == 0) return 0;
+  return std::min(ulps_of(quantile_key(q)), max_ulps_);
+}
+nlohmann::json Hist::state() const {
+  nlohmann::json b = nlohmann::json::array();
+  for (const auto& [k, c] : bins_) b.push_back({k, c});
+  // The sum as two 64-bit halves (JSON has no 128-bit integers).
+  const unsigned __int128 u = static_cast<unsigned __int128>(sum_);
+  return {{"mode", mode_ == Hist::ulps ? "ulps" : "bits"}, {"n", n_}, {"sum_hi", static_cast<std::uint64_t>(u >> 64)},
+          {"sum_lo", static_cast<std::uint64_t>(u)}, {"max_bits", max_bits_}, {"max_ulps", max_ulps_}, {"bins", b}};
+}
+Hist Hist::from_state(const nlohmann::json& j) {
+  Hist h(j.at("mode") == "ulps" ? Hist::ulps : Hist::bits);
+  h.n_ = j.at("n").get<std::uint64_t>();
+  const unsigned __int128 u = (static_cast<unsigned __int128>(j.at("sum_hi").get<std::uint64_t>()) << 64) |
+                              j.at("sum_lo").get<std::uint64_t>();
+  h.sum_ = static_cast<__int128>(u);
+  h.max_bits_ = j.at("max_bits").get<double>();
+  h.max_ulps_ = j.at("max_ulps").get<double>();
+  for (const auto& kc : j.at("bins")) h.bins_[kc[0].get<std::int64_t>()] = kc[1].get<std::uint64_t>();
+  return h;
+}
+
 void Bucket::add(const Outcome& o) {
   ++cases;
   if (o.cls == Outcome::boundary) {
@@ -321,7 +404,7 @@ void Bucket::add(const Outcome& o) {
   if (o.false_miss) ++false_miss;
   if (o.has_error) {
     ++errors;
-    bits.push_back(o.err.bits);
+    bits.add_ulps(o.err.ulps, o.err.bits);
   }
 }
 
@@ -334,31 +417,10 @@ void Bucket::merge(const Bucket& b) {
   errors += b.errors;
   boundary += b.boundary;
   boundary_hits += b.boundary_hits;
-  bits.insert(bits.end(), b.bits.begin(), b.bits.end());
+  bits.merge(b.bits);
 }
 
 namespace {
-
-// Nearest-rank quantile of sorted values.
-double quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return 0;
-  std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-  if (k == 0) k = 1;
-  return sorted[std::min(k, sorted.size()) - 1];
-}
-
-// Mean of the values, summed in sorted order (deterministic under merging).
-double mean_sorted(const std::vector<double>& sorted) {
-  if (sorted.empty()) return 0;
-  long double s = 0;
-  for (double v : sorted) s += v;
-  return static_cast<double>(s / sorted.size());
-}
-
-std::vector<double> sorted(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v;
-}
 
 bool worse(const WorstCase& a, const WorstCase& b) {
   if (a.bits != b.bits) return a.bits > b.bits;
@@ -383,13 +445,12 @@ std::string value_hex(Scalar s, long double v) {
 }
 
 nlohmann::json bucket_json(const Bucket& b) {
-  const auto bs = sorted(b.bits);
   nlohmann::json j = {{"cases", b.cases}, {"strict", b.strict}, {"misclassified", b.misclassified},
                       {"false_hit", b.false_hit}, {"false_miss", b.false_miss},
                       {"boundary", b.boundary}, {"boundary_hits", b.boundary_hits}};
   const Interval iv = wilson(b.misclassified, b.strict);
   j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
-  j["bits"] = {{"mean", mean_sorted(bs)}, {"max", bs.empty() ? 0.0 : bs.back()}, {"p99", quantile(bs, 0.99)}};
+  j["bits"] = {{"mean", b.bits.mean_bits()}, {"max", b.bits.max_bits()}, {"p99", b.bits.quantile_bits(0.99)}};
   return j;
 }
 
@@ -412,11 +473,8 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   seams += o.seam;
   cracks += o.crack;
   double_hits += o.double_hit;
-  if (o.cls == Outcome::strict && std::isfinite(ex.cancellation_bits)) cancellation.push_back(ex.cancellation_bits);
-  if (o.has_error) {
-    ulps.push_back(o.err.ulps);
-    bits.push_back(o.err.bits);
-  }
+  if (o.cls == Outcome::strict && std::isfinite(ex.cancellation_bits)) cancellation.add_bits(ex.cancellation_bits);
+  if (o.has_error) errors.add_ulps(o.err.ulps, o.err.bits);
   if (!std::isnan(ex.grazing)) {
     const double g = ex.grazing;
     const int side = g < 0 ? -1 : (g > 0 ? 1 : 0);
@@ -465,10 +523,9 @@ void RoutineStats::merge(RoutineStats&& b) {
   false_hit += b.false_hit;
   false_miss += b.false_miss;
   wrong_root += b.wrong_root;
-  ulps.insert(ulps.end(), b.ulps.begin(), b.ulps.end());
-  bits.insert(bits.end(), b.bits.begin(), b.bits.end());
-  cancellation.insert(cancellation.end(), b.cancellation.begin(), b.cancellation.end());
-  input_ulps.insert(input_ulps.end(), b.input_ulps.begin(), b.input_ulps.end());
+  errors.merge(b.errors);
+  cancellation.merge(b.cancellation);
+  input_ulps.merge(b.input_ulps);
   input_verdict_changes += b.input_verdict_changes;
   input_compared += b.input_compared;
   for (auto& [k, v] : b.by_grazing) by_grazing[k].merge(v);
@@ -480,7 +537,6 @@ void RoutineStats::merge(RoutineStats&& b) {
 
 nlohmann::json RoutineStats::summary(const Routine& r) const {
   using nlohmann::json;
-  const auto us = sorted(ulps), bs = sorted(bits), cs = sorted(cancellation), is = sorted(input_ulps);
   const std::uint64_t mis = false_hit + false_miss + wrong_root;
   json j;
   j["routine"] = r.name;
@@ -506,16 +562,16 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
     j["crack_rate"] = {{"rate", c.rate}, {"lo", c.lo}, {"hi", c.hi}};
     j["double_hit_rate"] = {{"rate", d.rate}, {"lo", d.lo}, {"hi", d.hi}};
   }
-  j["errors_measured"] = us.size();
-  j["ulps"] = {{"max", us.empty() ? 0.0 : us.back()}, {"median", quantile(us, 0.5)}, {"p99", quantile(us, 0.99)}};
-  j["bits"] = {{"mean", mean_sorted(bs)}, {"max", bs.empty() ? 0.0 : bs.back()}, {"p99", quantile(bs, 0.99)},
-               {"median", quantile(bs, 0.5)}};
-  j["cancellation_bits"] = {{"max", cs.empty() ? 0.0 : cs.back()}, {"mean", mean_sorted(cs)},
-                            {"p99", quantile(cs, 0.99)}};
+  j["errors_measured"] = errors.count();
+  j["ulps"] = {{"max", errors.max_ulps()}, {"median", errors.quantile_ulps(0.5)}, {"p99", errors.quantile_ulps(0.99)}};
+  j["bits"] = {{"mean", errors.mean_bits()}, {"max", errors.max_bits()}, {"p99", errors.quantile_bits(0.99)},
+               {"median", errors.quantile_bits(0.5)}};
+  j["cancellation_bits"] = {{"max", cancellation.max_bits()}, {"mean", cancellation.mean_bits()},
+                            {"p99", cancellation.quantile_bits(0.99)}};
   j["input_rounding"] = {{"compared", input_compared},
                          {"verdict_changes", input_verdict_changes},
-                         {"ulps", {{"max", is.empty() ? 0.0 : is.back()}, {"median", quantile(is, 0.5)},
-                                   {"p99", quantile(is, 0.99)}}}};
+                         {"ulps", {{"max", input_ulps.max_ulps()}, {"median", input_ulps.quantile_ulps(0.5)},
+                                   {"p99", input_ulps.quantile_ulps(0.99)}}}};
   json g = json::array();
   for (const auto& [k, b] : by_grazing) {
     json e = bucket_json(b);
@@ -538,6 +594,69 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   for (const auto& x : worst_errors) w.push_back(x.item);
   j["worst"] = w;
   return j;
+}
+
+// ---------------------------------------------------------------- state
+
+namespace {
+nlohmann::json bucket_state(const Bucket& b) {
+  return {{"c", {b.cases, b.strict, b.misclassified, b.false_hit, b.false_miss, b.errors, b.boundary, b.boundary_hits}},
+          {"bits", b.bits.state()}};
+}
+Bucket bucket_from(const nlohmann::json& j) {
+  Bucket b;
+  const auto& c = j.at("c");
+  b.cases = c[0], b.strict = c[1], b.misclassified = c[2], b.false_hit = c[3], b.false_miss = c[4], b.errors = c[5];
+  b.boundary = c[6], b.boundary_hits = c[7];
+  b.bits = Hist::from_state(j.at("bits"));
+  return b;
+}
+nlohmann::json worst_state(const std::vector<WorstCase>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& w : v) a.push_back({{"index", w.index}, {"bits", w.bits}, {"reason", w.reason}, {"item", w.item}});
+  return a;
+}
+std::vector<WorstCase> worst_from(const nlohmann::json& a) {
+  std::vector<WorstCase> v;
+  for (const auto& w : a) v.push_back({w.at("index"), w.at("bits"), w.at("reason"), w.at("item")});
+  return v;
+}
+}  // namespace
+
+nlohmann::json RoutineStats::state() const {
+  nlohmann::json j;
+  j["c"] = {cases, strict, boundary, invalid, false_hit, false_miss, wrong_root, boundary_hits, seams, cracks,
+            double_hits, input_verdict_changes, input_compared};
+  j["errors"] = errors.state();
+  j["cancellation"] = cancellation.state();
+  j["input_ulps"] = input_ulps.state();
+  nlohmann::json g = nlohmann::json::array();
+  for (const auto& [k, b] : by_grazing) g.push_back({k.first, k.second, bucket_state(b)});
+  j["by_grazing"] = g;
+  nlohmann::json sw = nlohmann::json::array();
+  for (const auto& [k, b] : by_sweep) sw.push_back({k, bucket_state(b)});
+  j["by_sweep"] = sw;
+  j["sweep_name"] = sweep_name;
+  j["worst_errors"] = worst_state(worst_errors);
+  j["worst_misclassified"] = worst_state(worst_misclassified);
+  return j;
+}
+
+RoutineStats RoutineStats::from_state(const nlohmann::json& j) {
+  RoutineStats s;
+  const auto& c = j.at("c");
+  s.cases = c[0], s.strict = c[1], s.boundary = c[2], s.invalid = c[3], s.false_hit = c[4], s.false_miss = c[5];
+  s.wrong_root = c[6], s.boundary_hits = c[7], s.seams = c[8], s.cracks = c[9], s.double_hits = c[10];
+  s.input_verdict_changes = c[11], s.input_compared = c[12];
+  s.errors = Hist::from_state(j.at("errors"));
+  s.cancellation = Hist::from_state(j.at("cancellation"));
+  s.input_ulps = Hist::from_state(j.at("input_ulps"));
+  for (const auto& e : j.at("by_grazing")) s.by_grazing[{e[0].get<int>(), e[1].get<int>()}] = bucket_from(e[2]);
+  for (const auto& e : j.at("by_sweep")) s.by_sweep[e[0].get<double>()] = bucket_from(e[1]);
+  s.sweep_name = j.at("sweep_name").get<std::string>();
+  s.worst_errors = worst_from(j.at("worst_errors"));
+  s.worst_misclassified = worst_from(j.at("worst_misclassified"));
+  return s;
 }
 
 }  // namespace graze

@@ -77,12 +77,15 @@ void input_rounding(const Exact& orig, const Exact& r32, RoutineStats& st) {
     return;
   }
   if (orig.has_t && r32.has_t) {
-    st.input_ulps.push_back(error_of<float>(orig.t.f32, r32.t.f32).ulps);
+    const Error e = error_of<float>(orig.t.f32, r32.t.f32);
+    st.input_ulps.add_ulps(e.ulps, e.bits);
   } else if (!orig.has_t && orig.root_count > 0 && orig.root_count == r32.root_count) {
-    double worst = 0;
-    for (int i = 0; i < orig.root_count; ++i)
-      worst = std::max(worst, error_of<float>(orig.roots[i].f32, r32.roots[i].f32).ulps);
-    st.input_ulps.push_back(worst);
+    Error worst;
+    for (int i = 0; i < orig.root_count; ++i) {
+      const Error e = error_of<float>(orig.roots[i].f32, r32.roots[i].f32);
+      if (e.ulps >= worst.ulps) worst = e;
+    }
+    st.input_ulps.add_ulps(worst.ulps, worst.bits);
   }
 }
 

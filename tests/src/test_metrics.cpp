@@ -128,3 +128,55 @@ TEST(Metrics, StatsAreIndependentOfMergeOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Hist, SmallUlpCountsAreExact) {
+  graze::Hist h;
+  for (double u : {0.0, 1.0, 2.0, 3.0, 3.0}) h.add_ulps(u, std::log2(1 + u));
+  EXPECT_EQ(h.quantile_ulps(0.5), 2.0);
+  EXPECT_EQ(h.quantile_ulps(0.99), 3.0);
+  EXPECT_EQ(h.max_ulps(), 3.0);
+  EXPECT_DOUBLE_EQ(h.mean_bits(), (0 + 1 + std::log2(3.0) + 2 + 2) / 5);
+}
+
+TEST(Hist, LargeValuesWithinABin) {
+  graze::Hist h;
+  const double u = 0x1.8p+40;
+  h.add_ulps(u, std::log2(1 + u));
+  EXPECT_NEAR(h.quantile_bits(0.5), std::log2(1 + u), 1.0 / 64);
+  EXPECT_LE(h.quantile_bits(0.5), std::log2(1 + u));
+}
+
+TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
+  using namespace graze;
+  const Routine* r = nullptr;
+  for (const auto& x : routines())
+    if (x.name == "sphere/textbook/f64") r = &x;
+  Case c;
+  c.kind = Kind::sphere;
+  c.sweep_name = "k";
+  RoutineStats a, b;
+  for (int i = 0; i < 40; ++i) {
+    Answer ans;
+    ans.hit = true;
+    ans.t = 1.0 + i * 0x1p-40;
+    c.sweep = i % 3;
+    Exact ex;
+    ex.verdict = "hit";
+    ex.has_t = true;
+    ex.t.f64 = ex.t.f80 = 1;
+    ex.grazing = std::ldexp(1.0, -(i % 7));
+    (i % 2 ? a : b).add(i, c, evaluate(*r, ans, ex, std::nullopt), ex, *r);
+  }
+  RoutineStats a2 = RoutineStats::from_state(a.state()), b2 = RoutineStats::from_state(b.state());
+  EXPECT_EQ(a2.summary(*r).dump(), a.summary(*r).dump());
+  RoutineStats ab, ba;
+  ab.merge(std::move(a2));
+  ab.merge(RoutineStats::from_state(b.state()));
+  ba.merge(std::move(b2));
+  ba.merge(RoutineStats::from_state(a.state()));
+  EXPECT_EQ(ab.summary(*r).dump(), ba.summary(*r).dump());
+}
+
+}  // namespace
