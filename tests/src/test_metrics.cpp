@@ -137,7 +137,7 @@ TEST(Hist, SmallUlpCountsAreExact) {
   EXPECT_EQ(h.quantile_ulps(0.5), 2.0);
   EXPECT_EQ(h.quantile_ulps(0.99), 3.0);
   EXPECT_EQ(h.max_ulps(), 3.0);
-  EXPECT_DOUBLE_EQ(h.mean_bits(), (0 + 1 + std::log2(3.0) + 2 + 2) / 5);
+  EXPECT_NEAR(h.mean_bits(), (0 + 1 + std::log2(3.0) + 2 + 2) / 5, 1e-9);  // fixed point, 2^-32 a value
 }
 
 TEST(Hist, LargeValuesWithinABin) {
