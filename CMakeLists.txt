@@ -24,6 +24,7 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # The floating-point model is part of the experiment: no fast-math, no silent
 # FMA contraction (a routine that wants an FMA calls std::fma), C++20.
@@ -62,6 +63,8 @@ add_library(graze_core STATIC
   src/runner.cpp
   src/replay.cpp
   src/diff.cpp
+  src/store.cpp
+  reports/report.cpp
   fuzz/rng.cpp
   fuzz/generators.cpp
   fuzz/generators_polyhedron.cpp
@@ -69,7 +72,7 @@ add_library(graze_core STATIC
   fuzz/search.cpp)
 add_library(graze::core ALIAS graze_core)
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json)
+target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 add_executable(graze src/main.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11)

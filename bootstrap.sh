@@ -17,7 +17,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libglm-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
-  clang libclang-rt-14-dev zip
+  clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox
 )
 
 install_missing() {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "fuzz/generators.hpp"
@@ -13,6 +14,10 @@
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/diff.hpp"
+#include "src/store.hpp"
+#include "reports/report.hpp"
+
+#include <unistd.h>
 #include "fuzz/search.hpp"
 #include "src/runner.hpp"
 
@@ -297,6 +302,40 @@ int cmd_diff(const std::string& old_file, const std::string& new_file, const std
   return r.violations.empty() ? kOk : kSomeErrors;
 }
 
+int cmd_merge(const std::vector<std::string>& inputs, const std::string& into) {
+  try {
+    graze::Store out(into, true);
+    for (const auto& in : inputs) out.merge_from(in);
+    std::cout << "graze merge: " << inputs.size() << " campaign files into " << into << ", " << out.runs().size()
+              << " runs, " << out.finding_count() << " findings\n";
+  } catch (const graze::StoreError& e) {
+    std::cerr << "graze merge: " << e.what() << '\n';
+    return kUsage;
+  }
+  return kOk;
+}
+
+int cmd_report(const std::string& db, const std::string& html, const std::string& md, const std::string& js) {
+  try {
+    graze::Store store(db, false);
+    const json r = graze::report_json(store);
+    auto write = [](const std::string& path, const std::string& text) {
+      std::ofstream out(path);
+      if (!out) throw graze::StoreError("cannot write '" + path + "'");
+      out << text;
+    };
+    if (!js.empty()) write(js, r.dump(1) + "\n");
+    if (!md.empty()) write(md, graze::report_markdown(r));
+    if (!html.empty()) write(html, graze::report_html(r));
+    if (js.empty() && md.empty() && html.empty()) std::cout << graze::report_markdown(r);
+    std::cerr << "graze report: " << r["campaigns"].size() << " campaigns, " << r["findings"].size() << " findings\n";
+  } catch (const graze::StoreError& e) {
+    std::cerr << "graze report: " << e.what() << '\n';
+    return kUsage;
+  }
+  return kOk;
+}
+
 struct RunArgs {
   std::string routines = "*";
   std::string generator;
@@ -307,6 +346,10 @@ struct RunArgs {
   unsigned threads = 0;
   bool quiet = false;
   std::string oracle = "fast";
+  std::string db, shard;
+  bool resume = false;
+  double time_budget = 0, finding_bits = 20;
+  std::uint64_t chunk = 1000;
 };
 
 graze::exact::Method method_of(const std::string& s) {
@@ -364,8 +407,36 @@ int cmd_run(const RunArgs& a) {
   }
   opt.seed = a.seed;
   opt.method = method_of(a.oracle);
+  opt.routine_patterns = a.routines;
+  opt.db = a.db;
+  opt.resume = a.resume;
+  opt.time_budget = a.time_budget;
+  opt.finding_bits = a.finding_bits;
+  opt.chunk = std::max<std::uint64_t>(1, a.chunk);
+  opt.progress = isatty(2) != 0;
+  if (!a.shard.empty()) {
+    unsigned i = 0, n = 0;
+    char slash = 0;
+    std::istringstream in(a.shard);
+    if (!(in >> i >> slash >> n) || slash != '/' || n == 0 || i >= n || !in.eof()) {
+      std::cerr << "graze run: --shard wants i/N with 0 <= i < N, got '" << a.shard << "'\n";
+      return kUsage;
+    }
+    opt.shard = i;
+    opt.shards = n;
+  }
+  if ((opt.resume || opt.shards > 1) && !opt.generator) {
+    std::cerr << "graze run: --resume and --shard need --generator\n";
+    return kUsage;
+  }
   opt.threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
-  json summary = graze::run(opt, std::cerr);
+  json summary;
+  try {
+    summary = graze::run(opt, std::cerr);
+  } catch (const graze::StoreError& e) {
+    std::cerr << "graze run: " << e.what() << '\n';
+    return kUsage;
+  }
   if (!a.json_out.empty()) {
     std::ofstream out(a.json_out);
     if (!out) {
@@ -407,6 +478,12 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", ra.quiet, "no table on standard output");
   run->add_option("--oracle", ra.oracle, "exact method: fast (default) or reference")
       ->check(CLI::IsMember({"fast", "reference"}));
+  run->add_option("--db", ra.db, "commit figures and findings to this campaign file (SQLite) chunk by chunk");
+  run->add_flag("--resume", ra.resume, "continue the campaign in --db, skipping its committed chunks");
+  run->add_option("--shard", ra.shard, "i/N: only the cases whose index is i mod N (shards merge into one run)");
+  run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)");
+  run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)");
+  run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 1000)");
 
   std::string replay_case, replay_routines = "*";
   long replay_line = 0;
@@ -453,6 +530,19 @@ int main(int argc, char** argv) {
   diffc->add_option("--fail-if", diff_fail_if,
                     "comma-separated conditions, e.g. 'misclassified>0,bits.p99>+2' (+/- values: new − old)");
 
+  std::vector<std::string> merge_inputs;
+  std::string merge_into;
+  auto* merge = app.add_subcommand("merge", "combine campaign files (e.g. shards) into one");
+  merge->add_option("inputs", merge_inputs, "campaign files")->required();
+  merge->add_option("--into", merge_into, "the combined file (created if absent)")->required();
+
+  std::string report_db, report_html, report_md, report_js;
+  auto* report = app.add_subcommand("report", "a campaign file as HTML (with plots), Markdown and JSON");
+  report->add_option("db", report_db, "the campaign file (graze run --db)")->required();
+  report->add_option("--html", report_html, "one self-contained HTML file");
+  report->add_option("--md", report_md, "Markdown, for a bug tracker");
+  report->add_option("--json", report_js, "JSON (schema graze.report/1)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -472,6 +562,8 @@ int main(int argc, char** argv) {
     return cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
                       search_json);
   if (*shrinkc) return cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
+  if (*report) return cmd_report(report_db, report_html, report_md, report_js);
+  if (*merge) return cmd_merge(merge_inputs, merge_into);
   if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
   if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json);
   return kUsage;

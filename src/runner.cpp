@@ -9,8 +9,13 @@
 #include <ostream>
 #include <sstream>
 #include <thread>
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include "src/metrics.hpp"
+#include "src/store.hpp"
 
 namespace graze {
 
@@ -89,24 +94,34 @@ void input_rounding(const Exact& orig, const Exact& r32, RoutineStats& st) {
   }
 }
 
-struct Shard {
+// The case indices of this process: positions p of its shard map to global
+// indices p·shards + shard.
+std::uint64_t shard_length(const RunOptions& o, std::uint64_t n) {
+  return n > o.shard ? (n - o.shard + o.shards - 1) / o.shards : 0;
+}
+
+// One chunk of cases: every routine's figures, and the findings among them.
+struct ChunkResult {
   std::vector<RoutineStats> stats;
-  std::uint64_t skipped = 0;  // cases of a kind no selected routine answers
+  std::uint64_t skipped = 0;
 };
 
-void work(const RunOptions& opt, std::uint64_t begin, std::uint64_t end, unsigned stride, Shard& shard) {
-  shard.stats.resize(opt.routines.size());
-  for (std::uint64_t i = begin; i < end; i += stride) {
+ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint64_t positions) {
+  ChunkResult cr_out;
+  cr_out.stats.resize(opt.routines.size());
+  const std::uint64_t first = chunk * opt.chunk, last = std::min(positions, first + opt.chunk);
+  for (std::uint64_t p = first; p < last; ++p) {
+    const std::uint64_t i = opt.generator ? p * opt.shards + opt.shard : p;
     const Case c = opt.generator ? gen::generate(*opt.generator, opt.seed, i) : opt.cases[i];
     CaseResult cr = evaluate_case(c, opt.routines, opt.method);
     if (cr.per_routine.empty()) {
-      ++shard.skipped;
+      ++cr_out.skipped;
       continue;
     }
     for (const auto& pr : cr.per_routine) {
       const std::size_t k = static_cast<std::size_t>(
           std::find(opt.routines.begin(), opt.routines.end(), pr.routine) - opt.routines.begin());
-      RoutineStats& st = shard.stats[k];
+      RoutineStats& st = cr_out.stats[k];
       const bool f32 = pr.routine->type == Scalar::f32;
       st.add(i, c, pr.outcome, f32 ? cr.exact32 : cr.exact64, *pr.routine);
       if (pr.routine->shape != Shape::expression) {
@@ -115,43 +130,176 @@ void work(const RunOptions& opt, std::uint64_t begin, std::uint64_t end, unsigne
       }
     }
   }
+  return cr_out;
 }
 
-}  // namespace
-
-nlohmann::json run(const RunOptions& opt, std::ostream& log) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::uint64_t n = opt.generator ? opt.count : opt.cases.size();
-  const unsigned threads = std::max(1u, std::min<unsigned>(opt.threads, n > 0 ? static_cast<unsigned>(std::min<std::uint64_t>(n, 1024)) : 1u));
-  std::vector<Shard> shards(threads);
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, std::cref(opt), t, n, threads, std::ref(shards[t]));
-  work(opt, 0, n, threads, shards[0]);
-  for (auto& th : pool) th.join();
-  std::vector<RoutineStats> stats(opt.routines.size());
-  std::uint64_t skipped = 0;
-  for (auto& s : shards) {
-    skipped += s.skipped;
-    for (std::size_t k = 0; k < stats.size(); ++k) stats[k].merge(std::move(s.stats[k]));
+std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr) {
+  std::vector<Finding> out;
+  for (std::size_t k = 0; k < opt.routines.size(); ++k) {
+    const RoutineStats& st = cr.stats[k];
+    auto add = [&](const WorstCase& w) {
+      out.push_back({opt.routines[k]->name, opt.generator ? opt.generator->name : "file", w.reason, w.bits, w.index,
+                     w.item});
+    };
+    for (const auto& w : st.worst_misclassified) add(w);
+    for (const auto& w : st.worst_errors)
+      if (w.bits >= opt.finding_bits) add(w);
   }
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
 
+nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::vector<RoutineStats>& stats,
+                            const std::vector<const Routine*>& routines, std::uint64_t skipped) {
   nlohmann::json j;
   j["schema"] = "graze.run/1";
   j["generator"] = opt.generator ? opt.generator->name : "file:" + opt.cases_source;
   j["seed"] = opt.seed;
   j["count"] = n;
+  if (opt.shards > 1) j["shard"] = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
   j["cases_without_routine"] = skipped;
-  j["threads"] = threads;
   j["oracle"] = opt.method == exact::Method::fast ? "fast" : "reference";
-  j["seconds"] = secs;
   nlohmann::json rs = nlohmann::json::array();
   for (std::size_t k = 0; k < stats.size(); ++k)
-    if (stats[k].cases > 0) rs.push_back(stats[k].summary(*opt.routines[k]));
+    if (stats[k].cases > 0) rs.push_back(stats[k].summary(*routines[k]));
   j["routines"] = rs;
-  log << "graze run: " << n << " cases, " << rs.size() << " routines, " << std::fixed << std::setprecision(2)
-      << secs << " s (" << std::setprecision(0) << (secs > 0 ? n / secs : 0.0) << " cases/s, " << threads
-      << " threads)\n";
+  return j;
+}
+
+const Routine* routine_named(const std::string& name) {
+  for (const auto& r : routines())
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
+  std::map<std::string, RoutineStats> by_routine;
+  std::vector<std::string> order;
+  RunOptions opt;
+  std::uint64_t count = 0;
+  for (const auto& row : store.runs()) {
+    if (std::find(runs.begin(), runs.end(), row.id) == runs.end()) continue;
+    opt.generator = gen::find_generator(row.key.generator);
+    opt.seed = row.key.seed;
+    count = std::max(count, row.key.count);
+    for (auto& [name, st] : store.states(row.id)) {
+      if (!by_routine.count(name)) order.push_back(name);
+      by_routine[name].merge(RoutineStats::from_state(st));
+    }
+  }
+  // The registry's order, so that the summary reads like a run's.
+  std::vector<RoutineStats> stats;
+  std::vector<const Routine*> rs;
+  for (const auto& r : routines())
+    if (by_routine.count(r.name)) {
+      rs.push_back(&r);
+      stats.push_back(std::move(by_routine[r.name]));
+    }
+  return summary_json(opt, count, stats, rs, 0);
+}
+
+nlohmann::json run(const RunOptions& opt, std::ostream& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t n = opt.generator ? opt.count : opt.cases.size();
+  const std::uint64_t positions = opt.generator ? shard_length(opt, n) : n;
+  const std::uint64_t chunks = (positions + opt.chunk - 1) / opt.chunk;
+
+  // The store and the chunks still to do.
+  std::unique_ptr<Store> store;
+  std::int64_t run_id = -1;
+  std::vector<std::uint64_t> todo;
+  std::uint64_t done_before = 0;
+  if (!opt.db.empty()) {
+    if (!opt.generator) throw StoreError("--db needs a generator (given cases have no campaign to resume)");
+    store = std::make_unique<Store>(opt.db, true);
+    RunKey key{opt.generator->name, opt.seed, opt.count, opt.shard, opt.shards, opt.routine_patterns,
+               opt.method == exact::Method::fast ? "fast" : "reference", opt.chunk};
+    run_id = store->find_run(key);
+    if (run_id >= 0 && !opt.resume)
+      throw StoreError(opt.db + ": this campaign is already there; --resume continues it");
+    if (run_id < 0) run_id = store->add_run(key);
+    const auto done = store->done_chunks(run_id);
+    done_before = done.size();
+    for (std::uint64_t c = 0; c < chunks; ++c)
+      if (!std::binary_search(done.begin(), done.end(), c)) todo.push_back(c);
+  } else {
+    for (std::uint64_t c = 0; c < chunks; ++c) todo.push_back(c);
+  }
+
+  const unsigned threads = std::max(1u, std::min<unsigned>(opt.threads, std::max<std::uint64_t>(1, todo.size())));
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::uint64_t> cases_done{0}, findings{0};
+  std::atomic<bool> out_of_time{false};
+  std::mutex mu;
+  std::vector<RoutineStats> total(opt.routines.size());
+  std::uint64_t skipped = 0;
+  auto worker = [&] {
+    for (;;) {
+      if (opt.time_budget > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > opt.time_budget) {
+        out_of_time = true;
+        return;
+      }
+      const std::size_t k = next++;
+      if (k >= todo.size()) return;
+      ChunkResult cr = compute_chunk(opt, todo[k], positions);
+      const std::uint64_t in_chunk = std::min(positions, (todo[k] + 1) * opt.chunk) - todo[k] * opt.chunk;
+      if (store) {
+        std::vector<std::pair<std::string, nlohmann::json>> states;
+        for (std::size_t r = 0; r < opt.routines.size(); ++r)
+          if (cr.stats[r].cases > 0) states.push_back({opt.routines[r]->name, cr.stats[r].state()});
+        const auto fs = findings_of(opt, cr);
+        std::lock_guard<std::mutex> lock(mu);
+        store->commit_chunk(run_id, todo[k], states, fs);
+        findings += fs.size();
+      } else {
+        std::lock_guard<std::mutex> lock(mu);
+        for (std::size_t r = 0; r < total.size(); ++r) total[r].merge(std::move(cr.stats[r]));
+        skipped += cr.skipped;
+      }
+      cases_done += in_chunk;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  // The progress line, when asked for (a terminal).
+  const std::uint64_t remaining = positions - std::min(positions, done_before * opt.chunk);
+  while (opt.progress) {
+    bool all_done = true;
+    for (auto& th : pool) all_done = all_done && !th.joinable();
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = secs > 0 ? cases_done / secs : 0;
+    char line[200];
+    std::snprintf(line, sizeof line, "\rgraze: %llu/%llu cases, %.0f cases/s, %llu findings, ETA %.0f s   ",
+                  static_cast<unsigned long long>(cases_done.load()), static_cast<unsigned long long>(remaining), rate,
+                  static_cast<unsigned long long>(findings.load()),
+                  rate > 0 ? (remaining - std::min<double>(remaining, cases_done)) / rate : 0.0);
+    log << line << std::flush;
+    if (cases_done >= remaining || out_of_time || next >= todo.size() + threads) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  for (auto& th : pool) th.join();
+  if (opt.progress) log << '\n';
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json j = store ? summarize(*store, {run_id}) : summary_json(opt, n, total, opt.routines, skipped);
+  if (store) {
+    j["seed"] = opt.seed;
+    j["count"] = n;
+    if (opt.shards > 1) j["shard"] = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
+    j["db"] = opt.db;
+    const auto done = store->done_chunks(run_id);
+    j["complete"] = done.size() == chunks;
+    j["findings"] = store->finding_count();
+  }
+  j["threads"] = threads;
+  j["seconds"] = secs;
+  log << "graze run: " << cases_done.load() << " cases, " << j["routines"].size() << " routines, " << std::fixed
+      << std::setprecision(2) << secs << " s (" << std::setprecision(0) << (secs > 0 ? cases_done / secs : 0.0)
+      << " cases/s, " << threads << " threads)";
+  if (out_of_time) log << "; time budget reached, --resume continues";
+  log << '\n';
   return j;
 }
 

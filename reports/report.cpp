@@ -1,0 +1,279 @@
+// reports/report.cpp
+#include "reports/report.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "src/case.hpp"
+#include "src/registry.hpp"
+#include "src/replay.hpp"
+#include "src/runner.hpp"
+#include "src/store.hpp"
+
+namespace graze {
+
+using nlohmann::json;
+
+json report_json(Store& store) {
+  // Group the runs of a campaign: everything but the shard.
+  std::map<std::string, std::vector<std::int64_t>> groups;
+  std::map<std::string, Store::RunRow> first;
+  std::map<std::string, unsigned> shards;
+  for (const auto& r : store.runs()) {
+    const std::string key = r.key.generator + "|" + std::to_string(r.key.seed) + "|" + std::to_string(r.key.count) +
+                            "|" + r.key.routines + "|" + r.key.oracle + "|" + std::to_string(r.key.chunk);
+    groups[key].push_back(r.id);
+    first.emplace(key, r);
+    shards[key] = std::max(shards[key], r.key.shards);
+  }
+  json campaigns = json::array();
+  for (const auto& [key, ids] : groups) {
+    const auto& row = first.at(key);
+    json s = summarize(store, ids);
+    json c = {{"generator", row.key.generator}, {"seed", row.key.seed}, {"count", row.key.count},
+              {"routines", row.key.routines}, {"oracle", row.key.oracle}, {"runs", ids.size()},
+              {"shards", shards[key]}};
+    std::uint64_t cases = 0;
+    for (const auto& r : s["routines"]) cases = std::max<std::uint64_t>(cases, r["cases"].get<std::uint64_t>());
+    c["cases_done"] = cases;
+    c["complete"] = ids.size() == shards[key] && cases == row.key.count;
+    c["summary"] = s;
+    campaigns.push_back(c);
+  }
+  json findings = json::array();
+  for (const auto& f : store.findings())
+    findings.push_back({{"routine", f.routine}, {"generator", f.generator}, {"reason", f.reason}, {"bits", f.bits},
+                        {"case_index", f.case_index}, {"case", f.case_json}});
+  return {{"schema", "graze.report/1"}, {"campaigns", campaigns}, {"findings", findings}};
+}
+
+namespace {
+
+std::string fmt(const char* f, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, x);
+  return b;
+}
+
+std::string pct(const json& rate) {
+  return fmt("%.3g%%", 100 * rate["rate"].get<double>()) + " [" + fmt("%.3g", 100 * rate["lo"].get<double>()) + ", " +
+         fmt("%.3g", 100 * rate["hi"].get<double>()) + "]";
+}
+
+std::string case_for_shell(const json& c) {
+  json x = c;
+  x.erase("graze");
+  std::string s = x.dump();
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// The findings worth showing first: misclassifications and cracks, then the
+// largest errors; a few per routine.
+std::vector<json> top_findings(const json& report, const std::string& generator, std::size_t limit) {
+  std::vector<json> v;
+  for (const auto& f : report["findings"])
+    if (f["generator"] == generator) v.push_back(f);
+  auto rank = [](const json& f) {
+    const std::string r = f["reason"];
+    return r == "crack" ? 0 : r == "false_hit" || r == "false_miss" ? 1 : r == "wrong_root" ? 2 : r == "double_hit" ? 4 : 3;
+  };
+  std::stable_sort(v.begin(), v.end(), [&](const json& a, const json& b) {
+    if (rank(a) != rank(b)) return rank(a) < rank(b);
+    return a["bits"].get<double>() > b["bits"].get<double>();
+  });
+  std::vector<json> out;
+  std::map<std::string, int> per_routine;
+  for (const auto& f : v) {
+    if (out.size() >= limit) break;
+    if (per_routine[f["routine"].get<std::string>()]++ >= 2) continue;
+    out.push_back(f);
+  }
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+// gnuplot's SVG of the series, or "" when gnuplot is missing or fails.
+// series: name → [(x, y)], plotted on a log-2 x axis.
+std::string plot_svg(const std::string& title, const std::string& ylabel, bool logy,
+                     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& series) {
+  namespace fs = std::filesystem;
+  if (series.empty()) return "";
+  char tmpl[] = "/tmp/graze-plot-XXXXXX";
+  if (!mkdtemp(tmpl)) return "";
+  const fs::path dir(tmpl);
+  std::ofstream script(dir / "plot.gp");
+  script << "set terminal svg size 820,420 dynamic font 'sans,10' background rgb 'white'\n"
+         << "set output '" << (dir / "plot.svg").string() << "'\n"
+         << "set title '" << title << "'\nset xlabel '|grazing parameter|'\nset ylabel '" << ylabel << "'\n"
+         << "set logscale x 2\nset format x '2^{%L}'\nset key outside right top\nset grid\n";
+  if (logy) script << "set logscale y 10\n";
+  script << "plot ";
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const fs::path data = dir / ("s" + std::to_string(i) + ".dat");
+    std::ofstream d(data);
+    for (const auto& [x, y] : series[i].second) d << x << ' ' << y << '\n';
+    script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title '"
+           << series[i].first << "'";
+  }
+  script << "\n";
+  script.close();
+  const std::string cmd = "gnuplot " + (dir / "plot.gp").string() + " 2>/dev/null";
+  std::string svg;
+  if (std::system(cmd.c_str()) == 0) {
+    std::ifstream in(dir / "plot.svg");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    svg = ss.str();
+    if (auto p = svg.find("<svg"); p != std::string::npos) svg = svg.substr(p);  // drop the XML prolog
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  return svg;
+}
+
+// Series from by_grazing: (|grazing| = 2^e, value) per routine; both sides.
+std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> grazing_series(const json& summary,
+                                                                                              bool misclassification) {
+  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> out;
+  for (const auto& r : summary["routines"]) {
+    std::map<int, std::pair<double, double>> acc;  // e → (num, den)
+    for (const auto& b : r["by_grazing"]) {
+      if (b["log2_grazing"].is_null()) continue;
+      const int e = b["log2_grazing"].get<int>();
+      if (misclassification) {
+        acc[e].first += b["misclassified"].get<double>();
+        acc[e].second += b["strict"].get<double>();
+      } else {
+        const double n = b["strict"].get<double>();
+        acc[e].first += b["bits"]["mean"].get<double>() * n;
+        acc[e].second += n;
+      }
+    }
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& [e, v] : acc) {
+      if (v.second <= 0) continue;
+      const double y = v.first / v.second;
+      if (misclassification && y <= 0) continue;  // log axis
+      pts.push_back({std::ldexp(1.0, e), y});
+    }
+    if (pts.size() >= 2) out.push_back({r["routine"].get<std::string>(), pts});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string report_markdown(const json& report) {
+  std::ostringstream md;
+  md << "# graze report\n\n";
+  for (const auto& c : report["campaigns"]) {
+    md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
+       << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
+    md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
+          "cancellation max |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : c["summary"]["routines"]) {
+      md << "| `" << r["routine"].get<std::string>() << "` | " << r["strict"] << " | " << pct(r["misclassified_rate"])
+         << " | " << r["false_hit"] << " | " << r["false_miss"] << " | " << r["wrong_root"] << " | "
+         << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["p99"]) << " | "
+         << fmt("%.2f", r["bits"]["max"]) << " | " << fmt("%.1f", r["cancellation_bits"]["max"]) << " |\n";
+    }
+    const auto top = top_findings(report, c["generator"], 8);
+    if (!top.empty()) {
+      md << "\nWorst findings:\n\n";
+      for (const auto& f : top)
+        md << "- `" << f["routine"].get<std::string>() << "`: " << f["reason"].get<std::string>()
+           << (f["bits"].get<double>() > 0 ? " (" + fmt("%.1f", f["bits"]) + " bits)" : "") << "\n\n  ```\n  graze replay "
+           << case_for_shell(f["case"]) << "\n  ```\n";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+std::string report_html(const json& report) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>graze report</title><style>\n"
+       "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;font-size:13px}"
+       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}th{background:#eee}td.l{text-align:left}"
+       "tr.bad td{background:#fdecea}pre{background:#f6f6f6;padding:6px;overflow-x:auto;font-size:12px}"
+       "h2{border-bottom:2px solid #446;margin-top:2em}.plot{margin:1em 0}.note{color:#666}\n"
+       "</style></head><body>\n<h1>graze report</h1>\n";
+  h << "<p class='note'>Exact verdicts and correctly rounded t by graze's exact oracle; misclassification rates over "
+       "the non-boundary cases with 95% Wilson intervals; bits of error = log2(1 + ulps) in the routine's own type."
+       "</p>\n";
+  int plots = 0;
+  for (const auto& c : report["campaigns"]) {
+    const std::string gen = c["generator"];
+    h << "<h2 id='" << html_escape(gen) << "'>" << html_escape(gen) << "</h2>\n<p>seed " << c["seed"] << ", "
+      << c["cases_done"] << " of " << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete)")
+      << ", " << c["shards"] << " shard(s)</p>\n";
+    h << "<table><tr><th>routine</th><th>strict</th><th>boundary</th><th>misclassified (95% CI)</th><th>false hit</th>"
+         "<th>false miss</th><th>wrong root</th><th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th>"
+         "</tr>\n";
+    for (const auto& r : c["summary"]["routines"]) {
+      const bool bad = r["misclassified"].get<double>() > 0;
+      h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"]) << "</td><td>"
+        << r["strict"] << "</td><td>" << r["boundary"] << "</td><td>" << pct(r["misclassified_rate"]) << "</td><td>"
+        << r["false_hit"] << "</td><td>" << r["false_miss"] << "</td><td>" << r["wrong_root"] << "</td><td>"
+        << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
+        << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    const auto bits = plot_svg(gen + ": bits of error against the grazing parameter", "mean bits of error", false,
+                               grazing_series(c["summary"], false));
+    const auto mis = plot_svg(gen + ": misclassification against the grazing parameter", "misclassified fraction",
+                              true, grazing_series(c["summary"], true));
+    for (const auto* svg : {&bits, &mis})
+      if (!svg->empty()) {
+        h << "<div class='plot'>" << *svg << "</div>\n";
+        ++plots;
+      }
+    // Cancellation histogram: the max per routine as a bar chart (gnuplot).
+    const auto top = top_findings(report, gen, 6);
+    if (!top.empty()) {
+      h << "<h3>Worst cases</h3>\n";
+      const auto all = select_routines("*");
+      for (const auto& f : top) {
+        auto p = parse_case_line(f["case"].dump(), 1);
+        if (!p.c) continue;
+        const json rep = replay(*p.c, select_routines(f["routine"].get<std::string>()));
+        h << "<p><b>" << html_escape(f["routine"]) << "</b>: " << html_escape(f["reason"])
+          << (f["bits"].get<double>() > 0 ? " (" + fmt("%.1f", f["bits"]) + " bits)" : "") << " — exact: "
+          << html_escape(rep["exact"]["verdict"]);
+        if (rep["exact"].contains("t")) h << ", t = " << html_escape(rep["exact"]["t"]["f64"]);
+        h << "; routine: ";
+        for (const auto& a : rep["routines"])
+          h << html_escape(a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump()) << " "
+            << html_escape(a.value("t", a.value("t0", ""))) << " (" << html_escape(a["outcome"]) << ")";
+        h << "</p>\n<pre>" << html_escape(p.c ? to_json_line(*p.c) : f["case"].dump()) << "</pre>\n<pre>graze replay "
+          << html_escape(case_for_shell(f["case"])) << "</pre>\n";
+      }
+    }
+  }
+  if (plots == 0) h << "<p class='note'>No plots: gnuplot was not found.</p>\n";
+  h << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace graze

@@ -1,0 +1,165 @@
+// The campaign store: merged shards equal one run, resume loses nothing,
+// foreign files get clear errors, the report validates.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fuzz/generators.hpp"
+#include "reports/report.hpp"
+#include "src/runner.hpp"
+#include "src/store.hpp"
+
+namespace {
+
+using namespace graze;
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    char t[] = "/tmp/graze-test-XXXXXX";
+    path = mkdtemp(t);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
+};
+
+RunOptions options(const std::string& gen, const std::string& routines, std::uint64_t count) {
+  RunOptions o;
+  o.routines = select_routines(routines);
+  o.routine_patterns = routines;
+  o.generator = gen::find_generator(gen);
+  o.count = count;
+  o.seed = 3;
+  o.threads = 2;
+  o.chunk = 250;
+  return o;
+}
+
+// The figures only (no timing, threads, storage fields).
+nlohmann::json figures(nlohmann::json j) {
+  for (const char* k : {"seconds", "threads", "db", "complete", "findings", "shard", "cases_without_routine"}) j.erase(k);
+  return j;
+}
+
+TEST(Store, MergedShardsEqualOneRun) {
+  TempDir d;
+  std::ostringstream log;
+  auto one = options("sphere/grazing", "sphere/textbook/*,sphere/glm/f32", 3000);
+  const auto whole = figures(run(one, log));
+  for (unsigned s = 0; s < 3; ++s) {
+    auto o = one;
+    o.shard = s;
+    o.shards = 3;
+    o.db = d / ("s" + std::to_string(s) + ".db");
+    run(o, log);
+  }
+  Store merged(d / "all.db", true);
+  for (unsigned s = 0; s < 3; ++s) merged.merge_from(d / ("s" + std::to_string(s) + ".db"));
+  const auto rep = report_json(merged);
+  ASSERT_EQ(rep["campaigns"].size(), 1u);
+  EXPECT_TRUE(rep["campaigns"][0]["complete"].get<bool>());
+  auto s = figures(rep["campaigns"][0]["summary"]);
+  s["seed"] = whole["seed"];
+  s["count"] = whole["count"];
+  EXPECT_EQ(s.dump(), whole.dump());
+}
+
+TEST(Store, ResumeAfterKillLosesNothing) {
+  TempDir d;
+  const std::string db = d / "c.db";
+  auto o = options("quadric/grazing", "quadric/*", 6000);
+  o.db = db;
+  // A child runs the campaign and is killed with SIGKILL part-way.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::ostringstream log;
+    run(o, log);
+    _exit(0);
+  }
+  for (int i = 0; i < 400; ++i) {  // wait until some chunks are committed
+    usleep(10000);
+    try {
+      Store s(db, false);
+      if (!s.runs().empty() && s.done_chunks(s.runs()[0].id).size() >= 3) break;
+    } catch (const StoreError&) {
+    }
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  std::uint64_t committed_findings = 0, done = 0;
+  {
+    Store s(db, false);
+    committed_findings = s.finding_count();
+    done = s.done_chunks(s.runs()[0].id).size();
+  }
+  EXPECT_GE(done, 1u);
+  std::ostringstream log;
+  EXPECT_THROW(run(o, log), StoreError);  // already there: needs --resume
+  o.resume = true;
+  const auto resumed = figures(run(o, log));
+  {
+    Store s(db, false);
+    EXPECT_GE(s.finding_count(), committed_findings);  // nothing committed was lost
+    EXPECT_EQ(s.done_chunks(s.runs()[0].id).size(), 24u);
+  }
+  auto fresh = options("quadric/grazing", "quadric/*", 6000);
+  EXPECT_EQ(resumed.dump(), figures(run(fresh, log)).dump());  // and the figures are a whole run's
+}
+
+TEST(Store, ForeignAndCorruptFilesAreRefused) {
+  TempDir d;
+  {
+    std::ofstream(d / "text.db") << "not a database at all\n";
+  }
+  EXPECT_THROW(Store(d / "text.db", false), StoreError);
+  try {
+    Store s(d / "text.db", false);
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a graze campaign database"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Store(d / "missing.db", false), StoreError);
+}
+
+TEST(Store, FindingsAreDeduplicated) {
+  TempDir d;
+  Store s(d / "f.db", true);
+  RunKey k{"sphere/far", 1, 10, 0, 1, "*", "fast", 5};
+  const auto id = s.add_run(k);
+  Finding f{"sphere/textbook/f64", "sphere/far", "false_miss", 0, 3, {{"kind", "sphere"}, {"radius", "0x1p+0"}}};
+  s.commit_chunk(id, 0, {}, {f, f});
+  Finding g = f;
+  g.case_json["id"] = "another id, same inputs";
+  s.commit_chunk(id, 1, {}, {g});
+  EXPECT_EQ(s.finding_count(), 1u);
+}
+
+TEST(Report, JsonHasItsSchemaAndHtmlItsPlots) {
+  TempDir d;
+  auto o = options("sphere/grazing", "sphere/textbook/f32,sphere/geometric-stable/f32", 2000);
+  o.db = d / "r.db";
+  std::ostringstream log;
+  run(o, log);
+  Store s(o.db, false);
+  const auto j = report_json(s);
+  EXPECT_EQ(j["schema"], "graze.report/1");
+  for (const char* k : {"generator", "seed", "count", "cases_done", "complete", "summary"})
+    EXPECT_TRUE(j["campaigns"][0].contains(k)) << k;
+  EXPECT_EQ(j["campaigns"][0]["summary"]["schema"], "graze.run/1");
+  for (const auto& f : j["findings"])
+    for (const char* k : {"routine", "generator", "reason", "bits", "case"}) EXPECT_TRUE(f.contains(k)) << k;
+  const std::string html = report_html(j);
+  EXPECT_NE(html.find("<svg"), std::string::npos);  // gnuplot is installed by bootstrap.sh
+  EXPECT_NE(html.find("graze replay"), std::string::npos);
+  const std::string md = report_markdown(j);
+  EXPECT_NE(md.find("| `sphere/textbook/f32` |"), std::string::npos);
+}
+
+}  // namespace
