@@ -17,7 +17,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libglm-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
-  clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox
+  clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium
 )
 
 install_missing() {
@@ -45,19 +45,24 @@ build() {
 }
 
 audit() {
+  # The flagship audit: every built-in routine of every family on the
+  # standard generators, one campaign file, one HTML report.
   local out=${GRAZE_AUDIT_DIR:-$ROOT/audit}
   local count=${GRAZE_AUDIT_COUNT:-100000}
   mkdir -p "$out"
+  rm -f "$out/campaign.db" "$out/campaign.db-wal" "$out/campaign.db-shm"
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
   for g in $gens; do
     local f=${g//\//-}
     echo
     "$BUILD/bin/graze" run --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
-      --json "$out/$f.json"
+      --db "$out/campaign.db" --json "$out/$f.json"
   done
+  "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
+    --json "$out/report.json"
   echo
-  echo "bootstrap: audit summaries written to $out/"
+  echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator)"
 }
 
 case "${1:-}" in

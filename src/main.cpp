@@ -349,7 +349,7 @@ struct RunArgs {
   std::string db, shard;
   bool resume = false;
   double time_budget = 0, finding_bits = 20;
-  std::uint64_t chunk = 1000;
+  std::uint64_t chunk = 5000;
 };
 
 graze::exact::Method method_of(const std::string& s) {
@@ -483,7 +483,7 @@ int main(int argc, char** argv) {
   run->add_option("--shard", ra.shard, "i/N: only the cases whose index is i mod N (shards merge into one run)");
   run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)");
   run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)");
-  run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 1000)");
+  run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 5000)");
 
   std::string replay_case, replay_routines = "*";
   long replay_line = 0;

@@ -125,7 +125,13 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   std::vector<const Routine*> rs;
   for (const Routine* r : all)
     if (r->family == c.kind) rs.push_back(r);
-  const CaseResult cr = evaluate_case(c, rs);
+  CaseResult cr = evaluate_case(c, rs);
+  // The header shows the exact answer in every format, whichever routines
+  // were asked for.
+  const Exact all_formats = oracle(c, exact::kAllFormats);
+  cr.exact64.t = all_formats.t;
+  cr.exact64.t1 = all_formats.t1;
+  for (int i = 0; i < 2; ++i) cr.exact64.roots[i] = all_formats.roots[i];
   json j;
   j["case"] = to_json(c);
   j["exact"] = {{"verdict", cr.exact64.verdict}, {"boundary", cr.exact64.boundary}};

@@ -185,6 +185,14 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     count = std::max(count, row.key.count);
     for (auto& [name, st] : store.states(row.id)) {
       if (!by_routine.count(name)) order.push_back(name);
+      // Regenerate the worst cases from their indices.
+      for (const char* list : {"worst_errors", "worst_misclassified"})
+        for (auto& w : st[list])
+          if (opt.generator && !w["item"].contains("kind")) {
+            nlohmann::json item = to_json(gen::generate(*opt.generator, opt.seed, w["index"].get<std::uint64_t>()));
+            item["graze"] = w["item"]["graze"];
+            w["item"] = item;
+          }
       by_routine[name].merge(RoutineStats::from_state(st));
     }
   }
@@ -247,8 +255,15 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
       const std::uint64_t in_chunk = std::min(positions, (todo[k] + 1) * opt.chunk) - todo[k] * opt.chunk;
       if (store) {
         std::vector<std::pair<std::string, nlohmann::json>> states;
+        // The worst cases are kept by index and annotation only: generated
+        // cases are regenerated from their index when the store is read.
         for (std::size_t r = 0; r < opt.routines.size(); ++r)
-          if (cr.stats[r].cases > 0) states.push_back({opt.routines[r]->name, cr.stats[r].state()});
+          if (cr.stats[r].cases > 0) {
+            nlohmann::json st = cr.stats[r].state();
+            for (const char* list : {"worst_errors", "worst_misclassified"})
+              for (auto& w : st[list]) w["item"] = {{"graze", w["item"]["graze"]}};
+            states.push_back({opt.routines[r]->name, st});
+          }
         const auto fs = findings_of(opt, cr);
         std::lock_guard<std::mutex> lock(mu);
         store->commit_chunk(run_id, todo[k], states, fs);

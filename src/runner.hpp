@@ -31,7 +31,7 @@ struct RunOptions {
   std::string db;                  // the findings store; empty: in memory only
   bool resume = false;             // continue the campaign in db, skipping its committed chunks
   double time_budget = 0;          // seconds; 0: none. Stop taking chunks after it (resumable)
-  std::uint64_t chunk = 1000;      // cases per committed chunk
+  std::uint64_t chunk = 5000;      // cases per committed chunk
   double finding_bits = 20;        // an error of at least this many bits is a finding
   bool progress = false;           // a progress line on stderr
 };

@@ -30,3 +30,11 @@ if(GRAZE_BUILD_BENCH)
   set_target_properties(graze_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   target_link_libraries(graze_bench PRIVATE graze::core CGAL::CGAL PkgConfig::GRAZE_GMPXX benchmark::benchmark)
 endif()
+
+# The HTML report in headless Chromium (Debian's chromium), where installed.
+find_program(GRAZE_CHROMIUM NAMES chromium chromium-browser)
+if(GRAZE_CHROMIUM)
+  add_test(NAME report.html.chromium
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/check_html.sh $<TARGET_FILE:graze> ${GRAZE_CHROMIUM})
+  set_tests_properties(report.html.chromium PROPERTIES TIMEOUT 300)
+endif()
