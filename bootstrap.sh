@@ -57,7 +57,7 @@ audit() {
     local f=${g//\//-}
     echo
     "$BUILD/bin/graze" run --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
-      --db "$out/campaign.db" --json "$out/$f.json"
+      --db "$out/campaign.db" --chunk 20000 --json "$out/$f.json"
   done
   "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
     --json "$out/report.json"

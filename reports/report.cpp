@@ -48,8 +48,8 @@ json report_json(Store& store) {
   }
   json findings = json::array();
   for (const auto& f : store.findings())
-    findings.push_back({{"routine", f.routine}, {"generator", f.generator}, {"reason", f.reason}, {"bits", f.bits},
-                        {"case_index", f.case_index}, {"case", f.case_json}});
+    findings.push_back({{"id", finding_signature(f)}, {"routine", f.routine}, {"generator", f.generator},
+                        {"reason", f.reason}, {"bits", f.bits}, {"case_index", f.case_index}, {"case", f.case_json}});
   return {{"schema", "graze.report/1"}, {"campaigns", campaigns}, {"findings", findings}};
 }
 
@@ -116,7 +116,8 @@ std::string html_escape(const std::string& s) {
 // gnuplot's SVG of the series, or "" when gnuplot is missing or fails.
 // series: name → [(x, y)], plotted on a log-2 x axis.
 std::string plot_svg(const std::string& title, const std::string& ylabel, bool logy,
-                     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& series) {
+                     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& series,
+                     bool logx = true, const std::string& xlabel = "|grazing parameter|") {
   namespace fs = std::filesystem;
   if (series.empty()) return "";
   char tmpl[] = "/tmp/graze-plot-XXXXXX";
@@ -125,8 +126,9 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, bool l
   std::ofstream script(dir / "plot.gp");
   script << "set terminal svg size 820,420 dynamic font 'sans,10' background rgb 'white'\n"
          << "set output '" << (dir / "plot.svg").string() << "'\n"
-         << "set title '" << title << "'\nset xlabel '|grazing parameter|'\nset ylabel '" << ylabel << "'\n"
-         << "set logscale x 2\nset format x '2^{%L}'\nset key outside right top\nset grid\n";
+         << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n"
+         << "set key outside right top\nset grid\n";
+  if (logx) script << "set logscale x 2\nset format x '2^{%L}'\n";
   if (logy) script << "set logscale y 10\n";
   script << "plot ";
   for (std::size_t i = 0; i < series.size(); ++i) {
@@ -244,7 +246,22 @@ std::string report_html(const json& report) {
                                grazing_series(c["summary"], false));
     const auto mis = plot_svg(gen + ": misclassification against the grazing parameter", "misclassified fraction",
                               true, grazing_series(c["summary"], true));
-    for (const auto* svg : {&bits, &mis})
+    // The cancellation of the deciding subtraction, as a histogram per
+    // routine type (the same inputs for every routine of a type).
+    std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> canc;
+    for (const auto& r : c["summary"]["routines"]) {
+      if (!r.contains("cancellation_histogram")) continue;
+      const std::string type = r["type"];
+      bool seen = false;
+      for (const auto& s : canc) seen = seen || s.first == type;
+      if (seen) continue;
+      std::vector<std::pair<double, double>> pts;
+      for (const auto& b : r["cancellation_histogram"]) pts.push_back({b[0].get<double>(), b[1].get<double>()});
+      if (pts.size() >= 2) canc.push_back({type, pts});
+    }
+    const auto canc_svg = plot_svg(gen + ": cancellation of the deciding subtraction (cases per bit)", "cases",
+                                   true, canc, /*logx=*/false, "bits cancelled");
+    for (const auto* svg : {&bits, &mis, &canc_svg})
       if (!svg->empty()) {
         h << "<div class='plot'>" << *svg << "</div>\n";
         ++plots;
@@ -257,17 +274,26 @@ std::string report_html(const json& report) {
       for (const auto& f : top) {
         auto p = parse_case_line(f["case"].dump(), 1);
         if (!p.c) continue;
-        const json rep = replay(*p.c, select_routines(f["routine"].get<std::string>()));
+        // Every routine of the family on this case, beside the exact answer.
+        const json rep = replay(*p.c, all);
         h << "<p><b>" << html_escape(f["routine"]) << "</b>: " << html_escape(f["reason"])
-          << (f["bits"].get<double>() > 0 ? " (" + fmt("%.1f", f["bits"]) + " bits)" : "") << " — exact: "
-          << html_escape(rep["exact"]["verdict"]);
-        if (rep["exact"].contains("t")) h << ", t = " << html_escape(rep["exact"]["t"]["f64"]);
-        h << "; routine: ";
-        for (const auto& a : rep["routines"])
-          h << html_escape(a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump()) << " "
-            << html_escape(a.value("t", a.value("t0", ""))) << " (" << html_escape(a["outcome"]) << ")";
-        h << "</p>\n<pre>" << html_escape(p.c ? to_json_line(*p.c) : f["case"].dump()) << "</pre>\n<pre>graze replay "
-          << html_escape(case_for_shell(f["case"])) << "</pre>\n";
+          << (f["bits"].get<double>() > 0 ? " (" + fmt("%.1f", f["bits"]) + " bits)" : "") << " — finding "
+          << html_escape(f.value("id", "")) << " — exact: " << html_escape(rep["exact"]["verdict"]);
+        if (rep["exact"].contains("t"))
+          h << ", t = " << html_escape(rep["exact"]["t"]["f64"]) << " (f32 " << html_escape(rep["exact"]["t"]["f32"])
+            << ", f80 " << html_escape(rep["exact"]["t"]["f80"]) << ")";
+        h << "</p>\n<pre>" << html_escape(to_json_line(*p.c)) << "</pre>\n<details><summary>every routine's answer"
+          << "</summary><table><tr><th>routine</th><th>outcome</th><th>answer</th><th>exact t</th><th>bits</th></tr>";
+        for (const auto& a : rep["routines"]) {
+          std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
+          ans += " " + a.value("t", a.value("t0", std::string()));
+          const bool hl = a["routine"] == f["routine"];
+          h << "<tr" << (hl ? " class='bad'" : "") << "><td class='l'>" << html_escape(a["routine"]) << "</td><td>"
+            << html_escape(a["outcome"]) << "</td><td class='l'>" << html_escape(ans) << "</td><td class='l'>"
+            << html_escape(a.value("exact_t", std::string())) << "</td><td>"
+            << (a.contains("bits") ? fmt("%.2f", a["bits"]) : "") << "</td></tr>";
+        }
+        h << "</table></details>\n<pre>graze replay " << html_escape(case_for_shell(f["case"])) << "</pre>\n";
       }
     }
   }

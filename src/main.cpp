@@ -188,10 +188,29 @@ bool read_case_arg(const std::string& arg, long line_no, graze::Case& out, std::
   return false;
 }
 
-int cmd_replay(const std::string& arg, long line_no, const std::string& routines, bool as_json) {
+int cmd_replay(const std::string& arg, long line_no, const std::string& routines, bool as_json,
+               const std::string& db) {
   graze::Case c;
   std::string error;
-  if (!read_case_arg(arg, line_no, c, error)) {
+  if (!db.empty()) {  // arg is a finding's id in the campaign file
+    try {
+      graze::Store store(db, false);
+      auto f = store.finding(arg);
+      if (!f) {
+        std::cerr << "graze replay: no finding '" << arg << "' in " << db << '\n';
+        return kSomeErrors;
+      }
+      auto p = graze::parse_case_line(f->case_json.dump(), 1);
+      if (!p.c) {
+        std::cerr << "graze replay: " << p.error << '\n';
+        return kSomeErrors;
+      }
+      c = *p.c;
+    } catch (const graze::StoreError& e) {
+      std::cerr << "graze replay: " << e.what() << '\n';
+      return kUsage;
+    }
+  } else if (!read_case_arg(arg, line_no, c, error)) {
     std::cerr << "graze replay: " << error << '\n';
     return kSomeErrors;
   }
@@ -490,8 +509,11 @@ int main(int argc, char** argv) {
   bool replay_json = false;
   auto* replay = app.add_subcommand("replay", "one case: every routine's answer beside the exact one, and the "
                                               "intermediate quantities in each type");
-  replay->add_option("case", replay_case, "a case as JSON, or a JSON Lines file (its first case, or --line)")
+  std::string replay_db;
+  replay->add_option("case", replay_case, "a case as JSON, a JSON Lines file (its first case, or --line), or with "
+                                          "--db a finding's id")
       ->required();
+  replay->add_option("--db", replay_db, "the campaign file whose finding `case` names");
   replay->add_option("--line", replay_line, "the line of the file to replay");
   replay->add_option("--routines", replay_routines, "routines to show (default: all of the case's family)");
   replay->add_flag("--json", replay_json, "JSON instead of the tables");
@@ -565,6 +587,6 @@ int main(int argc, char** argv) {
   if (*report) return cmd_report(report_db, report_html, report_md, report_js);
   if (*merge) return cmd_merge(merge_inputs, merge_into);
   if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
-  if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json);
+  if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
   return kUsage;
 }

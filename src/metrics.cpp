@@ -312,14 +312,16 @@ Interval wilson(std::uint64_t k, std::uint64_t n) {
 
 namespace {
 constexpr double kExactUlps = 65536;  // below: one bin per ulp count
-constexpr double kBinsPerBit = 64;
+constexpr double kBinsPerBit = 64;     // errors (mode ulps, above 2^16 ulps)
+constexpr double kCoarseBinsPerBit = 8;  // plain bit counts: cancellation, per-bucket errors
 constexpr double kFixed = 4294967296.0;  // 2^32
 }  // namespace
 
 std::int64_t Hist::key_of(double ulps, double bits) const {
   if (mode_ == Hist::ulps && ulps < kExactUlps) return static_cast<std::int64_t>(ulps);
   const double base = mode_ == Hist::ulps ? 16.0 : 0.0;
-  const std::int64_t k = static_cast<std::int64_t>(std::floor((bits - base) * kBinsPerBit));
+  const double per = mode_ == Hist::ulps ? kBinsPerBit : kCoarseBinsPerBit;
+  const std::int64_t k = static_cast<std::int64_t>(std::floor((bits - base) * per));
   return (mode_ == Hist::ulps ? static_cast<std::int64_t>(kExactUlps) : 0) + std::max<std::int64_t>(k, 0);
 }
 double Hist::bits_of(std::int64_t key) const {
@@ -327,7 +329,7 @@ double Hist::bits_of(std::int64_t key) const {
     if (key < static_cast<std::int64_t>(kExactUlps)) return std::log2(1.0 + static_cast<double>(key));
     return 16.0 + static_cast<double>(key - static_cast<std::int64_t>(kExactUlps)) / kBinsPerBit;
   }
-  return static_cast<double>(key) / kBinsPerBit;
+  return static_cast<double>(key) / kCoarseBinsPerBit;
 }
 double Hist::ulps_of(std::int64_t key) const {
   if (key < static_cast<std::int64_t>(kExactUlps)) return static_cast<double>(key);
@@ -367,6 +369,14 @@ double Hist::quantile_bits(double q) const {
   const std::int64_t k = quantile_key(q);
   return mode_ == Hist::ulps && k < static_cast<std::int64_t>(kExactUlps) ? bits_of(k) : std::min(bits_of(k), max_bits_);
 }
+nlohmann::json Hist::histogram(double width) const {
+  std::map<std::int64_t, std::uint64_t> coarse;
+  for (const auto& [k, c] : bins_) coarse[static_cast<std::int64_t>(std::floor(bits_of(k) / width))] += c;
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& [k, c] : coarse) a.push_back({static_cast<double>(k) * width, c});
+  return a;
+}
+
 double Hist::quantile_ulps(double q) const {
   if (n_ == 0) return 0;
   return std::min(ulps_of(quantile_key(q)), max_ulps_);
@@ -404,7 +414,7 @@ void Bucket::add(const Outcome& o) {
   if (o.false_miss) ++false_miss;
   if (o.has_error) {
     ++errors;
-    bits.add_ulps(o.err.ulps, o.err.bits);
+    bits.add_bits(o.err.bits);
   }
 }
 
@@ -568,6 +578,7 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
                {"median", errors.quantile_bits(0.5)}};
   j["cancellation_bits"] = {{"max", cancellation.max_bits()}, {"mean", cancellation.mean_bits()},
                             {"p99", cancellation.quantile_bits(0.99)}};
+  j["cancellation_histogram"] = cancellation.histogram(1.0);
   j["input_rounding"] = {{"compared", input_compared},
                          {"verdict_changes", input_verdict_changes},
                          {"ulps", {{"max", input_ulps.max_ulps()}, {"median", input_ulps.quantile_ulps(0.5)},

@@ -91,7 +91,8 @@ Interval wilson(std::uint64_t k, std::uint64_t n);
 // any length keeps constant memory and shards merge in any order to the same
 // figures. Errors are kept by ulps: exactly below 2^16 ulps, in bins of
 // 1/64 bit above (quantiles there are the bin's lower edge, within 1.1%);
-// for plain bit counts (cancellation), in bins of 1/64 bit. The mean is a
+// for plain bit counts (cancellation, per-bucket errors), in bins of 1/8
+// bit. The mean is a
 // fixed-point sum (2^-32 bit), exact under reordering; the max is exact.
 class Hist {
  public:
@@ -106,6 +107,8 @@ class Hist {
   double max_ulps() const { return max_ulps_; }
   double quantile_bits(double q) const;
   double quantile_ulps(double q) const;
+  // [[bits, count], ...] in bins of `width` bits (lower edges).
+  nlohmann::json histogram(double width) const;
   nlohmann::json state() const;
   static Hist from_state(const nlohmann::json& j);
 
@@ -126,7 +129,7 @@ class Hist {
 struct Bucket {
   std::uint64_t cases = 0, strict = 0, misclassified = 0, false_hit = 0, false_miss = 0, errors = 0;
   std::uint64_t boundary = 0, boundary_hits = 0;
-  Hist bits;
+  Hist bits{Hist::bits};  // 1/8-bit bins: a bucket reports mean, p99 and max
   void add(const Outcome& o);
   void merge(const Bucket& b);
 };

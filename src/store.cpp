@@ -211,6 +211,21 @@ std::vector<Finding> Store::findings(const std::string& generator) {
   return v;
 }
 
+std::optional<Finding> Store::finding(const std::string& signature) {
+  Stmt s(db_, "SELECT routine, generator, reason, bits, case_json, case_index FROM findings WHERE signature LIKE ?"
+              " ORDER BY signature LIMIT 2");
+  s.bind(1, signature + "%");
+  std::optional<Finding> f;
+  int n = 0;
+  while (s.step()) {
+    ++n;
+    f = Finding{s.text(0), s.text(1), s.text(2), s.dbl(3), static_cast<std::uint64_t>(s.i64(5)),
+                nlohmann::json::parse(s.text(4))};
+  }
+  if (n > 1) throw StoreError("the finding id '" + signature + "' is ambiguous: give more digits");
+  return f;
+}
+
 std::uint64_t Store::finding_count() {
   Stmt s(db_, "SELECT count(*) FROM findings");
   s.step();

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,6 +69,8 @@ class Store {
   std::vector<std::pair<std::string, nlohmann::json>> states(std::int64_t run);
   std::vector<Finding> findings(const std::string& generator = "");
   std::uint64_t finding_count();
+  // The finding with this signature (or a unique prefix of it).
+  std::optional<Finding> finding(const std::string& signature);
 
   // Copies every run, chunk and finding of `other` into this store
   // (findings and done chunks already present are kept once).

@@ -6,7 +6,8 @@ function(graze_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE graze::core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE GRAZE_BINARY="$<TARGET_FILE:graze>"
-                                             GRAZE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+                                             GRAZE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             GRAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -186,3 +186,22 @@ TEST(Cli, ReplayShowsEveryRoutineAndTheIntermediates) {
   EXPECT_EQ(sh("replay '{\"kind\":\"sphere\"}'").status, 1);
 }
 }  // namespace
+
+namespace {
+TEST(Cli, ReplayAFindingByItsId) {
+  char t[] = "/tmp/graze-cli-XXXXXX";
+  const std::string dir = mkdtemp(t);
+  ASSERT_EQ(sh("run --generator sphere/grazing --routines sphere/textbook/f32 --count 2000 --db " + dir + "/c.db --quiet").status, 0);
+  auto rep = sh("report " + dir + "/c.db --json /dev/stdout");
+  auto j = nlohmann::json::parse(rep.out);
+  ASSERT_FALSE(j["findings"].empty());
+  const std::string id = j["findings"][0]["id"];
+  auto r = sh("replay --db " + dir + "/c.db " + id.substr(0, 10) + " --json");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["case"]["kind"], "sphere");
+  EXPECT_EQ(sh("replay --db " + dir + "/c.db ffffffffffffffff").status, 1);
+  EXPECT_EQ(sh("run --generator sphere/grazing --routines sphere/textbook/f32 --count 2000 --db " + dir + "/c.db --quiet").status, 2);  // exists: needs --resume
+  EXPECT_EQ(sh("merge " + dir + "/c.db --into " + dir + "/m.db").status, 0);
+  std::system(("rm -rf " + dir).c_str());
+}
+}  // namespace

@@ -141,6 +141,61 @@ TEST(Store, FindingsAreDeduplicated) {
   EXPECT_EQ(s.finding_count(), 1u);
 }
 
+// A validator for the subset of JSON Schema that reports/report.schema.json
+// uses: type, enum, required, properties, items.
+void validate_against(const nlohmann::json& v, const nlohmann::json& schema, const std::string& where,
+                      std::vector<std::string>& errors) {
+  if (schema.contains("type")) {
+    const std::string t = schema["type"];
+    const bool ok = (t == "object" && v.is_object()) || (t == "array" && v.is_array()) ||
+                    (t == "string" && v.is_string()) || (t == "boolean" && v.is_boolean()) ||
+                    (t == "integer" && v.is_number_integer()) || (t == "number" && v.is_number());
+    if (!ok) {
+      errors.push_back(where + ": expected " + t);
+      return;
+    }
+  }
+  if (schema.contains("enum")) {
+    bool found = false;
+    for (const auto& e : schema["enum"]) found = found || e == v;
+    if (!found) errors.push_back(where + ": " + v.dump() + " is not one of " + schema["enum"].dump());
+  }
+  if (schema.contains("required"))
+    for (const auto& k : schema["required"])
+      if (!v.contains(k.get<std::string>())) errors.push_back(where + ": missing " + k.get<std::string>());
+  if (schema.contains("properties") && v.is_object())
+    for (const auto& [k, sub] : schema["properties"].items())
+      if (v.contains(k)) validate_against(v[k], sub, where + "." + k, errors);
+  if (schema.contains("items") && v.is_array())
+    for (std::size_t i = 0; i < v.size(); ++i) validate_against(v[i], schema["items"], where + "[" + std::to_string(i) + "]", errors);
+}
+
+TEST(Report, JsonValidatesAgainstItsSchema) {
+  TempDir d;
+  std::ostringstream log;
+  for (const char* g : {"sphere/grazing", "polyhedron/uniform", "mesh/seams"}) {
+    auto o = options(g, std::string(g).substr(0, std::string(g).find('/')) + "/*", 600);
+    o.db = d / "s.db";
+    run(o, log);
+  }
+  Store s(d / "s.db", false);
+  const auto j = report_json(s);
+  std::ifstream in(std::string(GRAZE_SOURCE_DIR) + "/reports/report.schema.json");
+  const auto schema = nlohmann::json::parse(in);
+  std::vector<std::string> errors;
+  validate_against(j, schema, "report", errors);
+  EXPECT_TRUE(errors.empty()) << errors.size() << " errors, first: " << (errors.empty() ? "" : errors[0]);
+  EXPECT_EQ(j["campaigns"].size(), 3u);
+  EXPECT_GT(j["findings"].size(), 0u);
+  // And a report that is not one fails it.
+  auto bad = j;
+  bad["findings"][0]["reason"] = "oops";
+  bad.erase("schema");
+  errors.clear();
+  validate_against(bad, schema, "report", errors);
+  EXPECT_EQ(errors.size(), 2u);
+}
+
 TEST(Report, JsonHasItsSchemaAndHtmlItsPlots) {
   TempDir d;
   auto o = options("sphere/grazing", "sphere/textbook/f32,sphere/geometric-stable/f32", 2000);
