@@ -194,6 +194,15 @@ std::string report_markdown(const json& report) {
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
     md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
           "cancellation max |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    const bool mesh = !c["summary"]["routines"].empty() && c["summary"]["routines"][0].contains("seams");
+    if (mesh) {
+      md << "Seams (rays exactly through shared edges and vertices that cross the surface):\n\n"
+            "| routine | seams | cracks (95% CI) | double hits |\n|---|---|---|---|\n";
+      for (const auto& r : c["summary"]["routines"])
+        md << "| `" << r["routine"].get<std::string>() << "` | " << r["seams"] << " | " << r["cracks"] << " · "
+           << pct(r["crack_rate"]) << " | " << r["double_hits"] << " |\n";
+      md << "\n";
+    }
     for (const auto& r : c["summary"]["routines"]) {
       md << "| `" << r["routine"].get<std::string>() << "` | " << r["strict"] << " | " << pct(r["misclassified_rate"])
          << " | " << r["false_hit"] << " | " << r["false_miss"] << " | " << r["wrong_root"] << " | "
@@ -230,15 +239,20 @@ std::string report_html(const json& report) {
     h << "<h2 id='" << html_escape(gen) << "'>" << html_escape(gen) << "</h2>\n<p>seed " << c["seed"] << ", "
       << c["cases_done"] << " of " << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete)")
       << ", " << c["shards"] << " shard(s)</p>\n";
+    const bool mesh = !c["summary"]["routines"].empty() && c["summary"]["routines"][0].contains("seams");
     h << "<table><tr><th>routine</th><th>strict</th><th>boundary</th><th>misclassified (95% CI)</th><th>false hit</th>"
-         "<th>false miss</th><th>wrong root</th><th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th>"
-         "</tr>\n";
+         "<th>false miss</th><th>wrong root</th>"
+      << (mesh ? "<th>seams</th><th>cracks (95% CI)</th><th>double hits</th>" : "")
+      << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th></tr>\n";
     for (const auto& r : c["summary"]["routines"]) {
       const bool bad = r["misclassified"].get<double>() > 0;
       h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"]) << "</td><td>"
         << r["strict"] << "</td><td>" << r["boundary"] << "</td><td>" << pct(r["misclassified_rate"]) << "</td><td>"
-        << r["false_hit"] << "</td><td>" << r["false_miss"] << "</td><td>" << r["wrong_root"] << "</td><td>"
-        << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
+        << r["false_hit"] << "</td><td>" << r["false_miss"] << "</td><td>" << r["wrong_root"] << "</td><td>";
+      if (mesh)
+        h << r["seams"] << "</td><td>" << r["cracks"] << " · " << pct(r["crack_rate"]) << "</td><td>"
+          << r["double_hits"] << "</td><td>";
+      h << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
         << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td></tr>\n";
     }
     h << "</table>\n";
