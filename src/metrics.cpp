@@ -436,7 +436,22 @@ bool worse(const WorstCase& a, const WorstCase& b) {
   if (a.bits != b.bits) return a.bits > b.bits;
   return a.index < b.index;
 }
-bool earlier(const WorstCase& a, const WorstCase& b) { return a.index < b.index; }
+
+// The first kWorstKept of each reason (by case index), so that rare
+// reasons (cracks) are not crowded out by common ones (false hits).
+void keep_first_per_reason(std::vector<WorstCase>& v, WorstCase w) {
+  v.push_back(std::move(w));
+  std::stable_sort(v.begin(), v.end(), [](const WorstCase& a, const WorstCase& b) {
+    return a.reason != b.reason ? a.reason < b.reason : a.index < b.index;
+  });
+  std::vector<WorstCase> out;
+  std::size_t run = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    run = (i > 0 && v[i].reason == v[i - 1].reason) ? run + 1 : 0;
+    if (run < kWorstKept) out.push_back(std::move(v[i]));
+  }
+  v = std::move(out);
+}
 
 template <class Less>
 void keep(std::vector<WorstCase>& v, WorstCase w, Less less) {
@@ -512,10 +527,10 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
     return w;
   };
   if (o.misclassified())
-    keep(worst_misclassified,
-         item(o.crack ? "crack" : o.false_hit ? "false_hit" : o.false_miss ? "false_miss" : "wrong_root"), earlier);
+    keep_first_per_reason(worst_misclassified,
+                          item(o.crack ? "crack" : o.false_hit ? "false_hit" : o.false_miss ? "false_miss" : "wrong_root"));
   else if (o.double_hit)
-    keep(worst_misclassified, item("double_hit"), earlier);
+    keep_first_per_reason(worst_misclassified, item("double_hit"));
   else if (o.has_error && o.err.bits > 0 &&
            (worst_errors.size() < kWorstKept || o.err.bits >= worst_errors.back().bits))
     keep(worst_errors, item("error"), worse);
@@ -542,7 +557,7 @@ void RoutineStats::merge(RoutineStats&& b) {
   for (auto& [k, v] : b.by_sweep) by_sweep[k].merge(v);
   if (sweep_name.empty()) sweep_name = b.sweep_name;
   for (auto& w : b.worst_errors) keep(worst_errors, std::move(w), worse);
-  for (auto& w : b.worst_misclassified) keep(worst_misclassified, std::move(w), earlier);
+  for (auto& w : b.worst_misclassified) keep_first_per_reason(worst_misclassified, std::move(w));
 }
 
 nlohmann::json RoutineStats::summary(const Routine& r) const {
