@@ -446,8 +446,10 @@ void keep_first_per_reason(std::vector<WorstCase>& v, WorstCase w) {
   });
   std::vector<WorstCase> out;
   std::size_t run = 0;
+  std::string previous;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    run = (i > 0 && v[i].reason == v[i - 1].reason) ? run + 1 : 0;
+    run = (i > 0 && v[i].reason == previous) ? run + 1 : 0;
+    previous = v[i].reason;  // before v[i] is moved from
     if (run < kWorstKept) out.push_back(std::move(v[i]));
   }
   v = std::move(out);

@@ -180,3 +180,39 @@ TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+// Regression: the per-reason cap compared with a moved-from element and kept
+// everything (a run of sphere/grazing grew to 1.2 GB).
+TEST(Metrics, MisclassifiedCasesAreCappedPerReason) {
+  using namespace graze;
+  const Routine* r = nullptr;
+  for (const auto& x : routines())
+    if (x.name == "sphere/textbook/f64") r = &x;
+  Case c;
+  c.kind = Kind::sphere;
+  RoutineStats st;
+  Exact miss;
+  miss.verdict = "miss";
+  Exact hit = miss;
+  hit.verdict = "hit";
+  hit.has_t = true;
+  hit.t.f64 = 1;
+  Answer yes;
+  yes.hit = true;
+  yes.t = 1;
+  Answer no;
+  for (int i = 0; i < 100; ++i) {
+    st.add(i, c, evaluate(*r, yes, miss, std::nullopt), miss, *r);  // false hits
+    st.add(1000 + i, c, evaluate(*r, no, hit, std::nullopt), hit, *r);  // false misses
+  }
+  ASSERT_EQ(st.worst_misclassified.size(), 2 * kWorstKept);
+  // By reason name, then case index: the first five false hits, then the
+  // first five false misses.
+  EXPECT_EQ(st.worst_misclassified[0].index, 0u);
+  EXPECT_EQ(st.worst_misclassified[kWorstKept].index, 1000u);
+  EXPECT_EQ(st.false_hit, 100u);
+}
+
+}  // namespace
