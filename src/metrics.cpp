@@ -149,6 +149,10 @@ Exact oracle(const Case& c, unsigned formats, exact::Method method) {
     case Kind::polygon: return from_polygon(exact::polygon(polygon_input(c), formats));
     case Kind::mesh: return from_mesh(exact::mesh(mesh_input(c), formats));
   }
+  Exact e;  // not reached: every kind is handled above
+  e.supported = false;
+  e.verdict = "unsupported";
+  return e;
 }
 
 template <class T>

@@ -165,11 +165,6 @@ nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::v
   return j;
 }
 
-const Routine* routine_named(const std::string& name) {
-  for (const auto& r : routines())
-    if (r.name == name) return &r;
-  return nullptr;
-}
 
 }  // namespace
 
