@@ -21,6 +21,7 @@
 #include "float/quadric.hpp"
 #include "fuzz/generators.hpp"
 #include "src/metrics.hpp"
+#include "src/registry.hpp"
 
 namespace {
 
@@ -105,6 +106,34 @@ BENCHMARK_CAPTURE(mpq_discriminant, uniform, "sphere/uniform");
 BENCHMARK_CAPTURE(mpq_discriminant, grazing, "sphere/grazing");
 BENCHMARK_CAPTURE(epeck, uniform, "sphere/uniform");
 BENCHMARK_CAPTURE(epeck, grazing, "sphere/grazing");
+
+}  // namespace
+
+
+// The other families' oracles, per case, beside a floating-point routine.
+namespace {
+
+const std::vector<graze::Case>& cases_of(const char* generator) { return cases(generator); }
+
+void family_oracle(benchmark::State& st, const char* gen) {
+  const auto& cs = cases_of(gen);
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(graze::oracle(cs[i++ & 1023], graze::exact::kF64));
+}
+
+void family_routine(benchmark::State& st, const char* gen, const char* routine) {
+  const auto& cs = cases_of(gen);
+  const graze::Routine* r = graze::select_routines(routine).front();
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(r->run(cs[i++ & 1023]));
+}
+
+BENCHMARK_CAPTURE(family_oracle, polyhedron_uniform, "polyhedron/uniform");
+BENCHMARK_CAPTURE(family_routine, polyhedron_lecture_f64, "polyhedron/uniform", "polyhedron/lecture/f64");
+BENCHMARK_CAPTURE(family_oracle, polygon_uniform, "polygon/uniform");
+BENCHMARK_CAPTURE(family_routine, polygon_winding_f64, "polygon/uniform", "polygon/winding/f64");
+BENCHMARK_CAPTURE(family_oracle, mesh_seams, "mesh/seams");
+BENCHMARK_CAPTURE(family_routine, mesh_watertight_f64, "mesh/seams", "mesh/watertight/f64");
 
 }  // namespace
 
