@@ -204,6 +204,11 @@ struct MeshInput {
   int vertex_count;
   const std::array<long long, 3>* triangles;
   int triangle_count;
+  // A filter: triangles whose closure the ray's line provably misses
+  // (Plücker side products of opposite signs beyond a rigorous error bound,
+  // in double) skip the exact work. It never changes an answer; false runs
+  // every triangle exactly (tests compare the two).
+  bool cull = true;
 };
 
 struct MeshResult {

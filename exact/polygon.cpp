@@ -9,6 +9,7 @@
 // vertex, inside — is an integer orientation sign in the dominant-axis
 // projection, which is exact and one-to-one on the polygon's plane.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,24 +57,37 @@ bool segments_meet(const Z2& a, const Z2& b, const Z2& c, const Z2& d) {
          (o4 == 0 && on_segment(c, d, b));
 }
 
-// The scaled integer geometry of a ray and a set of vertices.
+// The scaled integer geometry of a ray and a set of vertices. The common
+// exponent covers every input; a vertex becomes integers only when it is
+// first used (a mesh's culled triangles never pay for it).
 struct Scaled {
   Z3 o, u;
-  std::vector<Z3> v;
+  long E = 0;
+  const std::array<double, 3>* src = nullptr;
+  mutable std::vector<std::optional<Z3>> cache;
+  const Z3& vertex(long long i) const {
+    auto& c = cache[static_cast<std::size_t>(i)];
+    if (!c) c = Z3{detail::scaled(src[i][0], E), detail::scaled(src[i][1], E), detail::scaled(src[i][2], E)};
+    return *c;
+  }
 };
 Scaled scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n) {
   std::vector<double> all = {o[0], o[1], o[2], d[0], d[1], d[2]};
   for (int i = 0; i < n; ++i) all.insert(all.end(), vs[i].begin(), vs[i].end());
-  const long E = detail::common_exponent(all.begin(), all.end());
   Scaled s;
+  s.E = detail::common_exponent(all.begin(), all.end());
   for (int k = 0; k < 3; ++k) {
-    s.o[k] = detail::scaled(o[k], E);
-    s.u[k] = detail::scaled(d[k], E);
+    s.o[k] = detail::scaled(o[k], s.E);
+    s.u[k] = detail::scaled(d[k], s.E);
   }
-  s.v.resize(n);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) s.v[i][k] = detail::scaled(vs[i][k], E);
+  s.src = vs;
+  s.cache.resize(static_cast<std::size_t>(n));
   return s;
+}
+std::vector<Z3> all_vertices(const Scaled& s) {
+  std::vector<Z3> v;
+  for (std::size_t i = 0; i < s.cache.size(); ++i) v.push_back(s.vertex(static_cast<long long>(i)));
+  return v;
 }
 
 int dominant_axis(const Z3& n) {
@@ -227,23 +241,34 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
   const Z3 w = sub3(v[0], s.o);
   const Z3& n = pr.normal;
   const Z num = dot3(n, w), den = dot3(n, s.u);
-  sh.cancellation = std::max(detail::sum_cancellation({n[0] * w[0], n[1] * w[1], n[2] * w[2]}),
-                             detail::sum_cancellation({n[0] * s.u[0], n[1] * s.u[1], n[2] * s.u[2]}));
   if (sgn(den) == 0) {
     sh.verdict = sgn(num) == 0 ? PolygonVerdict::in_plane : PolygonVerdict::miss;
     return sh;
   }
   sh.p = sgn(den) > 0 ? num : Z(-num);
   sh.q = abs(den);
-  const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
-  const Z2 p2 = project(pq, pr.axis);
-  const Where w2 = locate(pr.proj, p2, sh.q);
-  sh.grazing = grazing_of(pr.proj, p2, sh.q, w2.verdict != PolygonVerdict::miss);
   if (sgn(sh.p) < 0) return sh;  // behind the origin
+  const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
+  const Where w2 = locate(pr.proj, project(pq, pr.axis), sh.q);
   sh.verdict = w2.verdict;
   sh.where = w2.index;
   sh.has_t = w2.verdict != PolygonVerdict::miss;
   return sh;
+}
+
+// The reported figures of a shot (MPFR work: only for the answer given):
+// the cancellation of the plane numerator and denominator, the grazing
+// parameter of the plane point.
+void annotate(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, Shot& sh) {
+  const Z3 w = sub3(v[0], s.o);
+  const Z3& n = pr.normal;
+  sh.cancellation = std::max(detail::sum_cancellation({n[0] * w[0], n[1] * w[1], n[2] * w[2]}),
+                             detail::sum_cancellation({n[0] * s.u[0], n[1] * s.u[1], n[2] * s.u[2]}));
+  if (sgn(sh.q) == 0) return;  // parallel: no plane point
+  const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
+  const Z2 p2 = project(pq, pr.axis);
+  const bool inside = locate(pr.proj, p2, sh.q).verdict != PolygonVerdict::miss;
+  sh.grazing = grazing_of(pr.proj, p2, sh.q, inside);
 }
 
 }  // namespace
@@ -251,14 +276,16 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
 PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   PolygonResult r;
   const Scaled s = scale_all(in.o, in.d, in.vertices, in.count);
-  const Prepared pr = prepare(s.v);
+  const std::vector<Z3> verts = all_vertices(s);
+  const Prepared pr = prepare(verts);
   if (!pr.error.empty()) {
     r.valid = false;
     r.error = pr.error;
     return r;
   }
   r.convex = pr.convex;
-  const Shot sh = shoot(s, s.v, pr);
+  Shot sh = shoot(s, verts, pr);
+  annotate(s, verts, pr, sh);
   r.verdict = sh.verdict;
   r.where = sh.where;
   r.cancellation_bits = sh.cancellation;
@@ -275,7 +302,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats) {
 // edges form one cycle, and that cycle, projected along u, winds exactly
 // once around the vertex.
 bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
-  const Z3& V = s.v[vtx];
+  const Z3& V = s.vertex(vtx);
   std::vector<std::pair<long long, long long>> link;
   int sign = 0;
   for (int i = 0; i < in.triangle_count; ++i) {
@@ -283,7 +310,7 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
     for (int j = 0; j < 3; ++j)
       if (t[j] == vtx) {
         const long long x = t[(j + 1) % 3], y = t[(j + 2) % 3];
-        const int o = sgn(dot3(sub3(s.v[x], V), cross3(sub3(s.v[y], V), s.u)));
+        const int o = sgn(dot3(sub3(s.vertex(x), V), cross3(sub3(s.vertex(y), V), s.u)));
         if (o == 0 || (sign != 0 && o != sign)) return false;
         sign = o;
         link.push_back({x, y});
@@ -303,7 +330,7 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
   axis[k] = 1;
   const Z3 e1 = cross3(s.u, axis), e2 = cross3(s.u, e1);
   auto flat = [&](long long i) {
-    const Z3 w = sub3(s.v[i], V);
+    const Z3 w = sub3(s.vertex(i), V);
     return Z2{dot3(w, e1), dot3(w, e2)};
   };
   int winding = 0;
@@ -321,17 +348,80 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
   return winding == 1 || winding == -1;
 }
 
+// The filter in front of the mesh oracle. The side product of the ray's
+// line (d, m = o × d) with the edge v → w is s = d·(v × w) + m·(w − v), a
+// sum of monomials of degree 3 in the inputs; computed in double (at most 12
+// roundings on any path) it is within 2 γ12 M + (underflow) of the exact
+// value, M the sum of the monomials' absolute values, itself computed in
+// double. 2^-46 M + 2^-1060 is a generous bound of that. Two side products
+// of opposite signs beyond their bounds prove that the line misses the
+// closed triangle (Plücker), so the triangle cannot be hit, nor be an
+// in-plane contact (those have every side product exactly 0). Inputs beyond
+// 2^±300 are not filtered (products could overflow).
+bool line_misses_triangle(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                          const std::array<double, 3>& v1, const std::array<double, 3>& v2) {
+  auto in_range = [](const std::array<double, 3>& a) {
+    for (double x : a)
+      if (!(std::fabs(x) < 0x1p+300) || (x != 0 && std::fabs(x) < 0x1p-300)) return false;
+    return true;
+  };
+  const std::array<double, 3> O{o[0], o[1], o[2]}, D{d[0], d[1], d[2]};
+  if (!in_range(O) || !in_range(D) || !in_range(v0) || !in_range(v1) || !in_range(v2)) return false;
+  auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  auto abs_cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{std::fabs(a[1] * b[2]) + std::fabs(a[2] * b[1]),
+                                 std::fabs(a[2] * b[0]) + std::fabs(a[0] * b[2]),
+                                 std::fabs(a[0] * b[1]) + std::fabs(a[1] * b[0])};
+  };
+  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  auto absv = [](const std::array<double, 3>& a) {
+    return std::array<double, 3>{std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])};
+  };
+  const auto m = cross(O, D), am = abs_cross(O, D), ad = absv(D);
+  int pos = 0, neg = 0;
+  const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
+  for (int e = 0; e < 3; ++e) {
+    const auto& v = *vs[e];
+    const auto& w = *vs[(e + 1) % 3];
+    const std::array<double, 3> wv{w[0] - v[0], w[1] - v[1], w[2] - v[2]};
+    const std::array<double, 3> sum_abs{std::fabs(w[0]) + std::fabs(v[0]), std::fabs(w[1]) + std::fabs(v[1]),
+                                        std::fabs(w[2]) + std::fabs(v[2])};
+    const double side = dot(D, cross(v, w)) + dot(m, wv);
+    const double M = dot(ad, abs_cross(v, w)) + dot(am, sum_abs);
+    const double bound = 0x1p-46 * M + 0x1p-1060;
+    if (!std::isfinite(side) || !std::isfinite(bound)) return false;
+    pos += side > bound;
+    neg += side < -bound;
+  }
+  return pos > 0 && neg > 0;
+}
+
 MeshResult mesh(const MeshInput& in, unsigned formats) {
   MeshResult r;
   const Scaled s = scale_all(in.o, in.d, in.vertices, in.vertex_count);
   struct Hit {
     int tri;
     Shot shot;
+    std::vector<Z3> v;
+    Prepared pr;
   };
   std::vector<Hit> hits;
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
-    const std::vector<Z3> v = {s.v[t[0]], s.v[t[1]], s.v[t[2]]};
+    if (in.cull && line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]])) {
+      // Still validated exactly: a degenerate triangle is an error, culled or not.
+      if (is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
+        r.valid = false;
+        r.error = "triangle " + std::to_string(i) + ": degenerate: all vertices are collinear (zero area)";
+        return r;
+      }
+      continue;
+    }
+    const std::vector<Z3> v = {s.vertex(t[0]), s.vertex(t[1]), s.vertex(t[2])};
     const Prepared pr = prepare(v);
     if (!pr.error.empty()) {
       r.valid = false;
@@ -355,13 +445,14 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
       r.in_plane = r.in_plane || meets;
       continue;
     }
-    if (sh.has_t) hits.push_back({i, std::move(sh)});
+    if (sh.has_t) hits.push_back({i, std::move(sh), v, pr});
   }
   if (hits.empty()) return r;
   // The first hit: the smallest p/q; every triangle at it.
   std::size_t best = 0;
   for (std::size_t i = 1; i < hits.size(); ++i)
     if (sgn(Z(hits[i].shot.p * hits[best].shot.q - hits[best].shot.p * hits[i].shot.q)) < 0) best = i;
+  annotate(s, hits[best].v, hits[best].pr, hits[best].shot);
   const Shot& b = hits[best].shot;
   r.hit = true;
   r.t = detail::round_ratio(b.p, b.q, formats);
@@ -394,7 +485,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
       }
     return n;
   };
-  auto V3 = [&](long long i) { return s.v[i]; };
+  auto V3 = [&](long long i) { return s.vertex(i); };
   if (all_edge) {
     r.on = Contact::edge;
     const auto e = global_edge(*first[0], first[0]->shot.where);

@@ -203,3 +203,54 @@ TEST(MeshOracle, TheMollerTrumboreCrackIsASeamHit) {
 }
 
 }  // namespace
+
+#include "fuzz/generators.hpp"
+#include "src/metrics.hpp"
+
+namespace {
+
+// The mesh oracle's cull changes no answer: with and without it, on every
+// mesh generator case, the results agree field by field.
+TEST(MeshOracle, CullingChangesNothing) {
+  const auto* g = graze::gen::find_generator("mesh/seams");
+  int culled_cases = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const graze::Case c = graze::gen::generate(*g, 17, i);
+    auto in = graze::mesh_input(c);
+    in.cull = true;
+    const auto a = ex::mesh(in);
+    in.cull = false;
+    const auto b = ex::mesh(in);
+    const std::string what = graze::to_json_line(c);
+    ASSERT_EQ(a.valid, b.valid) << what;
+    ASSERT_EQ(a.hit, b.hit) << what;
+    if (a.hit) {
+      EXPECT_EQ(a.t.f64, b.t.f64) << what;
+      EXPECT_EQ(a.t.f32, b.t.f32) << what;
+    }
+    EXPECT_EQ(a.on, b.on) << what;
+    EXPECT_EQ(a.border, b.border) << what;
+    EXPECT_EQ(a.crossing, b.crossing) << what;
+    EXPECT_EQ(a.triangle, b.triangle) << what;
+    EXPECT_EQ(a.first_hits, b.first_hits) << what;
+    EXPECT_EQ(a.in_plane, b.in_plane) << what;
+    EXPECT_TRUE(a.cancellation_bits == b.cancellation_bits ||
+                (std::isnan(a.cancellation_bits) && std::isnan(b.cancellation_bits))) << what;
+    culled_cases += c.triangles.size() > 2;
+  }
+  EXPECT_GT(culled_cases, 500);
+}
+
+TEST(MeshOracle, CullingKeepsInPlaneAndDegenerateTriangles) {
+  // The ray in the plane z = 0 of the first triangle, far from the second.
+  const std::vector<V> vs = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}, {7, 7, 7}};
+  auto r = mesh({-1, 0.25, 0}, {1, 0, 0}, vs, {{0, 1, 2}, {3, 4, 5}});
+  EXPECT_TRUE(r.in_plane);
+  // A degenerate triangle the line misses is still an error.
+  auto d = mesh({0.25, 0.25, -1}, {0, 0, 1}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}, {6, 6, 6}, {7, 7, 7}},
+                {{0, 1, 2}, {3, 4, 5}});
+  EXPECT_FALSE(d.valid);
+  EXPECT_NE(d.error.find("triangle 1"), std::string::npos);
+}
+
+}  // namespace
