@@ -83,12 +83,7 @@ inline double sum_cancellation(std::initializer_list<mpz_class> terms) {
   if (sgn(big) == 0) return 0.0;
   if (sgn(sum) == 0) return std::numeric_limits<double>::infinity();
   sum = abs(sum);
-  auto bits = [](const mpz_class& z) {
-    return static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z.get_mpz_t(), 2), 2));
-  };
-  Mpfr x(bits(big)), y(bits(sum));
-  mpfr_set_z(x.v, big.get_mpz_t(), MPFR_RNDN);
-  mpfr_set_z(y.v, sum.get_mpz_t(), MPFR_RNDN);
+  Mpfr x(big.get_mpz_t()), y(sum.get_mpz_t());
   // Terms that add rather than cancel (|sum| > max |term|) lose no bits.
   return std::max(0.0, log2_ratio(x.v, y.v));
 }

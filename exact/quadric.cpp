@@ -56,15 +56,8 @@ struct ExactQuadratic {
 // No subtraction of nearly equal values happens, so the guess carries
 // nearly the full working precision.
 void guess_root(mpfr_t out, const ExactQuadratic& k, bool smaller) {
-  Mpfr A(k.a), B(k.b), C(k.c), s(k.disc), q, x1, x2;
-  mpfr_sqrt(s.v, s.v, MPFR_RNDN);
-  if (sgn(k.b) >= 0) mpfr_add(q.v, B.v, s.v, MPFR_RNDN);
-  else mpfr_sub(q.v, B.v, s.v, MPFR_RNDN);
-  mpfr_div_si(q.v, q.v, -2, MPFR_RNDN);
-  mpfr_div(x1.v, q.v, A.v, MPFR_RNDN);
-  mpfr_div(x2.v, C.v, q.v, MPFR_RNDN);
-  const bool first_is_smaller = mpfr_lessequal_p(x1.v, x2.v);
-  mpfr_set(out, (first_is_smaller == smaller) ? x1.v : x2.v, MPFR_RNDN);
+  const Mpfr A(k.a), B(k.b), C(k.c), D(k.disc);
+  detail::stable_root_guess(out, A.v, B.v, C.v, D.v, sgn(k.b), smaller);
 }
 
 // A simple root of k exactly (a ≠ 0, Δ > 0) and correctly rounded.
@@ -264,22 +257,10 @@ struct IntQuadratic {
   mpz_class A, B, C, D;  // D = B² − 4AC
 };
 
-void guess_simple_root(mpfr_t out, const IntQuadratic& k, const Approx& ap, bool smaller) {
-  Mpfr s, q, x1, x2;
-  mpfr_sqrt(s.v, ap.D.v, MPFR_RNDN);
-  if (sgn(k.B) >= 0) mpfr_add(q.v, ap.B.v, s.v, MPFR_RNDN);
-  else mpfr_sub(q.v, ap.B.v, s.v, MPFR_RNDN);
-  mpfr_div_si(q.v, q.v, -2, MPFR_RNDN);  // exact
-  mpfr_div(x1.v, q.v, ap.A.v, MPFR_RNDN);
-  mpfr_div(x2.v, ap.C.v, q.v, MPFR_RNDN);
-  const bool first_is_smaller = mpfr_lessequal_p(x1.v, x2.v);
-  mpfr_set(out, (first_is_smaller == smaller) ? x1.v : x2.v, MPFR_RNDN);
-}
-
 Rounded round_simple_root(const IntQuadratic& k, const Approx& ap, bool smaller, unsigned formats) {
   if (formats == 0) return {};
   Mpfr g;
-  guess_simple_root(g.v, k, ap, smaller);
+  detail::stable_root_guess(g.v, ap.A.v, ap.B.v, ap.C.v, ap.D.v, sgn(k.B), smaller);
   return detail::round_all_filtered(g.v, kRootRelExp, formats, [&] {
     return CGAL::make_root_of_2(Q(k.A), Q(k.B), Q(k.C), smaller);
   });

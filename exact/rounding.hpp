@@ -61,6 +61,11 @@ struct Mpfr {
     mpfr_init2(v, p);
     mpfr_set_q(v, q.get_mpq_t(), MPFR_RNDN);
   }
+  // An integer held exactly (the precision is its bit length).
+  explicit Mpfr(mpz_srcptr z) {
+    mpfr_init2(v, static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z, 2), 2)));
+    mpfr_set_z(v, z, MPFR_RNDN);
+  }
   ~Mpfr() { mpfr_clear(v); }
   Mpfr(const Mpfr&) = delete;
   Mpfr& operator=(const Mpfr&) = delete;
@@ -70,6 +75,25 @@ template <class F> F mpfr_get(const mpfr_t x);
 template <> inline float mpfr_get<float>(const mpfr_t x) { return mpfr_get_flt(x, MPFR_RNDN); }
 template <> inline double mpfr_get<double>(const mpfr_t x) { return mpfr_get_d(x, MPFR_RNDN); }
 template <> inline long double mpfr_get<long double>(const mpfr_t x) { return mpfr_get_ld(x, MPFR_RNDN); }
+
+// A first guess at one simple root of a x² + b x + c (a ≠ 0, Δ > 0) from
+// MPFR copies of a, b, c and the exact Δ, by the stable form
+// q = −(b + sign(b)√Δ)/2, roots q/a and c/q: no subtraction of nearly equal
+// values, so the guess carries nearly the working precision (its bound is
+// derived at kRootRelExp in exact/quadric.cpp). Both exact methods use it;
+// it is a guess, never a decision.
+inline void stable_root_guess(mpfr_t out, const mpfr_t A, const mpfr_t B, const mpfr_t C, const mpfr_t D, int sign_b,
+                              bool smaller) {
+  Mpfr s, q, x1, x2;
+  mpfr_sqrt(s.v, D, MPFR_RNDN);
+  if (sign_b >= 0) mpfr_add(q.v, B, s.v, MPFR_RNDN);
+  else mpfr_sub(q.v, B, s.v, MPFR_RNDN);
+  mpfr_div_si(q.v, q.v, -2, MPFR_RNDN);  // exact
+  mpfr_div(x1.v, q.v, A, MPFR_RNDN);
+  mpfr_div(x2.v, C, q.v, MPFR_RNDN);
+  const bool first_is_smaller = mpfr_lessequal_p(x1.v, x2.v);
+  mpfr_set(out, (first_is_smaller == smaller) ? x1.v : x2.v, MPFR_RNDN);
+}
 
 // A rational correctly rounded to double (for reported figures: grazing
 // parameters and ratios; mpq_get_d truncates, this rounds to nearest).
@@ -249,12 +273,7 @@ Rounded round_all_filtered(const mpfr_t approx, int rel_exp, unsigned formats, M
 
 // The quotient x / y of two exact integers, correctly rounded to double.
 inline double ratio_rn(const mpz_class& x, const mpz_class& y) {
-  auto bits = [](const mpz_class& z) {
-    return static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(z.get_mpz_t(), 2), 2));
-  };
-  Mpfr X(bits(x)), Y(bits(y)), R(53);
-  mpfr_set_z(X.v, x.get_mpz_t(), MPFR_RNDN);  // exact
-  mpfr_set_z(Y.v, y.get_mpz_t(), MPFR_RNDN);  // exact
+  Mpfr X(x.get_mpz_t()), Y(y.get_mpz_t()), R(53);  // X, Y exact
   mpfr_div(R.v, X.v, Y.v, MPFR_RNDN);
   return mpfr_get_d(R.v, MPFR_RNDN);
 }
@@ -281,20 +300,14 @@ inline double cancellation_bits(const Q& x, const Q& y) {
   const Q big = abs(x) > abs(y) ? Q(abs(x)) : Q(abs(y));
   // big / diff as one exact rational, then through log2_ratio.
   const Q ratio = big / diff;
-  Mpfr num(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(ratio.get_num_mpz_t(), 2), 2)));
-  Mpfr den(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(ratio.get_den_mpz_t(), 2), 2)));
-  mpfr_set_z(num.v, ratio.get_num_mpz_t(), MPFR_RNDN);
-  mpfr_set_z(den.v, ratio.get_den_mpz_t(), MPFR_RNDN);
+  Mpfr num(ratio.get_num_mpz_t()), den(ratio.get_den_mpz_t());
   return std::max(0.0, log2_ratio(num.v, den.v));  // x − y of opposite signs loses no bits
 }
 inline double cancellation_bits(const mpz_class& x, const mpz_class& y) {
   const mpz_class diff = abs(mpz_class(x - y));
   if (sgn(diff) == 0) return std::numeric_limits<double>::infinity();
   const mpz_class big = abs(x) > abs(y) ? mpz_class(abs(x)) : mpz_class(abs(y));
-  Mpfr num(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(big.get_mpz_t(), 2), 2)));
-  Mpfr den(static_cast<mpfr_prec_t>(std::max<std::size_t>(mpz_sizeinbase(diff.get_mpz_t(), 2), 2)));
-  mpfr_set_z(num.v, big.get_mpz_t(), MPFR_RNDN);
-  mpfr_set_z(den.v, diff.get_mpz_t(), MPFR_RNDN);
+  Mpfr num(big.get_mpz_t()), den(diff.get_mpz_t());
   return std::max(0.0, log2_ratio(num.v, den.v));  // x − y of opposite signs loses no bits
 }
 

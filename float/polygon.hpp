@@ -66,6 +66,23 @@ inline Vec3<T> newell_normal(const Polygon<T>& v) {
   return n;
 }
 
+// Newell's plane, the ray's point in it, and that point on the dominant-axis
+// projection (the start of the crossing, winding and edge-function tests).
+template <class T>
+struct PlanePoint {
+  T t;
+  int axis;
+  std::array<T, 2> p;
+};
+template <class T>
+inline std::optional<PlanePoint<T>> newell_plane_point(const Ray<T>& r, const Polygon<T>& v) {
+  const Vec3<T> n = newell_normal(v);
+  auto t = plane_t(r, n, v[0]);
+  if (!t) return std::nullopt;
+  const int k = dominant_axis(n);
+  return PlanePoint<T>{*t, k, drop(r.o + (*t) * r.d, k)};
+}
+
 // The lecture's method after its plane is chosen: the normal n and a vertex
 // p of the plane give t; the point and the vertices go to planar
 // coordinates on the basis b0 = the edge from v[i] to v[i+1] (normalised),
@@ -147,29 +164,25 @@ inline std::optional<T> polygon_lecture_newell(const Ray<T>& r, const Polygon<T>
 // point on the boundary may be in or out, consistently for a shared edge.
 template <class T>
 inline std::optional<T> polygon_crossing(const Ray<T>& r, const Polygon<T>& v) {
-  const Vec3<T> n = detail::newell_normal(v);
-  auto t = detail::plane_t(r, n, v[0]);
-  if (!t) return std::nullopt;
-  const int k = detail::dominant_axis(n);
-  const auto p = detail::drop(r.o + (*t) * r.d, k);
+  const auto hit = detail::newell_plane_point(r, v);
+  if (!hit) return std::nullopt;
+  const auto [t, k, p] = *hit;
   bool in = false;
   const std::size_t m = v.size();
   for (std::size_t i = 0, j = m - 1; i < m; j = i++) {
     const auto a = detail::drop(v[i], k), b = detail::drop(v[j], k);
     if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
   }
-  return in ? t : std::nullopt;
+  return in ? std::optional<T>(t) : std::nullopt;
 }
 
 // polygon/winding: Newell's plane, then Sunday's winding number on the
 // dominant-axis projection (isLeft tests, no division).
 template <class T>
 inline std::optional<T> polygon_winding(const Ray<T>& r, const Polygon<T>& v) {
-  const Vec3<T> n = detail::newell_normal(v);
-  auto t = detail::plane_t(r, n, v[0]);
-  if (!t) return std::nullopt;
-  const int k = detail::dominant_axis(n);
-  const auto p = detail::drop(r.o + (*t) * r.d, k);
+  const auto hit = detail::newell_plane_point(r, v);
+  if (!hit) return std::nullopt;
+  const auto [t, k, p] = *hit;
   int wn = 0;
   const std::size_t m = v.size();
   for (std::size_t i = 0; i < m; ++i) {
@@ -181,7 +194,7 @@ inline std::optional<T> polygon_winding(const Ray<T>& r, const Polygon<T>& v) {
       --wn;
     }
   }
-  return wn != 0 ? t : std::nullopt;
+  return wn != 0 ? std::optional<T>(t) : std::nullopt;
 }
 
 // polygon/edge-function: Newell's plane, then the edge functions of the
@@ -189,11 +202,9 @@ inline std::optional<T> polygon_winding(const Ray<T>& r, const Polygon<T>& v) {
 // polygons only).
 template <class T>
 inline std::optional<T> polygon_edge_function(const Ray<T>& r, const Polygon<T>& v) {
-  const Vec3<T> n = detail::newell_normal(v);
-  auto t = detail::plane_t(r, n, v[0]);
-  if (!t) return std::nullopt;
-  const int k = detail::dominant_axis(n);
-  const auto p = detail::drop(r.o + (*t) * r.d, k);
+  const auto hit = detail::newell_plane_point(r, v);
+  if (!hit) return std::nullopt;
+  const auto [t, k, p] = *hit;
   bool pos = false, neg = false;
   const std::size_t m = v.size();
   for (std::size_t i = 0; i < m; ++i) {
@@ -202,7 +213,7 @@ inline std::optional<T> polygon_edge_function(const Ray<T>& r, const Polygon<T>&
     pos = pos || e > T(0);
     neg = neg || e < T(0);
   }
-  return (pos && neg) ? std::nullopt : t;
+  return (pos && neg) ? std::nullopt : std::optional<T>(t);
 }
 
 // ---------------------------------------------------------------- triangles

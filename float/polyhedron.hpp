@@ -174,6 +174,21 @@ inline std::optional<Box<T>> as_box(const std::vector<Halfspace<T>>& hs) {
   return Box<T>{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
 }
 
+namespace detail {
+// The ray and the box as per-axis arrays, for the slab loops; nothing for a
+// polyhedron that is not an axis-aligned box.
+template <class T>
+inline std::optional<std::array<std::array<T, 3>, 4>> slab_arrays(const Ray<T>& r,
+                                                                  const std::vector<Halfspace<T>>& hs) {
+  auto box = as_box(hs);
+  if (!box) return std::nullopt;
+  return std::array<std::array<T, 3>, 4>{{{r.o.x, r.o.y, r.o.z},
+                                          {r.d.x, r.d.y, r.d.z},
+                                          {box->lo.x, box->lo.y, box->lo.z},
+                                          {box->hi.x, box->hi.y, box->hi.z}}};
+}
+}  // namespace detail
+
 // polyhedron/slabs: Kay–Kajiya slabs as written in most BVH traversals:
 // inv = 1/u (IEEE: ±inf for u = 0), per axis ta = (lo − o)·inv,
 // tb = (hi − o)·inv, t0 = max(t0, min(ta, tb)), t1 = min(t1, max(ta, tb)),
@@ -182,10 +197,9 @@ inline std::optional<Box<T>> as_box(const std::vector<Halfspace<T>>& hs) {
 // pass on or drop depending on the argument order.
 template <class T>
 inline std::optional<PolyAnswer<T>> polyhedron_slabs(const Ray<T>& r, const std::vector<Halfspace<T>>& hs) {
-  auto box = as_box(hs);
-  if (!box) return std::nullopt;
-  const T o[3] = {r.o.x, r.o.y, r.o.z}, u[3] = {r.d.x, r.d.y, r.d.z};
-  const T lo[3] = {box->lo.x, box->lo.y, box->lo.z}, hi[3] = {box->hi.x, box->hi.y, box->hi.z};
+  const auto b = detail::slab_arrays(r, hs);
+  if (!b) return std::nullopt;
+  const auto& [o, u, lo, hi] = *b;
   T t0 = T(0), t1 = std::numeric_limits<T>::infinity();
   for (int k = 0; k < 3; ++k) {
     const T inv = T(1) / u[k];
@@ -204,10 +218,9 @@ inline std::optional<PolyAnswer<T>> polyhedron_slabs(const Ray<T>& r, const std:
 template <class T>
 inline std::optional<PolyAnswer<T>> polyhedron_slabs_robust(const Ray<T>& r,
                                                             const std::vector<Halfspace<T>>& hs) {
-  auto box = as_box(hs);
-  if (!box) return std::nullopt;
-  const T o[3] = {r.o.x, r.o.y, r.o.z}, u[3] = {r.d.x, r.d.y, r.d.z};
-  const T lo[3] = {box->lo.x, box->lo.y, box->lo.z}, hi[3] = {box->hi.x, box->hi.y, box->hi.z};
+  const auto b = detail::slab_arrays(r, hs);
+  if (!b) return std::nullopt;
+  const auto& [o, u, lo, hi] = *b;
   T t0 = T(0), t1 = std::numeric_limits<T>::infinity();
   for (int k = 0; k < 3; ++k) {
     if (u[k] == T(0)) {

@@ -118,6 +118,12 @@ Case polygon_case(V o, V d, std::vector<V> vs) {
   return c;
 }
 
+// A ray at a plane point from a random origin 1 to 10 away.
+Case aimed_at(Rng& g, V target, std::vector<V> vs) {
+  const V o = add(target, scale(g.uniform(1, 10), g.unit3()));
+  return polygon_case(o, sub(target, o), std::move(vs));
+}
+
 // A ray through the plane point P (exact), from a random side; o = P − 2^j d
 // with j ≤ max_shift (0 keeps o within the bits of P).
 Case through(Rng& g, V P, std::vector<V> vs, Kind k = Kind::polygon, int max_shift = 3) {
@@ -140,8 +146,7 @@ Case polygon_uniform(Rng& g) {
   }
   GridPolygon q = grid_polygon(g, g.coin());
   const V target = q.plane.embed({g.uniform(-5, 5), g.uniform(-5, 5)});
-  const V o = add(target, scale(g.uniform(1, 10), g.unit3()));
-  return polygon_case(o, sub(target, o), q.v);
+  return aimed_at(g, target, q.v);
 }
 
 Case polygon_edges(Rng& g) {
@@ -224,8 +229,7 @@ Case polygon_near_degenerate(Rng& g) {
     const P2 e = {b[0] - a[0], b[1] - a[1]};
     target = q.plane.embed({a[0] + s * e[0] - off * e[1], a[1] + s * e[1] + off * e[0]});
   }
-  const V o = add(target, scale(g.uniform(1, 10), g.unit3()));
-  Case c = polygon_case(o, sub(target, o), q.v);
+  Case c = aimed_at(g, target, q.v);
   c.sweep_name = "log2_angle";
   c.sweep = static_cast<double>(-k);
   return c;
@@ -240,8 +244,7 @@ Case polygon_skinny(Rng& g) {
   for (auto p : q.p2) q.v.push_back(q.plane.embed(p));
   // Aim across the sliver: a target within a few widths of it.
   const V target = q.plane.embed({g.uniform(-L / 2, L / 2), w * g.uniform(-1, 2)});
-  const V o = add(target, scale(g.uniform(1, 10), g.unit3()));
-  Case c = polygon_case(o, sub(target, o), q.v);
+  Case c = aimed_at(g, target, q.v);
   c.sweep_name = "log2_aspect";
   c.sweep = static_cast<double>(-k);
   return c;

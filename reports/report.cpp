@@ -234,6 +234,7 @@ std::string report_html(const json& report) {
        "the non-boundary cases with 95% Wilson intervals; bits of error = log2(1 + ulps) in the routine's own type."
        "</p>\n";
   int plots = 0;
+  const auto all_routines = select_routines("*");  // replay keeps those of the case's family
   for (const auto& c : report["campaigns"]) {
     const std::string gen = c["generator"];
     h << "<h2 id='" << html_escape(gen) << "'>" << html_escape(gen) << "</h2>\n<p>seed " << c["seed"] << ", "
@@ -280,16 +281,14 @@ std::string report_html(const json& report) {
         h << "<div class='plot'>" << *svg << "</div>\n";
         ++plots;
       }
-    // Cancellation histogram: the max per routine as a bar chart (gnuplot).
     const auto top = top_findings(report, gen, 6);
     if (!top.empty()) {
       h << "<h3>Worst cases</h3>\n";
-      const auto all = select_routines("*");
       for (const auto& f : top) {
         auto p = parse_case_line(f["case"].dump(), 1);
         if (!p.c) continue;
         // Every routine of the family on this case, beside the exact answer.
-        const json rep = replay(*p.c, all);
+        const json rep = replay(*p.c, all_routines);
         h << "<p><b>" << html_escape(f["routine"]) << "</b>: " << html_escape(f["reason"])
           << (f["bits"].get<double>() > 0 ? " (" + fmt("%.1f", f["bits"]) + " bits)" : "") << " — finding "
           << html_escape(f.value("id", "")) << " — exact: " << html_escape(rep["exact"]["verdict"]);

@@ -181,6 +181,15 @@ Error error_of(Scalar s, long double x, long double y) {
   return {};
 }
 
+std::string hex_in(Scalar s, long double v) {
+  switch (s) {
+    case Scalar::f32: return hex(static_cast<float>(v));
+    case Scalar::f64: return hex(static_cast<double>(v));
+    case Scalar::f80: return hex(v);
+  }
+  return "";
+}
+
 long double rounded_in(const exact::Rounded& r, Scalar s) {
   switch (s) {
     case Scalar::f32: return r.f32;
@@ -459,6 +468,15 @@ void keep_first_per_reason(std::vector<WorstCase>& v, WorstCase w) {
   v = std::move(out);
 }
 
+// Whether keep_first_per_reason would keep a case of this reason and index.
+bool would_keep_first(const std::vector<WorstCase>& v, const std::string& reason, std::uint64_t index) {
+  std::size_t n = 0;
+  std::uint64_t last = 0;
+  for (const auto& w : v)
+    if (w.reason == reason) ++n, last = std::max(last, w.index);
+  return n < kWorstKept || index < last;
+}
+
 template <class Less>
 void keep(std::vector<WorstCase>& v, WorstCase w, Less less) {
   v.push_back(std::move(w));
@@ -466,14 +484,6 @@ void keep(std::vector<WorstCase>& v, WorstCase w, Less less) {
   if (v.size() > kWorstKept) v.resize(kWorstKept);
 }
 
-std::string value_hex(Scalar s, long double v) {
-  switch (s) {
-    case Scalar::f32: return hex(static_cast<float>(v));
-    case Scalar::f64: return hex(static_cast<double>(v));
-    case Scalar::f80: return hex(v);
-  }
-  return "";
-}
 
 nlohmann::json bucket_json(const Bucket& b) {
   nlohmann::json j = {{"cases", b.cases}, {"strict", b.strict}, {"misclassified", b.misclassified},
@@ -524,19 +534,25 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
     if (o.has_error) {
       why["bits"] = o.err.bits;
       why["ulps"] = o.err.ulps;
-      why["routine_t"] = value_hex(r.type, o.routine_t);
-      why["exact_t"] = value_hex(r.type, o.exact_t);
+      why["routine_t"] = hex_in(r.type, o.routine_t);
+      why["exact_t"] = hex_in(r.type, o.exact_t);
     }
     if (std::isfinite(ex.cancellation_bits)) why["cancellation_bits"] = ex.cancellation_bits;
     if (!std::isnan(ex.grazing)) why["grazing"] = ex.grazing;
     w.item["graze"] = why;
     return w;
   };
-  if (o.misclassified())
-    keep_first_per_reason(worst_misclassified,
-                          item(o.crack ? "crack" : o.false_hit ? "false_hit" : o.false_miss ? "false_miss" : "wrong_root"));
-  else if (o.double_hit)
-    keep_first_per_reason(worst_misclassified, item("double_hit"));
+  // The case's JSON is built only when it will be kept (a third of the cases
+  // can be misclassified; the cap keeps five of each reason).
+  const char* reason = o.crack ? "crack"
+                       : o.false_hit ? "false_hit"
+                       : o.false_miss ? "false_miss"
+                       : o.wrong_root ? "wrong_root"
+                       : o.double_hit ? "double_hit"
+                                      : nullptr;
+  if (reason) {
+    if (would_keep_first(worst_misclassified, reason, index)) keep_first_per_reason(worst_misclassified, item(reason));
+  }
   else if (o.has_error && o.err.bits > 0 &&
            (worst_errors.size() < kWorstKept || o.err.bits >= worst_errors.back().bits))
     keep(worst_errors, item("error"), worse);

@@ -61,6 +61,8 @@ struct Error {
 template <class T> Error error_of(T x, T y);
 Error error_of(Scalar s, long double x, long double y);
 long double rounded_in(const exact::Rounded& r, Scalar s);
+// Hex-float text of a value of the routine's type carried as long double.
+std::string hex_in(Scalar s, long double v);
 
 struct Outcome {
   enum Class { invalid, boundary, strict } cls = invalid;

@@ -21,14 +21,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string hex_in(Scalar s, long double v) {
-  switch (s) {
-    case Scalar::f32: return hex(static_cast<float>(v));
-    case Scalar::f64: return hex(static_cast<double>(v));
-    case Scalar::f80: return hex(v);
-  }
-  return "";
-}
 
 // The same quantities as the exact intermediates, computed in T on the inputs
 // rounded to T, the way the routines compute them.

@@ -170,7 +170,6 @@ nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::v
 
 nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
   std::map<std::string, RoutineStats> by_routine;
-  std::vector<std::string> order;
   RunOptions opt;
   std::uint64_t count = 0;
   for (const auto& row : store.runs()) {
@@ -179,7 +178,6 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     opt.seed = row.key.seed;
     count = std::max(count, row.key.count);
     for (auto& [name, st] : store.states(row.id)) {
-      if (!by_routine.count(name)) order.push_back(name);
       // Regenerate the worst cases from their indices.
       for (const char* list : {"worst_errors", "worst_misclassified"})
         for (auto& w : st[list])
@@ -276,8 +274,6 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   // The progress line, when asked for (a terminal).
   const std::uint64_t remaining = positions - std::min(positions, done_before * opt.chunk);
   while (opt.progress) {
-    bool all_done = true;
-    for (auto& th : pool) all_done = all_done && !th.joinable();
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = secs > 0 ? cases_done / secs : 0;
     char line[200];

@@ -36,6 +36,12 @@ struct Stmt {
   }
 };
 
+// A findings row selected as (routine, generator, reason, bits, case_json, case_index).
+Finding read_finding(Stmt& s) {
+  return {s.text(0), s.text(1), s.text(2), s.dbl(3), static_cast<std::uint64_t>(s.i64(5)),
+          nlohmann::json::parse(s.text(4))};
+}
+
 }  // namespace
 
 std::string finding_signature(const Finding& f) {
@@ -146,6 +152,17 @@ std::vector<std::uint64_t> Store::done_chunks(std::int64_t run) {
   return v;
 }
 
+// Within the caller's transaction; a finding already there is kept once.
+void Store::insert_findings(std::int64_t run, const std::vector<Finding>& fs) {
+  Stmt f(db_, "INSERT OR IGNORE INTO findings VALUES (?,?,?,?,?,?,?,?)");
+  for (const auto& x : fs) {
+    f.bind(1, finding_signature(x)).bind(2, run).bind(3, x.routine).bind(4, x.generator).bind(5, x.reason);
+    f.bind(6, x.bits).bind(7, x.case_json.dump()).bind(8, static_cast<std::int64_t>(x.case_index));
+    f.step();
+    sqlite3_reset(f.s);
+  }
+}
+
 void Store::commit_chunk(std::int64_t run, std::uint64_t chunk,
                          const std::vector<std::pair<std::string, nlohmann::json>>& states,
                          const std::vector<Finding>& fs) {
@@ -157,13 +174,7 @@ void Store::commit_chunk(std::int64_t run, std::uint64_t chunk,
       c.step();
       sqlite3_reset(c.s);
     }
-    Stmt f(db_, "INSERT OR IGNORE INTO findings VALUES (?,?,?,?,?,?,?,?)");
-    for (const auto& x : fs) {
-      f.bind(1, finding_signature(x)).bind(2, run).bind(3, x.routine).bind(4, x.generator).bind(5, x.reason);
-      f.bind(6, x.bits).bind(7, x.case_json.dump()).bind(8, static_cast<std::int64_t>(x.case_index));
-      f.step();
-      sqlite3_reset(f.s);
-    }
+    insert_findings(run, fs);
     Stmt d(db_, "INSERT OR IGNORE INTO done VALUES (?,?)");
     d.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
     d.step();
@@ -206,8 +217,7 @@ std::vector<Finding> Store::findings(const std::string& generator) {
                     " ORDER BY routine, case_index");
   if (!generator.empty()) s.bind(1, generator);
   while (s.step())
-    v.push_back({s.text(0), s.text(1), s.text(2), s.dbl(3), static_cast<std::uint64_t>(s.i64(5)),
-                 nlohmann::json::parse(s.text(4))});
+    v.push_back(read_finding(s));
   return v;
 }
 
@@ -219,8 +229,7 @@ std::optional<Finding> Store::finding(const std::string& signature) {
   int n = 0;
   while (s.step()) {
     ++n;
-    f = Finding{s.text(0), s.text(1), s.text(2), s.dbl(3), static_cast<std::uint64_t>(s.i64(5)),
-                nlohmann::json::parse(s.text(4))};
+    f = read_finding(s);
   }
   if (n > 1) throw StoreError("the finding id '" + signature + "' is ambiguous: give more digits");
   return f;
@@ -252,17 +261,10 @@ void Store::merge_from(const std::string& other_path) {
     Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index FROM findings WHERE run=?");
     f.bind(1, r.id);
     while (f.step())
-      fs.push_back({f.text(0), f.text(1), f.text(2), f.dbl(3), static_cast<std::uint64_t>(f.i64(5)),
-                    nlohmann::json::parse(f.text(4))});
+      fs.push_back(read_finding(f));
     if (!fs.empty()) {
       exec("BEGIN IMMEDIATE;");
-      Stmt ins(db_, "INSERT OR IGNORE INTO findings VALUES (?,?,?,?,?,?,?,?)");
-      for (const auto& x : fs) {
-        ins.bind(1, finding_signature(x)).bind(2, id).bind(3, x.routine).bind(4, x.generator).bind(5, x.reason);
-        ins.bind(6, x.bits).bind(7, x.case_json.dump()).bind(8, static_cast<std::int64_t>(x.case_index));
-        ins.step();
-        sqlite3_reset(ins.s);
-      }
+      insert_findings(id, fs);
       exec("COMMIT;");
     }
   }

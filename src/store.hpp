@@ -78,6 +78,7 @@ class Store {
 
  private:
   void exec(const std::string& sql);
+  void insert_findings(std::int64_t run, const std::vector<Finding>& fs);
   sqlite3* db_ = nullptr;
   std::string path_;
 };
