@@ -55,11 +55,27 @@ target_link_libraries(graze_exact
   PRIVATE CGAL::CGAL PkgConfig::GRAZE_GMPXX PkgConfig::GRAZE_MPFR)
 
 # src/ + fuzz/ generators: the model, case I/O, registry, metrics, runner.
+# The families (src/families/): each one's file, and the one registry line.
+set(GRAZE_FAMILY_SOURCES
+  src/families/quadratic.cpp
+  src/families/sphere.cpp
+  src/families/quadric.cpp
+  src/families/polygon.cpp
+  src/families/mesh.cpp
+  src/families/polyhedron.cpp
+  fuzz/generators_quadric.cpp
+  fuzz/generators_polygon.cpp
+  fuzz/generators_polyhedron.cpp)
+
 add_library(graze_core STATIC
+  ${GRAZE_FAMILY_SOURCES}
+  src/families/registry.cpp
   src/case.cpp
   src/hexfloat.cpp
   src/registry.cpp
-  src/metrics.cpp
+  src/judgement.cpp
+  src/stats.cpp
+  src/stats_state.cpp
   src/runner.cpp
   src/replay.cpp
   src/diff.cpp
@@ -67,8 +83,6 @@ add_library(graze_core STATIC
   reports/report.cpp
   fuzz/rng.cpp
   fuzz/generators.cpp
-  fuzz/generators_polyhedron.cpp
-  fuzz/generators_polygon.cpp
   fuzz/search.cpp)
 add_library(graze::core ALIAS graze_core)
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -77,9 +91,16 @@ target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json:
 add_executable(graze src/main.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11)
 
-# fuzz/: one libFuzzer harness per family, each also built as a replay
-# binary that runs saved inputs (the seed corpus) without libFuzzer.
-set(GRAZE_FUZZERS quadric polyhedron polygon cases)
+# fuzz/: libFuzzer harnesses (every fuzz/fuzz_<name>.cpp, with its seed
+# corpus in fuzz/corpus/<name>), each also built as a replay binary that
+# runs saved inputs without libFuzzer. fuzz/build.sh finds them the same way.
+file(GLOB GRAZE_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+set(GRAZE_FUZZERS)
+foreach(src IN LISTS GRAZE_FUZZ_SOURCES)
+  get_filename_component(f ${src} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" f ${f})
+  list(APPEND GRAZE_FUZZERS ${f})
+endforeach()
 foreach(f IN LISTS GRAZE_FUZZERS)
   if(GRAZE_FUZZ)
     add_executable(fuzz_${f} fuzz/fuzz_${f}.cpp)

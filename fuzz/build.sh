@@ -16,7 +16,9 @@ OUT=${OUT:-$BUILD/out}
 mkdir -p "$BUILD" "$OUT"
 cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$CXX" \
   -DCMAKE_CXX_FLAGS="$CXXFLAGS" -DGRAZE_FUZZ=ON -DGRAZE_BUILD_TESTS=OFF -DGRAZE_BUILD_BENCH=OFF > "$BUILD/configure.log"
-fuzzers=(quadric polyhedron polygon cases)
+# Every harness fuzz/fuzz_<name>.cpp (CMakeLists.txt finds them the same way).
+fuzzers=()
+for src in "$SRC"/fuzz/fuzz_*.cpp; do n=$(basename "$src" .cpp); fuzzers+=("${n#fuzz_}"); done
 cmake --build "$BUILD" -j"${GRAZE_JOBS:-2}" --target "${fuzzers[@]/#/fuzz_}" > "$BUILD/build.log"
 for f in "${fuzzers[@]}"; do
   cp "$BUILD/bin/fuzz_$f" "$OUT/"

@@ -10,35 +10,33 @@
 #include "exact/oracle.hpp"
 #include "fuzz/harness.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
+#include "src/families/mesh.hpp"
+#include "src/families/polygon.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace graze;
   namespace ex = graze::exact;
   graze::fuzz::Bytes in(data, size);
-  Case c;
-  c.kind = Kind::polygon;
-  for (double& x : c.ray.o) x = in.real();
-  for (double& x : c.ray.d) x = in.real();
-  for (int i = 0; i < 3; ++i) c.vertices.push_back({in.real(), in.real(), in.real()});
+  Case c = Case::of(PolygonCase{});
+  for (double& x : c.as<PolygonCase>().ray.o) x = in.real();
+  for (double& x : c.as<PolygonCase>().ray.d) x = in.real();
+  for (int i = 0; i < 3; ++i) c.as<PolygonCase>().vertices.push_back({in.real(), in.real(), in.real()});
   if (!validate(c).empty()) return 0;
   const std::string what = to_json_line(c);
   try {
-    const auto base = ex::polygon(polygon_input(c), ex::kF64);
+    const auto base = ex::polygon(polygon_input(c.as<PolygonCase>()), ex::kF64);
     auto same_t = [&](const ex::PolygonResult& r) { return r.has_t == base.has_t && (!r.has_t || r.t.f64 == base.t.f64); };
     Case r = c;
-    std::rotate(r.vertices.begin(), r.vertices.begin() + 1, r.vertices.end());
-    const auto rr = ex::polygon(polygon_input(r), ex::kF64);
+    std::rotate(r.as<PolygonCase>().vertices.begin(), r.as<PolygonCase>().vertices.begin() + 1, r.as<PolygonCase>().vertices.end());
+    const auto rr = ex::polygon(polygon_input(r.as<PolygonCase>()), ex::kF64);
     graze::fuzz::check(rr.valid == base.valid, "rotating the vertices changed validity: " + what);
     if (!base.valid) return 0;
     graze::fuzz::check(rr.verdict == base.verdict && same_t(rr), "rotating the vertices: " + what);
     Case f = c;
-    std::reverse(f.vertices.begin(), f.vertices.end());
-    const auto rf = ex::polygon(polygon_input(f), ex::kF64);
+    std::reverse(f.as<PolygonCase>().vertices.begin(), f.as<PolygonCase>().vertices.end());
+    const auto rf = ex::polygon(polygon_input(f.as<PolygonCase>()), ex::kF64);
     graze::fuzz::check(rf.verdict == base.verdict && same_t(rf), "reversing the vertices: " + what);
-    Case m = c;
-    m.kind = Kind::mesh;
-    m.triangles = {{0, 1, 2}};
+    const MeshCase m{c.as<PolygonCase>().ray, c.as<PolygonCase>().vertices, {{0, 1, 2}}};
     const auto rm = ex::mesh(mesh_input(m), ex::kF64);
     graze::fuzz::check(rm.valid, "a valid triangle is an invalid mesh: " + what);
     if (base.verdict != ex::PolygonVerdict::in_plane) {
@@ -48,10 +46,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                            "mesh contact and polygon verdict disagree: " + what);
     }
     Case d = c;
-    for (double& x : d.ray.d) x *= 2;
+    for (double& x : d.as<PolygonCase>().ray.d) x *= 2;
     // t/2 correctly rounded is the rounded t halved while t/2 stays normal.
     if (validate(d).empty() && base.has_t && std::fpclassify(base.t.f64 / 2) == FP_NORMAL) {
-      const auto rd = ex::polygon(polygon_input(d), ex::kF64);
+      const auto rd = ex::polygon(polygon_input(d.as<PolygonCase>()), ex::kF64);
       graze::fuzz::check(rd.verdict == base.verdict && rd.t.f64 == base.t.f64 / 2, "doubling d: " + what);
     }
   } catch (const std::exception& e) {

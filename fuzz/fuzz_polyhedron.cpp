@@ -9,56 +9,55 @@
 #include "exact/oracle.hpp"
 #include "fuzz/harness.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
+#include "src/families/polyhedron.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace graze;
   namespace ex = graze::exact;
   graze::fuzz::Bytes in(data, size);
-  Case c;
-  c.kind = Kind::polyhedron;
-  for (double& x : c.ray.o) x = in.real();
-  for (double& x : c.ray.d) x = in.real();
+  Case c = Case::of(PolyhedronCase{});
+  for (double& x : c.as<PolyhedronCase>().ray.o) x = in.real();
+  for (double& x : c.as<PolyhedronCase>().ray.d) x = in.real();
   const int n = 1 + in.byte() % 8;
   for (int i = 0; i < n; ++i) {
     std::array<double, 4> h;
     for (double& x : h) x = in.real();
-    c.halfspaces.push_back(h);
+    c.as<PolyhedronCase>().halfspaces.push_back(h);
   }
   if (!validate(c).empty()) return 0;
   const std::string what = to_json_line(c);
   try {
-    const auto base = ex::polyhedron(polyhedron_input(c), ex::kF64);
+    const auto base = ex::polyhedron(polyhedron_input(c.as<PolyhedronCase>()), ex::kF64);
     graze::fuzz::check(!(base.has_t0 && base.has_t1) || !(base.t0.f64 > base.t1.f64), "t0 > t1: " + what);
     // Scale halfspace i by 2^(i mod 5 − 2): same verdict, same t.
     Case s = c;
-    for (std::size_t i = 0; i < s.halfspaces.size(); ++i)
-      for (double& x : s.halfspaces[i]) x = std::ldexp(x, static_cast<int>(i % 5) - 2);
+    for (std::size_t i = 0; i < s.as<PolyhedronCase>().halfspaces.size(); ++i)
+      for (double& x : s.as<PolyhedronCase>().halfspaces[i]) x = std::ldexp(x, static_cast<int>(i % 5) - 2);
     // Only where the scaling is exact: every coefficient scales back to itself
     // (not so for subnormals, or beyond the range).
     bool exact = validate(s).empty();
-    for (std::size_t i = 0; i < s.halfspaces.size(); ++i)
+    for (std::size_t i = 0; i < s.as<PolyhedronCase>().halfspaces.size(); ++i)
       for (int k = 0; k < 4; ++k)
-        exact = exact && std::ldexp(s.halfspaces[i][k], 2 - static_cast<int>(i % 5)) == c.halfspaces[i][k];
+        exact = exact && std::ldexp(s.as<PolyhedronCase>().halfspaces[i][k], 2 - static_cast<int>(i % 5)) == c.as<PolyhedronCase>().halfspaces[i][k];
     if (exact) {
-      const auto r = ex::polyhedron(polyhedron_input(s), ex::kF64);
+      const auto r = ex::polyhedron(polyhedron_input(s.as<PolyhedronCase>()), ex::kF64);
       graze::fuzz::check(r.verdict == base.verdict && r.has_t0 == base.has_t0 && (!r.has_t0 || r.t0.f64 == base.t0.f64) &&
                              r.has_t1 == base.has_t1 && (!r.has_t1 || r.t1.f64 == base.t1.f64),
                          "scaling the halfspaces changed the answer: " + what);
     }
     // Reverse the halfspaces: same verdict and t.
     Case p = c;
-    std::reverse(p.halfspaces.begin(), p.halfspaces.end());
-    const auto rp = ex::polyhedron(polyhedron_input(p), ex::kF64);
+    std::reverse(p.as<PolyhedronCase>().halfspaces.begin(), p.as<PolyhedronCase>().halfspaces.end());
+    const auto rp = ex::polyhedron(polyhedron_input(p.as<PolyhedronCase>()), ex::kF64);
     graze::fuzz::check(rp.verdict == base.verdict && (!base.has_t0 || rp.t0.f64 == base.t0.f64) &&
                            (!base.has_t1 || rp.t1.f64 == base.t1.f64) && rp.enter.size() == base.enter.size(),
                        "permuting the halfspaces changed the answer: " + what);
     // Double the direction: t halves (exactly, when no rounding to 0/inf).
     Case d = c;
-    for (double& x : d.ray.d) x *= 2;
+    for (double& x : d.as<PolyhedronCase>().ray.d) x *= 2;
     // t/2 correctly rounded is the rounded t halved while t/2 stays normal.
     if (validate(d).empty() && base.has_t0 && std::fpclassify(base.t0.f64 / 2) == FP_NORMAL) {
-      const auto rd = ex::polyhedron(polyhedron_input(d), ex::kF64);
+      const auto rd = ex::polyhedron(polyhedron_input(d.as<PolyhedronCase>()), ex::kF64);
       graze::fuzz::check(rd.verdict == base.verdict && rd.t0.f64 == base.t0.f64 / 2, "doubling d: " + what);
     }
   } catch (const std::exception& e) {

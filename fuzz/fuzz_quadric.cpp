@@ -8,7 +8,9 @@
 #include "exact/oracle.hpp"
 #include "fuzz/harness.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
+#include "src/families/quadratic.hpp"
+#include "src/families/quadric.hpp"
+#include "src/families/sphere.hpp"
 
 namespace {
 
@@ -34,28 +36,34 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   graze::fuzz::Bytes in(data, size);
   Case c;
   switch (in.byte() % 3) {
-    case 0:
-      c.kind = Kind::quadratic;
-      for (double& x : c.quadratic) x = in.real(false);
+    case 0: {
+      QuadraticCase q;
+      for (double& x : q.coef) x = in.real(false);
+      c = Case::of(q);
       break;
-    case 1:
-      c.kind = Kind::sphere;
-      for (double& x : c.ray.o) x = in.real();
-      for (double& x : c.ray.d) x = in.real();
-      for (double& x : c.center) x = in.real();
-      c.radius = in.real();
+    }
+    case 1: {
+      SphereCase s;
+      for (double& x : s.ray.o) x = in.real();
+      for (double& x : s.ray.d) x = in.real();
+      for (double& x : s.center) x = in.real();
+      s.radius = in.real();
+      c = Case::of(s);
       break;
-    default:
-      c.kind = Kind::quadric;
-      for (double& x : c.ray.o) x = in.real();
-      for (double& x : c.ray.d) x = in.real();
-      for (double& x : c.quadric) x = in.real();
+    }
+    default: {
+      QuadricCase q;
+      for (double& x : q.ray.o) x = in.real();
+      for (double& x : q.ray.d) x = in.real();
+      for (double& x : q.coef) x = in.real();
+      c = Case::of(q);
+    }
   }
   if (!validate(c).empty()) return 0;
   const std::string what = to_json_line(c);
   try {
-    if (c.kind == Kind::quadratic) {
-      const auto& q = c.quadratic;
+    if (c.is<QuadraticCase>()) {
+      const auto& q = c.as<QuadraticCase>().coef;
       const auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::fast);
       const auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
       graze::fuzz::check(f.verdict == r.verdict && f.root_count == r.root_count, "quadratic verdicts differ: " + what);
@@ -66,13 +74,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
         graze::fuzz::check(hf.has_value() == hr.has_value() && (!hf || same(*hf, *hr)), "herbie differs: " + what);
       }
-    } else if (c.kind == Kind::sphere) {
-      const auto in2 = sphere_input(c);
+    } else if (c.is<SphereCase>()) {
+      const auto in2 = sphere_input(c.as<SphereCase>());
       graze::fuzz::check(same(ex::sphere(in2, ex::kAllFormats, ex::Method::fast),
                               ex::sphere(in2, ex::kAllFormats, ex::Method::reference)),
                          "sphere methods differ: " + what);
     } else {
-      const auto in2 = quadric_input(c);
+      const auto in2 = quadric_input(c.as<QuadricCase>());
       graze::fuzz::check(same(ex::quadric(in2, ex::kAllFormats, ex::Method::fast),
                               ex::quadric(in2, ex::kAllFormats, ex::Method::reference)),
                          "quadric methods differ: " + what);

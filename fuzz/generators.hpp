@@ -3,7 +3,7 @@
 // Case `i` of seed `s` depends on (s, i) alone and is the same on every
 // machine (fuzz/rng.hpp). Each case carries its nominal grazing parameter
 // (the exact one comes from the oracle) and, where the generator sweeps one,
-// its sweep coordinate.
+// its sweep coordinate. Each family lists its own (Family::generators).
 #pragma once
 
 #include <cstdint>
@@ -12,20 +12,19 @@
 #include <vector>
 
 #include "fuzz/rng.hpp"
-#include "src/case.hpp"
+#include "src/family.hpp"
 
 namespace graze::gen {
 
 struct Generator {
   std::string name;  // family/name
-  Kind kind;
+  const Family* family = nullptr;
   std::string summary;
   std::function<Case(Rng&)> make;
 };
 
+// Every family's generators, in the families' order.
 const std::vector<Generator>& generators();
-std::vector<Generator> polyhedron_generators();  // fuzz/generators_polyhedron.cpp
-std::vector<Generator> polygon_generators();     // fuzz/generators_polygon.cpp
 const Generator* find_generator(const std::string& name);
 
 // Case `index` of the run with `seed`, with id "<generator>:<seed>:<index>".

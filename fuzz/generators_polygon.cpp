@@ -13,6 +13,8 @@
 #include "exact/oracle.hpp"
 #include "fuzz/generators.hpp"
 #include "fuzz/geometry.hpp"
+#include "src/families/mesh.hpp"
+#include "src/families/polygon.hpp"
 
 namespace graze::gen {
 
@@ -112,11 +114,7 @@ GridPolygon grid_polygon(Rng& g, bool convex) {
   }
 }
 
-Case polygon_case(V o, V d, std::vector<V> vs) {
-  Case c = ray_case(Kind::polygon, o, d);
-  c.vertices = std::move(vs);
-  return c;
-}
+Case polygon_case(V o, V d, std::vector<V> vs) { return Case::of(PolygonCase{{o, d}, std::move(vs)}); }
 
 // A ray at a plane point from a random origin 1 to 10 away.
 Case aimed_at(Rng& g, V target, std::vector<V> vs) {
@@ -126,15 +124,14 @@ Case aimed_at(Rng& g, V target, std::vector<V> vs) {
 
 // A ray through the plane point P (exact), from a random side; o = P − 2^j d
 // with j ≤ max_shift (0 keeps o within the bits of P).
-Case through(Rng& g, V P, std::vector<V> vs, Kind k = Kind::polygon, int max_shift = 3) {
+Ray ray_through(Rng& g, V P, int max_shift) {
   V d = {static_cast<double>(g.range(-4, 4)), static_cast<double>(g.range(-4, 4)), static_cast<double>(g.range(1, 4))};
   if (g.coin()) d[2] = -d[2];
   std::swap(d[2], d[g.below(3)]);
   const V o = sub(P, scale(std::ldexp(1.0, static_cast<int>(g.range(0, max_shift))), d));
-  Case c = ray_case(k, o, d);
-  c.vertices = std::move(vs);
-  return c;
+  return {o, d};
 }
+Case through(Rng& g, V P, std::vector<V> vs) { return Case::of(PolygonCase{ray_through(g, P, 3), std::move(vs)}); }
 
 Case polygon_uniform(Rng& g) {
   if (g.below(10) < 3) {  // an arbitrary triangle of doubles
@@ -284,9 +281,10 @@ Case polygon_scale(Rng& g) {
   auto sc = [&](V& v) {
     for (double& x : v) x = std::ldexp(x, static_cast<int>(s));
   };
-  sc(c.ray.o);
-  sc(c.ray.d);
-  for (auto& v : c.vertices) sc(v);
+  auto& p = c.as<PolygonCase>();
+  sc(p.ray.o);
+  sc(p.ray.d);
+  for (auto& v : p.vertices) sc(v);
   c.sweep_name = "log2_scale";
   c.sweep = static_cast<double>(s);
   return c;
@@ -294,10 +292,8 @@ Case polygon_scale(Rng& g) {
 
 // ---------------------------------------------------------------- meshes
 
-Case mesh_case(Case c, std::vector<std::array<long long, 3>> tris) {
-  c.kind = Kind::mesh;
-  c.triangles = std::move(tris);
-  return c;
+Case mesh_case(Ray r, std::vector<V> vs, std::vector<std::array<long long, 3>> tris) {
+  return Case::of(MeshCase{r, std::move(vs), std::move(tris)});
 }
 
 // An octahedron subdivided `levels` times, vertices pushed to the unit
@@ -352,7 +348,7 @@ Case mesh_seams(Rng& g) {
       std::vector<V> v = {{-2, -2, 0}, {2, -2, 0}, {2, 2, 0}, {-2, 2, 0}};
       for (auto& x : v) x = add(x, scale(0.25, fine3(g)));
       const V P = add(v[0], scale(g.range(1, 15) / 16.0, sub(v[2], v[0])));
-      c = mesh_case(through(g, nudge(P), v, Kind::mesh, 0), {{0, 1, 2}, {0, 2, 3}});
+      c = mesh_case(ray_through(g, nudge(P), 0), v, {{0, 1, 2}, {0, 2, 3}});
       break;
     }
     case 1:
@@ -371,7 +367,7 @@ Case mesh_seams(Rng& g) {
       for (int i = 0; i < m; ++i) t.push_back({0, 1 + i, 1 + (i + 1) % m});
       V P = centre;
       if (kind == 1) P = add(centre, scale(g.range(1, 15) / 16.0, sub(v[1 + g.below(m)], centre)));
-      c = mesh_case(through(g, nudge(P), v, Kind::mesh, 0), t);
+      c = mesh_case(ray_through(g, nudge(P), 0), v, t);
       break;
     }
     default: {  // a tessellated sphere: through a vertex from outside, or near an edge from the centre
@@ -383,13 +379,12 @@ Case mesh_seams(Rng& g) {
       if (kind == 3) {  // o = centre + 2 (v − centre), d = −(v − centre): exactly through v
         const V w = sub(v[i], centre);
         const V o = add(centre, scale(2, w));
-        c = mesh_case(ray_case(Kind::mesh, o, scale(-1, nudge(w))), t);
+        c = mesh_case({o, scale(-1, nudge(w))}, v, t);
       } else {  // from the centre towards an edge midpoint (rounded: near the seam)
         const auto& tr = t[g.below(t.size())];
         const V dir = add(sub(v[tr[0]], centre), sub(v[tr[1]], centre));
-        c = mesh_case(ray_case(Kind::mesh, centre, nudge(dir)), t);
+        c = mesh_case({centre, nudge(dir)}, v, t);
       }
-      c.vertices = v;
     }
   }
   c.sweep_name = "seam_kind";  // 0 quad diagonal, 1 fan spoke, 2 fan centre, 3 sphere vertex, 4 sphere near an edge
@@ -400,18 +395,24 @@ Case mesh_seams(Rng& g) {
 }  // namespace
 
 std::vector<Generator> polygon_generators() {
+  const Family* f = &PolygonCase::family();
   return {
-      {"polygon/uniform", Kind::polygon, "arbitrary triangles; convex and star-shaped grid polygons in tilted planes",
+      {"polygon/uniform", f, "arbitrary triangles; convex and star-shaped grid polygons in tilted planes",
        polygon_uniform},
-      {"polygon/edges", Kind::polygon, "rays exactly through edge points and vertices, and 1-16 ulps off", polygon_edges},
-      {"polygon/near-degenerate", Kind::polygon,
+      {"polygon/edges", f, "rays exactly through edge points and vertices, and 1-16 ulps off", polygon_edges},
+      {"polygon/near-degenerate", f,
        "v0, v1, v2 at an angle ~2^-k (k = 1..30) from collinear, full-bit coordinates in an exact plane",
        polygon_near_degenerate},
-      {"polygon/skinny", Kind::polygon, "triangles of aspect ratio 2^k (k = 1..40), rays across them", polygon_skinny},
-      {"polygon/near-parallel", Kind::polygon, "rays at an angle ~2^-k (k = 1..52) to the plane", polygon_near_parallel},
-      {"polygon/far", Kind::polygon, "polygons translated 2^k (k = 1..40) from the origin", polygon_far},
-      {"polygon/scale", Kind::polygon, "polygon/uniform scaled by 2^s, s = -300..300", polygon_scale},
-      {"mesh/seams", Kind::mesh,
+      {"polygon/skinny", f, "triangles of aspect ratio 2^k (k = 1..40), rays across them", polygon_skinny},
+      {"polygon/near-parallel", f, "rays at an angle ~2^-k (k = 1..52) to the plane", polygon_near_parallel},
+      {"polygon/far", f, "polygons translated 2^k (k = 1..40) from the origin", polygon_far},
+      {"polygon/scale", f, "polygon/uniform scaled by 2^s, s = -300..300", polygon_scale},
+  };
+}
+
+std::vector<Generator> mesh_generators() {
+  return {
+      {"mesh/seams", &MeshCase::family(),
        "split quads, closed vertex fans, tessellated spheres; rays exactly through shared edges and vertices, "
        "and 1-4 ulps off",
        mesh_seams},

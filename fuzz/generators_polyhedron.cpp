@@ -9,6 +9,7 @@
 
 #include "fuzz/generators.hpp"
 #include "fuzz/geometry.hpp"
+#include "src/families/polyhedron.hpp"
 
 namespace graze::gen {
 
@@ -19,11 +20,7 @@ using H = std::array<double, 4>;
 
 H halfspace(V n, V point_on_plane) { return {n[0], n[1], n[2], -dot(n, point_on_plane)}; }
 
-Case poly_case(V o, V d, std::vector<H> hs) {
-  Case c = ray_case(Kind::polyhedron, o, d);
-  c.halfspaces = std::move(hs);
-  return c;
-}
+Case poly_case(V o, V d, std::vector<H> hs) { return Case::of(PolyhedronCase{{o, d}, std::move(hs)}); }
 
 // ---------------------------------------------------------------- random
 
@@ -290,19 +287,20 @@ Case poly_boxes(Rng& g) {
 }  // namespace
 
 std::vector<Generator> polyhedron_generators() {
+  const Family* f = &PolyhedronCase::family();
   return {
-      {"polyhedron/uniform", Kind::polyhedron, "random bounded convex polyhedra (4-12 planes), aimed rays",
+      {"polyhedron/uniform", f, "random bounded convex polyhedra (4-12 planes), aimed rays",
        poly_uniform},
-      {"polyhedron/edges", Kind::polyhedron,
+      {"polyhedron/edges", f,
        "rays exactly through grid edges and vertices of integer-normal polyhedra, and 1-16 ulps off",
        poly_edges},
-      {"polyhedron/near-parallel", Kind::polyhedron, "rays at H·u ≈ ±2^-k (k = 1..52) to a face", poly_near_parallel},
-      {"polyhedron/origin-on", Kind::polyhedron, "origins exactly on a vertex, an edge or a face", poly_origin_on},
-      {"polyhedron/thin", Kind::polyhedron, "slabs of thickness 2^-j between planes 2^-k from parallel", poly_thin},
-      {"polyhedron/unbounded", Kind::polyhedron, "halfspaces, wedges and cones; rays from inside and outside",
+      {"polyhedron/near-parallel", f, "rays at H·u ≈ ±2^-k (k = 1..52) to a face", poly_near_parallel},
+      {"polyhedron/origin-on", f, "origins exactly on a vertex, an edge or a face", poly_origin_on},
+      {"polyhedron/thin", f, "slabs of thickness 2^-j between planes 2^-k from parallel", poly_thin},
+      {"polyhedron/unbounded", f, "halfspaces, wedges and cones; rays from inside and outside",
        poly_unbounded},
-      {"polyhedron/far", Kind::polyhedron, "random polyhedra at L/r = 2^k (k = 1..40) from the origin", poly_far},
-      {"polyhedron/boxes", Kind::polyhedron,
+      {"polyhedron/far", f, "random polyhedra at L/r = 2^k (k = 1..40) from the origin", poly_far},
+      {"polyhedron/boxes", f,
        "axis-aligned boxes; rays aimed, in face planes, through corners and edges, axis-parallel", poly_boxes},
   };
 }

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "fuzz/rng.hpp"
-#include "src/case.hpp"
+#include "src/family.hpp"
 
 namespace graze::gen::geom {
 
@@ -33,13 +33,6 @@ inline double ulp_step(double x, long n) {
   for (; n > 0; --n) x = std::nextafter(x, INFINITY);
   for (; n < 0; ++n) x = std::nextafter(x, -INFINITY);
   return x;
-}
-
-inline Case ray_case(Kind k, V o, V d) {
-  Case c;
-  c.kind = k;
-  c.ray = {o, d};
-  return c;
 }
 
 }  // namespace graze::gen::geom

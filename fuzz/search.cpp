@@ -6,54 +6,17 @@
 #include <cstring>
 
 #include "fuzz/geometry.hpp"
+#include "src/reasons.hpp"
 #include "src/runner.hpp"
 
 namespace graze::gen {
 
 namespace {
 
-// The numbers a mutation or a shrink may change. A polygon's vertices are
-// left alone (moving one breaks planarity); its ray is free.
-std::vector<double*> numbers(Case& c) {
-  std::vector<double*> v;
-  auto add3 = [&](Vec3d& x) {
-    for (double& y : x) v.push_back(&y);
-  };
-  switch (c.kind) {
-    case Kind::quadratic:
-      for (double& x : c.quadratic) v.push_back(&x);
-      return v;
-    case Kind::sphere:
-      add3(c.ray.o), add3(c.ray.d), add3(c.center);
-      v.push_back(&c.radius);
-      return v;
-    case Kind::quadric:
-      add3(c.ray.o), add3(c.ray.d);
-      for (double& x : c.quadric) v.push_back(&x);
-      return v;
-    case Kind::polygon:
-      add3(c.ray.o), add3(c.ray.d);
-      return v;
-    case Kind::mesh:
-      add3(c.ray.o), add3(c.ray.d);
-      for (auto& x : c.vertices) add3(x);
-      return v;
-    case Kind::polyhedron:
-      add3(c.ray.o), add3(c.ray.d);
-      for (auto& h : c.halfspaces)
-        for (double& x : h) v.push_back(&x);
-      return v;
-  }
-  return v;
-}
+std::vector<double*> numbers(Case& c) { return c.family->numbers(c); }
 
-std::string failure_of(const Outcome& o) {
-  if (o.crack) return "crack";
-  if (o.false_hit) return "false_hit";
-  if (o.false_miss) return "false_miss";
-  if (o.wrong_root) return "wrong_root";
-  return "";
-}
+// The failure a shrink keeps: a reason (src/reasons.hpp), or empty.
+std::string failure_of(const Routine& r, const Outcome& o) { return std::string(failure_reason(*r.family, o)); }
 
 double flip_bit(double x, int bit) {
   std::uint64_t u;
@@ -110,7 +73,7 @@ Scored score(const Case& c, const Routine& r, Objective obj) {
   const CaseResult cr = evaluate_case(c, {&r});
   if (cr.per_routine.empty()) return s;
   s.outcome = cr.per_routine[0].outcome;
-  const Exact& ex = r.type == Scalar::f32 ? cr.exact32 : cr.exact64;
+  const ExactAnswer& ex = r.type == Scalar::f32 ? cr.exact32 : cr.exact64;
   if (s.outcome.cls != Outcome::strict) return s;
   if (obj == Objective::bits) {
     s.score = s.outcome.misclassified() ? format_width(r.type) + 1.0 : (s.outcome.has_error ? s.outcome.err.bits : 0.0);
@@ -201,7 +164,7 @@ ShrinkResult shrink(const Case& c, const Routine& r, double min_bits) {
   res.before = res.after = complexity(c);
   const Scored s0 = score(c, r, Objective::bits);
   ++res.evaluations;
-  std::string kind = failure_of(s0.outcome);
+  std::string kind = failure_of(r, s0.outcome);
   if (kind.empty()) {
     if (!s0.outcome.has_error || s0.outcome.err.bits <= 0) return res;  // nothing fails
     if (min_bits < 0) min_bits = std::max(1.0, std::floor(s0.outcome.err.bits / 2));
@@ -216,13 +179,13 @@ ShrinkResult shrink(const Case& c, const Routine& r, double min_bits) {
     ++res.evaluations;
     const Scored s = score(x, r, Objective::bits);
     if (s.score < 0) return false;
-    const std::string f = failure_of(s.outcome);
+    const std::string f = failure_of(r, s.outcome);
     if (kind.rfind("bits>=", 0) == 0) return f.empty() && s.outcome.has_error && s.outcome.err.bits >= min_bits;
     return f == kind;
   };
-  // Whole-case moves first, which keep the geometry: a sphere re-centred at
-  // the origin (o − centre rounded once), everything scaled by 2^k towards
-  // exponent 0 (exact).
+  // Whole-case moves first, which keep the geometry: the family's own (a
+  // sphere re-centred at the origin), then every number of the geometry
+  // scaled by 2^k (exact).
   auto try_accept = [&](const Case& trial) {
     if (complexity(trial) < complexity(res.shrunk) && still_fails(trial)) {
       res.shrunk = trial;
@@ -230,17 +193,10 @@ ShrinkResult shrink(const Case& c, const Routine& r, double min_bits) {
     }
     return false;
   };
-  if (res.shrunk.kind == Kind::sphere) {
-    Case t = res.shrunk;
-    for (int k = 0; k < 3; ++k) t.ray.o[k] -= t.center[k], t.center[k] = 0;
-    try_accept(t);
-  }
+  for (const Case& t : res.shrunk.family->shrink_moves(res.shrunk)) try_accept(t);
   for (int k : {-64, -16, -4, -1, 1, 4, 16, 64}) {
     Case t = res.shrunk;
-    for (double* x : numbers(t)) *x = std::ldexp(*x, k);
-    if (t.kind == Kind::polygon || t.kind == Kind::mesh)
-      for (auto& v : t.vertices)
-        for (double& x : v) x = std::ldexp(x, k);
+    for (double* x : t.family->geometry(t)) *x = std::ldexp(*x, k);
     try_accept(t);
   }
   // Greedy passes over the numbers: each replaced by the simplest candidate

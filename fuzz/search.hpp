@@ -15,7 +15,8 @@
 
 #include "fuzz/generators.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/stats.hpp"
 #include "src/registry.hpp"
 
 namespace graze::gen {

@@ -7,7 +7,9 @@ SRC=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${1:-$SRC/build/fuzz-clang}
 SECONDS_EACH=${2:-10}
 "$SRC/fuzz/build.sh" "$BUILD"
-for f in quadric polyhedron polygon cases; do
+for src in "$SRC"/fuzz/fuzz_*.cpp; do
+  f=$(basename "$src" .cpp)
+  f=${f#fuzz_}
   work=$(mktemp -d)
   cp "$SRC/fuzz/corpus/$f"/* "$work/"
   dict=()

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "src/case.hpp"
+#include "src/reasons.hpp"
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/runner.hpp"
@@ -81,10 +82,7 @@ std::vector<json> top_findings(const json& report, const std::string& generator,
   std::vector<json> v;
   for (const auto& f : report["findings"])
     if (f["generator"] == generator) v.push_back(f);
-  auto rank = [](const json& f) {
-    const std::string r = f["reason"];
-    return r == "crack" ? 0 : r == "false_hit" || r == "false_miss" ? 1 : r == "wrong_root" ? 2 : r == "double_hit" ? 4 : 3;
-  };
+  auto rank = [](const json& f) { return reason_rank(f["reason"].get<std::string>()); };
   std::stable_sort(v.begin(), v.end(), [&](const json& a, const json& b) {
     if (rank(a) != rank(b)) return rank(a) < rank(b);
     return a["bits"].get<double>() > b["bits"].get<double>();
@@ -98,6 +96,22 @@ std::vector<json> top_findings(const json& report, const std::string& generator,
   }
   return out;
 }
+
+// The family of a campaign's routines (nullptr when unknown: the report
+// then shows only the common figures).
+const Family* campaign_family(const json& c) {
+  const json& rs = c["summary"]["routines"];
+  if (!rs.is_array() || rs.empty() || !rs[0].contains("family") || !rs[0]["family"].is_string()) return nullptr;
+  return find_family(rs[0]["family"].get<std::string>());
+}
+
+// A family figure's cell: its count, and its rate with the 95% interval.
+std::string figure_cell(const json& r, const Figure& f) {
+  std::string s = r.contains(f.count_key) ? r[f.count_key].dump() : "";
+  if (!f.rate_key.empty() && r.contains(f.rate_key)) s += " · " + pct(r[f.rate_key]);
+  return s;
+}
+std::string figure_heading(const Figure& f) { return f.label + (f.rate_key.empty() ? "" : " (95% CI)"); }
 
 std::string html_escape(const std::string& s) {
   std::string o;
@@ -194,20 +208,24 @@ std::string report_markdown(const json& report) {
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
     md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
           "cancellation max |\n|---|---|---|---|---|---|---|---|---|---|\n";
-    const bool mesh = !c["summary"]["routines"].empty() && c["summary"]["routines"][0].contains("seams");
-    if (mesh) {
-      md << "Seams (rays exactly through shared edges and vertices that cross the surface):\n\n"
-            "| routine | seams | cracks (95% CI) | double hits |\n|---|---|---|---|\n";
-      for (const auto& r : c["summary"]["routines"])
-        md << "| `" << r["routine"].get<std::string>() << "` | " << r["seams"] << " | " << r["cracks"] << " · "
-           << pct(r["crack_rate"]) << " | " << r["double_hits"] << " |\n";
-      md << "\n";
-    }
     for (const auto& r : c["summary"]["routines"]) {
       md << "| `" << r["routine"].get<std::string>() << "` | " << r["strict"] << " | " << pct(r["misclassified_rate"])
          << " | " << r["false_hit"] << " | " << r["false_miss"] << " | " << r["wrong_root"] << " | "
          << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["p99"]) << " | "
          << fmt("%.2f", r["bits"]["max"]) << " | " << fmt("%.1f", r["cancellation_bits"]["max"]) << " |\n";
+    }
+    // The family's own figures, in a table of their own.
+    if (const Family* fam = campaign_family(c); fam && !fam->figures().empty()) {
+      md << "\nThe " << fam->name() << " family's own figures:\n\n| routine |";
+      for (const Figure& f : fam->figures()) md << " " << figure_heading(f) << " |";
+      md << "\n|---|";
+      for (std::size_t i = 0; i < fam->figures().size(); ++i) md << "---|";
+      md << "\n";
+      for (const auto& r : c["summary"]["routines"]) {
+        md << "| `" << r["routine"].get<std::string>() << "` |";
+        for (const Figure& f : fam->figures()) md << " " << figure_cell(r, f) << " |";
+        md << "\n";
+      }
     }
     const auto top = top_findings(report, c["generator"], 8);
     if (!top.empty()) {
@@ -240,19 +258,19 @@ std::string report_html(const json& report) {
     h << "<h2 id='" << html_escape(gen) << "'>" << html_escape(gen) << "</h2>\n<p>seed " << c["seed"] << ", "
       << c["cases_done"] << " of " << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete)")
       << ", " << c["shards"] << " shard(s)</p>\n";
-    const bool mesh = !c["summary"]["routines"].empty() && c["summary"]["routines"][0].contains("seams");
+    const Family* fam = campaign_family(c);
+    static const std::vector<Figure> no_figures;
+    const auto& figs = fam ? fam->figures() : no_figures;
     h << "<table><tr><th>routine</th><th>strict</th><th>boundary</th><th>misclassified (95% CI)</th><th>false hit</th>"
-         "<th>false miss</th><th>wrong root</th>"
-      << (mesh ? "<th>seams</th><th>cracks (95% CI)</th><th>double hits</th>" : "")
-      << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th></tr>\n";
+         "<th>false miss</th><th>wrong root</th>";
+    for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
+    h << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th></tr>\n";
     for (const auto& r : c["summary"]["routines"]) {
       const bool bad = r["misclassified"].get<double>() > 0;
       h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"]) << "</td><td>"
         << r["strict"] << "</td><td>" << r["boundary"] << "</td><td>" << pct(r["misclassified_rate"]) << "</td><td>"
         << r["false_hit"] << "</td><td>" << r["false_miss"] << "</td><td>" << r["wrong_root"] << "</td><td>";
-      if (mesh)
-        h << r["seams"] << "</td><td>" << r["cracks"] << " · " << pct(r["crack_rate"]) << "</td><td>"
-          << r["double_hits"] << "</td><td>";
+      for (const Figure& f : figs) h << html_escape(figure_cell(r, f)) << "</td><td>";
       h << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
         << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td></tr>\n";
     }

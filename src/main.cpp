@@ -10,7 +10,6 @@
 
 #include "fuzz/generators.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/diff.hpp"
@@ -44,56 +43,16 @@ bool open_input(const std::string& name, Input& input) {
 }
 
 json classify_json(const graze::Case& c, graze::exact::Method method) {
+  const graze::ExactAnswer e = graze::oracle(c, graze::exact::kF64, method);
   json j;
   if (!c.id.empty()) j["id"] = c.id;
-  j["kind"] = std::string(graze::to_string(c.kind));
-  const graze::Exact e = graze::oracle(c, graze::exact::kF64, method);
-  j["verdict"] = e.verdict;
   if (!e.valid) {
-    json err;
-    if (!c.id.empty()) err["id"] = c.id;
-    err["error"] = e.error;
-    return err;
+    j["error"] = e.error;
+    return j;
   }
-  if (c.kind == graze::Kind::polygon) {
-    const auto& p = e.polygon;
-    j["t"] = p.has_t ? json(graze::hex(p.t.f64)) : json(nullptr);
-    if (p.verdict == graze::exact::PolygonVerdict::edge) j["edge"] = p.where;
-    if (p.verdict == graze::exact::PolygonVerdict::vertex) j["vertex"] = p.where;
-    j["convex"] = p.convex;
-  } else if (c.kind == graze::Kind::mesh) {
-    const auto& m = e.mesh;
-    j["t"] = m.hit ? json(graze::hex(m.t.f64)) : json(nullptr);
-    if (m.hit) {
-      j["on"] = std::string(graze::exact::to_string(m.on));
-      j["border"] = m.border;
-      j["crossing"] = m.crossing;
-      j["triangle"] = m.triangle;
-      j["triangles_at_hit"] = m.first_hits;
-    }
-    if (m.in_plane) j["in_plane"] = true;
-  } else if (c.kind == graze::Kind::polyhedron) {
-    const auto& p = e.poly;
-    // The contract's t: t0 for hit and touch, t1 for inside.
-    j["t"] = p.has_t0 ? json(graze::hex(p.t0.f64)) : p.has_t1 ? json(graze::hex(p.t1.f64)) : json(nullptr);
-    j["t1"] = p.has_t1 ? json(graze::hex(p.t1.f64)) : json(nullptr);
-    if (!p.enter.empty()) {
-      j["enter"] = p.enter;
-      j["enter_on"] = std::string(graze::exact::to_string(p.enter_on));
-    }
-    if (!p.leave.empty()) {
-      j["leave"] = p.leave;
-      j["leave_on"] = std::string(graze::exact::to_string(p.leave_on));
-    }
-    if (p.in_face_plane) j["in_face_plane"] = true;
-    if (p.origin_on_boundary) j["origin_on_boundary"] = true;
-  } else if (c.kind == graze::Kind::quadratic) {
-    json roots = json::array();
-    for (int i = 0; i < e.root_count; ++i) roots.push_back(graze::hex(e.roots[i].f64));
-    j["roots"] = roots;
-  } else {
-    j["t"] = e.has_t ? json(graze::hex(e.t.f64)) : json(nullptr);
-  }
+  j["kind"] = std::string(c.family->name());
+  j["verdict"] = e.verdict;
+  c.family->classify(e, j);
   j["cancellation_bits"] = std::isnan(e.cancellation_bits) ? json(nullptr)
                            : std::isinf(e.cancellation_bits) ? json("inf")
                                                              : json(e.cancellation_bits);
@@ -101,39 +60,60 @@ json classify_json(const graze::Case& c, graze::exact::Method method) {
   return j;
 }
 
-int cmd_classify(const std::string& file, graze::exact::Method method) {
+// The one reading loop over a case file: each case, or each bad line's
+// error (with its id where it had one), in order. Returns false when the
+// file cannot be opened.
+template <class OnCase, class OnError>
+bool each_case_line(const std::string& file, OnCase on_case, OnError on_error) {
   Input input;
-  if (!open_input(file, input)) {
-    std::cerr << "graze classify: cannot open '" << file << "'\n";
-    return kUsage;
-  }
+  if (!open_input(file, input)) return false;
   std::string line;
   long n = 0;
-  bool errors = false;
   while (std::getline(*input.in, line)) {
-    ++n;
-    graze::ParsedLine p = graze::parse_case_line(line, n);
+    graze::ParsedLine p = graze::parse_case_line(line, ++n);
     if (p.blank) continue;
-    json out;
     if (!p.c) {
-      if (!p.id.empty()) out["id"] = p.id;
-      out["error"] = p.error;
-      errors = true;
-    } else {
-      try {
-        out = classify_json(*p.c, method);
-        if (out.contains("error")) {
-          out["error"] = "line " + std::to_string(n) + ": " + out["error"].get<std::string>();
+      if (!on_error(n, p)) break;
+      continue;
+    }
+    if (!on_case(n, *p.c)) break;
+  }
+  return true;
+}
+
+int cmd_classify(const std::string& file, graze::exact::Method method) {
+  bool errors = false;
+  const bool opened = each_case_line(
+      file,
+      [&](long n, const graze::Case& c) {
+        json out;
+        try {
+          out = classify_json(c, method);
+          if (out.contains("error")) {
+            out["error"] = "line " + std::to_string(n) + ": " + out["error"].get<std::string>();
+            errors = true;
+          }
+        } catch (const std::exception& e) {
+          // The oracle never guesses; if it could not decide, that is a bug.
+          out = json::object();
+          if (!c.id.empty()) out["id"] = c.id;
+          out["error"] = "line " + std::to_string(n) + ": internal error in the exact oracle (a bug): " + e.what();
           errors = true;
         }
-      } catch (const std::exception& e) {
-        // The oracle never guesses; if it could not decide, that is a bug.
+        std::cout << out.dump() << '\n';
+        return true;
+      },
+      [&](long, const graze::ParsedLine& p) {
+        json out;
         if (!p.id.empty()) out["id"] = p.id;
-        out["error"] = "line " + std::to_string(n) + ": internal error in the exact oracle (a bug): " + e.what();
+        out["error"] = p.error;
         errors = true;
-      }
-    }
-    std::cout << out.dump() << '\n';
+        std::cout << out.dump() << '\n';
+        return true;
+      });
+  if (!opened) {
+    std::cerr << "graze classify: cannot open '" << file << "'\n";
+    return kUsage;
   }
   std::cout.flush();
   return errors ? kSomeErrors : kOk;
@@ -143,7 +123,7 @@ int cmd_list() {
   std::cout << "routines (family/variant/type; each variant for f32, f64, f80):\n";
   std::string last;
   for (const auto& r : graze::routines()) {
-    std::string fv = std::string(graze::to_string(r.family)) + "/" + r.variant;
+    std::string fv = std::string(r.family->name()) + "/" + r.variant;
     if (fv == last) continue;
     last = fv;
     std::printf("  %-28s %s\n", fv.c_str(), r.summary.c_str());
@@ -165,26 +145,26 @@ bool read_case_arg(const std::string& arg, long line_no, graze::Case& out, std::
     out = *p.c;
     return true;
   }
-  Input input;
-  if (!open_input(arg, input)) {
+  bool found = false;
+  const bool opened = each_case_line(
+      arg,
+      [&](long n, const graze::Case& c) {
+        if (line_no > 0 && n != line_no) return true;
+        out = c;
+        found = true;
+        return false;
+      },
+      [&](long n, const graze::ParsedLine& p) {
+        if (line_no > 0 && n != line_no) return true;
+        error = arg + ": " + p.error;
+        return false;
+      });
+  if (!opened) {
     error = "cannot open '" + arg + "'";
     return false;
   }
-  std::string line;
-  long n = 0;
-  while (std::getline(*input.in, line)) {
-    ++n;
-    if (line_no > 0 && n != line_no) continue;
-    auto p = graze::parse_case_line(line, n);
-    if (p.blank) continue;
-    if (!p.c) {
-      error = arg + ": " + p.error;
-      return false;
-    }
-    out = *p.c;
-    return true;
-  }
-  error = arg + ": no case" + (line_no > 0 ? " at line " + std::to_string(line_no) : std::string(""));
+  if (found) return true;
+  if (error.empty()) error = arg + ": no case" + (line_no > 0 ? " at line " + std::to_string(line_no) : std::string(""));
   return false;
 }
 
@@ -227,11 +207,7 @@ int cmd_replay(const std::string& arg, long line_no, const std::string& routines
   return kOk;
 }
 
-const graze::Routine* one_routine(const std::string& name) {
-  for (const auto& r : graze::routines())
-    if (r.name == name) return &r;
-  return nullptr;
-}
+const graze::Routine* one_routine(const std::string& name) { return graze::find_routine(name); }
 
 json scored_json(const graze::gen::Scored& s) {
   json j = {{"score", s.score}, {"case", graze::to_json(s.c)}};
@@ -244,7 +220,7 @@ int cmd_search(const std::string& routine, const std::string& generator, std::ui
                const std::string& objective, bool compare, const std::string& json_out) {
   const graze::Routine* r = one_routine(routine);
   const auto* g = graze::gen::find_generator(generator);
-  if (!r || !g || r->family != g->kind) {
+  if (!r || !g || r->family != g->family) {
     std::cerr << "graze search: need one routine and a generator of its family (see 'graze list')\n";
     return kUsage;
   }
@@ -405,23 +381,21 @@ int cmd_run(const RunArgs& a) {
     }
     opt.count = static_cast<std::uint64_t>(n);
   } else {
-    Input input;
-    if (!open_input(a.cases, input)) {
+    opt.cases_source = a.cases;
+    const bool opened = each_case_line(
+        a.cases,
+        [&](long, const graze::Case& c) {
+          opt.cases.push_back(c);
+          return true;
+        },
+        [&](long, const graze::ParsedLine& p) {
+          std::cerr << a.cases << ": " << p.error << '\n';
+          input_errors = true;
+          return true;
+        });
+    if (!opened) {
       std::cerr << "graze run: cannot open '" << a.cases << "'\n";
       return kUsage;
-    }
-    opt.cases_source = a.cases;
-    std::string line;
-    long n = 0;
-    while (std::getline(*input.in, line)) {
-      graze::ParsedLine p = graze::parse_case_line(line, ++n);
-      if (p.blank) continue;
-      if (!p.c) {
-        std::cerr << a.cases << ": " << p.error << '\n';
-        input_errors = true;
-        continue;
-      }
-      opt.cases.push_back(std::move(*p.c));
     }
   }
   opt.seed = a.seed;

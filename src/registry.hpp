@@ -4,7 +4,8 @@
 // the function's name in float/ (sphere_geometric in float/quadric.hpp). A
 // routine sees the case's inputs rounded to its own type and answers in it;
 // answers are carried as long double, which holds every f32, f64 and f80
-// value exactly.
+// value exactly. Each family registers its own routines
+// (Family::add_routines); this is the list of all of them.
 #pragma once
 
 #include <functional>
@@ -17,13 +18,16 @@
 
 namespace graze {
 
-enum class Scalar { f32, f64, f80 };
 std::string_view to_string(Scalar s);
 int format_width(Scalar s);
+template <class T> constexpr Scalar scalar_of();
+template <> constexpr Scalar scalar_of<float>() { return Scalar::f32; }
+template <> constexpr Scalar scalar_of<double>() { return Scalar::f64; }
+template <> constexpr Scalar scalar_of<long double>() { return Scalar::f80; }
 
 // What a routine answers.
 enum class Shape {
-  ray,         // first t ≥ 0 or miss (sphere, quadric)
+  ray,         // first t ≥ 0 or miss (sphere, quadric, polygon, mesh)
   roots,       // the real roots of a quadratic (quadratic solvers)
   expression,  // one value of a fixed expression (Herbie's quadp, quadm)
   interval,    // miss, hit at t0 (leaving at t1), or inside (leaving at t1) — polyhedra
@@ -38,18 +42,20 @@ struct Answer {
   bool inside = false;  // interval: the origin is inside (then t is unused)
   long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
-  std::vector<int> hit_triangles;  // mesh: every triangle the routine reported a hit on
+  std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
 };
 
 struct Routine {
   std::string name;     // family/variant/type
-  Kind family;          // the case kind it answers
+  const Family* family = nullptr;
   std::string variant;  // "geometric-stable"
-  Scalar type;
-  Shape shape;
+  Scalar type = Scalar::f64;
+  Shape shape = Shape::ray;
   std::string summary;  // one line: the formula and where it fails
-  int expression_sign = 0;  // expression: +1 quadp, −1 quadm
-  bool convex_only = false;  // polygon: correct for convex polygons only (others: invalid)
+  // A number the family's judgement reads: a Herbie expression's sign (+1
+  // quadp, −1 quadm); 1 for a polygon routine correct on convex polygons only.
+  int param = 0;
+  bool reports_hits = false;  // the answer lists every triangle hit (hit_triangles)
   std::function<Answer(const Case&)> run;
 };
 
@@ -59,7 +65,32 @@ const std::vector<Routine>& routines();
 // ('sphere/*', '*/f32', 'quadratic/herbie-*/f64'). Throws
 // std::invalid_argument naming a pattern that matches nothing.
 std::vector<const Routine*> select_routines(std::string_view patterns);
+const Routine* find_routine(std::string_view name);
 
 bool glob_match(std::string_view pattern, std::string_view text);
+
+// Registering routines (for the families): one function template, three
+// types. `make<T>()` returns the Routine's run function for T.
+template <class F>
+void each_type(F&& f) {
+  f.template operator()<float>();
+  f.template operator()<double>();
+  f.template operator()<long double>();
+}
+
+template <class T>
+Routine make_routine(const Family& fam, const std::string& variant, Shape shape, const std::string& summary,
+                     std::function<Answer(const Case&)> run, int param = 0) {
+  Routine r;
+  r.family = &fam;
+  r.variant = variant;
+  r.type = scalar_of<T>();
+  r.shape = shape;
+  r.summary = summary;
+  r.param = param;
+  r.name = std::string(fam.name()) + "/" + variant + "/" + std::string(to_string(r.type));
+  r.run = std::move(run);
+  return r;
+}
 
 }  // namespace graze

@@ -8,11 +8,7 @@
 #include <sstream>
 
 #include "exact/oracle.hpp"
-#include "float/kernels.hpp"
-#include "float/polygon.hpp"
-#include "float/polyhedron.hpp"
-#include "float/quadric.hpp"
-#include "src/metrics.hpp"
+#include "src/reasons.hpp"
 #include "src/runner.hpp"
 
 namespace graze {
@@ -22,91 +18,9 @@ namespace {
 using nlohmann::json;
 
 
-// The same quantities as the exact intermediates, computed in T on the inputs
-// rounded to T, the way the routines compute them.
-template <class T>
-std::vector<std::pair<std::string, long double>> float_intermediates(const Case& c) {
-  std::vector<std::pair<std::string, long double>> out;
-  auto v3 = [](const Vec3d& v) { return fp::Vec3<T>{static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])}; };
-  const fp::Ray<T> r{v3(c.ray.o), v3(c.ray.d)};
-  auto abc = [&](T a, T b, T cc) {
-    out.push_back({"a", a});
-    out.push_back({"b", b});
-    out.push_back({"c", cc});
-    out.push_back({"b^2", b * b});
-    out.push_back({"4ac", T(4) * a * cc});
-    out.push_back({"discriminant", b * b - T(4) * a * cc});
-    out.push_back({"discriminant (fma)", fp::difference_of_products(b, b, T(4) * a, cc)});
-  };
-  switch (c.kind) {
-    case Kind::sphere: {
-      const fp::Sphere<T> s{v3(c.center), static_cast<T>(c.radius)};
-      const auto k = fp::sphere_coefficients(r, s);
-      abc(k.a, k.b, k.c);
-      out.push_back({"discriminant (geometric)", fp::sphere_geometric_discriminant(r, s, k)});
-      break;
-    }
-    case Kind::quadric: {
-      fp::Quadric<T> q;
-      for (int i = 0; i < 10; ++i) q.coef[i] = static_cast<T>(c.quadric[i]);
-      const auto k = fp::quadric_coefficients(r, q);
-      abc(k.a, k.b, k.c);
-      break;
-    }
-    case Kind::quadratic:
-      abc(static_cast<T>(c.quadratic[0]), static_cast<T>(c.quadratic[1]), static_cast<T>(c.quadratic[2]));
-      out.erase(out.begin(), out.begin() + 3);  // a, b, c are the inputs themselves
-      out.insert(out.begin(), {{"a", static_cast<T>(c.quadratic[0])}, {"b", static_cast<T>(c.quadratic[1])},
-                               {"c", static_cast<T>(c.quadratic[2])}});
-      break;
-    case Kind::polygon: {
-      fp::Polygon<T> p;
-      for (const auto& v : c.vertices) p.push_back(v3(v));
-      const auto n = fp::detail::newell_normal(p);
-      const T num = fp::dot(n, p[0] - r.o), den = fp::dot(n, r.d);
-      out.push_back({"n.x", n.x});
-      out.push_back({"n.y", n.y});
-      out.push_back({"n.z", n.z});
-      out.push_back({"numerator n.(v0-o)", num});
-      out.push_back({"denominator n.u", den});
-      if (den != T(0)) out.push_back({"t", num / den});
-      break;
-    }
-    case Kind::polyhedron:
-      for (std::size_t i = 0; i < c.halfspaces.size(); ++i) {
-        const auto& h = c.halfspaces[i];
-        const fp::Halfspace<T> H{static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])};
-        const T N = fp::detail::plane_num(H, r), D = fp::detail::plane_den(H, r);
-        const std::string k = "[" + std::to_string(i) + "]";
-        out.push_back({"N" + k + " = H.o", N});
-        out.push_back({"D" + k + " = H.u", D});
-        if (D != T(0)) out.push_back({"t*" + k, -N / D});
-      }
-      break;
-    case Kind::mesh: break;
-  }
-  return out;
-}
-
-std::vector<exact::Quantity> exact_intermediates(const Case& c) {
-  switch (c.kind) {
-    case Kind::sphere: return exact::sphere_intermediates(sphere_input(c));
-    case Kind::quadric: return exact::quadric_intermediates(quadric_input(c));
-    case Kind::quadratic: return exact::quadratic_intermediates(c.quadratic[0], c.quadratic[1], c.quadratic[2]);
-    case Kind::polygon: return exact::polygon_intermediates(polygon_input(c));
-    case Kind::polyhedron: return exact::polyhedron_intermediates(polyhedron_input(c));
-    case Kind::mesh: return {};
-  }
-  return {};
-}
-
-const char* class_name(const Outcome& o) {
+std::string class_name(const Routine& r, const Outcome& o) {
   if (o.cls == Outcome::invalid) return "invalid";
-  if (o.crack) return "CRACK";
-  if (o.false_hit) return "FALSE HIT";
-  if (o.false_miss) return "FALSE MISS";
-  if (o.wrong_root) return "WRONG ROOT";
-  if (o.double_hit) return "double hit";
+  if (const auto reason = failure_reason(*r.family, o); !reason.empty()) return reason_label(reason);
   if (o.cls == Outcome::boundary) return "boundary";
   return "ok";
 }
@@ -116,21 +30,18 @@ const char* class_name(const Outcome& o) {
 json replay(const Case& c, const std::vector<const Routine*>& all) {
   std::vector<const Routine*> rs;
   for (const Routine* r : all)
-    if (r->family == c.kind) rs.push_back(r);
+    if (r->family == c.family) rs.push_back(r);
   CaseResult cr = evaluate_case(c, rs);
   // The header shows the exact answer in every format, whichever routines
   // were asked for.
-  const Exact all_formats = oracle(c, exact::kAllFormats);
-  cr.exact64.t = all_formats.t;
-  cr.exact64.t1 = all_formats.t1;
-  for (int i = 0; i < 2; ++i) cr.exact64.roots[i] = all_formats.roots[i];
+  cr.exact64 = oracle(c, exact::kAllFormats);
   json j;
   j["case"] = to_json(c);
   j["exact"] = {{"verdict", cr.exact64.verdict}, {"boundary", cr.exact64.boundary}};
   if (!cr.exact64.valid) j["exact"]["error"] = cr.exact64.error;
   if (cr.exact64.has_t)
     j["exact"]["t"] = {{"f32", hex(cr.exact64.t.f32)}, {"f64", hex(cr.exact64.t.f64)}, {"f80", hex(cr.exact64.t.f80)}};
-  if (cr.exact64.has_t1) j["exact"]["t1"] = hex(cr.exact64.t1.f64);
+  c.family->describe_exact(cr.exact64, j["exact"]);
   if (cr.exact64.root_count > 0 && !cr.exact64.has_t) {
     json roots = json::array();
     for (int i = 0; i < cr.exact64.root_count; ++i) roots.push_back(hex(cr.exact64.roots[i].f64));
@@ -144,12 +55,12 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   // Intermediates: exact (on the inputs as given) beside each type's value.
   json im = json::array();
   if (cr.exact64.valid) {
-    const auto ex = exact_intermediates(c);
-    const auto f32 = float_intermediates<float>(c), f64 = float_intermediates<double>(c),
-               f80 = float_intermediates<long double>(c);
+    const auto ex = c.family->exact_intermediates(c);
+    const auto f32 = c.family->float_intermediates(c, Scalar::f32), f64 = c.family->float_intermediates(c, Scalar::f64),
+               f80 = c.family->float_intermediates(c, Scalar::f80);
     auto find = [](const auto& v, const std::string& name) -> std::optional<long double> {
-      for (const auto& [n, x] : v)
-        if (n == name) return x;
+      for (const auto& q : v)
+        if (q.name == name) return q.value;
       return std::nullopt;
     };
     auto row = [&](const std::string& name, std::optional<exact::Quantity> e) {
@@ -166,10 +77,10 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
       im.push_back(r);
     };
     for (const auto& q : ex) row(q.name, q);
-    for (const auto& [n, x] : f64) {  // float-only forms (fma, geometric)
+    for (const auto& x : f64) {  // float-only forms (fma, geometric)
       bool known = false;
-      for (const auto& q : ex) known = known || q.name == n;
-      if (!known) row(n, std::nullopt);
+      for (const auto& q : ex) known = known || q.name == x.name;
+      if (!known) row(x.name, std::nullopt);
     }
   }
   j["intermediates"] = im;
@@ -177,7 +88,7 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   json answers = json::array();
   for (const auto& pr : cr.per_routine) {
     const Routine& r = *pr.routine;
-    json a = {{"routine", r.name}, {"outcome", class_name(pr.outcome)}};
+    json a = {{"routine", r.name}, {"outcome", class_name(r, pr.outcome)}};
     const Answer& an = pr.answer;
     if (!an.applicable) {
       a["answer"] = "not applicable";
@@ -194,7 +105,7 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
     } else {
       a["answer"] = an.hit ? "hit" : "miss";
       if (an.hit) a["t"] = hex_in(r.type, an.t);
-      if (r.family == Kind::mesh) a["triangles_hit"] = an.hit_triangles;
+      if (r.reports_hits) a["triangles_hit"] = an.hit_triangles;
     }
     if (pr.outcome.has_error) {
       a["exact_t"] = hex_in(r.type, pr.outcome.exact_t);

@@ -14,14 +14,13 @@
 #include <memory>
 #include <mutex>
 
-#include "src/metrics.hpp"
 #include "src/store.hpp"
 
 namespace graze {
 
 namespace {
 
-unsigned formats_needed(const std::vector<const Routine*>& rs, Kind k, bool& any_f32) {
+unsigned formats_needed(const std::vector<const Routine*>& rs, const Family* k, bool& any_f32) {
   unsigned f = 0;
   any_f32 = false;
   for (const Routine* r : rs) {
@@ -36,10 +35,14 @@ unsigned formats_needed(const std::vector<const Routine*>& rs, Kind k, bool& any
 
 }  // namespace
 
+ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method) {
+  return c.family->oracle(c, formats, method);
+}
+
 CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method) {
   CaseResult cr;
   bool any_f32 = false;
-  const unsigned formats = formats_needed(routines, c.kind, any_f32);
+  const unsigned formats = formats_needed(routines, c.family, any_f32);
   cr.exact64 = oracle(c, formats, method);
   Case c32;
   if (any_f32) {
@@ -49,22 +52,15 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32, method);
   }
   for (const Routine* r : routines) {
-    if (r->family != c.kind) continue;
-    CaseResult::PerRoutine pr{r, {}, {}, std::nullopt};
+    if (r->family != c.family) continue;
+    CaseResult::PerRoutine pr{r, {}, {}};
     const bool f32 = r->type == Scalar::f32;
     if (f32 && !cr.f32_valid) {
       cr.per_routine.push_back(pr);  // invalid: the inputs do not survive rounding to f32
       continue;
     }
     pr.answer = r->run(c);
-    if (r->shape == Shape::expression) {
-      const Case& in = f32 ? c32 : c;
-      pr.expression = exact::herbie_quadratic(in.quadratic[0], in.quadratic[1], in.quadratic[2],
-                                              r->expression_sign,
-                                              f32 ? exact::kF32 : (r->type == Scalar::f64 ? exact::kF64 : exact::kF80),
-                                              method);
-    }
-    pr.outcome = evaluate(*r, pr.answer, f32 ? cr.exact32 : cr.exact64, pr.expression);
+    pr.outcome = c.family->judge(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
     cr.per_routine.push_back(pr);
   }
   return cr;
@@ -75,7 +71,7 @@ namespace {
 // How far rounding the inputs to f32 alone moves the exact answer: the f32
 // rounding of the exact answer on the given inputs against the f32 rounding
 // of the exact answer on the rounded inputs.
-void input_rounding(const Exact& orig, const Exact& r32, RoutineStats& st) {
+void input_rounding(const ExactAnswer& orig, const ExactAnswer& r32, RoutineStats& st) {
   ++st.input_compared;
   if (orig.verdict != r32.verdict) {
     ++st.input_verdict_changes;
@@ -186,7 +182,11 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
             item["graze"] = w["item"]["graze"];
             w["item"] = item;
           }
-      by_routine[name].merge(RoutineStats::from_state(st));
+      try {
+        by_routine[name].merge(RoutineStats::from_state(st));
+      } catch (const StateError& e) {
+        throw StoreError(store.path() + ": run " + std::to_string(row.id) + ", routine '" + name + "': " + e.what());
+      }
     }
   }
   // The registry's order, so that the summary reads like a run's.

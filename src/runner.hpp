@@ -11,7 +11,8 @@
 
 #include "fuzz/generators.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/stats.hpp"
 #include "src/registry.hpp"
 
 namespace graze {
@@ -40,20 +41,22 @@ struct RunOptions {
 // inputs as given and on the inputs rounded to f32, each routine's answer and
 // its outcome.
 struct CaseResult {
-  Exact exact64;  // on the inputs as given (f32, f64, f80 roundings)
-  Exact exact32;  // on the inputs rounded to f32 (f32 rounding)
+  ExactAnswer exact64;  // on the inputs as given (f32, f64, f80 roundings)
+  ExactAnswer exact32;  // on the inputs rounded to f32 (f32 rounding)
   bool f32_valid = true;
   std::string f32_error;
   struct PerRoutine {
     const Routine* routine;
     Answer answer;
     Outcome outcome;
-    std::optional<exact::Rounded> expression;
   };
   std::vector<PerRoutine> per_routine;
 };
+// Routines of other families than the case's are left out.
 CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines,
                          exact::Method method = exact::Method::fast);
+// The oracle on a case (its family's), rounded to `formats`.
+ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::fast);
 
 // The summary (schema graze.run/1). Progress and timing go to `log`. With
 // opt.db, every chunk is committed to the store as it is done, and the

@@ -11,7 +11,12 @@ namespace graze {
 
 namespace {
 
-constexpr const char* kSchema = "graze.db/1";
+// The schema: graze.db/2 keeps routine states by name (format 2, with
+// format-1 states of graze.db/1 read by migration, src/stats_state.cpp).
+// A graze.db/1 store opened for writing is marked graze.db/2, so that an
+// older graze refuses it instead of misreading the new states.
+constexpr const char* kSchema = "graze.db/2";
+constexpr const char* kSchemaMigrated = "graze.db/1";
 
 struct Stmt {
   sqlite3_stmt* s = nullptr;
@@ -110,9 +115,19 @@ Store::Store(const std::string& path, bool create) : path_(path) {
         m.step();
       }
     } else {
-      Stmt m(db_, "SELECT value FROM meta WHERE key='schema'");
-      if (!m.step() || m.text(0) != kSchema)
-        throw StoreError(path + ": a graze database of another schema (" + m.text(0) + "), expected " + kSchema);
+      std::string schema;
+      {
+        Stmt m(db_, "SELECT value FROM meta WHERE key='schema'");
+        schema = m.step() ? m.text(0) : "none";
+      }
+      if (schema == kSchemaMigrated && create) {
+        Stmt u(db_, "UPDATE meta SET value=? WHERE key='schema'");
+        u.bind(1, std::string(kSchema));
+        u.step();
+      } else if (schema != kSchema && schema != kSchemaMigrated) {
+        throw StoreError(path + ": a graze database of schema " + schema + "; this graze reads " + kSchema + " and " +
+                         kSchemaMigrated);
+      }
     }
   } catch (const StoreError& e) {
     sqlite3_close(db_);
@@ -201,10 +216,17 @@ std::vector<Store::RunRow> Store::runs() {
 
 std::vector<std::pair<std::string, nlohmann::json>> Store::states(std::int64_t run) {
   std::vector<std::pair<std::string, nlohmann::json>> v;
-  Stmt s(db_, "SELECT routine, state FROM chunks WHERE run=? AND chunk IN (SELECT chunk FROM done WHERE run=?)"
+  Stmt s(db_, "SELECT routine, state, chunk FROM chunks WHERE run=? AND chunk IN (SELECT chunk FROM done WHERE run=?)"
               " ORDER BY chunk, routine");
   s.bind(1, run).bind(2, run);
-  while (s.step()) v.push_back({s.text(0), nlohmann::json::parse(s.text(1))});
+  while (s.step()) {
+    try {
+      v.push_back({s.text(0), nlohmann::json::parse(s.text(1))});
+    } catch (const nlohmann::json::exception&) {
+      throw StoreError(path_ + ": row chunks(run " + std::to_string(run) + ", chunk " + std::to_string(s.i64(2)) +
+                       ", routine '" + s.text(0) + "'): the state is not JSON");
+    }
+  }
   return v;
 }
 

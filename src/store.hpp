@@ -5,10 +5,11 @@
 // transaction with the chunk's "done" mark, so a campaign killed at any
 // moment loses only the chunks in flight, and --resume skips the committed
 // ones. Findings are deduplicated by a signature: routine, reason and the
-// case's exact inputs. Schema graze.db/1:
+// case's exact inputs. Schema graze.db/2 (graze.db/1 is read, and migrated
+// when opened for writing):
 //   meta(key, value)                      schema, created
 //   runs(id, generator, seed, count, shard, shards, routines, oracle, chunk)
-//   chunks(run, chunk, routine, state)    RoutineStats::state() as JSON
+//   chunks(run, chunk, routine, state)    RoutineStats::state() as JSON, by name and versioned
 //   done(run, chunk)
 //   findings(signature, run, routine, generator, reason, bits, case_json, case_index)
 #pragma once
@@ -75,6 +76,8 @@ class Store {
   // Copies every run, chunk and finding of `other` into this store
   // (findings and done chunks already present are kept once).
   void merge_from(const std::string& other_path);
+
+  const std::string& path() const { return path_; }
 
  private:
   void exec(const std::string& sql);

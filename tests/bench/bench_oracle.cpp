@@ -19,8 +19,11 @@
 
 #include "exact/oracle.hpp"
 #include "float/quadric.hpp"
+#include "src/families/sphere.hpp"
 #include "fuzz/generators.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
 #include "src/registry.hpp"
 
 namespace {
@@ -37,10 +40,19 @@ const std::vector<graze::Case>& cases(const char* generator) {
   return v;
 }
 
-graze::exact::SphereInput input(const graze::Case& c) { return graze::sphere_input(c); }
+// The sphere cases' own structs, so that the loops below read plain doubles.
+const std::vector<graze::SphereCase>& spheres(const char* generator) {
+  static std::map<std::string, std::vector<graze::SphereCase>> cache;
+  auto& v = cache[generator];
+  if (v.empty())
+    for (const auto& c : cases(generator)) v.push_back(c.as<graze::SphereCase>());
+  return v;
+}
+
+graze::exact::SphereInput input(const graze::SphereCase& c) { return graze::sphere_input(c); }
 
 void textbook(benchmark::State& st, const char* gen) {
-  const auto& cs = cases(gen);
+  const auto& cs = spheres(gen);
   std::size_t i = 0;
   for (auto _ : st) {
     const auto& c = cs[i++ & 1023];
@@ -51,13 +63,13 @@ void textbook(benchmark::State& st, const char* gen) {
 }
 
 void oracle(benchmark::State& st, const char* gen, unsigned formats, graze::exact::Method m) {
-  const auto& cs = cases(gen);
+  const auto& cs = spheres(gen);
   std::size_t i = 0;
   for (auto _ : st) benchmark::DoNotOptimize(graze::exact::sphere(input(cs[i++ & 1023]), formats, m));
 }
 
 void mpq_discriminant(benchmark::State& st, const char* gen) {
-  const auto& cs = cases(gen);
+  const auto& cs = spheres(gen);
   std::size_t i = 0;
   for (auto _ : st) {
     const auto& c = cs[i++ & 1023];
@@ -75,7 +87,7 @@ void mpq_discriminant(benchmark::State& st, const char* gen) {
 }
 
 void epeck(benchmark::State& st, const char* gen) {
-  const auto& cs = cases(gen);
+  const auto& cs = spheres(gen);
   std::size_t i = 0;
   for (auto _ : st) {
     const auto& c = cs[i++ & 1023];

@@ -9,7 +9,12 @@
 #include "exact/oracle.hpp"
 #include "fuzz/generators.hpp"
 #include "src/case.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
+#include "src/families/quadratic.hpp"
+#include "src/families/quadric.hpp"
+#include "src/families/sphere.hpp"
 
 namespace {
 
@@ -40,21 +45,16 @@ void expect_same(const ex::RayQuadricResult& f, const ex::RayQuadricResult& r, c
 
 void check_case(const graze::Case& c) {
   const std::string what = graze::to_json_line(c);
-  switch (c.kind) {
-    case graze::Kind::sphere: {
-      const ex::SphereInput in = graze::sphere_input(c);
+  if (c.is<graze::SphereCase>()) {
+      const ex::SphereInput in = graze::sphere_input(c.as<graze::SphereCase>());
       expect_same(ex::sphere(in, ex::kAllFormats, ex::Method::fast),
                   ex::sphere(in, ex::kAllFormats, ex::Method::reference), what);
-      break;
-    }
-    case graze::Kind::quadric: {
-      const ex::QuadricInput in = graze::quadric_input(c);
+  } else if (c.is<graze::QuadricCase>()) {
+      const ex::QuadricInput in = graze::quadric_input(c.as<graze::QuadricCase>());
       expect_same(ex::quadric(in, ex::kAllFormats, ex::Method::fast),
                   ex::quadric(in, ex::kAllFormats, ex::Method::reference), what);
-      break;
-    }
-    case graze::Kind::quadratic: {
-      const auto& q = c.quadratic;
+  } else if (c.is<graze::QuadraticCase>()) {
+      const auto& q = c.as<graze::QuadraticCase>().coef;
       auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::fast);
       auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
       ASSERT_EQ(f.verdict, r.verdict) << what;
@@ -68,9 +68,6 @@ void check_case(const graze::Case& c) {
         ASSERT_EQ(hf.has_value(), hr.has_value()) << what;
         if (hf) expect_same(*hf, *hr, what + " herbie");
       }
-      break;
-    }
-    default: break;
   }
 }
 
@@ -93,12 +90,7 @@ INSTANTIATE_TEST_SUITE_P(Generators, MethodsAgree,
                            return n;
                          });
 
-graze::Case quadratic(double a, double b, double c) {
-  graze::Case k;
-  k.kind = graze::Kind::quadratic;
-  k.quadratic = {a, b, c};
-  return k;
-}
+graze::Case quadratic(double a, double b, double c) { return graze::Case::of(graze::QuadraticCase{{a, b, c}}); }
 
 TEST(MethodsAgree, OnTiesOverflowAndUnderflow) {
   const double mx = std::numeric_limits<double>::max(), dm = std::numeric_limits<double>::denorm_min();
@@ -107,13 +99,10 @@ TEST(MethodsAgree, OnTiesOverflowAndUnderflow) {
                  quadratic(dm, mx, dm), quadratic(mx, mx, -mx), quadratic(1, 2, 1), quadratic(-dm, 0, dm),
                  quadratic(1, -2, 1 - 0x1p-52), quadratic(0x1p-1000, 0x1p+1000, 0x1p-1000)})
     check_case(c);
-  graze::Case p;  // the plane x = 1 + 2^-53 as a quadric: a tie in f64
-  p.kind = graze::Kind::quadric;
-  p.ray = {{-1.0, 0, 0}, {1, 0, 0}};
-  p.quadric = {0, 0, 0, 0, 0, 0, 1, 0, 0, -0x1p-53};
-  check_case(p);
-  p.quadric = {0, 0, 0, 0, 0, 0, 1, 0, 0, -0x1p-64};  // a tie in f80
-  check_case(p);
+  // The plane x = 1 + 2^-53 as a quadric: a tie in f64.
+  check_case(graze::Case::of(graze::QuadricCase{{{-1.0, 0, 0}, {1, 0, 0}}, {0, 0, 0, 0, 0, 0, 1, 0, 0, -0x1p-53}}));
+  // A tie in f80.
+  check_case(graze::Case::of(graze::QuadricCase{{{-1.0, 0, 0}, {1, 0, 0}}, {0, 0, 0, 0, 0, 0, 1, 0, 0, -0x1p-64}}));
 }
 
 TEST(MethodsAgree, FilterDecidesMostRoundings) {

@@ -10,7 +10,10 @@
 #include "exact/oracle.hpp"
 #include "cgal_test_util.hpp"
 #include "fuzz/generators.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
+#include "src/families/polygon.hpp"
 
 namespace {
 
@@ -22,7 +25,8 @@ void agree_on(const std::string& generator, int n) {
   const auto* g = graze::gen::find_generator(generator);
   int checked = 0, hits = 0;
   for (int i = 0; i < n; ++i) {
-    const graze::Case c = graze::gen::generate(*g, 5, i);
+    const graze::Case cs = graze::gen::generate(*g, 5, i);
+    const auto& c = cs.as<graze::PolygonCase>();
     if (c.vertices.size() != 3) continue;
     const auto ex = graze::exact::polygon(graze::polygon_input(c), graze::exact::kF64);
     ASSERT_TRUE(ex.valid) << ex.error;
@@ -33,7 +37,7 @@ void agree_on(const std::string& generator, int n) {
                             K::Point_3(c.vertices[1][0], c.vertices[1][1], c.vertices[1][2]),
                             K::Point_3(c.vertices[2][0], c.vertices[2][1], c.vertices[2][2]));
     const bool cgal_hit = CGAL::do_intersect(ray, tri);
-    const std::string what = graze::to_json_line(c);
+    const std::string what = graze::to_json_line(cs);
     if (ex.verdict == graze::exact::PolygonVerdict::in_plane) continue;  // CGAL answers a segment there
     ASSERT_EQ(cgal_hit, ex.has_t) << what;
     ++checked;

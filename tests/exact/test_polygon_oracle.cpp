@@ -1,6 +1,8 @@
 // The polygon and mesh oracle on cases whose answers are stated by hand.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cmath>
 #include <vector>
 
@@ -88,9 +90,13 @@ TEST(PolygonOracle, TIsCorrectlyRounded) {
 }
 
 struct BadPolygon {
+  const char* name;  // the test's name
   std::vector<V> v;
   const char* expect;
 };
+// What ctest and GoogleTest print for a parameter: its name, not its bytes.
+void PrintTo(const BadPolygon& p, std::ostream* os) { *os << p.name; }
+
 class InvalidPolygons : public ::testing::TestWithParam<BadPolygon> {};
 TEST_P(InvalidPolygons, AreRejectedWithAReason) {
   auto r = shoot({0, 0, -1}, {0, 0, 1}, GetParam().v);
@@ -99,12 +105,13 @@ TEST_P(InvalidPolygons, AreRejectedWithAReason) {
 }
 INSTANTIATE_TEST_SUITE_P(
     Cases, InvalidPolygons,
-    ::testing::Values(BadPolygon{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0x1p-40}, {0, 1, 0}}, "not planar: vertex 3"},
-                      BadPolygon{{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, "collinear"},
-                      BadPolygon{{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, "self-intersecting"},
-                      BadPolygon{{{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "coincide"},
-                      BadPolygon{{{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {1, 1, 0}}, "fold back"},
-                      BadPolygon{{{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}}, "self-intersecting"}));
+    ::testing::Values(BadPolygon{"NotPlanar", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0x1p-40}, {0, 1, 0}}, "not planar: vertex 3"},
+                      BadPolygon{"Collinear", {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, "collinear"},
+                      BadPolygon{"BowTie", {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, "self-intersecting"},
+                      BadPolygon{"RepeatedVertex", {{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "coincide"},
+                      BadPolygon{"FoldBack", {{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {1, 1, 0}}, "fold back"},
+                      BadPolygon{"EdgeCrossing", {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}}, "self-intersecting"}),
+    [](const ::testing::TestParamInfo<BadPolygon>& i) { return std::string(i.param.name); });
 
 // ---------------------------------------------------------------- meshes
 
@@ -205,7 +212,10 @@ TEST(MeshOracle, TheMollerTrumboreCrackIsASeamHit) {
 }  // namespace
 
 #include "fuzz/generators.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
+#include "src/families/mesh.hpp"
 
 namespace {
 
@@ -215,13 +225,14 @@ TEST(MeshOracle, CullingChangesNothing) {
   const auto* g = graze::gen::find_generator("mesh/seams");
   int culled_cases = 0;
   for (int i = 0; i < 1500; ++i) {
-    const graze::Case c = graze::gen::generate(*g, 17, i);
+    const graze::Case cs = graze::gen::generate(*g, 17, i);
+    const auto& c = cs.as<graze::MeshCase>();
     auto in = graze::mesh_input(c);
     in.cull = true;
     const auto a = ex::mesh(in);
     in.cull = false;
     const auto b = ex::mesh(in);
-    const std::string what = graze::to_json_line(c);
+    const std::string what = graze::to_json_line(cs);
     ASSERT_EQ(a.valid, b.valid) << what;
     ASSERT_EQ(a.hit, b.hit) << what;
     if (a.hit) {

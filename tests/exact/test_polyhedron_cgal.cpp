@@ -15,7 +15,10 @@
 #include "exact/oracle.hpp"
 #include "cgal_test_util.hpp"
 #include "fuzz/generators.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
+#include "src/families/polyhedron.hpp"
 
 namespace {
 
@@ -29,7 +32,7 @@ struct Shot {
   std::optional<K::FT> first, last;  // over the boundary, t ≥ 0
 };
 
-Shot cgal_shoot(const graze::Case& c) {
+Shot cgal_shoot(const graze::PolyhedronCase& c) {
   std::vector<K::Plane_3> planes;
   for (const auto& h : c.halfspaces) planes.emplace_back(h[0], h[1], h[2], h[3]);
   Polyhedron P;
@@ -68,10 +71,11 @@ TEST(PolyhedronCgal, AgreesOnRandomPolyhedra) {
   const auto* g = graze::gen::find_generator("polyhedron/uniform");
   int hits = 0, insides = 0, misses = 0;
   for (int i = 0; i < 60; ++i) {
-    const graze::Case c = graze::gen::generate(*g, 8, i);
+    const graze::Case cs = graze::gen::generate(*g, 8, i);
+    const auto& c = cs.as<graze::PolyhedronCase>();
     const auto ex = graze::exact::polyhedron(graze::polyhedron_input(c), graze::exact::kF64);
     const Shot s = cgal_shoot(c);
-    const std::string what = graze::to_json_line(c);
+    const std::string what = graze::to_json_line(cs);
     switch (ex.verdict) {
       case graze::exact::PolyVerdict::miss:
         EXPECT_FALSE(s.origin_inside) << what;

@@ -5,7 +5,10 @@
 
 #include "exact/oracle.hpp"
 #include "fuzz/generators.hpp"
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
+#include "src/families/quadratic.hpp"
 
 namespace {
 
@@ -52,7 +55,7 @@ TEST(Generators, SphereGrazingIsAsClose) {
   for (int i = 0; i < 300; ++i) {
     Case c = gen::generate(*g, 4, i);
     if (std::fabs(c.grazing) < 0x1p-40) continue;
-    Exact e = oracle(c, exact::kF64);
+    ExactAnswer e = oracle(c, exact::kF64);
     EXPECT_GT(e.grazing / c.grazing, 0.5) << to_json_line(c);
     EXPECT_LT(e.grazing / c.grazing, 2.0) << to_json_line(c);
     ++checked;
@@ -65,7 +68,7 @@ TEST(Generators, QuadricGrazingIsNearTangent) {
   int near = 0;
   for (int i = 0; i < 200; ++i) {
     Case c = gen::generate(*g, 4, i);
-    Exact e = oracle(c, exact::kF64);
+    ExactAnswer e = oracle(c, exact::kF64);
     if (!std::isnan(e.grazing) && std::fabs(e.grazing) < 0.01) ++near;
   }
   EXPECT_GT(near, 150);
@@ -85,7 +88,7 @@ TEST(Generators, BitpatternSpansTheExponents) {
   int tiny = 0, huge = 0;
   for (int i = 0; i < 400; ++i) {
     Case c = gen::generate(*g, 4, i);
-    for (double v : c.quadratic) {
+    for (double v : c.as<QuadraticCase>().coef) {
       tiny += std::fabs(v) < 1e-200;
       huge += std::fabs(v) > 1e200;
     }

@@ -2,7 +2,11 @@
 // and simplifies.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "fuzz/search.hpp"
+#include "src/families/quadratic.hpp"
+#include "src/families/sphere.hpp"
 
 namespace {
 
@@ -15,10 +19,14 @@ const Routine& routine(const std::string& name) {
 }
 
 struct Budgeted {
+  const char* name;  // the test's name
   const char* routine;
   const char* generator;
   gen::Objective objective;
 };
+// What ctest and GoogleTest print for a parameter: its name, not its bytes.
+void PrintTo(const Budgeted& p, std::ostream* os) { *os << p.name; }
+
 class SearchBeatsSampling : public ::testing::TestWithParam<Budgeted> {};
 
 // 1500 evaluations each, seed 1: the search's worst case scores higher
@@ -33,11 +41,15 @@ TEST_P(SearchBeatsSampling, OnTheSameBudget) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Routines, SearchBeatsSampling,
-                         ::testing::Values(Budgeted{"sphere/textbook/f64", "sphere/uniform", gen::Objective::bits},
-                                           Budgeted{"quadratic/stable/f64", "quadratic/uniform", gen::Objective::bits},
-                                           Budgeted{"sphere/textbook/f64", "sphere/uniform", gen::Objective::misclassify},
-                                           Budgeted{"polyhedron/lecture/f64", "polyhedron/uniform",
-                                                    gen::Objective::misclassify}));
+                         ::testing::Values(Budgeted{"SphereTextbookBits", "sphere/textbook/f64", "sphere/uniform",
+                                                    gen::Objective::bits},
+                                           Budgeted{"QuadraticStableBits", "quadratic/stable/f64", "quadratic/uniform",
+                                                    gen::Objective::bits},
+                                           Budgeted{"SphereTextbookMisclassify", "sphere/textbook/f64",
+                                                    "sphere/uniform", gen::Objective::misclassify},
+                                           Budgeted{"PolyhedronLectureMisclassify", "polyhedron/lecture/f64",
+                                                    "polyhedron/uniform", gen::Objective::misclassify}),
+                         [](const ::testing::TestParamInfo<Budgeted>& i) { return std::string(i.param.name); });
 
 TEST(Shrink, KeepsTheFailureAndSimplifies) {
   const Routine& r = routine("sphere/textbook/f64");
@@ -69,23 +81,18 @@ TEST(Shrink, ErrorsKeepTheirBits) {
 }
 
 TEST(Shrink, ACaseThatDoesNotFailIsLeftAlone) {
-  Case c;
-  c.kind = Kind::sphere;
-  c.ray = {{0, 0, -5}, {0, 0, 1}};
-  c.radius = 1;
+  const Case c = Case::of(SphereCase{{{0, 0, -5}, {0, 0, 1}}, {0, 0, 0}, 1});
   const auto s = gen::shrink(c, routine("sphere/textbook/f64"));
   EXPECT_FALSE(s.failed_initially);
 }
 
 TEST(Complexity, CountsSignificantBitsAndExponents) {
-  Case c;
-  c.kind = Kind::quadratic;
-  c.quadratic = {1, 0, 0};  // 1 bit, exponent 0
-  EXPECT_EQ(gen::complexity(c), 1);
-  c.quadratic = {1.0 / 3, 0, 8};  // 0x1.5555555555555p-2: 53 bits, exponent -2; 8: 1 bit, exponent 3
-  EXPECT_EQ(gen::complexity(c), 53 + 2 + 1 + 3);
-  c.quadratic = {0.1, 0, 0};  // 0x1.999999999999ap-4: 52 bits (one trailing zero), exponent -4
-  EXPECT_EQ(gen::complexity(c), 52 + 4);
+  auto q = [](double a, double b, double c) { return Case::of(QuadraticCase{{a, b, c}}); };
+  EXPECT_EQ(gen::complexity(q(1, 0, 0)), 1);  // 1 bit, exponent 0
+  // 0x1.5555555555555p-2: 53 bits, exponent -2; 8: 1 bit, exponent 3
+  EXPECT_EQ(gen::complexity(q(1.0 / 3, 0, 8)), 53 + 2 + 1 + 3);
+  // 0x1.999999999999ap-4: 52 bits (one trailing zero), exponent -4
+  EXPECT_EQ(gen::complexity(q(0.1, 0, 0)), 52 + 4);
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 // Reading and writing cases: the contract's format, and bad input.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cmath>
 #include <limits>
 
 #include "src/case.hpp"
+#include "src/families/quadratic.hpp"
+#include "src/families/sphere.hpp"
 
 namespace {
 
@@ -15,18 +19,20 @@ TEST(CaseIo, ReadsASphereWithNumbersAndHexFloats) {
       R"({"id":"c1","kind":"sphere","ray":{"o":[0,0,"-0x1.4p+2"],"d":[0,0,1]},"center":[0.1,0,0],"radius":"0x1.8p+1"})", 1);
   ASSERT_TRUE(p.c) << p.error;
   EXPECT_EQ(p.c->id, "c1");
-  EXPECT_EQ(p.c->kind, graze::Kind::sphere);
-  EXPECT_EQ(p.c->ray.o[2], -5.0);
-  EXPECT_EQ(p.c->radius, 3.0);
-  EXPECT_EQ(p.c->center[0], 0x1.999999999999ap-4);  // 0.1 to nearest
+  ASSERT_EQ(p.c->family, &graze::SphereCase::family());
+  const auto& s = p.c->as<graze::SphereCase>();
+  EXPECT_EQ(s.ray.o[2], -5.0);
+  EXPECT_EQ(s.radius, 3.0);
+  EXPECT_EQ(s.center[0], 0x1.999999999999ap-4);  // 0.1 to nearest
 }
 
 TEST(CaseIo, DecimalIsNearestDouble) {
   // 2^53 + 1 is a tie between 2^53 and 2^53 + 2: to even, 2^53.
   auto p = parse_case_line(R"({"kind":"quadratic","coef":[9007199254740993, 1e-320, 5e-324]})", 1);
   ASSERT_TRUE(p.c) << p.error;
-  EXPECT_EQ(p.c->quadratic[0], 9007199254740992.0);
-  EXPECT_EQ(p.c->quadratic[2], std::numeric_limits<double>::denorm_min());
+  const auto& q = p.c->as<graze::QuadraticCase>();
+  EXPECT_EQ(q.coef[0], 9007199254740992.0);
+  EXPECT_EQ(q.coef[2], std::numeric_limits<double>::denorm_min());
 }
 
 TEST(CaseIo, ReadsEveryKind) {
@@ -40,28 +46,34 @@ TEST(CaseIo, ReadsEveryKind) {
 }
 
 TEST(CaseIo, RoundTripsExactly) {
-  graze::Case c;
-  c.id = "x";
-  c.kind = graze::Kind::sphere;
+  graze::SphereCase c;
   c.ray = {{-0.0, std::numeric_limits<double>::denorm_min(), 0x1.fffffffffffffp+1023},
            {0x1.123456789abcdp-1000, 1, -3}};
   c.center = {0.1, 0.2, 0.3};
   c.radius = 0x1p-1022;
-  auto p = parse_case_line(graze::to_json_line(c), 1);
+  graze::Case cs = graze::Case::of(c);
+  cs.id = "x";
+  auto p = parse_case_line(graze::to_json_line(cs), 1);
   ASSERT_TRUE(p.c) << p.error;
+  EXPECT_EQ(p.c->id, "x");
+  const auto& r = p.c->as<graze::SphereCase>();
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(std::signbit(p.c->ray.o[i]), std::signbit(c.ray.o[i]));
-    EXPECT_EQ(p.c->ray.o[i], c.ray.o[i]);
-    EXPECT_EQ(p.c->ray.d[i], c.ray.d[i]);
-    EXPECT_EQ(p.c->center[i], c.center[i]);
+    EXPECT_EQ(std::signbit(r.ray.o[i]), std::signbit(c.ray.o[i]));
+    EXPECT_EQ(r.ray.o[i], c.ray.o[i]);
+    EXPECT_EQ(r.ray.d[i], c.ray.d[i]);
+    EXPECT_EQ(r.center[i], c.center[i]);
   }
-  EXPECT_EQ(p.c->radius, c.radius);
+  EXPECT_EQ(r.radius, c.radius);
 }
 
 struct Bad {
+  const char* name;  // the test's name
   const char* line;
   const char* expect;  // a fragment of the error
 };
+// What ctest and GoogleTest print for a parameter: its name, not its bytes.
+void PrintTo(const Bad& p, std::ostream* os) { *os << p.name; }
+
 
 class BadInput : public ::testing::TestWithParam<Bad> {};
 
@@ -75,25 +87,26 @@ TEST_P(BadInput, NamesTheLineAndTheProblem) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadInput,
     ::testing::Values(
-        Bad{"not json", "invalid JSON"}, Bad{"[1,2]", "expected a JSON object"},
-        Bad{R"({"ray":{}})", "field \"kind\": missing"}, Bad{R"({"kind":"torus"})", "unknown kind \"torus\""},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,0]},"center":[0,0,0],"radius":1})", "direction is zero"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":0})", "radius\": must be > 0"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":-2})", "must be > 0"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0],"radius":1})", "center\": expected 3 numbers, got 2"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,"nan",0],"d":[0,0,1]},"center":[0,0,0],"radius":1})", "ray.o[1]\": not finite"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,"inf"],"radius":1})", "not finite"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1e999]},"center":[0,0,0],"radius":1})", "beyond the range"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,"0x1.00000000000001p+0"],"radius":1})", "not exactly representable"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,true],"radius":1})", "expected a number"},
-        Bad{R"({"kind":"sphere","ray":{"o":[0,0,0]},"center":[0,0,0],"radius":1})", "ray.d\": missing"},
-        Bad{R"({"kind":"quadric","ray":{"o":[0,0,0],"d":[0,0,1]},"coef":[0,0,0,0,0,0,0,0,0,0]})", "every coefficient is zero"},
-        Bad{R"({"kind":"quadric","ray":{"o":[0,0,0],"d":[0,0,1]},"coef":[1,2,3]})", "expected 10 numbers"},
-        Bad{R"({"kind":"quadratic","coef":[1,2]})", "expected 3 numbers"},
-        Bad{R"({"kind":"polygon","ray":{"o":[0,0,0],"d":[0,0,1]},"vertices":[[0,0,1],[1,0,1]]})", "at least 3 vertices"},
-        Bad{R"({"kind":"mesh","ray":{"o":[0,0,0],"d":[0,0,1]},"vertices":[[0,0,1]],"triangles":[[0,1,2]]})", "out of range"},
-        Bad{R"({"kind":"polyhedron","ray":{"o":[0,0,0],"d":[0,0,1]},"halfspaces":[[0,0,0,1]]})", "zero normal"},
-        Bad{R"({"kind":"polyhedron","ray":{"o":[0,0,0],"d":[0,0,1]},"halfspaces":[]})", "at least one halfspace"}));
+        Bad{"NotJson", "not json", "invalid JSON"}, Bad{"NotAnObject", "[1,2]", "expected a JSON object"},
+        Bad{"NoKind", R"({"ray":{}})", "field \"kind\": missing"}, Bad{"UnknownKind", R"({"kind":"torus"})", "unknown kind \"torus\""},
+        Bad{"ZeroDirection", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,0]},"center":[0,0,0],"radius":1})", "direction is zero"},
+        Bad{"ZeroRadius", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":0})", "radius\": must be > 0"},
+        Bad{"NegativeRadius", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":-2})", "must be > 0"},
+        Bad{"ShortCenter", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0],"radius":1})", "center\": expected 3 numbers, got 2"},
+        Bad{"NanOrigin", R"({"kind":"sphere","ray":{"o":[0,"nan",0],"d":[0,0,1]},"center":[0,0,0],"radius":1})", "ray.o[1]\": not finite"},
+        Bad{"InfiniteCenter", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,"inf"],"radius":1})", "not finite"},
+        Bad{"DecimalBeyondRange", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1e999]},"center":[0,0,0],"radius":1})", "beyond the range"},
+        Bad{"InexactHexFloat", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,"0x1.00000000000001p+0"],"radius":1})", "not exactly representable"},
+        Bad{"BooleanNumber", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,true],"radius":1})", "expected a number"},
+        Bad{"MissingDirection", R"({"kind":"sphere","ray":{"o":[0,0,0]},"center":[0,0,0],"radius":1})", "ray.d\": missing"},
+        Bad{"AllZeroQuadric", R"({"kind":"quadric","ray":{"o":[0,0,0],"d":[0,0,1]},"coef":[0,0,0,0,0,0,0,0,0,0]})", "every coefficient is zero"},
+        Bad{"ShortQuadric", R"({"kind":"quadric","ray":{"o":[0,0,0],"d":[0,0,1]},"coef":[1,2,3]})", "expected 10 numbers"},
+        Bad{"ShortQuadratic", R"({"kind":"quadratic","coef":[1,2]})", "expected 3 numbers"},
+        Bad{"TwoVertexPolygon", R"({"kind":"polygon","ray":{"o":[0,0,0],"d":[0,0,1]},"vertices":[[0,0,1],[1,0,1]]})", "at least 3 vertices"},
+        Bad{"MeshIndexOutOfRange", R"({"kind":"mesh","ray":{"o":[0,0,0],"d":[0,0,1]},"vertices":[[0,0,1]],"triangles":[[0,1,2]]})", "out of range"},
+        Bad{"ZeroNormalHalfspace", R"({"kind":"polyhedron","ray":{"o":[0,0,0],"d":[0,0,1]},"halfspaces":[[0,0,0,1]]})", "zero normal"},
+        Bad{"NoHalfspace", R"({"kind":"polyhedron","ray":{"o":[0,0,0],"d":[0,0,1]},"halfspaces":[]})", "at least one halfspace"}),
+    [](const ::testing::TestParamInfo<Bad>& i) { return std::string(i.param.name); });
 
 TEST(CaseIo, ErrorKeepsTheId) {
   auto p = parse_case_line(R"({"id":"bad7","kind":"sphere"})", 3);

@@ -4,7 +4,11 @@
 #include <cmath>
 #include <limits>
 
-#include "src/metrics.hpp"
+#include "src/judgement.hpp"
+#include "src/runner.hpp"
+#include "src/stats.hpp"
+#include "src/families/quadratic.hpp"
+#include "src/families/sphere.hpp"
 
 namespace {
 
@@ -53,8 +57,15 @@ const Routine& routine(const std::string& name) {
   throw std::runtime_error("no routine " + name);
 }
 
-Exact ray_exact(bool hit, double t, bool boundary = false) {
-  Exact e;
+// A sphere case for the judgement (its numbers are not read there).
+Case sphere_case() { return Case::of(SphereCase{{{0, 0, -5}, {0, 0, 1}}, {0, 0, 0}, 1}); }
+
+Outcome evaluate(const Routine& r, const Answer& a, const ExactAnswer& ex) {
+  return r.family->judge(r, sphere_case(), a, ex, exact::Method::fast);
+}
+
+ExactAnswer ray_exact(bool hit, double t, bool boundary = false) {
+  ExactAnswer e;
   e.verdict = hit ? "hit" : "miss";
   e.has_t = hit;
   e.boundary = boundary;
@@ -76,9 +87,9 @@ TEST(Metrics, FalseHitAndFalseMiss) {
   hit.hit = true;
   hit.t = 1;
   Answer miss;
-  EXPECT_TRUE(evaluate(r, hit, ray_exact(false, 0), std::nullopt).false_hit);
-  EXPECT_TRUE(evaluate(r, miss, ray_exact(true, 1), std::nullopt).false_miss);
-  auto ok = evaluate(r, hit, ray_exact(true, 1), std::nullopt);
+  EXPECT_TRUE(evaluate(r, hit, ray_exact(false, 0)).false_hit);
+  EXPECT_TRUE(evaluate(r, miss, ray_exact(true, 1)).false_miss);
+  auto ok = evaluate(r, hit, ray_exact(true, 1));
   EXPECT_FALSE(ok.misclassified());
   EXPECT_EQ(ok.err.bits, 0.0);
 }
@@ -86,7 +97,7 @@ TEST(Metrics, FalseHitAndFalseMiss) {
 TEST(Metrics, BoundaryVerdictsAreNotMisclassified) {
   const Routine& r = routine("sphere/textbook/f64");
   Answer miss;
-  auto o = evaluate(r, miss, ray_exact(true, 1, /*boundary=*/true), std::nullopt);
+  auto o = evaluate(r, miss, ray_exact(true, 1, /*boundary=*/true));
   EXPECT_EQ(o.cls, Outcome::boundary);
   EXPECT_FALSE(o.misclassified());
 }
@@ -96,7 +107,7 @@ TEST(Metrics, WrongRootIsTheOtherRoot) {
   Answer far;
   far.hit = true;
   far.t = 12;  // exact roots 1 and 12
-  auto o = evaluate(r, far, ray_exact(true, 1), std::nullopt);
+  auto o = evaluate(r, far, ray_exact(true, 1));
   EXPECT_TRUE(o.wrong_root);
 }
 
@@ -104,19 +115,21 @@ TEST(Metrics, ExpressionInvalidWhereNotReal) {
   const Routine& r = routine("quadratic/herbie-quadp/f64");
   Answer a;
   a.value = 1;
-  EXPECT_EQ(evaluate(r, a, Exact{}, std::nullopt).cls, Outcome::invalid);
+  // x² + 1: b² − 4ac < 0, quadp is not a real number, Herbie leaves it out.
+  const Case c = Case::of(QuadraticCase{{1, 0, 1}});
+  EXPECT_EQ(r.family->judge(r, c, a, r.family->oracle(c, exact::kF64, exact::Method::fast), exact::Method::fast).cls,
+            Outcome::invalid);
 }
 
 TEST(Metrics, StatsAreIndependentOfMergeOrder) {
   const Routine& r = routine("sphere/textbook/f64");
-  Case c;
-  c.kind = Kind::sphere;
+  Case c = sphere_case();
   RoutineStats a, b, ab, ba;
   for (int i = 0; i < 50; ++i) {
     Answer x;
     x.hit = true;
     x.t = 1.0 + i * 0x1p-52;
-    auto o = evaluate(r, x, ray_exact(true, 1), std::nullopt);
+    auto o = evaluate(r, x, ray_exact(true, 1));
     (i % 2 ? a : b).add(i, c, o, ray_exact(true, 1), r);
   }
   RoutineStats a2 = a, b2 = b;
@@ -153,8 +166,7 @@ TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
   const Routine* r = nullptr;
   for (const auto& x : routines())
     if (x.name == "sphere/textbook/f64") r = &x;
-  Case c;
-  c.kind = Kind::sphere;
+  Case c = sphere_case();
   c.sweep_name = "k";
   RoutineStats a, b;
   for (int i = 0; i < 40; ++i) {
@@ -162,12 +174,12 @@ TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
     ans.hit = true;
     ans.t = 1.0 + i * 0x1p-40;
     c.sweep = i % 3;
-    Exact ex;
+    ExactAnswer ex;
     ex.verdict = "hit";
     ex.has_t = true;
     ex.t.f64 = ex.t.f80 = 1;
     ex.grazing = std::ldexp(1.0, -(i % 7));
-    (i % 2 ? a : b).add(i, c, evaluate(*r, ans, ex, std::nullopt), ex, *r);
+    (i % 2 ? a : b).add(i, c, evaluate(*r, ans, ex), ex, *r);
   }
   RoutineStats a2 = RoutineStats::from_state(a.state()), b2 = RoutineStats::from_state(b.state());
   EXPECT_EQ(a2.summary(*r).dump(), a.summary(*r).dump());
@@ -190,12 +202,11 @@ TEST(Metrics, MisclassifiedCasesAreCappedPerReason) {
   const Routine* r = nullptr;
   for (const auto& x : routines())
     if (x.name == "sphere/textbook/f64") r = &x;
-  Case c;
-  c.kind = Kind::sphere;
+  Case c = sphere_case();
   RoutineStats st;
-  Exact miss;
+  ExactAnswer miss;
   miss.verdict = "miss";
-  Exact hit = miss;
+  ExactAnswer hit = miss;
   hit.verdict = "hit";
   hit.has_t = true;
   hit.t.f64 = 1;
@@ -204,8 +215,8 @@ TEST(Metrics, MisclassifiedCasesAreCappedPerReason) {
   yes.t = 1;
   Answer no;
   for (int i = 0; i < 100; ++i) {
-    st.add(i, c, evaluate(*r, yes, miss, std::nullopt), miss, *r);  // false hits
-    st.add(1000 + i, c, evaluate(*r, no, hit, std::nullopt), hit, *r);  // false misses
+    st.add(i, c, evaluate(*r, yes, miss), miss, *r);  // false hits
+    st.add(1000 + i, c, evaluate(*r, no, hit), hit, *r);  // false misses
   }
   ASSERT_EQ(st.worst_misclassified.size(), 2 * kWorstKept);
   // By reason name, then case index: the first five false hits, then the

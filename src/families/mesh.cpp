@@ -1,0 +1,196 @@
+// src/families/mesh.cpp — the mesh family, whole: a ray o + t d against an
+// indexed triangle mesh whose shared vertices are shared by index; the first
+// hit, and whether a routine cracks or double-hits on a shared edge.
+//
+//   case      {"kind":"mesh","ray":{..},"vertices":[[x,y,z],...],"triangles":[[i,j,k],...]}
+//   oracle    exact::mesh (exact/polygon.cpp)
+//   routines  the triangle routines (src/families/triangles.hpp) over every
+//             triangle, the closest hit kept, every hit recorded
+//   judgement a first hit; a hit on the border, in a triangle's plane or
+//             grazing a fold is boundary. At a seam (a shared edge or vertex
+//             the ray crosses), missing every triangle is a crack and hitting
+//             two or more there a double hit.
+//   figures   seams, cracks (rate per seam), double hits (rate per seam)
+//   generators fuzz/generators_polygon.cpp
+#include "src/families/mesh.hpp"
+
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/families/triangles.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+exact::MeshInput mesh_input(const MeshCase& c) {
+  exact::MeshInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  in.vertices = c.vertices.data();
+  in.vertex_count = static_cast<int>(c.vertices.size());
+  in.triangles = c.triangles.data();
+  in.triangle_count = static_cast<int>(c.triangles.size());
+  return in;
+}
+
+namespace {
+
+using nlohmann::json;
+
+// Outcome::figures bits, in the order of figures().
+enum : std::size_t { kSeam, kCrack, kDoubleHit };
+
+bool on_shared(const exact::MeshResult& r) {
+  return r.hit && (r.on == exact::Contact::edge || r.on == exact::Contact::vertex);
+}
+// A seam: a shared (not border) edge or vertex that the ray crosses.
+bool is_seam(const exact::MeshResult& r) { return on_shared(r) && !r.border && r.crossing && !r.in_plane; }
+
+class MeshFamily final : public Family {
+ public:
+  std::string_view name() const override { return "mesh"; }
+
+  std::any read(const json& obj) const override {
+    MeshCase m;
+    m.ray = fields::read_ray(obj);
+    m.vertices = fields::number_rows<3>(fields::member(obj, "vertices"), "vertices");
+    const json& t = fields::member(obj, "triangles");
+    if (!t.is_array()) throw FieldError("triangles", "expected an array of [i,j,k]");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const std::string p = "triangles[" + std::to_string(i) + "]";
+      if (!t[i].is_array() || t[i].size() != 3) throw FieldError(p, "expected three vertex indices");
+      std::array<long long, 3> tri{};
+      for (int j = 0; j < 3; ++j) {
+        if (!t[i][j].is_number_integer()) throw FieldError(p, "vertex indices must be integers");
+        tri[j] = t[i][j].get<long long>();
+      }
+      m.triangles.push_back(tri);
+    }
+    return m;
+  }
+  std::string validate(const Case& c) const override {
+    const auto& m = c.as<MeshCase>();
+    if (auto e = fields::check_ray(m.ray); !e.empty()) return e;
+    for (const auto& v : m.vertices)
+      if (!fields::finite3(v)) return "field \"vertices\": not finite (NaN or infinity)";
+    if (m.triangles.empty()) return "field \"triangles\": a mesh needs at least one triangle";
+    for (const auto& t : m.triangles)
+      for (long long i : t)
+        if (i < 0 || i >= static_cast<long long>(m.vertices.size()))
+          return "field \"triangles\": vertex index " + std::to_string(i) + " out of range";
+    return {};
+  }
+  void write(const Case& c, json& j) const override {
+    const auto& m = c.as<MeshCase>();
+    j["ray"] = fields::write_ray(m.ray);
+    json vs = json::array();
+    for (const auto& v : m.vertices) vs.push_back(fields::hex3(v));
+    j["vertices"] = vs;
+    j["triangles"] = m.triangles;
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    auto& m = r.as<MeshCase>();
+    fields::rf_ray(m.ray);
+    for (auto& v : m.vertices) fields::rf3(v);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+    exact::MeshResult r = exact::mesh(mesh_input(c.as<MeshCase>()), formats);
+    ExactAnswer e;
+    e.valid = r.valid;
+    e.error = r.error;
+    e.verdict = r.valid ? (r.hit ? "hit" : "miss") : "invalid";
+    e.has_t = r.hit;
+    e.t = r.t;
+    e.boundary = r.in_plane || (on_shared(r) && (r.border || !r.crossing));
+    e.cancellation_bits = r.cancellation_bits;
+    e.grazing = r.grazing;
+    e.detail = std::move(r);
+    return e;
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    const auto& m = e.as<exact::MeshResult>();
+    j["t"] = m.hit ? json(hex(m.t.f64)) : json(nullptr);
+    if (m.hit) {
+      j["on"] = std::string(exact::to_string(m.on));
+      j["border"] = m.border;
+      j["crossing"] = m.crossing;
+      j["triangle"] = m.triangle;
+      j["triangles_at_hit"] = m.first_hits;
+    }
+    if (m.in_plane) j["in_plane"] = true;
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    triangles::each_routine([&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary + ", over every triangle, closest hit",
+                                      [fn](const Case& c) {
+                                        const auto& m = c.as<MeshCase>();
+                                        const auto v = adapt::points<T>(m.vertices);
+                                        const auto r = adapt::ray<T>(m.ray);
+                                        Answer a;
+                                        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+                                          const auto& t = m.triangles[i];
+                                          auto hit = fn(r, v[t[0]], v[t[1]], v[t[2]]);
+                                          if (!hit) continue;
+                                          a.hit_triangles.push_back(static_cast<int>(i));
+                                          if (!a.hit || *hit < a.t) a.t = *hit;
+                                          a.hit = true;
+                                        }
+                                        return a;
+                                      }));
+        out.back().reports_hits = true;
+      });
+    });
+  }
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    std::uint32_t figures = 0;
+    const auto& m = ex.as<exact::MeshResult>();
+    if (is_seam(m)) {
+      figures |= 1u << kSeam;
+      if (!a.hit) figures |= 1u << kCrack;
+      int n = 0;
+      for (int t : a.hit_triangles)
+        for (int f : m.first_hits) n += t == f;
+      if (n >= 2) figures |= 1u << kDoubleHit;
+    }
+    Outcome o = judge_first_hit(r.type, a, ex);
+    o.figures = figures;
+    return o;
+  }
+  const std::vector<Figure>& figures() const override {
+    static const std::vector<Figure> f = {
+        {"seam", "seams", "seams", -1, false, "", ""},
+        // A crack is a false miss, reported before every other reason.
+        {"crack", "cracks", "cracks", 10, true, "seam", "crack_rate"},
+        // A double hit is no misclassification (t is right) but a failure of
+        // watertightness, reported after the misclassifications.
+        {"double_hit", "double_hits", "double hits", 50, false, "seam", "double_hit_rate"},
+    };
+    return f;
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::mesh_generators(); }
+
+  std::vector<double*> numbers(Case& c) const override {
+    auto& m = c.as<MeshCase>();
+    std::vector<double*> v;
+    fields::add3(v, m.ray.o), fields::add3(v, m.ray.d);
+    for (auto& x : m.vertices) fields::add3(v, x);
+    return v;
+  }
+};
+
+}  // namespace
+
+const Family& MeshCase::family() {
+  static const MeshFamily f;
+  return f;
+}
+
+}  // namespace graze

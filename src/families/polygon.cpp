@@ -1,0 +1,181 @@
+// src/families/polygon.cpp — the polygon family, whole: a ray o + t d against
+// a planar polygon (closed: its boundary belongs to it).
+//
+//   case      {"kind":"polygon","ray":{"o":[..],"d":[..]},"vertices":[[x,y,z],...]}
+//   oracle    exact::polygon (exact/polygon.cpp): exactly planar, not
+//             degenerate and simple, or invalid with the reason
+//   routines  float/polygon.hpp, float/glm_adapters.hpp; the triangle
+//             routines (src/families/triangles.hpp) on 3-vertex polygons
+//   judgement a first hit; edge, vertex and in-plane are boundary; a routine
+//             for convex polygons only has no verdict on others
+//   generators fuzz/generators_polygon.cpp
+#include "src/families/polygon.hpp"
+
+#include "float/polygon.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/families/triangles.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+exact::PolygonInput polygon_input(const PolygonCase& c) {
+  exact::PolygonInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  in.vertices = c.vertices.data();
+  in.count = static_cast<int>(c.vertices.size());
+  return in;
+}
+
+namespace {
+
+using nlohmann::json;
+
+constexpr int kConvexOnly = 1;  // Routine::param: correct for convex polygons only
+
+class PolygonFamily final : public Family {
+ public:
+  std::string_view name() const override { return "polygon"; }
+
+  std::any read(const json& obj) const override {
+    PolygonCase p;
+    p.ray = fields::read_ray(obj);
+    p.vertices = fields::number_rows<3>(fields::member(obj, "vertices"), "vertices");
+    return p;
+  }
+  std::string validate(const Case& c) const override {
+    const auto& p = c.as<PolygonCase>();
+    if (auto e = fields::check_ray(p.ray); !e.empty()) return e;
+    if (p.vertices.size() < 3) return "field \"vertices\": a polygon needs at least 3 vertices";
+    for (const auto& v : p.vertices)
+      if (!fields::finite3(v)) return "field \"vertices\": not finite (NaN or infinity)";
+    return {};
+  }
+  void write(const Case& c, json& j) const override {
+    const auto& p = c.as<PolygonCase>();
+    j["ray"] = fields::write_ray(p.ray);
+    json vs = json::array();
+    for (const auto& v : p.vertices) vs.push_back(fields::hex3(v));
+    j["vertices"] = vs;
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    auto& p = r.as<PolygonCase>();
+    fields::rf_ray(p.ray);
+    for (auto& v : p.vertices) fields::rf3(v);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+    exact::PolygonResult r = exact::polygon(polygon_input(c.as<PolygonCase>()), formats);
+    ExactAnswer e;
+    e.valid = r.valid;
+    e.error = r.error;
+    e.verdict = r.valid ? std::string(exact::to_string(r.verdict)) : "invalid";
+    e.boundary = exact::is_boundary(r.verdict);
+    e.has_t = r.has_t;
+    e.t = r.t;
+    e.cancellation_bits = r.cancellation_bits;
+    e.grazing = r.grazing;
+    e.detail = std::move(r);
+    return e;
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    const auto& p = e.as<exact::PolygonResult>();
+    j["t"] = p.has_t ? json(hex(p.t.f64)) : json(nullptr);
+    if (p.verdict == exact::PolygonVerdict::edge) j["edge"] = p.where;
+    if (p.verdict == exact::PolygonVerdict::vertex) j["vertex"] = p.where;
+    j["convex"] = p.convex;
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    auto add = [&](const std::string& variant, const std::string& summary, bool convex_only, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(
+            *this, variant, Shape::ray, summary,
+            [fn](const Case& c) {
+              const auto& p = c.as<PolygonCase>();
+              return adapt::ray_answer<T>(fn(adapt::ray<T>(p.ray), adapt::points<T>(p.vertices)));
+            },
+            convex_only ? kConvexOnly : 0));
+      });
+    };
+    add("lecture", "plane from v0 v1 v2 (normal at v1), planar coordinates, clip against the edges", true,
+        [](const auto& r, const auto& p) { return fp::polygon_lecture(r, p); });
+    add("lecture-best", "as lecture, the best-conditioned triple of successive vertices", true,
+        [](const auto& r, const auto& p) { return fp::polygon_lecture_best(r, p); });
+    add("lecture-newell", "as lecture, Newell's normal", true,
+        [](const auto& r, const auto& p) { return fp::polygon_lecture_newell(r, p); });
+    add("crossing", "Newell's plane; even-odd crossing test (pnpoly) on the dominant-axis projection", false,
+        [](const auto& r, const auto& p) { return fp::polygon_crossing(r, p); });
+    add("winding", "Newell's plane; Sunday's winding number on the dominant-axis projection", false,
+        [](const auto& r, const auto& p) { return fp::polygon_winding(r, p); });
+    add("edge-function", "Newell's plane; closed edge half-planes on the projection (convex only)", true,
+        [](const auto& r, const auto& p) { return fp::polygon_edge_function(r, p); });
+    triangles::each_routine([&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary + " (triangles only)", [fn](const Case& c) {
+          const auto& p = c.as<PolygonCase>();
+          if (p.vertices.size() != 3) return adapt::not_applicable();
+          const auto v = adapt::points<T>(p.vertices);
+          return adapt::ray_answer<T>(fn(adapt::ray<T>(p.ray), v[0], v[1], v[2]));
+        }));
+      });
+    });
+  }
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (r.param == kConvexOnly && !ex.as<exact::PolygonResult>().convex) return Outcome{};  // no verdict here
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    return judge_first_hit(r.type, a, ex);
+  }
+
+  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+    return exact::polygon_intermediates(polygon_input(c.as<PolygonCase>()));
+  }
+  // Newell's plane, as the routines form it.
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+    const auto& pc = c.as<PolygonCase>();
+    return adapt::with_type(t, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      const auto r = adapt::ray<T>(pc.ray);
+      const auto p = adapt::points<T>(pc.vertices);
+      const auto n = fp::detail::newell_normal(p);
+      const T num = fp::dot(n, p[0] - r.o), den = fp::dot(n, r.d);
+      out.push_back({"n.x", n.x});
+      out.push_back({"n.y", n.y});
+      out.push_back({"n.z", n.z});
+      out.push_back({"numerator n.(v0-o)", num});
+      out.push_back({"denominator n.u", den});
+      if (den != T(0)) out.push_back({"t", num / den});
+      return out;
+    });
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::polygon_generators(); }
+
+  // The ray only: moving one vertex breaks planarity.
+  std::vector<double*> numbers(Case& c) const override {
+    auto& p = c.as<PolygonCase>();
+    std::vector<double*> v;
+    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
+    return v;
+  }
+  std::vector<double*> geometry(Case& c) const override {
+    auto& p = c.as<PolygonCase>();
+    std::vector<double*> v = numbers(c);
+    for (auto& x : p.vertices) fields::add3(v, x);
+    return v;
+  }
+};
+
+}  // namespace
+
+const Family& PolygonCase::family() {
+  static const PolygonFamily f;
+  return f;
+}
+
+}  // namespace graze

@@ -1,0 +1,236 @@
+// src/families/polyhedron.cpp — the polyhedron family, whole: a ray o + t d
+// against the convex polyhedron ∩ {a x + b y + c z + d ≤ 0}: miss, hit at t0
+// (leaving at t1), or inside (leaving at t1).
+//
+//   case      {"kind":"polyhedron","ray":{..},"halfspaces":[[a,b,c,d],...]}
+//   oracle    exact::polyhedron (exact/polyhedron.cpp)
+//   routines  float/polyhedron.hpp (the lecture's clipping and its variants;
+//             slabs, for boxes only)
+//   judgement the interval: hit or inside, then the worse of t0 and t1;
+//             entering taken for inside (or the reverse) is a wrong root;
+//             a touch, a ray in a face plane or an origin-only meeting is
+//             boundary
+//   generators fuzz/generators_polyhedron.cpp
+#include "src/families/polyhedron.hpp"
+
+#include "float/polyhedron.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+exact::PolyhedronInput polyhedron_input(const PolyhedronCase& c) {
+  exact::PolyhedronInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  in.halfspaces = c.halfspaces.data();
+  in.count = static_cast<int>(c.halfspaces.size());
+  return in;
+}
+
+namespace {
+
+using nlohmann::json;
+
+template <class T> std::vector<fp::Halfspace<T>> halfspaces(const PolyhedronCase& p) {
+  std::vector<fp::Halfspace<T>> hs;
+  hs.reserve(p.halfspaces.size());
+  for (const auto& h : p.halfspaces)
+    hs.push_back({static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])});
+  return hs;
+}
+
+template <class T>
+Answer interval_answer(const fp::PolyAnswer<T>& p) {
+  Answer a;
+  a.hit = p.kind != fp::PolyAnswer<T>::miss;
+  a.inside = p.kind == fp::PolyAnswer<T>::inside;
+  if (a.hit) {
+    a.t = p.t0;
+    a.t1 = p.t1;
+  }
+  return a;
+}
+template <class T>
+Answer interval_answer(const std::optional<fp::PolyAnswer<T>>& p) {
+  return p ? interval_answer(*p) : adapt::not_applicable();
+}
+
+bool inside(const exact::PolyhedronResult& r) {
+  return r.verdict == exact::PolyVerdict::inside || r.verdict == exact::PolyVerdict::inside_unbounded;
+}
+
+class PolyhedronFamily final : public Family {
+ public:
+  std::string_view name() const override { return "polyhedron"; }
+
+  std::any read(const json& obj) const override {
+    PolyhedronCase p;
+    p.ray = fields::read_ray(obj);
+    p.halfspaces = fields::number_rows<4>(fields::member(obj, "halfspaces"), "halfspaces");
+    return p;
+  }
+  std::string validate(const Case& c) const override {
+    const auto& p = c.as<PolyhedronCase>();
+    if (auto e = fields::check_ray(p.ray); !e.empty()) return e;
+    if (p.halfspaces.empty()) return "field \"halfspaces\": a polyhedron needs at least one halfspace";
+    for (const auto& h : p.halfspaces) {
+      for (double v : h)
+        if (!std::isfinite(v)) return "field \"halfspaces\": not finite (NaN or infinity)";
+      if (h[0] == 0 && h[1] == 0 && h[2] == 0) return "field \"halfspaces\": a halfspace has a zero normal";
+    }
+    return {};
+  }
+  void write(const Case& c, json& j) const override {
+    const auto& p = c.as<PolyhedronCase>();
+    j["ray"] = fields::write_ray(p.ray);
+    json hs = json::array();
+    for (const auto& h : p.halfspaces) hs.push_back(fields::hex_array(h));
+    j["halfspaces"] = hs;
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    auto& p = r.as<PolyhedronCase>();
+    fields::rf_ray(p.ray);
+    for (auto& h : p.halfspaces)
+      for (double& x : h) x = fields::rf(x);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+    exact::PolyhedronResult r = exact::polyhedron(polyhedron_input(c.as<PolyhedronCase>()), formats);
+    ExactAnswer e;
+    e.verdict = std::string(exact::to_string(r.verdict));
+    e.boundary = r.boundary;
+    e.has_t = r.has_t0;
+    e.t = r.t0;
+    e.cancellation_bits = r.cancellation_bits;
+    e.grazing = r.grazing;
+    e.detail = std::move(r);
+    return e;
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    const auto& p = e.as<exact::PolyhedronResult>();
+    // The contract's t: t0 for hit and touch, t1 for inside.
+    j["t"] = p.has_t0 ? json(hex(p.t0.f64)) : p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);
+    j["t1"] = p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);
+    if (!p.enter.empty()) {
+      j["enter"] = p.enter;
+      j["enter_on"] = std::string(exact::to_string(p.enter_on));
+    }
+    if (!p.leave.empty()) {
+      j["leave"] = p.leave;
+      j["leave_on"] = std::string(exact::to_string(p.leave_on));
+    }
+    if (p.in_face_plane) j["in_face_plane"] = true;
+    if (p.origin_on_boundary) j["origin_on_boundary"] = true;
+  }
+  void describe_exact(const ExactAnswer& e, json& j) const override {
+    const auto& p = e.as<exact::PolyhedronResult>();
+    if (p.has_t1) j["t1"] = hex(p.t1.f64);
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::interval, summary, [fn](const Case& c) {
+          const auto& p = c.as<PolyhedronCase>();
+          return interval_answer<T>(fn(adapt::ray<T>(p.ray), halfspaces<T>(p)));
+        }));
+      });
+    };
+    add("lecture", "clip [0, ∞) by each halfspace: H·u > 0 trims t1, < 0 trims t0, = 0 tests the origin",
+        [](const auto& r, const auto& h) { return fp::polyhedron_lecture(r, h); });
+    add("lecture-as-printed", "the lecture as printed: H·u < 0 also trims t1 (a typo; known bad)",
+        [](const auto& r, const auto& h) { return fp::polyhedron_lecture_as_printed(r, h); });
+    add("tolerance", "as lecture, |H·u| < ε (1e-6 f32, 1e-9 f64/f80) taken as parallel",
+        [](const auto& r, const auto& h) { return fp::polyhedron_tolerance(r, h); });
+    add("division-free", "bounds as fractions compared by cross-multiplication (Haines, GG II)",
+        [](const auto& r, const auto& h) { return fp::polyhedron_division_free(r, h); });
+    add("slabs", "Kay–Kajiya slabs with 1/u = ±inf, std::min/max (boxes only; 0·inf = NaN in face planes)",
+        [](const auto& r, const auto& h) { return fp::polyhedron_slabs(r, h); });
+    add("slabs-robust", "slabs with u_i = 0 tested on the origin and NaN-free ordering (boxes only)",
+        [](const auto& r, const auto& h) { return fp::polyhedron_slabs_robust(r, h); });
+  }
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    const auto& p = ex.as<exact::PolyhedronResult>();
+    const Scalar s = r.type;
+    const bool in = inside(p);
+    // An origin on the boundary going in: inside and hit at 0 are both right.
+    const bool either = in && p.origin_on_boundary;
+    Outcome o;
+    o.cls = Outcome::strict;
+    if (!ex.has_t && !in) {
+      o.false_hit = a.hit;
+      return o;
+    }
+    if (!a.hit) {
+      o.false_miss = true;
+      return o;
+    }
+    if (a.inside != in && !either) {
+      o.wrong_root = true;  // entering taken for inside, or the reverse
+      return o;
+    }
+    // The worse of t0 (hits) and t1.
+    o.has_error = true;
+    o.exact_t = rounded_in(p.t1, s);
+    o.routine_t = a.t1;
+    o.err = error_of(s, a.t1, o.exact_t);
+    if (!in && !a.inside) {
+      const long double e0 = rounded_in(ex.t, s);
+      const Error err0 = error_of(s, a.t, e0);
+      if (err0.ulps >= o.err.ulps) {
+        o.err = err0;
+        o.exact_t = e0;
+        o.routine_t = a.t;
+      }
+    }
+    return o;
+  }
+
+  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+    return exact::polyhedron_intermediates(polyhedron_input(c.as<PolyhedronCase>()));
+  }
+  // N = H·o and D = H·u per halfspace, and the bound t* = −N/D.
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+    const auto& p = c.as<PolyhedronCase>();
+    return adapt::with_type(t, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      const auto r = adapt::ray<T>(p.ray);
+      const auto hs = halfspaces<T>(p);
+      for (std::size_t i = 0; i < hs.size(); ++i) {
+        const T N = fp::detail::plane_num(hs[i], r), D = fp::detail::plane_den(hs[i], r);
+        const std::string k = "[" + std::to_string(i) + "]";
+        out.push_back({"N" + k + " = H.o", N});
+        out.push_back({"D" + k + " = H.u", D});
+        if (D != T(0)) out.push_back({"t*" + k, -N / D});
+      }
+      return out;
+    });
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::polyhedron_generators(); }
+
+  std::vector<double*> numbers(Case& c) const override {
+    auto& p = c.as<PolyhedronCase>();
+    std::vector<double*> v;
+    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
+    for (auto& h : p.halfspaces)
+      for (double& x : h) v.push_back(&x);
+    return v;
+  }
+};
+
+}  // namespace
+
+const Family& PolyhedronCase::family() {
+  static const PolyhedronFamily f;
+  return f;
+}
+
+}  // namespace graze

@@ -1,0 +1,147 @@
+// src/families/quadratic.cpp — the quadratic family, whole: the bare
+// quadratic a x² + b x + c = 0 and its real roots, and Herbie's quadp/quadm
+// expressions on the same coefficients.
+//
+//   case      {"kind":"quadratic","coef":[a,b,c]}
+//   oracle    exact::quadratic, exact::herbie_quadratic (exact/quadric.cpp)
+//   routines  float/quadratic.hpp
+//   judgement roots: none / one or linear / two against the exact ones (a
+//             double root is boundary, as is a = b = c = 0); expressions: the
+//             value against the exact one, left out where it is not real
+//   generators fuzz/generators_quadric.cpp
+#include "src/families/quadratic.hpp"
+
+#include "float/quadratic.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/families/ray_quadric.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+namespace {
+
+using nlohmann::json;
+
+template <class T>
+Answer roots_answer(const fp::Roots<T>& r) {
+  Answer a;
+  a.root_count = r.count;
+  a.hit = r.count > 0;
+  for (int i = 0; i < r.count; ++i) a.roots[i] = r.root[i];
+  return a;
+}
+
+class QuadraticFamily final : public Family {
+ public:
+  std::string_view name() const override { return "quadratic"; }
+
+  std::any read(const json& obj) const override {
+    return QuadraticCase{fields::numbers<3>(fields::member(obj, "coef"), "coef")};
+  }
+  std::string validate(const Case& c) const override {
+    for (double v : c.as<QuadraticCase>().coef)
+      if (!std::isfinite(v)) return "field \"coef\": not finite (NaN or infinity)";
+    return {};
+  }
+  void write(const Case& c, json& j) const override { j["coef"] = fields::hex_array(c.as<QuadraticCase>().coef); }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    for (double& x : r.as<QuadraticCase>().coef) x = fields::rf(x);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
+    const auto& k = c.as<QuadraticCase>().coef;
+    const auto q = exact::quadratic(k[0], k[1], k[2], formats, m);
+    ExactAnswer e;
+    e.verdict = std::string(exact::to_string(q.verdict));
+    e.boundary = q.verdict == exact::QuadraticVerdict::one || q.verdict == exact::QuadraticVerdict::degenerate;
+    e.root_count = q.root_count;
+    e.roots[0] = q.roots[0];
+    e.roots[1] = q.roots[1];
+    e.cancellation_bits = q.cancellation_bits;
+    e.grazing = q.grazing;
+    return e;
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    json roots = json::array();
+    for (int i = 0; i < e.root_count; ++i) roots.push_back(hex(e.roots[i].f64));
+    j["roots"] = roots;
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    auto solver = [&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::roots, summary, [fn](const Case& c) {
+          const auto& k = c.as<QuadraticCase>().coef;
+          return roots_answer<T>(fn(static_cast<T>(k[0]), static_cast<T>(k[1]), static_cast<T>(k[2])));
+        }));
+      });
+    };
+    // An expression's sign (+1 quadp, −1 quadm) is the routine's param.
+    auto expression = [&](const std::string& variant, int sign, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(
+            *this, variant, Shape::expression, summary,
+            [fn](const Case& c) {
+              const auto& k = c.as<QuadraticCase>().coef;
+              Answer a;
+              a.value = fn(static_cast<T>(k[0]), static_cast<T>(k[1]), static_cast<T>(k[2]));
+              a.hit = true;
+              return a;
+            },
+            sign));
+      });
+    };
+    solver("textbook", "(−b ± √(b² − 4ac)) / 2a", [](auto a, auto b, auto c) { return fp::quadratic_textbook(a, b, c); });
+    solver("stable", "naive Δ; q = −(b + sign(b)√Δ)/2, roots q/a, c/q",
+           [](auto a, auto b, auto c) { return fp::quadratic_stable(a, b, c); });
+    solver("fma", "Kahan's FMA discriminant; stable roots", [](auto a, auto b, auto c) { return fp::quadratic_fma(a, b, c); });
+    solver("robust", "FMA discriminant, stable roots, power-of-two scaling against overflow/underflow",
+           [](auto a, auto b, auto c) { return fp::quadratic_robust(a, b, c); });
+    expression("herbie-quadp", +1, "(−b + √(b·b − 4(a·c))) / (2a), as in Herbie/FPBench",
+               [](auto a, auto b, auto c) { return fp::quadratic_herbie_quadp(a, b, c); });
+    expression("herbie-quadm", -1, "(−b − √(b·b − 4(a·c))) / (2a), as in Herbie/FPBench",
+               [](auto a, auto b, auto c) { return fp::quadratic_herbie_quadm(a, b, c); });
+  }
+  Outcome judge(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex,
+                exact::Method m) const override {
+    if (r.shape == Shape::expression) {
+      const auto& k = seen.as<QuadraticCase>().coef;
+      return judge_value(r.type, a.value, exact::herbie_quadratic(k[0], k[1], k[2], r.param, format_of(r.type), m));
+    }
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    return judge_roots(r.type, a, ex);
+  }
+
+  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+    const auto& k = c.as<QuadraticCase>().coef;
+    return exact::quadratic_intermediates(k[0], k[1], k[2]);
+  }
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+    const auto& k = c.as<QuadraticCase>().coef;
+    return adapt::with_type(t, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      ray_quadric::abc(out, static_cast<T>(k[0]), static_cast<T>(k[1]), static_cast<T>(k[2]));
+      return out;
+    });
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::quadratic_generators(); }
+
+  std::vector<double*> numbers(Case& c) const override {
+    std::vector<double*> v;
+    for (double& x : c.as<QuadraticCase>().coef) v.push_back(&x);
+    return v;
+  }
+};
+
+}  // namespace
+
+const Family& QuadraticCase::family() {
+  static const QuadraticFamily f;
+  return f;
+}
+
+}  // namespace graze

@@ -1,0 +1,136 @@
+// src/families/quadric.cpp — the quadric family, whole: a ray o + t d against
+// the general quadric A x² + B xy + C xz + D y² + E yz + F z² + G x + H y +
+// J z + K = 0; the first t ≥ 0.
+//
+//   case      {"kind":"quadric","ray":{"o":[..],"d":[..]},"coef":[A,B,C,D,E,F,G,H,J,K]}
+//   oracle    exact::quadric (exact/quadric.cpp)
+//   routines  float/quadric.hpp
+//   judgement a first hit; the other real root nearer is a wrong root;
+//             tangent and on-surface are boundary
+//   generators fuzz/generators_quadric.cpp
+#include "src/families/quadric.hpp"
+
+#include "float/quadric.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/families/ray_quadric.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+exact::QuadricInput quadric_input(const QuadricCase& c) {
+  exact::QuadricInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  for (int i = 0; i < 10; ++i) in.coef[i] = c.coef[i];
+  return in;
+}
+
+namespace {
+
+using nlohmann::json;
+
+template <class T> fp::Quadric<T> quadric(const QuadricCase& q) {
+  fp::Quadric<T> out;
+  for (int i = 0; i < 10; ++i) out.coef[i] = static_cast<T>(q.coef[i]);
+  return out;
+}
+
+class QuadricFamily final : public Family {
+ public:
+  std::string_view name() const override { return "quadric"; }
+
+  std::any read(const json& obj) const override {
+    QuadricCase q;
+    q.ray = fields::read_ray(obj);
+    q.coef = fields::numbers<10>(fields::member(obj, "coef"), "coef");
+    return q;
+  }
+  std::string validate(const Case& c) const override {
+    const auto& q = c.as<QuadricCase>();
+    if (auto e = fields::check_ray(q.ray); !e.empty()) return e;
+    bool all_zero = true;
+    for (double v : q.coef) {
+      if (!std::isfinite(v)) return "field \"coef\": not finite (NaN or infinity)";
+      all_zero = all_zero && v == 0;
+    }
+    if (all_zero) return "field \"coef\": every coefficient is zero (not a surface)";
+    return {};
+  }
+  void write(const Case& c, json& j) const override {
+    const auto& q = c.as<QuadricCase>();
+    j["ray"] = fields::write_ray(q.ray);
+    j["coef"] = fields::hex_array(q.coef);
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    auto& q = r.as<QuadricCase>();
+    fields::rf_ray(q.ray);
+    for (double& x : q.coef) x = fields::rf(x);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
+    return ray_quadric::answer(exact::quadric(quadric_input(c.as<QuadricCase>()), formats, m));
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    j["t"] = e.has_t ? json(hex(e.t.f64)) : json(nullptr);
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& c) {
+          const auto& q = c.as<QuadricCase>();
+          return adapt::ray_answer<T>(fn(adapt::ray<T>(q.ray), quadric<T>(q)));
+        }));
+      });
+    };
+    add("textbook", "expand a, b, c; Δ = b² − 4ac; (−b ± √Δ)/2a",
+        [](const auto& r, const auto& q) { return fp::quadric_textbook(r, q); });
+    add("stable", "expand a, b, c; naive Δ; stable roots q/a, c/q",
+        [](const auto& r, const auto& q) { return fp::quadric_stable(r, q); });
+    add("fma", "expand a, b, c; Kahan's FMA discriminant; stable roots",
+        [](const auto& r, const auto& q) { return fp::quadric_fma(r, q); });
+    add("half-b", "b/2 formed directly; (b/2)² − ac; (−b/2 ∓ √)/a",
+        [](const auto& r, const auto& q) { return fp::quadric_half_b(r, q); });
+  }
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    return judge_first_hit(r.type, a, ex);
+  }
+
+  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+    return exact::quadric_intermediates(quadric_input(c.as<QuadricCase>()));
+  }
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+    const auto& q = c.as<QuadricCase>();
+    return adapt::with_type(t, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      const auto k = fp::quadric_coefficients(adapt::ray<T>(q.ray), quadric<T>(q));
+      ray_quadric::abc(out, k.a, k.b, k.c);
+      return out;
+    });
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::quadric_generators(); }
+
+  std::vector<double*> numbers(Case& c) const override {
+    auto& q = c.as<QuadricCase>();
+    std::vector<double*> v;
+    fields::add3(v, q.ray.o), fields::add3(v, q.ray.d);
+    for (double& x : q.coef) v.push_back(&x);
+    return v;
+  }
+};
+
+}  // namespace
+
+const Family& QuadricCase::family() {
+  static const QuadricFamily f;
+  return f;
+}
+
+}  // namespace graze

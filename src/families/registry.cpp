@@ -1,0 +1,41 @@
+// src/families/registry.cpp — the one list of families. Adding a family is
+// one line here (README, "Adding a family").
+#include "src/families/mesh.hpp"
+#include "src/families/polygon.hpp"
+#include "src/families/polyhedron.hpp"
+#include "src/families/quadratic.hpp"
+#include "src/families/quadric.hpp"
+#include "src/families/sphere.hpp"
+
+namespace graze {
+
+const std::vector<const Family*>& families() {
+  static const std::vector<const Family*> all = {
+      &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
+      &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(),
+  };
+  return all;
+}
+
+const std::vector<Figure>& Family::figures() const {
+  static const std::vector<Figure> none;
+  return none;
+}
+
+const Family* find_family(std::string_view name) {
+  for (const Family* f : families())
+    if (f->name() == name) return f;
+  return nullptr;
+}
+
+std::string family_names() {
+  std::string s;
+  const auto& all = families();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i > 0) s += i + 1 == all.size() ? " or " : ", ";
+    s += all[i]->name();
+  }
+  return s;
+}
+
+}  // namespace graze

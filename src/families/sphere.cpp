@@ -1,0 +1,144 @@
+// src/families/sphere.cpp — the sphere family, whole: a ray o + t d against
+// the sphere |x − center| = radius; the first t ≥ 0.
+//
+//   case      {"kind":"sphere","ray":{"o":[..],"d":[..]},"center":[..],"radius":r}
+//   oracle    exact::sphere (exact/quadric.cpp)
+//   routines  float/quadric.hpp, float/glm_adapters.hpp
+//   judgement a first hit; the other real root nearer is a wrong root;
+//             tangent and on-surface are boundary
+//   generators fuzz/generators_quadric.cpp
+#include "src/families/sphere.hpp"
+
+#include "float/glm_adapters.hpp"
+#include "float/quadric.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/families/ray_quadric.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+exact::SphereInput sphere_input(const SphereCase& c) {
+  exact::SphereInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+    in.center[i] = c.center[i];
+  }
+  in.radius = c.radius;
+  return in;
+}
+
+namespace {
+
+using nlohmann::json;
+
+template <class T> fp::Sphere<T> sphere(const SphereCase& s) { return {adapt::vec<T>(s.center), static_cast<T>(s.radius)}; }
+
+class SphereFamily final : public Family {
+ public:
+  std::string_view name() const override { return "sphere"; }
+
+  std::any read(const json& obj) const override {
+    SphereCase s;
+    s.ray = fields::read_ray(obj);
+    s.center = fields::numbers<3>(fields::member(obj, "center"), "center");
+    s.radius = fields::number(fields::member(obj, "radius"), "radius");
+    return s;
+  }
+  std::string validate(const Case& c) const override {
+    const auto& s = c.as<SphereCase>();
+    if (auto e = fields::check_ray(s.ray); !e.empty()) return e;
+    if (!fields::finite3(s.center)) return "field \"center\": not finite (NaN or infinity)";
+    if (!std::isfinite(s.radius)) return "field \"radius\": not finite (NaN or infinity)";
+    if (!(s.radius > 0)) return "field \"radius\": must be > 0";
+    return {};
+  }
+  void write(const Case& c, json& j) const override {
+    const auto& s = c.as<SphereCase>();
+    j["ray"] = fields::write_ray(s.ray);
+    j["center"] = fields::hex3(s.center);
+    j["radius"] = hex(s.radius);
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    auto& s = r.as<SphereCase>();
+    fields::rf_ray(s.ray);
+    fields::rf3(s.center);
+    s.radius = fields::rf(s.radius);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
+    return ray_quadric::answer(exact::sphere(sphere_input(c.as<SphereCase>()), formats, m));
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    j["t"] = e.has_t ? json(hex(e.t.f64)) : json(nullptr);
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& c) {
+          const auto& s = c.as<SphereCase>();
+          return adapt::ray_answer<T>(fn(adapt::ray<T>(s.ray), sphere<T>(s)));
+        }));
+      });
+    };
+    add("textbook", "a = d·d, b = 2d·f, c = f·f − r²; Δ = b² − 4ac; (−b ± √Δ)/2a",
+        [](const auto& r, const auto& s) { return fp::sphere_textbook(r, s); });
+    add("stable", "naive Δ; stable roots q/a, c/q", [](const auto& r, const auto& s) { return fp::sphere_stable(r, s); });
+    add("geometric", "Δ = 4a(r − |v|)(r + |v|), v = f − (b/2a)d (RTG ch. 7); textbook roots",
+        [](const auto& r, const auto& s) { return fp::sphere_geometric(r, s); });
+    add("geometric-stable", "geometric Δ; stable roots (pbrt-v4)",
+        [](const auto& r, const auto& s) { return fp::sphere_geometric_stable(r, s); });
+    add("glm", "glm::intersectRaySphere on normalize(d), r²; t = distance/|d|",
+        [](const auto& r, const auto& s) { return fp::sphere_glm(r, s); });
+  }
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    return judge_first_hit(r.type, a, ex);
+  }
+
+  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+    return exact::sphere_intermediates(sphere_input(c.as<SphereCase>()));
+  }
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+    const auto& s = c.as<SphereCase>();
+    return adapt::with_type(t, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      const auto r = adapt::ray<T>(s.ray);
+      const auto sp = sphere<T>(s);
+      const auto k = fp::sphere_coefficients(r, sp);
+      ray_quadric::abc(out, k.a, k.b, k.c);
+      out.push_back({"discriminant (geometric)", fp::sphere_geometric_discriminant(r, sp, k)});
+      return out;
+    });
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::sphere_generators(); }
+
+  std::vector<double*> numbers(Case& c) const override {
+    auto& s = c.as<SphereCase>();
+    std::vector<double*> v;
+    fields::add3(v, s.ray.o), fields::add3(v, s.ray.d), fields::add3(v, s.center);
+    v.push_back(&s.radius);
+    return v;
+  }
+  // The sphere re-centred at the origin (o − centre rounded once).
+  std::vector<Case> shrink_moves(const Case& c) const override {
+    Case t = c;
+    auto& s = t.as<SphereCase>();
+    for (int k = 0; k < 3; ++k) s.ray.o[k] -= s.center[k], s.center[k] = 0;
+    return {t};
+  }
+};
+
+}  // namespace
+
+const Family& SphereCase::family() {
+  static const SphereFamily f;
+  return f;
+}
+
+}  // namespace graze

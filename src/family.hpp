@@ -1,0 +1,186 @@
+// src/family.hpp — what a family of cases is, once.
+//
+// graze's pipeline (case → oracle ∥ routine → judgement → statistics →
+// store → report) never names a family: it asks the case's Family. A family
+// (sphere, polygon, mesh, ...) implements this interface once, in
+// src/families/<name>.cpp, which is where a reader sees it whole: its case
+// struct and schema, its oracle adapter (exact/), its routines (float/), its
+// judgement and figures, its replay quantities, its generators (fuzz/) and
+// its search moves. src/families/registry.cpp holds the one list of them.
+// README, "Adding a family", is the checklist.
+#pragma once
+
+#include <any>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <typeinfo>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "exact/oracle.hpp"
+
+namespace graze {
+
+class Family;
+struct Routine;
+struct Answer;
+struct Outcome;
+namespace gen {
+struct Generator;
+}
+
+using Vec3d = std::array<double, 3>;
+
+struct Ray {
+  Vec3d o{}, d{};
+};
+
+// One case: what every family has (id, the generator's annotations) and the
+// family's own struct, held by value in `data` (SphereCase, MeshCase, ...).
+struct Case {
+  std::string id;  // optional in the input; echoed back
+  const Family* family = nullptr;
+  std::any data;
+  // The generator's nominal grazing parameter, when it has one (the exact
+  // one comes from the oracle); NaN when absent.
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+  // The generator's sweep coordinate, when it sweeps one ("log2_L_over_r",
+  // 20): what error is plotted against besides the grazing parameter.
+  std::string sweep_name;
+  double sweep = std::numeric_limits<double>::quiet_NaN();
+
+  // A case of the family whose struct T is (T::family() names it).
+  template <class T> static Case of(T data) {
+    Case c;
+    c.family = &T::family();
+    c.data = std::move(data);
+    return c;
+  }
+  template <class T> const T& as() const {
+    if (const T* p = std::any_cast<T>(&data)) return *p;
+    throw std::logic_error(std::string("a case read as ") + typeid(T).name() + " that is not one");
+  }
+  template <class T> T& as() {
+    if (T* p = std::any_cast<T>(&data)) return *p;
+    throw std::logic_error(std::string("a case read as ") + typeid(T).name() + " that is not one");
+  }
+  template <class T> bool is() const { return std::any_cast<T>(&data) != nullptr; }
+};
+
+// The exact answer to a case, in the terms every family shares, with the
+// family's whole oracle result in `detail` (PolyhedronResult, MeshResult,
+// ...) for its own judgement and output.
+struct ExactAnswer {
+  std::string verdict;
+  bool valid = true;  // false: not a valid input for this family (error says why: a polygon not planar, ...)
+  std::string error;
+  bool boundary = false;  // a case where either answer is right (tangent, on an edge, ...)
+  bool has_t = false;     // ray families: the first hit's t
+  exact::Rounded t;
+  int root_count = 0;  // the real roots of the underlying quadratic, smaller first
+  exact::Rounded roots[2];
+  double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+  std::any detail;
+  template <class T> const T& as() const {
+    if (const T* p = std::any_cast<T>(&detail)) return *p;
+    throw std::logic_error(std::string("an exact answer read as ") + typeid(T).name() + " that is not one");
+  }
+};
+
+// A figure a family counts beyond the common ones (mesh: seams, cracks,
+// double hits). One that is a failure has a rank among the failure reasons
+// (src/reasons.hpp) and may be a misclassification; one with `rate_of` is
+// reported as a rate over another figure's count (cracks per seam).
+struct Figure {
+  std::string name;       // the reason or flag: "crack"
+  std::string count_key;  // the summary's count: "cracks"
+  std::string label;      // for people: "cracks"
+  int rank = -1;          // as a failure reason (lower is reported first); −1: a count, not a failure
+  bool misclassification = false;
+  std::string rate_of;    // a figure's name: the rate's denominator ("seam"); empty: no rate
+  std::string rate_key;   // "crack_rate"
+};
+
+// A quantity of replay's table computed in a floating-point type.
+struct FloatQuantity {
+  std::string name;
+  long double value;
+};
+
+enum class Scalar { f32, f64, f80 };
+
+// Thrown by Family::read for a bad field; the path names it ("ray.d[2]").
+struct FieldError : std::runtime_error {
+  FieldError(const std::string& path, const std::string& what)
+      : std::runtime_error("field \"" + path + "\": " + what) {}
+};
+
+class Family {
+ public:
+  virtual ~Family() = default;
+  // The case kind, the routines' and generators' prefix: "sphere".
+  virtual std::string_view name() const = 0;
+
+  // ---- the case schema (README, "Contract: cases")
+  // The family's struct from a JSON object (the kind already checked);
+  // throws FieldError naming the field.
+  virtual std::any read(const nlohmann::json& obj) const = 0;
+  // The contract's preconditions (finite numbers, d ≠ 0, ...): empty when
+  // valid, else "field \"radius\": must be > 0".
+  virtual std::string validate(const Case& c) const = 0;
+  // The family's fields, every number a hex-float string (exact).
+  virtual void write(const Case& c, nlohmann::json& j) const = 0;
+  // Every input rounded to float and back (what an f32 routine sees).
+  virtual Case rounded_to_float(const Case& c) const = 0;
+
+  // ---- the exact oracle (exact/oracle.hpp)
+  // Preconditions: validate(c) is empty. Throws std::logic_error only if the
+  // oracle cannot decide, which is a bug.
+  virtual ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const = 0;
+  // `graze classify`'s fields beyond id, kind, verdict, cancellation_bits and
+  // grazing (t, roots, edge, triangle, ...); t in f64.
+  virtual void classify(const ExactAnswer& e, nlohmann::json& out) const = 0;
+  // Replay's header beyond verdict, t and roots (a polyhedron's t1).
+  virtual void describe_exact(const ExactAnswer&, nlohmann::json&) const {}
+
+  // ---- routines and their judgement
+  virtual void add_routines(std::vector<Routine>& out) const = 0;
+  // One routine's answer against the exact one. `seen` is the case as the
+  // routine saw it (rounded to f32 for f32 routines) and `ex` the oracle on it.
+  virtual Outcome judge(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex,
+                        exact::Method m) const = 0;
+  // Figures beyond the common ones; Outcome::figures has bit i for figures()[i].
+  virtual const std::vector<Figure>& figures() const;
+
+  // ---- replay: the quantities where bits are lost
+  virtual std::vector<exact::Quantity> exact_intermediates(const Case&) const { return {}; }
+  virtual std::vector<FloatQuantity> float_intermediates(const Case&, Scalar) const { return {}; }
+
+  // ---- generators (fuzz/), in the order `graze list` shows them
+  virtual std::vector<gen::Generator> generators() const = 0;
+
+  // ---- search and shrink
+  // The numbers a mutation or a shrink step may change.
+  virtual std::vector<double*> numbers(Case& c) const = 0;
+  // Every number of the case's geometry, each once: what scaling the whole
+  // case by 2^k moves (a superset of numbers(): a polygon's vertices too).
+  virtual std::vector<double*> geometry(Case& c) const { return numbers(c); }
+  // Whole-case shrink moves tried before the number-by-number passes (a
+  // sphere re-centred at the origin).
+  virtual std::vector<Case> shrink_moves(const Case&) const { return {}; }
+};
+
+// Every registered family, in the order `graze list` shows them.
+const std::vector<const Family*>& families();
+const Family* find_family(std::string_view name);
+// "quadratic, sphere, ... or mesh", for messages.
+std::string family_names();
+
+}  // namespace graze

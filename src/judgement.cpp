@@ -1,0 +1,190 @@
+// src/judgement.cpp
+#include "src/judgement.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "float/format.hpp"
+#include "src/reasons.hpp"
+
+namespace graze {
+
+template <class T>
+Error error_of(T x, T y) {
+  Error e;
+  if (std::isnan(x) || (std::isinf(x) && !std::isinf(y)) || std::isnan(y)) {
+    e.bits = fp::format_width<T>();
+    e.ulps = std::ldexp(1.0, fp::format_width<T>()) - 1;
+    return e;
+  }
+  const unsigned __int128 u = fp::ulp_distance(x, y);
+  e.ulps = static_cast<double>(u);
+  e.bits = static_cast<double>(std::log2(1.0L + static_cast<long double>(u)));
+  return e;
+}
+template Error error_of<float>(float, float);
+template Error error_of<double>(double, double);
+template Error error_of<long double>(long double, long double);
+
+Error error_of(Scalar s, long double x, long double y) {
+  switch (s) {
+    case Scalar::f32: return error_of<float>(static_cast<float>(x), static_cast<float>(y));
+    case Scalar::f64: return error_of<double>(static_cast<double>(x), static_cast<double>(y));
+    case Scalar::f80: return error_of<long double>(x, y);
+  }
+  return {};
+}
+
+std::string hex_in(Scalar s, long double v) {
+  switch (s) {
+    case Scalar::f32: return hex(static_cast<float>(v));
+    case Scalar::f64: return hex(static_cast<double>(v));
+    case Scalar::f80: return hex(v);
+  }
+  return "";
+}
+
+long double rounded_in(const exact::Rounded& r, Scalar s) {
+  switch (s) {
+    case Scalar::f32: return r.f32;
+    case Scalar::f64: return r.f64;
+    case Scalar::f80: return r.f80;
+  }
+  return 0;
+}
+
+unsigned format_of(Scalar s) {
+  switch (s) {
+    case Scalar::f32: return exact::kF32;
+    case Scalar::f64: return exact::kF64;
+    case Scalar::f80: return exact::kF80;
+  }
+  return 0;
+}
+
+std::optional<Outcome> settled_before_comparing(const Answer& a, const ExactAnswer& ex) {
+  Outcome o;
+  if (!a.applicable || !ex.valid) return o;  // invalid: the routine does not apply here
+  if (ex.boundary) {
+    o.cls = Outcome::boundary;
+    o.boundary_hit = a.hit;
+    return o;
+  }
+  return std::nullopt;
+}
+
+Outcome judge_first_hit(Scalar s, const Answer& a, const ExactAnswer& ex) {
+  Outcome o;
+  o.cls = Outcome::strict;
+  if (!ex.has_t) {
+    o.false_hit = a.hit;
+    return o;
+  }
+  if (!a.hit) {
+    o.false_miss = true;
+    return o;
+  }
+  o.exact_t = rounded_in(ex.t, s);
+  o.routine_t = a.t;
+  o.has_error = true;
+  o.err = error_of(s, a.t, o.exact_t);
+  // Which root: the other real root of the ray's quadratic is nearer.
+  if (ex.root_count == 2) {
+    const long double r0 = rounded_in(ex.roots[0], s), r1 = rounded_in(ex.roots[1], s);
+    const long double other = (r0 == o.exact_t) ? r1 : r0;
+    if (other != o.exact_t && !std::isnan(a.t) && error_of(s, a.t, other).ulps < o.err.ulps) o.wrong_root = true;
+  }
+  return o;
+}
+
+Outcome judge_roots(Scalar s, const Answer& a, const ExactAnswer& ex) {
+  Outcome o;
+  o.cls = Outcome::strict;
+  if (ex.root_count == 0) {
+    o.false_hit = a.root_count > 0;
+    return o;
+  }
+  if (a.root_count == 0) {
+    o.false_miss = true;
+    return o;
+  }
+  if (a.root_count != ex.root_count) {
+    o.wrong_root = true;  // a double root reported for two simple ones, or the reverse
+    return o;
+  }
+  o.has_error = true;
+  for (int i = 0; i < ex.root_count; ++i) {
+    const long double e = rounded_in(ex.roots[i], s);
+    Error err = error_of(s, a.roots[i], e);
+    if (i == 0 || err.ulps > o.err.ulps) {
+      o.err = err;
+      o.exact_t = e;
+      o.routine_t = a.roots[i];
+    }
+  }
+  return o;
+}
+
+Outcome judge_value(Scalar s, long double value, const std::optional<exact::Rounded>& exact_value) {
+  Outcome o;
+  if (!exact_value) return o;  // not a real number: Herbie leaves it out
+  o.cls = Outcome::strict;
+  o.has_error = true;
+  o.exact_t = rounded_in(*exact_value, s);
+  o.routine_t = value;
+  o.err = error_of(s, value, o.exact_t);
+  return o;
+}
+
+// ---------------------------------------------------------------- reasons
+
+namespace {
+// The common reasons' ranks; a family's own reasons rank around them.
+constexpr int kFalseHitRank = 20, kFalseMissRank = 30, kWrongRootRank = 40, kErrorRank = 100, kUnknownRank = 1000;
+}  // namespace
+
+std::string_view failure_reason(const Family& family, const Outcome& o) {
+  std::string_view best;
+  int best_rank = kErrorRank;
+  auto offer = [&](std::string_view name, int rank) {
+    if (rank < best_rank) best = name, best_rank = rank;
+  };
+  if (o.false_hit) offer("false_hit", kFalseHitRank);
+  if (o.false_miss) offer("false_miss", kFalseMissRank);
+  if (o.wrong_root) offer("wrong_root", kWrongRootRank);
+  const auto& figs = family.figures();
+  for (std::size_t i = 0; i < figs.size(); ++i)
+    if (figs[i].rank >= 0 && o.has(i)) offer(figs[i].name, figs[i].rank);
+  return best;
+}
+
+int reason_rank(std::string_view reason) {
+  if (reason == "false_hit") return kFalseHitRank;
+  if (reason == "false_miss") return kFalseMissRank;
+  if (reason == "wrong_root") return kWrongRootRank;
+  if (reason == kErrorReason) return kErrorRank;
+  for (const Family* f : families())
+    for (const Figure& g : f->figures())
+      if (g.rank >= 0 && g.name == reason) return g.rank;
+  return kUnknownRank;
+}
+
+bool is_misclassification(std::string_view reason) {
+  if (reason == "false_hit" || reason == "false_miss" || reason == "wrong_root") return true;
+  for (const Family* f : families())
+    for (const Figure& g : f->figures())
+      if (g.name == reason) return g.misclassification;
+  return false;
+}
+
+std::string reason_label(std::string_view reason) {
+  std::string s(reason);
+  const bool caps = is_misclassification(reason);
+  for (char& c : s) {
+    if (c == '_') c = ' ';
+    else if (caps) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  }
+  return s;
+}
+
+}  // namespace graze

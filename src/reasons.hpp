@@ -1,0 +1,31 @@
+// src/reasons.hpp — the failure reasons and their one ranking.
+//
+// A case a routine fails gets one reason, the first of: the family's own
+// failures ranked before the common ones (a mesh's crack), false_hit,
+// false_miss, wrong_root, the family's failures ranked after them (a mesh's
+// double_hit), and last "error" (bits lost, verdict right). Every part of
+// graze that picks or orders reasons (statistics, replay, report,
+// search/shrink) asks here.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "src/judgement.hpp"
+
+namespace graze {
+
+inline constexpr std::string_view kErrorReason = "error";
+
+// The reason of an outcome for a routine of `family`; empty when it did not
+// fail (an error is not a failure here: callers decide what bits count).
+std::string_view failure_reason(const Family& family, const Outcome& o);
+// The rank of a reason by name (lower is shown first), across every
+// registered family; unknown reasons rank last.
+int reason_rank(std::string_view reason);
+// Whether the reason is a misclassification (a wrong verdict).
+bool is_misclassification(std::string_view reason);
+// For people: "FALSE HIT" (misclassifications in capitals), "double hit".
+std::string reason_label(std::string_view reason);
+
+}  // namespace graze

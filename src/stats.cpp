@@ -1,0 +1,345 @@
+// src/stats.cpp
+#include "src/stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "src/reasons.hpp"
+
+namespace graze {
+
+Interval wilson(std::uint64_t k, std::uint64_t n) {
+  Interval iv;
+  if (n == 0) return iv;
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n, nn = static_cast<double>(n);
+  const double den = 1 + z * z / nn;
+  const double centre = (p + z * z / (2 * nn)) / den;
+  const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / den;
+  iv.rate = p;
+  iv.lo = std::max(0.0, centre - half);
+  iv.hi = std::min(1.0, centre + half);
+  return iv;
+}
+
+// ---------------------------------------------------------------- Hist
+
+namespace {
+constexpr double kExactUlps = 65536;  // below: one bin per ulp count
+constexpr double kBinsPerBit = 64;     // errors (mode ulps, above 2^16 ulps)
+constexpr double kCoarseBinsPerBit = 8;  // plain bit counts: cancellation, per-bucket errors
+constexpr double kFixed = 4294967296.0;  // 2^32
+}  // namespace
+
+std::int64_t Hist::key_of(double ulps, double bits) const {
+  if (mode_ == Hist::ulps && ulps < kExactUlps) return static_cast<std::int64_t>(ulps);
+  const double base = mode_ == Hist::ulps ? 16.0 : 0.0;
+  const double per = mode_ == Hist::ulps ? kBinsPerBit : kCoarseBinsPerBit;
+  const std::int64_t k = static_cast<std::int64_t>(std::floor((bits - base) * per));
+  return (mode_ == Hist::ulps ? static_cast<std::int64_t>(kExactUlps) : 0) + std::max<std::int64_t>(k, 0);
+}
+double Hist::bits_of(std::int64_t key) const {
+  if (mode_ == Hist::ulps) {
+    if (key < static_cast<std::int64_t>(kExactUlps)) return std::log2(1.0 + static_cast<double>(key));
+    return 16.0 + static_cast<double>(key - static_cast<std::int64_t>(kExactUlps)) / kBinsPerBit;
+  }
+  return static_cast<double>(key) / kCoarseBinsPerBit;
+}
+double Hist::ulps_of(std::int64_t key) const {
+  if (key < static_cast<std::int64_t>(kExactUlps)) return static_cast<double>(key);
+  return std::exp2(bits_of(key)) - 1;
+}
+void Hist::add_ulps(double ulps, double bits) {
+  ++bins_[key_of(ulps, bits)];
+  ++n_;
+  sum_ += static_cast<__int128>(std::llround(bits * kFixed));
+  max_bits_ = std::max(max_bits_, bits);
+  max_ulps_ = std::max(max_ulps_, ulps);
+}
+void Hist::add_bits(double bits) { add_ulps(0, bits); }
+void Hist::merge(const Hist& h) {
+  for (const auto& [k, c] : h.bins_) bins_[k] += c;
+  n_ += h.n_;
+  sum_ += h.sum_;
+  max_bits_ = std::max(max_bits_, h.max_bits_);
+  max_ulps_ = std::max(max_ulps_, h.max_ulps_);
+}
+double Hist::mean_bits() const {
+  return n_ == 0 ? 0.0 : static_cast<double>(static_cast<long double>(sum_) / kFixed / static_cast<long double>(n_));
+}
+// Nearest rank: the key holding the ceil(q n)-th value.
+std::int64_t Hist::quantile_key(double q) const {
+  std::uint64_t rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(n_)));
+  rank = std::max<std::uint64_t>(rank, 1);
+  std::uint64_t seen = 0;
+  for (const auto& [k, c] : bins_) {
+    seen += c;
+    if (seen >= rank) return k;
+  }
+  return bins_.empty() ? 0 : bins_.rbegin()->first;
+}
+double Hist::quantile_bits(double q) const {
+  if (n_ == 0) return 0;
+  const std::int64_t k = quantile_key(q);
+  return mode_ == Hist::ulps && k < static_cast<std::int64_t>(kExactUlps) ? bits_of(k) : std::min(bits_of(k), max_bits_);
+}
+nlohmann::json Hist::histogram(double width) const {
+  std::map<std::int64_t, std::uint64_t> coarse;
+  for (const auto& [k, c] : bins_) coarse[static_cast<std::int64_t>(std::floor(bits_of(k) / width))] += c;
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& [k, c] : coarse) a.push_back({static_cast<double>(k) * width, c});
+  return a;
+}
+
+double Hist::quantile_ulps(double q) const {
+  if (n_ == 0) return 0;
+  return std::min(ulps_of(quantile_key(q)), max_ulps_);
+}
+nlohmann::json Hist::state() const {
+  nlohmann::json b = nlohmann::json::array();
+  for (const auto& [k, c] : bins_) b.push_back({k, c});
+  // The sum as two 64-bit halves (JSON has no 128-bit integers).
+  const unsigned __int128 u = static_cast<unsigned __int128>(sum_);
+  return {{"mode", mode_ == Hist::ulps ? "ulps" : "bits"}, {"n", n_}, {"sum_hi", static_cast<std::uint64_t>(u >> 64)},
+          {"sum_lo", static_cast<std::uint64_t>(u)}, {"max_bits", max_bits_}, {"max_ulps", max_ulps_}, {"bins", b}};
+}
+Hist Hist::from_state(const nlohmann::json& j) {
+  Hist h(j.at("mode") == "ulps" ? Hist::ulps : Hist::bits);
+  h.n_ = j.at("n").get<std::uint64_t>();
+  const unsigned __int128 u = (static_cast<unsigned __int128>(j.at("sum_hi").get<std::uint64_t>()) << 64) |
+                              j.at("sum_lo").get<std::uint64_t>();
+  h.sum_ = static_cast<__int128>(u);
+  h.max_bits_ = j.at("max_bits").get<double>();
+  h.max_ulps_ = j.at("max_ulps").get<double>();
+  for (const auto& kc : j.at("bins")) h.bins_[kc[0].get<std::int64_t>()] = kc[1].get<std::uint64_t>();
+  return h;
+}
+
+void Bucket::add(const Outcome& o) {
+  ++cases;
+  if (o.cls == Outcome::boundary) {
+    ++boundary;
+    boundary_hits += o.boundary_hit;
+  }
+  if (o.cls != Outcome::strict) return;
+  ++strict;
+  if (o.misclassified()) ++misclassified;
+  if (o.false_hit) ++false_hit;
+  if (o.false_miss) ++false_miss;
+  if (o.has_error) {
+    ++errors;
+    bits.add_bits(o.err.bits);
+  }
+}
+
+void Bucket::merge(const Bucket& b) {
+  cases += b.cases;
+  strict += b.strict;
+  misclassified += b.misclassified;
+  false_hit += b.false_hit;
+  false_miss += b.false_miss;
+  errors += b.errors;
+  boundary += b.boundary;
+  boundary_hits += b.boundary_hits;
+  bits.merge(b.bits);
+}
+
+namespace {
+
+bool worse(const WorstCase& a, const WorstCase& b) {
+  if (a.bits != b.bits) return a.bits > b.bits;
+  return a.index < b.index;
+}
+
+// The first kWorstKept of each reason (by case index), so that rare
+// reasons (cracks) are not crowded out by common ones (false hits).
+void keep_first_per_reason(std::vector<WorstCase>& v, WorstCase w) {
+  v.push_back(std::move(w));
+  std::stable_sort(v.begin(), v.end(), [](const WorstCase& a, const WorstCase& b) {
+    return a.reason != b.reason ? a.reason < b.reason : a.index < b.index;
+  });
+  std::vector<WorstCase> out;
+  std::size_t run = 0;
+  std::string previous;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    run = (i > 0 && v[i].reason == previous) ? run + 1 : 0;
+    previous = v[i].reason;  // before v[i] is moved from
+    if (run < kWorstKept) out.push_back(std::move(v[i]));
+  }
+  v = std::move(out);
+}
+
+// Whether keep_first_per_reason would keep a case of this reason and index.
+bool would_keep_first(const std::vector<WorstCase>& v, std::string_view reason, std::uint64_t index) {
+  std::size_t n = 0;
+  std::uint64_t last = 0;
+  for (const auto& w : v)
+    if (w.reason == reason) ++n, last = std::max(last, w.index);
+  return n < kWorstKept || index < last;
+}
+
+template <class Less>
+void keep(std::vector<WorstCase>& v, WorstCase w, Less less) {
+  v.push_back(std::move(w));
+  std::sort(v.begin(), v.end(), less);
+  if (v.size() > kWorstKept) v.resize(kWorstKept);
+}
+
+
+nlohmann::json bucket_json(const Bucket& b) {
+  nlohmann::json j = {{"cases", b.cases}, {"strict", b.strict}, {"misclassified", b.misclassified},
+                      {"false_hit", b.false_hit}, {"false_miss", b.false_miss},
+                      {"boundary", b.boundary}, {"boundary_hits", b.boundary_hits}};
+  const Interval iv = wilson(b.misclassified, b.strict);
+  j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+  j["bits"] = {{"mean", b.bits.mean_bits()}, {"max", b.bits.max_bits()}, {"p99", b.bits.quantile_bits(0.99)}};
+  return j;
+}
+
+}  // namespace
+
+void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, const ExactAnswer& ex, const Routine& r) {
+  ++cases;
+  if (!c.sweep_name.empty()) sweep_name = c.sweep_name;
+  switch (o.cls) {
+    case Outcome::invalid: ++invalid; return;
+    case Outcome::boundary:
+      ++boundary;
+      boundary_hits += o.boundary_hit;
+      break;
+    case Outcome::strict: ++strict; break;
+  }
+  if (o.false_hit) ++false_hit;
+  if (o.false_miss) ++false_miss;
+  if (o.wrong_root) ++wrong_root;
+  if (o.figures) {
+    const auto& figs = r.family->figures();
+    for (std::size_t i = 0; i < figs.size(); ++i)
+      if (o.has(i)) ++figures[figs[i].name];
+  }
+  if (o.cls == Outcome::strict && std::isfinite(ex.cancellation_bits)) cancellation.add_bits(ex.cancellation_bits);
+  if (o.has_error) errors.add_ulps(o.err.ulps, o.err.bits);
+  if (!std::isnan(ex.grazing)) {
+    const double g = ex.grazing;
+    const int side = g < 0 ? -1 : (g > 0 ? 1 : 0);
+    const int e = g == 0 ? 0 : std::ilogb(g);
+    by_grazing[{side, e}].add(o);
+  }
+  if (!std::isnan(c.sweep)) by_sweep[c.sweep].add(o);
+
+  auto item = [&](std::string_view reason) {
+    WorstCase w;
+    w.index = index;
+    w.bits = o.has_error ? o.err.bits : 0;
+    w.reason = std::string(reason);
+    w.item = to_json(c);
+    nlohmann::json why = {{"routine", r.name}, {"reason", w.reason}, {"verdict", ex.verdict}};
+    if (o.has_error) {
+      why["bits"] = o.err.bits;
+      why["ulps"] = o.err.ulps;
+      why["routine_t"] = hex_in(r.type, o.routine_t);
+      why["exact_t"] = hex_in(r.type, o.exact_t);
+    }
+    if (std::isfinite(ex.cancellation_bits)) why["cancellation_bits"] = ex.cancellation_bits;
+    if (!std::isnan(ex.grazing)) why["grazing"] = ex.grazing;
+    w.item["graze"] = why;
+    return w;
+  };
+  // The case's JSON is built only when it will be kept (a third of the cases
+  // can be misclassified; the cap keeps five of each reason).
+  const std::string_view reason = failure_reason(*r.family, o);
+  if (!reason.empty()) {
+    if (would_keep_first(worst_misclassified, reason, index)) keep_first_per_reason(worst_misclassified, item(reason));
+  }
+  else if (o.has_error && o.err.bits > 0 &&
+           (worst_errors.size() < kWorstKept || o.err.bits >= worst_errors.back().bits))
+    keep(worst_errors, item(kErrorReason), worse);
+}
+
+void RoutineStats::merge(RoutineStats&& b) {
+  cases += b.cases;
+  strict += b.strict;
+  boundary += b.boundary;
+  boundary_hits += b.boundary_hits;
+  for (const auto& [k, n] : b.figures) figures[k] += n;
+  invalid += b.invalid;
+  false_hit += b.false_hit;
+  false_miss += b.false_miss;
+  wrong_root += b.wrong_root;
+  errors.merge(b.errors);
+  cancellation.merge(b.cancellation);
+  input_ulps.merge(b.input_ulps);
+  input_verdict_changes += b.input_verdict_changes;
+  input_compared += b.input_compared;
+  for (auto& [k, v] : b.by_grazing) by_grazing[k].merge(v);
+  for (auto& [k, v] : b.by_sweep) by_sweep[k].merge(v);
+  if (sweep_name.empty()) sweep_name = b.sweep_name;
+  for (auto& w : b.worst_errors) keep(worst_errors, std::move(w), worse);
+  for (auto& w : b.worst_misclassified) keep_first_per_reason(worst_misclassified, std::move(w));
+}
+
+nlohmann::json RoutineStats::summary(const Routine& r) const {
+  using nlohmann::json;
+  const std::uint64_t mis = false_hit + false_miss + wrong_root;
+  json j;
+  j["routine"] = r.name;
+  j["family"] = std::string(r.family->name());
+  j["variant"] = r.variant;
+  j["type"] = std::string(to_string(r.type));
+  j["cases"] = cases;
+  j["strict"] = strict;
+  j["boundary"] = boundary;
+  j["boundary_hits"] = boundary_hits;
+  j["invalid"] = invalid;
+  j["false_hit"] = false_hit;
+  j["false_miss"] = false_miss;
+  j["wrong_root"] = wrong_root;
+  j["misclassified"] = mis;
+  const Interval iv = wilson(mis, strict);
+  j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+  auto count_of = [&](const std::string& name) {
+    auto it = figures.find(name);
+    return it == figures.end() ? std::uint64_t{0} : it->second;
+  };
+  for (const Figure& f : r.family->figures()) {
+    j[f.count_key] = count_of(f.name);
+    if (!f.rate_of.empty()) {
+      const Interval iv = wilson(count_of(f.name), count_of(f.rate_of));
+      j[f.rate_key] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+    }
+  }
+  j["errors_measured"] = errors.count();
+  j["ulps"] = {{"max", errors.max_ulps()}, {"median", errors.quantile_ulps(0.5)}, {"p99", errors.quantile_ulps(0.99)}};
+  j["bits"] = {{"mean", errors.mean_bits()}, {"max", errors.max_bits()}, {"p99", errors.quantile_bits(0.99)},
+               {"median", errors.quantile_bits(0.5)}};
+  j["cancellation_bits"] = {{"max", cancellation.max_bits()}, {"mean", cancellation.mean_bits()},
+                            {"p99", cancellation.quantile_bits(0.99)}};
+  j["cancellation_histogram"] = cancellation.histogram(1.0);
+  j["input_rounding"] = {{"compared", input_compared},
+                         {"verdict_changes", input_verdict_changes},
+                         {"ulps", {{"max", input_ulps.max_ulps()}, {"median", input_ulps.quantile_ulps(0.5)},
+                                   {"p99", input_ulps.quantile_ulps(0.99)}}}};
+  json g = json::array();
+  for (const auto& [k, b] : by_grazing) {
+    json e = bucket_json(b);
+    e["side"] = k.first < 0 ? "hit" : (k.first > 0 ? "miss" : "tangent");
+    e["log2_grazing"] = k.first == 0 ? json(nullptr) : json(k.second);
+    g.push_back(e);
+  }
+  j["by_grazing"] = g;
+  if (!by_sweep.empty()) {
+    json s = json::array();
+    for (const auto& [k, b] : by_sweep) {
+      json e = bucket_json(b);
+      e["value"] = k;
+      s.push_back(e);
+    }
+    j["by_sweep"] = {{"name", sweep_name}, {"buckets", s}};
+  }
+  json w = json::array();
+  for (const auto& x : worst_misclassified) w.push_back(x.item);
+  for (const auto& x : worst_errors) w.push_back(x.item);
+  j["worst"] = w;
+  return j;
+}
+
+}  // namespace graze

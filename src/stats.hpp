@@ -1,0 +1,109 @@
+// src/stats.hpp — the figures aggregated over a run (README, "Contract:
+// metrics"): bounded mergeable histograms, per-routine statistics, their
+// JSON summary and their saved state.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/judgement.hpp"
+
+namespace graze {
+
+// A 95% Wilson score interval for k successes in n trials.
+struct Interval {
+  double rate = 0, lo = 0, hi = 0;
+};
+Interval wilson(std::uint64_t k, std::uint64_t n);
+
+// A bounded, mergeable record of a distribution of errors, so that a run of
+// any length keeps constant memory and shards merge in any order to the same
+// figures. Errors are kept by ulps: exactly below 2^16 ulps, in bins of
+// 1/64 bit above (quantiles there are the bin's lower edge, within 1.1%);
+// for plain bit counts (cancellation, per-bucket errors), in bins of 1/8
+// bit. The mean is a
+// fixed-point sum (2^-32 bit), exact under reordering; the max is exact.
+class Hist {
+ public:
+  enum Mode { ulps, bits };
+  explicit Hist(Mode m = ulps) : mode_(m) {}
+  void add_ulps(double ulps, double bits);  // mode ulps
+  void add_bits(double bits);               // mode bits
+  void merge(const Hist& h);
+  std::uint64_t count() const { return n_; }
+  double mean_bits() const;
+  double max_bits() const { return max_bits_; }
+  double max_ulps() const { return max_ulps_; }
+  double quantile_bits(double q) const;
+  double quantile_ulps(double q) const;
+  // [[bits, count], ...] in bins of `width` bits (lower edges).
+  nlohmann::json histogram(double width) const;
+  nlohmann::json state() const;
+  static Hist from_state(const nlohmann::json& j);
+
+ private:
+  std::int64_t key_of(double ulps, double bits) const;
+  double ulps_of(std::int64_t key) const;
+  double bits_of(std::int64_t key) const;
+  std::int64_t quantile_key(double q) const;
+  Mode mode_;
+  std::map<std::int64_t, std::uint64_t> bins_;
+  std::uint64_t n_ = 0;
+  __int128 sum_ = 0;  // Σ round(bits · 2^32)
+  double max_bits_ = 0, max_ulps_ = 0;
+};
+
+// Figures over a run for one routine. Deterministic whatever the order in
+// which cases were added (shards merged in any order give the same figures).
+struct Bucket {
+  std::uint64_t cases = 0, strict = 0, misclassified = 0, false_hit = 0, false_miss = 0, errors = 0;
+  std::uint64_t boundary = 0, boundary_hits = 0;
+  Hist bits{Hist::bits};  // 1/8-bit bins: a bucket reports mean, p99 and max
+  void add(const Outcome& o);
+  void merge(const Bucket& b);
+};
+
+struct WorstCase {
+  std::uint64_t index = 0;  // order of the case in the run: ties go to the first
+  double bits = 0;
+  std::string reason;  // src/reasons.hpp
+  nlohmann::json item;
+};
+
+struct RoutineStats {
+  std::uint64_t cases = 0, strict = 0, boundary = 0, invalid = 0;
+  std::uint64_t false_hit = 0, false_miss = 0, wrong_root = 0;
+  std::uint64_t boundary_hits = 0;  // boundary cases the routine called a hit
+  std::map<std::string, std::uint64_t> figures;  // the family's own figures, by name (Figure::name)
+  Hist errors{Hist::ulps};
+  Hist cancellation{Hist::bits};
+  Hist input_ulps{Hist::ulps};  // exact answer moved by rounding the inputs to the type
+  std::uint64_t input_verdict_changes = 0, input_compared = 0;
+  std::map<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
+  std::map<double, Bucket> by_sweep;
+  std::string sweep_name;
+  std::vector<WorstCase> worst_errors, worst_misclassified;
+
+  void add(std::uint64_t index, const Case& c, const Outcome& o, const ExactAnswer& ex, const Routine& r);
+  void merge(RoutineStats&& other);
+  nlohmann::json summary(const Routine& r) const;
+  // The whole state (for a findings store), by name, and back. from_state
+  // reads this format (kStateFormat) and migrates format 1 (positional
+  // counters, graze 0.1 stores); any other throws StateError naming both.
+  nlohmann::json state() const;
+  static RoutineStats from_state(const nlohmann::json& j);
+};
+
+inline constexpr std::size_t kWorstKept = 5;
+inline constexpr int kStateFormat = 2;
+
+struct StateError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace graze

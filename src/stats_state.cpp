@@ -1,0 +1,148 @@
+// src/stats_state.cpp — RoutineStats saved by name (format 2), and read back
+// from format 2 or from format 1 (graze 0.1: positional counters).
+#include <string>
+
+#include "src/stats.hpp"
+
+namespace graze {
+
+namespace {
+
+using nlohmann::json;
+
+std::uint64_t count(const json& obj, const char* key) {
+  auto it = obj.find(key);
+  if (it == obj.end()) return 0;  // a counter this state did not have yet
+  if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<long long>() >= 0))
+    throw StateError(std::string("counter \"") + key + "\" is not a count");
+  return it->get<std::uint64_t>();
+}
+
+// Bucket counters, by name; the order of format 1's positional list.
+constexpr const char* kBucketCounts[] = {"cases",    "strict", "misclassified", "false_hit",
+                                         "false_miss", "errors", "boundary",      "boundary_hits"};
+std::uint64_t* bucket_field(Bucket& b, int i) {
+  std::uint64_t* f[] = {&b.cases, &b.strict, &b.misclassified, &b.false_hit,
+                        &b.false_miss, &b.errors, &b.boundary, &b.boundary_hits};
+  return f[i];
+}
+
+// RoutineStats counters, by name; the order of format 1's positional list,
+// where positions 8–10 were the mesh family's figures.
+constexpr const char* kCounts[] = {"cases",      "strict",        "boundary", "invalid",      "false_hit",
+                                   "false_miss", "wrong_root",    "boundary_hits"};
+std::uint64_t* stats_field(RoutineStats& s, int i) {
+  std::uint64_t* f[] = {&s.cases, &s.strict, &s.boundary, &s.invalid,
+                        &s.false_hit, &s.false_miss, &s.wrong_root, &s.boundary_hits};
+  return f[i];
+}
+constexpr const char* kFormat1Figures[] = {"seam", "crack", "double_hit"};  // c[8], c[9], c[10]
+constexpr std::size_t kFormat1Counters = 13, kFormat1BucketCounters = 8;
+
+json bucket_state(const Bucket& b) {
+  json c;
+  for (int i = 0; i < 8; ++i) c[kBucketCounts[i]] = *bucket_field(const_cast<Bucket&>(b), i);
+  return {{"counts", c}, {"bits", b.bits.state()}};
+}
+
+Bucket bucket_from(const json& j, int format) {
+  Bucket b;
+  if (format == 1) {
+    const json& c = j.at("c");
+    if (!c.is_array() || c.size() != kFormat1BucketCounters)
+      throw StateError("a bucket of format 1 with " + std::to_string(c.size()) + " counters, expected 8");
+    for (int i = 0; i < 8; ++i) *bucket_field(b, i) = c.at(i).get<std::uint64_t>();
+  } else {
+    const json& c = j.at("counts");
+    for (int i = 0; i < 8; ++i) *bucket_field(b, i) = count(c, kBucketCounts[i]);
+  }
+  b.bits = Hist::from_state(j.at("bits"));
+  return b;
+}
+
+json worst_state(const std::vector<WorstCase>& v) {
+  json a = json::array();
+  for (const auto& w : v) a.push_back({{"index", w.index}, {"bits", w.bits}, {"reason", w.reason}, {"item", w.item}});
+  return a;
+}
+std::vector<WorstCase> worst_from(const json& a) {
+  std::vector<WorstCase> v;
+  for (const auto& w : a)
+    v.push_back({w.at("index").get<std::uint64_t>(), w.at("bits").get<double>(), w.at("reason").get<std::string>(),
+                 w.at("item")});
+  return v;
+}
+
+}  // namespace
+
+json RoutineStats::state() const {
+  json j;
+  j["format"] = kStateFormat;
+  json c;
+  for (int i = 0; i < 8; ++i) c[kCounts[i]] = *stats_field(const_cast<RoutineStats&>(*this), i);
+  c["input_verdict_changes"] = input_verdict_changes;
+  c["input_compared"] = input_compared;
+  j["counts"] = c;
+  j["figures"] = figures;
+  j["errors"] = errors.state();
+  j["cancellation"] = cancellation.state();
+  j["input_ulps"] = input_ulps.state();
+  json g = json::array();
+  for (const auto& [k, b] : by_grazing) g.push_back({{"side", k.first}, {"log2", k.second}, {"bucket", bucket_state(b)}});
+  j["by_grazing"] = g;
+  json sw = json::array();
+  for (const auto& [k, b] : by_sweep) sw.push_back({{"value", k}, {"bucket", bucket_state(b)}});
+  j["by_sweep"] = sw;
+  j["sweep_name"] = sweep_name;
+  j["worst_errors"] = worst_state(worst_errors);
+  j["worst_misclassified"] = worst_state(worst_misclassified);
+  return j;
+}
+
+RoutineStats RoutineStats::from_state(const json& j) {
+  if (!j.is_object()) throw StateError("a routine's state is not a JSON object");
+  int format = 1;  // graze 0.1 wrote no format
+  if (auto f = j.find("format"); f != j.end()) {
+    if (!f->is_number_integer()) throw StateError("a routine's state has a format that is not a number");
+    format = f->get<int>();
+  }
+  if (format != 1 && format != kStateFormat)
+    throw StateError("a routine's state of format " + std::to_string(format) + "; this graze reads formats 1 and " +
+                     std::to_string(kStateFormat));
+  RoutineStats s;
+  try {
+    if (format == 1) {
+      const json& c = j.at("c");
+      if (!c.is_array() || c.size() != kFormat1Counters)
+        throw StateError("a state of format 1 with " + std::to_string(c.size()) + " counters, expected 13");
+      for (int i = 0; i < 8; ++i) *stats_field(s, i) = c.at(i).get<std::uint64_t>();
+      for (int i = 0; i < 3; ++i)
+        if (const auto n = c.at(8 + i).get<std::uint64_t>()) s.figures[kFormat1Figures[i]] = n;
+      s.input_verdict_changes = c.at(11).get<std::uint64_t>();
+      s.input_compared = c.at(12).get<std::uint64_t>();
+      for (const auto& e : j.at("by_grazing"))
+        s.by_grazing[{e.at(0).get<int>(), e.at(1).get<int>()}] = bucket_from(e.at(2), 1);
+      for (const auto& e : j.at("by_sweep")) s.by_sweep[e.at(0).get<double>()] = bucket_from(e.at(1), 1);
+    } else {
+      const json& c = j.at("counts");
+      for (int i = 0; i < 8; ++i) *stats_field(s, i) = count(c, kCounts[i]);
+      s.input_verdict_changes = count(c, "input_verdict_changes");
+      s.input_compared = count(c, "input_compared");
+      for (const auto& [k, v] : j.at("figures").items()) s.figures[k] = v.get<std::uint64_t>();
+      for (const auto& e : j.at("by_grazing"))
+        s.by_grazing[{e.at("side").get<int>(), e.at("log2").get<int>()}] = bucket_from(e.at("bucket"), 2);
+      for (const auto& e : j.at("by_sweep")) s.by_sweep[e.at("value").get<double>()] = bucket_from(e.at("bucket"), 2);
+    }
+    s.errors = Hist::from_state(j.at("errors"));
+    s.cancellation = Hist::from_state(j.at("cancellation"));
+    s.input_ulps = Hist::from_state(j.at("input_ulps"));
+    s.sweep_name = j.at("sweep_name").get<std::string>();
+    s.worst_errors = worst_from(j.at("worst_errors"));
+    s.worst_misclassified = worst_from(j.at("worst_misclassified"));
+  } catch (const nlohmann::json::exception& e) {
+    throw StateError("a routine's state of format " + std::to_string(format) + " is malformed: " + e.what());
+  }
+  return s;
+}
+
+}  // namespace graze
