@@ -108,7 +108,8 @@ std::vector<Quantity> polyhedron_intermediates(const PolyhedronInput& in) {
       dt[k] = Q(h[k]) * Q(in.d[k]);
     }
     const Q N = nt[0] + nt[1] + nt[2] + Q(h[3]), D = dt[0] + dt[1] + dt[2];
-    const std::string k = "[" + std::to_string(i) + "]";
+    std::string k = "[";
+    k.append(std::to_string(i)).append("]");
     out.push_back(quantity("N" + k + " = H.o", N, cancellation_of({nt[0], nt[1], nt[2], Q(h[3])})));
     out.push_back(quantity("D" + k + " = H.u", D, cancellation_of({dt[0], dt[1], dt[2]})));
     if (sgn(D) != 0) out.push_back(quantity("t*" + k, Q(-N / D)));

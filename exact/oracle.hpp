@@ -12,11 +12,24 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace graze::exact {
+
+// Bad input, one way at every entry point: a violated precondition of the
+// contract (a NaN or infinite number, a zero direction, radius ≤ 0, a
+// halfspace with a zero normal, fewer than 3 polygon vertices, no triangle
+// or a vertex index out of range) throws BadInput naming the field. What
+// only exact computation can tell (a polygon not planar or not simple, a
+// degenerate triangle) is an answer, not a precondition: the result is
+// invalid (valid = false) with the reason. And the oracle never guesses: it
+// throws std::logic_error if it ever cannot decide, which is a bug.
+struct BadInput : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 // Which exact method answers. Both are exact and must agree on every case
 // (tests/exact/test_methods.cpp checks it):
@@ -81,9 +94,8 @@ struct RayQuadricResult {
   int discriminant_sign = 0;  // sign of Δ (0 also when a = 0)
 };
 
-// Preconditions (the case reader checks them): finite inputs, d ≠ 0,
-// radius > 0. The oracle does not guess: it throws std::logic_error if it
-// ever cannot decide, which is a bug.
+// Preconditions (BadInput otherwise): finite inputs, d ≠ 0, radius > 0; a
+// quadric's coefficients not all zero.
 RayQuadricResult sphere(const SphereInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
 RayQuadricResult quadric(const QuadricInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
 

@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "exact/error_bounds.hpp"
 #include "exact/integers.hpp"
 #include "exact/oracle.hpp"
+#include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
 
 namespace graze::exact {
@@ -274,6 +276,9 @@ void annotate(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, Sho
 }  // namespace
 
 PolygonResult polygon(const PolygonInput& in, unsigned formats) {
+  pre::ray(in.o, in.d);
+  if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
+  for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
   PolygonResult r;
   const Scaled s = scale_all(in.o, in.d, in.vertices, in.count);
   const std::vector<Z3> verts = all_vertices(s);
@@ -349,15 +354,14 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
 }
 
 // The filter in front of the mesh oracle. The side product of the ray's
-// line (d, m = o × d) with the edge v → w is s = d·(v × w) + m·(w − v), a
-// sum of monomials of degree 3 in the inputs; computed in double (at most 12
-// roundings on any path) it is within 2 γ12 M + (underflow) of the exact
-// value, M the sum of the monomials' absolute values, itself computed in
-// double. 2^-46 M + 2^-1060 is a generous bound of that. Two side products
-// of opposite signs beyond their bounds prove that the line misses the
-// closed triangle (Plücker), so the triangle cannot be hit, nor be an
-// in-plane contact (those have every side product exactly 0). Inputs beyond
-// 2^±300 are not filtered (products could overflow).
+// line (d, m = o × d) with the edge v → w is s = d·(v × w) + m·(w − v);
+// computed in double it is within bounds::plucker_side_bound(M) of the
+// exact value, M the sum of the monomials' absolute values computed in
+// double (derived in exact/error_bounds.hpp). Two side products of opposite
+// signs beyond their bounds prove that the line misses the closed triangle
+// (Plücker), so the triangle cannot be hit, nor be an in-plane contact
+// (those have every side product exactly 0). Inputs beyond 2^±300 are not
+// filtered (products could overflow or underflow).
 bool line_misses_triangle(const double o[3], const double d[3], const std::array<double, 3>& v0,
                           const std::array<double, 3>& v1, const std::array<double, 3>& v2) {
   auto in_range = [](const std::array<double, 3>& a) {
@@ -392,7 +396,7 @@ bool line_misses_triangle(const double o[3], const double d[3], const std::array
                                         std::fabs(w[2]) + std::fabs(v[2])};
     const double side = dot(D, cross(v, w)) + dot(m, wv);
     const double M = dot(ad, abs_cross(v, w)) + dot(am, sum_abs);
-    const double bound = 0x1p-46 * M + 0x1p-1060;
+    const double bound = bounds::plucker_side_bound(M);
     if (!std::isfinite(side) || !std::isfinite(bound)) return false;
     pos += side > bound;
     neg += side < -bound;
@@ -401,6 +405,13 @@ bool line_misses_triangle(const double o[3], const double d[3], const std::array
 }
 
 MeshResult mesh(const MeshInput& in, unsigned formats) {
+  pre::ray(in.o, in.d);
+  if (in.triangle_count < 1) throw BadInput("field \"triangles\": a mesh needs at least one triangle");
+  for (int i = 0; i < in.vertex_count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
+  for (int i = 0; i < in.triangle_count; ++i)
+    for (long long k : in.triangles[i])
+      if (k < 0 || k >= in.vertex_count)
+        throw BadInput("field \"triangles\": vertex index " + std::to_string(k) + " out of range");
   MeshResult r;
   const Scaled s = scale_all(in.o, in.d, in.vertices, in.vertex_count);
   struct Hit {

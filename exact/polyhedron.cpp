@@ -12,6 +12,7 @@
 
 #include "exact/integers.hpp"
 #include "exact/oracle.hpp"
+#include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
 
 namespace graze::exact {
@@ -85,7 +86,13 @@ Rounded infinite(unsigned formats) {
 }  // namespace
 
 PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
-  if (in.count <= 0) throw std::invalid_argument("graze exact: a polyhedron needs at least one halfspace");
+  pre::ray(in.o, in.d);
+  if (in.count <= 0) throw BadInput("field \"halfspaces\": a polyhedron needs at least one halfspace");
+  for (int i = 0; i < in.count; ++i) {
+    for (double x : in.halfspaces[i]) pre::finite(x, "halfspaces");
+    if (in.halfspaces[i][0] == 0 && in.halfspaces[i][1] == 0 && in.halfspaces[i][2] == 0)
+      throw BadInput("field \"halfspaces\": a halfspace has a zero normal");
+  }
   // Step 1: integers over common powers of two.
   std::vector<double> coefs;
   coefs.reserve(4 * in.count);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "exact/oracle.hpp"
+#include "exact/preconditions.hpp"
 #include "exact/integers.hpp"
 #include "exact/rounding.hpp"
 
@@ -421,15 +422,28 @@ void count_filtered(bool decided) { (decided ? g_filtered : g_exact).fetch_add(1
 FilterStats filter_stats() { return {g_filtered.load(), g_exact.load()}; }
 
 RayQuadricResult sphere(const SphereInput& in, unsigned formats, Method m) {
+  pre::ray(in.o, in.d);
+  pre::finite3(in.center, "center");
+  pre::finite(in.radius, "radius");
+  if (!(in.radius > 0)) throw BadInput("field \"radius\": must be > 0");
   return m == Method::fast ? fast_sphere(in, formats) : reference_sphere(in, formats);
 }
 RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
+  pre::ray(in.o, in.d);
+  bool all_zero = true;
+  for (double c : in.coef) {
+    pre::finite(c, "coef");
+    all_zero = all_zero && c == 0;
+  }
+  if (all_zero) throw BadInput("field \"coef\": every coefficient is zero (not a surface)");
   return m == Method::fast ? fast_quadric(in, formats) : reference_quadric(in, formats);
 }
 QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method m) {
+  for (double x : {a, b, c}) pre::finite(x, "coef");
   return m == Method::fast ? fast_quadratic(a, b, c, formats) : reference_quadratic(a, b, c, formats);
 }
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats, Method m) {
+  for (double x : {a, b, c}) pre::finite(x, "coef");
   return m == Method::fast ? fast_herbie(a, b, c, sign, formats) : reference_herbie(a, b, c, sign, formats);
 }
 

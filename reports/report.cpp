@@ -146,7 +146,7 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, bool l
   if (logy) script << "set logscale y 10\n";
   script << "plot ";
   for (std::size_t i = 0; i < series.size(); ++i) {
-    const fs::path data = dir / ("s" + std::to_string(i) + ".dat");
+    const fs::path data = dir / (std::string("s") + std::to_string(i) + ".dat");
     std::ofstream d(data);
     for (const auto& [x, y] : series[i].second) d << x << ' ' << y << '\n';
     script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title '"
@@ -317,7 +317,8 @@ std::string report_html(const json& report) {
           << "</summary><table><tr><th>routine</th><th>outcome</th><th>answer</th><th>exact t</th><th>bits</th></tr>";
         for (const auto& a : rep["routines"]) {
           std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
-          ans += " " + a.value("t", a.value("t0", std::string()));
+          ans += ' ';
+          ans += a.value("t", a.value("t0", std::string()));
           const bool hl = a["routine"] == f["routine"];
           h << "<tr" << (hl ? " class='bad'" : "") << "><td class='l'>" << html_escape(a["routine"]) << "</td><td>"
             << html_escape(a["outcome"]) << "</td><td class='l'>" << html_escape(ans) << "</td><td class='l'>"

@@ -35,7 +35,9 @@ std::string hex(long double x) {
   while (!frac.empty() && frac.back() == '0') frac.pop_back();
   std::string s = std::signbit(x) ? "-0x1" : "0x1";
   if (!frac.empty()) s += "." + frac;
-  s += "p" + std::string(e - 1 >= 0 ? "+" : "") + std::to_string(e - 1);
+  s += 'p';
+  if (e - 1 >= 0) s += '+';
+  s += std::to_string(e - 1);
   return s;
 }
 

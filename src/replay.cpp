@@ -156,9 +156,9 @@ void print_replay(const json& r, std::ostream& out) {
   out << line;
   for (const auto& a : r["routines"]) {
     std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
-    if (a.contains("t")) ans += " " + a["t"].get<std::string>();
-    if (a.contains("t0")) ans += " " + a["t0"].get<std::string>();
-    if (a.contains("t1") && a["answer"] == "inside") ans += " " + a["t1"].get<std::string>();
+    if (a.contains("t")) ans.append(" ").append(a["t"].get<std::string>());
+    if (a.contains("t0")) ans.append(" ").append(a["t0"].get<std::string>());
+    if (a.contains("t1") && a["answer"] == "inside") ans.append(" ").append(a["t1"].get<std::string>());
     std::string bits = a.contains("bits") ? (std::ostringstream() << std::fixed << std::setprecision(2) << a["bits"].get<double>()).str() : "";
     std::snprintf(line, sizeof line, "%-34s %-11s %-26s %-26s %8s\n", a["routine"].get<std::string>().c_str(),
                   a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str());

@@ -319,7 +319,7 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
   std::string not_applicable;
   for (const auto& r : s["routines"]) {
     if (r["invalid"] == r["cases"]) {
-      not_applicable += " " + r["routine"].get<std::string>();
+      not_applicable.append(" ").append(r["routine"].get<std::string>());
       continue;
     }
     std::snprintf(line, sizeof line, "%-34s %7llu %6llu %7llu %7llu %7llu %9.2e %7.2f %7.2f %7.2f\n",

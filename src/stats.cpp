@@ -16,8 +16,11 @@ Interval wilson(std::uint64_t k, std::uint64_t n) {
   const double centre = (p + z * z / (2 * nn)) / den;
   const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / den;
   iv.rate = p;
-  iv.lo = std::max(0.0, centre - half);
-  iv.hi = std::min(1.0, centre + half);
+  // In exact arithmetic lo = 0 at k = 0 and hi = 1 at k = n; in double the
+  // closed form leaves ~1e-19 there (centre and half round differently), a
+  // lower bound above the rate itself. The interval holds the rate.
+  iv.lo = k == 0 ? 0.0 : std::clamp(centre - half, 0.0, p);
+  iv.hi = k == n ? 1.0 : std::clamp(centre + half, p, 1.0);
   return iv;
 }
 

@@ -24,6 +24,10 @@ graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp)
 graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp
            exact/test_polygon_cgal.cpp)
 target_link_libraries(test_exact_cgal PRIVATE CGAL::CGAL)
+# CGAL's Sphere_3 (a boost::tuple) trips GCC 12's -Wmaybe-uninitialized in
+# CGAL's own headers; silenced in the two units that build one.
+set_source_files_properties(exact/test_cgal_crosscheck.cpp bench/bench_oracle.cpp PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 if(GRAZE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -205,7 +205,8 @@ class PolyhedronFamily final : public Family {
       const auto hs = halfspaces<T>(p);
       for (std::size_t i = 0; i < hs.size(); ++i) {
         const T N = fp::detail::plane_num(hs[i], r), D = fp::detail::plane_den(hs[i], r);
-        const std::string k = "[" + std::to_string(i) + "]";
+        std::string k = "[";
+        k.append(std::to_string(i)).append("]");
         out.push_back({"N" + k + " = H.o", N});
         out.push_back({"D" + k + " = H.u", D});
         if (D != T(0)) out.push_back({"t*" + k, -N / D});

@@ -115,3 +115,47 @@ TEST(MethodsAgree, FilterDecidesMostRoundings) {
 }
 
 }  // namespace
+
+namespace {
+
+namespace ex = graze::exact;
+
+// Every entry point treats a violated precondition one way: BadInput,
+// naming the field.
+template <class F>
+void expect_bad_input(F f, const std::string& field) {
+  try {
+    f();
+    ADD_FAILURE() << "no BadInput for " << field;
+  } catch (const ex::BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(OracleInput, EveryEntryPointRefusesBadInputTheSameWay) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  expect_bad_input([&] { ex::sphere({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 1}); }, "ray.d");
+  expect_bad_input([&] { ex::sphere({{0, nan, 0}, {0, 0, 1}, {0, 0, 0}, 1}); }, "ray.o");
+  expect_bad_input([&] { ex::sphere({{0, 0, 0}, {0, 0, 1}, {0, 0, 0}, 0}); }, "radius");
+  expect_bad_input([&] { ex::quadric({{0, 0, 0}, {0, 0, 1}, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}); }, "coef");
+  expect_bad_input([&] { ex::quadratic(1, INFINITY, 0); }, "coef");
+  const std::array<double, 4> zero_normal{0, 0, 0, 1};
+  expect_bad_input([&] { ex::polyhedron({{0, 0, 0}, {0, 0, 1}, &zero_normal, 1}); }, "halfspaces");
+  expect_bad_input([&] { ex::polyhedron({{0, 0, 0}, {0, 0, 1}, nullptr, 0}); }, "halfspaces");
+  const std::array<double, 3> two[2] = {{0, 0, 1}, {1, 0, 1}};
+  expect_bad_input([&] { ex::polygon({{0, 0, 0}, {0, 0, 1}, two, 2}); }, "vertices");
+  const std::array<double, 3> tri[3] = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+  const std::array<long long, 3> out_of_range{0, 1, 3};
+  expect_bad_input([&] { ex::mesh({{0, 0, 0}, {0, 0, 1}, tri, 3, &out_of_range, 1}); }, "triangles");
+  expect_bad_input([&] { ex::mesh({{0, 0, 0}, {0, 0, 0}, tri, 3, &out_of_range, 1}); }, "ray.d");
+}
+
+// What only exact computation can tell is an answer, not a precondition.
+TEST(OracleInput, ANonPlanarPolygonIsAnInvalidAnswer) {
+  const std::array<double, 3> quad[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0x1p-40}, {0, 1, 0}};
+  const auto r = ex::polygon({{0.5, 0.5, -1}, {0, 0, 1}, quad, 4});
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.error.find("not planar"), std::string::npos) << r.error;
+}
+
+}  // namespace

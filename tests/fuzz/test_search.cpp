@@ -4,7 +4,11 @@
 
 #include <ostream>
 
+#include <cmath>
+#include <set>
+
 #include "fuzz/search.hpp"
+#include "src/runner.hpp"
 #include "src/families/quadratic.hpp"
 #include "src/families/sphere.hpp"
 
@@ -93,6 +97,46 @@ TEST(Complexity, CountsSignificantBitsAndExponents) {
   EXPECT_EQ(gen::complexity(q(1.0 / 3, 0, 8)), 53 + 2 + 1 + 3);
   // 0x1.999999999999ap-4: 52 bits (one trailing zero), exponent -4
   EXPECT_EQ(gen::complexity(q(0.1, 0, 0)), 52 + 4);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace graze;
+
+// Every family's geometry() lists each number of the case once, and every
+// number a mutation may change among them: scaling a case by 2^k moves each
+// number once.
+TEST(SearchMoves, GeometryListsEachNumberOnce) {
+  for (const auto& g : gen::generators()) {
+    for (int i = 0; i < 20; ++i) {
+      Case c = gen::generate(g, 9, i);
+      const auto geo = c.family->geometry(c);
+      std::set<const double*> seen(geo.begin(), geo.end());
+      EXPECT_EQ(seen.size(), geo.size()) << g.name << " lists a number twice";
+      for (const double* x : c.family->numbers(c)) EXPECT_TRUE(seen.count(x)) << g.name;
+    }
+  }
+}
+
+// Regression: shrink scaled a mesh's vertices twice (once as numbers, once
+// as vertices), so its 2^k move changed the geometry. Scaling every number
+// of a mesh case by 2^4 keeps the exact first hit: t and the triangle.
+TEST(SearchMoves, ScalingAMeshKeepsItsFirstHit) {
+  const auto* g = gen::find_generator("mesh/seams");
+  int hits = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Case c = gen::generate(*g, 9, i);
+    Case s = c;
+    for (double* x : s.family->geometry(s)) *x = std::ldexp(*x, 4);
+    const auto a = oracle(c, exact::kF64), b = oracle(s, exact::kF64);
+    ASSERT_EQ(a.verdict, b.verdict) << to_json_line(c);
+    if (!a.has_t) continue;
+    ++hits;
+    EXPECT_EQ(a.t.f64, b.t.f64) << to_json_line(c);
+  }
+  EXPECT_GT(hits, 100);
 }
 
 }  // namespace

@@ -81,6 +81,21 @@ ExactAnswer ray_exact(bool hit, double t, bool boundary = false) {
   return e;
 }
 
+// Regression: 0 misclassified of n = 3 or n = 2000 gave lo = 0x1p-63
+// (1.08e-19), a lower bound above the rate (546 of n < 3000 do; found by
+// Runner.CountsAddUp on sphere/grazing).
+TEST(Metrics, WilsonIntervalHoldsTheRateAtTheEnds) {
+  for (std::uint64_t n : {1ull, 2ull, 3ull, 10ull, 1997ull, 2000ull, 100000ull, 1000003ull}) {
+    EXPECT_EQ(wilson(0, n).lo, 0.0) << n;
+    EXPECT_EQ(wilson(n, n).hi, 1.0) << n;
+    for (std::uint64_t k : {std::uint64_t{0}, std::uint64_t{1}, n / 2, n}) {
+      const Interval iv = wilson(k, n);
+      EXPECT_LE(iv.lo, iv.rate) << k << "/" << n;
+      EXPECT_GE(iv.hi, iv.rate) << k << "/" << n;
+    }
+  }
+}
+
 TEST(Metrics, FalseHitAndFalseMiss) {
   const Routine& r = routine("sphere/textbook/f64");
   Answer hit;

@@ -111,3 +111,66 @@ TEST(Runner, ConvexOnlyRoutinesSkipConcavePolygons) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace graze;
+
+// Figures of a run over four cases whose answers are stated by hand (not by
+// the oracle): a head-on hit at t = 4, a clear miss (the line passes 5 from
+// the centre of a unit sphere), a tangent ray (boundary) and an origin at
+// the centre (t = 1). Textbook f64 answers each exactly.
+TEST(Runner, SummaryFiguresMatchHandCountedCases) {
+  const char* lines[] = {
+      R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})",
+      R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,1,0]},"center":[0,0,0],"radius":1})",
+      R"({"kind":"sphere","ray":{"o":[1,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})",
+      R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})",
+  };
+  RunOptions o;
+  o.routines = select_routines("sphere/textbook/f64");
+  for (const char* l : lines) o.cases.push_back(*parse_case_line(l, 1).c);
+  o.cases_source = "hand";
+  std::ostringstream log;
+  const auto j = run(o, log);
+  ASSERT_EQ(j["routines"].size(), 1u);
+  const auto& r = j["routines"][0];
+  EXPECT_EQ(r["cases"], 4);
+  EXPECT_EQ(r["strict"], 3);
+  EXPECT_EQ(r["boundary"], 1);
+  EXPECT_EQ(r["boundary_hits"], 1);  // textbook reports the tangent point: Δ = 0 exactly
+  EXPECT_EQ(r["invalid"], 0);
+  EXPECT_EQ(r["false_hit"], 0);
+  EXPECT_EQ(r["false_miss"], 0);
+  EXPECT_EQ(r["wrong_root"], 0);
+  EXPECT_EQ(r["misclassified"], 0);
+  EXPECT_EQ(r["misclassified_rate"]["rate"], 0.0);
+  EXPECT_EQ(r["errors_measured"], 2);  // the two hits
+  EXPECT_EQ(r["bits"]["max"], 0.0);
+  EXPECT_EQ(r["ulps"]["max"], 0.0);
+  EXPECT_TRUE(r["worst"].empty());
+  EXPECT_EQ(j["generator"], "file:hand");
+}
+
+// On grazing rays, where every routine misclassifies some cases, the
+// summary's figures are consistent with each other.
+TEST(Runner, CountsAddUp) {
+  auto j = run_with("sphere/grazing", "sphere/*", 2, 2000);
+  for (const auto& r : j["routines"]) {
+    EXPECT_EQ(r["cases"], r["strict"].get<int>() + r["boundary"].get<int>() + r["invalid"].get<int>()) << r["routine"];
+    EXPECT_EQ(r["misclassified"],
+              r["false_hit"].get<int>() + r["false_miss"].get<int>() + r["wrong_root"].get<int>()) << r["routine"];
+    EXPECT_DOUBLE_EQ(r["misclassified_rate"]["rate"].get<double>(),
+                     r["misclassified"].get<double>() / r["strict"].get<double>());
+    EXPECT_LE(r["misclassified_rate"]["lo"].get<double>(), r["misclassified_rate"]["rate"].get<double>());
+    EXPECT_GE(r["misclassified_rate"]["hi"].get<double>(), r["misclassified_rate"]["rate"].get<double>());
+    EXPECT_LE(r["ulps"]["median"].get<double>(), r["ulps"]["p99"].get<double>());
+    EXPECT_LE(r["ulps"]["p99"].get<double>(), r["ulps"]["max"].get<double>());
+    std::uint64_t in_buckets = 0;
+    for (const auto& b : r["by_grazing"]) in_buckets += b["cases"].get<std::uint64_t>();
+    // Every valid case has a grazing parameter.
+    EXPECT_EQ(in_buckets, r["cases"].get<std::uint64_t>() - r["invalid"].get<std::uint64_t>()) << r["routine"];
+  }
+}
+
+}  // namespace

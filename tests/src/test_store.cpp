@@ -8,13 +8,17 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
 #include "fuzz/generators.hpp"
 #include "reports/report.hpp"
 #include "src/runner.hpp"
+#include "src/stats.hpp"
 #include "src/store.hpp"
+
+#include <sqlite3.h>
 
 namespace {
 
@@ -128,6 +132,127 @@ TEST(Store, ForeignAndCorruptFilesAreRefused) {
   EXPECT_THROW(Store(d / "missing.db", false), StoreError);
 }
 
+// A store written by graze 0.1 (schema graze.db/1, routine states as
+// positional lists), committed as a fixture with the report that graze 0.1
+// wrote from it: read today, it gives the same report.
+TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
+  TempDir d;
+  fs::copy_file(std::string(GRAZE_TEST_DATA) + "/campaign-v1.db", d / "v1.db");
+  std::ifstream in(std::string(GRAZE_TEST_DATA) + "/campaign-v1.report.json");
+  auto expected = nlohmann::json::parse(in);
+  // graze 0.1's one known difference: its Wilson interval gave 0 of n a
+  // lower bound of ~1e-17 instead of 0, and n of n an upper bound of
+  // 1 − 2^-53 (Metrics.WilsonIntervalHoldsTheRateAtTheEnds).
+  std::function<void(nlohmann::json&)> fix_wilson = [&](nlohmann::json& j) {
+    if (j.is_object()) {
+      if (j.contains("rate") && j.contains("lo") && j["rate"] == 0.0) j["lo"] = 0.0;
+      if (j.contains("rate") && j.contains("hi") && j["rate"] == 1.0) j["hi"] = 1.0;
+      for (auto& [k, v] : j.items()) fix_wilson(v);
+    } else if (j.is_array()) {
+      for (auto& v : j) fix_wilson(v);
+    }
+  };
+  fix_wilson(expected);
+  Store s(d / "v1.db", false);
+  EXPECT_EQ(report_json(s), expected);
+}
+
+TEST(StoreVersions, AFormat1StoreOpenedForWritingIsMarkedFormat2) {
+  TempDir d;
+  fs::copy_file(std::string(GRAZE_TEST_DATA) + "/campaign-v1.db", d / "v1.db");
+  // Resume the fixture's sphere campaign to twice its count: new chunks are
+  // written in format 2 beside the format-1 ones.
+  auto o = options("sphere/grazing", "sphere/textbook/f64", 200);
+  o.chunk = 100;
+  o.db = d / "v1.db";
+  o.resume = true;
+  std::ostringstream log;
+  const auto before = figures(run(o, log));
+  EXPECT_EQ(before["routines"][0]["cases"], 200);
+  {
+    Store s(d / "v1.db", false);
+    EXPECT_EQ(report_json(s)["campaigns"].size(), 2u);
+  }
+  // The same figures as a fresh run.
+  auto fresh = options("sphere/grazing", "sphere/textbook/f64", 200);
+  fresh.chunk = 100;
+  EXPECT_EQ(figures(run(fresh, log))["routines"], before["routines"]);
+}
+
+TEST(StoreVersions, AnotherSchemaIsRefusedNamingBoth) {
+  TempDir d;
+  fs::copy_file(std::string(GRAZE_TEST_DATA) + "/campaign-v1.db", d / "v9.db");
+  {
+    Store s(d / "v9.db", true);  // migrated to graze.db/2
+  }
+  // Rewrite the schema name as a later graze would.
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((d / "v9.db").c_str(), &db), SQLITE_OK);
+    sqlite3_exec(db, "UPDATE meta SET value='graze.db/9' WHERE key='schema'", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+  }
+  try {
+    Store s(d / "v9.db", false);
+    FAIL() << "a graze.db/9 store was opened";
+  } catch (const StoreError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("graze.db/9"), std::string::npos) << m;
+    EXPECT_NE(m.find("graze.db/2"), std::string::npos) << m;
+  }
+}
+
+TEST(StoreVersions, AStateOfAnotherFormatIsAStoreErrorNamingBoth) {
+  TempDir d;
+  auto o = options("sphere/grazing", "sphere/textbook/f64", 100);
+  o.chunk = 100;
+  o.db = d / "s.db";
+  std::ostringstream log;
+  run(o, log);
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((d / "s.db").c_str(), &db), SQLITE_OK);
+    sqlite3_exec(db, "UPDATE chunks SET state=json_set(state, '$.format', 7)", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+  }
+  Store s(d / "s.db", false);
+  try {
+    report_json(s);
+    FAIL() << "a state of format 7 was read";
+  } catch (const StoreError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("format 7"), std::string::npos) << m;
+    EXPECT_NE(m.find("formats 1 and 2"), std::string::npos) << m;
+    EXPECT_NE(m.find("sphere/textbook/f64"), std::string::npos) << m;  // the row
+  }
+}
+
+TEST(StoreVersions, AFormat1StateWithMissingCountersIsRefused) {
+  nlohmann::json st = RoutineStats().state();
+  st.erase("format");
+  st["c"] = {1, 2, 3};  // format 1 had 13 counters
+  try {
+    RoutineStats::from_state(st);
+    FAIL() << "a short format-1 state was read";
+  } catch (const StateError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected 13"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StoreVersions, Format2SavesByName) {
+  RoutineStats st;
+  st.cases = 7;
+  st.figures["crack"] = 2;
+  const auto j = st.state();
+  EXPECT_EQ(j["format"], 2);
+  EXPECT_EQ(j["counts"]["cases"], 7);
+  EXPECT_EQ(j["figures"]["crack"], 2);
+  // A counter a later build adds is absent from this state: read as 0.
+  auto k = j;
+  k["counts"].erase("wrong_root");
+  EXPECT_EQ(RoutineStats::from_state(k).wrong_root, 0u);
+}
+
 TEST(Store, FindingsAreDeduplicated) {
   TempDir d;
   Store s(d / "f.db", true);
@@ -215,6 +340,37 @@ TEST(Report, JsonHasItsSchemaAndHtmlItsPlots) {
   EXPECT_NE(html.find("graze replay"), std::string::npos);
   const std::string md = report_markdown(j);
   EXPECT_NE(md.find("| `sphere/textbook/f32` |"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace graze;
+
+// Regression: the Markdown report wrote the mesh family's table between the
+// main table's header and its rows. Every table's header is followed by its
+// separator and then by its rows.
+TEST(Report, MarkdownTablesAreWhole) {
+  TempDir d;
+  auto o = options("mesh/seams", "mesh/moller-trumbore/f32,mesh/watertight/f32", 400);
+  o.db = d / "m.db";
+  std::ostringstream log;
+  run(o, log);
+  Store s(o.db, false);
+  const std::string md = report_markdown(report_json(s));
+  std::istringstream in(md);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  int tables = 0;
+  for (std::size_t i = 0; i + 2 < lines.size(); ++i) {
+    if (lines[i].rfind("| routine |", 0) != 0) continue;
+    ++tables;
+    EXPECT_EQ(lines[i + 1].rfind("|---|", 0), 0u) << md;
+    EXPECT_EQ(lines[i + 2].rfind("| `mesh/", 0), 0u) << "a table's header is not followed by its rows:\n" << md;
+  }
+  EXPECT_EQ(tables, 2);  // the common figures and the mesh family's own
+  EXPECT_NE(md.find("cracks (95% CI)"), std::string::npos);
 }
 
 }  // namespace
