@@ -169,8 +169,10 @@ class Family {
   // ---- search and shrink
   // The numbers a mutation or a shrink step may change.
   virtual std::vector<double*> numbers(Case& c) const = 0;
-  // Every number of the case's geometry, each once: what scaling the whole
-  // case by 2^k moves (a superset of numbers(): a polygon's vertices too).
+  // The numbers that shrink's whole-case move "scale by 2^k" multiplies,
+  // each once (a polygon's vertices too, which numbers() leaves alone). The
+  // move is a candidate, kept only if the case still fails; where the family
+  // can, it keeps the geometry (a plane scales o, u and d, not its normal).
   virtual std::vector<double*> geometry(Case& c) const { return numbers(c); }
   // Whole-case shrink moves tried before the number-by-number passes (a
   // sphere re-centred at the origin).

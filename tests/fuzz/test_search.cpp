@@ -105,17 +105,16 @@ namespace {
 
 using namespace graze;
 
-// Every family's geometry() lists each number of the case once, and every
-// number a mutation may change among them: scaling a case by 2^k moves each
-// number once.
-TEST(SearchMoves, GeometryListsEachNumberOnce) {
+// Every family's numbers() and geometry() list each number of the case
+// once: a mutation or a 2^k scaling moves each number once.
+TEST(SearchMoves, EachNumberIsListedOnce) {
   for (const auto& g : gen::generators()) {
     for (int i = 0; i < 20; ++i) {
       Case c = gen::generate(g, 9, i);
-      const auto geo = c.family->geometry(c);
-      std::set<const double*> seen(geo.begin(), geo.end());
-      EXPECT_EQ(seen.size(), geo.size()) << g.name << " lists a number twice";
-      for (const double* x : c.family->numbers(c)) EXPECT_TRUE(seen.count(x)) << g.name;
+      for (const auto& list : {c.family->geometry(c), c.family->numbers(c)}) {
+        std::set<const double*> seen(list.begin(), list.end());
+        EXPECT_EQ(seen.size(), list.size()) << g.name << " lists a number twice";
+      }
     }
   }
 }
