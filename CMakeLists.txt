@@ -46,6 +46,7 @@ add_library(graze_exact STATIC
   exact/quadric.cpp
   exact/polyhedron.cpp
   exact/polygon.cpp
+  exact/plane.cpp
   exact/intermediates.cpp
   exact/numbers.cpp)
 add_library(graze::exact ALIAS graze_exact)
@@ -63,9 +64,11 @@ set(GRAZE_FAMILY_SOURCES
   src/families/polygon.cpp
   src/families/mesh.cpp
   src/families/polyhedron.cpp
+  src/families/plane.cpp
   fuzz/generators_quadric.cpp
   fuzz/generators_polygon.cpp
-  fuzz/generators_polyhedron.cpp)
+  fuzz/generators_polyhedron.cpp
+  fuzz/generators_plane.cpp)
 
 add_library(graze_core STATIC
   ${GRAZE_FAMILY_SOURCES}

@@ -15,14 +15,14 @@ graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_
 graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exact/test_methods.cpp
            exact/test_polyhedron_oracle.cpp exact/test_polygon_oracle.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp
-           src/test_diff.cpp src/test_store.cpp)
+           src/test_diff.cpp src/test_store.cpp src/test_plane.cpp)
 add_dependencies(test_src graze)
 graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp)
 
 # The one test unit that includes CGAL's kernels: an independent cross-check
 # of the oracle against CGAL::do_intersect in the exact kernel.
 graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp
-           exact/test_polygon_cgal.cpp)
+           exact/test_polygon_cgal.cpp exact/test_plane_cgal.cpp)
 target_link_libraries(test_exact_cgal PRIVATE CGAL::CGAL)
 # CGAL's Sphere_3 (a boost::tuple) trips GCC 12's -Wmaybe-uninitialized in
 # CGAL's own headers; silenced in the two units that build one.

@@ -1,6 +1,7 @@
 // src/families/registry.cpp — the one list of families. Adding a family is
 // one line here (README, "Adding a family").
 #include "src/families/mesh.hpp"
+#include "src/families/plane.hpp"
 #include "src/families/polygon.hpp"
 #include "src/families/polyhedron.hpp"
 #include "src/families/quadratic.hpp"
@@ -13,6 +14,7 @@ const std::vector<const Family*>& families() {
   static const std::vector<const Family*> all = {
       &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
       &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(),
+      &PlaneCase::family(),
   };
   return all;
 }

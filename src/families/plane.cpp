@@ -1,0 +1,149 @@
+// src/families/plane.cpp — the plane family, whole: a ray o + t d against the
+// plane a x + b y + c z + d = 0; the t of the hit, t ≥ 0. The smallest ray
+// family, and the first one added by the README's "Adding a family".
+//
+//   case      {"kind":"plane","ray":{"o":[..],"d":[..]},"plane":[a,b,c,d]}
+//   oracle    exact::plane (exact/plane.cpp)
+//   routines  float/plane.hpp
+//   judgement a first hit; an origin on the plane and a ray in the plane are
+//             boundary
+//   generators fuzz/generators_plane.cpp
+#include "src/families/plane.hpp"
+
+#include "float/plane.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+exact::PlaneInput plane_input(const PlaneCase& c) {
+  exact::PlaneInput in{};
+  for (int i = 0; i < 3; ++i) {
+    in.o[i] = c.ray.o[i];
+    in.d[i] = c.ray.d[i];
+  }
+  for (int i = 0; i < 4; ++i) in.plane[i] = c.plane[i];
+  return in;
+}
+
+namespace {
+
+using nlohmann::json;
+
+template <class T> fp::Plane<T> plane_of(const PlaneCase& p) {
+  return {{static_cast<T>(p.plane[0]), static_cast<T>(p.plane[1]), static_cast<T>(p.plane[2])},
+          static_cast<T>(p.plane[3])};
+}
+
+class PlaneFamily final : public Family {
+ public:
+  std::string_view name() const override { return "plane"; }
+
+  std::any read(const json& obj) const override {
+    PlaneCase p;
+    p.ray = fields::read_ray(obj);
+    p.plane = fields::numbers<4>(fields::member(obj, "plane"), "plane");
+    return p;
+  }
+  std::string validate(const Case& c) const override {
+    const auto& p = c.as<PlaneCase>();
+    if (auto e = fields::check_ray(p.ray); !e.empty()) return e;
+    for (double v : p.plane)
+      if (!std::isfinite(v)) return "field \"plane\": not finite (NaN or infinity)";
+    if (p.plane[0] == 0 && p.plane[1] == 0 && p.plane[2] == 0) return "field \"plane\": the normal (a, b, c) is zero";
+    return {};
+  }
+  void write(const Case& c, json& j) const override {
+    const auto& p = c.as<PlaneCase>();
+    j["ray"] = fields::write_ray(p.ray);
+    j["plane"] = fields::hex_array(p.plane);
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    auto& p = r.as<PlaneCase>();
+    fields::rf_ray(p.ray);
+    for (double& x : p.plane) x = fields::rf(x);
+    return r;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+    exact::PlaneResult r = exact::plane(plane_input(c.as<PlaneCase>()), formats);
+    ExactAnswer e;
+    e.verdict = std::string(exact::to_string(r.verdict));
+    e.boundary = r.verdict == exact::PlaneVerdict::origin_on || r.verdict == exact::PlaneVerdict::in_plane;
+    e.has_t = r.has_t;
+    e.t = r.t;
+    e.cancellation_bits = r.cancellation_bits;
+    e.grazing = r.grazing;
+    e.detail = std::move(r);
+    return e;
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    j["t"] = e.has_t ? json(hex(e.t.f64)) : json(nullptr);
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& c) {
+          const auto& p = c.as<PlaneCase>();
+          return adapt::ray_answer<T>(fn(adapt::ray<T>(p.ray), plane_of<T>(p)));
+        }));
+      });
+    };
+    add("textbook", "t = −(n·o + d) / n·u; n·u = 0 is parallel",
+        [](const auto& r, const auto& p) { return fp::plane_textbook(r, p); });
+    add("epsilon", "as textbook, |n·u| < ε (1e-6 f32, 1e-9 f64/f80) taken as parallel",
+        [](const auto& r, const auto& p) { return fp::plane_epsilon(r, p); });
+    add("t-epsilon", "as textbook, hits below t = 1e-4 rejected (the shadow-acne habit)",
+        [](const auto& r, const auto& p) { return fp::plane_t_epsilon(r, p); });
+    add("compensated", "n·o + d and n·u by compensated dot products (Ogita–Rump–Oishi Dot2, FMA)",
+        [](const auto& r, const auto& p) { return fp::plane_compensated(r, p); });
+  }
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (auto o = settled_before_comparing(a, ex)) return *o;
+    return judge_first_hit(r.type, a, ex);
+  }
+
+  // N = n·o + d, D = n·u and t, as the textbook routine forms them.
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+    const auto& pc = c.as<PlaneCase>();
+    return adapt::with_type(t, [&]<class T>() {
+      const auto r = adapt::ray<T>(pc.ray);
+      const auto p = plane_of<T>(pc);
+      const T N = fp::dot(p.n, r.o) + p.d, D = fp::dot(p.n, r.d);
+      std::vector<FloatQuantity> out = {{"N = n.o + d", N}, {"D = n.u", D}};
+      if (D != T(0)) out.push_back({"t = -N/D", -N / D});
+      return out;
+    });
+  }
+
+  std::vector<gen::Generator> generators() const override { return gen::plane_generators(); }
+
+  std::vector<double*> numbers(Case& c) const override {
+    auto& p = c.as<PlaneCase>();
+    std::vector<double*> v;
+    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
+    for (double& x : p.plane) v.push_back(&x);
+    return v;
+  }
+  // Scaling the geometry by 2^k: o, u and d move, the normal stays (it is a
+  // direction; d scales as a distance).
+  std::vector<double*> geometry(Case& c) const override {
+    auto& p = c.as<PlaneCase>();
+    std::vector<double*> v;
+    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
+    v.push_back(&p.plane[3]);
+    return v;
+  }
+};
+
+}  // namespace
+
+const Family& PlaneCase::family() {
+  static const PlaneFamily f;
+  return f;
+}
+
+}  // namespace graze
