@@ -58,8 +58,9 @@ Case plane_far(Rng& g) {
 }
 
 // A secondary ray: its origin on the plane (exactly) or 1–16 ulps off it, in
-// any direction, leaving or re-entering.
-Case plane_spawn(Rng& g) {
+// any direction, leaving or re-entering. The ulps are double's, or with
+// `in_float` float's (a double ulp off rounds back onto the plane in f32).
+Case spawn(Rng& g, bool in_float) {
   V n;
   do n = {static_cast<double>(g.range(-4, 4)), static_cast<double>(g.range(-4, 4)), static_cast<double>(g.range(-4, 4))};
   while (n[0] == 0 && n[1] == 0 && n[2] == 0);
@@ -69,13 +70,22 @@ Case plane_spawn(Rng& g) {
   const long off = offsets[g.below(5)];
   if (off) {
     const int k = static_cast<int>(g.below(3));
-    P[k] = ulp_step(P[k], g.coin() ? off : -off);
+    const bool up = g.coin();
+    if (in_float) {
+      float x = static_cast<float>(P[k]);  // exact: a 2^-8 grid point within ±8
+      for (long i = 0; i < off; ++i) x = std::nextafter(x, up ? INFINITY : -INFINITY);
+      P[k] = x;
+    } else {
+      P[k] = ulp_step(P[k], up ? off : -off);
+    }
   }
   Case c = plane_case(P, g.unit3(), n, d);
   c.sweep_name = "ulps_off";
   c.sweep = static_cast<double>(off);
   return c;
 }
+Case plane_spawn(Rng& g) { return spawn(g, false); }
+Case plane_spawn32(Rng& g) { return spawn(g, true); }
 
 }  // namespace
 
@@ -86,8 +96,10 @@ std::vector<Generator> plane_generators() {
       {"plane/near-parallel", f, "rays at an angle ±2^-k (k = 1..52) to the plane, from 1-8 above it",
        plane_near_parallel},
       {"plane/far", f, "planes 2^k (k = 1..40) from the origin", plane_far},
-      {"plane/spawn", f, "secondary rays: origins exactly on the plane or 1-16 ulps off, any direction",
+      {"plane/spawn", f, "secondary rays: origins exactly on the plane or 1-16 ulps (of double) off, any direction",
        plane_spawn},
+      {"plane/spawn32", f, "as plane/spawn, 1-16 ulps of float off (what f32 routines see off the plane)",
+       plane_spawn32},
   };
 }
 

@@ -54,5 +54,6 @@ void agree_on(const std::string& generator, int n) {
 TEST(PlaneCgal, UniformPlanes) { agree_on("plane/uniform", 300); }
 TEST(PlaneCgal, NearParallelRays) { agree_on("plane/near-parallel", 300); }
 TEST(PlaneCgal, SpawnedRays) { agree_on("plane/spawn", 300); }
+TEST(PlaneCgal, SpawnedRaysOffByFloatUlps) { agree_on("plane/spawn32", 300); }
 
 }  // namespace

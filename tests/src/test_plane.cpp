@@ -104,6 +104,17 @@ const nlohmann::json& routine(const nlohmann::json& s, const std::string& name) 
 TEST(PlaneRoutines, TEpsilonMissesSpawnedRays) {
   const auto s = run_on("plane/spawn", "plane/t-epsilon/f64,plane/compensated/f64", 4000);
   EXPECT_GT(routine(s, "plane/t-epsilon/f64")["false_miss"].get<int>(), 100);
+  // Twice the precision settles the side of the plane.
+  EXPECT_EQ(routine(s, "plane/compensated/f64")["misclassified"].get<int>(), 0);
+}
+
+// In f32, an origin one float ulp off the plane: textbook's N = n·o + d
+// rounds, and spawned rays re-hit the plane they leave (self-intersection).
+TEST(PlaneRoutines, TextbookF32SelfIntersectsOnSpawn32) {
+  const auto s = run_on("plane/spawn32", "plane/textbook/f32,plane/compensated/f32", 4000);
+  EXPECT_GT(routine(s, "plane/textbook/f32")["strict"].get<int>(), 1000);
+  EXPECT_GT(routine(s, "plane/textbook/f32")["false_hit"].get<int>(), 0);
+  EXPECT_EQ(routine(s, "plane/compensated/f32")["misclassified"].get<int>(), 0);
 }
 
 // Near-parallel rays against a unit normal: the absolute tolerance
@@ -116,7 +127,7 @@ TEST(PlaneRoutines, EpsilonMissesNearParallelRays) {
 }
 
 TEST(PlaneRoutines, EveryGeneratorRuns) {
-  for (const char* g : {"plane/uniform", "plane/near-parallel", "plane/far", "plane/spawn"}) {
+  for (const char* g : {"plane/uniform", "plane/near-parallel", "plane/far", "plane/spawn", "plane/spawn32"}) {
     const auto s = run_on(g, "plane/*", 500);
     EXPECT_EQ(s["routines"].size(), 12u) << g;
     for (const auto& r : s["routines"]) EXPECT_EQ(r["cases"], 500) << g;
