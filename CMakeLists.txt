@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(graze VERSION 0.1.0 LANGUAGES CXX)
+project(graze VERSION 0.2.0 LANGUAGES C CXX)
 
 # Release unless told otherwise: CGAL warns (and is slow) in Debug.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -25,6 +25,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
 
 # The floating-point model is part of the experiment: no fast-math, no silent
 # FMA contraction (a routine that wants an FMA calls std::fma), C++20.
@@ -37,7 +38,7 @@ target_compile_options(graze_fpmodel INTERFACE
 # float/: header-only templates on the scalar type.
 add_library(graze_float INTERFACE)
 add_library(graze::float ALIAS graze_float)
-target_include_directories(graze_float INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(graze_float INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(graze_float INTERFACE graze::fpmodel glm::glm)
 
 # exact/: the oracle. The only place that includes CGAL, in few units, behind
@@ -50,7 +51,7 @@ add_library(graze_exact STATIC
   exact/intermediates.cpp
   exact/numbers.cpp)
 add_library(graze::exact ALIAS graze_exact)
-target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(graze_exact
   PUBLIC graze::fpmodel
   PRIVATE CGAL::CGAL PkgConfig::GRAZE_GMPXX PkgConfig::GRAZE_MPFR)
@@ -80,6 +81,7 @@ add_library(graze_core STATIC
   src/stats.cpp
   src/stats_state.cpp
   src/runner.cpp
+  src/plugin.cpp
   src/replay.cpp
   src/diff.cpp
   src/store.cpp
@@ -89,10 +91,21 @@ add_library(graze_core STATIC
   fuzz/search.cpp)
 add_library(graze::core ALIAS graze_core)
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json SQLite::SQLite3)
+target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json SQLite::SQLite3
+                                        ${CMAKE_DL_LIBS} Threads::Threads)
 
 add_executable(graze src/main.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11)
+
+# The package other projects build plugins against: cmake --install build
+# --prefix P gives P/bin/graze, P/include/graze/plugin.h(pp) and
+# find_package(graze CONFIG) with graze::plugin, graze_add_plugin and
+# graze_add_audit_test (cmake/grazeConfig.cmake).
+include(CMakePackageConfigHelpers)
+install(TARGETS graze RUNTIME DESTINATION bin)
+install(FILES include/graze/plugin.h include/graze/plugin.hpp DESTINATION include/graze)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/grazeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES cmake/grazeConfig.cmake ${PROJECT_BINARY_DIR}/grazeConfigVersion.cmake DESTINATION lib/cmake/graze)
 
 # fuzz/: libFuzzer harnesses (every fuzz/fuzz_<name>.cpp, with its seed
 # corpus in fuzz/corpus/<name>), each also built as a replay binary that

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "exact/oracle.hpp"
+#include "graze/plugin.h"
 
 namespace graze {
 
@@ -116,6 +117,28 @@ struct FloatQuantity {
 
 enum class Scalar { f32, f64, f80 };
 
+// A case as a plugin routine's family reads it (include/graze/plugin.h):
+// its numbers in the ABI's order, and its integers (a mesh's triangles).
+struct PluginCase {
+  std::vector<double> reals;
+  std::vector<long long> ints;
+};
+// What a plugin routine keeps between calls in one process: a mesh's
+// prepared handle, rebuilt only when the mesh changes.
+struct PluginScratch {
+  std::vector<double> mesh_reals;
+  std::vector<long long> mesh_ints;
+  void* handle = nullptr;
+  void (*release)(void*) = nullptr;
+  bool prepared = false;
+  void reset() {
+    if (handle && release) release(handle);
+    handle = nullptr;
+    prepared = false;
+  }
+  ~PluginScratch() { reset(); }
+};
+
 // Thrown by Family::read for a bad field; the path names it ("ray.d[2]").
 struct FieldError : std::runtime_error {
   FieldError(const std::string& path, const std::string& what)
@@ -165,6 +188,18 @@ class Family {
 
   // ---- generators (fuzz/), in the order `graze list` shows them
   virtual std::vector<gen::Generator> generators() const = 0;
+
+  // ---- plugins (include/graze/plugin.h): families with a C ABI
+  // The case's numbers as the family's ABI function reads them; false: the
+  // family has no plugin ABI.
+  virtual bool plugin_encode(const Case&, PluginCase&) const { return false; }
+  // One call of a plugin routine of this family, in the process that loaded
+  // it: the numbers rounded to the routine's type, its function called, its
+  // answer (a return value outside the ABI's is the fault "return:N").
+  virtual Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch& scratch) const;
+  // The answer's shape of the family's plugin routines, a Shape (src/registry.hpp);
+  // −1: the family has no plugin ABI.
+  virtual int plugin_shape() const { return -1; }
 
   // ---- search and shrink
   // The numbers a mutation or a shrink step may change.

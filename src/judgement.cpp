@@ -140,10 +140,13 @@ Outcome judge_value(Scalar s, long double value, const std::optional<exact::Roun
 
 namespace {
 // The common reasons' ranks; a family's own reasons rank around them.
+constexpr int kCrashRank = 0, kTimeoutRank = 1, kBadReturnRank = 2, kFpenvRank = 5;
 constexpr int kFalseHitRank = 20, kFalseMissRank = 30, kWrongRootRank = 40, kErrorRank = 100, kUnknownRank = 1000;
 }  // namespace
 
-std::string_view failure_reason(const Family& family, const Outcome& o) {
+std::string failure_reason(const Family& family, const Outcome& o) {
+  if (o.cls == Outcome::faulted) return o.fault;
+  if (o.fpenv) return fpenv_reason(o.fpenv);
   std::string_view best;
   int best_rank = kErrorRank;
   auto offer = [&](std::string_view name, int rank) {
@@ -155,10 +158,14 @@ std::string_view failure_reason(const Family& family, const Outcome& o) {
   const auto& figs = family.figures();
   for (std::size_t i = 0; i < figs.size(); ++i)
     if (figs[i].rank >= 0 && o.has(i)) offer(figs[i].name, figs[i].rank);
-  return best;
+  return std::string(best);
 }
 
 int reason_rank(std::string_view reason) {
+  if (reason.rfind("crash", 0) == 0) return kCrashRank;
+  if (reason == "timeout") return kTimeoutRank;
+  if (reason.rfind("return:", 0) == 0) return kBadReturnRank;
+  if (reason.rfind("fpenv:", 0) == 0) return kFpenvRank;
   if (reason == "false_hit") return kFalseHitRank;
   if (reason == "false_miss") return kFalseMissRank;
   if (reason == "wrong_root") return kWrongRootRank;
@@ -168,6 +175,8 @@ int reason_rank(std::string_view reason) {
       if (g.rank >= 0 && g.name == reason) return g.rank;
   return kUnknownRank;
 }
+
+bool is_fault(std::string_view reason) { return reason_rank(reason) < kFpenvRank; }
 
 bool is_misclassification(std::string_view reason) {
   if (reason == "false_hit" || reason == "false_miss" || reason == "wrong_root") return true;
@@ -179,7 +188,7 @@ bool is_misclassification(std::string_view reason) {
 
 std::string reason_label(std::string_view reason) {
   std::string s(reason);
-  const bool caps = is_misclassification(reason);
+  const bool caps = is_misclassification(reason) || reason_rank(reason) < kFpenvRank;
   for (char& c : s) {
     if (c == '_') c = ' ';
     else if (caps) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));

@@ -30,13 +30,17 @@ unsigned format_of(Scalar s);  // exact::kF32, kF64 or kF80
 std::string hex_in(Scalar s, long double v);
 
 struct Outcome {
-  enum Class { invalid, boundary, strict } cls = invalid;
+  // faulted: audited code gave no answer (a crash, a timeout, a return value
+  // outside its ABI); `fault` says which.
+  enum Class { invalid, boundary, strict, faulted } cls = invalid;
   bool false_hit = false, false_miss = false, wrong_root = false;
   bool has_error = false;  // ulps/bits below are meaningful
   Error err;
   long double routine_t = 0, exact_t = 0;  // the values compared, for reports
   bool boundary_hit = false;  // on a boundary case, the routine answered hit
   std::uint32_t figures = 0;  // bit i: the family's figures()[i] holds (mesh: seam, crack, double hit)
+  std::string fault;          // faulted: "crash:SIGSEGV", "timeout", "return:7"
+  unsigned fpenv = 0;         // the call left the floating-point environment changed (kFpenv* bits)
   bool misclassified() const { return false_hit || false_miss || wrong_root; }
   bool has(std::size_t figure) const { return (figures >> figure) & 1u; }
 };

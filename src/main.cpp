@@ -18,6 +18,7 @@
 
 #include <unistd.h>
 #include "fuzz/search.hpp"
+#include "src/plugin.hpp"
 #include "src/runner.hpp"
 
 namespace {
@@ -331,6 +332,38 @@ int cmd_report(const std::string& db, const std::string& html, const std::string
   return kOk;
 }
 
+// --plugin, --in-process, --case-timeout: the same on every command that
+// runs routines.
+struct PluginArgs {
+  std::vector<std::string> paths;
+  bool in_process = false;
+  double case_timeout = 1.0;
+  void add_to(CLI::App* app) {
+    app->add_option("--plugin", paths, "a plugin (a shared library, include/graze/plugin.h) whose routines to add; "
+                                       "repeatable")
+        ->type_name("LIB");
+    app->add_flag("--in-process", in_process, "run plugin routines inside graze (trusted code: faster, but a crash "
+                                              "ends graze) instead of in worker processes");
+    app->add_option("--case-timeout", case_timeout, "seconds a plugin routine may take on one case (default 1)")
+        ->check(CLI::PositiveNumber);
+  }
+  // Loads the plugins; false (with the message on stderr) when one is refused.
+  bool load(const char* command) const {
+    for (const auto& p : paths) {
+      try {
+        graze::plugins::Options o;
+        o.in_process = in_process;
+        o.case_timeout = case_timeout;
+        graze::plugins::load(p, o);
+      } catch (const graze::plugins::PluginError& e) {
+        std::cerr << "graze " << command << ": --plugin: " << e.what() << '\n';
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
 struct RunArgs {
   std::string routines = "*";
   std::string generator;
@@ -345,6 +378,7 @@ struct RunArgs {
   bool resume = false;
   double time_budget = 0, finding_bits = 20;
   std::uint64_t chunk = 5000;
+  std::string fail_if;
 };
 
 graze::exact::Method method_of(const std::string& s) {
@@ -353,6 +387,15 @@ graze::exact::Method method_of(const std::string& s) {
 
 int cmd_run(const RunArgs& a) {
   graze::RunOptions opt;
+  // A gate on this run's own figures (graze diff's language; relative
+  // values compare against 0): checked before any case runs.
+  std::vector<graze::Condition> gate;
+  try {
+    if (!a.fail_if.empty()) gate = graze::parse_conditions(a.fail_if);
+  } catch (const std::exception& e) {
+    std::cerr << "graze run: --fail-if: " << e.what() << '\n';
+    return kUsage;
+  }
   try {
     opt.routines = graze::select_routines(a.routines);
   } catch (const std::exception& e) {
@@ -439,17 +482,29 @@ int cmd_run(const RunArgs& a) {
     out << summary.dump(1) << '\n';
   }
   if (!a.quiet) graze::print_table(summary, std::cout);
+  if (!gate.empty()) {
+    std::ostringstream ignored;
+    const auto r = graze::diff(json{{"schema", "graze.run/1"}, {"routines", json::array()}}, summary, gate, ignored);
+    for (const auto& v : r.violations) std::cout << "FAIL " << v << '\n';
+    if (!r.violations.empty()) return kSomeErrors;
+  }
   return input_errors ? kSomeErrors : kOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A worker for out-of-process plugin routines (src/plugin.hpp), started by
+  // graze itself: graze __worker PLUGIN TIMEOUT_MS.
+  if (argc == 4 && std::string(argv[1]) == "__worker")
+    return graze::plugins::worker_main(argv[2], std::atof(argv[3]) / 1000.0);
   CLI::App app{"graze: an exact-arithmetic robustness testbed for ray-intersection code"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "graze 0.1.0");
 
   auto* list = app.add_subcommand("list", "routines and generators, by family");
+  PluginArgs list_plugins, run_plugins, replay_plugins, search_plugins, shrink_plugins;
+  list_plugins.add_to(list);
 
   std::string classify_file, classify_oracle = "fast";
   auto* classify = app.add_subcommand("classify", "exact verdicts of cases (JSON Lines) as JSON Lines");
@@ -477,6 +532,9 @@ int main(int argc, char** argv) {
   run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)");
   run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)");
   run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 5000)");
+  run->add_option("--fail-if", ra.fail_if, "exit 1 when a condition holds for a routine of this run, e.g. "
+                                           "'crashes>0,misclassified>0' (graze diff's language)");
+  run_plugins.add_to(run);
 
   std::string replay_case, replay_routines = "*";
   long replay_line = 0;
@@ -491,6 +549,7 @@ int main(int argc, char** argv) {
   replay->add_option("--line", replay_line, "the line of the file to replay");
   replay->add_option("--routines", replay_routines, "routines to show (default: all of the case's family)");
   replay->add_flag("--json", replay_json, "JSON instead of the tables");
+  replay_plugins.add_to(replay);
 
   std::string search_routine, search_generator, search_objective = "bits", search_json;
   std::uint64_t search_budget = 2000, search_seed = 1;
@@ -506,6 +565,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"bits", "misclassify"}));
   search->add_flag("--compare", search_compare, "also spend the same budget on sampling, and report both");
   search->add_option("--json", search_json, "write the result here");
+  search_plugins.add_to(search);
 
   std::string shrink_routine, shrink_case;
   long shrink_line = 0;
@@ -517,6 +577,7 @@ int main(int argc, char** argv) {
   shrinkc->add_option("--line", shrink_line, "the line of the file");
   shrinkc->add_option("--min-bits", shrink_min_bits, "for an error (not a misclassification): keep at least this "
                                                      "many bits of error (default: half of the case's)");
+  shrink_plugins.add_to(shrinkc);
 
   std::string diff_old, diff_new, diff_fail_if;
   auto* diffc = app.add_subcommand("diff", "compare two run summaries; with --fail-if, exit 1 when a condition "
@@ -551,16 +612,16 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kUsage;
   }
-  if (*list) return cmd_list();
+  if (*list) return list_plugins.load("list") ? cmd_list() : kUsage;
   if (*classify) return cmd_classify(classify_file, method_of(classify_oracle));
-  if (*run) return cmd_run(ra);
+  if (*run) return run_plugins.load("run") ? cmd_run(ra) : kUsage;
   if (*search)
-    return cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
+    return !search_plugins.load("search") ? kUsage : cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
                       search_json);
-  if (*shrinkc) return cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
+  if (*shrinkc) return !shrink_plugins.load("shrink") ? kUsage : cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
   if (*report) return cmd_report(report_db, report_html, report_md, report_js);
   if (*merge) return cmd_merge(merge_inputs, merge_into);
   if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
-  if (*replay) return cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
+  if (*replay) return !replay_plugins.load("replay") ? kUsage : cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
   return kUsage;
 }

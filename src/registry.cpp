@@ -24,13 +24,37 @@ int format_width(Scalar s) {
   return 0;
 }
 
-const std::vector<Routine>& routines() {
-  static const std::vector<Routine> all = [] {
+namespace {
+std::deque<Routine>& registry() {
+  static std::deque<Routine> all = [] {
     std::vector<Routine> v;
     for (const Family* f : families()) f->add_routines(v);
-    return v;
+    return std::deque<Routine>(std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
   }();
   return all;
+}
+}  // namespace
+
+const std::deque<Routine>& routines() { return registry(); }
+
+void add_routines(std::vector<Routine> rs) {
+  for (auto& r : rs) {
+    if (find_routine(r.name)) throw std::invalid_argument("a routine named '" + r.name + "' is already registered");
+    registry().push_back(std::move(r));
+  }
+}
+
+std::string fpenv_reason(unsigned bits) {
+  std::string s = "fpenv:";
+  const char* names[] = {"rounding", "ftz", "daz", "other"};
+  bool first = true;
+  for (int i = 0; i < 4; ++i)
+    if (bits & (1u << i)) {
+      if (!first) s += ',';
+      s += names[i];
+      first = false;
+    }
+  return s;
 }
 
 const Routine* find_routine(std::string_view name) {

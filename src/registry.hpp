@@ -8,6 +8,7 @@
 // (Family::add_routines); this is the list of all of them.
 #pragma once
 
+#include <deque>
 #include <functional>
 #include <limits>
 #include <string>
@@ -43,7 +44,17 @@ struct Answer {
   long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
+  // Audited code (plugins): "crash:SIGSEGV", "timeout", "return:7" when the
+  // routine gave no answer; empty when it answered.
+  std::string fault;
+  // Bits of kFpenv*: how the call left the floating-point environment
+  // changed (it is restored before the next call).
+  unsigned fpenv = 0;
 };
+
+inline constexpr unsigned kFpenvRounding = 1, kFpenvFtz = 2, kFpenvDaz = 4, kFpenvOther = 8;
+// "fpenv:ftz", "fpenv:rounding,ftz", ...
+std::string fpenv_reason(unsigned bits);
 
 struct Routine {
   std::string name;     // family/variant/type
@@ -57,9 +68,18 @@ struct Routine {
   int param = 0;
   bool reports_hits = false;  // the answer lists every triangle hit (hit_triangles)
   std::function<Answer(const Case&)> run;
+  // Plugins: a batch of cases at once (out of process, one round trip); the
+  // runner uses it when set.
+  std::function<std::vector<Answer>(const std::vector<const Case*>&)> run_batch;
+  std::string plugin;  // the plugin's file, for plugin routines
 };
 
-const std::vector<Routine>& routines();
+// Every routine: the families' own, then the plugins' (add_routines). The
+// references stay valid as routines are added.
+const std::deque<Routine>& routines();
+// Adds routines (a plugin's); throws std::invalid_argument for a name that
+// is already registered.
+void add_routines(std::vector<Routine> rs);
 
 // Routines matching a comma-separated list of names or glob patterns
 // ('sphere/*', '*/f32', 'quadratic/herbie-*/f64'). Throws

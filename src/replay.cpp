@@ -90,7 +90,9 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
     const Routine& r = *pr.routine;
     json a = {{"routine", r.name}, {"outcome", class_name(r, pr.outcome)}};
     const Answer& an = pr.answer;
-    if (!an.applicable) {
+    if (!an.fault.empty()) {
+      a["answer"] = an.fault;  // audited code that gave no answer
+    } else if (!an.applicable) {
       a["answer"] = "not applicable";
     } else if (r.shape == Shape::expression) {
       a["answer"] = hex_in(r.type, an.value);
@@ -107,6 +109,7 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
       if (an.hit) a["t"] = hex_in(r.type, an.t);
       if (r.reports_hits) a["triangles_hit"] = an.hit_triangles;
     }
+    if (an.fpenv) a["fpenv"] = fpenv_reason(an.fpenv);
     if (pr.outcome.has_error) {
       a["exact_t"] = hex_in(r.type, pr.outcome.exact_t);
       a["ulps"] = pr.outcome.err.ulps;

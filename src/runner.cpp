@@ -12,6 +12,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <deque>
 #include <mutex>
 
 #include "src/store.hpp"
@@ -39,7 +40,20 @@ ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method) {
   return c.family->oracle(c, formats, method);
 }
 
-CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method) {
+Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m) {
+  Outcome o;
+  if (!a.fault.empty()) {
+    o.cls = Outcome::faulted;
+    o.fault = a.fault;
+  } else {
+    o = r.family->judge(r, seen, a, ex, m);
+  }
+  o.fpenv = a.fpenv;
+  return o;
+}
+
+CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method,
+                         const std::vector<const Answer*>* given) {
   CaseResult cr;
   bool any_f32 = false;
   const unsigned formats = formats_needed(routines, c.family, any_f32);
@@ -51,7 +65,8 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     cr.f32_valid = cr.f32_error.empty();
     if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32, method);
   }
-  for (const Routine* r : routines) {
+  for (std::size_t k = 0; k < routines.size(); ++k) {
+    const Routine* r = routines[k];
     if (r->family != c.family) continue;
     CaseResult::PerRoutine pr{r, {}, {}};
     const bool f32 = r->type == Scalar::f32;
@@ -59,8 +74,8 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
       cr.per_routine.push_back(pr);  // invalid: the inputs do not survive rounding to f32
       continue;
     }
-    pr.answer = r->run(c);
-    pr.outcome = c.family->judge(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
+    pr.answer = given && (*given)[k] ? *(*given)[k] : r->run(c);
+    pr.outcome = judge_answer(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
     cr.per_routine.push_back(pr);
   }
   return cr;
@@ -106,10 +121,44 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   ChunkResult cr_out;
   cr_out.stats.resize(opt.routines.size());
   const std::uint64_t first = chunk * opt.chunk, last = std::min(positions, first + opt.chunk);
+  auto index_of = [&](std::uint64_t p) { return opt.generator ? p * opt.shards + opt.shard : p; };
+  auto case_at = [&](std::uint64_t p) {
+    return opt.generator ? gen::generate(*opt.generator, opt.seed, index_of(p)) : opt.cases[index_of(p)];
+  };
+  // Routines that run in batches (plugins, out of process): the chunk's
+  // cases of their family in one round trip, before the per-case work.
+  std::vector<std::vector<Answer>> batched(opt.routines.size());
+  std::vector<std::vector<std::size_t>> batch_slot(opt.routines.size());  // position − first → answer, or npos
+  bool any_batch = false;
+  for (const Routine* r : opt.routines) any_batch = any_batch || static_cast<bool>(r->run_batch);
+  std::vector<Case> cases;
+  if (any_batch) {
+    for (std::uint64_t p = first; p < last; ++p) cases.push_back(case_at(p));
+    for (std::size_t k = 0; k < opt.routines.size(); ++k) {
+      const Routine* r = opt.routines[k];
+      if (!r->run_batch) continue;
+      std::vector<const Case*> mine;
+      batch_slot[k].assign(cases.size(), static_cast<std::size_t>(-1));
+      for (std::size_t j = 0; j < cases.size(); ++j)
+        if (cases[j].family == r->family) {
+          batch_slot[k][j] = mine.size();
+          mine.push_back(&cases[j]);
+        }
+      if (!mine.empty()) batched[k] = r->run_batch(mine);
+    }
+  }
+  std::vector<const Answer*> given(opt.routines.size(), nullptr);
   for (std::uint64_t p = first; p < last; ++p) {
-    const std::uint64_t i = opt.generator ? p * opt.shards + opt.shard : p;
-    const Case c = opt.generator ? gen::generate(*opt.generator, opt.seed, i) : opt.cases[i];
-    CaseResult cr = evaluate_case(c, opt.routines, opt.method);
+    const std::uint64_t i = index_of(p);
+    const Case c = any_batch ? std::move(cases[p - first]) : case_at(p);
+    for (std::size_t k = 0; k < opt.routines.size(); ++k) {
+      given[k] = nullptr;
+      if (!batch_slot[k].empty()) {
+        const std::size_t s = batch_slot[k][p - first];
+        if (s != static_cast<std::size_t>(-1)) given[k] = &batched[k][s];
+      }
+    }
+    CaseResult cr = evaluate_case(c, opt.routines, opt.method, any_batch ? &given : nullptr);
     if (cr.per_routine.empty()) {
       ++cr_out.skipped;
       continue;
@@ -189,14 +238,35 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
       }
     }
   }
-  // The registry's order, so that the summary reads like a run's.
+  // The registry's order, so that the summary reads like a run's; then the
+  // routines this process has not loaded (a plugin's, in a report made
+  // without --plugin), described from their names.
   std::vector<RoutineStats> stats;
   std::vector<const Routine*> rs;
   for (const auto& r : routines())
-    if (by_routine.count(r.name)) {
+    if (auto it = by_routine.find(r.name); it != by_routine.end()) {
       rs.push_back(&r);
-      stats.push_back(std::move(by_routine[r.name]));
+      stats.push_back(std::move(it->second));
+      by_routine.erase(it);
     }
+  static std::mutex mu;
+  static std::deque<Routine> described;  // stable: the summary points to them
+  for (auto& [name, st] : by_routine) {
+    const auto a = name.find('/'), b = name.rfind('/');
+    const Family* f = a == std::string::npos ? nullptr : find_family(name.substr(0, a));
+    if (!f || b == a) continue;  // not a routine's name: left out
+    const std::string type = name.substr(b + 1);
+    if (type != "f32" && type != "f64" && type != "f80") continue;
+    std::lock_guard<std::mutex> lock(mu);
+    Routine r;
+    r.name = name;
+    r.family = f;
+    r.variant = name.substr(a + 1, b - a - 1);
+    r.type = type == "f32" ? Scalar::f32 : type == "f64" ? Scalar::f64 : Scalar::f80;
+    described.push_back(std::move(r));
+    rs.push_back(&described.back());
+    stats.push_back(std::move(st));
+  }
   return summary_json(opt, count, stats, rs, 0);
 }
 
@@ -331,6 +401,16 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
     out << line;
   }
   if (!not_applicable.empty()) out << "no valid case for:" << not_applicable << '\n';
+  // Audited code's faults, where there were any.
+  for (const auto& r : s["routines"]) {
+    const auto n = [&](const char* k) { return r.value(k, std::uint64_t{0}); };
+    if (n("crashes") + n("timeouts") + n("bad_returns") + n("fpenv") == 0) continue;
+    std::snprintf(line, sizeof line, "%s: %llu crashes, %llu timeouts, %llu bad returns, %llu left the fp environment changed\n",
+                  r["routine"].get<std::string>().c_str(), static_cast<unsigned long long>(n("crashes")),
+                  static_cast<unsigned long long>(n("timeouts")), static_cast<unsigned long long>(n("bad_returns")),
+                  static_cast<unsigned long long>(n("fpenv")));
+    out << line;
+  }
 }
 
 }  // namespace graze

@@ -52,9 +52,15 @@ struct CaseResult {
   };
   std::vector<PerRoutine> per_routine;
 };
-// Routines of other families than the case's are left out.
+// Routines of other families than the case's are left out. `given`, when
+// not null, holds for each routine an answer computed beforehand (a plugin
+// routine's, from a batch) or nullptr to run it here.
 CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines,
-                         exact::Method method = exact::Method::fast);
+                         exact::Method method = exact::Method::fast,
+                         const std::vector<const Answer*>* given = nullptr);
+// The outcome of an answer: the family's judgement, or the fault of audited
+// code that gave none.
+Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m);
 // The oracle on a case (its family's), rounded to `formats`.
 ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::fast);
 

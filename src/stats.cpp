@@ -153,7 +153,12 @@ bool worse(const WorstCase& a, const WorstCase& b) {
   return a.index < b.index;
 }
 
-// The first kWorstKept of each reason (by case index), so that rare
+// How many cases of a reason a chunk keeps: kWorstKept, but every fault of
+// audited code (a crash, a timeout: each is a finding to replay), up to a
+// bound that keeps memory constant.
+std::size_t kept_of(std::string_view reason) { return is_fault(reason) ? kFaultsKept : kWorstKept; }
+
+// The first kept_of(reason) of each reason (by case index), so that rare
 // reasons (cracks) are not crowded out by common ones (false hits).
 void keep_first_per_reason(std::vector<WorstCase>& v, WorstCase w) {
   v.push_back(std::move(w));
@@ -166,7 +171,7 @@ void keep_first_per_reason(std::vector<WorstCase>& v, WorstCase w) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     run = (i > 0 && v[i].reason == previous) ? run + 1 : 0;
     previous = v[i].reason;  // before v[i] is moved from
-    if (run < kWorstKept) out.push_back(std::move(v[i]));
+    if (run < kept_of(v[i].reason)) out.push_back(std::move(v[i]));
   }
   v = std::move(out);
 }
@@ -177,7 +182,7 @@ bool would_keep_first(const std::vector<WorstCase>& v, std::string_view reason, 
   std::uint64_t last = 0;
   for (const auto& w : v)
     if (w.reason == reason) ++n, last = std::max(last, w.index);
-  return n < kWorstKept || index < last;
+  return n < kept_of(reason) || index < last;
 }
 
 template <class Less>
@@ -203,7 +208,13 @@ nlohmann::json bucket_json(const Bucket& b) {
 void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, const ExactAnswer& ex, const Routine& r) {
   ++cases;
   if (!c.sweep_name.empty()) sweep_name = c.sweep_name;
+  fpenv += o.fpenv != 0;
   switch (o.cls) {
+    case Outcome::faulted:
+      if (o.fault == "timeout") ++timeouts;
+      else if (o.fault.rfind("crash", 0) == 0) ++crashes;
+      else ++bad_returns;
+      break;
     case Outcome::invalid: ++invalid; return;
     case Outcome::boundary:
       ++boundary;
@@ -249,7 +260,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   };
   // The case's JSON is built only when it will be kept (a third of the cases
   // can be misclassified; the cap keeps five of each reason).
-  const std::string_view reason = failure_reason(*r.family, o);
+  const std::string reason = failure_reason(*r.family, o);
   if (!reason.empty()) {
     if (would_keep_first(worst_misclassified, reason, index)) keep_first_per_reason(worst_misclassified, item(reason));
   }
@@ -264,6 +275,10 @@ void RoutineStats::merge(RoutineStats&& b) {
   boundary += b.boundary;
   boundary_hits += b.boundary_hits;
   for (const auto& [k, n] : b.figures) figures[k] += n;
+  crashes += b.crashes;
+  timeouts += b.timeouts;
+  bad_returns += b.bad_returns;
+  fpenv += b.fpenv;
   invalid += b.invalid;
   false_hit += b.false_hit;
   false_miss += b.false_miss;
@@ -297,6 +312,10 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   j["false_miss"] = false_miss;
   j["wrong_root"] = wrong_root;
   j["misclassified"] = mis;
+  j["crashes"] = crashes;
+  j["timeouts"] = timeouts;
+  j["bad_returns"] = bad_returns;
+  j["fpenv"] = fpenv;
   const Interval iv = wilson(mis, strict);
   j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
   auto count_of = [&](const std::string& name) {

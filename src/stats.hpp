@@ -80,6 +80,9 @@ struct RoutineStats {
   std::uint64_t false_hit = 0, false_miss = 0, wrong_root = 0;
   std::uint64_t boundary_hits = 0;  // boundary cases the routine called a hit
   std::map<std::string, std::uint64_t> figures;  // the family's own figures, by name (Figure::name)
+  // Audited code: no answer (a signal or an exit, the timeout, a return value
+  // outside the ABI), and the environment left changed.
+  std::uint64_t crashes = 0, timeouts = 0, bad_returns = 0, fpenv = 0;
   Hist errors{Hist::ulps};
   Hist cancellation{Hist::bits};
   Hist input_ulps{Hist::ulps};  // exact answer moved by rounding the inputs to the type
@@ -100,6 +103,7 @@ struct RoutineStats {
 };
 
 inline constexpr std::size_t kWorstKept = 5;
+inline constexpr std::size_t kFaultsKept = 1000;  // per reason and chunk: every crash and timeout
 inline constexpr int kStateFormat = 2;
 
 struct StateError : std::runtime_error {

@@ -82,6 +82,10 @@ json RoutineStats::state() const {
   for (int i = 0; i < 8; ++i) c[kCounts[i]] = *stats_field(const_cast<RoutineStats&>(*this), i);
   c["input_verdict_changes"] = input_verdict_changes;
   c["input_compared"] = input_compared;
+  c["crashes"] = crashes;
+  c["timeouts"] = timeouts;
+  c["bad_returns"] = bad_returns;
+  c["fpenv"] = fpenv;
   j["counts"] = c;
   j["figures"] = figures;
   j["errors"] = errors.state();
@@ -128,6 +132,10 @@ RoutineStats RoutineStats::from_state(const json& j) {
       for (int i = 0; i < 8; ++i) *stats_field(s, i) = count(c, kCounts[i]);
       s.input_verdict_changes = count(c, "input_verdict_changes");
       s.input_compared = count(c, "input_compared");
+      s.crashes = count(c, "crashes");
+      s.timeouts = count(c, "timeouts");
+      s.bad_returns = count(c, "bad_returns");
+      s.fpenv = count(c, "fpenv");
       for (const auto& [k, v] : j.at("figures").items()) s.figures[k] = v.get<std::uint64_t>();
       for (const auto& e : j.at("by_grazing"))
         s.by_grazing[{e.at("side").get<int>(), e.at("log2").get<int>()}] = bucket_from(e.at("bucket"), 2);

@@ -19,6 +19,33 @@ graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cp
 add_dependencies(test_src graze)
 graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp)
 
+# Plugins for the plugin tests: one that misbehaves on purpose, and ones
+# graze must refuse.
+function(graze_test_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  set_target_properties(${name} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
+endfunction()
+graze_test_plugin(plugin_faulty plugins/faulty.c)
+target_link_libraries(plugin_faulty PRIVATE m)
+foreach(k 1 2 3 4 5)
+  graze_test_plugin(plugin_bad${k} plugins/bad.c)
+  target_compile_definitions(plugin_bad${k} PRIVATE BAD_KIND=${k})
+endforeach()
+graze_test_plugin(plugin_bad_none plugins/bad_none.c)
+graze_test_plugin(plugin_example_c ${PROJECT_SOURCE_DIR}/examples/c-plugin/plugin.c)
+target_link_libraries(plugin_example_c PRIVATE m)
+graze_test(test_plugin src/test_plugin.cpp)
+add_dependencies(test_plugin graze plugin_faulty plugin_bad1 plugin_bad2 plugin_bad3 plugin_bad4 plugin_bad5
+                 plugin_bad_none)
+target_compile_definitions(test_plugin PRIVATE GRAZE_PLUGIN_DIR="$<TARGET_FILE_DIR:plugin_faulty>")
+
+# The installed package and the examples built against it, out of tree.
+graze_test(test_package src/test_package.cpp)
+add_dependencies(test_package graze)
+target_compile_definitions(test_package PRIVATE GRAZE_BUILD_DIR="${PROJECT_BINARY_DIR}" GRAZE_CMAKE="${CMAKE_COMMAND}"
+                                                GRAZE_CTEST="${CMAKE_CTEST_COMMAND}")
+
 # The one test unit that includes CGAL's kernels: an independent cross-check
 # of the oracle against CGAL::do_intersect in the exact kernel.
 graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp
@@ -34,6 +61,9 @@ if(GRAZE_BUILD_BENCH)
   add_executable(graze_bench bench/bench_oracle.cpp)
   set_target_properties(graze_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   target_link_libraries(graze_bench PRIVATE graze::core CGAL::CGAL PkgConfig::GRAZE_GMPXX benchmark::benchmark)
+  add_dependencies(graze_bench graze plugin_example_c)
+  target_compile_definitions(graze_bench PRIVATE GRAZE_BINARY="$<TARGET_FILE:graze>"
+                                                 GRAZE_EXAMPLE_PLUGIN="$<TARGET_FILE:plugin_example_c>")
 endif()
 
 # The HTML report in headless Chromium (Debian's chromium), where installed.

@@ -16,6 +16,7 @@
 
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/families/triangles.hpp"
 #include "src/judgement.hpp"
 
@@ -174,6 +175,49 @@ class MeshFamily final : public Family {
     };
     return f;
   }
+
+  // prepare(vertices, vertex_count, triangles, triangle_count) → handle, once
+  // per mesh; intersect(handle, o, d, &t, &triangle, hits, max_hits, &hit_count).
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& m = c.as<MeshCase>();
+    p.reals = {m.ray.o[0], m.ray.o[1], m.ray.o[2], m.ray.d[0], m.ray.d[1], m.ray.d[2]};
+    for (const auto& v : m.vertices) p.reals.insert(p.reals.end(), v.begin(), v.end());
+    p.ints.clear();
+    for (const auto& t : m.triangles) p.ints.insert(p.ints.end(), t.begin(), t.end());
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch& s) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      // The mesh is everything but the ray; prepared again only when it changes.
+      const std::vector<double> mesh(in.reals.begin() + 6, in.reals.end());
+      if (!s.prepared || s.mesh_reals != mesh || s.mesh_ints != in.ints) {
+        s.reset();
+        const auto prepare = reinterpret_cast<void* (*)(const T*, int, const long long*, int)>(r.prepare);
+        s.handle = prepare(v.data() + 6, static_cast<int>(mesh.size() / 3), in.ints.data(),
+                           static_cast<int>(in.ints.size() / 3));
+        s.release = reinterpret_cast<void (*)(void*)>(r.release);
+        s.mesh_reals = mesh;
+        s.mesh_ints = in.ints;
+        s.prepared = true;
+      }
+      if (!s.handle) return adapt::not_applicable();
+      const auto intersect = reinterpret_cast<int (*)(void*, const T*, const T*, T*, int*, int*, int, int*)>(r.intersect);
+      const int triangles = static_cast<int>(in.ints.size() / 3);
+      std::vector<int> hits(static_cast<std::size_t>(triangles));
+      T t = 0;
+      int first = -1, count = 0;
+      const int k = intersect(s.handle, v.data(), v.data() + 3, &t, &first, hits.data(), triangles, &count);
+      Answer a = plugin_abi::ray_result(k, t);
+      if (a.fault.empty() && (r.flags & GRAZE_REPORTS_HITS)) {
+        count = std::max(0, std::min(count, triangles));
+        a.hit_triangles.assign(hits.begin(), hits.begin() + count);
+      }
+      return a;
+    });
+  }
+
+  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::mesh_generators(); }
 

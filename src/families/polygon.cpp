@@ -14,6 +14,7 @@
 #include "float/polygon.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/families/triangles.hpp"
 #include "src/judgement.hpp"
 
@@ -153,6 +154,27 @@ class PolygonFamily final : public Family {
       return out;
     });
   }
+
+  // int f(const T o[3], const T d[3], const T* vertices, int count, T* t)
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& pc = c.as<PolygonCase>();
+    p.reals = {pc.ray.o[0], pc.ray.o[1], pc.ray.o[2], pc.ray.d[0], pc.ray.d[1], pc.ray.d[2]};
+    for (const auto& v : pc.vertices) p.reals.insert(p.reals.end(), v.begin(), v.end());
+    p.ints.clear();
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      T t = 0;
+      const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const T*, int, T*)>(r);
+      const int count = static_cast<int>((v.size() - 6) / 3);
+      const int k = f(v.data(), v.data() + 3, v.data() + 6, count, &t);
+      return plugin_abi::ray_result(k, t);
+    });
+  }
+
+  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::polygon_generators(); }
 

@@ -16,6 +16,7 @@
 #include "float/polyhedron.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/judgement.hpp"
 
 namespace graze {
@@ -214,6 +215,34 @@ class PolyhedronFamily final : public Family {
       return out;
     });
   }
+
+  // int f(const T o[3], const T d[3], const T* halfspaces, int count, T* t0, T* t1)
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& pc = c.as<PolyhedronCase>();
+    p.reals = {pc.ray.o[0], pc.ray.o[1], pc.ray.o[2], pc.ray.d[0], pc.ray.d[1], pc.ray.d[2]};
+    for (const auto& h : pc.halfspaces) p.reals.insert(p.reals.end(), h.begin(), h.end());
+    p.ints.clear();
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      T t0 = 0, t1 = 0;
+      const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const T*, int, T*, T*)>(r);
+      const int k = f(v.data(), v.data() + 3, v.data() + 6, static_cast<int>((v.size() - 6) / 4), &t0, &t1);
+      Answer a;
+      if (k == GRAZE_NOT_APPLICABLE) return adapt::not_applicable();
+      if (k != GRAZE_MISS && k != GRAZE_HIT && k != GRAZE_INSIDE) return plugin_abi::bad_return(k);
+      a.hit = k != GRAZE_MISS;
+      a.inside = k == GRAZE_INSIDE;
+      if (a.hit) {
+        a.t = t0;
+        a.t1 = t1;
+      }
+      return a;
+    });
+  }
+  int plugin_shape() const override { return static_cast<int>(Shape::interval); }
 
   std::vector<gen::Generator> generators() const override { return gen::polyhedron_generators(); }
 

@@ -14,6 +14,7 @@
 #include "float/quadratic.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/families/ray_quadric.hpp"
 #include "src/judgement.hpp"
 
@@ -127,6 +128,28 @@ class QuadraticFamily final : public Family {
       return out;
     });
   }
+
+  // int f(T a, T b, T c, T roots[2]): the number of real roots, smaller first
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& k = c.as<QuadraticCase>().coef;
+    p.reals.assign(k.begin(), k.end());
+    p.ints.clear();
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      T roots[2] = {0, 0};
+      const int k = plugin_abi::function_of<int (*)(T, T, T, T*)>(r)(v[0], v[1], v[2], roots);
+      if (k < 0 || k > 2) return plugin_abi::bad_return(k);
+      Answer a;
+      a.root_count = k;
+      a.hit = k > 0;
+      for (int i = 0; i < k; ++i) a.roots[i] = roots[i];
+      return a;
+    });
+  }
+  int plugin_shape() const override { return static_cast<int>(Shape::roots); }
 
   std::vector<gen::Generator> generators() const override { return gen::quadratic_generators(); }
 

@@ -13,6 +13,7 @@
 #include "float/quadric.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/families/ray_quadric.hpp"
 #include "src/judgement.hpp"
 
@@ -114,6 +115,26 @@ class QuadricFamily final : public Family {
       return out;
     });
   }
+
+  // int f(const T o[3], const T d[3], const T coef[10], T* t)
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& q = c.as<QuadricCase>();
+    p.reals = {q.ray.o[0], q.ray.o[1], q.ray.o[2], q.ray.d[0], q.ray.d[1], q.ray.d[2]};
+    p.reals.insert(p.reals.end(), q.coef.begin(), q.coef.end());
+    p.ints.clear();
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      T t = 0;
+      const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const T*, T*)>(r);
+      const int k = f(v.data(), v.data() + 3, v.data() + 6, &t);
+      return plugin_abi::ray_result(k, t);
+    });
+  }
+
+  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::quadric_generators(); }
 

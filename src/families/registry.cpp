@@ -7,6 +7,7 @@
 #include "src/families/quadratic.hpp"
 #include "src/families/quadric.hpp"
 #include "src/families/sphere.hpp"
+#include "src/registry.hpp"
 
 namespace graze {
 
@@ -17,6 +18,12 @@ const std::vector<const Family*>& families() {
       &PlaneCase::family(),
   };
   return all;
+}
+
+Answer Family::plugin_call(const graze_routine&, const PluginCase&, PluginScratch&) const {
+  Answer a;
+  a.fault = "the family has no plugin ABI";
+  return a;
 }
 
 const std::vector<Figure>& Family::figures() const {

@@ -20,6 +20,7 @@
 #include "exact/oracle.hpp"
 #include "float/quadric.hpp"
 #include "src/families/sphere.hpp"
+#include "src/plugin.hpp"
 #include "fuzz/generators.hpp"
 #include "src/judgement.hpp"
 #include "src/runner.hpp"
@@ -150,3 +151,49 @@ BENCHMARK_CAPTURE(family_routine, mesh_watertight_f64, "mesh/seams", "mesh/water
 }  // namespace
 
 BENCHMARK_MAIN();
+
+// Plugin routines (include/graze/plugin.h), per case: in process (a direct
+// call, with the floating-point environment checked around it) against out
+// of process (a worker process fed a batch of 5000 cases, as the runner
+// does), for a fast routine (the example's textbook sphere, ~5 ns) and a
+// slow one (its Moller-Trumbore mesh over 2-128 triangles).
+namespace {
+
+const graze::Routine& plugin_routine(const char* name, bool in_process) {
+  static bool loaded = false;
+  if (!loaded) {
+    graze::plugins::set_worker_command({GRAZE_BINARY, "__worker"});
+    graze::plugins::Options in, out;
+    in.in_process = true;
+    in.prefix = "inproc";
+    out.prefix = "worker";
+    graze::plugins::load(GRAZE_EXAMPLE_PLUGIN, in);
+    graze::plugins::load(GRAZE_EXAMPLE_PLUGIN, out);
+    loaded = true;
+  }
+  const std::string full = std::string(name).replace(std::string(name).find('*'), 1, in_process ? "inproc" : "worker");
+  return *graze::find_routine(full);
+}
+
+void plugin_in_process(benchmark::State& st, const char* gen, const char* routine) {
+  const auto& cs = cases_of(gen);
+  const graze::Routine& r = plugin_routine(routine, true);
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(r.run(cs[i++ & 1023]));
+}
+
+void plugin_out_of_process(benchmark::State& st, const char* gen, const char* routine) {
+  const auto& cs = cases_of(gen);
+  const graze::Routine& r = plugin_routine(routine, false);
+  std::vector<const graze::Case*> batch;
+  for (int k = 0; k < 5000; ++k) batch.push_back(&cs[k & 1023]);
+  for (auto _ : st) benchmark::DoNotOptimize(r.run_batch(batch));
+  st.SetItemsProcessed(st.iterations() * 5000);
+}
+
+BENCHMARK_CAPTURE(plugin_in_process, sphere_fast, "sphere/uniform", "sphere/*.textbook/f64");
+BENCHMARK_CAPTURE(plugin_out_of_process, sphere_fast, "sphere/uniform", "sphere/*.textbook/f64")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plugin_in_process, mesh_slow, "mesh/seams", "mesh/*.mt/f64");
+BENCHMARK_CAPTURE(plugin_out_of_process, mesh_slow, "mesh/seams", "mesh/*.mt/f64")->Unit(benchmark::kMillisecond);
+
+}  // namespace

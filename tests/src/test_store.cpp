@@ -142,11 +142,16 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
   auto expected = nlohmann::json::parse(in);
   // graze 0.1's one known difference: its Wilson interval gave 0 of n a
   // lower bound of ~1e-17 instead of 0, and n of n an upper bound of
-  // 1 − 2^-53 (Metrics.WilsonIntervalHoldsTheRateAtTheEnds).
+  // 1 − 2^-53 (Metrics.WilsonIntervalHoldsTheRateAtTheEnds); and the
+  // counters added since read as 0.
   std::function<void(nlohmann::json&)> fix_wilson = [&](nlohmann::json& j) {
     if (j.is_object()) {
       if (j.contains("rate") && j.contains("lo") && j["rate"] == 0.0) j["lo"] = 0.0;
       if (j.contains("rate") && j.contains("hi") && j["rate"] == 1.0) j["hi"] = 1.0;
+      // Counters graze 0.1 did not have (audited code's faults) read as 0.
+      if (j.contains("routine") && j.contains("misclassified"))
+        for (const char* k : {"crashes", "timeouts", "bad_returns", "fpenv"})
+          if (!j.contains(k)) j[k] = 0;
       for (auto& [k, v] : j.items()) fix_wilson(v);
     } else if (j.is_array()) {
       for (auto& v : j) fix_wilson(v);

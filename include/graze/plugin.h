@@ -1,0 +1,108 @@
+/* graze/plugin.h — the plugin ABI: intersection routines graze did not
+ * compile, audited beside its exact oracle.
+ *
+ * Plain C, stable, versioned. A plugin is a shared library exporting
+ *
+ *     int graze_plugin_entry(unsigned host_abi, graze_plugin* out);
+ *
+ * which fills `out` (abi, name, the table of routines) and returns 0, or
+ * returns nonzero to refuse (for example a host_abi it does not know). graze
+ * refuses a plugin whose abi differs from its own GRAZE_PLUGIN_ABI, a
+ * missing entry point, a duplicate routine name, or a malformed table, with a
+ * message that says which.
+ *
+ * A routine is named <family>/<plugin>.<name>/<type> in graze, e.g.
+ * sphere/mine.fast/f64: the '.' never occurs in a built-in name, so plugin
+ * routines cannot collide with graze's own.
+ *
+ * Every routine sees the case's inputs rounded to its own type (float,
+ * double, or long double = x87 80-bit extended) and answers in it. Arrays
+ * are passed as pointers to the routine's type, row after row. The ray is
+ * o + t d, t >= 0, d not necessarily unit.
+ *
+ * The functions, by family (T the routine's type):
+ *
+ *   sphere      int f(const T o[3], const T d[3], const T center[3], T radius, T *t)
+ *   quadric     int f(const T o[3], const T d[3], const T coef[10], T *t)
+ *                 coef: A B C D E F G H J K of A x² + B xy + C xz + D y² + E yz
+ *                 + F z² + G x + H y + J z + K = 0
+ *   plane       int f(const T o[3], const T d[3], const T plane[4], T *t)
+ *                 plane: a b c d of a x + b y + c z + d = 0
+ *   polygon     int f(const T o[3], const T d[3], const T *vertices, int count, T *t)
+ *                 vertices: count rows of x y z (a triangle has count = 3)
+ *     each returns 1 and sets *t (the first hit, t >= 0), 0 for a miss, or
+ *     GRAZE_NOT_APPLICABLE for an input it does not handle.
+ *   polyhedron  int f(const T o[3], const T d[3], const T *halfspaces, int count, T *t0, T *t1)
+ *                 halfspaces: count rows of a b c d of a x + b y + c z + d <= 0;
+ *     returns GRAZE_MISS, GRAZE_HIT (enters at *t0, leaves at *t1),
+ *     GRAZE_INSIDE (the origin is inside, leaves at *t1; +inf if unbounded)
+ *     or GRAZE_NOT_APPLICABLE.
+ *   quadratic   int f(T a, T b, T c, T roots[2])
+ *     returns the number of real roots (0, 1 or 2), smaller first.
+ *   mesh        three functions, so that an acceleration structure is built
+ *               once per mesh, not once per ray:
+ *     void *prepare(const T *vertices, int vertex_count,
+ *                   const long long *triangles, int triangle_count)
+ *       vertices: rows of x y z; triangles: rows of three vertex indices;
+ *       returns a handle (NULL: failed; the cases are then not applicable);
+ *     int intersect(void *handle, const T o[3], const T d[3], T *t, int *triangle,
+ *                   int *hits, int max_hits, int *hit_count)
+ *       returns 1 and sets *t and *triangle (the first hit) or 0 for a miss;
+ *       with GRAZE_REPORTS_HITS, also every triangle hit, in hits[0 ..
+ *       *hit_count) (at most max_hits);
+ *     void release(void *handle).
+ *
+ * Unless a routine's flags say GRAZE_THREAD_SAFE, graze never calls it from
+ * two threads of one process at once. Out of process (the default) every
+ * worker is a process of its own: a crash, a hang, or a change to the
+ * floating-point environment (rounding mode, FTZ, DAZ) is a finding on the
+ * case that caused it, and the campaign goes on.
+ */
+#ifndef GRAZE_PLUGIN_H
+#define GRAZE_PLUGIN_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GRAZE_PLUGIN_ABI 1u
+
+typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_scalar;
+
+/* Routine flags. */
+#define GRAZE_THREAD_SAFE 1u  /* may be called from several threads at once */
+#define GRAZE_REPORTS_HITS 2u /* meshes: reports every triangle hit */
+
+/* Return values. */
+#define GRAZE_MISS 0
+#define GRAZE_HIT 1
+#define GRAZE_INSIDE 2
+#define GRAZE_NOT_APPLICABLE (-1)
+
+typedef void (*graze_function)(void); /* cast to the family's signature above */
+
+typedef struct graze_routine {
+  const char *name;        /* the variant, [a-z0-9_-]+, e.g. "fast" */
+  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "quadratic", "mesh" */
+  graze_scalar type;
+  const char *description; /* one line: the formula and where it fails */
+  unsigned flags;
+  graze_function function; /* every family but mesh */
+  graze_function prepare, intersect, release; /* mesh */
+} graze_routine;
+
+typedef struct graze_plugin {
+  unsigned abi;            /* GRAZE_PLUGIN_ABI of the header the plugin was built with */
+  const char *name;        /* [a-z0-9_-]+: the routines' prefix */
+  const graze_routine *routines;
+  int count;
+} graze_plugin;
+
+typedef int (*graze_plugin_entry_fn)(unsigned host_abi, graze_plugin *out);
+#define GRAZE_PLUGIN_ENTRY "graze_plugin_entry"
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GRAZE_PLUGIN_H */

@@ -1,0 +1,59 @@
+// src/families/plugin_calls.hpp — what the families' plugin adapters share
+// (include/graze/plugin.h): dispatch on the routine's type, the case's
+// doubles rounded to it, and the ABI's return values as an Answer.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graze/plugin.h"
+#include "src/registry.hpp"
+
+namespace graze::plugin_abi {
+
+template <class F>
+auto with_type(graze_scalar s, F&& f) {
+  switch (s) {
+    case GRAZE_F32: return f.template operator()<float>();
+    case GRAZE_F64: return f.template operator()<double>();
+    case GRAZE_F80: break;
+  }
+  return f.template operator()<long double>();
+}
+
+// The doubles rounded to T (to nearest, as the built-in routines see them).
+template <class T>
+std::vector<T> as(const std::vector<double>& v) {
+  std::vector<T> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<T>(v[i]);
+  return out;
+}
+
+inline Answer bad_return(int k) {
+  Answer a;
+  a.fault = "return:" + std::to_string(k);
+  return a;
+}
+
+// 1: a hit at t; 0: a miss; GRAZE_NOT_APPLICABLE.
+template <class T>
+Answer ray_result(int k, T t) {
+  Answer a;
+  if (k == GRAZE_HIT) {
+    a.hit = true;
+    a.t = t;
+  } else if (k == GRAZE_NOT_APPLICABLE) {
+    a.applicable = false;
+  } else if (k != GRAZE_MISS) {
+    return bad_return(k);
+  }
+  return a;
+}
+
+// The function of a routine, as the family's signature.
+template <class Fn>
+Fn function_of(const graze_routine& r) {
+  return reinterpret_cast<Fn>(r.function);
+}
+
+}  // namespace graze::plugin_abi

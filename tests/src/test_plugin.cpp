@@ -1,0 +1,242 @@
+// Plugins (include/graze/plugin.h): refused with a reason when malformed;
+// out of process, a routine's crash, hang or floating-point environment
+// change is a finding on its case, counted, replayable, and the campaign
+// goes on with no case lost.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "fuzz/generators.hpp"
+#include "src/families/sphere.hpp"
+#include "src/plugin.hpp"
+#include "src/runner.hpp"
+#include "src/store.hpp"
+
+namespace {
+
+using namespace graze;
+namespace fs = std::filesystem;
+
+const std::string dir = GRAZE_PLUGIN_DIR;
+std::string plugin(const std::string& name) { return dir + "/" + name + ".so"; }
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result sh(const std::string& args) {
+  Result r;
+  char errfile[] = "/tmp/graze-plugin-err-XXXXXX";
+  const int fd = mkstemp(errfile);
+  close(fd);
+  const std::string cmd = std::string(GRAZE_BINARY) + " " + args + " 2>" + errfile;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(errfile);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  fs::remove(errfile);
+  return r;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    char t[] = "/tmp/graze-plugin-XXXXXX";
+    path = mkdtemp(t);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
+};
+
+// faulty.c's choice of cases, computed here from the same inputs.
+std::uint64_t faulty_hash(const SphereCase& s) {
+  std::uint64_t h = 1469598103934665603ull, u;
+  for (int i = 0; i < 3; ++i) {
+    std::memcpy(&u, &s.ray.o[i], 8);
+    h = (h ^ u) * 1099511628211ull;
+    std::memcpy(&u, &s.ray.d[i], 8);
+    h = (h ^ u) * 1099511628211ull;
+  }
+  return h ^ (h >> 29);
+}
+// The indices of sphere/uniform (seed 4) cases that faulty.c picks (hash % m == r).
+std::set<std::uint64_t> picked(std::uint64_t count, std::uint64_t m, std::uint64_t r) {
+  std::set<std::uint64_t> out;
+  const auto* g = gen::find_generator("sphere/uniform");
+  for (std::uint64_t i = 0; i < count; ++i)
+    if (faulty_hash(gen::generate(*g, 4, i).as<SphereCase>()) % m == r) out.insert(i);
+  return out;
+}
+
+nlohmann::json run_json(const std::string& args, TempDir& d) {
+  const Result r = sh("run " + args + " --json " + d / "s.json" + " --quiet");
+  EXPECT_EQ(r.status, 0) << r.err;
+  std::ifstream in(d / "s.json");
+  return nlohmann::json::parse(in);
+}
+
+// ---------------------------------------------------------------- refused
+
+struct Refused {
+  const char* name;  // the test's name
+  const char* file;
+  const char* expect;
+};
+void PrintTo(const Refused& r, std::ostream* os) { *os << r.name; }
+class RefusedPlugins : public ::testing::TestWithParam<Refused> {};
+
+TEST_P(RefusedPlugins, SayWhy) {
+  for (const char* mode : {"", "--in-process"}) {
+    const Result r = sh(std::string("list ") + mode + " --plugin " + plugin(GetParam().file));
+    EXPECT_EQ(r.status, 2) << mode;
+    EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << mode << ": " << r.err;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(
+    Plugins, RefusedPlugins,
+    ::testing::Values(Refused{"AnotherAbi", "plugin_bad1", "built for plugin ABI version 999; this graze speaks version 1"},
+                      Refused{"DuplicateName", "plugin_bad2", "routine 1 duplicates sphere/bad.a/f64"},
+                      Refused{"UnknownFamily", "plugin_bad3", "unknown family 'torus'"},
+                      Refused{"NoFunction", "plugin_bad4", "routine 1: no function"},
+                      Refused{"BadName", "plugin_bad5", "the plugin's name 'Bad Name' is not [a-z0-9_-]+"},
+                      Refused{"NoEntryPoint", "plugin_bad_none", "no entry point graze_plugin_entry"},
+                      Refused{"NoSuchFile", "no_such_plugin", "cannot load"}),
+    [](const ::testing::TestParamInfo<Refused>& i) { return std::string(i.param.name); });
+
+TEST(Plugins, RoutinesAreListedUnderTheirPrefix) {
+  const Result r = sh("list --plugin " + plugin("plugin_faulty"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sphere/faulty.crashy"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sphere/textbook"), std::string::npos);  // the built-in ones still there
+}
+
+// ---------------------------------------------------------------- isolation
+
+TEST(PluginIsolation, ACrashIsAFindingAndTheCampaignGoesOn) {
+  TempDir d;
+  const std::uint64_t n = 6000;
+  const auto expected = picked(n, 1000, 7);
+  ASSERT_GE(expected.size(), 2u);  // the test means something
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") +
+                              " --routines 'sphere/faulty.crashy/f64,sphere/textbook/f64' --generator sphere/uniform"
+                              " --count 6000 --seed 4 --chunk 1000 --db " + d / "c.db",
+                          d);
+  const auto& crashy = s["routines"][1];
+  ASSERT_EQ(crashy["routine"], "sphere/faulty.crashy/f64");
+  EXPECT_EQ(crashy["cases"], n);  // no case lost
+  EXPECT_EQ(crashy["crashes"], expected.size());
+  EXPECT_EQ(crashy["timeouts"], 0);
+  // The other cases were answered as the built-in textbook answers them.
+  EXPECT_EQ(crashy["strict"].get<std::uint64_t>() + crashy["boundary"].get<std::uint64_t>(), n - expected.size());
+  EXPECT_EQ(crashy["false_hit"], s["routines"][0]["false_hit"]);
+  // Every crash is a finding on its case.
+  Store store(d / "c.db", false);
+  std::set<std::uint64_t> found;
+  for (const auto& f : store.findings())
+    if (f.reason == "crash:SIGSEGV") found.insert(f.case_index);
+  EXPECT_EQ(found, expected);
+}
+
+TEST(PluginIsolation, ReplayReproducesACrashFinding) {
+  TempDir d;
+  run_json("--plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty.crashy/f64' --generator sphere/uniform"
+           " --count 3000 --seed 4 --chunk 1000 --db " + d / "c.db", d);
+  Store store(d / "c.db", false);
+  std::string id;
+  for (const auto& f : store.findings())
+    if (f.reason == "crash:SIGSEGV") id = finding_signature(f);
+  ASSERT_FALSE(id.empty());
+  const Result r = sh("replay --plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty.*' --db " + d / "c.db" +
+                      " " + id + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["routines"].size(), 3u);
+  EXPECT_EQ(j["routines"][0]["routine"], "sphere/faulty.crashy/f64");
+  EXPECT_EQ(j["routines"][0]["answer"], "crash:SIGSEGV");
+  EXPECT_EQ(j["routines"][0]["outcome"], "CRASH:SIGSEGV");
+}
+
+TEST(PluginIsolation, AHangIsATimeoutAndTheCampaignGoesOn) {
+  TempDir d;
+  const auto expected = picked(1500, 500, 3);
+  ASSERT_GE(expected.size(), 1u);
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") + " --case-timeout 0.2 --routines 'sphere/faulty.hangs/f64'"
+                          " --generator sphere/uniform --count 1500 --seed 4 --chunk 500 --db " + d / "h.db", d);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["cases"], 1500);
+  EXPECT_EQ(r["timeouts"], expected.size());
+  EXPECT_EQ(r["crashes"], 0);
+  Store store(d / "h.db", false);
+  std::set<std::uint64_t> found;
+  for (const auto& f : store.findings())
+    if (f.reason == "timeout") found.insert(f.case_index);
+  EXPECT_EQ(found, expected);
+}
+
+// The count is exact, so the environment was restored after each case that
+// changed it (otherwise every later case would count too).
+TEST(PluginIsolation, AChangedFpEnvironmentIsCountedPerCaseAndRestored) {
+  TempDir d;
+  const auto expected = picked(2000, 10, 0);
+  for (const char* mode : {"", " --in-process"}) {
+    const auto s = run_json(std::string("--plugin ") + plugin("plugin_faulty") + mode +
+                                " --routines 'sphere/faulty.ftz/f64' --generator sphere/uniform --count 2000 --seed 4",
+                            d);
+    const auto& r = s["routines"][0];
+    EXPECT_EQ(r["fpenv"], expected.size()) << mode;
+    EXPECT_EQ(r["crashes"], 0) << mode;
+    bool named = false;
+    for (const auto& w : r["worst"]) named = named || w["graze"]["reason"] == "fpenv:ftz,daz";
+    EXPECT_TRUE(named) << mode;
+  }
+}
+
+TEST(PluginIsolation, InProcessAndOutOfProcessGiveTheSameFigures) {
+  TempDir d;
+  auto figures = [](nlohmann::json j) {
+    for (const char* k : {"seconds", "threads"}) j.erase(k);
+    return j;
+  };
+  const std::string args = "--plugin " + plugin("plugin_faulty") +
+                           " --routines 'sphere/faulty.ftz/f64' --generator sphere/grazing --count 3000 --seed 2";
+  const auto a = figures(run_json(args, d)), b = figures(run_json(args + " --in-process", d));
+  EXPECT_EQ(a, b);
+}
+
+TEST(PluginIsolation, ResumeKeepsPluginFigures) {
+  TempDir d;
+  const std::string base = "--plugin " + plugin("plugin_faulty") +
+                           " --routines 'sphere/faulty.crashy/f64' --generator sphere/uniform --count 4000 --seed 4"
+                           " --chunk 1000 --db " + d / "r.db";
+  const auto first = run_json(base + " --time-budget 0.000001", d);  // stops after the chunks in flight
+  const auto done = run_json(base + " --resume", d);
+  EXPECT_EQ(done["routines"][0]["cases"], 4000);
+  EXPECT_EQ(done["routines"][0]["crashes"], picked(4000, 1000, 7).size());
+  EXPECT_TRUE(done["complete"].get<bool>());
+  // A report without --plugin still shows the plugin's routine.
+  const Result rep = sh("report " + d / "r.db" + " --json " + d / "rep.json");
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  std::ifstream in(d / "rep.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["campaigns"][0]["summary"]["routines"][0]["routine"], "sphere/faulty.crashy/f64");
+}
+
+}  // namespace
