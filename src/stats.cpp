@@ -270,24 +270,11 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
 }
 
 void RoutineStats::merge(RoutineStats&& b) {
-  cases += b.cases;
-  strict += b.strict;
-  boundary += b.boundary;
-  boundary_hits += b.boundary_hits;
+  for (const Counter& c : kCounters) this->*c.field += b.*c.field;
   for (const auto& [k, n] : b.figures) figures[k] += n;
-  crashes += b.crashes;
-  timeouts += b.timeouts;
-  bad_returns += b.bad_returns;
-  fpenv += b.fpenv;
-  invalid += b.invalid;
-  false_hit += b.false_hit;
-  false_miss += b.false_miss;
-  wrong_root += b.wrong_root;
   errors.merge(b.errors);
   cancellation.merge(b.cancellation);
   input_ulps.merge(b.input_ulps);
-  input_verdict_changes += b.input_verdict_changes;
-  input_compared += b.input_compared;
   for (auto& [k, v] : b.by_grazing) by_grazing[k].merge(v);
   for (auto& [k, v] : b.by_sweep) by_sweep[k].merge(v);
   if (sweep_name.empty()) sweep_name = b.sweep_name;

@@ -102,6 +102,30 @@ struct RoutineStats {
   static RoutineStats from_state(const nlohmann::json& j);
 };
 
+// Every plain counter of RoutineStats, once: merged, saved and read by this
+// name (a counter added here is merged and persisted with no other edit; a
+// state saved before it existed reads it as 0).
+struct Counter {
+  const char* name;
+  std::uint64_t RoutineStats::*field;
+};
+inline constexpr Counter kCounters[] = {
+    {"cases", &RoutineStats::cases},
+    {"strict", &RoutineStats::strict},
+    {"boundary", &RoutineStats::boundary},
+    {"invalid", &RoutineStats::invalid},
+    {"false_hit", &RoutineStats::false_hit},
+    {"false_miss", &RoutineStats::false_miss},
+    {"wrong_root", &RoutineStats::wrong_root},
+    {"boundary_hits", &RoutineStats::boundary_hits},
+    {"input_verdict_changes", &RoutineStats::input_verdict_changes},
+    {"input_compared", &RoutineStats::input_compared},
+    {"crashes", &RoutineStats::crashes},
+    {"timeouts", &RoutineStats::timeouts},
+    {"bad_returns", &RoutineStats::bad_returns},
+    {"fpenv", &RoutineStats::fpenv},
+};
+
 inline constexpr std::size_t kWorstKept = 5;
 inline constexpr std::size_t kFaultsKept = 1000;  // per reason and chunk: every crash and timeout
 inline constexpr int kStateFormat = 2;

@@ -27,15 +27,11 @@ std::uint64_t* bucket_field(Bucket& b, int i) {
   return f[i];
 }
 
-// RoutineStats counters, by name; the order of format 1's positional list,
-// where positions 8–10 were the mesh family's figures.
-constexpr const char* kCounts[] = {"cases",      "strict",        "boundary", "invalid",      "false_hit",
-                                   "false_miss", "wrong_root",    "boundary_hits"};
-std::uint64_t* stats_field(RoutineStats& s, int i) {
-  std::uint64_t* f[] = {&s.cases, &s.strict, &s.boundary, &s.invalid,
-                        &s.false_hit, &s.false_miss, &s.wrong_root, &s.boundary_hits};
-  return f[i];
-}
+// Format 1's positional list: kCounters' first 8, then the mesh family's
+// three figures, then the two input-rounding counters.
+constexpr std::uint64_t RoutineStats::*kFormat1Counts[] = {
+    &RoutineStats::cases,     &RoutineStats::strict,     &RoutineStats::boundary,   &RoutineStats::invalid,
+    &RoutineStats::false_hit, &RoutineStats::false_miss, &RoutineStats::wrong_root, &RoutineStats::boundary_hits};
 constexpr const char* kFormat1Figures[] = {"seam", "crack", "double_hit"};  // c[8], c[9], c[10]
 constexpr std::size_t kFormat1Counters = 13, kFormat1BucketCounters = 8;
 
@@ -79,13 +75,7 @@ json RoutineStats::state() const {
   json j;
   j["format"] = kStateFormat;
   json c;
-  for (int i = 0; i < 8; ++i) c[kCounts[i]] = *stats_field(const_cast<RoutineStats&>(*this), i);
-  c["input_verdict_changes"] = input_verdict_changes;
-  c["input_compared"] = input_compared;
-  c["crashes"] = crashes;
-  c["timeouts"] = timeouts;
-  c["bad_returns"] = bad_returns;
-  c["fpenv"] = fpenv;
+  for (const Counter& k : kCounters) c[k.name] = this->*k.field;
   j["counts"] = c;
   j["figures"] = figures;
   j["errors"] = errors.state();
@@ -119,7 +109,7 @@ RoutineStats RoutineStats::from_state(const json& j) {
       const json& c = j.at("c");
       if (!c.is_array() || c.size() != kFormat1Counters)
         throw StateError("a state of format 1 with " + std::to_string(c.size()) + " counters, expected 13");
-      for (int i = 0; i < 8; ++i) *stats_field(s, i) = c.at(i).get<std::uint64_t>();
+      for (int i = 0; i < 8; ++i) s.*kFormat1Counts[i] = c.at(i).get<std::uint64_t>();
       for (int i = 0; i < 3; ++i)
         if (const auto n = c.at(8 + i).get<std::uint64_t>()) s.figures[kFormat1Figures[i]] = n;
       s.input_verdict_changes = c.at(11).get<std::uint64_t>();
@@ -129,13 +119,7 @@ RoutineStats RoutineStats::from_state(const json& j) {
       for (const auto& e : j.at("by_sweep")) s.by_sweep[e.at(0).get<double>()] = bucket_from(e.at(1), 1);
     } else {
       const json& c = j.at("counts");
-      for (int i = 0; i < 8; ++i) *stats_field(s, i) = count(c, kCounts[i]);
-      s.input_verdict_changes = count(c, "input_verdict_changes");
-      s.input_compared = count(c, "input_compared");
-      s.crashes = count(c, "crashes");
-      s.timeouts = count(c, "timeouts");
-      s.bad_returns = count(c, "bad_returns");
-      s.fpenv = count(c, "fpenv");
+      for (const Counter& k : kCounters) s.*k.field = count(c, k.name);
       for (const auto& [k, v] : j.at("figures").items()) s.figures[k] = v.get<std::uint64_t>();
       for (const auto& e : j.at("by_grazing"))
         s.by_grazing[{e.at("side").get<int>(), e.at("log2").get<int>()}] = bucket_from(e.at("bucket"), 2);

@@ -16,6 +16,7 @@
 
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/ray_family.hpp"
 #include "src/families/plugin_calls.hpp"
 #include "src/families/triangles.hpp"
 #include "src/judgement.hpp"
@@ -48,7 +49,7 @@ bool on_shared(const exact::MeshResult& r) {
 // A seam: a shared (not border) edge or vertex that the ray crosses.
 bool is_seam(const exact::MeshResult& r) { return on_shared(r) && !r.border && r.crossing && !r.in_plane; }
 
-class MeshFamily final : public Family {
+class MeshFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "mesh"; }
 
@@ -216,8 +217,6 @@ class MeshFamily final : public Family {
       return a;
     });
   }
-
-  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::mesh_generators(); }
 

@@ -13,6 +13,7 @@
 #include "float/plane.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/ray_family.hpp"
 #include "src/families/plugin_calls.hpp"
 #include "src/judgement.hpp"
 
@@ -37,7 +38,7 @@ template <class T> fp::Plane<T> plane_of(const PlaneCase& p) {
           static_cast<T>(p.plane[3])};
 }
 
-class PlaneFamily final : public Family {
+class PlaneFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "plane"; }
 
@@ -80,18 +81,10 @@ class PlaneFamily final : public Family {
     e.detail = std::move(r);
     return e;
   }
-  void classify(const ExactAnswer& e, json& j) const override {
-    j["t"] = e.has_t ? json(hex(e.t.f64)) : json(nullptr);
-  }
 
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
-      each_type([&]<class T>() {
-        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& c) {
-          const auto& p = c.as<PlaneCase>();
-          return adapt::ray_answer<T>(fn(adapt::ray<T>(p.ray), plane_of<T>(p)));
-        }));
-      });
+      add_ray<PlaneCase>(out, variant, summary, []<class T>(const PlaneCase& x) { return plane_of<T>(x); }, fn);
     };
     add("textbook", "t = −(n·o + d) / n·u; n·u = 0 is parallel",
         [](const auto& r, const auto& p) { return fp::plane_textbook(r, p); });
@@ -101,10 +94,6 @@ class PlaneFamily final : public Family {
         [](const auto& r, const auto& p) { return fp::plane_t_epsilon(r, p); });
     add("compensated", "n·o + d and n·u by compensated dot products (Ogita–Rump–Oishi Dot2, FMA)",
         [](const auto& r, const auto& p) { return fp::plane_compensated(r, p); });
-  }
-  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
-    if (auto o = settled_before_comparing(a, ex)) return *o;
-    return judge_first_hit(r.type, a, ex);
   }
 
   // N = n·o + d, D = n·u and t, as the textbook routine forms them.
@@ -137,8 +126,6 @@ class PlaneFamily final : public Family {
       return plugin_abi::ray_result(k, t);
     });
   }
-
-  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::plane_generators(); }
 

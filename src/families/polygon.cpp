@@ -14,6 +14,7 @@
 #include "float/polygon.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/ray_family.hpp"
 #include "src/families/plugin_calls.hpp"
 #include "src/families/triangles.hpp"
 #include "src/judgement.hpp"
@@ -37,7 +38,7 @@ using nlohmann::json;
 
 constexpr int kConvexOnly = 1;  // Routine::param: correct for convex polygons only
 
-class PolygonFamily final : public Family {
+class PolygonFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "polygon"; }
 
@@ -173,8 +174,6 @@ class PolygonFamily final : public Family {
       return plugin_abi::ray_result(k, t);
     });
   }
-
-  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::polygon_generators(); }
 

@@ -13,6 +13,7 @@
 #include "float/quadric.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/ray_family.hpp"
 #include "src/families/plugin_calls.hpp"
 #include "src/families/ray_quadric.hpp"
 #include "src/judgement.hpp"
@@ -39,7 +40,7 @@ template <class T> fp::Quadric<T> quadric(const QuadricCase& q) {
   return out;
 }
 
-class QuadricFamily final : public Family {
+class QuadricFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "quadric"; }
 
@@ -76,18 +77,10 @@ class QuadricFamily final : public Family {
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     return ray_quadric::answer(exact::quadric(quadric_input(c.as<QuadricCase>()), formats, m));
   }
-  void classify(const ExactAnswer& e, json& j) const override {
-    j["t"] = e.has_t ? json(hex(e.t.f64)) : json(nullptr);
-  }
 
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
-      each_type([&]<class T>() {
-        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& c) {
-          const auto& q = c.as<QuadricCase>();
-          return adapt::ray_answer<T>(fn(adapt::ray<T>(q.ray), quadric<T>(q)));
-        }));
-      });
+      add_ray<QuadricCase>(out, variant, summary, []<class T>(const QuadricCase& x) { return quadric<T>(x); }, fn);
     };
     add("textbook", "expand a, b, c; Δ = b² − 4ac; (−b ± √Δ)/2a",
         [](const auto& r, const auto& q) { return fp::quadric_textbook(r, q); });
@@ -97,10 +90,6 @@ class QuadricFamily final : public Family {
         [](const auto& r, const auto& q) { return fp::quadric_fma(r, q); });
     add("half-b", "b/2 formed directly; (b/2)² − ac; (−b/2 ∓ √)/a",
         [](const auto& r, const auto& q) { return fp::quadric_half_b(r, q); });
-  }
-  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
-    if (auto o = settled_before_comparing(a, ex)) return *o;
-    return judge_first_hit(r.type, a, ex);
   }
 
   std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
@@ -133,8 +122,6 @@ class QuadricFamily final : public Family {
       return plugin_abi::ray_result(k, t);
     });
   }
-
-  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::quadric_generators(); }
 

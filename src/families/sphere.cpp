@@ -13,6 +13,7 @@
 #include "float/quadric.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/ray_family.hpp"
 #include "src/families/plugin_calls.hpp"
 #include "src/families/ray_quadric.hpp"
 #include "src/judgement.hpp"
@@ -36,7 +37,7 @@ using nlohmann::json;
 
 template <class T> fp::Sphere<T> sphere(const SphereCase& s) { return {adapt::vec<T>(s.center), static_cast<T>(s.radius)}; }
 
-class SphereFamily final : public Family {
+class SphereFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "sphere"; }
 
@@ -73,18 +74,10 @@ class SphereFamily final : public Family {
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     return ray_quadric::answer(exact::sphere(sphere_input(c.as<SphereCase>()), formats, m));
   }
-  void classify(const ExactAnswer& e, json& j) const override {
-    j["t"] = e.has_t ? json(hex(e.t.f64)) : json(nullptr);
-  }
 
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
-      each_type([&]<class T>() {
-        out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& c) {
-          const auto& s = c.as<SphereCase>();
-          return adapt::ray_answer<T>(fn(adapt::ray<T>(s.ray), sphere<T>(s)));
-        }));
-      });
+      add_ray<SphereCase>(out, variant, summary, []<class T>(const SphereCase& x) { return sphere<T>(x); }, fn);
     };
     add("textbook", "a = d·d, b = 2d·f, c = f·f − r²; Δ = b² − 4ac; (−b ± √Δ)/2a",
         [](const auto& r, const auto& s) { return fp::sphere_textbook(r, s); });
@@ -95,10 +88,6 @@ class SphereFamily final : public Family {
         [](const auto& r, const auto& s) { return fp::sphere_geometric_stable(r, s); });
     add("glm", "glm::intersectRaySphere on normalize(d), r²; t = distance/|d|",
         [](const auto& r, const auto& s) { return fp::sphere_glm(r, s); });
-  }
-  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
-    if (auto o = settled_before_comparing(a, ex)) return *o;
-    return judge_first_hit(r.type, a, ex);
   }
 
   std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
@@ -134,8 +123,6 @@ class SphereFamily final : public Family {
       return plugin_abi::ray_result(k, t);
     });
   }
-
-  int plugin_shape() const override { return static_cast<int>(Shape::ray); }
 
   std::vector<gen::Generator> generators() const override { return gen::sphere_generators(); }
 
