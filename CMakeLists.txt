@@ -94,6 +94,11 @@ target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json SQLite::SQLite3
                                         ${CMAKE_DL_LIBS} Threads::Threads)
 
+# The plugin headers, as the installed package names them.
+add_library(graze_plugin_headers INTERFACE)
+add_library(graze::plugin ALIAS graze_plugin_headers)
+target_include_directories(graze_plugin_headers INTERFACE ${PROJECT_SOURCE_DIR}/include)
+
 add_executable(graze src/main.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11)
 
@@ -124,6 +129,8 @@ foreach(f IN LISTS GRAZE_FUZZERS)
     target_link_options(fuzz_${f} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()
+
+add_subdirectory(plugins)
 
 if(GRAZE_BUILD_TESTS)
   enable_testing()

@@ -18,6 +18,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium
+  # The libraries audited by plugins/ (each plugin is built when its package is there).
+  libembree-dev
 )
 
 install_missing() {
@@ -51,12 +53,15 @@ audit() {
   local count=${GRAZE_AUDIT_COUNT:-100000}
   mkdir -p "$out"
   rm -f "$out/campaign.db" "$out/campaign.db-wal" "$out/campaign.db-shm"
+  # Every library plugin that was built (plugins/), beside the built-in routines.
+  local plugins=()
+  for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
   for g in $gens; do
     local f=${g//\//-}
     echo
-    "$BUILD/bin/graze" run --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
+    "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
       --db "$out/campaign.db" --chunk 20000 --json "$out/$f.json"
   done
   "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "src/case.hpp"
@@ -198,11 +199,68 @@ std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> graz
   return out;
 }
 
+// A plugin's routine: its variant is <plugin>.<name> (built-in names have no '.').
+bool is_plugin_routine(const json& r) {
+  return r.contains("variant") && r["variant"].is_string() && r["variant"].get<std::string>().find('.') != std::string::npos;
+}
+
+// The libraries section: per campaign with plugin routines, those routines
+// and, beside them, the built-in routines of the same types. Each row:
+// routine, strict, misclassified, false hit, false miss, the family's own
+// figures, bits mean and max, crashes, timeouts, fp environment.
+struct LibraryRows {
+  std::string generator;
+  const Family* family = nullptr;
+  std::vector<json> plugin, builtin;
+};
+std::vector<LibraryRows> library_rows(const json& report) {
+  std::vector<LibraryRows> out;
+  for (const auto& c : report["campaigns"]) {
+    LibraryRows lr;
+    lr.generator = c["generator"].get<std::string>();
+    lr.family = campaign_family(c);
+    std::set<std::string> types;
+    for (const auto& r : c["summary"]["routines"])
+      if (is_plugin_routine(r)) {
+        lr.plugin.push_back(r);
+        types.insert(r.value("type", std::string()));
+      }
+    if (lr.plugin.empty()) continue;
+    for (const auto& r : c["summary"]["routines"])
+      if (!is_plugin_routine(r) && types.count(r.value("type", std::string()))) lr.builtin.push_back(r);
+    out.push_back(std::move(lr));
+  }
+  return out;
+}
+std::string count_of(const json& r, const char* k) { return r.contains(k) ? r[k].dump() : "0"; }
+
 }  // namespace
 
 std::string report_markdown(const json& report) {
   std::ostringstream md;
   md << "# graze report\n\n";
+  if (const auto libs = library_rows(report); !libs.empty()) {
+    md << "## Libraries\n\nPlugin routines (the libraries people link) beside graze's built-in routines of the same "
+          "types, on the same cases.\n\n";
+    for (const auto& lr : libs) {
+      md << "### " << lr.generator << "\n\n| routine | strict | misclassified (95% CI) | false hit | false miss |";
+      const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
+      for (const Figure& f : figs) md << " " << figure_heading(f) << " |";
+      md << " bits mean | max | crashes | timeouts | fpenv |\n|---|---|---|---|---|";
+      for (std::size_t i = 0; i < figs.size(); ++i) md << "---|";
+      md << "---|---|---|---|---|\n";
+      for (const auto* rows : {&lr.plugin, &lr.builtin})
+        for (const auto& r : *rows) {
+          md << "| `" << r["routine"].get<std::string>() << "`" << (rows == &lr.builtin ? " (built-in)" : "") << " | "
+             << r["strict"] << " | " << pct(r["misclassified_rate"]) << " | " << r["false_hit"] << " | "
+             << r["false_miss"] << " |";
+          for (const Figure& f : figs) md << " " << figure_cell(r, f) << " |";
+          md << " " << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["max"]) << " | "
+             << count_of(r, "crashes") << " | " << count_of(r, "timeouts") << " | " << count_of(r, "fpenv") << " |\n";
+        }
+      md << "\n";
+    }
+  }
   for (const auto& c : report["campaigns"]) {
     md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
@@ -252,6 +310,30 @@ std::string report_html(const json& report) {
        "the non-boundary cases with 95% Wilson intervals; bits of error = log2(1 + ulps) in the routine's own type."
        "</p>\n";
   int plots = 0;
+  if (const auto libs = library_rows(report); !libs.empty()) {
+    h << "<h2 id='libraries'>Libraries</h2>\n<p class='note'>Plugin routines (the libraries people link) beside graze's "
+         "built-in routines of the same types, on the same cases.</p>\n";
+    for (const auto& lr : libs) {
+      const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
+      h << "<h3>" << html_escape(lr.generator) << "</h3>\n<table><tr><th>routine</th><th>strict</th>"
+           "<th>misclassified (95% CI)</th><th>false hit</th><th>false miss</th>";
+      for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
+      h << "<th>bits mean</th><th>max</th><th>crashes</th><th>timeouts</th><th>fpenv</th></tr>\n";
+      for (const auto* rows : {&lr.plugin, &lr.builtin})
+        for (const auto& r : *rows) {
+          const bool bad = r["misclassified"].get<double>() > 0;
+          h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"].get<std::string>())
+            << (rows == &lr.builtin ? " <i>(built-in)</i>" : "") << "</td><td>" << r["strict"] << "</td><td>"
+            << pct(r["misclassified_rate"]) << "</td><td>" << r["false_hit"] << "</td><td>" << r["false_miss"]
+            << "</td>";
+          for (const Figure& f : figs) h << "<td>" << html_escape(figure_cell(r, f)) << "</td>";
+          h << "<td>" << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["max"]) << "</td><td>"
+            << html_escape(count_of(r, "crashes")) << "</td><td>" << html_escape(count_of(r, "timeouts")) << "</td><td>"
+            << html_escape(count_of(r, "fpenv")) << "</td></tr>\n";
+        }
+      h << "</table>\n";
+    }
+  }
   const auto all_routines = select_routines("*");  // replay keeps those of the case's family
   for (const auto& c : report["campaigns"]) {
     const std::string gen = c["generator"];

@@ -40,6 +40,14 @@ add_dependencies(test_plugin graze plugin_faulty plugin_bad1 plugin_bad2 plugin_
                  plugin_bad_none)
 target_compile_definitions(test_plugin PRIVATE GRAZE_PLUGIN_DIR="$<TARGET_FILE_DIR:plugin_faulty>")
 
+# The library plugins (plugins/) on hand-stated cases.
+graze_test(test_library_plugins src/test_library_plugins.cpp)
+add_dependencies(test_library_plugins graze)
+foreach(p IN LISTS GRAZE_LIBRARY_PLUGINS)
+  add_dependencies(test_library_plugins graze_${p})
+endforeach()
+target_compile_definitions(test_library_plugins PRIVATE GRAZE_LIBRARY_PLUGIN_DIR="${PROJECT_BINARY_DIR}/plugins")
+
 # The installed package and the examples built against it, out of tree.
 graze_test(test_package src/test_package.cpp)
 add_dependencies(test_package graze)

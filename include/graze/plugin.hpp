@@ -18,6 +18,7 @@
 #pragma once
 
 #include <deque>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -30,40 +31,22 @@ class Table {
   explicit Table(const char* name) : name_(name) {}
 
   template <class F> Table& sphere(const char* n, const char* desc, F f, unsigned flags = 0) {
-    return each<F>(n, "sphere", desc, flags, f, [](auto t) {
-      using T = decltype(t);
-      return static_cast<int (*)(const T*, const T*, const T*, T, T*)>(F{});
-    });
+    return each<F>(n, "sphere", desc, flags, f, Cast<F, SigSphere>{});
   }
   template <class F> Table& quadric(const char* n, const char* desc, F f, unsigned flags = 0) {
-    return each<F>(n, "quadric", desc, flags, f, [](auto t) {
-      using T = decltype(t);
-      return static_cast<int (*)(const T*, const T*, const T*, T*)>(F{});
-    });
+    return each<F>(n, "quadric", desc, flags, f, Cast<F, SigQuadric>{});
   }
   template <class F> Table& plane(const char* n, const char* desc, F f, unsigned flags = 0) {
-    return each<F>(n, "plane", desc, flags, f, [](auto t) {
-      using T = decltype(t);
-      return static_cast<int (*)(const T*, const T*, const T*, T*)>(F{});
-    });
+    return each<F>(n, "plane", desc, flags, f, Cast<F, SigPlane>{});
   }
   template <class F> Table& polygon(const char* n, const char* desc, F f, unsigned flags = 0) {
-    return each<F>(n, "polygon", desc, flags, f, [](auto t) {
-      using T = decltype(t);
-      return static_cast<int (*)(const T*, const T*, const T*, int, T*)>(F{});
-    });
+    return each<F>(n, "polygon", desc, flags, f, Cast<F, SigPolygon>{});
   }
   template <class F> Table& polyhedron(const char* n, const char* desc, F f, unsigned flags = 0) {
-    return each<F>(n, "polyhedron", desc, flags, f, [](auto t) {
-      using T = decltype(t);
-      return static_cast<int (*)(const T*, const T*, const T*, int, T*, T*)>(F{});
-    });
+    return each<F>(n, "polyhedron", desc, flags, f, Cast<F, SigPolyhedron>{});
   }
   template <class F> Table& quadratic(const char* n, const char* desc, F f, unsigned flags = 0) {
-    return each<F>(n, "quadratic", desc, flags, f, [](auto t) {
-      using T = decltype(t);
-      return static_cast<int (*)(T, T, T, T*)>(F{});
-    });
+    return each<F>(n, "quadratic", desc, flags, f, Cast<F, SigQuadratic>{});
   }
   // A mesh routine: prepare, intersect, release, each a captureless generic
   // lambda (prepare's vertices and intersect's o, d select the type).
@@ -85,15 +68,41 @@ class Table {
   }
 
  private:
+  template <class T> using SigSphere = int (*)(const T*, const T*, const T*, T, T*);
+  template <class T> using SigQuadric = int (*)(const T*, const T*, const T*, T*);
+  template <class T> using SigPlane = int (*)(const T*, const T*, const T*, T*);
+  template <class T> using SigPolygon = int (*)(const T*, const T*, const T*, int, T*);
+  template <class T> using SigPolyhedron = int (*)(const T*, const T*, const T*, int, T*, T*);
+  template <class T> using SigQuadratic = int (*)(T, T, T, T*);
+  // F as the family's function pointer for T, callable only where F converts.
+  template <class F, template <class> class Sig>
+  struct Cast {
+    template <class T, class = std::enable_if_t<std::is_convertible_v<F, Sig<T>>>>
+    Sig<T> operator()(T) const {
+      return static_cast<Sig<T>>(F{});
+    }
+  };
+  // Registers F for each type T whose signature it converts to (a generic
+  // lambda: all three; a lambda on float: f32 only).
   template <class F, class Cast>
   Table& each(const char* n, const char* family, const char* desc, unsigned flags, F, Cast cast) {
-    push(n, family, desc, flags, GRAZE_F32, reinterpret_cast<graze_function>(cast(float{})));
-    push(n, family, desc, flags, GRAZE_F64, reinterpret_cast<graze_function>(cast(double{})));
-    push(n, family, desc, flags, GRAZE_F80, reinterpret_cast<graze_function>(cast(static_cast<long double>(0))));
+    one<F, float>(n, family, desc, flags, cast, GRAZE_F32);
+    one<F, double>(n, family, desc, flags, cast, GRAZE_F64);
+    one<F, long double>(n, family, desc, flags, cast, GRAZE_F80);
     return *this;
+  }
+  template <class F, class T, class Cast>
+  void one(const char* n, const char* family, const char* desc, unsigned flags, Cast cast, graze_scalar s) {
+    if constexpr (std::is_invocable_v<Cast, T>) push(n, family, desc, flags, s, reinterpret_cast<graze_function>(cast(T{})));
   }
   template <class T, class P, class I, class R>
   void add_mesh(const char* n, const char* desc, unsigned flags, graze_scalar s) {
+    using Prepare = void* (*)(const T*, int, const long long*, int);
+    using Intersect = int (*)(void*, const T*, const T*, T*, int*, int*, int, int*);
+    if constexpr (std::is_convertible_v<P, Prepare> && std::is_convertible_v<I, Intersect>) add_mesh_of<T, P, I, R>(n, desc, flags, s);
+  }
+  template <class T, class P, class I, class R>
+  void add_mesh_of(const char* n, const char* desc, unsigned flags, graze_scalar s) {
     auto prepare = static_cast<void* (*)(const T*, int, const long long*, int)>(P{});
     auto intersect = static_cast<int (*)(void*, const T*, const T*, T*, int*, int*, int, int*)>(I{});
     auto release = static_cast<void (*)(void*)>(R{});

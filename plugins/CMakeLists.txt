@@ -1,0 +1,29 @@
+# plugins/: graze plugins (include/graze/plugin.h) for the libraries people
+# link, each a thin adapter built when its Debian package is installed
+# (bootstrap.sh installs them). They land in build/plugins/, where the
+# flagship audit finds them.
+# The target graze_<name> builds plugins/<name>.so.
+function(graze_library_plugin name)
+  add_library(graze_${name} MODULE ${ARGN})
+  target_link_libraries(graze_${name} PRIVATE graze::plugin graze::fpmodel)
+  set_target_properties(graze_${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name} CXX_VISIBILITY_PRESET hidden
+                                                 VISIBILITY_INLINES_HIDDEN ON
+                                                 LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+  list(APPEND GRAZE_LIBRARY_PLUGINS ${name})
+  set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
+endfunction()
+
+set(GRAZE_LIBRARY_PLUGINS)
+
+# Embree 3: triangle meshes (default and robust scenes), its sphere points,
+# for each instruction set the CPU has.
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  graze_library_plugin(embree embree/embree.cpp)
+  target_link_libraries(graze_embree PRIVATE embree)
+else()
+  message(STATUS "graze: Embree 3 not found (libembree-dev): no embree plugin")
+endif()
+
+set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
+message(STATUS "graze: library plugins: ${GRAZE_LIBRARY_PLUGINS}")

@@ -1,0 +1,108 @@
+// The library plugins (plugins/): each adapter on hand-stated cases — a
+// head-on hit, a miss, a hit through a shared edge, a direction that is not
+// unit — so that a mapping error (t not rescaled for a normalised
+// direction, a ray cut short) cannot pass for the library's inaccuracy.
+// A plugin whose Debian package is not installed is skipped (bootstrap.sh
+// installs them all).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+const std::string dir = GRAZE_LIBRARY_PLUGIN_DIR;
+
+nlohmann::json replay(const std::string& plugin, const std::string& routines, const std::string& c) {
+  const std::string cmd = std::string(GRAZE_BINARY) + " replay --json --plugin " + dir + "/" + plugin +
+                          ".so --routines '" + routines + "' '" + c + "' 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  pclose(p);
+  return nlohmann::json::parse(out);
+}
+
+// Each routine's answer: "hit"/"miss" and t as a number.
+struct Seen {
+  std::string answer;
+  double t = NAN;
+  std::string outcome;
+};
+std::vector<Seen> answers(const nlohmann::json& r) {
+  std::vector<Seen> v;
+  for (const auto& a : r["routines"]) {
+    Seen s{a["answer"].get<std::string>(), NAN, a["outcome"].get<std::string>()};
+    if (a.contains("t")) s.t = std::strtod(a["t"].get<std::string>().c_str(), nullptr);
+    v.push_back(s);
+  }
+  EXPECT_GE(v.size(), 1u) << "no routine answered: " << r.dump();  // the plugin loaded, its routines ran
+  return v;
+}
+
+bool have(const std::string& plugin) { return std::filesystem::exists(dir + "/" + plugin + ".so"); }
+
+// Two triangles sharing the edge (1,0,0)–(0,1,0) in the plane z = 0.
+const std::string quad = R"("vertices":[[0,0,0],[1,0,0],[0,1,0],[1,1,0]],"triangles":[[0,1,2],[1,3,2]])";
+
+TEST(EmbreePlugin, MeshHeadOnHitMissAndSharedEdge) {
+  if (!have("embree")) GTEST_SKIP() << "libembree-dev not installed";
+  // Head on at t = 1, within a few float ulps (Embree's own rounding).
+  for (const auto& s : answers(replay("embree", "mesh/embree.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_NEAR(s.t, 1.0, 4 * 0x1p-24);
+  }
+  // Beside the quad: a miss.
+  for (const auto& s : answers(replay("embree", "mesh/embree.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(s.answer, "miss");
+  // Through the shared edge at (0.5, 0.5): a hit (no crack) at t = 1.
+  for (const auto& s : answers(replay("embree", "mesh/embree.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_NE(s.outcome, "CRACK");
+    EXPECT_NEAR(s.t, 1.0, 4 * 0x1p-24);
+  }
+}
+
+TEST(EmbreePlugin, TIsAlongTheGivenDirectionNotAUnitOne) {
+  if (!have("embree")) GTEST_SKIP() << "libembree-dev not installed";
+  // d = (0, 0, 4): the plane z = 0 is at t = 1/4 from z = −1.
+  for (const auto& s : answers(replay("embree", "mesh/embree.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
+    EXPECT_NEAR(s.t, 0.25, 4 * 0x1p-26);
+  for (const auto& s : answers(replay("embree", "sphere/embree.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,8]},"center":[0,0,0],"radius":1})")))
+    EXPECT_NEAR(s.t, 0.5, 4 * 0x1p-25);  // the unit sphere at z = −1: t = 4/8
+}
+
+TEST(EmbreePlugin, SphereHitMissAndInside) {
+  if (!have("embree")) GTEST_SKIP() << "libembree-dev not installed";
+  for (const auto& s : answers(replay("embree", "sphere/embree.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_NEAR(s.t, 4.0, 4 * 0x1p-21);
+  }
+  for (const auto& s : answers(replay("embree", "sphere/embree.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})")))
+    EXPECT_EQ(s.answer, "miss");
+  // From the centre: the far side, t = 1.
+  for (const auto& s : answers(replay("embree", "sphere/embree.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_NEAR(s.t, 1.0, 4 * 0x1p-24);
+  }
+}
+
+TEST(EmbreePlugin, TriangleAsAPolygon) {
+  if (!have("embree")) GTEST_SKIP() << "libembree-dev not installed";
+  for (const auto& s : answers(replay("embree", "polygon/embree.*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,-1],"d":[0,0,2]},"vertices":[[0,0,0],[1,0,0],[0,1,0]]})"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_NEAR(s.t, 0.5, 4 * 0x1p-25);
+  }
+  // A quadrilateral is not a triangle: not applicable, not a miss.
+  for (const auto& s : answers(replay("embree", "polygon/embree.*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},"vertices":[[0,0,0],[1,0,0],[1,1,0],[0,1,0]]})")))
+    EXPECT_EQ(s.answer, "not applicable");
+}
+
+}  // namespace
