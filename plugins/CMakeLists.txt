@@ -25,5 +25,10 @@ else()
   message(STATUS "graze: Embree 3 not found (libembree-dev): no embree plugin")
 endif()
 
+# CGAL's AABB tree (libcgal-dev, already graze's dependency) with the
+# inexact-constructions kernels.
+graze_library_plugin(cgal cgal_aabb/cgal_aabb.cpp)
+target_link_libraries(graze_cgal PRIVATE CGAL::CGAL)
+
 set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
 message(STATUS "graze: library plugins: ${GRAZE_LIBRARY_PLUGINS}")

@@ -106,3 +106,26 @@ TEST(EmbreePlugin, TriangleAsAPolygon) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CgalAabbPlugin, MeshHeadOnHitMissSharedEdgeAndDirection) {
+  if (!have("cgal")) GTEST_SKIP() << "the cgal plugin was not built";
+  for (const auto& s : answers(replay("cgal", "mesh/cgal.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_EQ(s.t, 1.0);  // exact in double: o, d and the plane are small integers
+  }
+  for (const auto& s : answers(replay("cgal", "mesh/cgal.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(s.answer, "miss");
+  // Through the shared edge: a hit, with both triangles reported (Epick's
+  // exact predicates).
+  const auto edge = replay("cgal", "mesh/cgal.aabb-epick/f64", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}");
+  ASSERT_EQ(edge["routines"].size(), 1u);
+  EXPECT_EQ(edge["routines"][0]["answer"], "hit");
+  EXPECT_EQ(edge["routines"][0]["triangles_hit"].size(), 2u);
+  // d = (0, 0, 4): t = 1/4, not 1.
+  for (const auto& s : answers(replay("cgal", "mesh/cgal.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
+    EXPECT_EQ(s.t, 0.25);
+}
+
+}  // namespace
