@@ -25,6 +25,17 @@ else()
   message(STATUS "graze: Embree 3 not found (libembree-dev): no embree plugin")
 endif()
 
+# Bullet Physics (libbullet-dev): rayTest against spheres and BVH triangle meshes.
+pkg_check_modules(GRAZE_BULLET QUIET IMPORTED_TARGET bullet)
+if(GRAZE_BULLET_FOUND)
+  graze_library_plugin(bullet bullet/bullet.cpp)
+  target_link_libraries(graze_bullet PRIVATE PkgConfig::GRAZE_BULLET)
+  # Bullet's headers warn under -Wall -Wextra; they are not ours to fix.
+  target_compile_options(graze_bullet PRIVATE -Wno-unused-parameter -Wno-unused-variable)
+else()
+  message(STATUS "graze: Bullet not found (libbullet-dev): no bullet plugin")
+endif()
+
 # CGAL's AABB tree (libcgal-dev, already graze's dependency) with the
 # inexact-constructions kernels.
 graze_library_plugin(cgal cgal_aabb/cgal_aabb.cpp)

@@ -129,3 +129,30 @@ TEST(CgalAabbPlugin, MeshHeadOnHitMissSharedEdgeAndDirection) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(BulletPlugin, SphereAndMeshHandStatedCases) {
+  if (!have("bullet")) GTEST_SKIP() << "libbullet-dev not installed";
+  // Head on, d not unit: the unit sphere at z = −1 from z = −5 is t = 4/8.
+  auto s = answers(replay("bullet", "sphere/bullet.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,8]},"center":[0,0,0],"radius":1})"));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_NEAR(s[0].t, 0.5, 8 * 0x1p-25);
+  // Far beside it: a miss.
+  EXPECT_EQ(answers(replay("bullet", "sphere/bullet.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"))[0].answer, "miss");
+  // From the centre: Bullet's ray casts report nothing from inside a convex
+  // shape (its documented behaviour; graze's contract counts it a false miss).
+  EXPECT_EQ(answers(replay("bullet", "sphere/bullet.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})"))[0].answer, "miss");
+  // The mesh: head on (d = 4: t = 1/4), beside, and through the shared edge.
+  s = answers(replay("bullet", "mesh/bullet.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_NEAR(s[0].t, 0.25, 8 * 0x1p-26);
+  EXPECT_EQ(answers(replay("bullet", "mesh/bullet.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "miss");
+  const auto edge = replay("bullet", "mesh/bullet.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}");
+  EXPECT_EQ(edge["routines"][0]["answer"], "hit");
+  EXPECT_GE(edge["routines"][0]["triangles_hit"].size(), 1u);
+}
+
+}  // namespace
