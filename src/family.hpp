@@ -200,6 +200,9 @@ class Family {
   // The answer's shape of the family's plugin routines, a Shape (src/registry.hpp);
   // −1: the family has no plugin ABI.
   virtual int plugin_shape() const { return -1; }
+  // Whether the family's ABI is prepare/intersect/release (an object built
+  // once, then many rays: meshes) rather than one function.
+  virtual bool plugin_prepares() const { return false; }
 
   // ---- search and shrink
   // The numbers a mutation or a shrink step may change.

@@ -127,8 +127,9 @@ Library open_library(const std::string& path) {
       throw PluginError(at + "the " + std::string(r.family) + " family has no plugin ABI");
     if (r.type != GRAZE_F32 && r.type != GRAZE_F64 && r.type != GRAZE_F80)
       throw PluginError(at + "type " + std::to_string(static_cast<int>(r.type)) + " is not GRAZE_F32, GRAZE_F64 or GRAZE_F80");
-    if (std::string(r.family) == "mesh") {
-      if (!r.prepare || !r.intersect || !r.release) throw PluginError(at + "a mesh routine needs prepare, intersect and release");
+    if (f->plugin_prepares()) {
+      if (!r.prepare || !r.intersect || !r.release)
+        throw PluginError(at + "a " + std::string(r.family) + " routine needs prepare, intersect and release");
     } else if (!r.function) {
       throw PluginError(at + "no function");
     }

@@ -187,6 +187,7 @@ class MeshFamily final : public RayFamily {
     for (const auto& t : m.triangles) p.ints.insert(p.ints.end(), t.begin(), t.end());
     return true;
   }
+  bool plugin_prepares() const override { return true; }
   Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch& s) const override {
     return plugin_abi::with_type(r.type, [&]<class T>() {
       const auto v = plugin_abi::as<T>(in.reals);
