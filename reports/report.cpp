@@ -3,7 +3,9 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +130,20 @@ std::string html_escape(const std::string& s) {
   return o;
 }
 
+// A gnuplot string literal of untrusted text (a generator or routine name
+// read from a store): single-quoted, with every character outside a plain
+// set (letters, digits, space, . _ / : + - ( ) | , = < > [ ] % #) replaced
+// by '?', so that nothing can close the quote, start a command (system(),
+// backquotes) or a new line.
+std::string gnuplot_quote(const std::string& s) {
+  std::string q = "'";
+  for (unsigned char c : s) {
+    const bool plain = std::isalnum(c) || std::strchr(" ._/:+-()|,=<>[]%#", c) != nullptr;
+    q += plain && c != 0 ? static_cast<char>(c) : '?';
+  }
+  return q + "'";
+}
+
 // gnuplot's SVG of the series, or "" when gnuplot is missing or fails.
 // series: name → [(x, y)], plotted on a log-2 x axis.
 std::string plot_svg(const std::string& title, const std::string& ylabel, bool logy,
@@ -141,7 +157,8 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, bool l
   std::ofstream script(dir / "plot.gp");
   script << "set terminal svg size 820,420 dynamic font 'sans,10' background rgb 'white'\n"
          << "set output '" << (dir / "plot.svg").string() << "'\n"
-         << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n"
+         << "set title " << gnuplot_quote(title) << "\nset xlabel " << gnuplot_quote(xlabel) << "\nset ylabel "
+         << gnuplot_quote(ylabel) << "\n"
          << "set key outside right top\nset grid\n";
   if (logx) script << "set logscale x 2\nset format x '2^{%L}'\n";
   if (logy) script << "set logscale y 10\n";
@@ -150,8 +167,8 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, bool l
     const fs::path data = dir / (std::string("s") + std::to_string(i) + ".dat");
     std::ofstream d(data);
     for (const auto& [x, y] : series[i].second) d << x << ' ' << y << '\n';
-    script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title '"
-           << series[i].first << "'";
+    script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title "
+           << gnuplot_quote(series[i].first);
   }
   script << "\n";
   script.close();

@@ -379,3 +379,39 @@ TEST(Report, MarkdownTablesAreWhole) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace graze;
+
+// Regression (issue 16): a store whose generator name closes gnuplot's
+// quote made `graze report --html` run system(). Names from a store reach
+// gnuplot only as sanitised literals, and HTML only escaped.
+TEST(ReportSafety, ACraftedGeneratorNameRunsNothing) {
+  TempDir d;
+  auto o = options("sphere/grazing", "sphere/textbook/f64,sphere/geometric/f64", 600);
+  o.db = d / "x.db";
+  std::ostringstream log;
+  run(o, log);
+  const std::string pwned = d / "pwned";
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(o.db.c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db, "UPDATE runs SET generator=?", -1, &st, nullptr);
+    const std::string evil = "x' ; system(\"touch " + pwned + "\") ; a='<b>`touch " + pwned + "`</b>";
+    sqlite3_bind_text(st, 1, evil.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_step(st);
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+  }
+  Store s(o.db, false);
+  const auto j = report_json(s);
+  const std::string html = report_html(j);
+  EXPECT_FALSE(fs::exists(pwned)) << "gnuplot ran a command from the store";
+  EXPECT_EQ(html.find("<b>`touch"), std::string::npos);  // escaped in HTML
+  EXPECT_NE(html.find("&lt;b&gt;"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);  // the plots were still drawn
+}
+
+}  // namespace
