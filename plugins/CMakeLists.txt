@@ -36,6 +36,15 @@ else()
   message(STATUS "graze: Bullet not found (libbullet-dev): no bullet plugin")
 endif()
 
+# ODE (libode-dev): ray geoms against spheres and triangle meshes.
+pkg_check_modules(GRAZE_ODE QUIET IMPORTED_TARGET ode)
+if(GRAZE_ODE_FOUND)
+  graze_library_plugin(ode ode/ode.cpp)
+  target_link_libraries(graze_ode PRIVATE PkgConfig::GRAZE_ODE)
+else()
+  message(STATUS "graze: ODE not found (libode-dev): no ode plugin")
+endif()
+
 # CGAL's AABB tree (libcgal-dev, already graze's dependency) with the
 # inexact-constructions kernels.
 graze_library_plugin(cgal cgal_aabb/cgal_aabb.cpp)

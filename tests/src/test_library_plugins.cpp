@@ -156,3 +156,27 @@ TEST(BulletPlugin, SphereAndMeshHandStatedCases) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OdePlugin, SphereAndMeshHandStatedCases) {
+  if (!have("ode")) GTEST_SKIP() << "libode-dev not installed";
+  // d = 8: the unit sphere at z = −1 from z = −5 is t = 1/2 (not 4: t is along d, not a unit d).
+  auto s = answers(replay("ode", "sphere/ode.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,8]},"center":[0,0,0],"radius":1})"));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_NEAR(s[0].t, 0.5, 1e-12);
+  EXPECT_EQ(answers(replay("ode", "sphere/ode.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"))[0].answer, "miss");
+  // From the centre ODE reports the way out, t = 1.
+  s = answers(replay("ode", "sphere/ode.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})"));
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_NEAR(s[0].t, 1.0, 1e-12);
+  // The mesh: head on with d = 4 (t = 1/4), beside it, through the shared edge.
+  s = answers(replay("ode", "mesh/ode.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_NEAR(s[0].t, 0.25, 1e-6);  // ODE's trimesh collider (OPCODE) works in float
+  EXPECT_EQ(answers(replay("ode", "mesh/ode.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "miss");
+  EXPECT_EQ(answers(replay("ode", "mesh/ode.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "hit");
+}
+
+}  // namespace

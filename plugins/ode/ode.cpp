@@ -1,0 +1,135 @@
+// plugins/ode/ode.cpp — the Open Dynamics Engine 0.16 (Debian's libode-dev,
+// double precision) as graze routines: a physics engine's ray geoms.
+//
+// Calls: dInitODE2 once and dAllocateODEDataForThread per thread; spheres:
+// dCreateSphere at the centre and dCreateRay, dGeomRaySet(o, d),
+// dGeomRaySetLength(L), dGeomRaySetClosestHit(1), dCollide; meshes: per
+// mesh dGeomTriMeshDataCreate, dGeomTriMeshDataBuildDouble and
+// dCreateTriMesh (built once), per ray the same ray geom and dCollide,
+// the closest contact for the answer (its side1 is the triangle) and a
+// second dCollide without ClosestHit for every triangle hit.
+//
+// Mapping: ODE's rays are segments of length L (the adapter: twice the
+// farthest the object can be, in units of |d|); the contact's position p
+// gives t = (p_k − o_k) / d_k along the axis k where |d| is largest (its
+// depth is a distance along the normalised direction: dividing by |d| would
+// add a rounding of the adapter's own). Routines are f64. Left out: boxes
+// and convex hulls (a ray contact is one point, not the interval graze's
+// polyhedra answer).
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include <graze/plugin.hpp>
+
+namespace {
+
+void init_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  thread_local bool allocated = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  (void)allocated;
+}
+
+int axis_of(const double* d) {
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(d[i]) > std::fabs(d[k])) k = i;
+  return k;
+}
+
+int sphere(const double* o, const double* d, const double* c, double r, double* t) {
+  init_thread();
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double far = std::sqrt((o[0] - c[0]) * (o[0] - c[0]) + (o[1] - c[1]) * (o[1] - c[1]) +
+                               (o[2] - c[2]) * (o[2] - c[2])) + r;
+  dGeomID s = dCreateSphere(nullptr, r);
+  dGeomSetPosition(s, c[0], c[1], c[2]);
+  dGeomID ray = dCreateRay(nullptr, 2 * far + len);
+  dGeomRaySet(ray, o[0], o[1], o[2], d[0], d[1], d[2]);
+  dGeomRaySetClosestHit(ray, 1);
+  dContactGeom contact;
+  const int n = dCollide(ray, s, 1, &contact, sizeof contact);
+  dGeomDestroy(ray);
+  dGeomDestroy(s);
+  if (n == 0) return GRAZE_MISS;
+  const int k = axis_of(d);
+  *t = (contact.pos[k] - o[k]) / d[k];
+  return GRAZE_HIT;
+}
+
+struct Mesh {
+  std::vector<double> vertices;
+  std::vector<dTriIndex> indices;
+  dTriMeshDataID data = nullptr;
+  dGeomID geom = nullptr;
+  double extent = 0;  // the largest |coordinate|, for the ray's length
+  int triangles = 0;
+};
+
+void* prepare(const double* v, int nv, const long long* tri, int nt) {
+  init_thread();
+  auto* m = new Mesh;
+  m->vertices.assign(v, v + 3 * nv);
+  for (double x : m->vertices) m->extent = std::max(m->extent, std::fabs(x));
+  m->indices.resize(3 * static_cast<std::size_t>(nt));
+  for (int i = 0; i < 3 * nt; ++i) m->indices[i] = static_cast<dTriIndex>(tri[i]);
+  m->data = dGeomTriMeshDataCreate();
+  dGeomTriMeshDataBuildDouble(m->data, m->vertices.data(), 3 * sizeof(double), nv, m->indices.data(), 3 * nt,
+                              3 * sizeof(dTriIndex));
+  m->geom = dCreateTriMesh(nullptr, m->data, nullptr, nullptr, nullptr);
+  m->triangles = nt;
+  return m;
+}
+
+int intersect(void* h, const double* o, const double* d, double* t, int* first, int* hits, int max_hits, int* count) {
+  init_thread();
+  auto* m = static_cast<Mesh*>(h);
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double reach = std::fabs(o[0]) + std::fabs(o[1]) + std::fabs(o[2]) + 3 * m->extent;
+  dGeomID ray = dCreateRay(nullptr, 2 * reach + len);
+  dGeomRaySet(ray, o[0], o[1], o[2], d[0], d[1], d[2]);
+  // Every triangle hit.
+  std::vector<dContactGeom> all(static_cast<std::size_t>(std::min(m->triangles, 0xffff)) + 1);
+  const int na = dCollide(ray, m->geom, static_cast<int>(all.size() - 1) & 0xffff, all.data(), sizeof(dContactGeom));
+  *count = 0;
+  for (int i = 0; i < na; ++i) {
+    const int tri = all[i].side2 >= 0 ? all[i].side2 : all[i].side1;
+    bool seen = false;
+    for (int k = 0; k < *count; ++k) seen = seen || hits[k] == tri;
+    if (!seen && *count < max_hits) hits[(*count)++] = tri;
+  }
+  // The closest.
+  dGeomRaySetClosestHit(ray, 1);
+  dContactGeom contact;
+  const int n = dCollide(ray, m->geom, 1, &contact, sizeof contact);
+  dGeomDestroy(ray);
+  if (n == 0) return GRAZE_MISS;
+  const int k = axis_of(d);
+  *t = (contact.pos[k] - o[k]) / d[k];
+  *first = contact.side2 >= 0 ? contact.side2 : contact.side1;
+  return GRAZE_HIT;
+}
+
+void release(void* h) {
+  auto* m = static_cast<Mesh*>(h);
+  dGeomDestroy(m->geom);
+  dGeomTriMeshDataDestroy(m->data);
+  delete m;
+}
+
+}  // namespace
+
+GRAZE_PLUGIN("ode") {
+  table.sphere("ray-sphere", "ODE 0.16 dCollide of a ray geom and dCreateSphere (double; t from the contact point)",
+               [](const double* o, const double* d, const double* c, double r, double* t) { return sphere(o, d, c, r, t); });
+  table.mesh("ray-trimesh", "ODE 0.16 dCollide of a ray geom and dCreateTriMesh (double; closest hit)",
+             [](const double* v, int nv, const long long* tri, int nt) { return prepare(v, nv, tri, nt); },
+             [](void* h, const double* o, const double* d, double* t, int* f, int* hs, int m, int* c) {
+               return intersect(h, o, d, t, f, hs, m, c);
+             },
+             [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
+}
