@@ -84,6 +84,25 @@ bool glob_match(std::string_view p, std::string_view s) {
   return pi == p.size();
 }
 
+namespace {
+// A plugin's routines by the plugin's name alone: 'sphere/mine/*' (or
+// 'sphere/mine') also selects sphere/mine.<name>/<type> — a plugin's prefix
+// is its name, and built-in variants never contain '.'.
+std::string plugin_pattern(std::string_view pat) {
+  const auto a = pat.find('/');
+  if (a == std::string_view::npos) return {};
+  const auto b = pat.find('/', a + 1);
+  const std::string_view variant = pat.substr(a + 1, b == std::string_view::npos ? std::string_view::npos : b - a - 1);
+  if (variant.empty() || variant.find('.') != std::string_view::npos || variant.find('*') != std::string_view::npos)
+    return {};
+  std::string p(pat.substr(0, a + 1));
+  p += variant;
+  p += ".*/";
+  p += b == std::string_view::npos ? std::string("*") : std::string(pat.substr(b + 1));
+  return p;
+}
+}  // namespace
+
 std::vector<const Routine*> select_routines(std::string_view patterns) {
   std::vector<const Routine*> out;
   std::size_t start = 0;
@@ -97,7 +116,8 @@ std::vector<const Routine*> select_routines(std::string_view patterns) {
       bool any = false;
       for (const Routine& r : routines()) {
         // A bare family or family/variant selects every type under it.
-        bool m = glob_match(pat, r.name) || glob_match(std::string(pat) + "/*", r.name);
+        bool m = glob_match(pat, r.name) || glob_match(std::string(pat) + "/*", r.name) ||
+                 glob_match(plugin_pattern(pat), r.name);
         if (m) {
           any = true;
           bool dup = false;

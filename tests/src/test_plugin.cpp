@@ -121,6 +121,18 @@ INSTANTIATE_TEST_SUITE_P(
                       Refused{"NoSuchFile", "no_such_plugin", "cannot load"}),
     [](const ::testing::TestParamInfo<Refused>& i) { return std::string(i.param.name); });
 
+// 'sphere/faulty/*' selects the plugin's routines by its name, as
+// 'sphere/faulty.*' does; a built-in pattern still selects built-ins only.
+TEST(Plugins, APluginsNameSelectsItsRoutines) {
+  TempDir d;
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") +
+                              " --routines 'sphere/faulty/f64,sphere/textbook' --generator sphere/uniform --count 50", d);
+  std::set<std::string> names;
+  for (const auto& r : s["routines"]) names.insert(r["routine"].get<std::string>());
+  EXPECT_EQ(names, (std::set<std::string>{"sphere/faulty.crashy/f64", "sphere/faulty.hangs/f64", "sphere/faulty.ftz/f64",
+                                          "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
+}
+
 TEST(Plugins, RoutinesAreListedUnderTheirPrefix) {
   const Result r = sh("list --plugin " + plugin("plugin_faulty"));
   ASSERT_EQ(r.status, 0) << r.err;
