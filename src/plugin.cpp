@@ -225,7 +225,7 @@ struct AnswerRecord {
   std::uint32_t magic = kAnswerMagic;
   std::uint32_t fpenv = 0;
   std::uint8_t hit = 0, inside = 0, applicable = 1, pad = 0;
-  std::int32_t root_count = 0;
+  std::int32_t root_count = 0, triangle = -1;
   long double t = 0, t1 = 0, value = 0, r0 = 0, r1 = 0;
   std::uint32_t hits = 0, fault_len = 0;
 };
@@ -237,6 +237,7 @@ void encode_answer(Out& o, const Answer& a) {
   r.inside = a.inside;
   r.applicable = a.applicable;
   r.root_count = a.root_count;
+  r.triangle = a.triangle;
   r.t = a.t, r.t1 = a.t1, r.value = a.value, r.r0 = a.roots[0], r.r1 = a.roots[1];
   r.hits = static_cast<std::uint32_t>(a.hit_triangles.size());
   r.fault_len = static_cast<std::uint32_t>(a.fault.size());
@@ -252,6 +253,7 @@ bool decode_answer(In& in, Answer& a) {
   a.fpenv = r.fpenv;
   a.hit = r.hit, a.inside = r.inside, a.applicable = r.applicable;
   a.root_count = r.root_count;
+  a.triangle = r.triangle;
   a.t = r.t, a.t1 = r.t1, a.value = r.value, a.roots[0] = r.r0, a.roots[1] = r.r1;
   a.hit_triangles.resize(r.hits);
   for (auto& h : a.hit_triangles) {

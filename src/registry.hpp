@@ -44,6 +44,7 @@ struct Answer {
   long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
+  int triangle = -1;               // meshes: the triangle of the first hit, where the routine says
   // Audited code (plugins): "crash:SIGSEGV", "timeout", "return:7" when the
   // routine gave no answer; empty when it answered.
   std::string fault;

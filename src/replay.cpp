@@ -108,6 +108,7 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
       a["answer"] = an.hit ? "hit" : "miss";
       if (an.hit) a["t"] = hex_in(r.type, an.t);
       if (r.reports_hits) a["triangles_hit"] = an.hit_triangles;
+      if (an.triangle >= 0) a["triangle"] = an.triangle;
     }
     if (an.fpenv) a["fpenv"] = fpenv_reason(an.fpenv);
     if (pr.outcome.has_error) {

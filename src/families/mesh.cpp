@@ -14,6 +14,8 @@
 //   generators fuzz/generators_polygon.cpp
 #include "src/families/mesh.hpp"
 
+#include <algorithm>
+
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
 #include "src/families/ray_family.hpp"
@@ -140,7 +142,10 @@ class MeshFamily final : public RayFamily {
                                           auto hit = fn(r, v[t[0]], v[t[1]], v[t[2]]);
                                           if (!hit) continue;
                                           a.hit_triangles.push_back(static_cast<int>(i));
-                                          if (!a.hit || *hit < a.t) a.t = *hit;
+                                          if (!a.hit || *hit < a.t) {
+                                            a.t = *hit;
+                                            a.triangle = static_cast<int>(i);
+                                          }
                                           a.hit = true;
                                         }
                                         return a;
@@ -211,6 +216,7 @@ class MeshFamily final : public RayFamily {
       int first = -1, count = 0;
       const int k = intersect(s.handle, v.data(), v.data() + 3, &t, &first, hits.data(), triangles, &count);
       Answer a = plugin_abi::ray_result(k, t);
+      if (a.hit && first >= 0 && first < triangles) a.triangle = first;
       if (a.fault.empty() && (r.flags & GRAZE_REPORTS_HITS)) {
         count = std::max(0, std::min(count, triangles));
         a.hit_triangles.assign(hits.begin(), hits.begin() + count);
