@@ -118,13 +118,7 @@ class PlaneFamily final : public RayFamily {
     return true;
   }
   Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
-    return plugin_abi::with_type(r.type, [&]<class T>() {
-      const auto v = plugin_abi::as<T>(in.reals);
-      T t = 0;
-      const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const T*, T*)>(r);
-      const int k = f(v.data(), v.data() + 3, v.data() + 6, &t);
-      return plugin_abi::ray_result(k, t);
-    });
+    return plugin_abi::call_ray_object(r, in);
   }
 
   std::vector<gen::Generator> generators() const override { return gen::plane_generators(); }

@@ -56,4 +56,15 @@ Fn function_of(const graze_routine& r) {
   return reinterpret_cast<Fn>(r.function);
 }
 
+// The ABI shape int f(const T o[3], const T d[3], const T object[], T* t):
+// the reals are o, d and the object's numbers (quadric, plane).
+inline Answer call_ray_object(const graze_routine& r, const PluginCase& in) {
+  return with_type(r.type, [&]<class T>() {
+    const auto v = as<T>(in.reals);
+    T t = 0;
+    const int k = function_of<int (*)(const T*, const T*, const T*, T*)>(r)(v.data(), v.data() + 3, v.data() + 6, &t);
+    return ray_result(k, t);
+  });
+}
+
 }  // namespace graze::plugin_abi
