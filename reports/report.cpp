@@ -402,7 +402,7 @@ std::string report_html(const json& report) {
     if (!top.empty()) {
       h << "<h3>Worst cases</h3>\n";
       for (const auto& f : top) {
-        auto p = parse_case_line(f["case"].dump(), 1);
+        auto p = parse_case_json(f["case"]);
         if (!p.c) continue;
         // Every routine of the family on this case, beside the exact answer.
         const json rep = replay(*p.c, all_routines);

@@ -139,56 +139,76 @@ Outcome judge_value(Scalar s, long double value, const std::optional<exact::Roun
 // ---------------------------------------------------------------- reasons
 
 namespace {
-// The common reasons' ranks; a family's own reasons rank around them.
-constexpr int kCrashRank = 0, kTimeoutRank = 1, kBadReturnRank = 2, kFpenvRank = 5;
-constexpr int kFalseHitRank = 20, kFalseMissRank = 30, kWrongRootRank = 40, kErrorRank = 100, kUnknownRank = 1000;
+
+// Every reason not a family's own, with its rank (a family's own reasons
+// rank around them) and whether it is a misclassification. A prefix entry
+// ("crash:") stands for every reason that starts with it.
+struct Reason {
+  std::string_view name;
+  bool prefix;
+  int rank;
+  bool misclassification;
+};
+constexpr Reason kReasons[] = {
+    {"crash", true, 0, false},     {"timeout", false, 1, false},      {"return:", true, 2, false},
+    {"fpenv:", true, 5, false},    {"false_hit", false, 20, true},    {"false_miss", false, 30, true},
+    {"wrong_root", false, 40, true}, {kErrorReason, false, 100, false},
+};
+constexpr int kFirstNonFaultRank = 5, kUnknownRank = 1000;
+
+const Reason* common_reason(std::string_view reason) {
+  for (const Reason& r : kReasons)
+    if (r.prefix ? reason.rfind(r.name, 0) == 0 : reason == r.name) return &r;
+  return nullptr;
+}
+const Figure* family_reason(std::string_view reason) {
+  for (const Family* f : families())
+    for (const Figure& g : f->figures())
+      if (g.rank >= 0 && g.name == reason) return &g;
+  return nullptr;
+}
+
 }  // namespace
 
 std::string failure_reason(const Family& family, const Outcome& o) {
   if (o.cls == Outcome::faulted) return o.fault;
   if (o.fpenv) return fpenv_reason(o.fpenv);
   std::string_view best;
-  int best_rank = kErrorRank;
-  auto offer = [&](std::string_view name, int rank) {
-    if (rank < best_rank) best = name, best_rank = rank;
+  int best_rank = reason_rank(kErrorReason);
+  auto offer = [&](bool holds, std::string_view name, int rank) {
+    if (holds && rank < best_rank) best = name, best_rank = rank;
   };
-  if (o.false_hit) offer("false_hit", kFalseHitRank);
-  if (o.false_miss) offer("false_miss", kFalseMissRank);
-  if (o.wrong_root) offer("wrong_root", kWrongRootRank);
+  offer(o.false_hit, "false_hit", reason_rank("false_hit"));
+  offer(o.false_miss, "false_miss", reason_rank("false_miss"));
+  offer(o.wrong_root, "wrong_root", reason_rank("wrong_root"));
   const auto& figs = family.figures();
-  for (std::size_t i = 0; i < figs.size(); ++i)
-    if (figs[i].rank >= 0 && o.has(i)) offer(figs[i].name, figs[i].rank);
+  for (std::size_t i = 0; i < figs.size(); ++i) offer(figs[i].rank >= 0 && o.has(i), figs[i].name, figs[i].rank);
   return std::string(best);
 }
 
 int reason_rank(std::string_view reason) {
-  if (reason.rfind("crash", 0) == 0) return kCrashRank;
-  if (reason == "timeout") return kTimeoutRank;
-  if (reason.rfind("return:", 0) == 0) return kBadReturnRank;
-  if (reason.rfind("fpenv:", 0) == 0) return kFpenvRank;
-  if (reason == "false_hit") return kFalseHitRank;
-  if (reason == "false_miss") return kFalseMissRank;
-  if (reason == "wrong_root") return kWrongRootRank;
-  if (reason == kErrorReason) return kErrorRank;
-  for (const Family* f : families())
-    for (const Figure& g : f->figures())
-      if (g.rank >= 0 && g.name == reason) return g.rank;
+  if (const Reason* r = common_reason(reason)) return r->rank;
+  if (const Figure* g = family_reason(reason)) return g->rank;
   return kUnknownRank;
 }
 
-bool is_fault(std::string_view reason) { return reason_rank(reason) < kFpenvRank; }
+bool is_fault(std::string_view reason) { return reason_rank(reason) < kFirstNonFaultRank; }
+
+Fault fault_of(std::string_view reason) {
+  if (reason == "timeout") return Fault::timeout;
+  if (reason.rfind("crash", 0) == 0) return Fault::crash;
+  return Fault::bad_return;
+}
 
 bool is_misclassification(std::string_view reason) {
-  if (reason == "false_hit" || reason == "false_miss" || reason == "wrong_root") return true;
-  for (const Family* f : families())
-    for (const Figure& g : f->figures())
-      if (g.name == reason) return g.misclassification;
+  if (const Reason* r = common_reason(reason)) return r->misclassification;
+  if (const Figure* g = family_reason(reason)) return g->misclassification;
   return false;
 }
 
 std::string reason_label(std::string_view reason) {
   std::string s(reason);
-  const bool caps = is_misclassification(reason) || reason_rank(reason) < kFpenvRank;
+  const bool caps = is_misclassification(reason) || is_fault(reason);
   for (char& c : s) {
     if (c == '_') c = ' ';
     else if (caps) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));

@@ -181,7 +181,7 @@ int cmd_replay(const std::string& arg, long line_no, const std::string& routines
         std::cerr << "graze replay: no finding '" << arg << "' in " << db << '\n';
         return kSomeErrors;
       }
-      auto p = graze::parse_case_line(f->case_json.dump(), 1);
+      auto p = graze::parse_case_json(f->case_json);
       if (!p.c) {
         std::cerr << "graze replay: " << p.error << '\n';
         return kSomeErrors;
@@ -208,8 +208,6 @@ int cmd_replay(const std::string& arg, long line_no, const std::string& routines
   return kOk;
 }
 
-const graze::Routine* one_routine(const std::string& name) { return graze::find_routine(name); }
-
 json scored_json(const graze::gen::Scored& s) {
   json j = {{"score", s.score}, {"case", graze::to_json(s.c)}};
   if (s.outcome.has_error) j["bits"] = s.outcome.err.bits;
@@ -219,7 +217,7 @@ json scored_json(const graze::gen::Scored& s) {
 
 int cmd_search(const std::string& routine, const std::string& generator, std::uint64_t budget, std::uint64_t seed,
                const std::string& objective, bool compare, const std::string& json_out) {
-  const graze::Routine* r = one_routine(routine);
+  const graze::Routine* r = graze::find_routine(routine);
   const auto* g = graze::gen::find_generator(generator);
   if (!r || !g || r->family != g->family) {
     std::cerr << "graze search: need one routine and a generator of its family (see 'graze list')\n";
@@ -244,7 +242,7 @@ int cmd_search(const std::string& routine, const std::string& generator, std::ui
 }
 
 int cmd_shrink(const std::string& routine, const std::string& arg, long line_no, double min_bits) {
-  const graze::Routine* r = one_routine(routine);
+  const graze::Routine* r = graze::find_routine(routine);
   if (!r) {
     std::cerr << "graze shrink: unknown routine '" << routine << "'\n";
     return kUsage;

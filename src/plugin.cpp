@@ -23,6 +23,7 @@
 #include <xmmintrin.h>
 #endif
 
+#include "src/families/plugin_calls.hpp"
 #include "src/family.hpp"
 
 extern char** environ;
@@ -74,7 +75,6 @@ bool valid_name(const char* s) {
   return true;
 }
 
-const char* type_suffix(graze_scalar s) { return s == GRAZE_F32 ? "f32" : s == GRAZE_F64 ? "f64" : "f80"; }
 
 struct RoutineInfo {
   std::string name, family, description;
@@ -134,7 +134,8 @@ Library open_library(const std::string& path) {
       throw PluginError(at + "no function");
     }
     RoutineInfo ri{r.name, r.family, r.description ? r.description : "", r.type, r.flags};
-    const std::string full = ri.family + "/" + lib.info.name + "." + ri.name + "/" + type_suffix(ri.type);
+    const std::string full =
+        ri.family + "/" + lib.info.name + "." + ri.name + "/" + std::string(to_string(plugin_abi::scalar_of(ri.type)));
     for (const auto& other : lib.info.routines)
       if (other.family == ri.family && other.name == ri.name && other.type == ri.type)
         throw PluginError(path + ": routine " + std::to_string(i) + " duplicates " + full);
@@ -304,8 +305,6 @@ void append_answer(const Answer& a) {
   g_answers_len += o.b.size();
 }
 
-}  // namespace
-
 // Batches are large buffers allocated and freed again and again: kept in
 // the heap rather than mapped and unmapped each time (the page faults cost
 // more than the copying).
@@ -313,6 +312,18 @@ void keep_buffers_mapped() {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 }
+
+// One call of a plugin routine in the environment `expected`: how the call
+// left it changed is the answer's fpenv, and it is restored.
+Answer call_checked(const Family& f, const graze_routine& r, const PluginCase& c, PluginScratch& s,
+                    const FpEnv& expected) {
+  Answer a = f.plugin_call(r, c, s);
+  a.fpenv = fpenv_changes(expected, fpenv_now());
+  if (a.fpenv) fpenv_restore(expected);
+  return a;
+}
+
+}  // namespace
 
 int worker_main(const std::string& path, double case_timeout) {
   signal(SIGPIPE, SIG_DFL);
@@ -411,11 +422,8 @@ int worker_main(const std::string& path, double case_timeout) {
       std::memcpy(c.ints.data(), p + 8 + nr * sizeof(double), ni * sizeof(long long));
       call_start = now_ns();
       in_call = true;
-      Answer a = fam->plugin_call(r, c, scratch[routine]);
+      const Answer a = call_checked(*fam, r, c, scratch[routine], clean);
       in_call = false;
-      const FpEnv after = fpenv_now();
-      a.fpenv = fpenv_changes(clean, after);
-      if (a.fpenv) fpenv_restore(clean);
       append_answer(a);
     }
     std::lock_guard<std::mutex> lock(g_answers_mu);
@@ -609,10 +617,10 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   Routine r;
   r.family = f;
   r.variant = (prefix.empty() ? t.name : prefix) + "." + ri.name;
-  r.type = ri.type == GRAZE_F32 ? Scalar::f32 : ri.type == GRAZE_F64 ? Scalar::f64 : Scalar::f80;
+  r.type = plugin_abi::scalar_of(ri.type);
   r.shape = static_cast<Shape>(f->plugin_shape());
   r.summary = ri.description.empty() ? "(plugin " + path + ")" : ri.description + " (plugin " + path + ")";
-  r.name = std::string(f->name()) + "/" + r.variant + "/" + type_suffix(ri.type);
+  r.name = std::string(f->name()) + "/" + r.variant + "/" + std::string(to_string(r.type));
   r.reports_hits = (ri.flags & GRAZE_REPORTS_HITS) != 0;
   r.plugin = path;
   return r;
@@ -637,16 +645,12 @@ std::vector<std::string> load(const std::string& path, const Options& opt) {
       auto mu = std::make_shared<std::mutex>();
       const bool thread_safe = (gr->flags & GRAZE_THREAD_SAFE) != 0;
       r.run = [f, gr, mu, thread_safe](const Case& c) {
-        PluginCase pc;
+        thread_local PluginCase pc;
         f->plugin_encode(c, pc);
         thread_local std::map<const graze_routine*, PluginScratch> scratch;
         std::unique_lock<std::mutex> lock(*mu, std::defer_lock);
         if (!thread_safe) lock.lock();
-        const FpEnv before = fpenv_now();
-        Answer a = f->plugin_call(*gr, pc, scratch[gr]);
-        a.fpenv = fpenv_changes(before, fpenv_now());
-        if (a.fpenv) fpenv_restore(before);
-        return a;
+        return call_checked(*f, *gr, pc, scratch[gr], fpenv_now());
       };
       rs.push_back(std::move(r));
     }

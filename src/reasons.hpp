@@ -28,6 +28,9 @@ int reason_rank(std::string_view reason);
 // Whether the reason is a fault of audited code (no answer: a crash, a
 // timeout, a return value outside the ABI).
 bool is_fault(std::string_view reason);
+// Which kind of fault a fault reason is (the counter it goes to).
+enum class Fault { crash, timeout, bad_return };
+Fault fault_of(std::string_view reason);
 // Whether the reason is a misclassification (a wrong verdict).
 bool is_misclassification(std::string_view reason);
 // For people: "FALSE HIT" (misclassifications in capitals), "double hit".

@@ -15,6 +15,12 @@ std::string_view to_string(Scalar s) {
   return "?";
 }
 
+std::optional<Scalar> scalar_from_string(std::string_view s) {
+  for (Scalar x : {Scalar::f32, Scalar::f64, Scalar::f80})
+    if (to_string(x) == s) return x;
+  return std::nullopt;
+}
+
 int format_width(Scalar s) {
   switch (s) {
     case Scalar::f32: return 32;

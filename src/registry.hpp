@@ -11,6 +11,7 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,7 @@
 namespace graze {
 
 std::string_view to_string(Scalar s);
+std::optional<Scalar> scalar_from_string(std::string_view s);  // "f32", "f64", "f80"
 int format_width(Scalar s);
 template <class T> constexpr Scalar scalar_of();
 template <> constexpr Scalar scalar_of<float>() { return Scalar::f32; }

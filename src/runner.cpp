@@ -12,7 +12,6 @@
 #include <atomic>
 #include <map>
 #include <memory>
-#include <deque>
 #include <mutex>
 
 #include "src/store.hpp"
@@ -134,13 +133,18 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   std::vector<Case> cases;
   if (any_batch) {
     for (std::uint64_t p = first; p < last; ++p) cases.push_back(case_at(p));
+    // An f32 routine is not run on inputs that do not survive rounding to
+    // f32 (evaluate_case counts them invalid): not sent to it either.
+    std::vector<char> f32_ok;
     for (std::size_t k = 0; k < opt.routines.size(); ++k) {
       const Routine* r = opt.routines[k];
       if (!r->run_batch) continue;
+      if (r->type == Scalar::f32 && f32_ok.empty())
+        for (const Case& c : cases) f32_ok.push_back(validate(rounded_to_float(c)).empty());
       std::vector<const Case*> mine;
       batch_slot[k].assign(cases.size(), static_cast<std::size_t>(-1));
       for (std::size_t j = 0; j < cases.size(); ++j)
-        if (cases[j].family == r->family) {
+        if (cases[j].family == r->family && (r->type != Scalar::f32 || f32_ok[j])) {
           batch_slot[k][j] = mine.size();
           mine.push_back(&cases[j]);
         }
@@ -250,21 +254,19 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
       by_routine.erase(it);
     }
   static std::mutex mu;
-  static std::deque<Routine> described;  // stable: the summary points to them
+  static std::map<std::string, Routine> described;  // stable: the summary points to them
   for (auto& [name, st] : by_routine) {
     const auto a = name.find('/'), b = name.rfind('/');
     const Family* f = a == std::string::npos ? nullptr : find_family(name.substr(0, a));
-    if (!f || b == a) continue;  // not a routine's name: left out
-    const std::string type = name.substr(b + 1);
-    if (type != "f32" && type != "f64" && type != "f80") continue;
+    const auto type = b == a ? std::nullopt : scalar_from_string(std::string_view(name).substr(b + 1));
+    if (!f || !type) continue;  // not a routine's name: left out
     std::lock_guard<std::mutex> lock(mu);
-    Routine r;
+    Routine& r = described[name];
     r.name = name;
     r.family = f;
     r.variant = name.substr(a + 1, b - a - 1);
-    r.type = type == "f32" ? Scalar::f32 : type == "f64" ? Scalar::f64 : Scalar::f80;
-    described.push_back(std::move(r));
-    rs.push_back(&described.back());
+    r.type = *type;
+    rs.push_back(&r);
     stats.push_back(std::move(st));
   }
   return summary_json(opt, count, stats, rs, 0);

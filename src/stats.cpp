@@ -135,14 +135,7 @@ void Bucket::add(const Outcome& o) {
 }
 
 void Bucket::merge(const Bucket& b) {
-  cases += b.cases;
-  strict += b.strict;
-  misclassified += b.misclassified;
-  false_hit += b.false_hit;
-  false_miss += b.false_miss;
-  errors += b.errors;
-  boundary += b.boundary;
-  boundary_hits += b.boundary_hits;
+  for (const auto& c : kBucketCounters) this->*c.field += b.*c.field;
   bits.merge(b.bits);
 }
 
@@ -193,12 +186,13 @@ void keep(std::vector<WorstCase>& v, WorstCase w, Less less) {
 }
 
 
+nlohmann::json interval_json(const Interval& iv) { return {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}}; }
+
 nlohmann::json bucket_json(const Bucket& b) {
-  nlohmann::json j = {{"cases", b.cases}, {"strict", b.strict}, {"misclassified", b.misclassified},
-                      {"false_hit", b.false_hit}, {"false_miss", b.false_miss},
-                      {"boundary", b.boundary}, {"boundary_hits", b.boundary_hits}};
-  const Interval iv = wilson(b.misclassified, b.strict);
-  j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+  nlohmann::json j;
+  for (const auto& c : kBucketCounters)
+    if (c.in_summary) j[c.name] = b.*c.field;
+  j["misclassified_rate"] = interval_json(wilson(b.misclassified, b.strict));
   j["bits"] = {{"mean", b.bits.mean_bits()}, {"max", b.bits.max_bits()}, {"p99", b.bits.quantile_bits(0.99)}};
   return j;
 }
@@ -211,9 +205,11 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   fpenv += o.fpenv != 0;
   switch (o.cls) {
     case Outcome::faulted:
-      if (o.fault == "timeout") ++timeouts;
-      else if (o.fault.rfind("crash", 0) == 0) ++crashes;
-      else ++bad_returns;
+      switch (fault_of(o.fault)) {
+        case Fault::crash: ++crashes; break;
+        case Fault::timeout: ++timeouts; break;
+        case Fault::bad_return: ++bad_returns; break;
+      }
       break;
     case Outcome::invalid: ++invalid; return;
     case Outcome::boundary:
@@ -290,21 +286,10 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   j["family"] = std::string(r.family->name());
   j["variant"] = r.variant;
   j["type"] = std::string(to_string(r.type));
-  j["cases"] = cases;
-  j["strict"] = strict;
-  j["boundary"] = boundary;
-  j["boundary_hits"] = boundary_hits;
-  j["invalid"] = invalid;
-  j["false_hit"] = false_hit;
-  j["false_miss"] = false_miss;
-  j["wrong_root"] = wrong_root;
+  for (const Counter& c : kCounters)
+    if (c.in_summary) j[c.name] = this->*c.field;
   j["misclassified"] = mis;
-  j["crashes"] = crashes;
-  j["timeouts"] = timeouts;
-  j["bad_returns"] = bad_returns;
-  j["fpenv"] = fpenv;
-  const Interval iv = wilson(mis, strict);
-  j["misclassified_rate"] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+  j["misclassified_rate"] = interval_json(wilson(mis, strict));
   auto count_of = [&](const std::string& name) {
     auto it = figures.find(name);
     return it == figures.end() ? std::uint64_t{0} : it->second;
@@ -312,8 +297,7 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   for (const Figure& f : r.family->figures()) {
     j[f.count_key] = count_of(f.name);
     if (!f.rate_of.empty()) {
-      const Interval iv = wilson(count_of(f.name), count_of(f.rate_of));
-      j[f.rate_key] = {{"rate", iv.rate}, {"lo", iv.lo}, {"hi", iv.hi}};
+      j[f.rate_key] = interval_json(wilson(count_of(f.name), count_of(f.rate_of)));
     }
   }
   j["errors_measured"] = errors.count();

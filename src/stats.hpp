@@ -102,28 +102,39 @@ struct RoutineStats {
   static RoutineStats from_state(const nlohmann::json& j);
 };
 
-// Every plain counter of RoutineStats, once: merged, saved and read by this
-// name (a counter added here is merged and persisted with no other edit; a
-// state saved before it existed reads it as 0).
-struct Counter {
+// Every plain counter of RoutineStats (and of Bucket), once: merged, saved
+// and read by this name, and with in_summary a key of the summary by the
+// same name (a counter added here needs no other edit; a state saved before
+// it existed reads it as 0).
+template <class S>
+struct CounterOf {
   const char* name;
-  std::uint64_t RoutineStats::*field;
+  std::uint64_t S::*field;
+  bool in_summary;
 };
+using Counter = CounterOf<RoutineStats>;
 inline constexpr Counter kCounters[] = {
-    {"cases", &RoutineStats::cases},
-    {"strict", &RoutineStats::strict},
-    {"boundary", &RoutineStats::boundary},
-    {"invalid", &RoutineStats::invalid},
-    {"false_hit", &RoutineStats::false_hit},
-    {"false_miss", &RoutineStats::false_miss},
-    {"wrong_root", &RoutineStats::wrong_root},
-    {"boundary_hits", &RoutineStats::boundary_hits},
-    {"input_verdict_changes", &RoutineStats::input_verdict_changes},
-    {"input_compared", &RoutineStats::input_compared},
-    {"crashes", &RoutineStats::crashes},
-    {"timeouts", &RoutineStats::timeouts},
-    {"bad_returns", &RoutineStats::bad_returns},
-    {"fpenv", &RoutineStats::fpenv},
+    {"cases", &RoutineStats::cases, true},
+    {"strict", &RoutineStats::strict, true},
+    {"boundary", &RoutineStats::boundary, true},
+    {"invalid", &RoutineStats::invalid, true},
+    {"false_hit", &RoutineStats::false_hit, true},
+    {"false_miss", &RoutineStats::false_miss, true},
+    {"wrong_root", &RoutineStats::wrong_root, true},
+    {"boundary_hits", &RoutineStats::boundary_hits, true},
+    {"input_verdict_changes", &RoutineStats::input_verdict_changes, false},  // under input_rounding
+    {"input_compared", &RoutineStats::input_compared, false},
+    {"crashes", &RoutineStats::crashes, true},
+    {"timeouts", &RoutineStats::timeouts, true},
+    {"bad_returns", &RoutineStats::bad_returns, true},
+    {"fpenv", &RoutineStats::fpenv, true},
+};
+// In the order of format 1's positional list.
+inline constexpr CounterOf<Bucket> kBucketCounters[] = {
+    {"cases", &Bucket::cases, true},           {"strict", &Bucket::strict, true},
+    {"misclassified", &Bucket::misclassified, true}, {"false_hit", &Bucket::false_hit, true},
+    {"false_miss", &Bucket::false_miss, true}, {"errors", &Bucket::errors, false},
+    {"boundary", &Bucket::boundary, true},     {"boundary_hits", &Bucket::boundary_hits, true},
 };
 
 inline constexpr std::size_t kWorstKept = 5;

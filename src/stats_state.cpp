@@ -18,15 +18,6 @@ std::uint64_t count(const json& obj, const char* key) {
   return it->get<std::uint64_t>();
 }
 
-// Bucket counters, by name; the order of format 1's positional list.
-constexpr const char* kBucketCounts[] = {"cases",    "strict", "misclassified", "false_hit",
-                                         "false_miss", "errors", "boundary",      "boundary_hits"};
-std::uint64_t* bucket_field(Bucket& b, int i) {
-  std::uint64_t* f[] = {&b.cases, &b.strict, &b.misclassified, &b.false_hit,
-                        &b.false_miss, &b.errors, &b.boundary, &b.boundary_hits};
-  return f[i];
-}
-
 // Format 1's positional list: kCounters' first 8, then the mesh family's
 // three figures, then the two input-rounding counters.
 constexpr std::uint64_t RoutineStats::*kFormat1Counts[] = {
@@ -37,7 +28,7 @@ constexpr std::size_t kFormat1Counters = 13, kFormat1BucketCounters = 8;
 
 json bucket_state(const Bucket& b) {
   json c;
-  for (int i = 0; i < 8; ++i) c[kBucketCounts[i]] = *bucket_field(const_cast<Bucket&>(b), i);
+  for (const auto& k : kBucketCounters) c[k.name] = b.*k.field;
   return {{"counts", c}, {"bits", b.bits.state()}};
 }
 
@@ -47,10 +38,10 @@ Bucket bucket_from(const json& j, int format) {
     const json& c = j.at("c");
     if (!c.is_array() || c.size() != kFormat1BucketCounters)
       throw StateError("a bucket of format 1 with " + std::to_string(c.size()) + " counters, expected 8");
-    for (int i = 0; i < 8; ++i) *bucket_field(b, i) = c.at(i).get<std::uint64_t>();
+    for (std::size_t i = 0; i < kFormat1BucketCounters; ++i) b.*kBucketCounters[i].field = c.at(i).get<std::uint64_t>();
   } else {
     const json& c = j.at("counts");
-    for (int i = 0; i < 8; ++i) *bucket_field(b, i) = count(c, kBucketCounts[i]);
+    for (const auto& k : kBucketCounters) b.*k.field = count(c, k.name);
   }
   b.bits = Hist::from_state(j.at("bits"));
   return b;

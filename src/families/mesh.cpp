@@ -196,15 +196,18 @@ class MeshFamily final : public RayFamily {
   Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch& s) const override {
     return plugin_abi::with_type(r.type, [&]<class T>() {
       const auto v = plugin_abi::as<T>(in.reals);
-      // The mesh is everything but the ray; prepared again only when it changes.
-      const std::vector<double> mesh(in.reals.begin() + 6, in.reals.end());
-      if (!s.prepared || s.mesh_reals != mesh || s.mesh_ints != in.ints) {
+      // The mesh is everything but the ray; prepared again only when it
+      // changes (compared in place: no copy per ray).
+      const auto mesh_begin = in.reals.begin() + 6;
+      const bool same = s.prepared && s.mesh_ints == in.ints &&
+                        std::equal(mesh_begin, in.reals.end(), s.mesh_reals.begin(), s.mesh_reals.end());
+      if (!same) {
         s.reset();
         const auto prepare = reinterpret_cast<void* (*)(const T*, int, const long long*, int)>(r.prepare);
-        s.handle = prepare(v.data() + 6, static_cast<int>(mesh.size() / 3), in.ints.data(),
+        s.handle = prepare(v.data() + 6, static_cast<int>((in.reals.size() - 6) / 3), in.ints.data(),
                            static_cast<int>(in.ints.size() / 3));
         s.release = reinterpret_cast<void (*)(void*)>(r.release);
-        s.mesh_reals = mesh;
+        s.mesh_reals.assign(mesh_begin, in.reals.end());
         s.mesh_ints = in.ints;
         s.prepared = true;
       }

@@ -7,18 +7,19 @@
 #include <vector>
 
 #include "graze/plugin.h"
+#include "src/families/adapters.hpp"
 #include "src/registry.hpp"
 
 namespace graze::plugin_abi {
 
+// The ABI's scalar type as graze's (checked by the loader: one of the three).
+inline Scalar scalar_of(graze_scalar s) {
+  return s == GRAZE_F32 ? Scalar::f32 : s == GRAZE_F64 ? Scalar::f64 : Scalar::f80;
+}
+
 template <class F>
 auto with_type(graze_scalar s, F&& f) {
-  switch (s) {
-    case GRAZE_F32: return f.template operator()<float>();
-    case GRAZE_F64: return f.template operator()<double>();
-    case GRAZE_F80: break;
-  }
-  return f.template operator()<long double>();
+  return adapt::with_type(scalar_of(s), std::forward<F>(f));
 }
 
 // The doubles rounded to T (to nearest, as the built-in routines see them).

@@ -14,18 +14,13 @@
 #include <fstream>
 #include <string>
 
+#include "tests/src/test_util.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char t[] = "/tmp/graze-package-XXXXXX";
-    path = mkdtemp(t);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using graze::test::TempDir;
 
 // A command line from its words, each quoted for the shell.
 std::string command(std::initializer_list<std::string> words) {

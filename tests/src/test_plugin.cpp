@@ -22,6 +22,7 @@
 #include "src/plugin.hpp"
 #include "src/runner.hpp"
 #include "src/store.hpp"
+#include "tests/src/test_util.hpp"
 
 namespace {
 
@@ -56,15 +57,7 @@ Result sh(const std::string& args) {
   return r;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char t[] = "/tmp/graze-plugin-XXXXXX";
-    path = mkdtemp(t);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& f) const { return (path / f).string(); }
-};
+using test::TempDir;
 
 // faulty.c's choice of cases, computed here from the same inputs.
 std::uint64_t faulty_hash(const SphereCase& s) {

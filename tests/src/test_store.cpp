@@ -17,23 +17,15 @@
 #include "src/runner.hpp"
 #include "src/stats.hpp"
 #include "src/store.hpp"
+#include "tests/src/test_util.hpp"
 
-#include <sqlite3.h>
 
 namespace {
 
 using namespace graze;
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char t[] = "/tmp/graze-test-XXXXXX";
-    path = mkdtemp(t);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& f) const { return (path / f).string(); }
-};
+using test::TempDir;
 
 RunOptions options(const std::string& gen, const std::string& routines, std::uint64_t count) {
   RunOptions o;
@@ -191,12 +183,7 @@ TEST(StoreVersions, AnotherSchemaIsRefusedNamingBoth) {
     Store s(d / "v9.db", true);  // migrated to graze.db/2
   }
   // Rewrite the schema name as a later graze would.
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((d / "v9.db").c_str(), &db), SQLITE_OK);
-    sqlite3_exec(db, "UPDATE meta SET value='graze.db/9' WHERE key='schema'", nullptr, nullptr, nullptr);
-    sqlite3_close(db);
-  }
+  ASSERT_TRUE(test::sql(d / "v9.db", "UPDATE meta SET value='graze.db/9' WHERE key='schema'"));
   try {
     Store s(d / "v9.db", false);
     FAIL() << "a graze.db/9 store was opened";
@@ -214,12 +201,7 @@ TEST(StoreVersions, AStateOfAnotherFormatIsAStoreErrorNamingBoth) {
   o.db = d / "s.db";
   std::ostringstream log;
   run(o, log);
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((d / "s.db").c_str(), &db), SQLITE_OK);
-    sqlite3_exec(db, "UPDATE chunks SET state=json_set(state, '$.format', 7)", nullptr, nullptr, nullptr);
-    sqlite3_close(db);
-  }
+  ASSERT_TRUE(test::sql(d / "s.db", "UPDATE chunks SET state=json_set(state, '$.format', 7)"));
   Store s(d / "s.db", false);
   try {
     report_json(s);
@@ -394,17 +376,8 @@ TEST(ReportSafety, ACraftedGeneratorNameRunsNothing) {
   std::ostringstream log;
   run(o, log);
   const std::string pwned = d / "pwned";
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(o.db.c_str(), &db), SQLITE_OK);
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db, "UPDATE runs SET generator=?", -1, &st, nullptr);
-    const std::string evil = "x' ; system(\"touch " + pwned + "\") ; a='<b>`touch " + pwned + "`</b>";
-    sqlite3_bind_text(st, 1, evil.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_step(st);
-    sqlite3_finalize(st);
-    sqlite3_close(db);
-  }
+  const std::string evil = "x' ; system(\"touch " + pwned + "\") ; a='<b>`touch " + pwned + "`</b>";
+  ASSERT_TRUE(test::sql(o.db, "UPDATE runs SET generator=?", &evil));
   Store s(o.db, false);
   const auto j = report_json(s);
   const std::string html = report_html(j);
