@@ -6,6 +6,7 @@
 function(graze_library_plugin name)
   add_library(graze_${name} MODULE ${ARGN})
   target_link_libraries(graze_${name} PRIVATE graze::plugin graze::fpmodel)
+  target_include_directories(graze_${name} PRIVATE ${PROJECT_SOURCE_DIR})
   set_target_properties(graze_${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name} CXX_VISIBILITY_PRESET hidden
                                                  VISIBILITY_INLINES_HIDDEN ON
                                                  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
@@ -25,7 +26,8 @@ else()
   message(STATUS "graze: Embree 3 not found (libembree-dev): no embree plugin")
 endif()
 
-# Bullet Physics (libbullet-dev): rayTest against spheres and BVH triangle meshes.
+# Bullet Physics (libbullet-dev): rayTest against spheres, boxes, convex hulls and
+# BVH triangle meshes.
 pkg_check_modules(GRAZE_BULLET QUIET IMPORTED_TARGET bullet)
 if(GRAZE_BULLET_FOUND)
   graze_library_plugin(bullet bullet/bullet.cpp)
@@ -36,7 +38,7 @@ else()
   message(STATUS "graze: Bullet not found (libbullet-dev): no bullet plugin")
 endif()
 
-# ODE (libode-dev): ray geoms against spheres and triangle meshes.
+# ODE (libode-dev): ray geoms against spheres, boxes, convex hulls and triangle meshes.
 pkg_check_modules(GRAZE_ODE QUIET IMPORTED_TARGET ode)
 if(GRAZE_ODE_FOUND)
   graze_library_plugin(ode ode/ode.cpp)

@@ -133,6 +133,12 @@ Library open_library(const std::string& path) {
     } else if (!r.function) {
       throw PluginError(at + "no function");
     }
+    if (r.flags & ~(GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE))
+      throw PluginError(at + "unknown flags " + std::to_string(r.flags & ~(GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE)));
+    if ((r.flags & GRAZE_REPORTS_HITS) && !f->plugin_prepares())
+      throw PluginError(at + "GRAZE_REPORTS_HITS is for mesh routines only");
+    if ((r.flags & GRAZE_FIRST_SURFACE) && std::string_view(r.family) != "polyhedron")
+      throw PluginError(at + "GRAZE_FIRST_SURFACE is for polyhedron routines only");
     RoutineInfo ri{r.name, r.family, r.description ? r.description : "", r.type, r.flags};
     const std::string full =
         ri.family + "/" + lib.info.name + "." + ri.name + "/" + std::string(to_string(plugin_abi::scalar_of(ri.type)));
@@ -148,6 +154,9 @@ Library open_library(const std::string& path) {
 
 constexpr std::uint32_t kTableMagic = 0x4752'5a54, kRequestMagic = 0x4752'5a51, kAnswerMagic = 0x4752'5a41;
 constexpr int kTimeoutExit = 124;
+// The worker's protocol runs on fds of its own: audited code that prints
+// (ODE warns on stdout) writes to /dev/null, never into the answers.
+constexpr int kRequestFd = 3, kAnswerFd = 4;
 
 bool write_all(int fd, const void* p, std::size_t n) {
   const char* c = static_cast<const char*>(p);
@@ -276,7 +285,7 @@ std::mutex g_answers_mu;
 
 void flush_answers_raw() {
   const std::size_t n = g_answers_len.load();
-  if (n > 0) write_all(1, g_answers, n);
+  if (n > 0) write_all(kAnswerFd, g_answers, n);
   g_answers_len = 0;
 }
 
@@ -336,7 +345,7 @@ int worker_main(const std::string& path, double case_timeout) {
   } catch (const PluginError& e) {
     hello.put(std::uint32_t{1});
     hello.str(e.what());
-    write_all(1, hello.b.data(), hello.b.size());
+    write_all(kAnswerFd, hello.b.data(), hello.b.size());
     return 0;
   }
   hello.put(std::uint32_t{0});
@@ -349,7 +358,7 @@ int worker_main(const std::string& path, double case_timeout) {
     hello.str(r.description);
     hello.put(r.flags);
   }
-  if (!write_all(1, hello.b.data(), hello.b.size())) return 1;
+  if (!write_all(kAnswerFd, hello.b.data(), hello.b.size())) return 1;
 
   g_answers_cap = 1 << 16;
   g_answers = static_cast<char*>(std::malloc(g_answers_cap));
@@ -387,7 +396,7 @@ int worker_main(const std::string& path, double case_timeout) {
 
   const FpEnv clean = fpenv_now();
   std::vector<PluginScratch> scratch(lib.info.routines.size());
-  In in{0};
+  In in{kRequestFd};
   for (;;) {
     std::uint32_t magic = 0, routine = 0, n = 0;
     if (!in.get(magic)) return 0;  // the parent closed the pipe
@@ -461,6 +470,17 @@ struct Encoded {
   std::vector<std::size_t> offsets;
 };
 
+// Whether process pid ends within ms milliseconds (its status in st): a
+// worker that failed on a case is flushing its answers and re-raising.
+bool exited_within(pid_t pid, int& st, int ms) {
+  for (int waited = 0;; waited += 5) {
+    const pid_t r = waitpid(pid, &st, WNOHANG);
+    if (r == pid || r < 0) return true;
+    if (waited >= ms) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 // A worker process and its two pipes.
 class Worker {
  public:
@@ -476,8 +496,10 @@ class Worker {
     if (pipe2(to, O_CLOEXEC) != 0 || pipe2(from, O_CLOEXEC) != 0) throw PluginError("cannot create a pipe");
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, to[0], 0);
-    posix_spawn_file_actions_adddup2(&fa, from[1], 1);
+    posix_spawn_file_actions_adddup2(&fa, to[0], kRequestFd);
+    posix_spawn_file_actions_adddup2(&fa, from[1], kAnswerFd);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     std::vector<std::string> args = worker_prefix();
     args.push_back(path_);
     args.push_back(std::to_string(static_cast<long long>(timeout_ * 1000)));
@@ -544,17 +566,26 @@ class Worker {
         ++next;
       }
       if (next == n) break;
-      // The worker died or hung on case `next`.
-      if (in.timed_out) ::kill(pid_, SIGKILL);
+      // The worker died or hung on case `next`, or garbled its answers (it
+      // wrote to the protocol's fd): it is never waited for alive.
       int st = 0;
       ::close(to_);
       to_ = -1;
-      waitpid(pid_, &st, 0);
+      bool garbled = false;
+      if (in.timed_out) {
+        ::kill(pid_, SIGKILL);
+        waitpid(pid_, &st, 0);
+      } else if (!exited_within(pid_, st, 1000)) {
+        garbled = true;
+        ::kill(pid_, SIGKILL);
+        waitpid(pid_, &st, 0);
+      }
       pid_ = -1;
       ::close(from_);
       from_ = -1;
       std::string fault;
       if (in.timed_out) fault = "timeout";
+      else if (garbled) fault = "crash:garbled answer";
       else if (WIFSIGNALED(st)) fault = "crash:" + signal_name(WTERMSIG(st));
       else if (WIFEXITED(st) && WEXITSTATUS(st) == kTimeoutExit) fault = "timeout";
       else if (WIFEXITED(st)) fault = "crash:exit " + std::to_string(WEXITSTATUS(st));
@@ -622,6 +653,7 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   r.summary = ri.description.empty() ? "(plugin " + path + ")" : ri.description + " (plugin " + path + ")";
   r.name = std::string(f->name()) + "/" + r.variant + "/" + std::string(to_string(r.type));
   r.reports_hits = (ri.flags & GRAZE_REPORTS_HITS) != 0;
+  r.first_surface = (ri.flags & GRAZE_FIRST_SURFACE) != 0;
   r.plugin = path;
   return r;
 }

@@ -70,6 +70,9 @@ struct Routine {
   // quadp, −1 quadm); 1 for a polygon routine correct on convex polygons only.
   int param = 0;
   bool reports_hits = false;  // the answer lists every triangle hit (hit_triangles)
+  // Polyhedra (plugins with GRAZE_FIRST_SURFACE): t is the first surface
+  // point on the ray, entry or exit; inside and t1 are not answered.
+  bool first_surface = false;
   std::function<Answer(const Case&)> run;
   // Plugins: a batch of cases at once (out of process, one round trip); the
   // runner uses it when set.

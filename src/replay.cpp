@@ -1,6 +1,7 @@
 // src/replay.cpp
 #include "src/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -156,7 +157,10 @@ void print_replay(const json& r, std::ostream& out) {
   }
   out << "\n";
   char line[512];
-  std::snprintf(line, sizeof line, "%-34s %-11s %-26s %-26s %8s\n", "routine", "outcome", "answer", "exact t", "bits");
+  int width = 34;  // the routine column fits the longest name (plugin names run long)
+  for (const auto& a : r["routines"]) width = std::max(width, static_cast<int>(a["routine"].get<std::string>().size()));
+  width = std::min(width, 200);
+  std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s\n", width, "routine", "outcome", "answer", "exact t", "bits");
   out << line;
   for (const auto& a : r["routines"]) {
     std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
@@ -164,7 +168,7 @@ void print_replay(const json& r, std::ostream& out) {
     if (a.contains("t0")) ans.append(" ").append(a["t0"].get<std::string>());
     if (a.contains("t1") && a["answer"] == "inside") ans.append(" ").append(a["t1"].get<std::string>());
     std::string bits = a.contains("bits") ? (std::ostringstream() << std::fixed << std::setprecision(2) << a["bits"].get<double>()).str() : "";
-    std::snprintf(line, sizeof line, "%-34s %-11s %-26s %-26s %8s\n", a["routine"].get<std::string>().c_str(),
+    std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s\n", width, a["routine"].get<std::string>().c_str(),
                   a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str());
     out << line;
   }

@@ -37,6 +37,10 @@
  *     returns GRAZE_MISS, GRAZE_HIT (enters at *t0, leaves at *t1),
  *     GRAZE_INSIDE (the origin is inside, leaves at *t1; +inf if unbounded)
  *     or GRAZE_NOT_APPLICABLE.
+ *     With GRAZE_FIRST_SURFACE (a ray cast that knows no interval, as a
+ *     physics engine's): returns GRAZE_HIT with *t0 the first point of the
+ *     polyhedron's surface on the ray (where it enters, or where it leaves
+ *     from an origin inside), or GRAZE_MISS; *t1 is not read.
  *   quadratic   int f(T a, T b, T c, T roots[2])
  *     returns the number of real roots (0, 1 or 2), smaller first.
  *   mesh        three functions, so that an acceleration structure is built
@@ -72,6 +76,7 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
 /* Routine flags. */
 #define GRAZE_THREAD_SAFE 1u  /* may be called from several threads at once */
 #define GRAZE_REPORTS_HITS 2u /* meshes: reports every triangle hit */
+#define GRAZE_FIRST_SURFACE 4u /* polyhedra: reports the first surface point only (see below) */
 
 /* Return values. */
 #define GRAZE_MISS 0

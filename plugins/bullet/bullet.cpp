@@ -15,8 +15,17 @@
 // a sphere, the farthest vertex for a mesh), so that every hit t ≥ 0 is in
 // [0, L); graze's t = m_closestHitFraction · L (two float roundings, part
 // of what is measured: a user converting a fraction does the same). Every
-// routine is f32. Left out: btBoxShape and btConvexHullShape (a ray cast
-// gives the entry point only, not the interval graze's polyhedra answer).
+// routine is f32.
+//
+// Polyhedra (GRAZE_FIRST_SURFACE: a ray cast gives the first surface point,
+// not graze's interval): raytest-box is a btBoxShape (half extents, at the
+// centre; N/A unless the halfspaces are one pair per axis); raytest-hull a
+// btConvexHullShape of the vertices from plugins/common/convex.hpp (N/A for
+// unbounded polyhedra), with Bullet's default collision margin (0.04,
+// which inflates a hull: what users get unless they set it) and, as
+// raytest-hull-margin0, with setMargin(0). Vertices, centres and extents are
+// computed in long double and rounded to float: one rounding that is the
+// adapter's, not Bullet's.
 #include <btBulletCollisionCommon.h>
 
 #include <cmath>
@@ -24,6 +33,8 @@
 #include <vector>
 
 #include <graze/plugin.hpp>
+
+#include "plugins/common/convex.hpp"
 
 namespace {
 
@@ -58,6 +69,60 @@ int sphere(const float* o, const float* d, const float* c, float r, float* t) {
   if (!cb.hasHit()) return GRAZE_MISS;
   *t = cb.m_closestHitFraction * L;
   return GRAZE_HIT;
+}
+
+// rayTest from o along d against one convex shape placed at `at`; far
+// bounds how far along the ray (in units of |d|) the shape reaches.
+int cast_convex(btConvexShape& shape, const btVector3& at, const float* o, const float* d, float far, float* t) {
+  World& w = thread_world();
+  btCollisionObject object;
+  object.setCollisionShape(&shape);
+  btTransform pose;
+  pose.setIdentity();
+  pose.setOrigin(at);
+  object.setWorldTransform(pose);
+  w.world.addCollisionObject(&object);
+  const btVector3 from(o[0], o[1], o[2]), dir(d[0], d[1], d[2]);
+  const float L = 2 * far / dir.length() + 1;
+  const btVector3 to = from + L * dir;
+  btCollisionWorld::ClosestRayResultCallback cb(from, to);
+  w.world.rayTest(from, to, cb);
+  w.world.removeCollisionObject(&object);
+  if (!cb.hasHit()) return GRAZE_MISS;
+  *t = cb.m_closestHitFraction * L;
+  return GRAZE_HIT;
+}
+
+float far_of(const float* o, const graze_plugins::V3* p, std::size_t n) {
+  long double far = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    long double s = 0;
+    for (int k = 0; k < 3; ++k) s += std::fabs(p[i][k] - o[k]);
+    far = std::max(far, s);
+  }
+  return static_cast<float>(far);
+}
+
+int box(const float* o, const float* d, const float* h, int count, float* t) {
+  graze_plugins::Box b;
+  if (!graze_plugins::as_box(h, count, b)) return GRAZE_NOT_APPLICABLE;
+  btBoxShape shape(btVector3(static_cast<float>((b.hi[0] - b.lo[0]) / 2), static_cast<float>((b.hi[1] - b.lo[1]) / 2),
+                             static_cast<float>((b.hi[2] - b.lo[2]) / 2)));
+  const btVector3 at(static_cast<float>((b.lo[0] + b.hi[0]) / 2), static_cast<float>((b.lo[1] + b.hi[1]) / 2),
+                     static_cast<float>((b.lo[2] + b.hi[2]) / 2));
+  const graze_plugins::V3 corners[2] = {b.lo, b.hi};
+  return cast_convex(shape, at, o, d, far_of(o, corners, 2), t);
+}
+
+int hull(const float* o, const float* d, const float* h, int count, bool margin0, float* t) {
+  graze_plugins::Hull hl;
+  if (!graze_plugins::as_hull(h, count, hl)) return GRAZE_NOT_APPLICABLE;
+  btConvexHullShape shape;
+  for (const auto& p : hl.points)
+    shape.addPoint(btVector3(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])), false);
+  shape.recalcLocalAabb();
+  if (margin0) shape.setMargin(0);
+  return cast_convex(shape, btVector3(0, 0, 0), o, d, far_of(o, hl.points.data(), hl.points.size()) + 1, t);
 }
 
 struct Mesh {
@@ -139,4 +204,18 @@ GRAZE_PLUGIN("bullet") {
                return intersect(h, o, d, t, f, hs, m, c);
              },
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
+  table.polyhedron("raytest-box", "Bullet 3.24 rayTest, btBoxShape (boxes only; first surface point; t = fraction * L)",
+                   [](const float* o, const float* d, const float* h, int n, float* t0, float*) { return box(o, d, h, n, t0); },
+                   GRAZE_FIRST_SURFACE);
+  table.polyhedron("raytest-hull",
+                   "Bullet 3.24 rayTest, btConvexHullShape, default margin 0.04 (first surface point)",
+                   [](const float* o, const float* d, const float* h, int n, float* t0, float*) {
+                     return hull(o, d, h, n, false, t0);
+                   },
+                   GRAZE_FIRST_SURFACE);
+  table.polyhedron("raytest-hull-margin0", "Bullet 3.24 rayTest, btConvexHullShape with setMargin(0) (first surface point)",
+                   [](const float* o, const float* d, const float* h, int n, float* t0, float*) {
+                     return hull(o, d, h, n, true, t0);
+                   },
+                   GRAZE_FIRST_SURFACE);
 }

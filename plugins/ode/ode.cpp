@@ -13,9 +13,16 @@
 // farthest the object can be, in units of |d|); the contact's position p
 // gives t = (p_k − o_k) / d_k along the axis k where |d| is largest (its
 // depth is a distance along the normalised direction: dividing by |d| would
-// add a rounding of the adapter's own). Routines are f64. Left out: boxes
-// and convex hulls (a ray contact is one point, not the interval graze's
-// polyhedra answer).
+// add a rounding of the adapter's own). Routines are f64.
+//
+// Polyhedra (GRAZE_FIRST_SURFACE: a ray contact is one point, the first
+// surface point, not graze's interval): ray-box is dCreateBox(lx, ly, lz)
+// at the box's centre (N/A unless the halfspaces are one pair per axis;
+// centre and sides computed in long double and rounded to double — one
+// rounding that is the adapter's, not ODE's); ray-convex is dCreateConvex
+// with unit-normal planes (ODE's documented form, normalised in long double
+// and rounded), the vertices and the faces' vertex lists from
+// plugins/common/convex.hpp (N/A for unbounded polyhedra).
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -24,6 +31,8 @@
 #include <vector>
 
 #include <graze/plugin.hpp>
+
+#include "plugins/common/convex.hpp"
 
 namespace {
 
@@ -41,24 +50,85 @@ int axis_of(const double* d) {
   return k;
 }
 
+
+// The first contact of a ray geom with g, as graze's t (see the mapping).
+int cast(dGeomID g, const double* o, const double* d, double reach, double* t);
+
 int sphere(const double* o, const double* d, const double* c, double r, double* t) {
   init_thread();
-  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   const double far = std::sqrt((o[0] - c[0]) * (o[0] - c[0]) + (o[1] - c[1]) * (o[1] - c[1]) +
                                (o[2] - c[2]) * (o[2] - c[2])) + r;
   dGeomID s = dCreateSphere(nullptr, r);
   dGeomSetPosition(s, c[0], c[1], c[2]);
-  dGeomID ray = dCreateRay(nullptr, 2 * far + len);
+  const int k = cast(s, o, d, far, t);
+  dGeomDestroy(s);
+  return k;
+}
+
+int cast(dGeomID g, const double* o, const double* d, double reach, double* t) {
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  dGeomID ray = dCreateRay(nullptr, 2 * reach + len);
   dGeomRaySet(ray, o[0], o[1], o[2], d[0], d[1], d[2]);
   dGeomRaySetClosestHit(ray, 1);
   dContactGeom contact;
-  const int n = dCollide(ray, s, 1, &contact, sizeof contact);
+  const int n = dCollide(ray, g, 1, &contact, sizeof contact);
   dGeomDestroy(ray);
-  dGeomDestroy(s);
   if (n == 0) return GRAZE_MISS;
   const int k = axis_of(d);
   *t = (contact.pos[k] - o[k]) / d[k];
   return GRAZE_HIT;
+}
+
+// A bound on how far along the ray (in units of |d|) points can be.
+double reach_of(const double* o, const graze_plugins::V3* p, std::size_t n) {
+  double far = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) s += std::fabs(static_cast<double>(p[i][k]) - o[k]);
+    far = std::max(far, s);
+  }
+  return far;
+}
+
+int box(const double* o, const double* d, const double* h, int count, double* t) {
+  graze_plugins::Box b;
+  if (!graze_plugins::as_box(h, count, b)) return GRAZE_NOT_APPLICABLE;
+  init_thread();
+  dGeomID g = dCreateBox(nullptr, static_cast<double>(b.hi[0] - b.lo[0]), static_cast<double>(b.hi[1] - b.lo[1]),
+                         static_cast<double>(b.hi[2] - b.lo[2]));
+  dGeomSetPosition(g, static_cast<double>((b.lo[0] + b.hi[0]) / 2), static_cast<double>((b.lo[1] + b.hi[1]) / 2),
+                   static_cast<double>((b.lo[2] + b.hi[2]) / 2));
+  const graze_plugins::V3 corners[2] = {b.lo, b.hi};
+  const int k = cast(g, o, d, reach_of(o, corners, 2), t);
+  dGeomDestroy(g);
+  return k;
+}
+
+int convex(const double* o, const double* d, const double* h, int count, double* t) {
+  graze_plugins::Hull hull;
+  if (!graze_plugins::as_hull(h, count, hull)) return GRAZE_NOT_APPLICABLE;
+  init_thread();
+  std::vector<dReal> planes, points;
+  std::vector<unsigned> polygons;
+  unsigned faces = 0;
+  for (int i = 0; i < count; ++i) {
+    if (hull.faces[i].empty()) continue;  // redundant
+    const long double len = std::sqrt(static_cast<long double>(h[4 * i]) * h[4 * i] +
+                                      static_cast<long double>(h[4 * i + 1]) * h[4 * i + 1] +
+                                      static_cast<long double>(h[4 * i + 2]) * h[4 * i + 2]);
+    for (int k = 0; k < 3; ++k) planes.push_back(static_cast<dReal>(h[4 * i + k] / len));
+    planes.push_back(static_cast<dReal>(-h[4 * i + 3] / len));  // n·x = distance
+    polygons.push_back(static_cast<unsigned>(hull.faces[i].size()));
+    polygons.insert(polygons.end(), hull.faces[i].begin(), hull.faces[i].end());
+    ++faces;
+  }
+  for (const auto& p : hull.points)
+    for (long double x : p) points.push_back(static_cast<dReal>(x));
+  dGeomID g = dCreateConvex(nullptr, planes.data(), faces, points.data(), static_cast<unsigned>(hull.points.size()),
+                            polygons.data());
+  const int k = cast(g, o, d, reach_of(o, hull.points.data(), hull.points.size()), t);
+  dGeomDestroy(g);
+  return k;
 }
 
 struct Mesh {
@@ -132,4 +202,15 @@ GRAZE_PLUGIN("ode") {
                return intersect(h, o, d, t, f, hs, m, c);
              },
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
+  table.polyhedron("ray-box", "ODE 0.16 dCollide of a ray geom and dCreateBox (double; boxes only; first surface point)",
+                   [](const double* o, const double* d, const double* h, int n, double* t0, double*) {
+                     return box(o, d, h, n, t0);
+                   },
+                   GRAZE_FIRST_SURFACE);
+  table.polyhedron("ray-convex",
+                   "ODE 0.16 dCollide of a ray geom and dCreateConvex (double; unit planes; first surface point)",
+                   [](const double* o, const double* d, const double* h, int n, double* t0, double*) {
+                     return convex(o, d, h, n, t0);
+                   },
+                   GRAZE_FIRST_SURFACE);
 }

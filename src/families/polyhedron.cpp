@@ -64,6 +64,33 @@ bool inside(const exact::PolyhedronResult& r) {
   return r.verdict == exact::PolyVerdict::inside || r.verdict == exact::PolyVerdict::inside_unbounded;
 }
 
+// A routine that answers the first surface point only (GRAZE_FIRST_SURFACE):
+// t against t0 from outside, t1 from inside (an inside origin on the
+// boundary going in: 0 or t1); a miss where the ray meets no surface
+// (outside and missing, or inside an unbounded polyhedron it never leaves).
+Outcome judge_first_surface(Scalar s, const Answer& a, const exact::PolyhedronResult& p, bool in, bool either) {
+  Outcome o;
+  o.cls = Outcome::strict;
+  const bool meets = in ? p.has_t1 : p.has_t0;
+  if (!meets) {
+    o.false_hit = a.hit;
+    return o;
+  }
+  if (!a.hit) {
+    o.false_miss = true;
+    return o;
+  }
+  o.has_error = true;
+  o.routine_t = a.t;
+  o.exact_t = rounded_in(in ? p.t1 : p.t0, s);
+  o.err = error_of(s, a.t, o.exact_t);
+  if (either && error_of(s, a.t, 0.0L).ulps < o.err.ulps) {
+    o.exact_t = 0;
+    o.err = error_of(s, a.t, 0.0L);
+  }
+  return o;
+}
+
 class PolyhedronFamily final : public Family {
  public:
   std::string_view name() const override { return "polyhedron"; }
@@ -165,6 +192,7 @@ class PolyhedronFamily final : public Family {
     const bool either = in && p.origin_on_boundary;
     Outcome o;
     o.cls = Outcome::strict;
+    if (r.first_surface) return judge_first_surface(s, a, p, in, either);
     if (!ex.has_t && !in) {
       o.false_hit = a.hit;
       return o;

@@ -1,11 +1,15 @@
 /* tests/plugins/faulty.c — a plugin whose routines misbehave on purpose, for
  * the isolation tests: a textbook sphere test that segfaults on one case in
  * a thousand, one that never returns on one case in five hundred, and one
- * that sets FTZ and DAZ (as Embree asks for) on one case in ten. Which cases
+ * that sets FTZ and DAZ (as Embree asks for) on one case in ten, and one
+ * that prints 100 KB to stdout (more than a pipe holds, as a library's
+ * warnings do) on one case in a hundred. Which cases
  * is a hash of the inputs' bits, so a replay reproduces it. */
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 #include <xmmintrin.h>
 
 #include "graze/plugin.h"
@@ -60,10 +64,23 @@ static int sets_ftz(const double *o, const double *d, const double *c, double r,
   return textbook(o, d, c, r, t);
 }
 
+static int chatty(const double *o, const double *d, const double *c, double r, double *t) {
+  if (hash(o, d) % 100 == 5) {
+    static char line[1024];
+    memset(line, 'x', sizeof line - 1);
+    line[sizeof line - 2] = '\n';
+    for (int i = 0; i < 100; ++i) fputs(line, stdout);
+    fflush(stdout);
+    (void)!write(1, "faulty: chatter\n", 16);
+  }
+  return textbook(o, d, c, r, t);
+}
+
 static const graze_routine routines[] = {
     {"crashy", "sphere", GRAZE_F64, "textbook; SIGSEGV on one case in 1000", 0, (graze_function)crashy, 0, 0, 0},
     {"hangs", "sphere", GRAZE_F64, "textbook; never returns on one case in 500", 0, (graze_function)hangs, 0, 0, 0},
     {"ftz", "sphere", GRAZE_F64, "textbook; sets FTZ and DAZ on one case in 10", 0, (graze_function)sets_ftz, 0, 0, 0},
+    {"chatty", "sphere", GRAZE_F64, "textbook; prints 100 KB to stdout on one case in 100", 0, (graze_function)chatty, 0, 0, 0},
 };
 
 __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi, graze_plugin *out) {
@@ -71,6 +88,6 @@ __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi,
   out->abi = GRAZE_PLUGIN_ABI;
   out->name = "faulty";
   out->routines = routines;
-  out->count = 3;
+  out->count = 4;
   return 0;
 }

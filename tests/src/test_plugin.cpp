@@ -123,7 +123,7 @@ TEST(Plugins, APluginsNameSelectsItsRoutines) {
   std::set<std::string> names;
   for (const auto& r : s["routines"]) names.insert(r["routine"].get<std::string>());
   EXPECT_EQ(names, (std::set<std::string>{"sphere/faulty.crashy/f64", "sphere/faulty.hangs/f64", "sphere/faulty.ftz/f64",
-                                          "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
+                                          "sphere/faulty.chatty/f64", "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
 }
 
 TEST(Plugins, RoutinesAreListedUnderTheirPrefix) {
@@ -173,7 +173,7 @@ TEST(PluginIsolation, ReplayReproducesACrashFinding) {
                       " " + id + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["routines"].size(), 3u);
+  ASSERT_EQ(j["routines"].size(), 4u);
   EXPECT_EQ(j["routines"][0]["routine"], "sphere/faulty.crashy/f64");
   EXPECT_EQ(j["routines"][0]["answer"], "crash:SIGSEGV");
   EXPECT_EQ(j["routines"][0]["outcome"], "CRASH:SIGSEGV");
@@ -194,6 +194,27 @@ TEST(PluginIsolation, AHangIsATimeoutAndTheCampaignGoesOn) {
   for (const auto& f : store.findings())
     if (f.reason == "timeout") found.insert(f.case_index);
   EXPECT_EQ(found, expected);
+}
+
+// Audited code that prints (100 KB, more than a pipe holds) neither hangs
+// the worker nor garbles its answers: its stdout is not the protocol's.
+TEST(PluginIsolation, APluginThatPrintsToStdoutIsNoFault) {
+  TempDir d;
+  const auto chatty = picked(2000, 100, 5);
+  ASSERT_GE(chatty.size(), 5u);  // it did print, on these cases
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty.chatty/f64,sphere/textbook/f64'"
+                          " --generator sphere/uniform --count 2000 --seed 4", d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  const bool first = s["routines"][0]["routine"] == "sphere/faulty.chatty/f64";
+  const auto& chat = s["routines"][first ? 0 : 1];
+  const auto& textbook = s["routines"][first ? 1 : 0];
+  EXPECT_EQ(chat["cases"], 2000);
+  EXPECT_EQ(chat["crashes"], 0);
+  EXPECT_EQ(chat["timeouts"], 0);
+  EXPECT_EQ(chat["bad_returns"], 0);
+  // The plugin's formula is the built-in textbook's: the same figures.
+  for (const char* k : {"misclassified", "false_hit", "false_miss", "wrong_root", "errors_measured"})
+    EXPECT_EQ(chat[k], textbook[k]) << k;
 }
 
 // The count is exact, so the environment was restored after each case that
