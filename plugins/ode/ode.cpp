@@ -22,7 +22,10 @@
 // rounding that is the adapter's, not ODE's); ray-convex is dCreateConvex
 // with unit-normal planes (ODE's documented form, normalised in long double
 // and rounded), the vertices and the faces' vertex lists from
-// plugins/common/convex.hpp (N/A for unbounded polyhedra).
+// plugins/common/convex.hpp (N/A for unbounded polyhedra), the geom at the
+// vertices' centroid (ODE asks that its planes contain the geom's origin)
+// and points and planes relative to it — roundings of the adapter's own,
+// like the box's.
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -108,24 +111,29 @@ int convex(const double* o, const double* d, const double* h, int count, double*
   graze_plugins::Hull hull;
   if (!graze_plugins::as_hull(h, count, hull)) return GRAZE_NOT_APPLICABLE;
   init_thread();
+  // ODE wants the planes to contain its geom's origin: the geom sits at the
+  // vertices' centroid c, points and planes relative to it.
+  graze_plugins::V3 c{0, 0, 0};
+  for (const auto& p : hull.points)
+    for (int k = 0; k < 3; ++k) c[k] += p[k] / hull.points.size();
   std::vector<dReal> planes, points;
   std::vector<unsigned> polygons;
   unsigned faces = 0;
   for (int i = 0; i < count; ++i) {
     if (hull.faces[i].empty()) continue;  // redundant
-    const long double len = std::sqrt(static_cast<long double>(h[4 * i]) * h[4 * i] +
-                                      static_cast<long double>(h[4 * i + 1]) * h[4 * i + 1] +
-                                      static_cast<long double>(h[4 * i + 2]) * h[4 * i + 2]);
-    for (int k = 0; k < 3; ++k) planes.push_back(static_cast<dReal>(h[4 * i + k] / len));
-    planes.push_back(static_cast<dReal>(-h[4 * i + 3] / len));  // n·x = distance
+    const graze_plugins::V3 n{h[4 * i], h[4 * i + 1], h[4 * i + 2]};
+    const long double len = std::sqrt(graze_plugins::dot(n, n));
+    for (int k = 0; k < 3; ++k) planes.push_back(static_cast<dReal>(n[k] / len));
+    planes.push_back(static_cast<dReal>((-h[4 * i + 3] - graze_plugins::dot(n, c)) / len));  // n·x = distance
     polygons.push_back(static_cast<unsigned>(hull.faces[i].size()));
     polygons.insert(polygons.end(), hull.faces[i].begin(), hull.faces[i].end());
     ++faces;
   }
   for (const auto& p : hull.points)
-    for (long double x : p) points.push_back(static_cast<dReal>(x));
+    for (int k = 0; k < 3; ++k) points.push_back(static_cast<dReal>(p[k] - c[k]));
   dGeomID g = dCreateConvex(nullptr, planes.data(), faces, points.data(), static_cast<unsigned>(hull.points.size()),
                             polygons.data());
+  dGeomSetPosition(g, static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2]));
   const int k = cast(g, o, d, reach_of(o, hull.points.data(), hull.points.size()), t);
   dGeomDestroy(g);
   return k;

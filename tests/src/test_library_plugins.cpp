@@ -41,6 +41,7 @@ std::vector<Seen> answers(const nlohmann::json& r) {
   for (const auto& a : r["routines"]) {
     Seen s{a["answer"].get<std::string>(), NAN, a["outcome"].get<std::string>()};
     if (a.contains("t")) s.t = std::strtod(a["t"].get<std::string>().c_str(), nullptr);
+    if (a.contains("t0")) s.t = std::strtod(a["t0"].get<std::string>().c_str(), nullptr);  // polyhedra
     v.push_back(s);
   }
   EXPECT_GE(v.size(), 1u) << "no routine answered: " << r.dump();  // the plugin loaded, its routines ran
@@ -177,6 +178,91 @@ TEST(OdePlugin, SphereAndMeshHandStatedCases) {
   EXPECT_NEAR(s[0].t, 0.25, 1e-6);  // ODE's trimesh collider (OPCODE) works in float
   EXPECT_EQ(answers(replay("ode", "mesh/ode.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "miss");
   EXPECT_EQ(answers(replay("ode", "mesh/ode.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "hit");
+}
+
+}  // namespace
+
+namespace {
+
+// Polyhedra: the box [0,3]×[0,1]×[0,2] with its halfspaces scaled (3x ≤ 9,
+// ...: the adapters must not assume unit normals), and the octahedron
+// |x| + |y| + |z| ≤ 1 (not a box: a hull).
+const std::string box = R"("halfspaces":[[3,0,0,-9],[-3,0,0,0],[0,2,0,-2],[0,-2,0,0],[0,0,4,-8],[0,0,-4,0]])";
+const std::string octahedron =
+    R"("halfspaces":[[1,1,1,-1],[1,1,-1,-1],[1,-1,1,-1],[1,-1,-1,-1],[-1,1,1,-1],[-1,1,-1,-1],[-1,-1,1,-1],[-1,-1,-1,-1]])";
+std::string poly(const std::string& ray, const std::string& shape) {
+  return R"({"kind":"polyhedron","ray":)" + ray + "," + shape + "}";
+}
+Seen only(const nlohmann::json& r) {
+  const auto v = answers(r);
+  EXPECT_EQ(v.size(), 1u) << r.dump();
+  return v.empty() ? Seen{} : v[0];
+}
+
+TEST(OdePlugin, BoxHeadOnThroughAnEdgeFromInsideAndBeside) {
+  if (!have("ode")) GTEST_SKIP() << "libode-dev not installed";
+  // Head on from z = −1 with d = (0, 0, 2): the face z = 0 at t = 1/2.
+  auto s = only(replay("ode", "polyhedron/ode.ray-box/*", poly(R"({"o":[1,0.5,-1],"d":[0,0,2]})", box)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 0.5, 1e-15);
+  // Through the edge x = 0, z = 0 at 45°: t = 1/2 with d = (2, 0, 2).
+  s = only(replay("ode", "polyhedron/ode.ray-box/*", poly(R"({"o":[-1,0.5,-1],"d":[2,0,2]})", box)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 0.5, 1e-15);
+  // From inside, ODE reports the way out: z = 2 from z = 1/2 along d = (0, 0, 2) is t = 3/4.
+  s = only(replay("ode", "polyhedron/ode.ray-box/*", poly(R"({"o":[1,0.5,0.5],"d":[0,0,2]})", box)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 0.75, 1e-15);
+  EXPECT_EQ(only(replay("ode", "polyhedron/ode.ray-box/*", poly(R"({"o":[5,5,-1],"d":[0,0,1]})", box))).answer, "miss");
+  // Not a box: not applicable.
+  EXPECT_EQ(only(replay("ode", "polyhedron/ode.ray-box/*", poly(R"({"o":[0,0,-2],"d":[0,0,1]})", octahedron))).outcome,
+            "invalid");
+}
+
+// ODE's ray–convex collider is right on rays along a face's normal and
+// wrong off it: the mapping is checked where ODE is right (head on, scaled
+// halfspaces, the geom off the origin), and what it does off the normal is
+// stated as measured on Debian's 0.16.2, so that a fixed ODE shows here.
+TEST(OdePlugin, ConvexHeadOnAndTheOffNormalFindingsOf0_16) {
+  if (!have("ode")) GTEST_SKIP() << "libode-dev not installed";
+  auto s = only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[1,0.5,-1],"d":[0,0,2]})", box)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 0.5, 1e-15);
+  EXPECT_EQ(only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[5,5,-1],"d":[0,0,1]})", box))).answer, "miss");
+  // Off the normal: the octahedron's face x + y − z ≤ 1 is met at z = −3/4, t = 5/16 from
+  // (1/8, 1/8, −2) along (0, 0, 4); ODE 0.16.2 misses it.
+  s = only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[0.125,0.125,-2],"d":[0,0,4]})", octahedron)));
+  EXPECT_EQ(s.outcome, "FALSE MISS");
+  // From the centre along z the way out is t = 1/2 (d = 2); ODE answers the
+  // distance to the faces' planes, 1/√3, over |d|: 1/(2√3).
+  s = only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[0,0,0],"d":[0,0,2]})", octahedron)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 1 / (2 * std::sqrt(3.0)), 1e-12);
+}
+
+TEST(BulletPlugin, BoxAndHullHandStatedCases) {
+  if (!have("bullet")) GTEST_SKIP() << "libbullet-dev not installed";
+  for (const char* r : {"polyhedron/bullet.raytest-box/*", "polyhedron/bullet.raytest-hull-margin0/*"}) {
+    auto s = only(replay("bullet", r, poly(R"({"o":[1,0.5,-1],"d":[0,0,2]})", box)));
+    EXPECT_EQ(s.answer, "hit") << r;
+    EXPECT_NEAR(s.t, 0.5, 1e-6) << r;
+    s = only(replay("bullet", r, poly(R"({"o":[-1,0.5,-1],"d":[2,0,2]})", box)));
+    EXPECT_EQ(s.answer, "hit") << r;
+    EXPECT_NEAR(s.t, 0.5, 1e-6) << r;
+    EXPECT_EQ(only(replay("bullet", r, poly(R"({"o":[5,5,-1],"d":[0,0,1]})", box))).answer, "miss") << r;
+    // From inside, Bullet's ray casts report nothing (graze counts a false miss).
+    EXPECT_EQ(only(replay("bullet", r, poly(R"({"o":[1,0.5,0.5],"d":[0,0,2]})", box))).answer, "miss") << r;
+  }
+  // The octahedron without margin: t = 5/16 (see above), to Bullet's GJK tolerance.
+  auto s = only(replay("bullet", "polyhedron/bullet.raytest-hull-margin0/*",
+                       poly(R"({"o":[0.125,0.125,-2],"d":[0,0,4]})", octahedron)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 0.3125, 1e-5);
+  // With the default margin the hull is inflated by about 0.04 along the
+  // face's normal (1,1,−1)/√3: along z that is 0.04·√3 earlier, over |d| = 4.
+  s = only(replay("bullet", "polyhedron/bullet.raytest-hull/*", poly(R"({"o":[0.125,0.125,-2],"d":[0,0,4]})", octahedron)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 0.3125 - 0.04 * std::sqrt(3.0) / 4, 2e-3);
 }
 
 }  // namespace
