@@ -19,7 +19,7 @@ PACKAGES=(
   libgtest-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium
   # The libraries audited by plugins/ (each plugin is built when its package is there).
-  libembree-dev libbullet-dev libode-dev
+  libembree-dev libbullet-dev libode-dev libopenscenegraph-dev
 )
 
 install_missing() {

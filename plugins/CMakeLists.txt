@@ -47,6 +47,15 @@ else()
   message(STATUS "graze: ODE not found (libode-dev): no ode plugin")
 endif()
 
+# OpenSceneGraph (libopenscenegraph-dev): LineSegmentIntersector, with and without a KdTree.
+pkg_check_modules(GRAZE_OSG QUIET IMPORTED_TARGET openscenegraph-osgUtil openscenegraph-osg)
+if(GRAZE_OSG_FOUND)
+  graze_library_plugin(osg osg/osg.cpp)
+  target_link_libraries(graze_osg PRIVATE PkgConfig::GRAZE_OSG)
+else()
+  message(STATUS "graze: OpenSceneGraph not found (libopenscenegraph-dev): no osg plugin")
+endif()
+
 # CGAL's AABB tree (libcgal-dev, already graze's dependency) with the
 # inexact-constructions kernels.
 graze_library_plugin(cgal cgal_aabb/cgal_aabb.cpp)

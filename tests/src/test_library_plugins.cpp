@@ -266,3 +266,30 @@ TEST(BulletPlugin, BoxAndHullHandStatedCases) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OsgPlugin, MeshHeadOnMissSharedEdgeAndDirection) {
+  if (!have("osg")) GTEST_SKIP() << "libopenscenegraph-dev not installed";
+  // Head on with d = (0, 0, 4): the quad at z = 0 from z = −1 is t = 1/4, for
+  // each routine (plain, KdTree, float calculations).
+  auto s = answers(replay("osg", "mesh/osg.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  EXPECT_EQ(s.size(), 3u);
+  for (const auto& a : s) {
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_NEAR(a.t, 0.25, 4 * 0x1p-26);
+  }
+  for (const auto& a : answers(replay("osg", "mesh/osg.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "miss");
+  // Through the middle of the shared edge: a hit, the triangle one of the two.
+  const auto edge = replay("osg", "mesh/osg.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}");
+  for (const auto& a : edge["routines"]) {
+    EXPECT_EQ(a["answer"], "hit") << a.dump();
+    EXPECT_GE(a["triangles_hit"].size(), 1u);
+  }
+  // From behind the quad, looking away: a miss (t < 0 is not a hit).
+  for (const auto& a : answers(replay("osg", "mesh/osg.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "miss");
+}
+
+}  // namespace
