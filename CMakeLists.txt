@@ -48,6 +48,7 @@ add_library(graze_exact STATIC
   exact/polyhedron.cpp
   exact/polygon.cpp
   exact/plane.cpp
+  exact/mesh_file.cpp
   exact/intermediates.cpp
   exact/numbers.cpp)
 add_library(graze::exact ALIAS graze_exact)

@@ -20,6 +20,8 @@ PACKAGES=(
   clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium
   # The libraries audited by plugins/ (each plugin is built when its package is there).
   libembree-dev libbullet-dev libode-dev libopenscenegraph-dev
+  # CGAL's demo data: the audit's real mesh (data/meshes/elephant.off) comes from it.
+  libcgal-demo
 )
 
 install_missing() {
@@ -49,7 +51,8 @@ build() {
 audit() {
   # The flagship audit: every built-in routine of every family on the
   # standard generators, one campaign file, one HTML report.
-  local out=${GRAZE_AUDIT_DIR:-$ROOT/audit}
+  local out
+  out=$(realpath -m "${GRAZE_AUDIT_DIR:-$ROOT/audit}")
   local count=${GRAZE_AUDIT_COUNT:-100000}
   mkdir -p "$out"
   rm -f "$out/campaign.db" "$out/campaign.db-wal" "$out/campaign.db-shm"
@@ -64,8 +67,19 @@ audit() {
     "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
       --db "$out/campaign.db" --chunk 20000 --json "$out/$f.json"
   done
-  "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
-    --json "$out/report.json"
+  # A real modelled mesh (CGAL's elephant, 5 558 triangles, from Debian's
+  # libcgal-demo): fewer cases, as each costs every routine 5 558 triangles.
+  # Run (and reported) from its folder, so that the generator is named
+  # mesh/file:elephant.off wherever the build is.
+  mkdir -p "$BUILD/meshes"
+  [ -s "$BUILD/meshes/elephant.off" ] ||
+    tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -O data/meshes/elephant.off > "$BUILD/meshes/elephant.off"
+  echo
+  (cd "$BUILD/meshes" && "$BUILD/bin/graze" run "${plugins[@]}" --routines "mesh/*" --generator mesh/file:elephant.off \
+    --count "${GRAZE_AUDIT_MESH_COUNT:-10000}" --seed 1 --db "$out/campaign.db" --chunk 5000 \
+    --json "$out/mesh-file-elephant.json")
+  (cd "$BUILD/meshes" && "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
+    --json "$out/report.json")
   echo
   echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator)"
 }

@@ -221,7 +221,16 @@ struct MeshInput {
   // in double) skip the exact work. It never changes an answer; false runs
   // every triangle exactly (tests compare the two).
   bool cull = true;
+  // The caller has checked with degenerate_triangles() that no triangle is
+  // degenerate (a mesh file, checked once when read): culled triangles then
+  // skip their exact check. Unchecked meshes keep it.
+  bool checked_nondegenerate = false;
 };
+
+// The triangles of a mesh whose three vertices are exactly collinear (zero
+// area), in order.
+std::vector<int> degenerate_triangles(const std::array<double, 3>* vertices, int vertex_count,
+                                      const std::array<long long, 3>* triangles, int triangle_count);
 
 struct MeshResult {
   bool valid = true;

@@ -404,6 +404,19 @@ bool line_misses_triangle(const double o[3], const double d[3], const std::array
   return pos > 0 && neg > 0;
 }
 
+std::vector<int> degenerate_triangles(const std::array<double, 3>* vertices, int vertex_count,
+                                      const std::array<long long, 3>* triangles, int triangle_count) {
+  const double zero[3] = {0, 0, 0};
+  const Scaled s = scale_all(zero, zero, vertices, vertex_count);  // exact: zero area is scale-free
+  std::vector<int> out;
+  for (int i = 0; i < triangle_count; ++i) {
+    const auto& t = triangles[i];
+    if (is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0])))))
+      out.push_back(i);
+  }
+  return out;
+}
+
 MeshResult mesh(const MeshInput& in, unsigned formats) {
   pre::ray(in.o, in.d);
   if (in.triangle_count < 1) throw BadInput("field \"triangles\": a mesh needs at least one triangle");
@@ -425,7 +438,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
     const auto& t = in.triangles[i];
     if (in.cull && line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]])) {
       // Still validated exactly: a degenerate triangle is an error, culled or not.
-      if (is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
+      if (!in.checked_nondegenerate && is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
         r.valid = false;
         r.error = "triangle " + std::to_string(i) + ": degenerate: all vertices are collinear (zero area)";
         return r;

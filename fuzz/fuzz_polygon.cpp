@@ -36,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::reverse(f.as<PolygonCase>().vertices.begin(), f.as<PolygonCase>().vertices.end());
     const auto rf = ex::polygon(polygon_input(f.as<PolygonCase>()), ex::kF64);
     graze::fuzz::check(rf.verdict == base.verdict && same_t(rf), "reversing the vertices: " + what);
-    const MeshCase m{c.as<PolygonCase>().ray, c.as<PolygonCase>().vertices, {{0, 1, 2}}};
+    const MeshCase m{c.as<PolygonCase>().ray, c.as<PolygonCase>().vertices, {{0, 1, 2}}, {}};
     const auto rm = ex::mesh(mesh_input(m), ex::kF64);
     graze::fuzz::check(rm.valid, "a valid triangle is an invalid mesh: " + what);
     if (base.verdict != ex::PolygonVerdict::in_plane) {

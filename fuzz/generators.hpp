@@ -25,7 +25,11 @@ struct Generator {
 
 // Every family's generators, in the families' order.
 const std::vector<Generator>& generators();
+// A generator by name, including those with an argument ("mesh/file:PATH",
+// made once per name); nullptr when there is none, with the reason in
+// generator_error() (this thread's last lookup).
 const Generator* find_generator(const std::string& name);
+const std::string& generator_error();
 
 // Case `index` of the run with `seed`, with id "<generator>:<seed>:<index>".
 Case generate(const Generator& g, std::uint64_t seed, std::uint64_t index);

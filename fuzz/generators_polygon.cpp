@@ -9,6 +9,9 @@
 // pass through P exactly.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
 
 #include "exact/oracle.hpp"
 #include "fuzz/generators.hpp"
@@ -293,7 +296,7 @@ Case polygon_scale(Rng& g) {
 // ---------------------------------------------------------------- meshes
 
 Case mesh_case(Ray r, std::vector<V> vs, std::vector<std::array<long long, 3>> tris) {
-  return Case::of(MeshCase{r, std::move(vs), std::move(tris)});
+  return Case::of(MeshCase{r, std::move(vs), std::move(tris), {}});
 }
 
 // An octahedron subdivided `levels` times, vertices pushed to the unit
@@ -392,7 +395,77 @@ Case mesh_seams(Rng& g) {
   return c;
 }
 
+// ---------------------------------------------------------------- mesh/file
+
+// A ray exactly through P: d0 = −u ⊙ P with u in [1/8, 1] (or, one time in
+// four, in [−1, −1/8]: from inside towards P), o = fl(P − d0), d = P − o.
+// |d0_k| <= |P_k| makes P_k − o_k exact (Dekker's Fast2Sum: the error of
+// fl(P_k − d0_k) is representable), so o + 1·d = P exactly. The ray comes
+// to P from the side away from the coordinate origin (the outside of a
+// mesh modelled around it).
+Ray ray_exactly_through(Rng& g, const V& P) {
+  const bool inward = g.below(4) == 0;
+  V o{}, d{};
+  for (int k = 0; k < 3; ++k) {
+    const double u = g.uniform(0.125, 1.0);
+    const double d0 = (inward ? -u : u) * P[k];
+    o[k] = P[k] + d0;  // beyond P (inward: short of it)
+    d[k] = P[k] - o[k];
+  }
+  if (d[0] == 0 && d[1] == 0 && d[2] == 0) {  // P = 0
+    o = {P[0] + 1, P[1], P[2]};
+    d = {P[0] - o[0], 0, 0};
+  }
+  return {o, d};
+}
+
+Case mesh_file_case(Rng& g, const FileMesh& m) {
+  int kind = static_cast<int>(g.below(3));
+  if (kind == 1 && m.seams.empty()) kind = 0;
+  static const long offsets[] = {0, 0, 0, 1, 4};
+  const long off = offsets[g.below(5)];
+  const auto& vs = m.vertices.get();
+  V P{};
+  switch (kind) {
+    case 0:  // a vertex, exactly
+      P = vs[m.used[g.below(m.used.size())]];
+      break;
+    case 1: {  // a shared edge: the double nearest a + (b − a) j/16
+      const auto& e = m.seams[g.below(m.seams.size())];
+      P = add(vs[e[0]], scale(g.range(1, 15) / 16.0, sub(vs[e[1]], vs[e[0]])));
+      break;
+    }
+    default: {  // inside a triangle (the control: most routines hit it)
+      const auto& t = m.triangles[g.below(m.triangles.size())];
+      const double a = g.uniform(0.1, 0.8), b = g.uniform(0.1, 0.9 - a);
+      P = add(vs[t[0]], add(scale(a, sub(vs[t[1]], vs[t[0]])), scale(b, sub(vs[t[2]], vs[t[0]]))));
+    }
+  }
+  if (off) {
+    const int k = static_cast<int>(g.below(3));
+    P[k] = ulp_step(P[k], g.coin() ? off : -off);
+  }
+  Case c = Case::of(MeshCase{ray_exactly_through(g, P), m.vertices, m.triangles, m.path});
+  c.sweep_name = "seam_kind";  // 0 a vertex, 1 a shared edge, 2 a triangle's interior
+  c.sweep = kind;
+  return c;
+}
+
 }  // namespace
+
+std::optional<Generator> mesh_file_generator(const std::string& path, std::string& error) {
+  const auto m = load_mesh_file(path, error);
+  if (!m) {
+    error = "generator mesh/file:" + path + ": " + error;
+    return std::nullopt;
+  }
+  std::string summary = path + ": " + std::to_string(m->triangles.size()) + " triangles";
+  if (m->fanned) summary += " (" + std::to_string(m->fanned) + " faces fanned)";
+  if (m->degenerate) summary += " (" + std::to_string(m->degenerate) + " zero-area triangles left out)";
+  summary += ", " + std::to_string(m->seams.size()) +
+             " shared edges; rays exactly through vertices, near shared edges and into triangles, and 1-4 ulps off";
+  return Generator{"mesh/file:" + path, &MeshCase::family(), summary, [m](Rng& g) { return mesh_file_case(g, *m); }};
+}
 
 std::vector<Generator> polygon_generators() {
   const Family* f = &PolygonCase::family();

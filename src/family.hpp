@@ -11,6 +11,7 @@
 #pragma once
 
 #include <any>
+#include <optional>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -188,6 +189,10 @@ class Family {
 
   // ---- generators (fuzz/), in the order `graze list` shows them
   virtual std::vector<gen::Generator> generators() const = 0;
+  // A generator with an argument in its name ("mesh/file:PATH"), made on
+  // demand: nullopt when the name is not one of the family's; a problem
+  // (a file that does not read) in `error`.
+  virtual std::optional<gen::Generator> generator_with_argument(const std::string& name, std::string& error) const;
 
   // ---- plugins (include/graze/plugin.h): families with a C ABI
   // The case's numbers as the family's ABI function reads them; false: the

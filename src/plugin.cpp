@@ -157,6 +157,13 @@ constexpr int kTimeoutExit = 124;
 // The worker's protocol runs on fds of its own: audited code that prints
 // (ODE warns on stdout) writes to /dev/null, never into the answers.
 constexpr int kRequestFd = 3, kAnswerFd = 4;
+// A case record whose real count has this bit holds only the ray (the first
+// kRayReals reals); the rest, and the integers, are the previous record's:
+// the cases of one mesh file travel as rays, not as 200 KB each. The first
+// record of a request is always whole.
+constexpr std::uint32_t kSameTail = 0x8000'0000u;
+constexpr std::uint32_t kRayReals = 6;
+constexpr std::size_t kSameTailAbove = 64;  // reals: smaller cases are sent whole
 
 bool write_all(int fd, const void* p, std::size_t n) {
   const char* c = static_cast<const char*>(p);
@@ -410,8 +417,9 @@ int worker_main(const std::string& path, double case_timeout) {
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t nr = 0, ni = 0;
       if (!in.get(nr) || !in.get(ni)) return 2;
+      if ((nr & kSameTail) && (i == 0 || (nr & ~kSameTail) != kRayReals || ni != 0)) return 2;  // a tail from nowhere
       at[i] = batch.size();
-      const std::size_t bytes = 8 + nr * sizeof(double) + ni * sizeof(long long);
+      const std::size_t bytes = 8 + (nr & ~kSameTail) * sizeof(double) + ni * sizeof(long long);
       batch.resize(at[i] + bytes);
       std::memcpy(batch.data() + at[i], &nr, 4);
       std::memcpy(batch.data() + at[i] + 4, &ni, 4);
@@ -425,10 +433,14 @@ int worker_main(const std::string& path, double case_timeout) {
       const char* p = batch.data() + at[i];
       std::memcpy(&nr, p, 4);
       std::memcpy(&ni, p + 4, 4);
-      c.reals.resize(nr);
-      c.ints.resize(ni);
-      std::memcpy(c.reals.data(), p + 8, nr * sizeof(double));
-      std::memcpy(c.ints.data(), p + 8 + nr * sizeof(double), ni * sizeof(long long));
+      if (nr & kSameTail) {  // the previous case's mesh, this case's ray
+        std::memcpy(c.reals.data(), p + 8, kRayReals * sizeof(double));
+      } else {
+        c.reals.resize(nr);
+        c.ints.resize(ni);
+        std::memcpy(c.reals.data(), p + 8, nr * sizeof(double));
+        std::memcpy(c.ints.data(), p + 8 + nr * sizeof(double), ni * sizeof(long long));
+      }
       call_start = now_ns();
       in_call = true;
       const Answer a = call_checked(*fam, r, c, scratch[routine], clean);
@@ -468,6 +480,16 @@ std::string signal_name(int sig) {
 struct Encoded {
   std::vector<char> bytes;
   std::vector<std::size_t> offsets;
+  std::vector<std::size_t> whole;  // per record: the whole record its tail is from (itself when whole)
+  // Record i as a whole record (for a request that starts at it).
+  std::vector<char> whole_record(std::size_t i) const {
+    const std::size_t end = i + 1 < offsets.size() ? offsets[i + 1] : bytes.size();
+    if (whole[i] == i) return {bytes.begin() + offsets[i], bytes.begin() + end};
+    const std::size_t w = whole[i], wend = w + 1 < offsets.size() ? offsets[w + 1] : bytes.size();
+    std::vector<char> r(bytes.begin() + offsets[w], bytes.begin() + wend);
+    std::memcpy(r.data() + 8, bytes.data() + offsets[i] + 8, kRayReals * sizeof(double));
+    return r;
+  }
 };
 
 // Whether process pid ends within ms milliseconds (its status in st): a
@@ -555,8 +577,10 @@ class Worker {
       head.put(kRequestMagic);
       head.put(routine);
       head.put(static_cast<std::uint32_t>(n - next));
-      const std::size_t from = cases.offsets[next];
-      bool ok = write_all(to_, head.b.data(), head.b.size()) &&
+      // The first record whole (a restarted worker has no previous mesh).
+      const std::vector<char> first = cases.whole_record(next);
+      const std::size_t from = next + 1 < n ? cases.offsets[next + 1] : cases.bytes.size();
+      bool ok = write_all(to_, head.b.data(), head.b.size()) && write_all(to_, first.data(), first.size()) &&
                 write_all(to_, cases.bytes.data() + from, cases.bytes.size() - from);
       // The worker's own watchdog ends a case at the timeout; this deadline
       // only catches a worker that stopped answering altogether.
@@ -627,17 +651,34 @@ Encoded encode_all(const Family& f, const std::vector<const Case*>& cs) {
   Encoded e;
   thread_local PluginCase pc;
   e.offsets.reserve(cs.size());
+  thread_local PluginCase last;
+  e.whole.reserve(cs.size());
   for (const Case* c : cs) {
+    const std::size_t index = e.offsets.size();
     e.offsets.push_back(e.bytes.size());
     f.plugin_encode(*c, pc);
-    const std::uint32_t nr = static_cast<std::uint32_t>(pc.reals.size()), ni = static_cast<std::uint32_t>(pc.ints.size());
+    if (index > 0 && pc.reals.size() > kSameTailAbove && pc.reals.size() == last.reals.size() && pc.ints == last.ints &&
+        std::equal(pc.reals.begin() + kRayReals, pc.reals.end(), last.reals.begin() + kRayReals)) {
+      e.whole.push_back(e.whole.back());
+      const std::uint32_t nr = kRayReals | kSameTail, ni = 0;
+      const std::size_t at = e.bytes.size();
+      e.bytes.resize(at + 8 + kRayReals * sizeof(double));
+      std::memcpy(e.bytes.data() + at, &nr, 4);
+      std::memcpy(e.bytes.data() + at + 4, &ni, 4);
+      std::memcpy(e.bytes.data() + at + 8, pc.reals.data(), kRayReals * sizeof(double));
+      continue;
+    }
+    e.whole.push_back(index);
+    std::swap(last, pc);
+    const PluginCase& cur = last;
+    const std::uint32_t nr = static_cast<std::uint32_t>(cur.reals.size()), ni = static_cast<std::uint32_t>(cur.ints.size());
     const std::size_t at = e.bytes.size();
     e.bytes.resize(at + 8 + nr * sizeof(double) + ni * sizeof(long long));
     char* p = e.bytes.data() + at;
     std::memcpy(p, &nr, 4);
     std::memcpy(p + 4, &ni, 4);
-    std::memcpy(p + 8, pc.reals.data(), nr * sizeof(double));
-    std::memcpy(p + 8 + nr * sizeof(double), pc.ints.data(), ni * sizeof(long long));
+    std::memcpy(p + 8, cur.reals.data(), nr * sizeof(double));
+    std::memcpy(p + 8 + nr * sizeof(double), cur.ints.data(), ni * sizeof(long long));
   }
   return e;
 }

@@ -17,7 +17,7 @@ graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exac
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp
            src/test_diff.cpp src/test_store.cpp src/test_plane.cpp)
 add_dependencies(test_src graze)
-graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp)
+graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp fuzz/test_mesh_file.cpp)
 
 # Plugins for the plugin tests: one that misbehaves on purpose, and ones
 # graze must refuse.

@@ -3,6 +3,7 @@
 // hit, and whether a routine cracks or double-hits on a shared edge.
 //
 //   case      {"kind":"mesh","ray":{..},"vertices":[[x,y,z],...],"triangles":[[i,j,k],...]}
+//             or {"kind":"mesh","ray":{..},"mesh_file":"model.off"} (OFF, PLY, OBJ)
 //   oracle    exact::mesh (exact/polygon.cpp)
 //   routines  the triangle routines (src/families/triangles.hpp) over every
 //             triangle, the closest hit kept, every hit recorded
@@ -13,6 +14,11 @@
 //   figures   seams, cracks (rate per seam), double hits (rate per seam)
 //   generators fuzz/generators_polygon.cpp
 #include "src/families/mesh.hpp"
+
+#include <map>
+#include <mutex>
+
+#include "exact/mesh_file.hpp"
 
 #include <algorithm>
 
@@ -25,6 +31,46 @@
 
 namespace graze {
 
+std::shared_ptr<const FileMesh> load_mesh_file(const std::string& path, std::string& error) {
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<const FileMesh>> loaded;
+  std::lock_guard<std::mutex> lock(mu);
+  if (auto it = loaded.find(path); it != loaded.end()) return it->second;
+  exact::MeshFile f = exact::read_mesh_file(path);
+  if (!f.error.empty()) {
+    error = f.error;
+    return nullptr;
+  }
+  auto m = std::make_shared<FileMesh>();
+  m->path = path;
+  m->fanned = f.fanned;
+  // Zero-area triangles are left out (the oracle refuses them; a scanned
+  // mesh has some), once, exactly; the rest need no check per ray.
+  const auto bad = exact::degenerate_triangles(f.vertices.data(), static_cast<int>(f.vertices.size()),
+                                               f.triangles.data(), static_cast<int>(f.triangles.size()));
+  for (auto it = bad.rbegin(); it != bad.rend(); ++it) f.triangles.erase(f.triangles.begin() + *it);
+  m->degenerate = static_cast<int>(bad.size());
+  if (f.triangles.empty()) {
+    error = path + ": every triangle is degenerate";
+    return nullptr;
+  }
+  std::map<std::pair<long long, long long>, int> edges;
+  std::vector<char> used(f.vertices.size(), 0);
+  for (const auto& t : f.triangles)
+    for (int i = 0; i < 3; ++i) {
+      used[t[i]] = 1;
+      ++edges[{std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])}];
+    }
+  for (const auto& [e, n] : edges)
+    if (n == 2) m->seams.push_back({e.first, e.second});
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) m->used.push_back(static_cast<long long>(i));
+  m->vertices = std::move(f.vertices);
+  m->triangles = std::move(f.triangles);
+  loaded[path] = m;
+  return m;
+}
+
 exact::MeshInput mesh_input(const MeshCase& c) {
   exact::MeshInput in{};
   for (int i = 0; i < 3; ++i) {
@@ -35,6 +81,11 @@ exact::MeshInput mesh_input(const MeshCase& c) {
   in.vertex_count = static_cast<int>(c.vertices.size());
   in.triangles = c.triangles.data();
   in.triangle_count = static_cast<int>(c.triangles.size());
+  if (!c.file.empty()) {  // still the file's own triangles, checked when read?
+    std::string error;
+    const auto f = load_mesh_file(c.file, error);
+    in.checked_nondegenerate = f && c.vertices.shares_with(f->vertices) && c.triangles.shares_with(f->triangles);
+  }
   return in;
 }
 
@@ -58,6 +109,19 @@ class MeshFamily final : public RayFamily {
   std::any read(const json& obj) const override {
     MeshCase m;
     m.ray = fields::read_ray(obj);
+    if (obj.contains("mesh_file")) {
+      const json& f = obj["mesh_file"];
+      if (!f.is_string()) throw FieldError("mesh_file", "expected a file name");
+      if (obj.contains("vertices") || obj.contains("triangles"))
+        throw FieldError("mesh_file", "give either \"mesh_file\" or \"vertices\" and \"triangles\", not both");
+      std::string error;
+      const auto file = load_mesh_file(f.get<std::string>(), error);
+      if (!file) throw FieldError("mesh_file", error);
+      m.vertices = file->vertices;
+      m.triangles = file->triangles;
+      m.file = file->path;
+      return m;
+    }
     m.vertices = fields::number_rows<3>(fields::member(obj, "vertices"), "vertices");
     const json& t = fields::member(obj, "triangles");
     if (!t.is_array()) throw FieldError("triangles", "expected an array of [i,j,k]");
@@ -88,6 +152,14 @@ class MeshFamily final : public RayFamily {
   void write(const Case& c, json& j) const override {
     const auto& m = c.as<MeshCase>();
     j["ray"] = fields::write_ray(m.ray);
+    if (!m.file.empty()) {
+      std::string error;
+      const auto file = load_mesh_file(m.file, error);
+      if (file && m.vertices.shares_with(file->vertices) && m.triangles.shares_with(file->triangles)) {
+        j["mesh_file"] = m.file;  // unchanged since it was read: the file's name stands for it
+        return;
+      }
+    }
     json vs = json::array();
     for (const auto& v : m.vertices) vs.push_back(fields::hex3(v));
     j["vertices"] = vs;
@@ -229,6 +301,11 @@ class MeshFamily final : public RayFamily {
   }
 
   std::vector<gen::Generator> generators() const override { return gen::mesh_generators(); }
+  std::optional<gen::Generator> generator_with_argument(const std::string& name, std::string& error) const override {
+    const std::string prefix = "mesh/file:";
+    if (name.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+    return gen::mesh_file_generator(name.substr(prefix.size()), error);
+  }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& m = c.as<MeshCase>();
