@@ -73,7 +73,7 @@ std::string pct(const json& rate) {
 std::string case_for_shell(const json& c) {
   json x = c;
   x.erase("graze");
-  std::string s = x.dump();
+  std::string s = dump_json(x);
   std::string q = "'";
   for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return q + "'";
@@ -110,7 +110,7 @@ const Family* campaign_family(const json& c) {
 
 // A family figure's cell: its count, and its rate with the 95% interval.
 std::string figure_cell(const json& r, const Figure& f) {
-  std::string s = r.contains(f.count_key) ? r[f.count_key].dump() : "";
+  std::string s = r.contains(f.count_key) ? dump_json(r[f.count_key]) : "";
   if (!f.rate_key.empty() && r.contains(f.rate_key)) s += " · " + pct(r[f.rate_key]);
   return s;
 }
@@ -249,7 +249,7 @@ std::vector<LibraryRows> library_rows(const json& report) {
   }
   return out;
 }
-std::string count_of(const json& r, const char* k) { return r.contains(k) ? r[k].dump() : "0"; }
+std::string count_of(const json& r, const char* k) { return r.contains(k) ? dump_json(r[k]) : "0"; }
 
 }  // namespace
 
@@ -415,7 +415,7 @@ std::string report_html(const json& report) {
         h << "</p>\n<pre>" << html_escape(to_json_line(*p.c)) << "</pre>\n<details><summary>every routine's answer"
           << "</summary><table><tr><th>routine</th><th>outcome</th><th>answer</th><th>exact t</th><th>bits</th></tr>";
         for (const auto& a : rep["routines"]) {
-          std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
+          std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : dump_json(a["answer"]);
           ans += ' ';
           ans += a.value("t", a.value("t0", std::string()));
           const bool hl = a["routine"] == f["routine"];

@@ -74,6 +74,35 @@ std::string validate(const Case& c) {
   return c.family->validate(c);
 }
 
+std::string valid_utf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (b[i + k] & 0xc0) == 0x80;
+    if (ok && len > 1) {  // no overlong forms, surrogates or code points beyond U+10FFFF
+      std::uint32_t cp = c & (0x7f >> len);
+      for (std::size_t k = 1; k < len; ++k) cp = (cp << 6) | (b[i + k] & 0x3f);
+      static const std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+      ok = cp >= least[len] && cp <= 0x10ffff && !(cp >= 0xd800 && cp <= 0xdfff);
+    }
+    if (ok) {
+      out.append(s.substr(i, len));
+      i += len;
+    } else {
+      out.append("\xEF\xBF\xBD");
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::string dump_json(const json& j, int indent) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
+
 ParsedLine parse_case_json(const json& obj) {
   ParsedLine out;
   if (!obj.is_object()) {
@@ -81,8 +110,14 @@ ParsedLine parse_case_json(const json& obj) {
     return out;
   }
   if (auto it = obj.find("id"); it != obj.end()) {
-    if (it->is_string()) out.id = it->get<std::string>();
-    else out.id = it->dump();
+    if (it->is_string()) {
+      out.id = valid_utf8(it->get<std::string>());
+    } else if (it->is_number()) {
+      out.id = it->dump();
+    } else {  // never dumped: an id nested 10^5 deep would overflow the stack
+      out.error = "field \"id\": expected a string or a number, got " + std::string(it->type_name());
+      return out;
+    }
   }
   try {
     Case c = read_case(obj);
@@ -93,9 +128,9 @@ ParsedLine parse_case_json(const json& obj) {
     }
     out.c = std::move(c);
   } catch (const FieldError& e) {
-    out.error = e.what();
+    out.error = valid_utf8(e.what());
   } catch (const json::exception& e) {
-    out.error = e.what();
+    out.error = valid_utf8(e.what());
   }
   return out;
 }
@@ -114,13 +149,13 @@ ParsedLine parse_case_line(std::string_view line, long line_number) {
     std::string msg = e.what();
     // "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
     if (auto p = msg.find("column"); p != std::string::npos) msg = msg.substr(p);
-    out.error = where + "invalid JSON: " + msg;
+    out.error = where + "invalid JSON: " + valid_utf8(msg);
     return out;
   } catch (const json::exception& e) {
     // out_of_range.406: "number overflow parsing '1e400'"
     std::string msg = e.what();
     if (auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
-    out.error = where + msg + " (beyond the range of double)";
+    out.error = where + valid_utf8(msg) + " (beyond the range of double)";
     return out;
   }
   out = parse_case_json(obj);
@@ -138,7 +173,7 @@ json to_json(const Case& c) {
   return j;
 }
 
-std::string to_json_line(const Case& c) { return to_json(c).dump(); }
+std::string to_json_line(const Case& c) { return dump_json(to_json(c)); }
 
 Case rounded_to_float(const Case& c) { return c.family->rounded_to_float(c); }
 

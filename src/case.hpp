@@ -40,6 +40,13 @@ std::string to_json_line(const Case& c);
 // The case with every input rounded to float and back.
 Case rounded_to_float(const Case& c);
 
+// Text made valid UTF-8: each byte that does not start or continue a valid
+// sequence becomes U+FFFD (error messages quote untrusted input).
+std::string valid_utf8(std::string_view s);
+// JSON text for output: never throws on invalid UTF-8 in a string (replaced
+// by U+FFFD), whatever the input held.
+std::string dump_json(const nlohmann::json& j, int indent = -1);
+
 // Hex-float text of a value: "0x1.8p+1", "-0x0p+0", "inf", "-inf", "nan".
 std::string hex(double x);
 std::string hex(long double x);

@@ -37,9 +37,9 @@ std::vector<Condition> parse_conditions(const std::string& expr) {
     try {
       std::size_t used = 0;
       c.value = std::stod(v, &used);
-      if (used != v.size()) throw std::invalid_argument("");
+      if (used != v.size() || !std::isfinite(c.value)) throw std::invalid_argument("");
     } catch (...) {
-      throw std::invalid_argument("not a number: '" + v + "' in '" + part + "'");
+      throw std::invalid_argument("not a finite number: '" + v + "' in '" + part + "'");
     }
     out.push_back(c);
   }
@@ -84,6 +84,7 @@ DiffResult diff(const json& old_s, const json& new_s, const std::vector<Conditio
   std::snprintf(line, sizeof line, "%-34s %17s %17s %17s %17s\n", "routine", "misclassified", "bits.mean", "bits.p99",
                 "bits.max");
   table << line;
+  std::vector<bool> seen(conditions.size(), false);
   for (const auto& r : new_s["routines"]) {
     const std::string name = r["routine"].get<std::string>();
     const auto it = old_by_name.find(name);
@@ -99,9 +100,11 @@ DiffResult diff(const json& old_s, const json& new_s, const std::vector<Conditio
     std::snprintf(line, sizeof line, "%-34s %17s %17s %17s %17s\n", name.c_str(), cell("misclassified").c_str(),
                   cell("bits.mean").c_str(), cell("bits.p99").c_str(), cell("bits.max").c_str());
     table << line;
-    for (const auto& c : conditions) {
+    for (std::size_t ci = 0; ci < conditions.size(); ++ci) {
+      const Condition& c = conditions[ci];
       double n = 0, b = 0;
       if (!lookup(r, c.path, n)) continue;
+      seen[ci] = true;
       if (o) lookup(*o, c.path, b);
       const double x = c.relative ? n - b : n;
       if (holds(x, c.op, c.value)) {
@@ -112,6 +115,12 @@ DiffResult diff(const json& old_s, const json& new_s, const std::vector<Conditio
       }
     }
   }
+  // A gate on a figure no routine has (a typo: 'misclassifed') would pass
+  // silently: it is an error instead.
+  for (std::size_t ci = 0; ci < conditions.size(); ++ci)
+    if (!seen[ci] && !new_s["routines"].empty())
+      res.errors.push_back("--fail-if '" + conditions[ci].text + "': no routine has a number at '" +
+                           conditions[ci].path + "' (see the README's metrics for the paths)");
   return res;
 }
 

@@ -29,6 +29,7 @@ struct Condition {
 std::vector<Condition> parse_conditions(const std::string& expr);
 
 struct DiffResult {
+  std::vector<std::string> errors;  // a condition whose path no routine has
   std::vector<std::string> violations;  // "sphere/textbook/f64: bits.p99 = 27.3 (was 24.1) violates bits.p99>+2"
 };
 DiffResult diff(const nlohmann::json& old_summary, const nlohmann::json& new_summary,

@@ -2,7 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -101,7 +103,7 @@ int cmd_classify(const std::string& file, graze::exact::Method method) {
           out["error"] = "line " + std::to_string(n) + ": internal error in the exact oracle (a bug): " + e.what();
           errors = true;
         }
-        std::cout << out.dump() << '\n';
+        std::cout << graze::dump_json(out) << '\n' << std::flush;  // a line is out before the next is read
         return true;
       },
       [&](long, const graze::ParsedLine& p) {
@@ -109,7 +111,7 @@ int cmd_classify(const std::string& file, graze::exact::Method method) {
         if (!p.id.empty()) out["id"] = p.id;
         out["error"] = p.error;
         errors = true;
-        std::cout << out.dump() << '\n';
+        std::cout << graze::dump_json(out) << '\n' << std::flush;  // a line is out before the next is read
         return true;
       });
   if (!opened) {
@@ -203,7 +205,7 @@ int cmd_replay(const std::string& arg, long line_no, const std::string& routines
     return kUsage;
   }
   const json r = graze::replay(c, rs);
-  if (as_json) std::cout << r.dump(1) << '\n';
+  if (as_json) std::cout << graze::dump_json(r, 1) << '\n';
   else graze::print_replay(r, std::cout);
   return kOk;
 }
@@ -237,7 +239,7 @@ int cmd_search(const std::string& routine, const std::string& generator, std::ui
                 b.best.score, b.best.outcome.misclassified() ? " (misclassified)" : "");
   }
   std::cout << graze::to_json_line(s.best.c) << '\n';
-  if (!json_out.empty()) std::ofstream(json_out) << j.dump(1) << '\n';
+  if (!json_out.empty()) std::ofstream(json_out) << graze::dump_json(j, 1) << '\n';
   return kOk;
 }
 
@@ -279,10 +281,17 @@ int cmd_diff(const std::string& old_file, const std::string& new_file, const std
       std::cerr << "graze diff: '" << files[i] << "' is not JSON: " << e.what() << '\n';
       return kUsage;
     }
-    if (!s[i].is_object() || s[i].value("schema", "") != "graze.run/1" || !s[i]["routines"].is_array()) {
+    if (!s[i].is_object() || !s[i].contains("schema") || s[i]["schema"] != "graze.run/1" || !s[i].contains("routines") ||
+        !s[i]["routines"].is_array()) {
       std::cerr << "graze diff: '" << files[i] << "' is not a graze run summary (schema graze.run/1)\n";
       return kUsage;
     }
+    const auto& rs = s[i]["routines"];
+    for (std::size_t k = 0; k < rs.size(); ++k)
+      if (!rs[k].is_object() || !rs[k].contains("routine") || !rs[k]["routine"].is_string()) {
+        std::cerr << "graze diff: '" << files[i] << "': routines[" << k << "] is not an object with a \"routine\" name\n";
+        return kUsage;
+      }
   }
   std::vector<graze::Condition> conds;
   try {
@@ -292,6 +301,8 @@ int cmd_diff(const std::string& old_file, const std::string& new_file, const std
     return kUsage;
   }
   const auto r = graze::diff(s[0], s[1], conds, std::cout);
+  for (const auto& e : r.errors) std::cerr << "graze diff: " << e << '\n';
+  if (!r.errors.empty()) return kUsage;
   for (const auto& v : r.violations) std::cout << "FAIL " << v << '\n';
   return r.violations.empty() ? kOk : kSomeErrors;
 }
@@ -318,7 +329,7 @@ int cmd_report(const std::string& db, const std::string& html, const std::string
       if (!out) throw graze::StoreError("cannot write '" + path + "'");
       out << text;
     };
-    if (!js.empty()) write(js, r.dump(1) + "\n");
+    if (!js.empty()) write(js, graze::dump_json(r, 1) + "\n");
     if (!md.empty()) write(md, graze::report_markdown(r));
     if (!html.empty()) write(html, graze::report_html(r));
     if (js.empty() && md.empty() && html.empty()) std::cout << graze::report_markdown(r);
@@ -477,12 +488,14 @@ int cmd_run(const RunArgs& a) {
       std::cerr << "graze run: cannot write '" << a.json_out << "'\n";
       return kUsage;
     }
-    out << summary.dump(1) << '\n';
+    out << graze::dump_json(summary, 1) << '\n';
   }
   if (!a.quiet) graze::print_table(summary, std::cout);
   if (!gate.empty()) {
     std::ostringstream ignored;
     const auto r = graze::diff(json{{"schema", "graze.run/1"}, {"routines", json::array()}}, summary, gate, ignored);
+    for (const auto& e : r.errors) std::cerr << "graze run: " << e << '\n';
+    if (!r.errors.empty()) return kUsage;
     for (const auto& v : r.violations) std::cout << "FAIL " << v << '\n';
     if (!r.violations.empty()) return kSomeErrors;
   }
@@ -490,6 +503,34 @@ int cmd_run(const RunArgs& a) {
 }
 
 }  // namespace
+
+// Argument checks CLI11 does not make: a finite number in a range (NaN
+// passes CLI::Range), and an unsigned 64-bit integer given as digits (a
+// negative or too large one would wrap or saturate).
+CLI::Validator finite_in(double lo, double hi, bool lo_included) {
+  return CLI::Validator(
+      [=](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !std::isfinite(x) || x > hi || (lo_included ? x < lo : x <= lo))
+          return "'" + v + "' is not a number in " + (lo_included ? "[" : "(") + std::to_string(lo) + ", " +
+                 std::to_string(hi) + "]";
+        return {};
+      },
+      "NUMBER");
+}
+CLI::Validator unsigned_64() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos)
+          return "'" + v + "' is not a non-negative integer";
+        errno = 0;
+        std::strtoull(v.c_str(), nullptr, 10);
+        if (errno == ERANGE) return "'" + v + "' is beyond 2^64 - 1";
+        return {};
+      },
+      "UINT");
+}
 
 int main(int argc, char** argv) {
   // A worker for out-of-process plugin routines (src/plugin.hpp), started by
@@ -518,18 +559,22 @@ int main(int argc, char** argv) {
   run->add_option("--generator", ra.generator, "a generator name (see 'graze list')");
   run->add_option("--cases", ra.cases, "a JSON Lines file of cases instead of a generator");
   run->add_option("--count", ra.count, "number of generated cases (e.g. 1e6)");
-  run->add_option("--seed", ra.seed, "generator seed");
+  run->add_option("--seed", ra.seed, "generator seed")->check(unsigned_64());
   run->add_option("--json", ra.json_out, "write the JSON summary here");
-  run->add_option("--threads", ra.threads, "worker threads (default: all cores)");
+  run->add_option("--threads", ra.threads, "worker threads (default: all cores; at most 256)")->check(CLI::Range(1u, 256u));
   run->add_flag("--quiet", ra.quiet, "no table on standard output");
   run->add_option("--oracle", ra.oracle, "exact method: fast (default) or reference")
       ->check(CLI::IsMember({"fast", "reference"}));
   run->add_option("--db", ra.db, "commit figures and findings to this campaign file (SQLite) chunk by chunk");
   run->add_flag("--resume", ra.resume, "continue the campaign in --db, skipping its committed chunks");
   run->add_option("--shard", ra.shard, "i/N: only the cases whose index is i mod N (shards merge into one run)");
-  run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)");
-  run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)");
-  run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 5000)");
+  run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)")
+      ->check(finite_in(0, 1e9, false));
+  run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)")
+      ->check(finite_in(0, 128, true));
+  run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 5000; 1 to 10^7)")
+      ->check(unsigned_64())
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}));
   run->add_option("--fail-if", ra.fail_if, "exit 1 when a condition holds for a routine of this run, e.g. "
                                            "'crashes>0,misclassified>0' (graze diff's language)");
   run_plugins.add_to(run);
@@ -556,8 +601,10 @@ int main(int argc, char** argv) {
                                               "their inputs), for one routine");
   search->add_option("--routine", search_routine, "one routine, e.g. sphere/textbook/f64")->required();
   search->add_option("--generator", search_generator, "a generator of the routine's family")->required();
-  search->add_option("--budget", search_budget, "evaluations (default 2000)");
-  search->add_option("--seed", search_seed, "seed");
+  search->add_option("--budget", search_budget, "evaluations (default 2000; 1 to 10^9)")
+      ->check(unsigned_64())
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1'000'000'000}));
+  search->add_option("--seed", search_seed, "seed")->check(unsigned_64());
   search->add_option("--objective", search_objective, "bits (bits of error) or misclassify (closeness to a wrong "
                                                       "verdict)")
       ->check(CLI::IsMember({"bits", "misclassify"}));
@@ -574,7 +621,8 @@ int main(int argc, char** argv) {
       ->required();
   shrinkc->add_option("--line", shrink_line, "the line of the file");
   shrinkc->add_option("--min-bits", shrink_min_bits, "for an error (not a misclassification): keep at least this "
-                                                     "many bits of error (default: half of the case's)");
+                                                     "many bits of error (default: half of the case's)")
+      ->check(finite_in(0, 128, false));
   shrink_plugins.add_to(shrinkc);
 
   std::string diff_old, diff_new, diff_fail_if;

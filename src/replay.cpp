@@ -126,13 +126,13 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
 void print_replay(const json& r, std::ostream& out) {
   const json& c = r["case"];
   out << "case " << (c.contains("id") ? c["id"].get<std::string>() : std::string("(no id)")) << " ("
-      << c["kind"].get<std::string>() << ")\n  " << c.dump() << "\n";
+      << c["kind"].get<std::string>() << ")\n  " << dump_json(c) << "\n";
   const json& e = r["exact"];
   out << "exact: " << e["verdict"].get<std::string>();
   if (e.contains("t")) out << ", t = " << e["t"]["f64"].get<std::string>() << " (f32 " << e["t"]["f32"].get<std::string>()
                            << ", f80 " << e["t"]["f80"].get<std::string>() << ")";
   if (e.contains("t1")) out << ", t1 = " << e["t1"].get<std::string>();
-  if (e.contains("roots")) out << ", roots " << e["roots"].dump();
+  if (e.contains("roots")) out << ", roots " << dump_json(e["roots"]);
   if (e.contains("grazing")) out << ", grazing " << e["grazing"].get<double>();
   if (e.contains("error")) out << " — " << e["error"].get<std::string>();
   if (e.contains("f32_inputs")) out << "\n  (rounded to f32, the inputs give: " << e["f32_inputs"].get<std::string>() << ")";
@@ -163,7 +163,7 @@ void print_replay(const json& r, std::ostream& out) {
   std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s\n", width, "routine", "outcome", "answer", "exact t", "bits");
   out << line;
   for (const auto& a : r["routines"]) {
-    std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : a["answer"].dump();
+    std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : dump_json(a["answer"]);
     if (a.contains("t")) ans.append(" ").append(a["t"].get<std::string>());
     if (a.contains("t0")) ans.append(" ").append(a["t0"].get<std::string>());
     if (a.contains("t1") && a["answer"] == "inside") ans.append(" ").append(a["t1"].get<std::string>());
