@@ -21,7 +21,10 @@ ParsedHex parse_hex_double(std::string_view text) {
       return out;
     }
   }
-  if (s.size() < i + 3 || s[i] != '0' || (s[i + 1] != 'x' && s[i + 1] != 'X')) {
+  // Only the characters of a C99 hex float: MPFR would also read '@' as an
+  // exponent ("0x1@1" = 16), and a NUL would end the text early.
+  if (s.find_first_not_of("0123456789abcdefABCDEFxX.pP+-", i) != std::string::npos || s.size() < i + 3 || s[i] != '0' ||
+      (s[i + 1] != 'x' && s[i + 1] != 'X')) {
     out.error = "not a hex float (expected e.g. \"0x1.8p+1\")";
     return out;
   }
@@ -32,7 +35,7 @@ ParsedHex parse_hex_double(std::string_view text) {
   mpfr_init2(v, prec);
   char* end = nullptr;
   const int inexact = mpfr_strtofr(v, s.c_str(), &end, 0, MPFR_RNDN);
-  if (end == s.c_str() || *end != '\0') {
+  if (end != s.c_str() + s.size()) {
     out.error = "not a hex float (expected e.g. \"0x1.8p+1\")";
   } else if (!mpfr_number_p(v)) {
     out.error = "not a finite number";

@@ -275,6 +275,22 @@ void annotate(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, Sho
 
 }  // namespace
 
+// Does the ray, lying in the polygon's plane, meet the (closed) polygon?
+// Its projected segment [o, o + K u], K beyond every vertex (a bound from
+// sizes; the projected u is a nonzero integer vector), against each edge,
+// or its origin inside.
+static bool in_plane_ray_meets(const Scaled& s, const Prepared& pr) {
+  const Z2 o2 = project(s.o, pr.axis), u2 = project(s.u, pr.axis);
+  if (locate(pr.proj, o2, Z(1)).verdict != PolygonVerdict::miss) return true;
+  Z K = 1;
+  for (const auto& x : pr.proj) K += abs(x.x) + abs(x.y) + abs(o2.x) + abs(o2.y);
+  const Z2 far{o2.x + K * u2.x, o2.y + K * u2.y};
+  const std::size_t n = pr.proj.size();
+  for (std::size_t e = 0; e < n; ++e)
+    if (segments_meet(o2, far, pr.proj[e], pr.proj[(e + 1) % n])) return true;
+  return false;
+}
+
 PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   pre::ray(in.o, in.d);
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
@@ -290,6 +306,9 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   }
   r.convex = pr.convex;
   Shot sh = shoot(s, verts, pr);
+  // A ray in the polygon's plane that does not meet it is a miss (as for a
+  // mesh's triangle); one that does is the boundary verdict in-plane.
+  if (sh.verdict == PolygonVerdict::in_plane && !in_plane_ray_meets(s, pr)) sh.verdict = PolygonVerdict::miss;
   annotate(s, verts, pr, sh);
   r.verdict = sh.verdict;
   r.where = sh.where;
@@ -454,19 +473,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
     }
     Shot sh = shoot(s, v, pr);
     if (sh.verdict == PolygonVerdict::in_plane) {
-      // Does the ray, lying in this plane, meet the triangle? Test its
-      // projected segment [o, o + L u] for a far enough L against the edges.
-      const Z2 o2 = project(s.o, pr.axis), u2 = project(s.u, pr.axis);
-      bool meets = locate(pr.proj, o2, Z(1)).verdict != PolygonVerdict::miss;
-      for (int e = 0; e < 3 && !meets; ++e) {
-        const Z2 &a = pr.proj[e], &b = pr.proj[(e + 1) % 3];
-        // far point: o + K u with K beyond every vertex (a bound from sizes)
-        Z K = 1;
-        for (const auto& x : pr.proj) K += abs(x.x) + abs(x.y) + abs(o2.x) + abs(o2.y);
-        const Z2 far{o2.x + K * u2.x, o2.y + K * u2.y};
-        meets = segments_meet(o2, far, a, b);
-      }
-      r.in_plane = r.in_plane || meets;
+      r.in_plane = r.in_plane || in_plane_ray_meets(s, pr);
       continue;
     }
     if (sh.has_t) hits.push_back({i, std::move(sh), v, pr});

@@ -156,6 +156,23 @@ ParsedLine parse_case_line(std::string_view line, long line_number) {
     std::string msg = e.what();
     if (auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
     out.error = where + valid_utf8(msg) + " (beyond the range of double)";
+    // The line is not JSON, but its id is worth echoing: the first
+    // "id":"..." with a plain string, if there is one.
+    for (std::size_t at = line.find("\"id\""); at != std::string_view::npos; at = line.find("\"id\"", at + 1)) {
+      std::size_t k = at + 4;
+      auto skip = [&] {
+        while (k < line.size() && (line[k] == ' ' || line[k] == '\t')) ++k;
+      };
+      skip();
+      if (k >= line.size() || line[k] != ':') continue;
+      ++k;
+      skip();
+      if (k >= line.size() || line[k] != '"') continue;
+      const std::size_t end = line.find_first_of("\"\\", k + 1);
+      if (end == std::string_view::npos || line[end] != '"' || end - k - 1 > 200) continue;
+      out.id = valid_utf8(line.substr(k + 1, end - k - 1));
+      break;
+    }
     return out;
   }
   out = parse_case_json(obj);

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -83,6 +84,32 @@ bool each_case_line(const std::string& file, OnCase on_case, OnError on_error) {
   }
   return true;
 }
+
+// An output file, opened before the work (a path that cannot be written
+// fails at once, not after an hour's campaign) and checked when closed (a
+// full disk is an error, not a quietly short file).
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path) : path_(std::move(path)) {
+    if (!path_.empty()) out_.open(path_, std::ios::binary | std::ios::trunc);
+  }
+  bool wanted() const { return !path_.empty(); }
+  bool opened() const { return path_.empty() || out_.is_open(); }
+  // Empty on success, else the message.
+  std::string write_and_close(const std::string& text) {
+    if (path_.empty()) return {};
+    out_ << text;
+    out_.flush();
+    out_.close();
+    if (out_.fail()) return "cannot write '" + path_ + "' (" + std::strerror(errno) + ")";
+    return {};
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
 
 int cmd_classify(const std::string& file, graze::exact::Method method) {
   bool errors = false;
@@ -221,6 +248,11 @@ int cmd_search(const std::string& routine, const std::string& generator, std::ui
                const std::string& objective, bool compare, const std::string& json_out) {
   const graze::Routine* r = graze::find_routine(routine);
   const auto* g = graze::gen::find_generator(generator);
+  if (!g && !graze::gen::generator_error().empty() &&
+      graze::gen::generator_error().find("unknown generator") == std::string::npos) {
+    std::cerr << "graze search: " << graze::gen::generator_error() << '\n';
+    return kUsage;
+  }
   if (!r || !g || r->family != g->family) {
     std::cerr << "graze search: need one routine and a generator of its family (see 'graze list')\n";
     return kUsage;
@@ -239,7 +271,14 @@ int cmd_search(const std::string& routine, const std::string& generator, std::ui
                 b.best.score, b.best.outcome.misclassified() ? " (misclassified)" : "");
   }
   std::cout << graze::to_json_line(s.best.c) << '\n';
-  if (!json_out.empty()) std::ofstream(json_out) << graze::dump_json(j, 1) << '\n';
+  if (!json_out.empty()) {
+    OutputFile f(json_out);
+    const std::string e = f.opened() ? f.write_and_close(graze::dump_json(j, 1) + "\n") : "cannot write '" + json_out + "'";
+    if (!e.empty()) {
+      std::cerr << "graze search: " << e << '\n';
+      return kUsage;
+    }
+  }
   return kOk;
 }
 
@@ -310,7 +349,7 @@ int cmd_diff(const std::string& old_file, const std::string& new_file, const std
 int cmd_merge(const std::vector<std::string>& inputs, const std::string& into) {
   try {
     graze::Store out(into, true);
-    for (const auto& in : inputs) out.merge_from(in);
+    out.merge_from(inputs);  // all or nothing
     std::cout << "graze merge: " << inputs.size() << " campaign files into " << into << ", " << out.runs().size()
               << " runs, " << out.finding_count() << " findings\n";
   } catch (const graze::StoreError& e) {
@@ -322,16 +361,16 @@ int cmd_merge(const std::vector<std::string>& inputs, const std::string& into) {
 
 int cmd_report(const std::string& db, const std::string& html, const std::string& md, const std::string& js) {
   try {
+    OutputFile out_js(js), out_md(md), out_html(html);
+    for (const OutputFile* o : {&out_js, &out_md, &out_html})
+      if (!o->opened()) throw graze::StoreError("cannot write '" + o->path() + "'");
     graze::Store store(db, false);
     const json r = graze::report_json(store);
-    auto write = [](const std::string& path, const std::string& text) {
-      std::ofstream out(path);
-      if (!out) throw graze::StoreError("cannot write '" + path + "'");
-      out << text;
-    };
-    if (!js.empty()) write(js, graze::dump_json(r, 1) + "\n");
-    if (!md.empty()) write(md, graze::report_markdown(r));
-    if (!html.empty()) write(html, graze::report_html(r));
+    std::string e;
+    if (e.empty() && out_js.wanted()) e = out_js.write_and_close(graze::dump_json(r, 1) + "\n");
+    if (e.empty() && out_md.wanted()) e = out_md.write_and_close(graze::report_markdown(r));
+    if (e.empty() && out_html.wanted()) e = out_html.write_and_close(graze::report_html(r));
+    if (!e.empty()) throw graze::StoreError(e);
     if (js.empty() && md.empty() && html.empty()) std::cout << graze::report_markdown(r);
     std::cerr << "graze report: " << r["campaigns"].size() << " campaigns, " << r["findings"].size() << " findings\n";
   } catch (const graze::StoreError& e) {
@@ -419,7 +458,7 @@ int cmd_run(const RunArgs& a) {
   if (!a.generator.empty()) {
     opt.generator = graze::gen::find_generator(a.generator);
     if (!opt.generator) {
-      std::cerr << "graze run: unknown generator '" << a.generator << "' (see 'graze list')\n";
+      std::cerr << "graze run: " << graze::gen::generator_error() << '\n';
       return kUsage;
     }
     double n = 0;
@@ -475,6 +514,11 @@ int cmd_run(const RunArgs& a) {
     return kUsage;
   }
   opt.threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  OutputFile json_file(a.json_out);
+  if (!json_file.opened()) {
+    std::cerr << "graze run: cannot write '" << a.json_out << "' (" << std::strerror(errno) << ")\n";
+    return kUsage;
+  }
   json summary;
   try {
     summary = graze::run(opt, std::cerr);
@@ -482,13 +526,9 @@ int cmd_run(const RunArgs& a) {
     std::cerr << "graze run: " << e.what() << '\n';
     return kUsage;
   }
-  if (!a.json_out.empty()) {
-    std::ofstream out(a.json_out);
-    if (!out) {
-      std::cerr << "graze run: cannot write '" << a.json_out << "'\n";
-      return kUsage;
-    }
-    out << graze::dump_json(summary, 1) << '\n';
+  if (const std::string e = json_file.write_and_close(graze::dump_json(summary, 1) + "\n"); !e.empty()) {
+    std::cerr << "graze run: " << e << '\n';
+    return kUsage;
   }
   if (!a.quiet) graze::print_table(summary, std::cout);
   if (!gate.empty()) {
@@ -658,16 +698,35 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kUsage;
   }
-  if (*list) return list_plugins.load("list") ? cmd_list() : kUsage;
-  if (*classify) return cmd_classify(classify_file, method_of(classify_oracle));
-  if (*run) return run_plugins.load("run") ? cmd_run(ra) : kUsage;
-  if (*search)
-    return !search_plugins.load("search") ? kUsage : cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
-                      search_json);
-  if (*shrinkc) return !shrink_plugins.load("shrink") ? kUsage : cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
-  if (*report) return cmd_report(report_db, report_html, report_md, report_js);
-  if (*merge) return cmd_merge(merge_inputs, merge_into);
-  if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
-  if (*replay) return !replay_plugins.load("replay") ? kUsage : cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
-  return kUsage;
+  auto dispatch = [&]() -> int {
+    if (*list) return list_plugins.load("list") ? cmd_list() : kUsage;
+    if (*classify) return cmd_classify(classify_file, method_of(classify_oracle));
+    if (*run) return run_plugins.load("run") ? cmd_run(ra) : kUsage;
+    if (*search)
+      return !search_plugins.load("search") ? kUsage : cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
+                        search_json);
+    if (*shrinkc) return !shrink_plugins.load("shrink") ? kUsage : cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
+    if (*report) return cmd_report(report_db, report_html, report_md, report_js);
+    if (*merge) return cmd_merge(merge_inputs, merge_into);
+    if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
+    if (*replay) return !replay_plugins.load("replay") ? kUsage : cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
+    return kUsage;
+  };
+  int status = kUsage;
+  try {
+    status = dispatch();
+  } catch (const std::exception& e) {  // a bug: said, not std::terminate
+    std::cerr << "graze: internal error (a bug): " << e.what() << '\n';
+    return kUsage;
+  }
+  // Standard output that could not be written (a full disk, a closed pipe)
+  // is an error too: `graze classify > /dev/full` must not exit 0.
+  std::cout.flush();
+  if (!std::cout.good()) {
+    std::cerr << "graze: cannot write to standard output\n";
+    return kUsage;
+  }
+  return status;
 }
+
+

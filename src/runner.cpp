@@ -281,7 +281,9 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   // The store and the chunks still to do.
   std::unique_ptr<Store> store;
   std::int64_t run_id = -1;
-  std::vector<std::uint64_t> todo;
+  // The chunks still to do: every chunk index below `chunks` not in `done`
+  // (computed, not listed: --count 1e12 --chunk 1 costs no memory).
+  std::vector<std::uint64_t> done;
   std::uint64_t done_before = 0;
   if (!opt.db.empty()) {
     if (!opt.generator) throw StoreError("--db needs a generator (given cases have no campaign to resume)");
@@ -291,17 +293,42 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
     run_id = store->find_run(key);
     if (run_id >= 0 && !opt.resume)
       throw StoreError(opt.db + ": this campaign is already there; --resume continues it");
+    if (run_id < 0 && opt.resume) {
+      // --resume of another campaign would quietly start a new one: refuse,
+      // naming what differs from the campaigns the store holds.
+      std::string held;
+      for (const auto& row : store->runs()) {
+        const RunKey& k = row.key;
+        std::string diff;
+        auto differs = [&](const char* name, const std::string& theirs, const std::string& ours) {
+          if (theirs != ours) diff += std::string(diff.empty() ? "" : ", ") + name + " " + theirs + " (here " + ours + ")";
+        };
+        differs("--generator", k.generator, key.generator);
+        differs("--seed", std::to_string(k.seed), std::to_string(key.seed));
+        differs("--count", std::to_string(k.count), std::to_string(key.count));
+        differs("--shard", std::to_string(k.shard) + "/" + std::to_string(k.shards),
+                std::to_string(key.shard) + "/" + std::to_string(key.shards));
+        differs("--routines", "'" + k.routines + "'", "'" + key.routines + "'");
+        differs("--oracle", k.oracle, key.oracle);
+        differs("--chunk", std::to_string(k.chunk), std::to_string(key.chunk));
+        held += "\n  campaign " + std::to_string(row.id) + ": " + diff;
+      }
+      throw StoreError(opt.db + ": --resume: no campaign here was run with these arguments" +
+                       (held.empty() ? std::string(" (the store is empty)") : "; the store holds" + held));
+    }
     if (run_id < 0) run_id = store->add_run(key);
-    const auto done = store->done_chunks(run_id);
+    done = store->done_chunks(run_id);
+    std::sort(done.begin(), done.end());
     done_before = done.size();
-    for (std::uint64_t c = 0; c < chunks; ++c)
-      if (!std::binary_search(done.begin(), done.end(), c)) todo.push_back(c);
-  } else {
-    for (std::uint64_t c = 0; c < chunks; ++c) todo.push_back(c);
   }
+  const std::uint64_t to_do = chunks - std::min<std::uint64_t>(chunks, done.size());
 
-  const unsigned threads = std::max(1u, std::min<unsigned>(opt.threads, std::max<std::uint64_t>(1, todo.size())));
-  std::atomic<std::size_t> next{0};
+  const unsigned threads = std::max(1u, std::min<unsigned>(opt.threads, std::max<std::uint64_t>(1, to_do)));
+  std::atomic<std::uint64_t> next{0};
+  // An error in a worker thread (a store that stays locked, a full disk)
+  // stops the others and is thrown from run(), not std::terminate.
+  std::atomic<bool> failed{false};
+  std::string failure;
   std::atomic<std::uint64_t> cases_done{0}, findings{0};
   std::atomic<bool> out_of_time{false};
   std::mutex mu;
@@ -314,10 +341,14 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
         out_of_time = true;
         return;
       }
-      const std::size_t k = next++;
-      if (k >= todo.size()) return;
-      ChunkResult cr = compute_chunk(opt, todo[k], positions);
-      const std::uint64_t in_chunk = std::min(positions, (todo[k] + 1) * opt.chunk) - todo[k] * opt.chunk;
+      if (failed) return;
+      std::uint64_t chunk = 0;
+      do chunk = next++;
+      while (chunk < chunks && std::binary_search(done.begin(), done.end(), chunk));
+      if (chunk >= chunks) return;
+      try {
+      ChunkResult cr = compute_chunk(opt, chunk, positions);
+      const std::uint64_t in_chunk = std::min(positions, (chunk + 1) * opt.chunk) - chunk * opt.chunk;
       if (store) {
         std::vector<std::pair<std::string, nlohmann::json>> states;
         // The worst cases are kept by index and annotation only: generated
@@ -331,7 +362,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
           }
         const auto fs = findings_of(opt, cr);
         std::lock_guard<std::mutex> lock(mu);
-        store->commit_chunk(run_id, todo[k], states, fs);
+        store->commit_chunk(run_id, chunk, states, fs);
         findings += fs.size();
       } else {
         std::lock_guard<std::mutex> lock(mu);
@@ -339,6 +370,12 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
         skipped += cr.skipped;
       }
       cases_done += in_chunk;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failed) failure = e.what();
+        failed = true;
+        return;
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -354,11 +391,12 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
                   static_cast<unsigned long long>(findings.load()),
                   rate > 0 ? (remaining - std::min<double>(remaining, cases_done)) / rate : 0.0);
     log << line << std::flush;
-    if (cases_done >= remaining || out_of_time || next >= todo.size() + threads) break;
+    if (cases_done >= remaining || out_of_time || failed || next >= chunks + threads) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   for (auto& th : pool) th.join();
   if (opt.progress) log << '\n';
+  if (failed) throw StoreError(failure);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json j = store ? summarize(*store, {run_id}) : summary_json(opt, n, total, opt.routines, skipped);

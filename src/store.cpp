@@ -1,6 +1,8 @@
 // src/store.cpp
 #include "src/store.hpp"
 
+#include "src/case.hpp"
+
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -151,6 +153,19 @@ std::int64_t Store::find_run(const RunKey& k) {
 }
 
 std::int64_t Store::add_run(const RunKey& k) {
+  // One campaign (generator, seed, count, routines, oracle) in one layout:
+  // its shards i/N beside an unsharded run, or shards of another N, would be
+  // summed into a campaign counted twice.
+  Stmt c(db_, "SELECT shard, shards FROM runs WHERE generator=? AND seed=? AND count=? AND routines=? AND oracle=? AND "
+              "shards<>?");
+  c.bind(1, k.generator).bind(2, static_cast<std::int64_t>(k.seed)).bind(3, static_cast<std::int64_t>(k.count));
+  c.bind(4, k.routines).bind(5, k.oracle).bind(6, static_cast<std::int64_t>(k.shards));
+  if (c.step()) {
+    auto layout = [](std::int64_t i, std::int64_t n) { return n > 1 ? "shard " + std::to_string(i) + "/" + std::to_string(n) : std::string("unsharded"); };
+    throw StoreError(path_ + ": holds this campaign " + layout(c.i64(0), c.i64(1)) + "; a " +
+                     layout(static_cast<std::int64_t>(k.shard), static_cast<std::int64_t>(k.shards)) +
+                     " run of it would count its cases twice (merge shards of one layout)");
+  }
   Stmt s(db_, "INSERT INTO runs(generator, seed, count, shard, shards, routines, oracle, chunk) VALUES (?,?,?,?,?,?,?,?)");
   s.bind(1, k.generator).bind(2, static_cast<std::int64_t>(k.seed)).bind(3, static_cast<std::int64_t>(k.count));
   s.bind(4, static_cast<std::int64_t>(k.shard)).bind(5, static_cast<std::int64_t>(k.shards)).bind(6, k.routines);
@@ -172,10 +187,25 @@ void Store::insert_findings(std::int64_t run, const std::vector<Finding>& fs) {
   Stmt f(db_, "INSERT OR IGNORE INTO findings VALUES (?,?,?,?,?,?,?,?)");
   for (const auto& x : fs) {
     f.bind(1, finding_signature(x)).bind(2, run).bind(3, x.routine).bind(4, x.generator).bind(5, x.reason);
-    f.bind(6, x.bits).bind(7, x.case_json.dump()).bind(8, static_cast<std::int64_t>(x.case_index));
+    f.bind(6, x.bits).bind(7, dump_json(x.case_json)).bind(8, static_cast<std::int64_t>(x.case_index));
     f.step();
     sqlite3_reset(f.s);
   }
+}
+
+void Store::write_chunk(std::int64_t run, std::uint64_t chunk,
+                        const std::vector<std::pair<std::string, nlohmann::json>>& states,
+                        const std::vector<Finding>& fs) {
+  Stmt c(db_, "INSERT OR REPLACE INTO chunks VALUES (?,?,?,?)");
+  for (const auto& [routine, st] : states) {
+    c.bind(1, run).bind(2, static_cast<std::int64_t>(chunk)).bind(3, routine).bind(4, dump_json(st));
+    c.step();
+    sqlite3_reset(c.s);
+  }
+  insert_findings(run, fs);
+  Stmt d(db_, "INSERT OR IGNORE INTO done VALUES (?,?)");
+  d.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
+  d.step();
 }
 
 void Store::commit_chunk(std::int64_t run, std::uint64_t chunk,
@@ -183,16 +213,7 @@ void Store::commit_chunk(std::int64_t run, std::uint64_t chunk,
                          const std::vector<Finding>& fs) {
   exec("BEGIN IMMEDIATE;");
   try {
-    Stmt c(db_, "INSERT OR REPLACE INTO chunks VALUES (?,?,?,?)");
-    for (const auto& [routine, st] : states) {
-      c.bind(1, run).bind(2, static_cast<std::int64_t>(chunk)).bind(3, routine).bind(4, st.dump());
-      c.step();
-      sqlite3_reset(c.s);
-    }
-    insert_findings(run, fs);
-    Stmt d(db_, "INSERT OR IGNORE INTO done VALUES (?,?)");
-    d.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
-    d.step();
+    write_chunk(run, chunk, states, fs);
     exec("COMMIT;");
   } catch (...) {
     exec("ROLLBACK;");
@@ -238,12 +259,20 @@ std::vector<Finding> Store::findings(const std::string& generator) {
                   : "SELECT routine, generator, reason, bits, case_json, case_index FROM findings WHERE generator=?"
                     " ORDER BY routine, case_index");
   if (!generator.empty()) s.bind(1, generator);
-  while (s.step())
-    v.push_back(read_finding(s));
+  while (s.step()) {
+    try {
+      v.push_back(read_finding(s));
+    } catch (const nlohmann::json::exception&) {
+      throw StoreError(path_ + ": table findings: the finding of routine '" + valid_utf8(s.text(0)) + "' at case " +
+                       std::to_string(s.i64(5)) + ": case_json is not JSON");
+    }
+  }
   return v;
 }
 
 std::optional<Finding> Store::finding(const std::string& signature) {
+  if (signature.empty() || signature.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw StoreError("'" + valid_utf8(signature) + "' is not a finding id (hex digits, as the report prints them)");
   Stmt s(db_, "SELECT routine, generator, reason, bits, case_json, case_index FROM findings WHERE signature LIKE ?"
               " ORDER BY signature LIMIT 2");
   s.bind(1, signature + "%");
@@ -251,7 +280,11 @@ std::optional<Finding> Store::finding(const std::string& signature) {
   int n = 0;
   while (s.step()) {
     ++n;
-    f = read_finding(s);
+    try {
+      f = read_finding(s);
+    } catch (const nlohmann::json::exception&) {
+      throw StoreError(path_ + ": table findings: finding " + signature + ": case_json is not JSON");
+    }
   }
   if (n > 1) throw StoreError("the finding id '" + signature + "' is ambiguous: give more digits");
   return f;
@@ -263,32 +296,64 @@ std::uint64_t Store::finding_count() {
   return static_cast<std::uint64_t>(s.i64(0));
 }
 
-void Store::merge_from(const std::string& other_path) {
+void Store::merge_from(const std::string& other_path) { merge_from(std::vector<std::string>{other_path}); }
+
+void Store::merge_from(const std::vector<std::string>& paths) {
+  // Everything is read (and every row checked) before anything is written;
+  // then one transaction: a merge is all or nothing.
+  struct Pending {
+    RunKey key;
+    std::vector<std::pair<std::uint64_t, std::vector<std::pair<std::string, nlohmann::json>>>> chunks;
+    std::vector<Finding> findings;
+  };
+  std::vector<Pending> all;
+  for (const std::string& other_path : paths) {
   Store other(other_path, false);  // validates it
   for (const auto& r : other.runs()) {
-    std::int64_t id = find_run(r.key);
-    if (id < 0) id = add_run(r.key);
-    const auto done = other.done_chunks(r.id);
-    const auto mine = done_chunks(id);
-    // Chunk by chunk, the states and findings of each done chunk.
-    for (std::uint64_t ch : done) {
-      if (std::binary_search(mine.begin(), mine.end(), ch)) continue;
+    Pending p{r.key, {}, {}};
+    for (std::uint64_t ch : other.done_chunks(r.id)) {
       std::vector<std::pair<std::string, nlohmann::json>> st;
-      Stmt s(other.db_, "SELECT routine, state FROM chunks WHERE run=? AND chunk=?");
+      Stmt s(other.db_, "SELECT rowid, routine, state FROM chunks WHERE run=? AND chunk=?");
       s.bind(1, r.id).bind(2, static_cast<std::int64_t>(ch));
-      while (s.step()) st.push_back({s.text(0), nlohmann::json::parse(s.text(1))});
-      commit_chunk(id, ch, st, {});
+      while (s.step()) {
+        nlohmann::json j;
+        try {
+          j = nlohmann::json::parse(s.text(2));
+        } catch (const nlohmann::json::exception&) {
+        }
+        if (!j.is_object())
+          throw StoreError(other_path + ": table chunks, row " + std::to_string(s.i64(0)) + " (run " +
+                           std::to_string(r.id) + ", chunk " + std::to_string(ch) + "): the state is not a JSON object");
+        st.push_back({s.text(1), std::move(j)});
+      }
+      p.chunks.push_back({ch, std::move(st)});
     }
-    std::vector<Finding> fs;
-    Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index FROM findings WHERE run=?");
+    Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index, rowid FROM findings WHERE run=?");
     f.bind(1, r.id);
-    while (f.step())
-      fs.push_back(read_finding(f));
-    if (!fs.empty()) {
-      exec("BEGIN IMMEDIATE;");
-      insert_findings(id, fs);
-      exec("COMMIT;");
+    while (f.step()) {
+      try {
+        p.findings.push_back(read_finding(f));
+      } catch (const nlohmann::json::exception&) {
+        throw StoreError(other_path + ": table findings, row " + std::to_string(f.i64(6)) + ": case_json is not JSON");
+      }
     }
+    all.push_back(std::move(p));
+  }
+  }
+  exec("BEGIN IMMEDIATE;");
+  try {
+    for (const auto& p : all) {
+      std::int64_t id = find_run(p.key);
+      if (id < 0) id = add_run(p.key);
+      const auto mine = done_chunks(id);
+      for (const auto& [ch, st] : p.chunks)
+        if (!std::binary_search(mine.begin(), mine.end(), ch)) write_chunk(id, ch, st, {});
+      insert_findings(id, p.findings);
+    }
+    exec("COMMIT;");
+  } catch (...) {
+    exec("ROLLBACK;");
+    throw;
   }
 }
 

@@ -75,12 +75,16 @@ class Store {
 
   // Copies every run, chunk and finding of `other` into this store
   // (findings and done chunks already present are kept once).
+  void merge_from(const std::vector<std::string>& other_paths);  // all of them, or nothing
   void merge_from(const std::string& other_path);
 
   const std::string& path() const { return path_; }
 
  private:
   void exec(const std::string& sql);
+  // commit_chunk's writes, inside a transaction the caller holds.
+  void write_chunk(std::int64_t run, std::uint64_t chunk, const std::vector<std::pair<std::string, nlohmann::json>>& states,
+                   const std::vector<Finding>& fs);
   void insert_findings(std::int64_t run, const std::vector<Finding>& fs);
   sqlite3* db_ = nullptr;
   std::string path_;
