@@ -695,6 +695,18 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (argc >= 2 && argv[1][0] != '-') {  // "graze bogus": say so, not "A subcommand is required"
+      std::string names;
+      bool known = false;
+      for (const CLI::App* sc : app.get_subcommands([](CLI::App*) { return true; })) {
+        known = known || sc->get_name() == argv[1];
+        names += (names.empty() ? "" : ", ") + sc->get_name();
+      }
+      if (!known) {
+        std::cerr << "graze: unknown command '" << graze::valid_utf8(argv[1]) << "' (commands: " << names << ")\n";
+        return kUsage;
+      }
+    }
     app.exit(e);
     return kUsage;
   }

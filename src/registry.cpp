@@ -135,6 +135,7 @@ std::vector<const Routine*> select_routines(std::string_view patterns) {
     }
     start = end + 1;
   }
+  if (out.empty()) throw std::invalid_argument("--routines '" + std::string(patterns) + "' names no routine (see 'graze list')");
   return out;
 }
 

@@ -91,6 +91,7 @@ TEST(Hostile, MeaninglessRunArgumentsAreRefused) {
     const std::string name = std::string(a).substr(0, std::string(a).find(' '));
     EXPECT_NE(r.err.find(name), std::string::npos) << a << ": " << r.err;
   }
+  EXPECT_EQ(sh(run + "--routines ''").status, 2);  // no routine: nothing would be measured
   EXPECT_EQ(sh(run + "--chunk 7").status, 0);
 }
 
@@ -283,6 +284,13 @@ TEST(Hostile, ANumberBeyondDoubleStillEchoesTheLinesId) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["id"], "huge");
   EXPECT_NE(j["error"].get<std::string>().find("beyond the range of double"), std::string::npos);
+}
+
+TEST(Hostile, AnUnknownCommandIsNamed) {
+  const Result r = sh("bogus");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown command 'bogus'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("classify"), std::string::npos) << r.err;
 }
 
 }  // namespace
