@@ -9,6 +9,11 @@ endif()
 option(GRAZE_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(GRAZE_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(GRAZE_FUZZ "Build the libFuzzer harnesses (clang; see fuzz/build.sh)" OFF)
+option(GRAZE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (bootstrap.sh test runs the suite so)" OFF)
+if(GRAZE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -142,7 +147,7 @@ if(GRAZE_BUILD_TESTS)
   endforeach()
   # A short real libFuzzer run of every harness, where clang is installed.
   find_program(GRAZE_CLANGXX clang++)
-  if(GRAZE_CLANGXX AND NOT GRAZE_FUZZ)
+  if(GRAZE_CLANGXX AND NOT GRAZE_FUZZ AND NOT GRAZE_SANITIZE)  # sanitized already: the fuzz smoke is the plain build's
     add_test(NAME fuzz.libfuzzer.smoke
              COMMAND ${PROJECT_SOURCE_DIR}/fuzz/smoke.sh ${PROJECT_BINARY_DIR}/fuzz-clang 10)
     set_tests_properties(fuzz.libfuzzer.smoke PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)

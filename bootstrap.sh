@@ -84,12 +84,28 @@ audit() {
   echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator)"
 }
 
+# The whole suite again, built with AddressSanitizer and UBSan in a build
+# folder of its own (GRAZE_SANITIZE; no benchmarks; the libFuzzer smoke run
+# is the plain build's, already under ASan). Audited code crashes on purpose
+# in the plugin tests: ASan leaves fatal signals to graze's own handlers.
+# GRAZE_SANITIZE=0 skips it.
+sanitized() {
+  [ "${GRAZE_SANITIZE:-1}" = 0 ] && return
+  local dir=${GRAZE_SANITIZE_DIR:-$BUILD-asan}
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0:handle_abort=0:allow_user_segv_handler=1:detect_leaks=0}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DGRAZE_SANITIZE=ON -DGRAZE_BUILD_BENCH=OFF
+  cmake --build "$dir" -j"$JOBS"
+  ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"$JOBS"
+}
+
 case "${1:-}" in
   audit) install_missing; build; audit ;;
   test)
     install_missing
     build
     ctest --test-dir "$BUILD" --output-on-failure --no-tests=error -j"$JOBS"
+    sanitized
     ;;
   *) echo "usage: $0 audit|test" >&2; exit 2 ;;
 esac

@@ -226,22 +226,27 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     opt.generator = gen::find_generator(row.key.generator);
     opt.seed = row.key.seed;
     count = std::max(count, row.key.count);
-    for (auto& [name, st] : store.states(row.id)) {
-      // Regenerate the worst cases from their indices.
-      for (const char* list : {"worst_errors", "worst_misclassified"})
-        for (auto& w : st[list])
-          if (opt.generator && !w["item"].contains("kind")) {
-            nlohmann::json item = to_json(gen::generate(*opt.generator, opt.seed, w["index"].get<std::uint64_t>()));
-            item["graze"] = w["item"]["graze"];
-            w["item"] = item;
-          }
+    // One chunk state at a time, merged as read (memory flat in the number
+    // of chunks); the worst cases are kept by index and regenerated once,
+    // after the merge, only for those that remain.
+    store.for_each_state(row.id, [&](const std::string& name, nlohmann::json& st) {
       try {
         by_routine[name].merge(RoutineStats::from_state(st));
       } catch (const StateError& e) {
-        throw StoreError(store.path() + ": run " + std::to_string(row.id) + ", routine '" + name + "': " + e.what());
+        throw StoreError(store.path() + ": run " + std::to_string(row.id) + ", routine '" + valid_utf8(name) +
+                         "': " + e.what());
       }
-    }
+    });
   }
+  if (opt.generator)
+    for (auto& [name, st] : by_routine)
+      for (auto* list : {&st.worst_errors, &st.worst_misclassified})
+        for (auto& w : *list)
+          if (!w.item.contains("kind")) {
+            nlohmann::json item = to_json(gen::generate(*opt.generator, opt.seed, w.index));
+            item["graze"] = w.item["graze"];
+            w.item = std::move(item);
+          }
   // The registry's order, so that the summary reads like a run's; then the
   // routines this process has not loaded (a plugin's, in a report made
   // without --plugin), described from their names.

@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <functional>
 #include <cstdio>
 #include <ctime>
 
@@ -235,19 +236,25 @@ std::vector<Store::RunRow> Store::runs() {
   return v;
 }
 
-std::vector<std::pair<std::string, nlohmann::json>> Store::states(std::int64_t run) {
-  std::vector<std::pair<std::string, nlohmann::json>> v;
+void Store::for_each_state(std::int64_t run, const std::function<void(const std::string&, nlohmann::json&)>& fn) {
   Stmt s(db_, "SELECT routine, state, chunk FROM chunks WHERE run=? AND chunk IN (SELECT chunk FROM done WHERE run=?)"
               " ORDER BY chunk, routine");
   s.bind(1, run).bind(2, run);
   while (s.step()) {
+    nlohmann::json j;
     try {
-      v.push_back({s.text(0), nlohmann::json::parse(s.text(1))});
+      j = nlohmann::json::parse(s.text(1));
     } catch (const nlohmann::json::exception&) {
       throw StoreError(path_ + ": row chunks(run " + std::to_string(run) + ", chunk " + std::to_string(s.i64(2)) +
-                       ", routine '" + s.text(0) + "'): the state is not JSON");
+                       ", routine '" + valid_utf8(s.text(0)) + "'): the state is not JSON");
     }
+    fn(s.text(0), j);
   }
+}
+
+std::vector<std::pair<std::string, nlohmann::json>> Store::states(std::int64_t run) {
+  std::vector<std::pair<std::string, nlohmann::json>> v;
+  for_each_state(run, [&](const std::string& name, nlohmann::json& st) { v.push_back({name, std::move(st)}); });
   return v;
 }
 

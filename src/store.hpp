@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,8 @@ class Store {
   std::vector<RunRow> runs();
   // Every chunk state of a run: (routine, state).
   std::vector<std::pair<std::string, nlohmann::json>> states(std::int64_t run);
+  // The same, one at a time (memory flat in the number of chunks).
+  void for_each_state(std::int64_t run, const std::function<void(const std::string&, nlohmann::json&)>& fn);
   std::vector<Finding> findings(const std::string& generator = "");
   std::uint64_t finding_count();
   // The finding with this signature (or a unique prefix of it).
