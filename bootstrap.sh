@@ -92,7 +92,7 @@ audit() {
 sanitized() {
   [ "${GRAZE_SANITIZE:-1}" = 0 ] && return
   local dir=${GRAZE_SANITIZE_DIR:-$BUILD-asan}
-  export ASAN_OPTIONS=${ASAN_OPTIONS:-handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0:handle_abort=0:allow_user_segv_handler=1:detect_leaks=0}
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0:handle_abort=0:allow_user_segv_handler=1:detect_leaks=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DGRAZE_SANITIZE=ON -DGRAZE_BUILD_BENCH=OFF
   cmake --build "$dir" -j"$JOBS"

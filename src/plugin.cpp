@@ -152,6 +152,12 @@ Library open_library(const std::string& path) {
 
 // ---------------------------------------------------------------- the wire
 
+// memcpy that allows n = 0 with null pointers (an empty vector's data()):
+// memcpy itself does not (UBSan found it).
+inline void copy_bytes(void* to, const void* from, std::size_t n) {
+  if (n) std::memcpy(to, from, n);
+}
+
 constexpr std::uint32_t kTableMagic = 0x4752'5a54, kRequestMagic = 0x4752'5a51, kAnswerMagic = 0x4752'5a41;
 constexpr int kTimeoutExit = 124;
 // The worker's protocol runs on fds of its own: audited code that prints
@@ -222,7 +228,7 @@ struct In {
     while (n > 0) {
       if (pos == len && !refill()) return false;
       const std::size_t k = std::min(n, len - pos);
-      std::memcpy(out, buf.data() + pos, k);
+      copy_bytes(out, buf.data() + pos, k);
       pos += k;
       out += k;
       n -= k;
@@ -317,7 +323,7 @@ void append_answer(const Answer& a) {
       g_answers = static_cast<char*>(std::malloc(g_answers_cap));
     }
   }
-  std::memcpy(g_answers + g_answers_len, o.b.data(), o.b.size());
+  copy_bytes(g_answers + g_answers_len, o.b.data(), o.b.size());
   g_answers_len += o.b.size();
 }
 
@@ -421,8 +427,8 @@ int worker_main(const std::string& path, double case_timeout) {
       at[i] = batch.size();
       const std::size_t bytes = 8 + (nr & ~kSameTail) * sizeof(double) + ni * sizeof(long long);
       batch.resize(at[i] + bytes);
-      std::memcpy(batch.data() + at[i], &nr, 4);
-      std::memcpy(batch.data() + at[i] + 4, &ni, 4);
+      copy_bytes(batch.data() + at[i], &nr, 4);
+      copy_bytes(batch.data() + at[i] + 4, &ni, 4);
       if (!in.raw(batch.data() + at[i] + 8, bytes - 8)) return 2;
     }
     const graze_routine& r = lib.table.routines[routine];
@@ -431,15 +437,15 @@ int worker_main(const std::string& path, double case_timeout) {
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t nr = 0, ni = 0;
       const char* p = batch.data() + at[i];
-      std::memcpy(&nr, p, 4);
-      std::memcpy(&ni, p + 4, 4);
+      copy_bytes(&nr, p, 4);
+      copy_bytes(&ni, p + 4, 4);
       if (nr & kSameTail) {  // the previous case's mesh, this case's ray
-        std::memcpy(c.reals.data(), p + 8, kRayReals * sizeof(double));
+        copy_bytes(c.reals.data(), p + 8, kRayReals * sizeof(double));
       } else {
         c.reals.resize(nr);
         c.ints.resize(ni);
-        std::memcpy(c.reals.data(), p + 8, nr * sizeof(double));
-        std::memcpy(c.ints.data(), p + 8 + nr * sizeof(double), ni * sizeof(long long));
+        copy_bytes(c.reals.data(), p + 8, nr * sizeof(double));
+        copy_bytes(c.ints.data(), p + 8 + nr * sizeof(double), ni * sizeof(long long));
       }
       call_start = now_ns();
       in_call = true;
@@ -487,7 +493,7 @@ struct Encoded {
     if (whole[i] == i) return {bytes.begin() + offsets[i], bytes.begin() + end};
     const std::size_t w = whole[i], wend = w + 1 < offsets.size() ? offsets[w + 1] : bytes.size();
     std::vector<char> r(bytes.begin() + offsets[w], bytes.begin() + wend);
-    std::memcpy(r.data() + 8, bytes.data() + offsets[i] + 8, kRayReals * sizeof(double));
+    copy_bytes(r.data() + 8, bytes.data() + offsets[i] + 8, kRayReals * sizeof(double));
     return r;
   }
 };
@@ -663,9 +669,9 @@ Encoded encode_all(const Family& f, const std::vector<const Case*>& cs) {
       const std::uint32_t nr = kRayReals | kSameTail, ni = 0;
       const std::size_t at = e.bytes.size();
       e.bytes.resize(at + 8 + kRayReals * sizeof(double));
-      std::memcpy(e.bytes.data() + at, &nr, 4);
-      std::memcpy(e.bytes.data() + at + 4, &ni, 4);
-      std::memcpy(e.bytes.data() + at + 8, pc.reals.data(), kRayReals * sizeof(double));
+      copy_bytes(e.bytes.data() + at, &nr, 4);
+      copy_bytes(e.bytes.data() + at + 4, &ni, 4);
+      copy_bytes(e.bytes.data() + at + 8, pc.reals.data(), kRayReals * sizeof(double));
       continue;
     }
     e.whole.push_back(index);
@@ -675,10 +681,10 @@ Encoded encode_all(const Family& f, const std::vector<const Case*>& cs) {
     const std::size_t at = e.bytes.size();
     e.bytes.resize(at + 8 + nr * sizeof(double) + ni * sizeof(long long));
     char* p = e.bytes.data() + at;
-    std::memcpy(p, &nr, 4);
-    std::memcpy(p + 4, &ni, 4);
-    std::memcpy(p + 8, cur.reals.data(), nr * sizeof(double));
-    std::memcpy(p + 8 + nr * sizeof(double), cur.ints.data(), ni * sizeof(long long));
+    copy_bytes(p, &nr, 4);
+    copy_bytes(p + 4, &ni, 4);
+    copy_bytes(p + 8, cur.reals.data(), nr * sizeof(double));
+    copy_bytes(p + 8 + nr * sizeof(double), cur.ints.data(), ni * sizeof(long long));
   }
   return e;
 }

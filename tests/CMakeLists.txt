@@ -25,6 +25,12 @@ function(graze_test_plugin name)
   add_library(${name} MODULE ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)
   set_target_properties(${name} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
+  # They stand for code graze did not compile: never sanitized (UBSan would
+  # turn the deliberate null store into an exit 1, not the SIGSEGV tested).
+  if(GRAZE_SANITIZE)
+    target_compile_options(${name} PRIVATE -fno-sanitize=all)
+    target_link_options(${name} PRIVATE -fno-sanitize=all)
+  endif()
 endfunction()
 graze_test_plugin(plugin_faulty plugins/faulty.c)
 target_link_libraries(plugin_faulty PRIVATE m)

@@ -113,6 +113,29 @@ INSTANTIATE_TEST_SUITE_P(
                       BadPolygon{"EdgeCrossing", {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}}, "self-intersecting"}),
     [](const ::testing::TestParamInfo<BadPolygon>& i) { return std::string(i.param.name); });
 
+// The self-intersection error names the first meeting pair in (i, j) order
+// (what the plain pairwise loop found; the sweep must agree): the bow tie's
+// diagonals 0 and 2; in EdgeCrossing edge 1 (x = 2) meets edges 3 and 4,
+// and 3 is named.
+TEST(PolygonOracle, SelfIntersectionNamesTheFirstPair) {
+  EXPECT_NE(shoot({0, 0, -1}, {0, 0, 1}, {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}).error.find("edges 0 and 2 meet"),
+            std::string::npos);
+  EXPECT_NE(shoot({0, 0, -1}, {0, 0, 1}, {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}})
+                .error.find("edges 1 and 3 meet"),
+            std::string::npos);
+}
+
+// A polygon of 4096 vertices (a regular one, rounded to doubles in the
+// plane z = 0, convex) is valid, and its centre is hit.
+TEST(PolygonOracle, ALargePolygonIsValid) {
+  std::vector<V> vs;
+  for (int i = 0; i < 4096; ++i) vs.push_back({std::cos(i * 2 * M_PI / 4096), std::sin(i * 2 * M_PI / 4096), 0});
+  const auto r = shoot({0x1p-4, 0, -1}, {0, 0, 1}, vs);
+  EXPECT_TRUE(r.valid) << r.error;
+  EXPECT_EQ(r.verdict, PV::hit);
+  EXPECT_EQ(r.t.f64, 1.0);
+}
+
 // ---------------------------------------------------------------- meshes
 
 ex::MeshResult mesh(V o, V d, const std::vector<V>& vs, const std::vector<std::array<long long, 3>>& ts) {
