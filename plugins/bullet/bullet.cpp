@@ -50,27 +50,6 @@ World& thread_world() {
   return w;
 }
 
-int sphere(const float* o, const float* d, const float* c, float r, float* t) {
-  World& w = thread_world();
-  btSphereShape shape(r);
-  btCollisionObject object;
-  object.setCollisionShape(&shape);
-  btTransform at;
-  at.setIdentity();
-  at.setOrigin(btVector3(c[0], c[1], c[2]));
-  object.setWorldTransform(at);
-  w.world.addCollisionObject(&object);
-  const btVector3 from(o[0], o[1], o[2]), dir(d[0], d[1], d[2]);
-  const float L = 2 * ((from - btVector3(c[0], c[1], c[2])).length() + r) / dir.length() + 1;
-  const btVector3 to = from + L * dir;
-  btCollisionWorld::ClosestRayResultCallback cb(from, to);
-  w.world.rayTest(from, to, cb);
-  w.world.removeCollisionObject(&object);
-  if (!cb.hasHit()) return GRAZE_MISS;
-  *t = cb.m_closestHitFraction * L;
-  return GRAZE_HIT;
-}
-
 // rayTest from o along d against one convex shape placed at `at`; far
 // bounds how far along the ray (in units of |d|) the shape reaches.
 int cast_convex(btConvexShape& shape, const btVector3& at, const float* o, const float* d, float far, float* t) {
@@ -91,6 +70,12 @@ int cast_convex(btConvexShape& shape, const btVector3& at, const float* o, const
   if (!cb.hasHit()) return GRAZE_MISS;
   *t = cb.m_closestHitFraction * L;
   return GRAZE_HIT;
+}
+
+int sphere(const float* o, const float* d, const float* c, float r, float* t) {
+  btSphereShape shape(r);
+  const btVector3 centre(c[0], c[1], c[2]);
+  return cast_convex(shape, centre, o, d, (btVector3(o[0], o[1], o[2]) - centre).length() + r, t);
 }
 
 float far_of(const float* o, const graze_plugins::V3* p, std::size_t n) {

@@ -14,31 +14,16 @@
 #include <sstream>
 #include <string>
 
-namespace {
+#include "tests/src/test_util.hpp"
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+namespace {
 
 std::filesystem::path temp(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("graze-hostile-" + std::to_string(::getpid()) + "-" + name);
 }
 
-Result sh(const std::string& args) {
-  Result r;
-  const auto err = temp("stderr");
-  const std::string cmd = std::string(GRAZE_BINARY) + " " + args + " 2>" + err.string();
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+using Result = graze::test::CommandResult;
+Result sh(const std::string& args) { return graze::test::graze_command(args); }
 
 std::string write(const std::string& name, const std::string& text) {
   const auto p = temp(name);
@@ -164,13 +149,8 @@ TEST(Hostile, AHugeCountUnderATimeBudgetStopsOnTime) {
   EXPECT_EQ(r.status, 0) << r.err;
 }
 
-void exec_sql(const std::string& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  char* err = nullptr;
-  EXPECT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
-  sqlite3_free(err);
-  sqlite3_close(h);
+void exec_sql(const std::string& db, const std::string& statement) {
+  EXPECT_TRUE(graze::test::sql(db, statement.c_str())) << statement;
 }
 long long count_rows(const std::string& db, const std::string& table) {
   sqlite3* h = nullptr;

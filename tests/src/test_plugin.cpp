@@ -32,30 +32,8 @@ namespace fs = std::filesystem;
 const std::string dir = GRAZE_PLUGIN_DIR;
 std::string plugin(const std::string& name) { return dir + "/" + name + ".so"; }
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result sh(const std::string& args) {
-  Result r;
-  char errfile[] = "/tmp/graze-plugin-err-XXXXXX";
-  const int fd = mkstemp(errfile);
-  close(fd);
-  const std::string cmd = std::string(GRAZE_BINARY) + " " + args + " 2>" + errfile;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(errfile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(errfile);
-  return r;
-}
+using Result = test::CommandResult;
+Result sh(const std::string& args) { return test::graze_command(args); }
 
 using test::TempDir;
 

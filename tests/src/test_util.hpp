@@ -1,9 +1,16 @@
 // tests/src/test_util.hpp — what the src/ tests share: a temporary folder,
-// and an SQL statement run on a campaign file (to craft stores).
+// an SQL statement run on a campaign file (to craft stores), and the graze
+// binary run as a user runs it.
 #pragma once
 
 #include <sqlite3.h>
 #include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include <filesystem>
 #include <string>
@@ -35,6 +42,32 @@ inline bool sql(const std::string& file, const char* statement, const std::strin
   sqlite3_finalize(st);
   sqlite3_close(db);
   return ok;
+}
+
+// graze with these arguments (a shell command line: redirections allowed):
+// its exit status, standard output and standard error.
+struct CommandResult {
+  int status = -1;
+  std::string out, err;
+};
+inline CommandResult graze_command(const std::string& args) {
+  CommandResult r;
+  char errfile[] = "/tmp/graze-test-err-XXXXXX";
+  const int fd = mkstemp(errfile);
+  close(fd);
+  const std::string cmd = std::string(GRAZE_BINARY) + " " + args + " 2>" + errfile;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(errfile);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  std::filesystem::remove(errfile);
+  return r;
 }
 
 }  // namespace graze::test
