@@ -576,26 +576,34 @@ class Worker {
     const std::size_t n = cases.offsets.size();
     std::vector<Answer> out(n);
     std::size_t next = 0;
+    // A worker that dies by a signal or its watchdog has written the answers
+    // before the case that killed it, so `next` is the culprit. One that
+    // exits (audited code calling exit(), _exit()) or garbles its answers
+    // may have lost answers it held: the rest of the batch then goes one
+    // case a request, so that the case that ends a worker is the one blamed.
+    bool one_at_a_time = false;
     while (next < n) {
       if (pid_ <= 0) start();
-      // The request: a header and the cases from `next` on, as encoded.
+      const std::size_t end = one_at_a_time ? next + 1 : n;
+      // The request: a header and the cases [next, end), as encoded.
       Out head;
       head.put(kRequestMagic);
       head.put(routine);
-      head.put(static_cast<std::uint32_t>(n - next));
+      head.put(static_cast<std::uint32_t>(end - next));
       // The first record whole (a restarted worker has no previous mesh).
       const std::vector<char> first = cases.whole_record(next);
       const std::size_t from = next + 1 < n ? cases.offsets[next + 1] : cases.bytes.size();
+      const std::size_t to = end < n ? cases.offsets[end] : cases.bytes.size();
       bool ok = write_all(to_, head.b.data(), head.b.size()) && write_all(to_, first.data(), first.size()) &&
-                write_all(to_, cases.bytes.data() + from, cases.bytes.size() - from);
+                (to <= from || write_all(to_, cases.bytes.data() + from, to - from));
       // The worker's own watchdog ends a case at the timeout; this deadline
       // only catches a worker that stopped answering altogether.
       In in{from_, static_cast<int>(timeout_ * 2000) + 5000};
-      while (ok && next < n) {
+      while (ok && next < end) {
         if (!decode_answer(in, out[next])) break;
         ++next;
       }
-      if (next == n) break;
+      if (next == end) continue;
       // The worker died or hung on case `next`, or garbled its answers (it
       // wrote to the protocol's fd): it is never waited for alive.
       int st = 0;
@@ -620,6 +628,12 @@ class Worker {
       else if (WIFEXITED(st) && WEXITSTATUS(st) == kTimeoutExit) fault = "timeout";
       else if (WIFEXITED(st)) fault = "crash:exit " + std::to_string(WEXITSTATUS(st));
       else fault = "crash";
+      const bool knows_its_case = in.timed_out || (WIFSIGNALED(st) && !garbled) ||
+                                  (WIFEXITED(st) && WEXITSTATUS(st) == kTimeoutExit);
+      if (!knows_its_case && !one_at_a_time && end - next > 1) {
+        one_at_a_time = true;  // nothing blamed yet: case `next` runs alone next
+        continue;
+      }
       out[next] = Answer{};
       out[next].fault = fault;
       ++next;

@@ -3,9 +3,11 @@
  * a thousand, one that never returns on one case in five hundred, and one
  * that sets FTZ and DAZ (as Embree asks for) on one case in ten, and one
  * that prints 100 KB to stdout (more than a pipe holds, as a library's
- * warnings do) on one case in a hundred. Which cases
+ * warnings do) on one case in a hundred, and one that calls exit(3) on
+ * crashy's cases (a death that flushes nothing). Which cases
  * is a hash of the inputs' bits, so a replay reproduces it. */
 #include <math.h>
+#include <stdlib.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -76,11 +78,17 @@ static int chatty(const double *o, const double *d, const double *c, double r, d
   return textbook(o, d, c, r, t);
 }
 
+static int exits(const double *o, const double *d, const double *c, double r, double *t) {
+  if (hash(o, d) % 1000 == 7) exit(3);
+  return textbook(o, d, c, r, t);
+}
+
 static const graze_routine routines[] = {
     {"crashy", "sphere", GRAZE_F64, "textbook; SIGSEGV on one case in 1000", 0, (graze_function)crashy, 0, 0, 0},
     {"hangs", "sphere", GRAZE_F64, "textbook; never returns on one case in 500", 0, (graze_function)hangs, 0, 0, 0},
     {"ftz", "sphere", GRAZE_F64, "textbook; sets FTZ and DAZ on one case in 10", 0, (graze_function)sets_ftz, 0, 0, 0},
     {"chatty", "sphere", GRAZE_F64, "textbook; prints 100 KB to stdout on one case in 100", 0, (graze_function)chatty, 0, 0, 0},
+    {"exits", "sphere", GRAZE_F64, "textbook; exit(3) on crashy's cases", 0, (graze_function)exits, 0, 0, 0},
 };
 
 __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi, graze_plugin *out) {
@@ -88,6 +96,6 @@ __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi,
   out->abi = GRAZE_PLUGIN_ABI;
   out->name = "faulty";
   out->routines = routines;
-  out->count = 4;
+  out->count = 5;
   return 0;
 }

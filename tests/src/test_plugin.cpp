@@ -101,7 +101,8 @@ TEST(Plugins, APluginsNameSelectsItsRoutines) {
   std::set<std::string> names;
   for (const auto& r : s["routines"]) names.insert(r["routine"].get<std::string>());
   EXPECT_EQ(names, (std::set<std::string>{"sphere/faulty.crashy/f64", "sphere/faulty.hangs/f64", "sphere/faulty.ftz/f64",
-                                          "sphere/faulty.chatty/f64", "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
+                                          "sphere/faulty.chatty/f64", "sphere/faulty.exits/f64",
+                                          "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
 }
 
 TEST(Plugins, RoutinesAreListedUnderTheirPrefix) {
@@ -151,10 +152,30 @@ TEST(PluginIsolation, ReplayReproducesACrashFinding) {
                       " " + id + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["routines"].size(), 4u);
+  ASSERT_EQ(j["routines"].size(), 5u);
   EXPECT_EQ(j["routines"][0]["routine"], "sphere/faulty.crashy/f64");
   EXPECT_EQ(j["routines"][0]["answer"], "crash:SIGSEGV");
   EXPECT_EQ(j["routines"][0]["outcome"], "CRASH:SIGSEGV");
+}
+
+// Regression: audited code that calls exit() flushes none of the batch's
+// answers; graze blamed the first unanswered case, restarted, and blamed
+// the next (653 cases of 3000 "crashed" where 3 did). Now the rest of the
+// batch runs a case at a time, and exactly the cases that exit are faults.
+TEST(PluginIsolation, AnExitIsAFindingOnTheCaseThatExits) {
+  TempDir d;
+  const std::uint64_t n = 6000;
+  const auto expected = picked(n, 1000, 7);
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty.exits/f64'"
+                          " --generator sphere/uniform --count 6000 --seed 4 --chunk 3000 --db " + d / "e.db", d);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["crashes"], expected.size());
+  EXPECT_EQ(r["strict"].get<std::uint64_t>() + r["boundary"].get<std::uint64_t>(), n - expected.size());
+  Store store(d / "e.db", false);
+  std::set<std::uint64_t> found;
+  for (const auto& f : store.findings())
+    if (f.reason == "crash:exit 3") found.insert(f.case_index);
+  EXPECT_EQ(found, expected);
 }
 
 TEST(PluginIsolation, AHangIsATimeoutAndTheCampaignGoesOn) {
