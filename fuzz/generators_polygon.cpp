@@ -419,7 +419,8 @@ Ray ray_exactly_through(Rng& g, const V& P) {
   return {o, d};
 }
 
-Case mesh_file_case(Rng& g, const FileMesh& m) {
+Case mesh_file_case(Rng& g, const std::shared_ptr<const FileMesh>& file) {
+  const FileMesh& m = *file;
   int kind = static_cast<int>(g.below(3));
   if (kind == 1 && m.seams.empty()) kind = 0;
   static const long offsets[] = {0, 0, 0, 1, 4};
@@ -445,7 +446,7 @@ Case mesh_file_case(Rng& g, const FileMesh& m) {
     const int k = static_cast<int>(g.below(3));
     P[k] = ulp_step(P[k], g.coin() ? off : -off);
   }
-  Case c = Case::of(MeshCase{ray_exactly_through(g, P), m.vertices, m.triangles, m.path});
+  Case c = Case::of(MeshCase{ray_exactly_through(g, P), m.vertices, m.triangles, file});
   c.sweep_name = "seam_kind";  // 0 a vertex, 1 a shared edge, 2 a triangle's interior
   c.sweep = kind;
   return c;
@@ -464,7 +465,7 @@ std::optional<Generator> mesh_file_generator(const std::string& path, std::strin
   if (m->degenerate) summary += " (" + std::to_string(m->degenerate) + " zero-area triangles left out)";
   summary += ", " + std::to_string(m->seams.size()) +
              " shared edges; rays exactly through vertices, near shared edges and into triangles, and 1-4 ulps off";
-  return Generator{"mesh/file:" + path, &MeshCase::family(), summary, [m](Rng& g) { return mesh_file_case(g, *m); }};
+  return Generator{"mesh/file:" + path, &MeshCase::family(), summary, [m](Rng& g) { return mesh_file_case(g, m); }};
 }
 
 std::vector<Generator> polygon_generators() {

@@ -79,13 +79,7 @@ int sphere(const float* o, const float* d, const float* c, float r, float* t) {
 }
 
 float far_of(const float* o, const graze_plugins::V3* p, std::size_t n) {
-  long double far = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    long double s = 0;
-    for (int k = 0; k < 3; ++k) s += std::fabs(p[i][k] - o[k]);
-    far = std::max(far, s);
-  }
-  return static_cast<float>(far);
+  return static_cast<float>(graze_plugins::reach(o, p, n));
 }
 
 int box(const float* o, const float* d, const float* h, int count, float* t) {

@@ -24,6 +24,18 @@ inline V3 cross(const V3& a, const V3& b) {
 }
 inline long double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+// How far (in L1, a bound on the distance) the farthest of n points is from
+// o: a ray cast's segment of length 2·reach/|d| + 1 holds every hit.
+template <class T> long double reach(const T* o, const V3* p, std::size_t n) {
+  long double far = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    long double s = 0;
+    for (int k = 0; k < 3; ++k) s += std::fabs(p[i][k] - o[k]);
+    far = std::max(far, s);
+  }
+  return far;
+}
+
 // An axis-aligned box: the halfspaces are exactly one x <= hi and one
 // -x <= -lo (any positive scale) per axis, nothing else.
 struct Box {

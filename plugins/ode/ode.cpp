@@ -84,13 +84,7 @@ int cast(dGeomID g, const double* o, const double* d, double reach, double* t) {
 
 // A bound on how far along the ray (in units of |d|) points can be.
 double reach_of(const double* o, const graze_plugins::V3* p, std::size_t n) {
-  double far = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    double s = 0;
-    for (int k = 0; k < 3; ++k) s += std::fabs(static_cast<double>(p[i][k]) - o[k]);
-    far = std::max(far, s);
-  }
-  return far;
+  return static_cast<double>(graze_plugins::reach(o, p, n));
 }
 
 int box(const double* o, const double* d, const double* h, int count, double* t) {

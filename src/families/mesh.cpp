@@ -71,6 +71,11 @@ std::shared_ptr<const FileMesh> load_mesh_file(const std::string& path, std::str
   return m;
 }
 
+const FileMesh* unchanged_file(const MeshCase& c) {
+  const FileMesh* f = c.file.get();
+  return f && c.vertices.shares_with(f->vertices) && c.triangles.shares_with(f->triangles) ? f : nullptr;
+}
+
 exact::MeshInput mesh_input(const MeshCase& c) {
   exact::MeshInput in{};
   for (int i = 0; i < 3; ++i) {
@@ -81,11 +86,7 @@ exact::MeshInput mesh_input(const MeshCase& c) {
   in.vertex_count = static_cast<int>(c.vertices.size());
   in.triangles = c.triangles.data();
   in.triangle_count = static_cast<int>(c.triangles.size());
-  if (!c.file.empty()) {  // still the file's own triangles, checked when read?
-    std::string error;
-    const auto f = load_mesh_file(c.file, error);
-    in.checked_nondegenerate = f && c.vertices.shares_with(f->vertices) && c.triangles.shares_with(f->triangles);
-  }
+  in.checked_nondegenerate = unchanged_file(c) != nullptr;  // checked when the file was read
   return in;
 }
 
@@ -119,7 +120,7 @@ class MeshFamily final : public RayFamily {
       if (!file) throw FieldError("mesh_file", error);
       m.vertices = file->vertices;
       m.triangles = file->triangles;
-      m.file = file->path;
+      m.file = file;
       return m;
     }
     m.vertices = fields::number_rows<3>(fields::member(obj, "vertices"), "vertices");
@@ -152,13 +153,9 @@ class MeshFamily final : public RayFamily {
   void write(const Case& c, json& j) const override {
     const auto& m = c.as<MeshCase>();
     j["ray"] = fields::write_ray(m.ray);
-    if (!m.file.empty()) {
-      std::string error;
-      const auto file = load_mesh_file(m.file, error);
-      if (file && m.vertices.shares_with(file->vertices) && m.triangles.shares_with(file->triangles)) {
-        j["mesh_file"] = m.file;  // unchanged since it was read: the file's name stands for it
-        return;
-      }
+    if (const FileMesh* f = unchanged_file(m)) {
+      j["mesh_file"] = f->path;  // unchanged since it was read: the file's name stands for it
+      return;
     }
     json vs = json::array();
     for (const auto& v : m.vertices) vs.push_back(fields::hex3(v));

@@ -57,14 +57,17 @@ template <class T> class Shared {
   std::shared_ptr<std::vector<T>> p_;
 };
 
+struct FileMesh;
+
 struct MeshCase {
   Ray ray;
   Shared<Vec3d> vertices;
   Shared<std::array<long long, 3>> triangles;  // indices into vertices
-  // The mesh file they came from ("mesh_file" in the case format), while
-  // they are still the file's own (shared with it, unchanged): such a case
-  // is written with the file's name instead of its 10^4 numbers.
-  std::string file;
+  // The mesh file they came from ("mesh_file" in the case format). While
+  // they are still the file's own (shared with it: see unchanged_file), the
+  // case is written with the file's name instead of its 10^4 numbers, and
+  // the oracle knows its triangles were checked when the file was read.
+  std::shared_ptr<const FileMesh> file;
   static const Family& family();
 };
 
@@ -80,6 +83,9 @@ struct FileMesh {
 };
 // nullptr and `error` (naming the path and the problem) when it does not read.
 std::shared_ptr<const FileMesh> load_mesh_file(const std::string& path, std::string& error);
+// The file the case's vertices and triangles still are (not changed since
+// it was read: search and shrink changes copy them), or nullptr.
+const FileMesh* unchanged_file(const MeshCase& c);
 
 // The oracle's plain-struct input (pointing into c).
 exact::MeshInput mesh_input(const MeshCase& c);

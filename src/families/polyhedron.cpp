@@ -190,9 +190,9 @@ class PolyhedronFamily final : public Family {
     const bool in = inside(p);
     // An origin on the boundary going in: inside and hit at 0 are both right.
     const bool either = in && p.origin_on_boundary;
+    if (r.first_surface) return judge_first_surface(s, a, p, in, either);
     Outcome o;
     o.cls = Outcome::strict;
-    if (r.first_surface) return judge_first_surface(s, a, p, in, either);
     if (!ex.has_t && !in) {
       o.false_hit = a.hit;
       return o;
