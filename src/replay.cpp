@@ -48,7 +48,9 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
     for (int i = 0; i < cr.exact64.root_count; ++i) roots.push_back(hex(cr.exact64.roots[i].f64));
     j["exact"]["roots"] = roots;
   }
-  if (!cr.f32_valid) j["exact"]["f32_inputs"] = "invalid: " + cr.f32_error;
+  if (!cr.f32_computed) {
+    // no f32 routine: the inputs rounded to f32 were not looked at
+  } else if (!cr.f32_valid) j["exact"]["f32_inputs"] = "invalid: " + cr.f32_error;
   else if (cr.exact32.verdict != cr.exact64.verdict) j["exact"]["f32_inputs"] = "verdict " + cr.exact32.verdict;
   if (std::isfinite(cr.exact64.cancellation_bits)) j["exact"]["cancellation_bits"] = cr.exact64.cancellation_bits;
   if (!std::isnan(cr.exact64.grazing)) j["exact"]["grazing"] = cr.exact64.grazing;

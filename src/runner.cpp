@@ -59,6 +59,7 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
   cr.exact64 = oracle(c, formats, method);
   Case c32;
   if (any_f32) {
+    cr.f32_computed = true;
     c32 = rounded_to_float(c);
     cr.f32_error = validate(c32);
     cr.f32_valid = cr.f32_error.empty();
@@ -119,6 +120,8 @@ struct ChunkResult {
 ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint64_t positions) {
   ChunkResult cr_out;
   cr_out.stats.resize(opt.routines.size());
+  if (!opt.generator)
+    for (auto& st : cr_out.stats) st.keep_case_json = false;  // put back by with_given_cases
   const std::uint64_t first = chunk * opt.chunk, last = std::min(positions, first + opt.chunk);
   auto index_of = [&](std::uint64_t p) { return opt.generator ? p * opt.shards + opt.shard : p; };
   auto case_at = [&](std::uint64_t p) {
@@ -214,6 +217,37 @@ nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::v
   return j;
 }
 
+
+// A run of given cases: each worst case's inputs put back from the case
+// list, once per case however many routines kept it. A case larger than
+// kEmbeddedCaseBytes as JSON (a mesh of some 10^4 triangles) is named by
+// its id and position in the file instead of copied into every routine's
+// list: the summary of one 10^5-triangle mesh and 18 routines was 62 MB.
+constexpr std::size_t kEmbeddedCaseBytes = 1 << 20;
+
+void with_given_cases(const RunOptions& opt, std::vector<RoutineStats>& stats) {
+  std::map<std::uint64_t, nlohmann::json> made;
+  for (auto& st : stats)
+    for (auto* list : {&st.worst_errors, &st.worst_misclassified})
+      for (auto& w : *list) {
+        if (w.item.contains("kind") || w.index >= opt.cases.size()) continue;
+        auto it = made.find(w.index);
+        if (it == made.end()) {
+          nlohmann::json c = to_json(opt.cases[w.index]);
+          if (dump_json(c).size() > kEmbeddedCaseBytes) {
+            nlohmann::json ref = {{"kind", c["kind"]},
+                                  {"case_omitted", "larger than 1 MiB as JSON: case " + std::to_string(w.index + 1) +
+                                                       " of " + opt.cases_source + " (replay it from there)"}};
+            if (c.contains("id")) ref["id"] = c["id"];
+            c = std::move(ref);
+          }
+          it = made.emplace(w.index, std::move(c)).first;
+        }
+        nlohmann::json item = it->second;
+        item["graze"] = std::move(w.item["graze"]);
+        w.item = std::move(item);
+      }
+}
 
 }  // namespace
 
@@ -355,19 +389,18 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
       ChunkResult cr = compute_chunk(opt, chunk, positions);
       const std::uint64_t in_chunk = std::min(positions, (chunk + 1) * opt.chunk) - chunk * opt.chunk;
       if (store) {
-        std::vector<std::pair<std::string, nlohmann::json>> states;
+        const auto fs = findings_of(opt, cr);
+        std::vector<std::pair<std::string, RoutineStats>> states;
         // The worst cases are kept by index and annotation only: generated
         // cases are regenerated from their index when the store is read.
         for (std::size_t r = 0; r < opt.routines.size(); ++r)
           if (cr.stats[r].cases > 0) {
-            nlohmann::json st = cr.stats[r].state();
-            for (const char* list : {"worst_errors", "worst_misclassified"})
-              for (auto& w : st[list]) w["item"] = {{"graze", w["item"]["graze"]}};
-            states.push_back({opt.routines[r]->name, st});
+            for (auto* list : {&cr.stats[r].worst_errors, &cr.stats[r].worst_misclassified})
+              for (auto& w : *list) w.item = {{"graze", w.item["graze"]}};
+            states.push_back({opt.routines[r]->name, std::move(cr.stats[r])});
           }
-        const auto fs = findings_of(opt, cr);
         std::lock_guard<std::mutex> lock(mu);
-        store->commit_chunk(run_id, chunk, states, fs);
+        store->commit_chunk(run_id, chunk, std::move(states), fs);
         findings += fs.size();
       } else {
         std::lock_guard<std::mutex> lock(mu);
@@ -404,6 +437,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   if (failed) throw StoreError(failure);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  if (!opt.generator) with_given_cases(opt, total);
   nlohmann::json j = store ? summarize(*store, {run_id}) : summary_json(opt, n, total, opt.routines, skipped);
   if (store) {
     j["seed"] = opt.seed;

@@ -42,7 +42,8 @@ struct RunOptions {
 // its outcome.
 struct CaseResult {
   ExactAnswer exact64;  // on the inputs as given (f32, f64, f80 roundings)
-  ExactAnswer exact32;  // on the inputs rounded to f32 (f32 rounding)
+  ExactAnswer exact32;  // on the inputs rounded to f32 (f32 rounding), when f32_computed
+  bool f32_computed = false;  // some routine was f32
   bool f32_valid = true;
   std::string f32_error;
   struct PerRoutine {

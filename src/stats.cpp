@@ -241,7 +241,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
     w.index = index;
     w.bits = o.has_error ? o.err.bits : 0;
     w.reason = std::string(reason);
-    w.item = to_json(c);
+    w.item = keep_case_json ? to_json(c) : nlohmann::json::object();
     nlohmann::json why = {{"routine", r.name}, {"reason", w.reason}, {"verdict", ex.verdict}};
     if (o.has_error) {
       why["bits"] = o.err.bits;

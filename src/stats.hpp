@@ -91,6 +91,11 @@ struct RoutineStats {
   std::map<double, Bucket> by_sweep;
   std::string sweep_name;
   std::vector<WorstCase> worst_errors, worst_misclassified;
+  // When false, a worst case keeps its index and annotation only (item
+  // {"graze": ...}) and the caller puts the case back at the end: a run
+  // of given cases does, so that a 10^5-triangle mesh is not copied into
+  // every routine's list while the run goes on. Not saved.
+  bool keep_case_json = true;
 
   void add(std::uint64_t index, const Case& c, const Outcome& o, const ExactAnswer& ex, const Routine& r);
   void merge(RoutineStats&& other);

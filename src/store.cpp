@@ -2,29 +2,85 @@
 #include "src/store.hpp"
 
 #include "src/case.hpp"
+#include "src/stats.hpp"
 
 #include <sqlite3.h>
 
 #include <algorithm>
 #include <functional>
 #include <cstdio>
+#include <cctype>
+#include <chrono>
+#include <cstdlib>
 #include <ctime>
+#include <thread>
 
 namespace graze {
 
 namespace {
 
-// The schema: graze.db/2 keeps routine states by name (format 2, with
-// format-1 states of graze.db/1 read by migration, src/stats_state.cpp).
-// A graze.db/1 store opened for writing is marked graze.db/2, so that an
-// older graze refuses it instead of misreading the new states.
-constexpr const char* kSchema = "graze.db/2";
-constexpr const char* kSchemaMigrated = "graze.db/1";
+// The schema: graze.db/3 keeps one running total per run and routine
+// (table totals; states by name, format 2, src/stats_state.cpp), so that a
+// store grows with its findings, not its chunks. graze.db/2 and graze.db/1
+// kept a state per chunk and routine (table chunks; format 1 in /1): they
+// are read as they are, and folded into totals and marked graze.db/3 when
+// opened for writing, so that an older graze refuses the store instead of
+// reading a campaign with no figures.
+constexpr const char* kSchema = "graze.db/3";
+constexpr const char* kSchemasRead[] = {"graze.db/2", "graze.db/1"};
+
+// A store another process is writing: waited for (its write lock is held
+// for one chunk's commit, milliseconds, or for as long as a careless
+// client keeps a transaction open), with one line on stderr after a
+// second, up to GRAZE_STORE_WAIT seconds (default 60); then SQLITE_BUSY,
+// reported by busy_message.
+double store_wait_seconds() {
+  if (const char* e = std::getenv("GRAZE_STORE_WAIT")) {
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    if (end != e && *end == 0 && v >= 0 && v <= 86400) return v;
+  }
+  return 60;
+}
+
+int wait_for_lock(void* told, int attempt) {
+  constexpr int kStepMs = 20;
+  const double waited = attempt * kStepMs / 1000.0;
+  if (waited >= store_wait_seconds()) return 0;
+  if (waited >= 1 && !*static_cast<bool*>(told)) {
+    *static_cast<bool*>(told) = true;
+    std::fprintf(stderr, "graze: waiting for the campaign store: another process holds its write lock\n");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(kStepMs));
+  return 1;
+}
+
+std::string sqlite_message_busy() {
+  return "the store stayed locked by another process for " + std::to_string(static_cast<int>(store_wait_seconds())) +
+         " s (GRAZE_STORE_WAIT); nothing of what was in hand was written: run again (--resume) when it is free";
+}
+
+std::string sqlite_message(sqlite3* db) {
+  const int code = sqlite3_errcode(db);
+  if (code == SQLITE_BUSY || code == SQLITE_LOCKED) return sqlite_message_busy();
+  return sqlite3_errmsg(db);
+}
+
+// What SQLite refused (as against graze's own checks of a store).
+struct SqliteError : StoreError {
+  std::string bare;  // SQLite's message, without the store's name
+  SqliteError(const std::string& where, const std::string& m) : StoreError(where + m), bare(m) {}
+};
+
+std::string path_of(sqlite3* db) {
+  const char* f = sqlite3_db_filename(db, "main");
+  return f && *f ? std::string(f) + ": " : std::string();
+}
 
 struct Stmt {
   sqlite3_stmt* s = nullptr;
   Stmt(sqlite3* db, const char* sql) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK) throw StoreError(sqlite3_errmsg(db));
+    if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK) throw SqliteError(path_of(db), sqlite_message(db));
   }
   ~Stmt() { sqlite3_finalize(s); }
   Stmt& bind(int i, std::int64_t v) { sqlite3_bind_int64(s, i, v); return *this; }
@@ -34,7 +90,7 @@ struct Stmt {
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw StoreError(sqlite3_errmsg(sqlite3_db_handle(s)));
+    throw SqliteError(path_of(sqlite3_db_handle(s)), sqlite_message(sqlite3_db_handle(s)));
   }
   std::int64_t i64(int c) { return sqlite3_column_int64(s, c); }
   double dbl(int c) { return sqlite3_column_double(s, c); }
@@ -74,23 +130,52 @@ void Store::exec(const std::string& sql) {
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     std::string m = err ? err : "sqlite error";
     sqlite3_free(err);
-    throw StoreError(path_ + ": " + m);
+    const int code = sqlite3_errcode(db_);
+    if (code == SQLITE_BUSY || code == SQLITE_LOCKED) m = sqlite_message(db_);
+    throw SqliteError(path_ + ": ", m);
   }
 }
 
 Store::Store(const std::string& path, bool create) : path_(path) {
-  const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+  // A store opened to be read is opened read-only: a report of a store on
+  // read-only media, or one the user may not write, works.
+  const int flags = create ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string m = db_ ? sqlite3_errmsg(db_) : "cannot open";
     sqlite3_close(db_);
     db_ = nullptr;
     throw StoreError(path + ": cannot open as a graze campaign database (" + m + ")");
   }
-  sqlite3_busy_timeout(db_, 10000);
+  sqlite3_busy_handler(db_, wait_for_lock, &told_waiting_);
   try {
     // A foreign or corrupt file fails here with "file is not a database".
     bool has_meta = false, empty = false;
     {
+      int rc = SQLITE_OK;
+      {
+        sqlite3_stmt* probe = nullptr;
+        rc = sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master", -1, &probe, nullptr);
+        if (rc == SQLITE_OK) rc = sqlite3_step(probe);
+        sqlite3_finalize(probe);
+      }
+      if (!create && (rc == SQLITE_READONLY || rc == SQLITE_CANTOPEN)) {
+        // A WAL store in a folder this user cannot write (no -shm file can
+        // be made): read as immutable, which is what read-only media are.
+        sqlite3_close(db_);
+        db_ = nullptr;
+        std::string uri = "file:";
+        for (unsigned char ch : path) {
+          if (std::isalnum(ch) || ch == '/' || ch == '.' || ch == '-' || ch == '_') uri += static_cast<char>(ch);
+          else {
+            char hex[4];
+            std::snprintf(hex, sizeof hex, "%%%02X", ch);
+            uri += hex;
+          }
+        }
+        uri += "?immutable=1";
+        if (sqlite3_open_v2(uri.c_str(), &db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) != SQLITE_OK)
+          throw StoreError(path + ": cannot open as a graze campaign database (" + sqlite3_errmsg(db_) + ")");
+      }
       Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='meta'");
       t.step();
       has_meta = t.i64(0) > 0;
@@ -100,43 +185,57 @@ Store::Store(const std::string& path, bool create) : path_(path) {
     }
     if (!has_meta && !empty) throw StoreError(path + ": an SQLite file, but not a graze campaign database (no meta table)");
     if (!has_meta && !create) throw StoreError(path + ": not a graze campaign database (empty)");
-    exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    if (create) exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
     if (!has_meta) {
-      exec("BEGIN;"
-           "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT);"
+      // Two processes creating one store: the second waits for the first's
+      // transaction and finds the tables there.
+      exec("BEGIN IMMEDIATE;");
+      Stmt again(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='meta'");
+      again.step();
+      has_meta = again.i64(0) > 0;
+    }
+    if (!has_meta) {
+      exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT);"
            "CREATE TABLE runs(id INTEGER PRIMARY KEY, generator TEXT, seed INTEGER, count INTEGER, shard INTEGER,"
            " shards INTEGER, routines TEXT, oracle TEXT, chunk INTEGER,"
            " UNIQUE(generator, seed, count, shard, shards, routines, oracle, chunk));"
            "CREATE TABLE chunks(run INTEGER, chunk INTEGER, routine TEXT, state TEXT, PRIMARY KEY(run, chunk, routine));"
+           "CREATE TABLE totals(run INTEGER, routine TEXT, state TEXT, PRIMARY KEY(run, routine));"
            "CREATE TABLE done(run INTEGER, chunk INTEGER, PRIMARY KEY(run, chunk));"
            "CREATE TABLE findings(signature TEXT PRIMARY KEY, run INTEGER, routine TEXT, generator TEXT, reason TEXT,"
-           " bits REAL, case_json TEXT, case_index INTEGER);"
-           "COMMIT;");
+           " bits REAL, case_json TEXT, case_index INTEGER);");
       {
         Stmt m(db_, "INSERT INTO meta VALUES ('schema', ?), ('created', ?)");
         m.bind(1, std::string(kSchema)).bind(2, std::to_string(std::time(nullptr)));
         m.step();
       }
+      exec("COMMIT;");
     } else {
+      if (sqlite3_get_autocommit(db_) == 0) exec("COMMIT;");  // the creation race: the other process made it
       std::string schema;
       {
         Stmt m(db_, "SELECT value FROM meta WHERE key='schema'");
         schema = m.step() ? m.text(0) : "none";
       }
-      if (schema == kSchemaMigrated && create) {
-        Stmt u(db_, "UPDATE meta SET value=? WHERE key='schema'");
-        u.bind(1, std::string(kSchema));
-        u.step();
-      } else if (schema != kSchema && schema != kSchemaMigrated) {
-        throw StoreError(path + ": a graze database of schema " + schema + "; this graze reads " + kSchema + " and " +
-                         kSchemaMigrated);
-      }
+      const bool older = schema == kSchemasRead[0] || schema == kSchemasRead[1];
+      if (schema != kSchema && !older)
+        throw StoreError(path + ": a graze database of schema " + schema + "; this graze reads " + kSchema + ", " +
+                         kSchemasRead[0] + " and " + kSchemasRead[1]);
+      if (older && create) migrate();
     }
-  } catch (const StoreError& e) {
+    Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='totals'");
+    t.step();
+    has_totals_ = t.i64(0) > 0;
+  } catch (const SqliteError& e) {
+    const int code = sqlite3_errcode(db_);
     sqlite3_close(db_);
     db_ = nullptr;
-    const std::string m = e.what();
-    throw StoreError(m.find(path) == 0 ? m : path + ": not a graze campaign database (" + m + ")");
+    if (code == SQLITE_BUSY || code == SQLITE_LOCKED) throw StoreError(path + ": " + sqlite_message_busy());
+    throw StoreError(path + ": not a graze campaign database (" + e.bare + ")");
+  } catch (const StoreError&) {  // graze's own checks name the store already
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
   }
 }
 
@@ -194,32 +293,99 @@ void Store::insert_findings(std::int64_t run, const std::vector<Finding>& fs) {
   }
 }
 
-void Store::write_chunk(std::int64_t run, std::uint64_t chunk,
-                        const std::vector<std::pair<std::string, nlohmann::json>>& states,
-                        const std::vector<Finding>& fs) {
-  Stmt c(db_, "INSERT OR REPLACE INTO chunks VALUES (?,?,?,?)");
-  for (const auto& [routine, st] : states) {
-    c.bind(1, run).bind(2, static_cast<std::int64_t>(chunk)).bind(3, routine).bind(4, dump_json(st));
-    c.step();
-    sqlite3_reset(c.s);
+// A read of the committed figures before they are changed: the totals
+// this process last wrote are reused while no other writer has added a
+// chunk to the run since (the number of done chunks tells).
+std::map<std::string, RoutineStats>& Store::totals_for(std::int64_t run) {
+  Stmt n(db_, "SELECT count(*) FROM done WHERE run=?");
+  n.bind(1, run);
+  n.step();
+  const auto done = static_cast<std::uint64_t>(n.i64(0));
+  Cached& c = cache_[run];
+  if (!c.loaded || c.done != done) {
+    c.totals.clear();
+    for_each_state(run, [&](const std::string& name, nlohmann::json& st) { merge_state(c.totals[name], name, run, st); });
+    c.loaded = true;
+    c.done = done;
   }
-  insert_findings(run, fs);
-  Stmt d(db_, "INSERT OR IGNORE INTO done VALUES (?,?)");
-  d.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
-  d.step();
+  return c.totals;
 }
 
-void Store::commit_chunk(std::int64_t run, std::uint64_t chunk,
-                         const std::vector<std::pair<std::string, nlohmann::json>>& states,
+void Store::merge_state(RoutineStats& into, const std::string& routine, std::int64_t run, const nlohmann::json& st) {
+  try {
+    into.merge(RoutineStats::from_state(st));
+  } catch (const StateError& e) {
+    throw StoreError(path_ + ": run " + std::to_string(run) + ", routine '" + valid_utf8(routine) + "': " + e.what());
+  }
+}
+
+void Store::write_totals(std::int64_t run, const std::map<std::string, RoutineStats>& totals,
+                         const std::vector<std::string>& routines) {
+  Stmt t(db_, "INSERT OR REPLACE INTO totals VALUES (?,?,?)");
+  for (const auto& name : routines) {
+    t.bind(1, run).bind(2, name).bind(3, dump_json(totals.at(name).state()));
+    t.step();
+    sqlite3_reset(t.s);
+  }
+}
+
+void Store::write_chunk(std::int64_t run, std::uint64_t chunk, std::vector<std::pair<std::string, RoutineStats>>&& states,
+                        const std::vector<Finding>& fs) {
+  Stmt have(db_, "SELECT count(*) FROM done WHERE run=? AND chunk=?");
+  have.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
+  have.step();
+  if (have.i64(0) == 0) {  // another process may have done this chunk since: counted once
+    auto& totals = totals_for(run);
+    std::vector<std::string> names;
+    for (auto& [routine, st] : states) {
+      totals[routine].merge(std::move(st));
+      names.push_back(routine);
+    }
+    write_totals(run, totals, names);
+    Stmt d(db_, "INSERT INTO done VALUES (?,?)");
+    d.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
+    d.step();
+    ++cache_[run].done;
+  }
+  insert_findings(run, fs);
+}
+
+void Store::commit_chunk(std::int64_t run, std::uint64_t chunk, std::vector<std::pair<std::string, RoutineStats>>&& states,
                          const std::vector<Finding>& fs) {
   exec("BEGIN IMMEDIATE;");
   try {
-    write_chunk(run, chunk, states, fs);
+    write_chunk(run, chunk, std::move(states), fs);
+    exec("COMMIT;");
+  } catch (...) {
+    cache_.erase(run);  // what it holds was not committed
+    exec("ROLLBACK;");
+    throw;
+  }
+}
+
+// graze.db/2 and /1 → /3: every run's chunk states folded into its totals.
+void Store::migrate() {
+  exec("BEGIN IMMEDIATE;");
+  try {
+    exec("CREATE TABLE IF NOT EXISTS totals(run INTEGER, routine TEXT, state TEXT, PRIMARY KEY(run, routine));");
+    has_totals_ = true;
+    for (const auto& r : runs()) {
+      std::map<std::string, RoutineStats> totals;
+      for_each_state(r.id, [&](const std::string& name, nlohmann::json& st) { merge_state(totals[name], name, r.id, st); });
+      std::vector<std::string> names;
+      for (const auto& [name, st] : totals) names.push_back(name);
+      write_totals(r.id, totals, names);
+    }
+    exec("DELETE FROM chunks;");
+    Stmt u(db_, "UPDATE meta SET value=? WHERE key='schema'");
+    u.bind(1, std::string(kSchema));
+    u.step();
     exec("COMMIT;");
   } catch (...) {
     exec("ROLLBACK;");
     throw;
   }
+  cache_.clear();
 }
 
 std::vector<Store::RunRow> Store::runs() {
@@ -237,19 +403,28 @@ std::vector<Store::RunRow> Store::runs() {
 }
 
 void Store::for_each_state(std::int64_t run, const std::function<void(const std::string&, nlohmann::json&)>& fn) {
-  Stmt s(db_, "SELECT routine, state, chunk FROM chunks WHERE run=? AND chunk IN (SELECT chunk FROM done WHERE run=?)"
-              " ORDER BY chunk, routine");
-  s.bind(1, run).bind(2, run);
-  while (s.step()) {
+  auto parse = [&](const std::string& text, const std::string& routine, const std::string& where) {
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(s.text(1));
+      j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception&) {
-      throw StoreError(path_ + ": row chunks(run " + std::to_string(run) + ", chunk " + std::to_string(s.i64(2)) +
-                       ", routine '" + valid_utf8(s.text(0)) + "'): the state is not JSON");
     }
-    fn(s.text(0), j);
+    if (!j.is_object())
+      throw StoreError(path_ + ": " + where + " (run " + std::to_string(run) + ", routine '" + valid_utf8(routine) +
+                       "'): the state is not a JSON object");
+    fn(routine, j);
+  };
+  if (has_totals_) {
+    Stmt s(db_, "SELECT routine, state, rowid FROM totals WHERE run=? ORDER BY routine");
+    s.bind(1, run);
+    while (s.step()) parse(s.text(1), s.text(0), "table totals, row " + std::to_string(s.i64(2)));
   }
+  // A graze.db/2 or /1 store read as it is: a state per chunk.
+  Stmt s(db_, "SELECT routine, state, chunk, rowid FROM chunks WHERE run=? AND chunk IN (SELECT chunk FROM done WHERE run=?)"
+              " ORDER BY chunk, routine");
+  s.bind(1, run).bind(2, run);
+  while (s.step())
+    parse(s.text(1), s.text(0), "table chunks, row " + std::to_string(s.i64(3)) + ", chunk " + std::to_string(s.i64(2)));
 }
 
 std::vector<std::pair<std::string, nlohmann::json>> Store::states(std::int64_t run) {
@@ -309,56 +484,69 @@ void Store::merge_from(const std::vector<std::string>& paths) {
   // Everything is read (and every row checked) before anything is written;
   // then one transaction: a merge is all or nothing.
   struct Pending {
+    std::string from;
     RunKey key;
-    std::vector<std::pair<std::uint64_t, std::vector<std::pair<std::string, nlohmann::json>>>> chunks;
+    std::vector<std::uint64_t> done;
+    std::map<std::string, RoutineStats> totals;
     std::vector<Finding> findings;
   };
   std::vector<Pending> all;
   for (const std::string& other_path : paths) {
-  Store other(other_path, false);  // validates it
-  for (const auto& r : other.runs()) {
-    Pending p{r.key, {}, {}};
-    for (std::uint64_t ch : other.done_chunks(r.id)) {
-      std::vector<std::pair<std::string, nlohmann::json>> st;
-      Stmt s(other.db_, "SELECT rowid, routine, state FROM chunks WHERE run=? AND chunk=?");
-      s.bind(1, r.id).bind(2, static_cast<std::int64_t>(ch));
-      while (s.step()) {
-        nlohmann::json j;
+    Store other(other_path, false);  // validates it
+    for (const auto& r : other.runs()) {
+      Pending p{other_path, r.key, other.done_chunks(r.id), {}, {}};
+      other.for_each_state(r.id, [&](const std::string& name, nlohmann::json& st) {
+        other.merge_state(p.totals[name], name, r.id, st);
+      });
+      Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index, rowid FROM findings WHERE run=?");
+      f.bind(1, r.id);
+      while (f.step()) {
         try {
-          j = nlohmann::json::parse(s.text(2));
+          p.findings.push_back(read_finding(f));
         } catch (const nlohmann::json::exception&) {
+          throw StoreError(other_path + ": table findings, row " + std::to_string(f.i64(6)) + ": case_json is not JSON");
         }
-        if (!j.is_object())
-          throw StoreError(other_path + ": table chunks, row " + std::to_string(s.i64(0)) + " (run " +
-                           std::to_string(r.id) + ", chunk " + std::to_string(ch) + "): the state is not a JSON object");
-        st.push_back({s.text(1), std::move(j)});
       }
-      p.chunks.push_back({ch, std::move(st)});
+      all.push_back(std::move(p));
     }
-    Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index, rowid FROM findings WHERE run=?");
-    f.bind(1, r.id);
-    while (f.step()) {
-      try {
-        p.findings.push_back(read_finding(f));
-      } catch (const nlohmann::json::exception&) {
-        throw StoreError(other_path + ": table findings, row " + std::to_string(f.i64(6)) + ": case_json is not JSON");
-      }
-    }
-    all.push_back(std::move(p));
-  }
   }
   exec("BEGIN IMMEDIATE;");
   try {
-    for (const auto& p : all) {
+    for (auto& p : all) {
       std::int64_t id = find_run(p.key);
       if (id < 0) id = add_run(p.key);
       const auto mine = done_chunks(id);
-      for (const auto& [ch, st] : p.chunks)
-        if (!std::binary_search(mine.begin(), mine.end(), ch)) write_chunk(id, ch, st, {});
+      std::size_t shared = 0;
+      for (std::uint64_t ch : p.done) shared += std::binary_search(mine.begin(), mine.end(), ch);
+      // Totals cannot be taken apart: a run is added whole when none of
+      // its chunks is here yet, skipped when all are, refused in between.
+      if (shared > 0 && shared < p.done.size())
+        throw StoreError(p.from + ": campaign " + p.key.generator + " (seed " + std::to_string(p.key.seed) + "): " +
+                         std::to_string(shared) + " of its " + std::to_string(p.done.size()) +
+                         " done chunks are already in " + path_ +
+                         " and the others are not; its figures cannot be added twice or in part "
+                         "(merge each shard's store once, into a store that does not hold part of it)");
+      if (shared == 0 && !p.done.empty()) {
+        auto& totals = totals_for(id);
+        std::vector<std::string> names;
+        for (auto& [name, st] : p.totals) {
+          totals[name].merge(std::move(st));
+          names.push_back(name);
+        }
+        write_totals(id, totals, names);
+        Stmt d(db_, "INSERT INTO done VALUES (?,?)");
+        for (std::uint64_t ch : p.done) {
+          d.bind(1, id).bind(2, static_cast<std::int64_t>(ch));
+          d.step();
+          sqlite3_reset(d.s);
+        }
+        cache_[id].done += p.done.size();
+      }
       insert_findings(id, p.findings);
     }
     exec("COMMIT;");
   } catch (...) {
+    cache_.clear();
     exec("ROLLBACK;");
     throw;
   }

@@ -1,21 +1,25 @@
 // src/store.hpp — a campaign's findings store: one SQLite file (WAL).
 //
 // A campaign is processed in chunks of case indices; each chunk's figures
-// (every routine's RoutineStats state) and its findings are committed in one
-// transaction with the chunk's "done" mark, so a campaign killed at any
-// moment loses only the chunks in flight, and --resume skips the committed
-// ones. Findings are deduplicated by a signature: routine, reason and the
-// case's exact inputs. Schema graze.db/2 (graze.db/1 is read, and migrated
-// when opened for writing):
+// are added to the run's totals (every routine's RoutineStats state) and
+// committed in one transaction with its findings and the chunk's "done"
+// mark, so a campaign killed at any moment loses only the chunks in flight,
+// and --resume skips the committed ones. The store grows with the findings
+// and the done marks, not with figures per chunk. Findings are deduplicated
+// by a signature: routine, reason and the case's exact inputs. Schema
+// graze.db/3 (graze.db/2 and /1, with a state per chunk, are read, and
+// folded into totals when opened for writing):
 //   meta(key, value)                      schema, created
 //   runs(id, generator, seed, count, shard, shards, routines, oracle, chunk)
-//   chunks(run, chunk, routine, state)    RoutineStats::state() as JSON, by name and versioned
+//   totals(run, routine, state)           RoutineStats::state() as JSON, by name and versioned
+//   chunks(run, chunk, routine, state)    graze.db/2 and /1 only (empty in /3)
 //   done(run, chunk)
 //   findings(signature, run, routine, generator, reason, bits, case_json, case_index)
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -23,9 +27,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/stats.hpp"
+
 struct sqlite3;
 
 namespace graze {
+
 
 struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -58,8 +65,10 @@ class Store {
   std::int64_t find_run(const RunKey& k);  // −1 when absent
   std::int64_t add_run(const RunKey& k);
   std::vector<std::uint64_t> done_chunks(std::int64_t run);
-  // One transaction: the chunk's states, its findings, its done mark.
-  void commit_chunk(std::int64_t run, std::uint64_t chunk, const std::vector<std::pair<std::string, nlohmann::json>>& states,
+  // One transaction: the chunk's figures (by routine name) added to the
+  // run's totals, its findings, its done mark. A chunk already done (by
+  // another process on the same store) adds its findings only.
+  void commit_chunk(std::int64_t run, std::uint64_t chunk, std::vector<std::pair<std::string, RoutineStats>>&& states,
                     const std::vector<Finding>& findings);
 
   struct RunRow {
@@ -67,7 +76,9 @@ class Store {
     RunKey key;
   };
   std::vector<RunRow> runs();
-  // Every chunk state of a run: (routine, state).
+  // Every saved state of a run, (routine, state): one total per routine
+  // (graze.db/3), or one per chunk and routine in an older store read as
+  // it is.
   std::vector<std::pair<std::string, nlohmann::json>> states(std::int64_t run);
   // The same, one at a time (memory flat in the number of chunks).
   void for_each_state(std::int64_t run, const std::function<void(const std::string&, nlohmann::json&)>& fn);
@@ -76,8 +87,9 @@ class Store {
   // The finding with this signature (or a unique prefix of it).
   std::optional<Finding> finding(const std::string& signature);
 
-  // Copies every run, chunk and finding of `other` into this store
-  // (findings and done chunks already present are kept once).
+  // Adds every run's figures and findings of `other` into this store
+  // (findings already present are kept once; a run whose chunks are all
+  // here already is skipped, one that is here in part is refused).
   void merge_from(const std::vector<std::string>& other_paths);  // all of them, or nothing
   void merge_from(const std::string& other_path);
 
@@ -86,11 +98,25 @@ class Store {
  private:
   void exec(const std::string& sql);
   // commit_chunk's writes, inside a transaction the caller holds.
-  void write_chunk(std::int64_t run, std::uint64_t chunk, const std::vector<std::pair<std::string, nlohmann::json>>& states,
+  void write_chunk(std::int64_t run, std::uint64_t chunk, std::vector<std::pair<std::string, RoutineStats>>&& states,
                    const std::vector<Finding>& fs);
   void insert_findings(std::int64_t run, const std::vector<Finding>& fs);
+  // Inside a transaction: the run's committed totals, by routine.
+  std::map<std::string, RoutineStats>& totals_for(std::int64_t run);
+  void write_totals(std::int64_t run, const std::map<std::string, RoutineStats>& totals,
+                    const std::vector<std::string>& routines);
+  void merge_state(RoutineStats& into, const std::string& routine, std::int64_t run, const nlohmann::json& st);
+  void migrate();
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool has_totals_ = false;
+  bool told_waiting_ = false;  // the "waiting for the store" line is printed once
+  struct Cached {
+    bool loaded = false;
+    std::uint64_t done = 0;  // the run's done chunks when `totals` was right
+    std::map<std::string, RoutineStats> totals;
+  };
+  std::map<std::int64_t, Cached> cache_;
 };
 
 // A stable signature of a finding (FNV-1a 64 of routine, reason and the

@@ -176,15 +176,15 @@ TEST(Hostile, AMergeWithACorruptRowIsAllOrNothing) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(b), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("table findings, row"), std::string::npos) << r.err;
-  EXPECT_EQ(count_rows(into, "chunks"), 0);  // not even a's: all or nothing
+  EXPECT_EQ(count_rows(into, "totals"), 0);  // not even a's: all or nothing
   EXPECT_EQ(count_rows(into, "findings"), 0);
-  exec_sql(a, "UPDATE chunks SET state='[1' WHERE rowid=(SELECT min(rowid) FROM chunks)");
+  exec_sql(a, "UPDATE totals SET state='[1' WHERE rowid=(SELECT min(rowid) FROM totals)");
   const auto into2 = temp("m-into2.db").string();
   std::filesystem::remove(into2);
   const Result r2 = sh("merge " + a + " --into " + into2);
   EXPECT_EQ(r2.status, 2);
-  EXPECT_NE(r2.err.find("table chunks, row"), std::string::npos) << r2.err;
-  EXPECT_EQ(count_rows(into2, "chunks"), 0);
+  EXPECT_NE(r2.err.find("table totals, row"), std::string::npos) << r2.err;
+  EXPECT_EQ(count_rows(into2, "totals"), 0);
   EXPECT_EQ(count_rows(into2, "findings"), 0);
 }
 
@@ -271,6 +271,151 @@ TEST(Hostile, AnUnknownCommandIsNamed) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("unknown command 'bogus'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("classify"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+// A shell command's output (stdout and what it redirects there) and status.
+std::string shell(const std::string& cmd, int& status) {
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+  status = pclose(p);
+  return text;
+}
+
+// A store whose write lock another process holds (a client with an open
+// transaction) is waited for, with one line saying so, then refused with
+// exit 2 naming the store and the wait; the rest of the campaign is still
+// there to resume.
+TEST(Hostile, ALockedStoreIsWaitedForThenRefusedClearly) {
+  const auto db = temp("locked.db").string();
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+  const std::string c = "run --generator sphere/uniform --count 4000 --chunk 1000 --quiet --routines sphere/textbook/f64 --db " + db;
+  ASSERT_EQ(sh(c + " --time-budget 0.000001").status, 0);
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, "BEGIN IMMEDIATE;", nullptr, nullptr, nullptr), SQLITE_OK);
+  setenv("GRAZE_STORE_WAIT", "1.5", 1);
+  const Result r = sh(c + " --resume");
+  unsetenv("GRAZE_STORE_WAIT");
+  sqlite3_exec(h, "ROLLBACK;", nullptr, nullptr, nullptr);
+  sqlite3_close(h);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("waiting for the campaign store"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(db + ": the store stayed locked by another process for 1 s"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
+  const Result again = sh(c + " --resume");  // free again: the campaign completes
+  EXPECT_EQ(again.status, 0) << again.err;
+}
+
+// A store the user may only read, in a folder the user may not write (a
+// colleague's campaign, read-only media), is reported: opened read-only.
+TEST(Hostile, AReadOnlyStoreIsReported) {
+  const auto dir = temp("ro-store");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directory(dir);
+  const auto db = (dir / "c.db").string();
+  ASSERT_EQ(sh("run --generator sphere/grazing --count 2000 --quiet --routines sphere/textbook/f32 --db " + db).status, 0);
+  std::filesystem::permissions(db, std::filesystem::perms::owner_read | std::filesystem::perms::group_read |
+                                       std::filesystem::perms::others_read);
+  std::filesystem::permissions(dir, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec |
+                                        std::filesystem::perms::group_read | std::filesystem::perms::group_exec |
+                                        std::filesystem::perms::others_read | std::filesystem::perms::others_exec);
+  // root may write anything: the report is made as nobody.
+  const std::string as = geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  const auto out = temp("ro-report.json").string();
+  std::filesystem::remove(out);
+  int st = 0;
+  const std::string text = shell(as + GRAZE_BINARY + " report " + db + " --json " + out + " 2>&1", st);
+  std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << text;
+  EXPECT_EQ(text.find("not a graze campaign"), std::string::npos) << text;
+  std::ifstream in(out);
+  std::stringstream report;
+  report << in.rdbuf();
+  EXPECT_NE(report.str().find("sphere/textbook/f32"), std::string::npos) << text;
+  std::filesystem::remove(out);
+  std::filesystem::remove_all(dir);
+}
+
+// Two processes creating one store at once: both runs succeed (the second
+// finds the tables the first made), neither says "table meta already exists".
+TEST(Hostile, TwoProcessesCreatingOneStoreBothWork) {
+  for (int round = 0; round < 5; ++round) {
+    const auto db = temp("race.db").string();
+    for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+    const std::string a = "run --generator sphere/uniform --count 500 --quiet --routines sphere/textbook/f64 --db " + db;
+    const std::string b = "run --generator sphere/far --count 500 --quiet --routines sphere/textbook/f64 --db " + db;
+    int st = 0;
+    const std::string both = std::string(GRAZE_BINARY);
+    const std::string text = shell("(" + both + " " + a + " & " + both + " " + b + "; wait) 2>&1", st);
+    EXPECT_EQ(text.find("already exists"), std::string::npos) << text;
+    EXPECT_EQ(text.find("graze run: " + db), std::string::npos) << text;
+    EXPECT_EQ(graze::test::sql_count(db, "SELECT count(*) FROM runs"), 2) << text;
+  }
+}
+
+// `replay` with f64 routines only says nothing of the inputs rounded to
+// f32 (it printed "verdict )": an f32 answer never computed).
+TEST(Hostile, AReplayWithoutF32RoutinesSaysNothingOfF32Inputs) {
+  const auto f = write("replay64.jsonl",
+                       R"({"id":"r","kind":"sphere","center":[0,0,0],"radius":1,"ray":{"o":[0,0,-5],"d":[0,0,1]}})" "\n");
+  const Result r = sh("replay " + f + " --routines sphere/textbook/f64");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("exact: hit"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("rounded to f32"), std::string::npos) << r.out;
+  const Result both = sh("replay " + f + " --routines sphere/textbook/*");
+  EXPECT_EQ(both.out.find("verdict )"), std::string::npos) << both.out;
+}
+
+// A run of given cases keeps the worst cases by position and puts each
+// case back once at the end; a case larger than 1 MiB as JSON (here a mesh
+// of 33 800 triangles) is named, not copied into every routine's list (the
+// summary of one 10^5-triangle mesh and 18 mesh routines was 62 MB, and the
+// run peaked at 1.4 GB for three of them).
+TEST(Hostile, ALargeGivenCaseIsNamedNotCopiedIntoEveryWorstList) {
+  std::ostringstream big;
+  const int n = 130;
+  big << R"({"id":"big","kind":"mesh","ray":{"o":[0.05,0.06,1],"d":[0.001,0.002,-1]},"vertices":[)";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) big << (i || j ? "," : "") << "[" << i << "e-3," << j << "e-3,0]";
+  big << R"(],"triangles":[)";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      big << (i || j ? "," : "") << "[" << a << "," << b << "," << d << "],[" << a << "," << d << "," << c << "]";
+    }
+  big << "]}\n";
+  const auto f = write("bigmesh.jsonl",
+                       big.str() + R"({"id":"small","kind":"mesh","ray":{"o":[0.2,0.2,1],"d":[0.001,0.002,-1]},)"
+                                   R"("vertices":[[0,0,0.1],[1,0,0.3],[0,1,0.7]],"triangles":[[0,1,2]]})" "\n");
+  const auto out = temp("bigmesh-summary.json").string();
+  const Result r = sh("run --cases " + f + " --routines 'mesh/*' --quiet --json " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_LT(text.size(), 400000u);
+  const auto j = nlohmann::json::parse(text);
+  int named = 0, embedded = 0;
+  for (const auto& rt : j["routines"])
+    for (const auto& w : rt["worst"]) {
+      if (w["id"] == "big") {
+        ++named;
+        EXPECT_FALSE(w.contains("triangles"));
+        EXPECT_NE(w["case_omitted"].get<std::string>().find("case 1 of " + f), std::string::npos) << w.dump();
+      } else {
+        ++embedded;
+        EXPECT_EQ(w["triangles"].size(), 1u) << w.dump();
+      }
+    }
+  EXPECT_GT(named, 0);
+  EXPECT_GT(embedded, 0);
 }
 
 }  // namespace

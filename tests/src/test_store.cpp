@@ -11,6 +11,7 @@
 #include <functional>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "fuzz/generators.hpp"
 #include "reports/report.hpp"
@@ -54,11 +55,11 @@ TEST(Store, MergedShardsEqualOneRun) {
     auto o = one;
     o.shard = s;
     o.shards = 3;
-    o.db = d / ("s" + std::to_string(s) + ".db");
+    o.db = d / std::string("s").append(std::to_string(s)).append(".db");
     run(o, log);
   }
   Store merged(d / "all.db", true);
-  for (unsigned s = 0; s < 3; ++s) merged.merge_from(d / ("s" + std::to_string(s) + ".db"));
+  for (unsigned s = 0; s < 3; ++s) merged.merge_from(d / std::string("s").append(std::to_string(s)).append(".db"));
   const auto rep = report_json(merged);
   ASSERT_EQ(rep["campaigns"].size(), 1u);
   EXPECT_TRUE(rep["campaigns"][0]["complete"].get<bool>());
@@ -66,6 +67,103 @@ TEST(Store, MergedShardsEqualOneRun) {
   s["seed"] = whole["seed"];
   s["count"] = whole["count"];
   EXPECT_EQ(s.dump(), whole.dump());
+}
+
+// A store holds one total per routine, not a state per chunk: its size
+// does not grow with the number of chunks.
+TEST(Store, GrowsWithFindingsNotChunks) {
+  TempDir d;
+  std::ostringstream log;
+  auto few = options("sphere/uniform", "sphere/textbook/*", 2000);
+  few.chunk = 1000;
+  few.db = d / "few.db";
+  run(few, log);
+  auto many = few;
+  many.chunk = 20;  // 100 chunks
+  many.db = d / "many.db";
+  const auto figs = figures(run(many, log));
+  EXPECT_EQ(test::sql_count(d / "many.db", "SELECT count(*) FROM totals"), 3);  // f32, f64, f80
+  EXPECT_EQ(test::sql_count(d / "many.db", "SELECT count(*) FROM chunks"), 0);
+  EXPECT_EQ(test::sql_count(d / "many.db", "SELECT count(*) FROM done"), 100);
+  const auto bytes = [&](const char* f) {
+    return test::sql_count(d / f, "SELECT sum(length(state)) FROM totals");
+  };
+  // The totals are the same figures: at most their worst-case annotations differ in length.
+  EXPECT_LT(bytes("many.db"), 2 * bytes("few.db"));
+  auto fresh = few;
+  fresh.db.clear();
+  EXPECT_EQ(figs.dump(), figures(run(fresh, log)).dump());
+}
+
+// Two writers on one store and one campaign (two `--resume` at once, each
+// with its own connection): each chunk is counted once, whichever committed
+// it, and a chunk done twice adds nothing the second time.
+TEST(Store, TwoWritersOfOneCampaignCountEachChunkOnce) {
+  TempDir d;
+  auto o = options("sphere/grazing", "sphere/textbook/f64", 6000);
+  o.chunk = 200;
+  o.threads = 1;
+  std::ostringstream log;
+  const auto whole = figures(run(o, log));
+  o.db = d / "c.db";
+  {
+    Store s(o.db, true);
+    s.add_run({o.generator->name, o.seed, o.count, 0, 1, o.routine_patterns,
+               o.method == exact::Method::fast ? "fast" : "reference", o.chunk});
+  }
+  o.resume = true;
+  nlohmann::json ja, jb;
+  std::thread ta([&] { std::ostringstream l; ja = run(o, l); });
+  std::thread tb([&] { std::ostringstream l; jb = run(o, l); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(figures(ja).dump(), whole.dump());
+  EXPECT_EQ(figures(jb).dump(), whole.dump());
+  EXPECT_EQ(test::sql_count(o.db, "SELECT count(*) FROM done"), 30);
+}
+
+// Totals cannot be taken apart: a store merged twice adds nothing the
+// second time, and one that overlaps the target in part is refused.
+TEST(Store, MergeAddsARunOnceAndRefusesAPartialOverlap) {
+  TempDir d;
+  std::ostringstream log;
+  auto o = options("sphere/grazing", "sphere/textbook/f64", 2000);
+  o.chunk = 500;
+  const auto whole = figures(run(o, log));
+  o.db = d / "full.db";
+  run(o, log);
+  // A store that holds the campaign's first chunk only, as a run stopped
+  // after one chunk leaves it (its totals are not that chunk's: only the
+  // done marks matter to what a merge adds).
+  const std::string part = d / "part.db";
+  fs::copy_file(o.db, part);
+  ASSERT_TRUE(test::sql(part, "DELETE FROM done WHERE chunk > 0"));
+  const long long part_done = 1;
+  {
+    Store into(d / "into.db", true);
+    into.merge_from(o.db);
+    into.merge_from(o.db);  // again: nothing added
+    auto s = figures(report_json(into)["campaigns"][0]["summary"]);
+    s["seed"] = whole["seed"];
+    s["count"] = whole["count"];
+    EXPECT_EQ(s.dump(), whole.dump());
+    try {
+      into.merge_from(part);  // a part of what is there: nothing to add, skipped
+    } catch (const StoreError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+  Store p2(d / "p2.db", true);
+  p2.merge_from(part);
+  try {
+    p2.merge_from(o.db);  // shares part.db's chunks and has others: refused
+    FAIL() << "a partly overlapping store was merged";
+  } catch (const StoreError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(o.db), std::string::npos) << m;
+    EXPECT_NE(m.find(std::to_string(part_done) + " of its 4 done chunks"), std::string::npos) << m;
+  }
+  EXPECT_EQ(test::sql_count(d / "p2.db", "SELECT count(*) FROM done"), part_done);  // unchanged
 }
 
 TEST(Store, ResumeAfterKillLosesNothing) {
@@ -154,11 +252,12 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
   EXPECT_EQ(report_json(s), expected);
 }
 
-TEST(StoreVersions, AFormat1StoreOpenedForWritingIsMarkedFormat2) {
+TEST(StoreVersions, AFormat1StoreOpenedForWritingIsFoldedIntoTotals) {
   TempDir d;
   fs::copy_file(std::string(GRAZE_TEST_DATA) + "/campaign-v1.db", d / "v1.db");
-  // Resume the fixture's sphere campaign to twice its count: new chunks are
-  // written in format 2 beside the format-1 ones.
+  // Resume the fixture's sphere campaign to twice its count: its format-1
+  // chunk states are folded into totals (graze.db/3) and the new chunks
+  // added to them.
   auto o = options("sphere/grazing", "sphere/textbook/f64", 200);
   o.chunk = 100;
   o.db = d / "v1.db";
@@ -170,6 +269,9 @@ TEST(StoreVersions, AFormat1StoreOpenedForWritingIsMarkedFormat2) {
     Store s(d / "v1.db", false);
     EXPECT_EQ(report_json(s)["campaigns"].size(), 2u);
   }
+  EXPECT_EQ(test::sql_count(d / "v1.db", "SELECT count(*) FROM chunks"), 0);
+  EXPECT_GT(test::sql_count(d / "v1.db", "SELECT count(*) FROM totals"), 0);
+  EXPECT_EQ(test::sql_count(d / "v1.db", "SELECT count(*) FROM meta WHERE value='graze.db/3'"), 1);
   // The same figures as a fresh run.
   auto fresh = options("sphere/grazing", "sphere/textbook/f64", 200);
   fresh.chunk = 100;
@@ -180,7 +282,7 @@ TEST(StoreVersions, AnotherSchemaIsRefusedNamingBoth) {
   TempDir d;
   fs::copy_file(std::string(GRAZE_TEST_DATA) + "/campaign-v1.db", d / "v9.db");
   {
-    Store s(d / "v9.db", true);  // migrated to graze.db/2
+    Store s(d / "v9.db", true);  // migrated to graze.db/3
   }
   // Rewrite the schema name as a later graze would.
   ASSERT_TRUE(test::sql(d / "v9.db", "UPDATE meta SET value='graze.db/9' WHERE key='schema'"));
@@ -190,7 +292,7 @@ TEST(StoreVersions, AnotherSchemaIsRefusedNamingBoth) {
   } catch (const StoreError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("graze.db/9"), std::string::npos) << m;
-    EXPECT_NE(m.find("graze.db/2"), std::string::npos) << m;
+    EXPECT_NE(m.find("graze.db/3"), std::string::npos) << m;
   }
 }
 
@@ -201,7 +303,7 @@ TEST(StoreVersions, AStateOfAnotherFormatIsAStoreErrorNamingBoth) {
   o.db = d / "s.db";
   std::ostringstream log;
   run(o, log);
-  ASSERT_TRUE(test::sql(d / "s.db", "UPDATE chunks SET state=json_set(state, '$.format', 7)"));
+  ASSERT_TRUE(test::sql(d / "s.db", "UPDATE totals SET state=json_set(state, '$.format', 7)"));
   Store s(d / "s.db", false);
   try {
     report_json(s);

@@ -44,6 +44,19 @@ inline bool sql(const std::string& file, const char* statement, const std::strin
   return ok;
 }
 
+// The integer a one-row query gives (−1 when it fails).
+inline long long sql_count(const std::string& file, const char* query) {
+  sqlite3* db = nullptr;
+  long long n = -1;
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_open(file.c_str(), &db) == SQLITE_OK && sqlite3_prepare_v2(db, query, -1, &st, nullptr) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW)
+    n = sqlite3_column_int64(st, 0);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return n;
+}
+
 // graze with these arguments (a shell command line: redirections allowed):
 // its exit status, standard output and standard error.
 struct CommandResult {
