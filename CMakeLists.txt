@@ -90,6 +90,7 @@ add_library(graze_core STATIC
   src/plugin.cpp
   src/replay.cpp
   src/diff.cpp
+  src/shard.cpp
   src/store.cpp
   reports/report.cpp
   fuzz/rng.cpp

@@ -22,6 +22,8 @@ PACKAGES=(
   libembree-dev libbullet-dev libode-dev libopenscenegraph-dev
   # CGAL's demo data: the audit's real mesh (data/meshes/elephant.off) comes from it.
   libcgal-demo
+  # A single-node Slurm for the suite's cluster test (tests/slurm/cluster.sh, deploy/slurm/).
+  slurmctld slurmd slurm-client munge
 )
 
 install_missing() {
@@ -86,7 +88,9 @@ audit() {
 
 # The whole suite again, built with AddressSanitizer and UBSan in a build
 # folder of its own (GRAZE_SANITIZE; no benchmarks; the libFuzzer smoke run
-# is the plain build's, already under ASan). Audited code crashes on purpose
+# is the plain build's, already under ASan; the Slurm test is the plain
+# build's too: it tests the scheduler scripts, and the graze commands its jobs
+# run are the ones the sanitized suite runs anyway). Audited code crashes on purpose
 # in the plugin tests: ASan leaves fatal signals to graze's own handlers.
 # GRAZE_SANITIZE=0 skips it.
 sanitized() {
@@ -96,7 +100,7 @@ sanitized() {
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DGRAZE_SANITIZE=ON -DGRAZE_BUILD_BENCH=OFF
   cmake --build "$dir" -j"$JOBS"
-  ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"$JOBS"
+  ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"$JOBS" -E '^Slurm\.'
 }
 
 case "${1:-}" in

@@ -29,12 +29,18 @@ json report_json(Store& store) {
   std::map<std::string, std::vector<std::int64_t>> groups;
   std::map<std::string, Store::RunRow> first;
   std::map<std::string, unsigned> shards;
+  // Per campaign, the shards present: index → (done chunks, chunks).
+  std::map<std::string, std::map<unsigned, std::pair<std::uint64_t, std::uint64_t>>> present;
   for (const auto& r : store.runs()) {
     const std::string key = r.key.generator + "|" + std::to_string(r.key.seed) + "|" + std::to_string(r.key.count) +
                             "|" + r.key.routines + "|" + r.key.oracle + "|" + std::to_string(r.key.chunk);
     groups[key].push_back(r.id);
     first.emplace(key, r);
     shards[key] = std::max(shards[key], r.key.shards);
+    const std::uint64_t n = r.key.count, i = r.key.shard, k = std::max(1u, r.key.shards);
+    const std::uint64_t positions = n > i ? (n - i + k - 1) / k : 0;
+    const std::uint64_t chunk = std::max<std::uint64_t>(1, r.key.chunk);
+    present[key][r.key.shard] = {store.done_chunks(r.id).size(), (positions + chunk - 1) / chunk};
   }
   json campaigns = json::array();
   for (const auto& [key, ids] : groups) {
@@ -47,6 +53,16 @@ json report_json(Store& store) {
     for (const auto& r : s["routines"]) cases = std::max<std::uint64_t>(cases, r["cases"].get<std::uint64_t>());
     c["cases_done"] = cases;
     c["complete"] = ids.size() == shards[key] && cases == row.key.count;
+    // A shard that never reached the store, or stopped part-way, is named.
+    json missing = json::array(), incomplete = json::array();
+    for (unsigned i = 0; i < shards[key]; ++i) {
+      auto it = present[key].find(i);
+      if (it == present[key].end()) missing.push_back(i);
+      else if (it->second.first < it->second.second)
+        incomplete.push_back({{"shard", i}, {"chunks_done", it->second.first}, {"chunks", it->second.second}});
+    }
+    c["shards_missing"] = missing;
+    c["shards_incomplete"] = incomplete;
     c["summary"] = s;
     campaigns.push_back(c);
   }
@@ -58,6 +74,33 @@ json report_json(Store& store) {
 }
 
 namespace {
+
+// "shards 2, 5 of 8 missing; shard 3 incomplete (4 of 10 chunks)", or ""
+// for a campaign whose shards are all there and done.
+std::string shard_status(const json& c) {
+  std::string out;
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t k = 0; k < v.size() && k < 20; ++k) s += (k ? ", " : "") + v[k];
+    if (v.size() > 20) s += ", … (" + std::to_string(v.size() - 20) + " more)";
+    return s;
+  };
+  const auto shards = c.value("shards", 1u);
+  if (const auto& m = c.value("shards_missing", json::array()); !m.empty()) {
+    std::vector<std::string> v;
+    for (const auto& x : m) v.push_back(std::to_string(x.get<unsigned>()));
+    out = std::to_string(m.size()) + " of " + std::to_string(shards) + " shards missing (" + list(v) + ")";
+  }
+  if (const auto& inc = c.value("shards_incomplete", json::array()); !inc.empty()) {
+    std::vector<std::string> v;
+    for (const auto& x : inc)
+      v.push_back(std::to_string(x["shard"].get<unsigned>()) + ": " + std::to_string(x["chunks_done"].get<std::uint64_t>()) +
+                  " of " + std::to_string(x["chunks"].get<std::uint64_t>()) + " chunks");
+    out += std::string(out.empty() ? "" : "; ") + std::to_string(inc.size()) + " of " + std::to_string(shards) +
+           " shards incomplete (" + list(v) + ")";
+  }
+  return out;
+}
 
 std::string fmt(const char* f, double x) {
   char b[64];
@@ -281,6 +324,7 @@ std::string report_markdown(const json& report) {
   for (const auto& c : report["campaigns"]) {
     md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
+    if (const std::string st = shard_status(c); !st.empty()) md << "**" << st << "**\n\n";  // numbers only
     md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
           "cancellation max |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : c["summary"]["routines"]) {
@@ -357,6 +401,7 @@ std::string report_html(const json& report) {
     h << "<h2 id='" << html_escape(gen) << "'>" << html_escape(gen) << "</h2>\n<p>seed " << c["seed"] << ", "
       << c["cases_done"] << " of " << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete)")
       << ", " << c["shards"] << " shard(s)</p>\n";
+    if (const std::string st = shard_status(c); !st.empty()) h << "<p class='warn'><b>" << html_escape(st) << "</b></p>\n";
     const Family* fam = campaign_family(c);
     static const std::vector<Figure> no_figures;
     const auto& figs = fam ? fam->figures() : no_figures;

@@ -16,6 +16,7 @@
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/diff.hpp"
+#include "src/shard.hpp"
 #include "src/store.hpp"
 #include "reports/report.hpp"
 
@@ -423,6 +424,7 @@ struct RunArgs {
   bool quiet = false;
   std::string oracle = "fast";
   std::string db, shard;
+  unsigned shards = 0;  // --shards N, for --shard auto under a Kubernetes Indexed Job
   bool resume = false;
   double time_budget = 0, finding_bits = 20;
   std::uint64_t chunk = 5000;
@@ -499,15 +501,20 @@ int cmd_run(const RunArgs& a) {
   opt.chunk = std::max<std::uint64_t>(1, a.chunk);
   opt.progress = isatty(2) != 0;
   if (!a.shard.empty()) {
-    unsigned i = 0, n = 0;
-    char slash = 0;
-    std::istringstream in(a.shard);
-    if (!(in >> i >> slash >> n) || slash != '/' || n == 0 || i >= n || !in.eof()) {
-      std::cerr << "graze run: --shard wants i/N with 0 <= i < N, got '" << a.shard << "'\n";
+    try {
+      const auto c = graze::choose_shard(a.shard, a.shards ? std::optional<unsigned>(a.shards) : std::nullopt,
+                                         [](const char* name) -> const char* { return std::getenv(name); });
+      opt.shard = c.index;
+      opt.shards = c.count;
+      if (a.shard == "auto")
+        std::cerr << "graze run: shard " << c.index << "/" << c.count << " (from the " << c.source << ")\n";
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "graze run: " << e.what() << '\n';
       return kUsage;
     }
-    opt.shard = i;
-    opt.shards = n;
+  } else if (a.shards) {
+    std::cerr << "graze run: --shards needs --shard auto (or give --shard i/N)\n";
+    return kUsage;
   }
   if ((opt.resume || opt.shards > 1) && !opt.generator) {
     std::cerr << "graze run: --resume and --shard need --generator\n";
@@ -607,7 +614,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fast", "reference"}));
   run->add_option("--db", ra.db, "commit figures and findings to this campaign file (SQLite) chunk by chunk");
   run->add_flag("--resume", ra.resume, "continue the campaign in --db, skipping its committed chunks");
-  run->add_option("--shard", ra.shard, "i/N: only the cases whose index is i mod N (shards merge into one run)");
+  run->add_option("--shard", ra.shard,
+                  "i/N: only the cases whose index is i mod N (shards merge into one run); auto: i and N from a Slurm "
+                  "job array or a Kubernetes Indexed Job");
+  run->add_option("--shards", ra.shards, "N, the shard count for --shard auto where the scheduler does not say it")
+      ->check(CLI::Range(1u, 1000000u));
   run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)")
       ->check(finite_in(0, 1e9, false));
   run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)")

@@ -329,24 +329,33 @@ void Store::write_totals(std::int64_t run, const std::map<std::string, RoutineSt
   }
 }
 
+// Within the caller's transaction: figures added to the run's totals, and
+// the chunks they cover marked done.
+void Store::add_done(std::int64_t run, std::vector<std::pair<std::string, RoutineStats>>&& states,
+                     const std::vector<std::uint64_t>& chunks) {
+  auto& totals = totals_for(run);
+  std::vector<std::string> names;
+  for (auto& [routine, st] : states) {
+    totals[routine].merge(std::move(st));
+    names.push_back(routine);
+  }
+  write_totals(run, totals, names);
+  Stmt d(db_, "INSERT INTO done VALUES (?,?)");
+  for (std::uint64_t ch : chunks) {
+    d.bind(1, run).bind(2, static_cast<std::int64_t>(ch));
+    d.step();
+    sqlite3_reset(d.s);
+  }
+  cache_[run].done += chunks.size();
+}
+
 void Store::write_chunk(std::int64_t run, std::uint64_t chunk, std::vector<std::pair<std::string, RoutineStats>>&& states,
                         const std::vector<Finding>& fs) {
   Stmt have(db_, "SELECT count(*) FROM done WHERE run=? AND chunk=?");
   have.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
   have.step();
-  if (have.i64(0) == 0) {  // another process may have done this chunk since: counted once
-    auto& totals = totals_for(run);
-    std::vector<std::string> names;
-    for (auto& [routine, st] : states) {
-      totals[routine].merge(std::move(st));
-      names.push_back(routine);
-    }
-    write_totals(run, totals, names);
-    Stmt d(db_, "INSERT INTO done VALUES (?,?)");
-    d.bind(1, run).bind(2, static_cast<std::int64_t>(chunk));
-    d.step();
-    ++cache_[run].done;
-  }
+  if (have.i64(0) == 0)  // another process may have done this chunk since: counted once
+    add_done(run, std::move(states), {chunk});
   insert_findings(run, fs);
 }
 
@@ -481,68 +490,54 @@ std::uint64_t Store::finding_count() {
 void Store::merge_from(const std::string& other_path) { merge_from(std::vector<std::string>{other_path}); }
 
 void Store::merge_from(const std::vector<std::string>& paths) {
-  // Everything is read (and every row checked) before anything is written;
-  // then one transaction: a merge is all or nothing.
-  struct Pending {
-    std::string from;
-    RunKey key;
-    std::vector<std::uint64_t> done;
-    std::map<std::string, RoutineStats> totals;
-    std::vector<Finding> findings;
-  };
-  std::vector<Pending> all;
-  for (const std::string& other_path : paths) {
-    Store other(other_path, false);  // validates it
-    for (const auto& r : other.runs()) {
-      Pending p{other_path, r.key, other.done_chunks(r.id), {}, {}};
-      other.for_each_state(r.id, [&](const std::string& name, nlohmann::json& st) {
-        other.merge_state(p.totals[name], name, r.id, st);
-      });
-      Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index, rowid FROM findings WHERE run=?");
-      f.bind(1, r.id);
-      while (f.step()) {
-        try {
-          p.findings.push_back(read_finding(f));
-        } catch (const nlohmann::json::exception&) {
-          throw StoreError(other_path + ": table findings, row " + std::to_string(f.i64(6)) + ": case_json is not JSON");
-        }
-      }
-      all.push_back(std::move(p));
-    }
-  }
+  // One transaction over every input, run by run: a bad row anywhere rolls
+  // back everything (a merge is all or nothing), and only one run's totals
+  // are in memory at a time (100 shard stores merge in flat memory).
   exec("BEGIN IMMEDIATE;");
   try {
-    for (auto& p : all) {
-      std::int64_t id = find_run(p.key);
-      if (id < 0) id = add_run(p.key);
-      const auto mine = done_chunks(id);
-      std::size_t shared = 0;
-      for (std::uint64_t ch : p.done) shared += std::binary_search(mine.begin(), mine.end(), ch);
-      // Totals cannot be taken apart: a run is added whole when none of
-      // its chunks is here yet, skipped when all are, refused in between.
-      if (shared > 0 && shared < p.done.size())
-        throw StoreError(p.from + ": campaign " + p.key.generator + " (seed " + std::to_string(p.key.seed) + "): " +
-                         std::to_string(shared) + " of its " + std::to_string(p.done.size()) +
-                         " done chunks are already in " + path_ +
-                         " and the others are not; its figures cannot be added twice or in part "
-                         "(merge each shard's store once, into a store that does not hold part of it)");
-      if (shared == 0 && !p.done.empty()) {
-        auto& totals = totals_for(id);
-        std::vector<std::string> names;
-        for (auto& [name, st] : p.totals) {
-          totals[name].merge(std::move(st));
-          names.push_back(name);
+    for (const std::string& other_path : paths) {
+      Store other(other_path, false);  // validates it
+      for (const auto& r : other.runs()) {
+        const auto theirs = other.done_chunks(r.id);
+        std::int64_t id = find_run(r.key);
+        if (id < 0) id = add_run(r.key);
+        const auto mine = done_chunks(id);
+        std::size_t shared = 0;
+        for (std::uint64_t ch : theirs) shared += std::binary_search(mine.begin(), mine.end(), ch);
+        // Totals cannot be taken apart: a run is added whole when none of
+        // its chunks is here yet, skipped when all are, refused in between.
+        if (shared > 0 && shared < theirs.size())
+          throw StoreError(other_path + ": campaign " + r.key.generator + " (seed " + std::to_string(r.key.seed) + "): " +
+                           std::to_string(shared) + " of its " + std::to_string(theirs.size()) +
+                           " done chunks are already in " + path_ +
+                           " and the others are not; its figures cannot be added twice or in part "
+                           "(merge each shard's store once, into a store that does not hold part of it)");
+        std::map<std::string, RoutineStats> add;
+        other.for_each_state(r.id, [&](const std::string& name, nlohmann::json& st) {
+          other.merge_state(add[name], name, r.id, st);
+        });
+        if (shared == 0 && !theirs.empty()) {
+          std::vector<std::pair<std::string, RoutineStats>> states;
+          for (auto& [name, st] : add) states.emplace_back(name, std::move(st));
+          add_done(id, std::move(states), theirs);
         }
-        write_totals(id, totals, names);
-        Stmt d(db_, "INSERT INTO done VALUES (?,?)");
-        for (std::uint64_t ch : p.done) {
-          d.bind(1, id).bind(2, static_cast<std::int64_t>(ch));
-          d.step();
-          sqlite3_reset(d.s);
+        Stmt f(other.db_, "SELECT routine, generator, reason, bits, case_json, case_index, rowid FROM findings WHERE run=?");
+        f.bind(1, r.id);
+        std::vector<Finding> batch;
+        while (f.step()) {
+          try {
+            batch.push_back(read_finding(f));
+          } catch (const nlohmann::json::exception&) {
+            throw StoreError(other_path + ": table findings, row " + std::to_string(f.i64(6)) + ": case_json is not JSON");
+          }
+          if (batch.size() == 1000) {
+            insert_findings(id, batch);
+            batch.clear();
+          }
         }
-        cache_[id].done += p.done.size();
+        insert_findings(id, batch);
+        cache_.erase(id);  // not kept: memory flat in the number of runs merged
       }
-      insert_findings(id, p.findings);
     }
     exec("COMMIT;");
   } catch (...) {

@@ -105,6 +105,8 @@ class Store {
   std::map<std::string, RoutineStats>& totals_for(std::int64_t run);
   void write_totals(std::int64_t run, const std::map<std::string, RoutineStats>& totals,
                     const std::vector<std::string>& routines);
+  void add_done(std::int64_t run, std::vector<std::pair<std::string, RoutineStats>>&& states,
+                const std::vector<std::uint64_t>& chunks);
   void merge_state(RoutineStats& into, const std::string& routine, std::int64_t run, const nlohmann::json& st);
   void migrate();
   sqlite3* db_ = nullptr;

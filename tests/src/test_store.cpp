@@ -248,6 +248,11 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
     }
   };
   fix_wilson(expected);
+  // Fields added to a campaign since: which shards are missing or incomplete.
+  for (auto& c : expected["campaigns"]) {
+    c["shards_missing"] = nlohmann::json::array();
+    c["shards_incomplete"] = nlohmann::json::array();
+  }
   Store s(d / "v1.db", false);
   EXPECT_EQ(report_json(s), expected);
 }
