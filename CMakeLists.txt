@@ -93,6 +93,7 @@ add_library(graze_core STATIC
   src/shard.cpp
   src/store.cpp
   reports/report.cpp
+  reports/overview.cpp
   fuzz/rng.cpp
   fuzz/generators.cpp
   fuzz/search.cpp)

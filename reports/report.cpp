@@ -1,6 +1,9 @@
 // reports/report.cpp
 #include "reports/report.hpp"
 
+#include "reports/overview.hpp"
+#include "fuzz/search.hpp"
+
 #include <unistd.h>
 
 #include <cctype>
@@ -8,6 +11,7 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <set>
@@ -187,34 +191,19 @@ std::string gnuplot_quote(const std::string& s) {
   return q + "'";
 }
 
-// gnuplot's SVG of the series, or "" when gnuplot is missing or fails.
-// series: name → [(x, y)], plotted on a log-2 x axis.
-std::string plot_svg(const std::string& title, const std::string& ylabel, bool logy,
-                     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& series,
-                     bool logx = true, const std::string& xlabel = "|grazing parameter|") {
+// gnuplot run on a script that `write` puts in a fresh folder (its data
+// files beside it): the SVG it drew, or "" when gnuplot is missing or fails.
+std::string gnuplot_svg(const std::function<void(const std::filesystem::path& dir, std::ostream& script)>& write) {
   namespace fs = std::filesystem;
-  if (series.empty()) return "";
   char tmpl[] = "/tmp/graze-plot-XXXXXX";
   if (!mkdtemp(tmpl)) return "";
   const fs::path dir(tmpl);
-  std::ofstream script(dir / "plot.gp");
-  script << "set terminal svg size 820,420 dynamic font 'sans,10' background rgb 'white'\n"
-         << "set output '" << (dir / "plot.svg").string() << "'\n"
-         << "set title " << gnuplot_quote(title) << "\nset xlabel " << gnuplot_quote(xlabel) << "\nset ylabel "
-         << gnuplot_quote(ylabel) << "\n"
-         << "set key outside right top\nset grid\n";
-  if (logx) script << "set logscale x 2\nset format x '2^{%L}'\n";
-  if (logy) script << "set logscale y 10\n";
-  script << "plot ";
-  for (std::size_t i = 0; i < series.size(); ++i) {
-    const fs::path data = dir / (std::string("s") + std::to_string(i) + ".dat");
-    std::ofstream d(data);
-    for (const auto& [x, y] : series[i].second) d << x << ' ' << y << '\n';
-    script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title "
-           << gnuplot_quote(series[i].first);
+  {
+    std::ofstream script(dir / "plot.gp");
+    script << "set terminal svg size 820,420 dynamic font 'sans,10' background rgb 'white'\n"
+           << "set output '" << (dir / "plot.svg").string() << "'\n";
+    write(dir, script);
   }
-  script << "\n";
-  script.close();
   const std::string cmd = "gnuplot " + (dir / "plot.gp").string() + " 2>/dev/null";
   std::string svg;
   if (std::system(cmd.c_str()) == 0) {
@@ -227,6 +216,56 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, bool l
   std::error_code ec;
   fs::remove_all(dir, ec);
   return svg;
+}
+
+// The series as lines and points, on a log-2 x axis by default.
+// series: name → [(x, y)].
+std::string plot_svg(const std::string& title, const std::string& ylabel, bool logy,
+                     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& series,
+                     bool logx = true, const std::string& xlabel = "|grazing parameter|") {
+  if (series.empty()) return "";
+  return gnuplot_svg([&](const std::filesystem::path& dir, std::ostream& script) {
+    script << "set title " << gnuplot_quote(title) << "\nset xlabel " << gnuplot_quote(xlabel) << "\nset ylabel "
+           << gnuplot_quote(ylabel) << "\n"
+           << "set key outside right top\nset grid\n";
+    if (logx) script << "set logscale x 2\nset format x '2^{%L}'\n";
+    if (logy) script << "set logscale y 10\n";
+    script << "plot ";
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      const auto data = dir / (std::string("s") + std::to_string(i) + ".dat");
+      std::ofstream d(data);
+      for (const auto& [x, y] : series[i].second) d << x << ' ' << y << '\n';
+      script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title "
+             << gnuplot_quote(series[i].first);
+    }
+    script << "\n";
+  });
+}
+
+// Labelled points (one per routine) on log-log axes: accuracy against cost.
+struct LabelledPoint {
+  std::string label;
+  double x, y;
+  bool bad;
+};
+std::string plot_points_svg(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                            const std::vector<LabelledPoint>& points) {
+  if (points.size() < 2) return "";
+  return gnuplot_svg([&](const std::filesystem::path& dir, std::ostream& script) {
+    script << "set title " << gnuplot_quote(title) << "\nset xlabel " << gnuplot_quote(xlabel) << "\nset ylabel "
+           << gnuplot_quote(ylabel) << "\nset grid\nset key off\nset logscale x 2\nset logscale y 10\nset format y '10^{%L}'\n"
+           << "set offsets graph 0.05, graph 0.25, graph 0.1, graph 0.1\n";
+    const auto data = dir / "points.dat";
+    std::ofstream d(data);
+    for (const auto& p : points) {
+      // A label is one data column: no blanks or quotes (names come from a store).
+      std::string l;
+      for (char ch : p.label) l += (std::isspace(static_cast<unsigned char>(ch)) || ch == '"' || ch == '\'') ? '_' : ch;
+      d << p.x << ' ' << p.y << ' ' << (p.bad ? 1 : 0) << " \"" << l << "\"\n";
+    }
+    script << "plot '" << data.string() << "' using 1:2:($3 > 0.5 ? 0xD55E00 : 0x0072B2) with points pt 7 ps 0.8 lc rgb "
+              "variable, '' using 1:2:4 with labels noenhanced left offset char 0.6,0 font 'sans,8'\n";
+  });
 }
 
 // Series from by_grazing: (|grazing| = 2^e, value) per routine; both sides.
@@ -294,11 +333,133 @@ std::vector<LibraryRows> library_rows(const json& report) {
 }
 std::string count_of(const json& r, const char* k) { return r.contains(k) ? dump_json(r[k]) : "0"; }
 
+// The campaigns in reading order: by family, the hardest generator first;
+// campaigns of no known family last.
+std::vector<std::size_t> reading_order(const json& report, const std::vector<FamilyOverview>& ov) {
+  std::vector<std::size_t> order;
+  std::vector<bool> seen(report["campaigns"].size());
+  for (const auto& f : ov)
+    for (std::size_t i : f.campaigns) {
+      order.push_back(i);
+      seen[i] = true;
+    }
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i]) order.push_back(i);
+  return order;
+}
+
+std::string ns_cell(double ns) {
+  if (std::isnan(ns)) return "—";
+  return ns < 1000 ? fmt("%.0f ns", ns) : fmt("%.2f µs", ns / 1000);
+}
+
+std::string rate_cell(std::uint64_t k, std::uint64_t n) {
+  const Interval w = wilson(k, n);
+  return std::to_string(k) + " of " + std::to_string(n) + " (" + fmt("%.3g%%", 100 * w.rate) + ", ≤ " +
+         fmt("%.3g%%", 100 * w.hi) + ")";
+}
+
+// One failure mode's reproducer: its finding's case, shrunk by graze's
+// shrinker for the failing routine when this process has that routine (a
+// plugin's is not loaded by `report`): the smallest case that still fails.
+struct Reproducer {
+  json case_json;
+  bool shrunk = false;
+};
+Reproducer reproducer(const FailureMode& m) {
+  Reproducer out{m.example["case"], false};
+  const std::string routine = m.example.value("routine", "");
+  const Routine* r = nullptr;
+  for (const auto& x : routines())
+    if (x.name == routine) r = &x;
+  auto p = parse_case_json(m.example["case"]);
+  if (!r || !p.c || m.reason.rfind("crash", 0) == 0 || m.reason == "timeout") return out;
+  try {
+    const auto s = gen::shrink(*p.c, *r);
+    if (s.failed_initially && s.after < s.before) {
+      out.case_json = to_json(s.shrunk);
+      out.shrunk = true;
+    }
+  } catch (const std::exception&) {
+  }
+  return out;
+}
+
+// The headline failure modes with their reproducers, at most `limit`.
+std::vector<std::pair<FailureMode, Reproducer>> headline_modes(const json& report, std::size_t limit) {
+  std::vector<std::pair<FailureMode, Reproducer>> v;
+  for (auto& m : failure_modes(report)) {
+    if (v.size() >= limit) break;
+    Reproducer r = reproducer(m);
+    v.push_back({std::move(m), std::move(r)});
+  }
+  return v;
+}
+
+std::string joined(const std::vector<std::string>& v, std::size_t most = 6) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size() && i < most; ++i) s += (i ? ", " : "") + v[i];
+  if (v.size() > most) s += ", … (" + std::to_string(v.size()) + " in all)";
+  return s;
+}
+
+constexpr std::size_t kHeadlineModes = 40;
+
+constexpr const char* kComparisonNote =
+    "Each routine × generator in both campaigns: the change in misclassification rate with a 95% interval "
+    "(Newcombe's hybrid score), regressions first; the change in bits of error (no interval: a change of a whole "
+    "bit in the largest error is flagged).";
+
 }  // namespace
 
 std::string report_markdown(const json& report) {
   std::ostringstream md;
   md << "# graze report\n\n";
+  const auto ov = overview(report);
+  if (report.contains("comparison")) {
+    const json& cmp = report["comparison"];
+    md << "## Compared with the baseline\n\n" << kComparisonNote << "\n\n"
+          "| generator | routine | verdict | misclassified now | before | change (95% CI) | bits max now | before |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : cmp["rows"]) {
+      const json& m = r["misclassified_rate"];
+      md << "| " << r["generator"].get<std::string>() << " | `" << r["routine"].get<std::string>() << "` | **"
+         << r["verdict"].get<std::string>() << "**" << (r["bits_verdict"] == "no change" ? "" : ", " + r["bits_verdict"].get<std::string>())
+         << " | " << rate_cell(r["misclassified"]["new"], r["strict"]["new"]) << " | "
+         << rate_cell(r["misclassified"]["old"], r["strict"]["old"]) << " | " << fmt("%+.3g", 100 * m["change"].get<double>())
+         << " pp [" << fmt("%+.3g", 100 * m["lo"].get<double>()) << ", " << fmt("%+.3g", 100 * m["hi"].get<double>())
+         << "] | " << fmt("%.2f", r["bits_max"]["new"]) << " | " << fmt("%.2f", r["bits_max"]["old"]) << " |\n";
+    }
+    md << "\n";
+  }
+  md << "## At a glance\n\nPer family, every routine over all its generators, ranked: no crash or timeout first, then "
+        "the lowest misclassification rate, then the fewest bits lost. Sections below follow the families, the hardest "
+        "generator first.\n\n";
+  for (const auto& f : ov) {
+    md << "### " << f.family << "\n\n| routine | misclassified (all generators) | worst generator | bits max | cost per "
+          "case | finding |\n|---|---|---|---|---|---|\n";
+    for (const auto& r : f.routines)
+      md << "| `" << r.routine << "` | " << rate_cell(r.misclassified, r.strict)
+         << (r.crashes + r.timeouts ? ", " + std::to_string(r.crashes) + " crashes, " + std::to_string(r.timeouts) + " timeouts" : "")
+         << " | " << (r.worst_generator.empty() ? "—" : r.worst_generator + " (" + fmt("%.3g%%", 100 * r.worst_rate) + ")")
+         << " | " << fmt("%.2f", r.max_bits) << " (" << r.max_bits_generator << ") | " << ns_cell(r.ns_per_case) << " | "
+         << (r.finding.empty() ? "—" : "`" + r.finding + "`") << " |\n";
+    md << "\nGenerators, hardest first: ";
+    for (std::size_t k = 0; k < f.campaigns.size(); ++k) {
+      const auto& c = report["campaigns"][f.campaigns[k]];
+      md << (k ? ", " : "") << c["generator"].get<std::string>() << " (" << fmt("%.3g%%", 100 * hardness(c).first) << ")";
+    }
+    md << "\n\n";
+  }
+  if (const auto modes = headline_modes(report, kHeadlineModes); !modes.empty()) {
+    md << "## Failure modes\n\nEach variant of a family failing one way, over its types and generators, with one "
+          "reproducer (shrunk by `graze shrink` where the routine is built in).\n\n";
+    for (const auto& [m, rep] : modes)
+      md << "- **" << m.family << "/" << m.variant << ": " << m.reason << "** — " << m.findings << " findings; "
+         << joined(m.routines) << "; on " << joined(m.generators) << (rep.shrunk ? "; shrunk:" : ":")
+         << "\n\n  ```\n  graze replay " << case_for_shell(rep.case_json) << "\n  ```\n";
+    md << "\n";
+  }
   if (const auto libs = library_rows(report); !libs.empty()) {
     md << "## Libraries\n\nPlugin routines (the libraries people link) beside graze's built-in routines of the same "
           "types, on the same cases.\n\n";
@@ -321,7 +482,8 @@ std::string report_markdown(const json& report) {
       md << "\n";
     }
   }
-  for (const auto& c : report["campaigns"]) {
+  for (std::size_t ci : reading_order(report, ov)) {
+    const json& c = report["campaigns"][ci];
     md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
     if (const std::string st = shard_status(c); !st.empty()) md << "**" << st << "**\n\n";  // numbers only
@@ -365,12 +527,117 @@ std::string report_html(const json& report) {
        "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;font-size:13px}"
        "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}th{background:#eee}td.l{text-align:left}"
        "tr.bad td{background:#fdecea}pre{background:#f6f6f6;padding:6px;overflow-x:auto;font-size:12px}"
-       "h2{border-bottom:2px solid #446;margin-top:2em}.plot{margin:1em 0}.note{color:#666}\n"
+       "h2{border-bottom:2px solid #446;margin-top:2em}.plot{margin:1em 0}.note{color:#666}tr.good td{background:#eef7ee}"
+       "nav{background:#f6f6fa;padding:6px 12px;font-size:14px}nav ul{margin:4px 0}.warn{color:#a00}td.l{white-space:nowrap}\n"
        "</style></head><body>\n<h1>graze report</h1>\n";
   h << "<p class='note'>Exact verdicts and correctly rounded t by graze's exact oracle; misclassification rates over "
        "the non-boundary cases with 95% Wilson intervals; bits of error = log2(1 + ulps) in the routine's own type."
        "</p>\n";
   int plots = 0;
+  const auto ov = overview(report);
+  const auto modes = headline_modes(report, kHeadlineModes);
+  // The table of contents: every section, the generators hardest first.
+  h << "<nav><b>Contents</b><ul>";
+  if (report.contains("comparison")) h << "<li><a href='#comparison'>Compared with the baseline</a></li>";
+  h << "<li><a href='#glance'>At a glance</a>: ";
+  for (std::size_t k = 0; k < ov.size(); ++k)
+    h << (k ? ", " : "") << "<a href='#glance-" << html_escape(ov[k].family) << "'>" << html_escape(ov[k].family) << "</a>";
+  h << "</li>";
+  if (!modes.empty()) h << "<li><a href='#modes'>Failure modes</a> (" << modes.size() << ")</li>";
+  if (!library_rows(report).empty()) h << "<li><a href='#libraries'>Libraries</a></li>";
+  for (const auto& f : ov) {
+    h << "<li>" << html_escape(f.family) << ": ";
+    for (std::size_t k = 0; k < f.campaigns.size(); ++k) {
+      const auto& c = report["campaigns"][f.campaigns[k]];
+      const std::string gen = c["generator"];
+      h << (k ? ", " : "") << "<a href='#" << html_escape(gen) << "'>" << html_escape(gen.substr(gen.find('/') + 1))
+        << "</a> <span class='note'>" << fmt("%.3g%%", 100 * hardness(c).first) << "</span>";
+    }
+    h << "</li>";
+  }
+  h << "</ul></nav>\n";
+  if (report.contains("comparison")) {
+    const json& cmp = report["comparison"];
+    h << "<h2 id='comparison'>Compared with the baseline</h2>\n<p class='note'>Baseline "
+      << html_escape(cmp.value("baseline", std::string())) << ". " << kComparisonNote << "</p>\n"
+         "<table><tr><th>generator</th><th>routine</th><th>verdict</th><th>misclassified now</th><th>before</th>"
+         "<th>change, points (95% CI)</th><th>bits mean now</th><th>before</th><th>bits max now</th><th>before</th></tr>\n";
+    for (const auto& r : cmp["rows"]) {
+      const json& m = r["misclassified_rate"];
+      const bool bad = r["verdict"] == "regression" || r["bits_verdict"] == "more bits lost";
+      const bool good = r["verdict"] == "improvement" || r["bits_verdict"] == "fewer bits lost";
+      h << "<tr" << (bad ? " class='bad'" : good ? " class='good'" : "") << "><td class='l'>"
+        << html_escape(r["generator"]) << "</td><td class='l'>" << html_escape(r["routine"]) << "</td><td class='l'>"
+        << html_escape(r["verdict"]) << (r["bits_verdict"] == "no change" ? "" : ", " + html_escape(r["bits_verdict"]))
+        << "</td><td>" << html_escape(rate_cell(r["misclassified"]["new"], r["strict"]["new"])) << "</td><td>"
+        << html_escape(rate_cell(r["misclassified"]["old"], r["strict"]["old"])) << "</td><td>"
+        << fmt("%+.3g", 100 * m["change"].get<double>()) << " [" << fmt("%+.3g", 100 * m["lo"].get<double>()) << ", "
+        << fmt("%+.3g", 100 * m["hi"].get<double>()) << "]</td><td>" << fmt("%.2f", r["bits_mean"]["new"]) << "</td><td>"
+        << fmt("%.2f", r["bits_mean"]["old"]) << "</td><td>" << fmt("%.2f", r["bits_max"]["new"]) << "</td><td>"
+        << fmt("%.2f", r["bits_max"]["old"]) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    for (const char* k : {"only_new", "only_old"})
+      if (!cmp[k].empty()) {
+        h << "<p class='note'>" << (std::string(k) == "only_new" ? "Only in this campaign" : "Only in the baseline") << ": ";
+        for (std::size_t i = 0; i < cmp[k].size(); ++i)
+          h << (i ? ", " : "") << html_escape(cmp[k][i]["routine"]) << " on " << html_escape(cmp[k][i]["generator"]);
+        h << "</p>\n";
+      }
+  }
+  h << "<h2 id='glance'>At a glance</h2>\n<p class='note'>Per family, every routine over all its generators, ranked: "
+       "no crash or timeout first, then the lowest misclassification rate (with the 95% upper bound), then the fewest "
+       "bits lost. The worst generator links to its section; the finding replays with <code>graze replay ID --db "
+       "CAMPAIGN.db</code>.</p>\n";
+  for (const auto& f : ov) {
+    h << "<h3 id='glance-" << html_escape(f.family) << "'>" << html_escape(f.family) << "</h3>\n<table><tr><th>#</th>"
+         "<th>routine</th><th>misclassified, all generators</th><th>on generators</th><th>worst generator</th>"
+         "<th>bits max</th><th>cost per case</th><th>finding</th></tr>\n";
+    int rank = 0;
+    for (const auto& r : f.routines) {
+      const bool bad = r.misclassified > 0 || r.crashes + r.timeouts > 0;
+      h << "<tr" << (bad ? " class='bad'" : " class='good'") << "><td>" << ++rank << "</td><td class='l'>"
+        << html_escape(r.routine) << "</td><td>" << html_escape(rate_cell(r.misclassified, r.strict))
+        << (r.crashes + r.timeouts ? html_escape(", " + std::to_string(r.crashes) + " crashes, " +
+                                                 std::to_string(r.timeouts) + " timeouts")
+                                   : "")
+        << "</td><td>" << r.failing_generators.size() << " of " << f.campaigns.size() << "</td><td class='l'>";
+      if (r.worst_generator.empty()) h << "—";
+      else
+        h << "<a href='#" << html_escape(r.worst_generator) << "'>" << html_escape(r.worst_generator) << "</a> ("
+          << fmt("%.3g%%", 100 * r.worst_rate) << ")";
+      h << "</td><td>" << fmt("%.2f", r.max_bits) << " <span class='note'>" << html_escape(r.max_bits_generator)
+        << "</span></td><td>" << html_escape(ns_cell(r.ns_per_case)) << "</td><td class='l'><code>"
+        << html_escape(r.finding) << "</code></td></tr>\n";
+    }
+    h << "</table>\n";
+    // Is the robust routine worth it? Accuracy against cost, one point per
+    // routine: the 95% upper bound of its misclassification rate (never 0,
+    // so a routine that never failed is drawn at what the cases prove).
+    std::vector<LabelledPoint> pts;
+    for (const auto& r : f.routines)
+      if (!std::isnan(r.ns_per_case) && r.strict > 0)
+        pts.push_back({r.routine.substr(r.routine.find('/') + 1), r.ns_per_case, wilson(r.misclassified, r.strict).hi,
+                       r.misclassified > 0});
+    if (const auto svg = plot_points_svg(f.family + ": accuracy against cost (orange: misclassified somewhere)",
+                                         "time per case, ns (the routine alone, noisy)",
+                                         "misclassified, 95% upper bound", pts);
+        !svg.empty()) {
+      h << "<div class='plot'>" << svg << "</div>\n";
+      ++plots;
+    }
+  }
+  if (!modes.empty()) {
+    h << "<h2 id='modes'>Failure modes</h2>\n<p class='note'>Each variant of a family failing one way, over its types "
+         "and generators, with one reproducer, shrunk by graze's shrinker where the routine is built in (fewer "
+         "significant bits, the same failure).</p>\n";
+    for (const auto& [m, rep] : modes) {
+      h << "<p><b>" << html_escape(m.family + "/" + m.variant) << ": " << html_escape(m.reason) << "</b> — "
+        << m.findings << " findings; " << html_escape(joined(m.routines)) << "; on " << html_escape(joined(m.generators))
+        << (rep.shrunk ? " — shrunk:" : ":") << "</p>\n<pre>graze replay " << html_escape(case_for_shell(rep.case_json))
+        << "</pre>\n";
+    }
+  }
   if (const auto libs = library_rows(report); !libs.empty()) {
     h << "<h2 id='libraries'>Libraries</h2>\n<p class='note'>Plugin routines (the libraries people link) beside graze's "
          "built-in routines of the same types, on the same cases.</p>\n";
@@ -396,7 +663,8 @@ std::string report_html(const json& report) {
     }
   }
   const auto all_routines = select_routines("*");  // replay keeps those of the case's family
-  for (const auto& c : report["campaigns"]) {
+  for (std::size_t ci : reading_order(report, ov)) {
+    const json& c = report["campaigns"][ci];
     const std::string gen = c["generator"];
     h << "<h2 id='" << html_escape(gen) << "'>" << html_escape(gen) << "</h2>\n<p>seed " << c["seed"] << ", "
       << c["cases_done"] << " of " << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete)")

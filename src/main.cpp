@@ -16,6 +16,7 @@
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/diff.hpp"
+#include "reports/overview.hpp"
 #include "src/shard.hpp"
 #include "src/store.hpp"
 #include "reports/report.hpp"
@@ -360,19 +361,26 @@ int cmd_merge(const std::vector<std::string>& inputs, const std::string& into) {
   return kOk;
 }
 
-int cmd_report(const std::string& db, const std::string& html, const std::string& md, const std::string& js) {
+int cmd_report(const std::string& db, const std::string& html, const std::string& md, const std::string& js,
+               const std::string& csv, const std::string& baseline) {
   try {
-    OutputFile out_js(js), out_md(md), out_html(html);
-    for (const OutputFile* o : {&out_js, &out_md, &out_html})
+    OutputFile out_js(js), out_md(md), out_html(html), out_csv(csv);
+    for (const OutputFile* o : {&out_js, &out_md, &out_html, &out_csv})
       if (!o->opened()) throw graze::StoreError("cannot write '" + o->path() + "'");
     graze::Store store(db, false);
-    const json r = graze::report_json(store);
+    json r = graze::report_json(store);
+    if (!baseline.empty()) {
+      graze::Store old(baseline, false);
+      r["comparison"] = graze::compare_reports(r, graze::report_json(old));
+      r["comparison"]["baseline"] = baseline;
+    }
     std::string e;
+    if (e.empty() && out_csv.wanted()) e = out_csv.write_and_close(graze::report_csv(r));
     if (e.empty() && out_js.wanted()) e = out_js.write_and_close(graze::dump_json(r, 1) + "\n");
     if (e.empty() && out_md.wanted()) e = out_md.write_and_close(graze::report_markdown(r));
     if (e.empty() && out_html.wanted()) e = out_html.write_and_close(graze::report_html(r));
     if (!e.empty()) throw graze::StoreError(e);
-    if (js.empty() && md.empty() && html.empty()) std::cout << graze::report_markdown(r);
+    if (js.empty() && md.empty() && html.empty() && csv.empty()) std::cout << graze::report_markdown(r);
     std::cerr << "graze report: " << r["campaigns"].size() << " campaigns, " << r["findings"].size() << " findings\n";
   } catch (const graze::StoreError& e) {
     std::cerr << "graze report: " << e.what() << '\n';
@@ -690,12 +698,15 @@ int main(int argc, char** argv) {
   merge->add_option("inputs", merge_inputs, "campaign files")->required();
   merge->add_option("--into", merge_into, "the combined file (created if absent)")->required();
 
-  std::string report_db, report_html, report_md, report_js;
+  std::string report_db, report_html, report_md, report_js, report_csv, report_baseline;
   auto* report = app.add_subcommand("report", "a campaign file as HTML (with plots), Markdown and JSON");
   report->add_option("db", report_db, "the campaign file (graze run --db)")->required();
   report->add_option("--html", report_html, "one self-contained HTML file");
   report->add_option("--md", report_md, "Markdown, for a bug tracker");
   report->add_option("--json", report_js, "JSON (schema graze.report/1)");
+  report->add_option("--csv", report_csv, "the figures as one tidy table: a row per generator x routine x bucket");
+  report->add_option("--baseline", report_baseline,
+                     "an earlier campaign file: what changed, with 95% intervals, regressions first");
 
   try {
     app.parse(argc, argv);
@@ -729,7 +740,7 @@ int main(int argc, char** argv) {
       return !search_plugins.load("search") ? kUsage : cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
                         search_json);
     if (*shrinkc) return !shrink_plugins.load("shrink") ? kUsage : cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
-    if (*report) return cmd_report(report_db, report_html, report_md, report_js);
+    if (*report) return cmd_report(report_db, report_html, report_md, report_js, report_csv, report_baseline);
     if (*merge) return cmd_merge(merge_inputs, merge_into);
     if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
     if (*replay) return !replay_plugins.load("replay") ? kUsage : cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);

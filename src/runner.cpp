@@ -134,8 +134,15 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   bool any_batch = false;
   for (const Routine* r : opt.routines) any_batch = any_batch || static_cast<bool>(r->run_batch);
   std::vector<Case> cases;
-  if (any_batch) {
+  // The routines' own time is measured on the chunk's cases after the
+  // judged pass (built-in routines: a plugin's includes its round trip).
+  bool timed = false;
+  for (const Routine* r : opt.routines) timed = timed || (opt.measure_cost && !r->run_batch);
+  const bool keep_cases = any_batch || timed;
+  if (keep_cases) {
     for (std::uint64_t p = first; p < last; ++p) cases.push_back(case_at(p));
+  }
+  if (any_batch) {
     // An f32 routine is not run on inputs that do not survive rounding to
     // f32 (evaluate_case counts them invalid): not sent to it either.
     std::vector<char> f32_ok;
@@ -155,9 +162,10 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
     }
   }
   std::vector<const Answer*> given(opt.routines.size(), nullptr);
+  Case scratch;
   for (std::uint64_t p = first; p < last; ++p) {
     const std::uint64_t i = index_of(p);
-    const Case c = any_batch ? std::move(cases[p - first]) : case_at(p);
+    const Case& c = keep_cases ? cases[p - first] : (scratch = case_at(p));
     for (std::size_t k = 0; k < opt.routines.size(); ++k) {
       given[k] = nullptr;
       if (!batch_slot[k].empty()) {
@@ -182,6 +190,24 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
       }
     }
   }
+  if (timed)
+    for (std::size_t k = 0; k < opt.routines.size(); ++k) {
+      const Routine* r = opt.routines[k];
+      if (r->run_batch || cr_out.stats[k].cases == 0) continue;
+      volatile int sink = 0;
+      std::uint64_t n = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const Case& c : cases)
+        if (c.family == r->family) {
+          sink = sink + static_cast<int>(r->run(c).hit);
+          ++n;
+        }
+      const double ps = std::chrono::duration<double, std::pico>(std::chrono::steady_clock::now() - t0).count();
+      if (n > 0) {
+        const double per = std::round(ps / static_cast<double>(n));
+        cr_out.stats[k].cost.add_ulps(per, std::log2(1 + per));
+      }
+    }
   return cr_out;
 }
 
@@ -210,10 +236,18 @@ nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::v
   if (opt.shards > 1) j["shard"] = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
   j["cases_without_routine"] = skipped;
   j["oracle"] = opt.method == exact::Method::fast ? "fast" : "reference";
-  nlohmann::json rs = nlohmann::json::array();
-  for (std::size_t k = 0; k < stats.size(); ++k)
+  nlohmann::json rs = nlohmann::json::array(), timing = nlohmann::json::object();
+  for (std::size_t k = 0; k < stats.size(); ++k) {
     if (stats[k].cases > 0) rs.push_back(stats[k].summary(*routines[k]));
+    if (stats[k].cost.count() > 0)
+      timing[routines[k]->name] = {{"ns_per_case", stats[k].cost.quantile_ulps(0.5) / 1000},
+                                   {"chunks", stats[k].cost.count()}};
+  }
   j["routines"] = rs;
+  if (!timing.empty())
+    j["timing"] = {{"what", "each routine's own loop over a chunk's cases, away from the oracle: the median over "
+                            "chunks of the time per case; noisy (the machine is shared), not a figure"},
+                   {"routines", timing}};
   return j;
 }
 

@@ -35,6 +35,7 @@ struct RunOptions {
   std::uint64_t chunk = 5000;      // cases per committed chunk
   double finding_bits = 20;        // an error of at least this many bits is a finding
   bool progress = false;           // a progress line on stderr
+  bool measure_cost = true;        // time each built-in routine's own loop per chunk ("timing")
 };
 
 // The per-case work of a run, shared by `run` and `replay`: the oracle on the

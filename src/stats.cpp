@@ -271,6 +271,7 @@ void RoutineStats::merge(RoutineStats&& b) {
   errors.merge(b.errors);
   cancellation.merge(b.cancellation);
   input_ulps.merge(b.input_ulps);
+  cost.merge(b.cost);
   for (auto& [k, v] : b.by_grazing) by_grazing[k].merge(v);
   for (auto& [k, v] : b.by_sweep) by_sweep[k].merge(v);
   if (sweep_name.empty()) sweep_name = b.sweep_name;

@@ -86,6 +86,10 @@ struct RoutineStats {
   Hist errors{Hist::ulps};
   Hist cancellation{Hist::bits};
   Hist input_ulps{Hist::ulps};  // exact answer moved by rounding the inputs to the type
+  // The routine's own time per case, one value per chunk, in picoseconds
+  // (its loop over the chunk's cases alone, away from the oracle; noisy:
+  // the machine is shared). Not a figure: summaries put it under "timing".
+  Hist cost{Hist::ulps};
   std::uint64_t input_verdict_changes = 0, input_compared = 0;
   std::map<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
   std::map<double, Bucket> by_sweep;

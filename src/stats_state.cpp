@@ -72,6 +72,7 @@ json RoutineStats::state() const {
   j["errors"] = errors.state();
   j["cancellation"] = cancellation.state();
   j["input_ulps"] = input_ulps.state();
+  if (cost.count() > 0) j["cost_ps"] = cost.state();
   json g = json::array();
   for (const auto& [k, b] : by_grazing) g.push_back({{"side", k.first}, {"log2", k.second}, {"bucket", bucket_state(b)}});
   j["by_grazing"] = g;
@@ -119,6 +120,7 @@ RoutineStats RoutineStats::from_state(const json& j) {
     s.errors = Hist::from_state(j.at("errors"));
     s.cancellation = Hist::from_state(j.at("cancellation"));
     s.input_ulps = Hist::from_state(j.at("input_ulps"));
+    if (j.contains("cost_ps")) s.cost = Hist::from_state(j.at("cost_ps"));  // absent before timing was measured
     s.sweep_name = j.at("sweep_name").get<std::string>();
     s.worst_errors = worst_from(j.at("worst_errors"));
     s.worst_misclassified = worst_from(j.at("worst_misclassified"));

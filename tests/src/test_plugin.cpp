@@ -237,7 +237,7 @@ TEST(PluginIsolation, AChangedFpEnvironmentIsCountedPerCaseAndRestored) {
 TEST(PluginIsolation, InProcessAndOutOfProcessGiveTheSameFigures) {
   TempDir d;
   auto figures = [](nlohmann::json j) {
-    for (const char* k : {"seconds", "threads"}) j.erase(k);
+    for (const char* k : {"seconds", "threads", "timing"}) j.erase(k);
     return j;
   };
   const std::string args = "--plugin " + plugin("plugin_faulty") +

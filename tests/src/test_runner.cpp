@@ -21,6 +21,7 @@ nlohmann::json run_with(const std::string& gen, const std::string& routines, uns
   std::ostringstream log;
   auto j = run(o, log);
   j.erase("seconds");
+  j.erase("timing");
   j.erase("threads");
   return j;
 }

@@ -123,7 +123,7 @@ nlohmann::json summary_of(const std::string& args, const std::string& out, const
   EXPECT_EQ(r.status, 0) << r.err;
   std::ifstream in(out);
   nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* k : {"seconds", "threads"}) j.erase(k);
+  for (const char* k : {"seconds", "threads", "timing"}) j.erase(k);
   return j;
 }
 

@@ -54,7 +54,7 @@ nlohmann::json read_json(const std::string& path) {
 // The figures of a report's one campaign, without what depends on how it
 // was run (its layout in runs and shards, timings).
 nlohmann::json figures(nlohmann::json summary) {
-  for (const char* k : {"seconds", "threads", "db", "complete", "findings", "shard", "cases_without_routine"})
+  for (const char* k : {"seconds", "threads", "timing", "db", "complete", "findings", "shard", "cases_without_routine"})
     summary.erase(k);
   return summary;
 }

@@ -42,7 +42,7 @@ RunOptions options(const std::string& gen, const std::string& routines, std::uin
 
 // The figures only (no timing, threads, storage fields).
 nlohmann::json figures(nlohmann::json j) {
-  for (const char* k : {"seconds", "threads", "db", "complete", "findings", "shard", "cases_without_routine"}) j.erase(k);
+  for (const char* k : {"seconds", "threads", "timing", "db", "complete", "findings", "shard", "cases_without_routine"}) j.erase(k);
   return j;
 }
 
@@ -463,7 +463,7 @@ TEST(Report, MarkdownTablesAreWhole) {
     EXPECT_EQ(lines[i + 1].rfind("|---|", 0), 0u) << md;
     EXPECT_EQ(lines[i + 2].rfind("| `mesh/", 0), 0u) << "a table's header is not followed by its rows:\n" << md;
   }
-  EXPECT_EQ(tables, 2);  // the common figures and the mesh family's own
+  EXPECT_EQ(tables, 3);  // at a glance, the common figures and the mesh family's own
   EXPECT_NE(md.find("cracks (95% CI)"), std::string::npos);
 }
 

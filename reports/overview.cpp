@@ -1,0 +1,282 @@
+// reports/overview.cpp — the first screen, the tidy table and the
+// comparison of two campaigns (reports/overview.hpp).
+#include "reports/overview.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "src/family.hpp"
+#include "src/reasons.hpp"
+#include "src/stats.hpp"
+
+namespace graze {
+
+using nlohmann::json;
+
+namespace {
+
+std::uint64_t u64(const json& j, const char* k) {
+  auto it = j.find(k);
+  return it != j.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 0;
+}
+double num(const json& j, const char* k, double otherwise = 0) {
+  auto it = j.find(k);
+  return it != j.end() && it->is_number() ? it->get<double>() : otherwise;
+}
+std::string str(const json& j, const char* k) {
+  auto it = j.find(k);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+double rate(const json& r) { return r.contains("misclassified_rate") ? num(r["misclassified_rate"], "rate") : 0; }
+double mean_bits(const json& r) { return r.contains("bits") ? num(r["bits"], "mean") : 0; }
+double max_bits(const json& r) { return r.contains("bits") ? num(r["bits"], "max") : 0; }
+
+}  // namespace
+
+double ns_per_case(const json& summary, const std::string& routine) {
+  if (!summary.contains("timing") || !summary["timing"].is_object()) return NAN;
+  const json& t = summary["timing"];
+  if (!t.contains("routines") || !t["routines"].is_object() || !t["routines"].contains(routine)) return NAN;
+  return num(t["routines"][routine], "ns_per_case", NAN);
+}
+
+namespace {
+
+std::size_t family_order(const std::string& name) {
+  const auto& fs = families();
+  for (std::size_t i = 0; i < fs.size(); ++i)
+    if (fs[i]->name() == name) return i;
+  return fs.size();
+}
+
+}  // namespace
+
+std::pair<double, double> hardness(const json& campaign) {
+  double worst = 0, bits = 0;
+  for (const auto& r : campaign["summary"]["routines"]) {
+    worst = std::max(worst, rate(r));
+    bits = std::max(bits, mean_bits(r));
+  }
+  return {worst, bits};
+}
+
+std::vector<FamilyOverview> overview(const json& report) {
+  std::map<std::string, FamilyOverview> by_family;
+  std::map<std::string, std::map<std::string, RoutineOverview>> rows;
+  const json& cs = report["campaigns"];
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const json& c = cs[i];
+    const std::string gen = str(c, "generator");
+    std::string fam;
+    for (const auto& r : c["summary"]["routines"]) {
+      fam = str(r, "family");
+      RoutineOverview& o = rows[fam][str(r, "routine")];
+      o.routine = str(r, "routine");
+      o.family = fam;
+      o.cases += u64(r, "cases");
+      o.strict += u64(r, "strict");
+      const std::uint64_t mis = u64(r, "misclassified");
+      o.misclassified += mis;
+      o.crashes += u64(r, "crashes");
+      o.timeouts += u64(r, "timeouts");
+      if (mis > 0) {
+        o.failing_generators.push_back(gen);
+        if (rate(r) > o.worst_rate) {
+          o.worst_rate = rate(r);
+          o.worst_generator = gen;
+        }
+      }
+      if (max_bits(r) > o.max_bits || o.max_bits_generator.empty()) {
+        o.max_bits = std::max(o.max_bits, max_bits(r));
+        if (max_bits(r) >= o.max_bits) o.max_bits_generator = gen;
+      }
+      if (const double ns = ns_per_case(c["summary"], o.routine); !std::isnan(ns))
+        // The campaigns' medians, combined as the slowest (the cost on the hardest inputs).
+        o.ns_per_case = std::isnan(o.ns_per_case) ? ns : std::max(o.ns_per_case, ns);
+    }
+    if (!fam.empty()) {
+      by_family[fam].family = fam;
+      by_family[fam].campaigns.push_back(i);
+    }
+  }
+  // The most telling finding per routine: the highest-ranked reason, then the most bits.
+  std::map<std::string, const json*> best;
+  for (const auto& f : report["findings"]) {
+    const std::string r = str(f, "routine");
+    auto it = best.find(r);
+    auto key = [](const json& x) { return std::make_pair(reason_rank(str(x, "reason")), -num(x, "bits")); };
+    if (it == best.end() || key(f) < key(*it->second)) best[r] = &f;
+  }
+  std::vector<FamilyOverview> out;
+  for (auto& [fam, fo] : by_family) {
+    for (auto& [name, o] : rows[fam]) {
+      if (auto it = best.find(name); it != best.end()) o.finding = str(*it->second, "id");
+      fo.routines.push_back(std::move(o));
+    }
+    std::stable_sort(fo.routines.begin(), fo.routines.end(), [](const RoutineOverview& a, const RoutineOverview& b) {
+      const double ra = a.strict ? double(a.misclassified) / a.strict : 0, rb = b.strict ? double(b.misclassified) / b.strict : 0;
+      if (a.crashes + a.timeouts != b.crashes + b.timeouts) return a.crashes + a.timeouts < b.crashes + b.timeouts;
+      if (ra != rb) return ra < rb;
+      if (a.max_bits != b.max_bits) return a.max_bits < b.max_bits;
+      return a.routine < b.routine;
+    });
+    std::stable_sort(fo.campaigns.begin(), fo.campaigns.end(),
+                     [&](std::size_t a, std::size_t b) { return hardness(cs[a]) > hardness(cs[b]); });
+    out.push_back(std::move(fo));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const FamilyOverview& a, const FamilyOverview& b) {
+    const auto oa = family_order(a.family), ob = family_order(b.family);
+    return oa != ob ? oa < ob : a.family < b.family;
+  });
+  return out;
+}
+
+std::vector<FailureMode> failure_modes(const json& report) {
+  std::map<std::tuple<std::string, std::string, std::string>, FailureMode> modes;
+  for (const auto& f : report["findings"]) {
+    const std::string routine = str(f, "routine"), reason = str(f, "reason");
+    if (reason == kErrorReason) continue;  // bits lost, the verdict right: not a failure mode
+    const auto a = routine.find('/'), b = routine.rfind('/');
+    if (a == std::string::npos || b == a) continue;
+    FailureMode& m = modes[{routine.substr(0, a), routine.substr(a + 1, b - a - 1), reason}];
+    m.family = routine.substr(0, a);
+    m.variant = routine.substr(a + 1, b - a - 1);
+    m.reason = reason;
+    if (std::find(m.routines.begin(), m.routines.end(), routine) == m.routines.end()) m.routines.push_back(routine);
+    const std::string gen = str(f, "generator");
+    if (std::find(m.generators.begin(), m.generators.end(), gen) == m.generators.end()) m.generators.push_back(gen);
+    ++m.findings;
+    // The example: the case with the fewest characters (the simplest to read).
+    if (m.example.is_null() || dump_json(f["case"]).size() < dump_json(m.example["case"]).size()) m.example = f;
+  }
+  std::vector<FailureMode> out;
+  for (auto& [k, m] : modes) {
+    std::sort(m.routines.begin(), m.routines.end());
+    std::sort(m.generators.begin(), m.generators.end());
+    out.push_back(std::move(m));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const FailureMode& a, const FailureMode& b) {
+    const auto oa = family_order(a.family), ob = family_order(b.family);
+    if (oa != ob) return oa < ob;
+    if (reason_rank(a.reason) != reason_rank(b.reason)) return reason_rank(a.reason) < reason_rank(b.reason);
+    return a.findings > b.findings;
+  });
+  return out;
+}
+
+namespace {
+
+// A CSV cell: text quoted (quotes doubled), a leading = + - @ neutralised.
+std::string text_cell(const std::string& s) {
+  std::string q = "\"";
+  if (!s.empty() && (s[0] == '=' || s[0] == '+' || s[0] == '-' || s[0] == '@' || s[0] == '\t' || s[0] == '\r'))
+    q += '\'';
+  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+std::string number_cell(double x) {
+  if (!std::isfinite(x)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+std::string count_cell(const json& j, const char* k) { return std::to_string(u64(j, k)); }
+
+}  // namespace
+
+std::string report_csv(const json& report) {
+  std::ostringstream o;
+  o << "generator,seed,family,routine,variant,type,scope,side,log2_grazing,sweep_name,sweep_value,cases,strict,"
+       "boundary,misclassified,false_hit,false_miss,wrong_root,misclassified_rate,misclassified_lo,misclassified_hi,"
+       "bits_mean,bits_p99,bits_max,ns_per_case\r\n";
+  for (const auto& c : report["campaigns"]) {
+    const std::string gen = str(c, "generator");
+    const std::string seed = std::to_string(u64(c, "seed"));
+    for (const auto& r : c["summary"]["routines"]) {
+      const std::string head = text_cell(gen) + "," + seed + "," + text_cell(str(r, "family")) + "," +
+                               text_cell(str(r, "routine")) + "," + text_cell(str(r, "variant")) + "," +
+                               text_cell(str(r, "type")) + ",";
+      auto row = [&](const std::string& scope, const std::string& side, const std::string& log2, const std::string& sweep,
+                     const std::string& value, const json& b, const std::string& ns) {
+        const json rate_j = b.contains("misclassified_rate") ? b["misclassified_rate"] : json::object();
+        const json bits_j = b.contains("bits") ? b["bits"] : json::object();
+        o << head << text_cell(scope) << "," << side << "," << log2 << "," << sweep << "," << value << ","
+          << count_cell(b, "cases") << "," << count_cell(b, "strict") << "," << count_cell(b, "boundary") << ","
+          << count_cell(b, "misclassified") << "," << count_cell(b, "false_hit") << "," << count_cell(b, "false_miss")
+          << "," << (b.contains("wrong_root") ? count_cell(b, "wrong_root") : std::string()) << ","
+          << number_cell(num(rate_j, "rate", NAN)) << "," << number_cell(num(rate_j, "lo", NAN)) << ","
+          << number_cell(num(rate_j, "hi", NAN)) << "," << number_cell(num(bits_j, "mean", NAN)) << ","
+          << number_cell(num(bits_j, "p99", NAN)) << "," << number_cell(num(bits_j, "max", NAN)) << "," << ns << "\r\n";
+      };
+      row("all", "", "", "", "", r, number_cell(ns_per_case(c["summary"], str(r, "routine"))));
+      if (r.contains("by_grazing"))
+        for (const auto& b : r["by_grazing"])
+          row("grazing", text_cell(str(b, "side")), number_cell(num(b, "log2_grazing", NAN)), "", "", b, "");
+      if (r.contains("by_sweep") && r["by_sweep"].is_object() && r["by_sweep"].contains("buckets"))
+        for (const auto& b : r["by_sweep"]["buckets"])
+          row("sweep", "", "", text_cell(str(r["by_sweep"], "name")), number_cell(num(b, "value", NAN)), b, "");
+    }
+  }
+  return o.str();
+}
+
+json compare_reports(const json& now, const json& before) {
+  auto index = [](const json& rep) {
+    std::map<std::pair<std::string, std::string>, json> m;
+    for (const auto& c : rep["campaigns"])
+      for (const auto& r : c["summary"]["routines"]) m[{str(c, "generator"), str(r, "routine")}] = r;
+    return m;
+  };
+  const auto a = index(now), b = index(before);
+  json rows = json::array(), only_new = json::array(), only_old = json::array();
+  for (const auto& [key, rn] : a) {
+    auto it = b.find(key);
+    if (it == b.end()) {
+      only_new.push_back({{"generator", key.first}, {"routine", key.second}});
+      continue;
+    }
+    const json& ro = it->second;
+    const std::uint64_t kn = u64(rn, "misclassified"), nn = u64(rn, "strict");
+    const std::uint64_t ko = u64(ro, "misclassified"), no = u64(ro, "strict");
+    const Interval wn = wilson(kn, nn), wo = wilson(ko, no);
+    // Newcombe (1998), method 10: the difference of two proportions, from
+    // their Wilson score intervals.
+    const double d = wn.rate - wo.rate;
+    const double lo = d - std::sqrt((wn.rate - wn.lo) * (wn.rate - wn.lo) + (wo.hi - wo.rate) * (wo.hi - wo.rate));
+    const double hi = d + std::sqrt((wn.hi - wn.rate) * (wn.hi - wn.rate) + (wo.rate - wo.lo) * (wo.rate - wo.lo));
+    std::string verdict = "no significant change";
+    if (lo > 0) verdict = "regression";
+    else if (hi < 0) verdict = "improvement";
+    const double dmax = max_bits(rn) - max_bits(ro), dmean = mean_bits(rn) - mean_bits(ro);
+    // Bits: no interval (the summary keeps no variance); a change of a
+    // whole bit in the largest error is flagged.
+    std::string bits_verdict = "no change";
+    if (dmax >= 1) bits_verdict = "more bits lost";
+    else if (dmax <= -1) bits_verdict = "fewer bits lost";
+    rows.push_back({{"generator", key.first},
+                    {"routine", key.second},
+                    {"misclassified_rate", {{"new", wn.rate}, {"old", wo.rate}, {"change", d}, {"lo", lo}, {"hi", hi}}},
+                    {"misclassified", {{"new", kn}, {"old", ko}}},
+                    {"strict", {{"new", nn}, {"old", no}}},
+                    {"verdict", verdict},
+                    {"bits_mean", {{"new", mean_bits(rn)}, {"old", mean_bits(ro)}, {"change", dmean}}},
+                    {"bits_max", {{"new", max_bits(rn)}, {"old", max_bits(ro)}, {"change", dmax}}},
+                    {"bits_verdict", bits_verdict}});
+  }
+  for (const auto& [key, ro] : b)
+    if (!a.count(key)) only_old.push_back({{"generator", key.first}, {"routine", key.second}});
+  auto order = [](const json& r) {
+    const std::string v = r["verdict"], bv = r["bits_verdict"];
+    const int rank = v == "regression" ? 0 : bv == "more bits lost" ? 1 : v == "improvement" ? 2 : bv == "fewer bits lost" ? 3 : 4;
+    return std::make_pair(rank, -std::fabs(r["misclassified_rate"]["change"].get<double>()));
+  };
+  std::vector<json> v(rows.begin(), rows.end());
+  std::stable_sort(v.begin(), v.end(), [&](const json& x, const json& y) { return order(x) < order(y); });
+  return {{"rows", v}, {"only_new", only_new}, {"only_old", only_old}};
+}
+
+}  // namespace graze

@@ -1,0 +1,235 @@
+// The report a reader understands in one minute: the first screen (every
+// routine of a family ranked, campaigns hardest first, failure modes), the
+// tidy CSV, the comparison with a baseline, the routines' own timing.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fuzz/generators.hpp"
+#include "reports/overview.hpp"
+#include "reports/report.hpp"
+#include "src/registry.hpp"
+#include "src/runner.hpp"
+#include "src/store.hpp"
+#include "tests/src/test_util.hpp"
+
+namespace {
+
+using namespace graze;
+using nlohmann::json;
+
+// A report of one store holding these campaigns (generator, routines, count).
+json report_of(const std::string& db, const std::vector<std::tuple<std::string, std::string, std::uint64_t>>& runs) {
+  for (const auto& [gen, routines, count] : runs) {
+    RunOptions o;
+    o.routines = select_routines(routines);
+    o.routine_patterns = routines;
+    o.generator = gen::find_generator(gen);
+    o.count = count;
+    o.seed = 4;
+    o.threads = 2;
+    o.chunk = 1000;
+    o.db = db;
+    std::ostringstream log;
+    run(o, log);
+  }
+  Store s(db, false);
+  return report_json(s);
+}
+
+// RFC 4180 fields of one line (no newlines inside fields here).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') f.back() += '"', ++i;
+      else if (ch == '"') quoted = false;
+      else f.back() += ch;
+    } else if (ch == '"') quoted = true;
+    else if (ch == ',') f.emplace_back();
+    else if (ch != '\r') f.back() += ch;
+  }
+  return f;
+}
+
+TEST(ReportCsv, IsOneTidyTableWithARowPerRoutineAndBucket) {
+  test::TempDir d;
+  const json rep = report_of(d / "c.db", {{"sphere/grazing", "sphere/textbook/*", 3000}});
+  std::istringstream in(report_csv(rep));
+  std::string line;
+  std::getline(in, line);
+  const auto header = csv_fields(line);
+  ASSERT_EQ(header.size(), 25u);
+  EXPECT_EQ(header[0], "generator");
+  EXPECT_EQ(header[6], "scope");
+  std::size_t all = 0, grazing = 0, expected_grazing = 0;
+  for (const auto& r : rep["campaigns"][0]["summary"]["routines"]) expected_grazing += r["by_grazing"].size();
+  while (std::getline(in, line)) {
+    const auto f = csv_fields(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    EXPECT_EQ(f[0], "sphere/grazing");
+    if (f[6] == "all") {
+      ++all;
+      EXPECT_FALSE(f[24].empty()) << "a built-in routine's time per case: " << line;
+      EXPECT_GT(std::stod(f[24]), 0) << line;
+    } else if (f[6] == "grazing") {
+      ++grazing;
+      EXPECT_TRUE(f[7] == "hit" || f[7] == "miss" || f[7] == "tangent") << line;
+    }
+  }
+  EXPECT_EQ(all, 3u);  // f32, f64, f80
+  EXPECT_EQ(grazing, expected_grazing);
+}
+
+TEST(ReportCsv, ATextCellThatASpreadsheetWouldRunIsNeutralised) {
+  json c = {{"generator", "=HYPERLINK(\"http://x\")"}, {"seed", 1}};
+  c["summary"]["routines"] = json::array({json{{"routine", "@SUM(1+1)"}, {"family", "sphere"}, {"cases", 1}}});
+  json rep = {{"campaigns", json::array({c})}, {"findings", json::array()}};
+  const std::string csv = report_csv(rep);
+  EXPECT_NE(csv.find("\"'=HYPERLINK(\"\"http://x\"\")\""), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\"'@SUM(1+1)\""), std::string::npos) << csv;
+}
+
+// Wilson's score interval at 95%, written out here from its formula.
+std::pair<double, double> wilson95(double k, double n) {
+  const double z = 1.959963984540054, p = k / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  return {centre - half, centre + half};
+}
+
+json campaign(const std::string& gen, const std::string& routine, std::uint64_t mis, std::uint64_t strict,
+              double bits_max) {
+  json r = {{"routine", routine}, {"family", "sphere"}, {"cases", strict}, {"strict", strict}, {"misclassified", mis}};
+  r["bits"] = {{"mean", bits_max / 2}, {"max", bits_max}};
+  json c = {{"generator", gen}, {"seed", 1}};
+  c["summary"]["routines"] = json::array({r});
+  return c;
+}
+
+TEST(Baseline, ARegressionIsSignificantByNewcombesIntervalAndListedFirst) {
+  const json now = {{"campaigns",
+                     {campaign("sphere/far", "sphere/a/f64", 30, 1000, 10), campaign("sphere/uniform", "sphere/a/f64", 11, 1000, 10),
+                      campaign("sphere/grazing", "sphere/a/f64", 2, 1000, 10)}},
+                    {"findings", json::array()}};
+  const json before = {{"campaigns",
+                        {campaign("sphere/far", "sphere/a/f64", 10, 1000, 10), campaign("sphere/uniform", "sphere/a/f64", 10, 1000, 10),
+                         campaign("sphere/grazing", "sphere/a/f64", 20, 1000, 12)}},
+                       {"findings", json::array()}};
+  const json cmp = compare_reports(now, before);
+  ASSERT_EQ(cmp["rows"].size(), 3u);
+  const json& first = cmp["rows"][0];
+  EXPECT_EQ(first["generator"], "sphere/far");
+  EXPECT_EQ(first["verdict"], "regression");
+  // Newcombe's hybrid score interval for 30/1000 − 10/1000, by hand.
+  const auto [l1, u1] = wilson95(30, 1000);
+  const auto [l2, u2] = wilson95(10, 1000);
+  const double d = 0.03 - 0.01;
+  const double lo = d - std::sqrt((0.03 - l1) * (0.03 - l1) + (u2 - 0.01) * (u2 - 0.01));
+  const double hi = d + std::sqrt((u1 - 0.03) * (u1 - 0.03) + (0.01 - l2) * (0.01 - l2));
+  EXPECT_NEAR(first["misclassified_rate"]["lo"].get<double>(), lo, 1e-12);
+  EXPECT_NEAR(first["misclassified_rate"]["hi"].get<double>(), hi, 1e-12);
+  EXPECT_GT(lo, 0);
+  // 2/1000 after 20/1000 is an improvement (and two bits fewer at most);
+  // 11 after 10 is no significant change.
+  std::map<std::string, std::string> verdict;
+  for (const auto& r : cmp["rows"]) verdict[r["generator"]] = r["verdict"];
+  EXPECT_EQ(verdict["sphere/grazing"], "improvement");
+  EXPECT_EQ(verdict["sphere/uniform"], "no significant change");
+  EXPECT_EQ(cmp["rows"][1]["generator"], "sphere/grazing");  // an improvement before no change
+  EXPECT_EQ(cmp["rows"][1]["bits_verdict"], "fewer bits lost");
+}
+
+TEST(Glance, RanksEachFamilysRoutinesAndOrdersItsCampaignsHardestFirst) {
+  test::TempDir d;
+  const json rep = report_of(d / "g.db", {{"sphere/uniform", "sphere/textbook/*,sphere/geometric/*", 3000},
+                                          {"sphere/far", "sphere/textbook/*,sphere/geometric/*", 3000}});
+  const auto ov = overview(rep);
+  ASSERT_EQ(ov.size(), 1u);
+  EXPECT_EQ(ov[0].family, "sphere");
+  ASSERT_EQ(ov[0].campaigns.size(), 2u);
+  EXPECT_EQ(rep["campaigns"][ov[0].campaigns[0]]["generator"], "sphere/far");  // the harder one first
+  ASSERT_EQ(ov[0].routines.size(), 6u);
+  double last = -1;
+  for (const auto& r : ov[0].routines) {
+    const double rate = r.strict ? double(r.misclassified) / r.strict : 0;
+    EXPECT_GE(rate, last) << r.routine;  // the lowest misclassification rate first
+    last = rate;
+    EXPECT_EQ(r.cases, 6000u);
+    EXPECT_GT(r.ns_per_case, 0) << r.routine;
+    if (r.misclassified) {
+      EXPECT_FALSE(r.worst_generator.empty());
+    }
+  }
+  const std::string md = report_markdown(rep);
+  const auto glance = md.find("## At a glance"), far = md.find("## sphere/far"), uniform = md.find("## sphere/uniform");
+  ASSERT_NE(glance, std::string::npos);
+  EXPECT_LT(glance, far);
+  EXPECT_LT(far, uniform);  // sections follow the reading order
+}
+
+TEST(Glance, AFailureModeIsOneVariantFailingOneWayWithAShrunkReproducer) {
+  test::TempDir d;
+  const json rep = report_of(d / "m.db", {{"sphere/far", "sphere/textbook/f32,sphere/textbook/f64", 4000}});
+  const auto modes = failure_modes(rep);
+  ASSERT_FALSE(modes.empty());
+  for (const auto& m : modes) {
+    EXPECT_NE(m.reason, "error");
+    EXPECT_EQ(m.variant, "textbook");
+  }
+  // The same reason for f32 and f64 is one mode with both routines.
+  bool both = false;
+  for (const auto& m : modes) both = both || m.routines.size() == 2;
+  EXPECT_TRUE(both);
+  const std::string md = report_markdown(rep);
+  EXPECT_NE(md.find("## Failure modes"), std::string::npos);
+  EXPECT_NE(md.find("; shrunk:"), std::string::npos) << md.substr(md.find("## Failure modes"), 2000);
+}
+
+TEST(Timing, BuiltInRoutinesAreTimedOutsideTheFigures) {
+  RunOptions o;
+  o.routines = select_routines("plane/*");
+  o.generator = gen::find_generator("plane/uniform");
+  o.count = 2000;
+  o.chunk = 500;
+  std::ostringstream log;
+  const json j = run(o, log);
+  ASSERT_TRUE(j.contains("timing"));
+  for (const auto& r : j["routines"]) {
+    const json& t = j["timing"]["routines"][r["routine"].get<std::string>()];
+    EXPECT_GT(t["ns_per_case"].get<double>(), 0) << r["routine"];
+    EXPECT_EQ(t["chunks"], 4);
+    EXPECT_FALSE(r.contains("ns_per_case"));  // not a figure: summaries compare without it
+  }
+}
+
+TEST(Baseline, TheCommandLineComparesTwoStores) {
+  test::TempDir d;
+  const std::string a = d / "a.db", b = d / "b.db";
+  for (const auto& [db, count] : {std::pair{a, 2000}, std::pair{b, 3000}})
+    ASSERT_EQ(test::graze_command("run --generator sphere/far --count " + std::to_string(count) +
+                                  " --routines 'sphere/textbook/*' --quiet --db " + db)
+                  .status,
+              0);
+  const auto r = test::graze_command("report " + b + " --baseline " + a + " --md " + (d / "r.md") + " --html " +
+                                     (d / "r.html") + " --json " + (d / "r.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(d / "r.json");
+  const json j = json::parse(in);
+  ASSERT_TRUE(j.contains("comparison"));
+  EXPECT_EQ(j["comparison"]["rows"].size(), 3u);
+  EXPECT_EQ(j["comparison"]["baseline"], a);
+  std::ifstream h(d / "r.html");
+  std::stringstream ss;
+  ss << h.rdbuf();
+  EXPECT_NE(ss.str().find("id='comparison'"), std::string::npos);
+}
+
+}  // namespace
