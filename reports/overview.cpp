@@ -279,4 +279,61 @@ json compare_reports(const json& now, const json& before) {
   return {{"rows", v}, {"only_new", only_new}, {"only_old", only_old}};
 }
 
+// A type's colour in every plot (Okabe and Ito's colour-blind-safe palette).
+std::string type_colour(const std::string& type) {
+  if (type == "f32") return "#E69F00";
+  if (type == "f64") return "#0072B2";
+  if (type == "f80") return "#009E73";
+  return "#CC79A7";
+}
+
+// Small multiples: one panel per variant of a family, its types as at most
+// three curves in fixed colours (Okabe and Ito's colour-blind-safe palette:
+// f32 orange, f64 blue, f80 green), so that a routine has one colour and one
+// place in every plot; a curve is broken where a bucket has no data.
+
+// Per variant, per type: y against |grazing| = 2^e, from the buckets of
+// by_grazing: the misclassified fraction (both sides), or the mean bits of
+// error on the hit side (a miss has no t to be wrong about).
+std::vector<Panel> grazing_panels(const json& summary, bool misclassification) {
+  std::map<std::string, Panel> by_variant;
+  std::vector<std::string> order;
+  for (const auto& r : summary["routines"]) {
+    if (!r.contains("by_grazing") || !r["by_grazing"].is_array()) continue;
+    std::map<int, std::pair<double, double>> acc;  // e → (num, den)
+    for (const auto& b : r["by_grazing"]) {
+      if (b["log2_grazing"].is_null()) continue;
+      const int e = b["log2_grazing"].get<int>();
+      if (misclassification) {
+        acc[e].first += b["misclassified"].get<double>();
+        acc[e].second += b["strict"].get<double>();
+      } else if (b.value("side", std::string()) == "hit") {
+        const double n = b["strict"].get<double>();
+        acc[e].first += b["bits"]["mean"].get<double>() * n;
+        acc[e].second += n;
+      }
+    }
+    Curve c{r.value("type", std::string("?")), type_colour(r.value("type", std::string())), {}, {}};
+    int last = 0;
+    bool any = false;
+    for (const auto& [e, v] : acc) {
+      if (v.second <= 0) continue;
+      const double y = v.first / v.second;
+      if (misclassification && y <= 0) continue;  // a log axis: the curve breaks there
+      c.gap_before.push_back(any && e != last + 1);
+      c.pts.push_back({std::ldexp(1.0, e), y});
+      last = e;
+      any = true;
+    }
+    if (c.pts.empty()) continue;
+    const std::string variant = r.value("variant", std::string("?"));
+    if (!by_variant.count(variant)) order.push_back(variant);
+    by_variant[variant].title = variant;
+    by_variant[variant].curves.push_back(std::move(c));
+  }
+  std::vector<Panel> out;
+  for (const auto& v : order) out.push_back(std::move(by_variant[v]));
+  return out;
+}
+
 }  // namespace graze

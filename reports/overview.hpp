@@ -68,4 +68,22 @@ std::string report_csv(const nlohmann::json& report);
 // {"rows": [...], "only_new": [...], "only_old": [...]}.
 nlohmann::json compare_reports(const nlohmann::json& now, const nlohmann::json& before);
 
+// Small multiples of a campaign's figures against the grazing parameter:
+// one panel per variant of the family, its types as at most three curves in
+// fixed colours (type_colour), broken where a bucket has no data.
+struct Curve {
+  std::string name, colour;
+  std::vector<std::pair<double, double>> pts;  // (|grazing| = 2^e, y)
+  std::vector<bool> gap_before;                // a bucket with no data before this point
+};
+struct Panel {
+  std::string title;
+  std::vector<Curve> curves;
+};
+// The misclassified fraction (both sides; buckets with none left out, for a
+// log axis), or the mean bits of error on the hit side.
+std::vector<Panel> grazing_panels(const nlohmann::json& summary, bool misclassification);
+// Okabe and Ito's colour-blind-safe palette: f32 orange, f64 blue, f80 green.
+std::string type_colour(const std::string& type);
+
 }  // namespace graze

@@ -193,14 +193,15 @@ std::string gnuplot_quote(const std::string& s) {
 
 // gnuplot run on a script that `write` puts in a fresh folder (its data
 // files beside it): the SVG it drew, or "" when gnuplot is missing or fails.
-std::string gnuplot_svg(const std::function<void(const std::filesystem::path& dir, std::ostream& script)>& write) {
+std::string gnuplot_svg(const std::function<void(const std::filesystem::path& dir, std::ostream& script)>& write,
+                        const std::string& size = "820,420", int font = 10) {
   namespace fs = std::filesystem;
   char tmpl[] = "/tmp/graze-plot-XXXXXX";
   if (!mkdtemp(tmpl)) return "";
   const fs::path dir(tmpl);
   {
     std::ofstream script(dir / "plot.gp");
-    script << "set terminal svg size 820,420 dynamic font 'sans,10' background rgb 'white'\n"
+    script << "set terminal svg size " << size << " dynamic font 'sans," << font << "' background rgb 'white'\n"
            << "set output '" << (dir / "plot.svg").string() << "'\n";
     write(dir, script);
   }
@@ -235,8 +236,8 @@ std::string plot_svg(const std::string& title, const std::string& ylabel, bool l
       const auto data = dir / (std::string("s") + std::to_string(i) + ".dat");
       std::ofstream d(data);
       for (const auto& [x, y] : series[i].second) d << x << ' ' << y << '\n';
-      script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints title "
-             << gnuplot_quote(series[i].first);
+      script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints lc rgb '"
+             << type_colour(series[i].first) << "' title " << gnuplot_quote(series[i].first);
     }
     script << "\n";
   });
@@ -269,33 +270,33 @@ std::string plot_points_svg(const std::string& title, const std::string& xlabel,
 }
 
 // Series from by_grazing: (|grazing| = 2^e, value) per routine; both sides.
-std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> grazing_series(const json& summary,
-                                                                                              bool misclassification) {
-  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> out;
-  for (const auto& r : summary["routines"]) {
-    std::map<int, std::pair<double, double>> acc;  // e → (num, den)
-    for (const auto& b : r["by_grazing"]) {
-      if (b["log2_grazing"].is_null()) continue;
-      const int e = b["log2_grazing"].get<int>();
-      if (misclassification) {
-        acc[e].first += b["misclassified"].get<double>();
-        acc[e].second += b["strict"].get<double>();
-      } else {
-        const double n = b["strict"].get<double>();
-        acc[e].first += b["bits"]["mean"].get<double>() * n;
-        acc[e].second += n;
+std::string small_multiples_svg(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                                bool logy, const std::vector<Panel>& panels) {
+  if (panels.empty()) return "";
+  const std::size_t cols = std::min<std::size_t>(3, panels.size()), rows = (panels.size() + cols - 1) / cols;
+  return gnuplot_svg([&](const std::filesystem::path& dir, std::ostream& script) {
+    script << "set multiplot layout " << rows << "," << cols << " title " << gnuplot_quote(title) << "\n"
+           << "set logscale x 2\nset format x '2^{%L}'\nset grid\nset key top left font 'sans,8'\n"
+           << "set xlabel " << gnuplot_quote(xlabel) << " font 'sans,8'\nset ylabel " << gnuplot_quote(ylabel)
+           << " font 'sans,8'\n";
+    if (logy) script << "set logscale y 10\nset format y '10^{%L}'\n";
+    for (std::size_t p = 0; p < panels.size(); ++p) {
+      script << "set title " << gnuplot_quote(panels[p].title) << "\nplot ";
+      for (std::size_t k = 0; k < panels[p].curves.size(); ++k) {
+        const Curve& c = panels[p].curves[k];
+        const auto data = dir / std::string("p").append(std::to_string(p)).append("c").append(std::to_string(k)).append(".dat");
+        std::ofstream d(data);
+        for (std::size_t i = 0; i < c.pts.size(); ++i) {
+          if (c.gap_before[i]) d << '\n';  // gnuplot breaks the line at a blank line
+          d << c.pts[i].first << ' ' << c.pts[i].second << '\n';
+        }
+        script << (k ? ", " : "") << "'" << data.string() << "' using 1:2 with linespoints pt 7 ps 0.4 lw 1.5 lc rgb '"
+               << c.colour << "' title " << gnuplot_quote(c.name);
       }
+      script << "\n";
     }
-    std::vector<std::pair<double, double>> pts;
-    for (const auto& [e, v] : acc) {
-      if (v.second <= 0) continue;
-      const double y = v.first / v.second;
-      if (misclassification && y <= 0) continue;  // log axis
-      pts.push_back({std::ldexp(1.0, e), y});
-    }
-    if (pts.size() >= 2) out.push_back({r["routine"].get<std::string>(), pts});
-  }
-  return out;
+    script << "unset multiplot\n";
+  }, "1240," + std::to_string(60 + 250 * rows), 9);
 }
 
 // A plugin's routine: its variant is <plugin>.<name> (built-in names have no '.').
@@ -687,10 +688,11 @@ std::string report_html(const json& report) {
         << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td></tr>\n";
     }
     h << "</table>\n";
-    const auto bits = plot_svg(gen + ": bits of error against the grazing parameter", "mean bits of error", false,
-                               grazing_series(c["summary"], false));
-    const auto mis = plot_svg(gen + ": misclassification against the grazing parameter", "misclassified fraction",
-                              true, grazing_series(c["summary"], true));
+    const std::string axis = fam ? fam->grazing_axis() : std::string("|grazing parameter|");
+    const auto bits = small_multiples_svg(gen + ": mean bits of error on the hit side, per variant", axis,
+                                          "mean bits of error", false, grazing_panels(c["summary"], false));
+    const auto mis = small_multiples_svg(gen + ": misclassified fraction, per variant (no point: none misclassified)",
+                                         axis, "misclassified fraction", true, grazing_panels(c["summary"], true));
     // The cancellation of the deciding subtraction, as a histogram per
     // routine type (the same inputs for every routine of a type).
     std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> canc;

@@ -151,6 +151,8 @@ class Family {
   virtual ~Family() = default;
   // The case kind, the routines' and generators' prefix: "sphere".
   virtual std::string_view name() const = 0;
+  // What the grazing parameter is for this family, as a plot's axis says it.
+  virtual std::string grazing_axis() const { return "|grazing parameter|"; }
 
   // ---- the case schema (README, "Contract: cases")
   // The family's struct from a JSON object (the kind already checked);

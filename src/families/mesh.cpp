@@ -106,6 +106,7 @@ bool is_seam(const exact::MeshResult& r) { return on_shared(r) && !r.border && r
 class MeshFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "mesh"; }
+  std::string grazing_axis() const override { return "|grazing|: the distance of the hit point from the triangle boundary / the longest edge"; }
 
   std::any read(const json& obj) const override {
     MeshCase m;

@@ -41,6 +41,7 @@ template <class T> fp::Plane<T> plane_of(const PlaneCase& p) {
 class PlaneFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "plane"; }
+  std::string grazing_axis() const override { return "|grazing|: |sin| of the angle between the ray and the plane"; }
 
   std::any read(const json& obj) const override {
     PlaneCase p;

@@ -41,6 +41,7 @@ constexpr int kConvexOnly = 1;  // Routine::param: correct for convex polygons o
 class PolygonFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "polygon"; }
+  std::string grazing_axis() const override { return "|grazing|: the distance of the plane point from the boundary / the longest edge"; }
 
   std::any read(const json& obj) const override {
     PolygonCase p;

@@ -94,6 +94,7 @@ Outcome judge_first_surface(Scalar s, const Answer& a, const exact::PolyhedronRe
 class PolyhedronFamily final : public Family {
  public:
   std::string_view name() const override { return "polyhedron"; }
+  std::string grazing_axis() const override { return "|grazing|: |T0 - T1| / max(|T0|, |T1|), the gap between entry and exit"; }
 
   std::any read(const json& obj) const override {
     PolyhedronCase p;

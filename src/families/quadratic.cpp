@@ -36,6 +36,7 @@ Answer roots_answer(const fp::Roots<T>& r) {
 class QuadraticFamily final : public Family {
  public:
   std::string_view name() const override { return "quadratic"; }
+  std::string grazing_axis() const override { return "|grazing|: |discriminant| / max(b^2, |4ac|)"; }
 
   std::any read(const json& obj) const override {
     return QuadraticCase{fields::numbers<3>(fields::member(obj, "coef"), "coef")};

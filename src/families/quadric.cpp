@@ -43,6 +43,7 @@ template <class T> fp::Quadric<T> quadric(const QuadricCase& q) {
 class QuadricFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "quadric"; }
+  std::string grazing_axis() const override { return "|grazing|: |discriminant| / max(b^2, |4ac|) of the ray's quadratic"; }
 
   std::any read(const json& obj) const override {
     QuadricCase q;

@@ -40,6 +40,7 @@ template <class T> fp::Sphere<T> sphere(const SphereCase& s) { return {adapt::ve
 class SphereFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "sphere"; }
+  std::string grazing_axis() const override { return "|grazing|: |h - r| / r, the distance h of the line from the centre, against the radius"; }
 
   std::any read(const json& obj) const override {
     SphereCase s;

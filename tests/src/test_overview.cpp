@@ -233,3 +233,45 @@ TEST(Baseline, TheCommandLineComparesTwoStores) {
 }
 
 }  // namespace
+
+namespace {
+
+// Plots a reader can read: a panel per variant, at most one curve per type,
+// a type's colour the same everywhere, a curve broken across empty buckets.
+TEST(Plots, SmallMultiplesHaveAPanelPerVariantAndBreakAtEmptyBuckets) {
+  json summary;
+  auto bucket = [](int e, std::uint64_t mis, std::uint64_t strict, double bits) {
+    json b = {{"side", "hit"}, {"log2_grazing", e}, {"misclassified", mis}, {"strict", strict}};
+    b["bits"] = {{"mean", bits}};
+    return b;
+  };
+  auto routine = [&](const std::string& variant, const std::string& type, std::vector<json> buckets) {
+    json r = {{"routine", "sphere/" + variant + "/" + type}, {"variant", variant}, {"type", type}};
+    r["by_grazing"] = buckets;
+    return r;
+  };
+  summary["routines"] = json::array(
+      {routine("textbook", "f32", {bucket(-10, 1, 4, 3), bucket(-9, 2, 4, 2), bucket(-5, 1, 4, 1)}),
+       routine("textbook", "f64", {bucket(-10, 0, 4, 1), bucket(-9, 1, 4, 1)}),
+       routine("geometric", "f32", {bucket(-10, 1, 4, 5)})});
+  const auto mis = grazing_panels(summary, true);
+  ASSERT_EQ(mis.size(), 2u);
+  EXPECT_EQ(mis[0].title, "textbook");
+  ASSERT_EQ(mis[0].curves.size(), 2u);
+  const Curve& f32 = mis[0].curves[0];
+  EXPECT_EQ(f32.colour, type_colour("f32"));
+  EXPECT_EQ(mis[1].curves[0].colour, f32.colour);  // the same type, the same colour in another panel
+  ASSERT_EQ(f32.pts.size(), 3u);
+  EXPECT_EQ(f32.pts[0].first, std::ldexp(1.0, -10));
+  EXPECT_DOUBLE_EQ(f32.pts[1].second, 0.5);
+  EXPECT_FALSE(f32.gap_before[1]);  // -10 then -9: adjacent
+  EXPECT_TRUE(f32.gap_before[2]);   // -9 then -5: no line across -8 … -6
+  // f64 has no misclassification at -10: that point is left out (a log axis).
+  ASSERT_EQ(mis[0].curves[1].pts.size(), 1u);
+  const auto bits = grazing_panels(summary, false);
+  EXPECT_EQ(bits[0].curves[1].pts.size(), 2u);
+  EXPECT_NE(type_colour("f32"), type_colour("f64"));
+  EXPECT_NE(type_colour("f64"), type_colour("f80"));
+}
+
+}  // namespace
