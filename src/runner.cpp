@@ -194,12 +194,17 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
     for (std::size_t k = 0; k < opt.routines.size(); ++k) {
       const Routine* r = opt.routines[k];
       if (r->run_batch || cr_out.stats[k].cases == 0) continue;
+      // A sample of the chunk's cases, spread over it (at most 256): the
+      // median over chunks needs no more, and the routines' time is not
+      // paid twice (a mesh routine over a file mesh costs as much as the
+      // judged pass).
+      const std::size_t stride = std::max<std::size_t>(1, cases.size() / 256);
       volatile int sink = 0;
       std::uint64_t n = 0;
       const auto t0 = std::chrono::steady_clock::now();
-      for (const Case& c : cases)
-        if (c.family == r->family) {
-          sink = sink + static_cast<int>(r->run(c).hit);
+      for (std::size_t j = 0; j < cases.size(); j += stride)
+        if (cases[j].family == r->family) {
+          sink = sink + static_cast<int>(r->run(cases[j]).hit);
           ++n;
         }
       const double ps = std::chrono::duration<double, std::pico>(std::chrono::steady_clock::now() - t0).count();

@@ -41,6 +41,10 @@ endforeach()
 graze_test_plugin(plugin_bad_none plugins/bad_none.c)
 graze_test_plugin(plugin_example_c ${PROJECT_SOURCE_DIR}/examples/c-plugin/plugin.c)
 target_link_libraries(plugin_example_c PRIVATE m)
+# The same plugin after its author's fix (the README's --baseline example).
+graze_test_plugin(plugin_example_c_fixed ${PROJECT_SOURCE_DIR}/examples/c-plugin/plugin.c)
+target_link_libraries(plugin_example_c_fixed PRIVATE m)
+target_compile_definitions(plugin_example_c_fixed PRIVATE GRAZE_EXAMPLE_FIXED)
 graze_test(test_plugin src/test_plugin.cpp)
 add_dependencies(test_plugin graze plugin_faulty plugin_bad1 plugin_bad2 plugin_bad3 plugin_bad4 plugin_bad5
                  plugin_bad_none)

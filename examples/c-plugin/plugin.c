@@ -11,6 +11,42 @@
 
 #include <graze/plugin.h>
 
+/* The roots of the sphere's quadratic. By default the textbook formula; built
+ * with -DGRAZE_EXAMPLE_FIXED, the fix a renderer's author would make after an
+ * audit (graze's README shows the two campaigns compared with --baseline):
+ * the discriminant from the distance of the line to the centre, Δ/4 =
+ * a (r² − |f − (b'/a) d|²) with b' = d·f, which does not cancel for a small
+ * or far sphere, and the roots without cancellation, q = −(b' + sign(b')√(Δ/4)),
+ * t = q/a and c/q (Haines et al., Ray Tracing Gems, chapter 7). */
+#ifndef GRAZE_EXAMPLE_FIXED
+#define SPHERE_DESCRIPTION "my renderer's sphere: textbook quadratic"
+#define SPHERE_ROOTS(T, S)                                                                           \
+    const T disc = b * b - (T)4 * a * c;                                                             \
+    if (disc < 0) return GRAZE_MISS;                                                                 \
+    if (disc == 0) {                                                                                 \
+      const T x = -b / ((T)2 * a);                                                                   \
+      if (x >= 0) { *t = x; return GRAZE_HIT; }                                                      \
+      return GRAZE_MISS;                                                                             \
+    }                                                                                                \
+    const T s = sqrt_##S(disc);                                                                      \
+    return first_nonnegative_##S((-b - s) / ((T)2 * a), (-b + s) / ((T)2 * a), t);
+#else
+#define SPHERE_DESCRIPTION "my renderer's sphere, fixed: geometric discriminant, roots without cancellation"
+#define SPHERE_ROOTS(T, S)                                                                           \
+    const T h = b / (T)2; /* b' = d·f */                                                             \
+    const T l[3] = {f[0] - (h / a) * d[0], f[1] - (h / a) * d[1], f[2] - (h / a) * d[2]};           \
+    const T disc = a * (r * r - (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]));                          \
+    if (disc < 0) return GRAZE_MISS;                                                                 \
+    const T s = sqrt_##S(disc);                                                                      \
+    const T q = -(h + (h >= 0 ? s : -s));                                                            \
+    if (q == 0) {                                                                                    \
+      const T x = -h / a;                                                                            \
+      if (x >= 0) { *t = x; return GRAZE_HIT; }                                                      \
+      return GRAZE_MISS;                                                                             \
+    }                                                                                                \
+    return first_nonnegative_##S(q / a, c / q, t);
+#endif
+
 /* One definition per scalar type T (suffix S). */
 #define GRAZE_EXAMPLE_ROUTINES(T, S)                                                                    \
   static int first_nonnegative_##S(T x, T y, T *t) {                                                 \
@@ -31,15 +67,7 @@
       if (x >= 0) { *t = x; return GRAZE_HIT; }                                                      \
       return GRAZE_MISS;                                                                             \
     }                                                                                                \
-    const T disc = b * b - (T)4 * a * c;                                                             \
-    if (disc < 0) return GRAZE_MISS;                                                                 \
-    if (disc == 0) {                                                                                 \
-      const T x = -b / ((T)2 * a);                                                                   \
-      if (x >= 0) { *t = x; return GRAZE_HIT; }                                                      \
-      return GRAZE_MISS;                                                                             \
-    }                                                                                                \
-    const T s = sqrt_##S(disc);                                                                      \
-    return first_nonnegative_##S((-b - s) / ((T)2 * a), (-b + s) / ((T)2 * a), t);                   \
+    SPHERE_ROOTS(T, S)                                                                               \
   }                                                                                                  \
   /* Möller–Trumbore, det = 0 only rejected. */                                                      \
   static int triangle_##S(const T *o, const T *d, const T *v0, const T *v1, const T *v2, T *t) {     \
@@ -99,7 +127,7 @@ static void release(void *h) {
   free(m);
 }
 
-#define SPHERE(S, TYPE) {"textbook", "sphere", TYPE, "my renderer's sphere: textbook quadratic", GRAZE_THREAD_SAFE, \
+#define SPHERE(S, TYPE) {"textbook", "sphere", TYPE, SPHERE_DESCRIPTION, GRAZE_THREAD_SAFE, \
                           (graze_function)sphere_##S, 0, 0, 0}
 #define MESH(S, TYPE) {"mt", "mesh", TYPE, "my renderer's mesh: Moller-Trumbore over every triangle",               \
                         GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS, 0, (graze_function)prepare_##S,                    \

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # tests/report/check_html.sh GRAZE CHROMIUM — a small campaign's HTML report
 # opened in headless Chromium: the page must load (the DOM is dumped after
-# it has run) with its title, its tables and at least two SVG plots.
+# it has run) with its title, its table of contents, the "At a glance"
+# summary, its tables and its plots (accuracy against cost, the small
+# multiples, the cancellation).
 # Also leaves a screenshot next to it (report.png) for a person to look at.
 set -euo pipefail
 GRAZE=$1
@@ -17,7 +19,11 @@ timeout 120 "$CHROMIUM" "${flags[@]}" --dump-dom "file://$dir/report.html" > "$d
 svgs=$(grep -o "<svg" "$dir/dom.html" | wc -l)
 grep -q "<title>graze report</title>" "$dir/dom.html" || { echo "no title in the loaded page"; exit 1; }
 grep -q "sphere/textbook/f32" "$dir/dom.html" || { echo "no routine table in the loaded page"; exit 1; }
-[ "$svgs" -ge 2 ] || { echo "expected at least 2 SVG plots, found $svgs"; exit 1; }
+grep -q "<nav><b>Contents</b>" "$dir/dom.html" || { echo "no table of contents in the loaded page"; exit 1; }
+grep -q "<h2 id=\"glance\">At a glance</h2>" "$dir/dom.html" || { echo "no 'At a glance' summary in the loaded page"; exit 1; }
+grep -q "accuracy against cost" "$dir/dom.html" || { echo "no accuracy-against-cost plot in the loaded page"; exit 1; }
+grep -q "misclassified fraction, per variant" "$dir/dom.html" || { echo "no small multiples in the loaded page"; exit 1; }
+[ "$svgs" -ge 4 ] || { echo "expected at least 4 SVG plots (cost, bits, misclassification, cancellation), found $svgs"; exit 1; }
 timeout 120 "$CHROMIUM" "${flags[@]}" --window-size=1300,2400 --screenshot="$dir/report.png" \
   "file://$dir/report.html" >> "$dir/chromium.log" 2>&1 || true
 mkdir -p "${GRAZE_REPORT_SHOT_DIR:-/tmp}"

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <set>
+#include <sqlite3.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -86,6 +88,80 @@ TEST(ReportCsv, IsOneTidyTableWithARowPerRoutineAndBucket) {
   }
   EXPECT_EQ(all, 3u);  // f32, f64, f80
   EXPECT_EQ(grazing, expected_grazing);
+}
+
+// The CSV read as a typed table: every count column an integer, every rate,
+// bits and time column a number (or empty), loaded into SQLite with those
+// types, and its figures the JSON's.
+TEST(ReportCsv, LoadsWithItsColumnTypesAndAgreesWithTheJson) {
+  test::TempDir d;
+  const json rep = report_of(d / "t.db", {{"polygon/near-degenerate", "polygon/lecture/*,polygon/winding/*", 3000}});
+  std::istringstream in(report_csv(rep));
+  std::string line;
+  std::getline(in, line);
+  const auto header = csv_fields(line);
+  const std::set<std::string> integers = {"seed", "cases", "strict", "boundary", "misclassified", "false_hit",
+                                          "false_miss", "wrong_root", "log2_grazing"};
+  const std::set<std::string> reals = {"sweep_value", "misclassified_rate", "misclassified_lo", "misclassified_hi",
+                                       "bits_mean", "bits_p99", "bits_max", "ns_per_case"};
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(":memory:", &db), SQLITE_OK);
+  std::string create = "CREATE TABLE csv(", insert = "INSERT INTO csv VALUES(";
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    create += (i ? ", " : "") + header[i] + (integers.count(header[i]) ? " INTEGER" : reals.count(header[i]) ? " REAL" : " TEXT");
+    insert += i ? ",?" : "?";
+  }
+  ASSERT_EQ(sqlite3_exec(db, (create + ")").c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, (insert + ")").c_str(), -1, &st, nullptr), SQLITE_OK);
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    const auto f = csv_fields(line);
+    ASSERT_EQ(f.size(), header.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const int col = static_cast<int>(i) + 1;
+      if (f[i].empty() && (integers.count(header[i]) || reals.count(header[i]))) {
+        sqlite3_bind_null(st, col);
+      } else if (integers.count(header[i])) {
+        std::size_t used = 0;
+        const long long v = std::stoll(f[i], &used);
+        ASSERT_EQ(used, f[i].size()) << header[i] << " '" << f[i] << "' is not an integer";
+        sqlite3_bind_int64(st, col, v);
+      } else if (reals.count(header[i])) {
+        std::size_t used = 0;
+        const double v = std::stod(f[i], &used);
+        ASSERT_EQ(used, f[i].size()) << header[i] << " '" << f[i] << "' is not a number";
+        sqlite3_bind_double(st, col, v);
+      } else {
+        sqlite3_bind_text(st, col, f[i].c_str(), -1, SQLITE_TRANSIENT);
+      }
+    }
+    ASSERT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_reset(st);
+    ++rows;
+  }
+  sqlite3_finalize(st);
+  EXPECT_GT(rows, 6u);
+  auto one = [&](const std::string& q) {
+    sqlite3_stmt* s = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db, q.c_str(), -1, &s, nullptr), SQLITE_OK) << q;
+    double v = NAN;
+    if (sqlite3_step(s) == SQLITE_ROW) v = sqlite3_column_double(s, 0);
+    sqlite3_finalize(s);
+    return v;
+  };
+  for (const auto& r : rep["campaigns"][0]["summary"]["routines"]) {
+    const std::string name = r["routine"];
+    const std::string where = " FROM csv WHERE routine='" + name + "'";
+    EXPECT_EQ(one("SELECT misclassified" + where + " AND scope='all'"), r["misclassified"].get<double>()) << name;
+    EXPECT_EQ(one("SELECT strict" + where + " AND scope='all'"), r["strict"].get<double>()) << name;
+    EXPECT_EQ(one("SELECT bits_max" + where + " AND scope='all'"), r["bits"]["max"].get<double>()) << name;
+    // The grazing buckets add up to the campaign's figures.
+    double bucket_mis = 0;
+    for (const auto& b : r["by_grazing"]) bucket_mis += b["misclassified"].get<double>();
+    EXPECT_EQ(one("SELECT total(misclassified)" + where + " AND scope='grazing'"), bucket_mis) << name;
+  }
+  sqlite3_close(db);
 }
 
 TEST(ReportCsv, ATextCellThatASpreadsheetWouldRunIsNeutralised) {
