@@ -90,9 +90,9 @@ std::vector<FamilyOverview> overview(const json& report) {
           o.worst_generator = gen;
         }
       }
-      if (max_bits(r) > o.max_bits || o.max_bits_generator.empty()) {
-        o.max_bits = std::max(o.max_bits, max_bits(r));
-        if (max_bits(r) >= o.max_bits) o.max_bits_generator = gen;
+      if (o.max_bits_generator.empty() || max_bits(r) > o.max_bits) {
+        o.max_bits = max_bits(r);
+        o.max_bits_generator = gen;
       }
       if (const double ns = ns_per_case(c["summary"], o.routine); !std::isnan(ns))
         // The campaigns' medians, combined as the slowest (the cost on the hardest inputs).

@@ -22,6 +22,7 @@
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/runner.hpp"
+#include "src/shard.hpp"
 #include "src/store.hpp"
 
 namespace graze {
@@ -41,10 +42,9 @@ json report_json(Store& store) {
     groups[key].push_back(r.id);
     first.emplace(key, r);
     shards[key] = std::max(shards[key], r.key.shards);
-    const std::uint64_t n = r.key.count, i = r.key.shard, k = std::max(1u, r.key.shards);
-    const std::uint64_t positions = n > i ? (n - i + k - 1) / k : 0;
-    const std::uint64_t chunk = std::max<std::uint64_t>(1, r.key.chunk);
-    present[key][r.key.shard] = {store.done_chunks(r.id).size(), (positions + chunk - 1) / chunk};
+    const std::uint64_t positions = shard_positions(r.key.count, r.key.shard, std::max(1u, r.key.shards));
+    present[key][r.key.shard] = {store.done_chunks(r.id).size(),
+                                 chunks_of(positions, std::max<std::uint64_t>(1, r.key.chunk))};
   }
   json campaigns = json::array();
   for (const auto& [key, ids] : groups) {
@@ -369,10 +369,7 @@ struct Reproducer {
 };
 Reproducer reproducer(const FailureMode& m) {
   Reproducer out{m.example["case"], false};
-  const std::string routine = m.example.value("routine", "");
-  const Routine* r = nullptr;
-  for (const auto& x : routines())
-    if (x.name == routine) r = &x;
+  const Routine* r = find_routine(m.example.value("routine", ""));
   auto p = parse_case_json(m.example["case"]);
   if (!r || !p.c || m.reason.rfind("crash", 0) == 0 || m.reason == "timeout") return out;
   try {

@@ -1,6 +1,8 @@
 // src/runner.cpp
 #include "src/runner.hpp"
 
+#include "src/shard.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -108,7 +110,7 @@ void input_rounding(const ExactAnswer& orig, const ExactAnswer& r32, RoutineStat
 // The case indices of this process: positions p of its shard map to global
 // indices p·shards + shard.
 std::uint64_t shard_length(const RunOptions& o, std::uint64_t n) {
-  return n > o.shard ? (n - o.shard + o.shards - 1) / o.shards : 0;
+  return shard_positions(n, o.shard, o.shards);
 }
 
 // One chunk of cases: every routine's figures, and the findings among them.
@@ -134,15 +136,17 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   bool any_batch = false;
   for (const Routine* r : opt.routines) any_batch = any_batch || static_cast<bool>(r->run_batch);
   std::vector<Case> cases;
-  // The routines' own time is measured on the chunk's cases after the
-  // judged pass (built-in routines: a plugin's includes its round trip).
+  // The routines' own time is measured after the judged pass on a sample
+  // of the chunk's cases, spread over it (at most 256: the median over
+  // chunks needs no more, and the routines' time is not paid twice — a
+  // mesh routine over a file mesh costs as much as the judged pass).
+  // Built-in routines only: a plugin's time would include its round trip.
   bool timed = false;
   for (const Routine* r : opt.routines) timed = timed || (opt.measure_cost && !r->run_batch);
-  const bool keep_cases = any_batch || timed;
-  if (keep_cases) {
-    for (std::uint64_t p = first; p < last; ++p) cases.push_back(case_at(p));
-  }
+  const std::uint64_t stride = std::max<std::uint64_t>(1, (last - first + 255) / 256);
+  std::vector<Case> sample;
   if (any_batch) {
+    for (std::uint64_t p = first; p < last; ++p) cases.push_back(case_at(p));
     // An f32 routine is not run on inputs that do not survive rounding to
     // f32 (evaluate_case counts them invalid): not sent to it either.
     std::vector<char> f32_ok;
@@ -165,7 +169,8 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   Case scratch;
   for (std::uint64_t p = first; p < last; ++p) {
     const std::uint64_t i = index_of(p);
-    const Case& c = keep_cases ? cases[p - first] : (scratch = case_at(p));
+    const Case& c = any_batch ? cases[p - first] : (scratch = case_at(p));
+    if (timed && (p - first) % stride == 0) sample.push_back(c);
     for (std::size_t k = 0; k < opt.routines.size(); ++k) {
       given[k] = nullptr;
       if (!batch_slot[k].empty()) {
@@ -194,17 +199,12 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
     for (std::size_t k = 0; k < opt.routines.size(); ++k) {
       const Routine* r = opt.routines[k];
       if (r->run_batch || cr_out.stats[k].cases == 0) continue;
-      // A sample of the chunk's cases, spread over it (at most 256): the
-      // median over chunks needs no more, and the routines' time is not
-      // paid twice (a mesh routine over a file mesh costs as much as the
-      // judged pass).
-      const std::size_t stride = std::max<std::size_t>(1, cases.size() / 256);
       volatile int sink = 0;
       std::uint64_t n = 0;
       const auto t0 = std::chrono::steady_clock::now();
-      for (std::size_t j = 0; j < cases.size(); j += stride)
-        if (cases[j].family == r->family) {
-          sink = sink + static_cast<int>(r->run(cases[j]).hit);
+      for (const Case& c : sample)
+        if (c.family == r->family) {
+          sink = sink + static_cast<int>(r->run(c).hit);
           ++n;
         }
       const double ps = std::chrono::duration<double, std::pico>(std::chrono::steady_clock::now() - t0).count();
@@ -299,17 +299,11 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     opt.generator = gen::find_generator(row.key.generator);
     opt.seed = row.key.seed;
     count = std::max(count, row.key.count);
-    // One chunk state at a time, merged as read (memory flat in the number
-    // of chunks); the worst cases are kept by index and regenerated once,
-    // after the merge, only for those that remain.
-    store.for_each_state(row.id, [&](const std::string& name, nlohmann::json& st) {
-      try {
-        by_routine[name].merge(RoutineStats::from_state(st));
-      } catch (const StateError& e) {
-        throw StoreError(store.path() + ": run " + std::to_string(row.id) + ", routine '" + valid_utf8(name) +
-                         "': " + e.what());
-      }
-    });
+    // A run's totals at a time (an older store's chunk states merged as
+    // read: memory flat in the number of chunks); the worst cases are kept
+    // by index and regenerated once, after the merge, only for those that
+    // remain.
+    for (auto& [name, st] : store.totals(row.id)) by_routine[name].merge(std::move(st));
   }
   if (opt.generator)
     for (auto& [name, st] : by_routine)
@@ -354,7 +348,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t n = opt.generator ? opt.count : opt.cases.size();
   const std::uint64_t positions = opt.generator ? shard_length(opt, n) : n;
-  const std::uint64_t chunks = (positions + opt.chunk - 1) / opt.chunk;
+  const std::uint64_t chunks = chunks_of(positions, opt.chunk);
 
   // The store and the chunks still to do.
   std::unique_ptr<Store> store;

@@ -2,6 +2,7 @@
 // given, or `--shard auto` from a scheduler's environment.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -12,6 +13,13 @@ struct ShardChoice {
   unsigned index = 0, count = 1;
   std::string source;  // "--shard", "Slurm job array", "Kubernetes Indexed Job"
 };
+
+// How many of a campaign's `count` case indices fall to shard i of n (the
+// indices ≡ i mod n), and in how many chunks of `chunk` cases they run.
+inline std::uint64_t shard_positions(std::uint64_t count, std::uint64_t i, std::uint64_t n) {
+  return count > i ? (count - i + n - 1) / n : 0;
+}
+inline std::uint64_t chunks_of(std::uint64_t positions, std::uint64_t chunk) { return (positions + chunk - 1) / chunk; }
 
 // `spec` is "i/N" or "auto". For auto:
 //  - a Slurm job array: index (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN) /

@@ -303,20 +303,23 @@ std::map<std::string, RoutineStats>& Store::totals_for(std::int64_t run) {
   const auto done = static_cast<std::uint64_t>(n.i64(0));
   Cached& c = cache_[run];
   if (!c.loaded || c.done != done) {
-    c.totals.clear();
-    for_each_state(run, [&](const std::string& name, nlohmann::json& st) { merge_state(c.totals[name], name, run, st); });
+    c.totals = totals(run);
     c.loaded = true;
     c.done = done;
   }
   return c.totals;
 }
 
-void Store::merge_state(RoutineStats& into, const std::string& routine, std::int64_t run, const nlohmann::json& st) {
-  try {
-    into.merge(RoutineStats::from_state(st));
-  } catch (const StateError& e) {
-    throw StoreError(path_ + ": run " + std::to_string(run) + ", routine '" + valid_utf8(routine) + "': " + e.what());
-  }
+std::map<std::string, RoutineStats> Store::totals(std::int64_t run) {
+  std::map<std::string, RoutineStats> out;
+  for_each_state(run, [&](const std::string& name, nlohmann::json& st) {
+    try {
+      out[name].merge(RoutineStats::from_state(st));
+    } catch (const StateError& e) {
+      throw StoreError(path_ + ": run " + std::to_string(run) + ", routine '" + valid_utf8(name) + "': " + e.what());
+    }
+  });
+  return out;
 }
 
 void Store::write_totals(std::int64_t run, const std::map<std::string, RoutineStats>& totals,
@@ -379,11 +382,10 @@ void Store::migrate() {
     exec("CREATE TABLE IF NOT EXISTS totals(run INTEGER, routine TEXT, state TEXT, PRIMARY KEY(run, routine));");
     has_totals_ = true;
     for (const auto& r : runs()) {
-      std::map<std::string, RoutineStats> totals;
-      for_each_state(r.id, [&](const std::string& name, nlohmann::json& st) { merge_state(totals[name], name, r.id, st); });
+      const auto folded = totals(r.id);
       std::vector<std::string> names;
-      for (const auto& [name, st] : totals) names.push_back(name);
-      write_totals(r.id, totals, names);
+      for (const auto& [name, st] : folded) names.push_back(name);
+      write_totals(r.id, folded, names);
     }
     exec("DELETE FROM chunks;");
     Stmt u(db_, "UPDATE meta SET value=? WHERE key='schema'");
@@ -436,11 +438,6 @@ void Store::for_each_state(std::int64_t run, const std::function<void(const std:
     parse(s.text(1), s.text(0), "table chunks, row " + std::to_string(s.i64(3)) + ", chunk " + std::to_string(s.i64(2)));
 }
 
-std::vector<std::pair<std::string, nlohmann::json>> Store::states(std::int64_t run) {
-  std::vector<std::pair<std::string, nlohmann::json>> v;
-  for_each_state(run, [&](const std::string& name, nlohmann::json& st) { v.push_back({name, std::move(st)}); });
-  return v;
-}
 
 std::vector<Finding> Store::findings(const std::string& generator) {
   std::vector<Finding> v;
@@ -512,10 +509,7 @@ void Store::merge_from(const std::vector<std::string>& paths) {
                            " done chunks are already in " + path_ +
                            " and the others are not; its figures cannot be added twice or in part "
                            "(merge each shard's store once, into a store that does not hold part of it)");
-        std::map<std::string, RoutineStats> add;
-        other.for_each_state(r.id, [&](const std::string& name, nlohmann::json& st) {
-          other.merge_state(add[name], name, r.id, st);
-        });
+        auto add = other.totals(r.id);  // read (and checked) even when skipped: a bad row is refused
         if (shared == 0 && !theirs.empty()) {
           std::vector<std::pair<std::string, RoutineStats>> states;
           for (auto& [name, st] : add) states.emplace_back(name, std::move(st));

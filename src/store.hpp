@@ -76,12 +76,10 @@ class Store {
     RunKey key;
   };
   std::vector<RunRow> runs();
-  // Every saved state of a run, (routine, state): one total per routine
-  // (graze.db/3), or one per chunk and routine in an older store read as
-  // it is.
-  std::vector<std::pair<std::string, nlohmann::json>> states(std::int64_t run);
-  // The same, one at a time (memory flat in the number of chunks).
-  void for_each_state(std::int64_t run, const std::function<void(const std::string&, nlohmann::json&)>& fn);
+  // A run's figures, by routine: its totals (graze.db/3), or its chunks'
+  // states merged (an older store read as it is). A state that cannot be
+  // read is a StoreError naming the store, the run and the routine.
+  std::map<std::string, RoutineStats> totals(std::int64_t run);
   std::vector<Finding> findings(const std::string& generator = "");
   std::uint64_t finding_count();
   // The finding with this signature (or a unique prefix of it).
@@ -107,7 +105,8 @@ class Store {
                     const std::vector<std::string>& routines);
   void add_done(std::int64_t run, std::vector<std::pair<std::string, RoutineStats>>&& states,
                 const std::vector<std::uint64_t>& chunks);
-  void merge_state(RoutineStats& into, const std::string& routine, std::int64_t run, const nlohmann::json& st);
+  // Every saved state of a run, (routine, state), one at a time.
+  void for_each_state(std::int64_t run, const std::function<void(const std::string&, nlohmann::json&)>& fn);
   void migrate();
   sqlite3* db_ = nullptr;
   std::string path_;

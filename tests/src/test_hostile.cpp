@@ -23,6 +23,7 @@ std::filesystem::path temp(const std::string& name) {
 }
 
 using Result = graze::test::CommandResult;
+using graze::test::shell;
 Result sh(const std::string& args) { return graze::test::graze_command(args); }
 
 std::string write(const std::string& name, const std::string& text) {
@@ -277,16 +278,6 @@ TEST(Hostile, AnUnknownCommandIsNamed) {
 
 namespace {
 
-// A shell command's output (stdout and what it redirects there) and status.
-std::string shell(const std::string& cmd, int& status) {
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string text;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
-  status = pclose(p);
-  return text;
-}
-
 // A store whose write lock another process holds (a client with an open
 // transaction) is waited for, with one line saying so, then refused with
 // exit 2 naming the store and the wait; the rest of the campaign is still
@@ -332,7 +323,7 @@ TEST(Hostile, AReadOnlyStoreIsReported) {
   int st = 0;
   const std::string text = shell(as + GRAZE_BINARY + " report " + db + " --json " + out + " 2>&1", st);
   std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
-  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << text;
+  EXPECT_EQ(st, 0) << text;
   EXPECT_EQ(text.find("not a graze campaign"), std::string::npos) << text;
   std::ifstream in(out);
   std::stringstream report;
@@ -416,6 +407,32 @@ TEST(Hostile, ALargeGivenCaseIsNamedNotCopiedIntoEveryWorstList) {
     }
   EXPECT_GT(named, 0);
   EXPECT_GT(embedded, 0);
+}
+
+// Two processes resuming one campaign in one store at once (the README's
+// "several processes may write one store"): each chunk is counted once, and
+// both end with the figures of one run of the campaign.
+TEST(Hostile, TwoProcessesResumingOneCampaignCountEachChunkOnce) {
+  const auto db = temp("two-resume.db").string();
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+  const std::string c = "run --generator sphere/grazing --count 20000 --chunk 200 --seed 3 --routines "
+                        "sphere/textbook/f64 --threads 1 --quiet";
+  ASSERT_EQ(sh(c + " --db " + db + " --time-budget 0.000001").status, 0);
+  const std::string bin = GRAZE_BINARY, a = temp("two-a.json").string(), b = temp("two-b.json").string();
+  int st = 0;
+  const std::string text = shell(bin + " " + c + " --db " + db + " --resume --json " + a + " & " + bin + " " + c +
+                                     " --db " + db + " --resume --json " + b + "; wait",
+                                 st);
+  const auto f = temp("two-fresh.json").string();
+  ASSERT_EQ(sh(c + " --json " + f).status, 0);
+  auto routines_of = [](const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in)["routines"];
+  };
+  const auto fresh = routines_of(f);
+  EXPECT_EQ(routines_of(a), fresh) << text;
+  EXPECT_EQ(routines_of(b), fresh) << text;
+  EXPECT_EQ(graze::test::sql_count(db, "SELECT count(*) FROM done"), 100);
 }
 
 }  // namespace

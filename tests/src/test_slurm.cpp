@@ -23,17 +23,7 @@
 namespace {
 
 const std::string kSource = GRAZE_SOURCE_DIR;
-
-// A shell command's output (stdout and stderr) and exit status.
-std::string shell(const std::string& cmd, int& status) {
-  std::FILE* p = popen(("(" + cmd + ") 2>&1").c_str(), "r");
-  std::string text;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
-  const int st = pclose(p);
-  status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return text;
-}
+using graze::test::shell;
 
 // The cluster for one test: started, and stopped whatever the test does.
 struct Cluster {

@@ -57,6 +57,18 @@ inline long long sql_count(const std::string& file, const char* query) {
   return n;
 }
 
+// A shell command, its standard error with its standard output: the text,
+// and its exit status in `status` (−1 when it did not exit).
+inline std::string shell(const std::string& cmd, int& status) {
+  std::FILE* p = popen(("(" + cmd + ") 2>&1").c_str(), "r");
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+  const int st = pclose(p);
+  status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return text;
+}
+
 // graze with these arguments (a shell command line: redirections allowed):
 // its exit status, standard output and standard error.
 struct CommandResult {
