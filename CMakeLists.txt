@@ -53,6 +53,7 @@ add_library(graze_exact STATIC
   exact/polyhedron.cpp
   exact/polygon.cpp
   exact/plane.cpp
+  exact/implicit.cpp
   exact/mesh_file.cpp
   exact/intermediates.cpp
   exact/numbers.cpp)
@@ -72,10 +73,12 @@ set(GRAZE_FAMILY_SOURCES
   src/families/mesh.cpp
   src/families/polyhedron.cpp
   src/families/plane.cpp
+  src/families/implicit.cpp
   fuzz/generators_quadric.cpp
   fuzz/generators_polygon.cpp
   fuzz/generators_polyhedron.cpp
-  fuzz/generators_plane.cpp)
+  fuzz/generators_plane.cpp
+  fuzz/generators_implicit.cpp)
 
 add_library(graze_core STATIC
   ${GRAZE_FAMILY_SOURCES}

@@ -253,6 +253,78 @@ struct MeshResult {
 };
 MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats);
 
+// ------------------------------------------------------------ implicit
+
+// A polynomial surface f(x, y, z) = 0 of degree ≤ 6 against a ray o + t d.
+// The surface is given as monomials (coefficients exact doubles) or as a
+// named shape that is expanded exactly (its coefficients need not be
+// doubles: the tanglecube's 59/5, a torus's R² − r²):
+//   torus           ((X² + Y² + Z²) + R² − r²)² − 4R² (the two coordinates
+//                   across the axis)², X = x − cx, ...; axis 0, 1 or 2; R > r > 0
+//   tanglecube      X⁴ − 5s²X² + Y⁴ − 5s²Y² + Z⁴ − 5s²Z² + (59/5)s⁴, s > 0:
+//                   the classic x⁴ − 5x² + … + 11.8 = 0 scaled by s about c
+//   superellipsoid  (X/a)ⁿ + (Y/b)ⁿ + (Z/c)ⁿ − 1, n ∈ {2, 4, 6}
+enum class ImplicitShape { terms, torus, tanglecube, superellipsoid };
+std::string_view to_string(ImplicitShape s);  // "terms", "torus", "tanglecube", "superellipsoid"
+
+struct ImplicitTerm {
+  double coef;
+  int i, j, k;  // x^i y^j z^k, i + j + k ≤ 6
+};
+
+struct ImplicitInput {
+  double o[3], d[3];
+  ImplicitShape shape = ImplicitShape::terms;
+  const ImplicitTerm* terms = nullptr;  // terms
+  int term_count = 0;
+  double center[3] = {0, 0, 0};         // the named shapes
+  int axis = 2;                         // torus
+  double R = 0, r = 0;                  // torus
+  double scale = 1;                     // tanglecube
+  double radii[3] = {1, 1, 1};          // superellipsoid
+  int exponent = 4;                     // superellipsoid
+};
+
+// p(t) = f(o + t d) is formed exactly (integers); its real roots are found
+// by exact square-free decomposition (Yun) and Sturm sequences, each root
+// isolated between dyadic rationals and compared with rounding midpoints by
+// exact signs of p. Nothing is approximated but the first guess of each
+// rounding (MPFR Newton inside the isolating interval), which is checked.
+struct ImplicitResult {
+  RayVerdict verdict = RayVerdict::miss;  // hit (odd root), tangent (even root), on-surface (p ≡ 0), miss
+  bool has_t = false;
+  Rounded t;              // the first root t ≥ 0 (0 for on-surface)
+  int multiplicity = 0;   // of that root
+  // Every distinct real root t ≥ 0 of p, increasing, with its multiplicity.
+  std::vector<Rounded> roots;
+  std::vector<int> multiplicities;
+  int degree = 0;  // of p(t) (−1 for p ≡ 0)
+  // log2 of the first root's condition number Σ|p_i| tⁱ / |t p'(t)|: the
+  // bits a backward-stable evaluation of p loses there; +inf at a multiple
+  // root; NaN for a miss or a root at t = 0. A figure (MPFR, 192 bits).
+  double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  // The grazing parameter, signed, 0 at tangency, > 0 on the miss side:
+  // over the critical points t_c > 0 of p (p'(t_c) = 0) before the second
+  // root ≥ 0 (every one for a miss), the smallest |g| of
+  //   g = 2 p(t_c) / (p''(t_c) t_c²),
+  // the local quadratic's −(z₁ − z₂)² / (z₁ + z₂)² for the pair of roots
+  // z₁, z₂ meeting there (two real roots: < 0; a complex pair: > 0). Where
+  // p is flatter (p'' = … = p^(k−1) = 0 at t_c, k even, known exactly from
+  // the multiplicity of t_c as a root of p'), the same with the local model
+  // p(t_c) + p^(k)(t_c)(t − t_c)^k / k!: |g| = (k! |p / p^(k)|)^(2/k) / t_c²;
+  // inflections (k odd) meet no pair and are skipped. 0 exactly when the
+  // first root is multiple; NaN with no critical point. A figure: t_c found
+  // to about 180 bits, p and p^(k) evaluated in MPFR.
+  double grazing = std::numeric_limits<double>::quiet_NaN();
+};
+// Preconditions (BadInput otherwise): finite inputs, d ≠ 0, degree ≤ 6 and
+// exponents ≥ 0, not every coefficient zero; a torus's R > r > 0 and axis
+// 0..2; a tanglecube's s > 0; a superellipsoid's radii > 0 and n ∈ {2,4,6}.
+ImplicitResult implicit(const ImplicitInput& in, unsigned formats = kAllFormats);
+// The coefficients of p(t) exactly, lowest first, as decimal rationals
+// ("-59/5"): for replay and for tests that state p independently.
+std::vector<std::string> implicit_polynomial(const ImplicitInput& in);
+
 // ------------------------------------------------------------ intermediates
 
 // A named exact intermediate quantity, for `graze replay`: its sign, its

@@ -40,6 +40,7 @@ struct Outcome {
   bool boundary_hit = false;  // on a boundary case, the routine answered hit
   std::uint32_t figures = 0;  // bit i: the family's figures()[i] holds (mesh: seam, crack, double hit)
   std::string fault;          // faulted: "crash:SIGSEGV", "timeout", "return:7"
+  long iterations = -1;       // Answer::iterations, carried to the statistics
   unsigned fpenv = 0;         // the call left the floating-point environment changed (kFpenv* bits)
   bool misclassified() const { return false_hit || false_miss || wrong_root; }
   bool has(std::size_t figure) const { return (figures >> figure) & 1u; }

@@ -47,6 +47,9 @@ struct Answer {
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
   int triangle = -1;               // meshes: the triangle of the first hit, where the routine says
+  // Iterative routines (implicit surfaces): evaluations of f the answer
+  // took; −1 for a routine that does not count them.
+  long iterations = -1;
   // Audited code (plugins): "crash:SIGSEGV", "timeout", "return:7" when the
   // routine gave no answer; empty when it answered.
   std::string fault;

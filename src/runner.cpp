@@ -50,6 +50,7 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
     o = r.family->judge(r, seen, a, ex, m);
   }
   o.fpenv = a.fpenv;
+  o.iterations = a.iterations;
   return o;
 }
 

@@ -203,6 +203,12 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   ++cases;
   if (!c.sweep_name.empty()) sweep_name = c.sweep_name;
   fpenv += o.fpenv != 0;
+  if (o.iterations >= 0) {
+    const auto n = static_cast<std::uint64_t>(o.iterations);
+    ++iteration_cases;
+    iteration_sum += n;
+    iteration_max = std::max(iteration_max, n);
+  }
   switch (o.cls) {
     case Outcome::faulted:
       switch (fault_of(o.fault)) {
@@ -267,6 +273,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
 
 void RoutineStats::merge(RoutineStats&& b) {
   for (const Counter& c : kCounters) this->*c.field += b.*c.field;
+  iteration_max = std::max(iteration_max, b.iteration_max);
   for (const auto& [k, n] : b.figures) figures[k] += n;
   errors.merge(b.errors);
   cancellation.merge(b.cancellation);
@@ -289,6 +296,10 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
   j["type"] = std::string(to_string(r.type));
   for (const Counter& c : kCounters)
     if (c.in_summary) j[c.name] = this->*c.field;
+  if (iteration_cases > 0)
+    j["iterations"] = {{"cases", iteration_cases},
+                       {"mean", static_cast<double>(iteration_sum) / static_cast<double>(iteration_cases)},
+                       {"max", iteration_max}};
   j["misclassified"] = mis;
   j["misclassified_rate"] = interval_json(wilson(mis, strict));
   auto count_of = [&](const std::string& name) {

@@ -91,6 +91,9 @@ struct RoutineStats {
   // the machine is shared). Not a figure: summaries put it under "timing".
   Hist cost{Hist::ulps};
   std::uint64_t input_verdict_changes = 0, input_compared = 0;
+  // Iterative routines: the cases that counted evaluations, their sum and
+  // the largest count (summary "iterations": mean and max).
+  std::uint64_t iteration_cases = 0, iteration_sum = 0, iteration_max = 0;
   std::map<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
   std::map<double, Bucket> by_sweep;
   std::string sweep_name;
@@ -137,6 +140,8 @@ inline constexpr Counter kCounters[] = {
     {"timeouts", &RoutineStats::timeouts, true},
     {"bad_returns", &RoutineStats::bad_returns, true},
     {"fpenv", &RoutineStats::fpenv, true},
+    {"iteration_cases", &RoutineStats::iteration_cases, false},  // under iterations
+    {"iteration_sum", &RoutineStats::iteration_sum, false},
 };
 // In the order of format 1's positional list.
 inline constexpr CounterOf<Bucket> kBucketCounters[] = {

@@ -68,6 +68,7 @@ json RoutineStats::state() const {
   json c;
   for (const Counter& k : kCounters) c[k.name] = this->*k.field;
   j["counts"] = c;
+  if (iteration_max > 0) j["iteration_max"] = iteration_max;
   j["figures"] = figures;
   j["errors"] = errors.state();
   j["cancellation"] = cancellation.state();
@@ -120,6 +121,7 @@ RoutineStats RoutineStats::from_state(const json& j) {
     s.errors = Hist::from_state(j.at("errors"));
     s.cancellation = Hist::from_state(j.at("cancellation"));
     s.input_ulps = Hist::from_state(j.at("input_ulps"));
+    if (j.contains("iteration_max")) s.iteration_max = j.at("iteration_max").get<std::uint64_t>();
     if (j.contains("cost_ps")) s.cost = Hist::from_state(j.at("cost_ps"));  // absent before timing was measured
     s.sweep_name = j.at("sweep_name").get<std::string>();
     s.worst_errors = worst_from(j.at("worst_errors"));

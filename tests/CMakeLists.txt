@@ -11,11 +11,12 @@ function(graze_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_quadric.cpp float/test_polyhedron.cpp float/test_polygon.cpp)
+graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_quadric.cpp float/test_polyhedron.cpp float/test_polygon.cpp float/test_implicit.cpp)
 graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exact/test_methods.cpp
-           exact/test_polyhedron_oracle.cpp exact/test_polygon_oracle.cpp)
+           exact/test_polyhedron_oracle.cpp exact/test_polygon_oracle.cpp exact/test_implicit_oracle.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp src/test_hostile.cpp
-           src/test_diff.cpp src/test_store.cpp src/test_plane.cpp src/test_shard.cpp src/test_slurm.cpp src/test_overview.cpp)
+           src/test_diff.cpp src/test_store.cpp src/test_plane.cpp src/test_shard.cpp src/test_slurm.cpp src/test_overview.cpp
+           src/test_implicit.cpp)
 add_dependencies(test_src graze)
 graze_test(test_fuzz fuzz/test_generators.cpp fuzz/test_search.cpp fuzz/test_mesh_file.cpp)
 
@@ -67,12 +68,16 @@ target_compile_definitions(test_package PRIVATE GRAZE_BUILD_DIR="${PROJECT_BINAR
 # The one test unit that includes CGAL's kernels: an independent cross-check
 # of the oracle against CGAL::do_intersect in the exact kernel.
 graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp
-           exact/test_polygon_cgal.cpp exact/test_plane_cgal.cpp)
+           exact/test_polygon_cgal.cpp exact/test_plane_cgal.cpp exact/test_implicit_cgal.cpp)
 target_link_libraries(test_exact_cgal PRIVATE CGAL::CGAL)
 # CGAL's Sphere_3 (a boost::tuple) trips GCC 12's -Wmaybe-uninitialized in
 # CGAL's own headers; silenced in the two units that build one.
 set_source_files_properties(exact/test_cgal_crosscheck.cpp bench/bench_oracle.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# CGAL's Algebraic_kernel_d_1 (Handle_with_policy) trips GCC 12's
+# -Wuse-after-free in CGAL's own headers.
+set_source_files_properties(exact/test_implicit_cgal.cpp PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-use-after-free>)
 
 if(GRAZE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

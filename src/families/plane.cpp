@@ -72,15 +72,8 @@ class PlaneFamily final : public RayFamily {
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
     exact::PlaneResult r = exact::plane(plane_input(c.as<PlaneCase>()), formats);
-    ExactAnswer e;
-    e.verdict = std::string(exact::to_string(r.verdict));
-    e.boundary = r.verdict == exact::PlaneVerdict::origin_on || r.verdict == exact::PlaneVerdict::in_plane;
-    e.has_t = r.has_t;
-    e.t = r.t;
-    e.cancellation_bits = r.cancellation_bits;
-    e.grazing = r.grazing;
-    e.detail = std::move(r);
-    return e;
+    const bool boundary = r.verdict == exact::PlaneVerdict::origin_on || r.verdict == exact::PlaneVerdict::in_plane;
+    return first_hit_answer(std::move(r), std::string(exact::to_string(r.verdict)), boundary);
   }
 
   void add_routines(std::vector<Routine>& out) const override {

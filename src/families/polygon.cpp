@@ -74,16 +74,13 @@ class PolygonFamily final : public RayFamily {
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
     exact::PolygonResult r = exact::polygon(polygon_input(c.as<PolygonCase>()), formats);
-    ExactAnswer e;
-    e.valid = r.valid;
-    e.error = r.error;
-    e.verdict = r.valid ? std::string(exact::to_string(r.verdict)) : "invalid";
-    e.boundary = exact::is_boundary(r.verdict);
-    e.has_t = r.has_t;
-    e.t = r.t;
-    e.cancellation_bits = r.cancellation_bits;
-    e.grazing = r.grazing;
-    e.detail = std::move(r);
+    const bool valid = r.valid;
+    const std::string error = r.error;
+    std::string verdict = valid ? std::string(exact::to_string(r.verdict)) : "invalid";
+    const bool boundary = exact::is_boundary(r.verdict);
+    ExactAnswer e = first_hit_answer(std::move(r), std::move(verdict), boundary);
+    e.valid = valid;
+    e.error = error;
     return e;
   }
   void classify(const ExactAnswer& e, json& j) const override {

@@ -13,6 +13,20 @@
 
 namespace graze {
 
+// The oracle's result R (with verdict, has_t, t, cancellation_bits and
+// grazing) in the common terms, the whole of it kept in `detail`.
+template <class R> ExactAnswer first_hit_answer(R&& r, std::string verdict, bool boundary) {
+  ExactAnswer e;
+  e.verdict = std::move(verdict);
+  e.boundary = boundary;
+  e.has_t = r.has_t;
+  e.t = r.t;
+  e.cancellation_bits = r.cancellation_bits;
+  e.grazing = r.grazing;
+  e.detail = std::forward<R>(r);
+  return e;
+}
+
 class RayFamily : public Family {
  public:
   void classify(const ExactAnswer& e, nlohmann::json& j) const override {

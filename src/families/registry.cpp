@@ -1,5 +1,6 @@
 // src/families/registry.cpp — the one list of families. Adding a family is
 // one line here (README, "Adding a family").
+#include "src/families/implicit.hpp"
 #include "src/families/mesh.hpp"
 #include "src/families/plane.hpp"
 #include "src/families/polygon.hpp"
@@ -15,7 +16,7 @@ const std::vector<const Family*>& families() {
   static const std::vector<const Family*> all = {
       &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
       &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(),
-      &PlaneCase::family(),
+      &PlaneCase::family(),     &ImplicitCase::family(),
   };
   return all;
 }

@@ -1,0 +1,640 @@
+// exact/implicit.cpp — the exact oracle for the implicit family: a ray
+// against a polynomial surface of degree ≤ 6.
+//
+// 1. p(t) = f(o + t d) exactly: rationals from the given doubles (and the
+//    named shapes' exact constants), then the primitive integer polynomial
+//    with the same roots.
+// 2. Roots at t = 0 are the lowest zero coefficients. The rest of p is split
+//    by Yun's square-free decomposition into coprime square-free factors
+//    g_m whose roots are exactly the roots of multiplicity m.
+// 3. Each g_m's positive roots are isolated by Sturm's theorem between dyadic
+//    rationals (0, 2^b] with 2^b above Cauchy's bound; roots of different
+//    factors are distinct, so their intervals are refined by exact
+//    bisection until they are disjoint, which orders every root.
+// 4. An isolated root compares with any rational x by the sign of g_m(x)
+//    (exact/rounding.hpp's settle does the rounding with that comparison);
+//    MPFR Newton inside the interval gives the first guess only.
+// The exact decisions use GMP integers alone: signs of integer polynomials
+// at dyadic (or rational) points.
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "exact/oracle.hpp"
+#include "exact/preconditions.hpp"
+#include "exact/rounding.hpp"
+
+namespace graze::exact {
+
+std::string_view to_string(ImplicitShape s) {
+  switch (s) {
+    case ImplicitShape::terms: return "terms";
+    case ImplicitShape::torus: return "torus";
+    case ImplicitShape::tanglecube: return "tanglecube";
+    case ImplicitShape::superellipsoid: return "superellipsoid";
+  }
+  return "?";
+}
+
+namespace detail {
+namespace {
+
+using QPoly = std::vector<Q>;          // lowest coefficient first
+using ZPoly = std::vector<mpz_class>;  // lowest coefficient first
+
+template <class P> void trim(P& p) {
+  while (!p.empty() && sgn(p.back()) == 0) p.pop_back();
+}
+template <class P> int degree(const P& p) { return static_cast<int>(p.size()) - 1; }
+
+QPoly add(const QPoly& a, const QPoly& b) {
+  QPoly r(std::max(a.size(), b.size()), Q(0));
+  for (std::size_t i = 0; i < a.size(); ++i) r[i] += a[i];
+  for (std::size_t i = 0; i < b.size(); ++i) r[i] += b[i];
+  trim(r);
+  return r;
+}
+QPoly mul(const QPoly& a, const QPoly& b) {
+  if (a.empty() || b.empty()) return {};
+  QPoly r(a.size() + b.size() - 1, Q(0));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (sgn(a[i]) != 0)
+      for (std::size_t j = 0; j < b.size(); ++j) r[i + j] += a[i] * b[j];
+  trim(r);
+  return r;
+}
+QPoly scaled(const QPoly& a, const Q& s) {
+  QPoly r = a;
+  for (Q& x : r) x *= s;
+  trim(r);
+  return r;
+}
+QPoly power(const QPoly& a, int n) {
+  QPoly r{Q(1)};
+  for (int i = 0; i < n; ++i) r = mul(r, a);
+  return r;
+}
+
+// The exact polynomial p(t) of the input.
+QPoly ray_polynomial(const ImplicitInput& in) {
+  QPoly lin[3];
+  for (int i = 0; i < 3; ++i) lin[i] = {Q(in.o[i]), Q(in.d[i])};
+  auto shifted = [&](int i) { return QPoly{Q(Q(in.o[i]) - Q(in.center[i])), Q(in.d[i])}; };
+  switch (in.shape) {
+    case ImplicitShape::terms: {
+      std::vector<QPoly> pw[3];
+      for (int a = 0; a < 3; ++a) {
+        pw[a].push_back(QPoly{Q(1)});
+        for (int e = 1; e <= 6; ++e) pw[a].push_back(mul(pw[a].back(), lin[a]));
+      }
+      QPoly p;
+      for (int n = 0; n < in.term_count; ++n) {
+        const ImplicitTerm& m = in.terms[n];
+        if (m.coef == 0) continue;
+        p = add(p, scaled(mul(mul(pw[0][m.i], pw[1][m.j]), pw[2][m.k]), Q(m.coef)));
+      }
+      return p;
+    }
+    case ImplicitShape::torus: {
+      QPoly X[3] = {shifted(0), shifted(1), shifted(2)};
+      const Q R(in.R), r(in.r);
+      QPoly q = add(add(mul(X[0], X[0]), mul(X[1], X[1])), add(mul(X[2], X[2]), QPoly{Q(R * R - r * r)}));
+      QPoly across;
+      for (int a = 0; a < 3; ++a)
+        if (a != in.axis) across = add(across, mul(X[a], X[a]));
+      return add(mul(q, q), scaled(across, Q(-4 * R * R)));
+    }
+    case ImplicitShape::tanglecube: {
+      const Q s(in.scale), s2 = s * s;
+      QPoly p{Q(Q(59, 5) * s2 * s2)};
+      for (int a = 0; a < 3; ++a) {
+        QPoly X2 = mul(shifted(a), shifted(a));
+        p = add(p, add(mul(X2, X2), scaled(X2, Q(-5 * s2))));
+      }
+      return p;
+    }
+    case ImplicitShape::superellipsoid: {
+      QPoly p{Q(-1)};
+      for (int a = 0; a < 3; ++a) {
+        Q inv = 1 / Q(in.radii[a]);
+        p = add(p, power(QPoly{Q(shifted(a)[0] * inv), Q(shifted(a)[1] * inv)}, in.exponent));
+      }
+      return p;
+    }
+  }
+  throw std::logic_error("graze exact: an implicit shape without a polynomial");
+}
+
+// The primitive integer polynomial with the roots of q (a positive multiple).
+ZPoly primitive(const QPoly& q) {
+  ZPoly z;
+  if (q.empty()) return z;
+  mpz_class l = 1;
+  for (const Q& c : q) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), c.get_den_mpz_t());
+  mpz_class g = 0;
+  z.reserve(q.size());
+  for (const Q& c : q) {
+    mpz_class v = c.get_num() * (l / c.get_den());
+    mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), v.get_mpz_t());
+    z.push_back(v);
+  }
+  if (g > 1)
+    for (auto& v : z) mpz_divexact(v.get_mpz_t(), v.get_mpz_t(), g.get_mpz_t());
+  trim(z);
+  return z;
+}
+QPoly to_q(const ZPoly& z) {
+  QPoly q;
+  for (const auto& c : z) q.push_back(Q(c));
+  return q;
+}
+template <class P> P derivative(const P& p) {
+  P d;
+  for (std::size_t i = 1; i < p.size(); ++i) d.push_back(p[i] * static_cast<unsigned long>(i));
+  trim(d);
+  return d;
+}
+
+// a = quot · b + rem over Q (b ≠ 0).
+void divmod(QPoly a, const QPoly& b, QPoly& quot, QPoly& rem) {
+  trim(a);
+  quot.assign(std::max<int>(0, degree(a) - degree(b) + 1), Q(0));
+  while (!a.empty() && degree(a) >= degree(b)) {
+    const int shift = degree(a) - degree(b);
+    const Q f = a.back() / b.back();
+    quot[shift] = f;
+    for (std::size_t i = 0; i < b.size(); ++i) a[i + shift] -= f * b[i];
+    a.pop_back();  // exactly zero now
+    trim(a);
+  }
+  rem = a;
+}
+QPoly exact_quotient(const QPoly& a, const QPoly& b) {
+  QPoly q, r;
+  divmod(a, b, q, r);
+  if (!r.empty()) throw std::logic_error("graze exact: an exact polynomial division left a remainder");
+  return q;
+}
+QPoly gcd(const QPoly& a, const QPoly& b) {
+  QPoly x = a, y = b, q, r;
+  while (!y.empty()) {
+    divmod(x, y, q, r);
+    x = std::move(y);
+    y = std::move(r);
+  }
+  return x;
+}
+
+// Whether f is square-free, proven modulo a prime p that does not divide
+// its leading coefficient: a common factor g of f and f' over Q (primitive
+// in Z) has lc(g) | lc(f), so g mod p keeps its degree and divides both f
+// and f' mod p; a constant gcd mod p therefore proves gcd(f, f') = 1. False
+// also when no prime was tried (the caller then decomposes over Q).
+bool square_free_mod_p(const ZPoly& f) {
+  static const std::uint64_t primes[] = {4294967291u, 4294967279u, 4294967231u};
+  for (std::uint64_t p : primes) {
+    if (mpz_fdiv_ui(f.back().get_mpz_t(), p) == 0) continue;
+    auto inv = [p](std::uint64_t a) {  // a^(p−2) mod p
+      std::uint64_t r = 1, e = p - 2;
+      for (a %= p; e; e >>= 1, a = a * a % p)
+        if (e & 1) r = r * a % p;
+      return r;
+    };
+    std::vector<std::uint64_t> a, b;
+    for (const auto& c : f) a.push_back(mpz_fdiv_ui(c.get_mpz_t(), p));
+    for (std::size_t i = 1; i < a.size(); ++i) b.push_back(a[i] * i % p);
+    auto trim_p = [](std::vector<std::uint64_t>& v) {
+      while (!v.empty() && v.back() == 0) v.pop_back();
+    };
+    trim_p(b);
+    while (!b.empty()) {  // Euclid mod p: a ← a mod b, swap
+      const std::uint64_t il = inv(b.back());
+      while (a.size() >= b.size() && !a.empty()) {
+        const std::uint64_t q = a.back() * il % p;
+        const std::size_t shift = a.size() - b.size();
+        for (std::size_t i = 0; i < b.size(); ++i) a[i + shift] = (a[i + shift] + (p - q) * b[i] % p) % p;
+        trim_p(a);
+      }
+      std::swap(a, b);
+    }
+    return a.size() == 1;
+  }
+  return false;
+}
+
+// Yun: f = Π g_m^m with the g_m square-free and pairwise coprime. b and c
+// are always divided by the same polynomial, so d = c − b' keeps its
+// meaning whatever scalar each gcd carries.
+std::vector<std::pair<ZPoly, int>> square_free(const ZPoly& fz) {
+  std::vector<std::pair<ZPoly, int>> out;
+  if (degree(fz) < 1) return out;
+  if (square_free_mod_p(fz)) return {{fz, 1}};  // almost every ray: no multiple root
+  const QPoly f = to_q(fz), fp = derivative(f);
+  const QPoly a0 = gcd(f, fp);
+  QPoly b = exact_quotient(f, a0), c = exact_quotient(fp, a0);
+  QPoly d = add(c, scaled(derivative(b), Q(-1)));
+  for (int m = 1; degree(b) >= 1; ++m) {
+    const QPoly a = gcd(b, d);
+    if (degree(a) >= 1) out.push_back({primitive(a), m});
+    b = exact_quotient(b, a);
+    c = exact_quotient(d, a);
+    d = add(c, scaled(derivative(b), Q(-1)));
+  }
+  return out;
+}
+
+// The sign of p at the rational x = n/m (m > 0): Σ p_i nⁱ m^(deg−i).
+int sign_at(const ZPoly& p, const Q& x) {
+  if (p.empty()) return 0;
+  const mpz_class& n = x.get_num();
+  const mpz_class& m = x.get_den();
+  mpz_class acc = p.back(), mp = 1;
+  for (int i = degree(p) - 1; i >= 0; --i) {
+    mp *= m;
+    acc = acc * n + p[i] * mp;
+  }
+  return sgn(acc);
+}
+
+// A positive multiple of the remainder of a by b, in integers: each step
+// scales by |lc(b)| > 0 and subtracts sign(lc b)·lead·x^k·b, then the
+// content is divided out (a positive gcd): signs are those of rem(a, b).
+ZPoly positive_remainder(ZPoly a, const ZPoly& b) {
+  const mpz_class& lb = b.back();
+  const mpz_class m = abs(lb);
+  const int sb = sgn(lb);
+  while (!a.empty() && degree(a) >= degree(b)) {
+    const int shift = degree(a) - degree(b);
+    const mpz_class lead = a.back() * sb;
+    for (auto& c : a) c *= m;
+    for (std::size_t i = 0; i < b.size(); ++i) a[i + shift] -= lead * b[i];
+    trim(a);
+  }
+  mpz_class g = 0;
+  for (const auto& c : a) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), c.get_mpz_t());
+  if (g > 1)
+    for (auto& c : a) mpz_divexact(c.get_mpz_t(), c.get_mpz_t(), g.get_mpz_t());
+  return a;
+}
+
+struct Sturm {
+  std::vector<ZPoly> seq;
+  explicit Sturm(const ZPoly& g) {
+    seq.push_back(g);
+    seq.push_back(derivative(g));
+    while (degree(seq.back()) > 0) {
+      ZPoly r = positive_remainder(seq[seq.size() - 2], seq.back());
+      if (r.empty()) break;  // g square-free: the last nonzero remainder is a constant
+      for (auto& c : r) c = -c;
+      seq.push_back(std::move(r));
+    }
+  }
+  int variations(const Q& x) const {
+    int v = 0, last = 0;
+    for (const auto& p : seq) {
+      const int s = sign_at(p, x);
+      if (s == 0) continue;
+      if (last != 0 && s != last) ++v;
+      last = s;
+    }
+    return v;
+  }
+};
+
+// An upper bound 2^b on |roots| of g (Cauchy: 1 + max |g_i / g_n|).
+Q root_bound(const ZPoly& g) {
+  std::size_t big = 0;
+  for (std::size_t i = 0; i + 1 < g.size(); ++i) big = std::max(big, mpz_sizeinbase(g[i].get_mpz_t(), 2));
+  const long lead = static_cast<long>(mpz_sizeinbase(g.back().get_mpz_t(), 2));
+  const long b = std::max(1L, static_cast<long>(big) - lead + 2);
+  Q B(1);
+  mpq_mul_2exp(B.get_mpq_t(), B.get_mpq_t(), static_cast<mp_bitcnt_t>(b));
+  return B;
+}
+
+}  // namespace
+
+// A real root of a square-free integer polynomial: exactly lo (exact), or
+// the one root of g in the open (lo, hi), where g changes sign.
+struct AlgebraicRoot {
+  const ZPoly* g = nullptr;
+  Q lo, hi;
+  int sign_lo = 0;
+  bool exact = false;
+  int multiplicity = 1;
+  // Halve the interval once (exact bisection).
+  void bisect() {
+    if (exact) return;
+    Q mid = (lo + hi) / 2;
+    const int s = sign_at(*g, mid);
+    if (s == 0) {
+      lo = hi = mid;
+      exact = true;
+    } else if (s == sign_lo) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+};
+
+// sign(root − x), exactly.
+inline int compare(const AlgebraicRoot& r, const Q& x) {
+  if (r.exact) return cmp(r.lo, x);
+  if (cmp(x, r.lo) <= 0) return 1;
+  if (cmp(x, r.hi) >= 0) return -1;
+  const int s = sign_at(*r.g, x);
+  if (s == 0) return 0;
+  return s == r.sign_lo ? 1 : -1;
+}
+
+namespace {
+
+// p at x in MPFR (Horner, kGuessPrecision bits), and p' with it.
+void eval_mpfr(const ZPoly& p, const mpfr_t x, mpfr_t value, mpfr_t slope) {
+  mpfr_set_zero(value, 1);
+  mpfr_set_zero(slope, 1);
+  Mpfr c;
+  for (int i = degree(p); i >= 0; --i) {
+    mpfr_mul(slope, slope, x, MPFR_RNDN);
+    mpfr_add(slope, slope, value, MPFR_RNDN);
+    mpfr_mul(value, value, x, MPFR_RNDN);
+    mpfr_set_z(c.v, p[i].get_mpz_t(), MPFR_RNDN);
+    mpfr_add(value, value, c.v, MPFR_RNDN);
+  }
+}
+
+// A close approximation of the root (a guess: settle decides).
+void guess(const AlgebraicRoot& r, mpfr_t out) {
+  if (r.exact) {
+    mpfr_set_q(out, r.lo.get_mpq_t(), MPFR_RNDN);
+    return;
+  }
+  Mpfr a(r.lo), b(r.hi), fx, dfx, step, xn;
+  mpfr_add(out, a.v, b.v, MPFR_RNDN);
+  mpfr_div_2ui(out, out, 1, MPFR_RNDN);
+  for (int it = 0; it < 200; ++it) {
+    eval_mpfr(*r.g, out, fx.v, dfx.v);
+    if (mpfr_zero_p(fx.v)) return;
+    if (mpfr_sgn(fx.v) == r.sign_lo) mpfr_set(a.v, out, MPFR_RNDN);
+    else mpfr_set(b.v, out, MPFR_RNDN);
+    bool newton = !mpfr_zero_p(dfx.v);
+    if (newton) {
+      mpfr_div(step.v, fx.v, dfx.v, MPFR_RNDN);
+      mpfr_sub(xn.v, out, step.v, MPFR_RNDN);
+      newton = mpfr_greater_p(xn.v, a.v) && mpfr_less_p(xn.v, b.v);
+    }
+    if (!newton) {
+      mpfr_add(xn.v, a.v, b.v, MPFR_RNDN);
+      mpfr_div_2ui(xn.v, xn.v, 1, MPFR_RNDN);
+    }
+    mpfr_sub(step.v, xn.v, out, MPFR_RNDN);
+    mpfr_set(out, xn.v, MPFR_RNDN);
+    if (mpfr_zero_p(step.v)) return;
+    if (mpfr_get_exp(step.v) < mpfr_get_exp(out) - (kGuessPrecision - 8)) return;
+  }
+}
+
+// The distinct positive roots of the square-free g (g(0) ≠ 0), isolated.
+void positive_roots(const ZPoly& g, int multiplicity, std::vector<AlgebraicRoot>& out) {
+  if (degree(g) < 1) return;
+  const Sturm st(g);
+  struct Box {
+    Q lo, hi;
+    int vlo, vhi;
+  };
+  const Q B = root_bound(g);
+  std::vector<Box> todo{{Q(0), B, st.variations(Q(0)), st.variations(B)}};
+  std::vector<AlgebraicRoot> found;
+  while (!todo.empty()) {
+    Box b = todo.back();
+    todo.pop_back();
+    const int count = b.vlo - b.vhi;
+    if (count <= 0) continue;
+    if (count == 1) {
+      AlgebraicRoot r;
+      r.g = &g;
+      r.lo = b.lo;
+      r.hi = b.hi;
+      r.sign_lo = sign_at(g, b.lo);
+      r.multiplicity = multiplicity;
+      if (r.sign_lo == 0 || sign_at(g, b.hi) == 0 || sign_at(g, b.hi) == r.sign_lo)
+        throw std::logic_error("graze exact: a Sturm-isolated root without a sign change");
+      found.push_back(r);
+      continue;
+    }
+    // A split point that is not a root: of 7 points at most 6 are.
+    static const int order[] = {4, 3, 5, 2, 6, 1, 7};
+    Q mid;
+    bool ok = false;
+    for (int k : order) {
+      mid = b.lo + (b.hi - b.lo) * Q(k, 8);
+      if (sign_at(g, mid) != 0) {
+        ok = true;
+        break;
+      }
+    }
+    if (!ok) throw std::logic_error("graze exact: no split point off the roots");
+    const int vm = st.variations(mid);
+    todo.push_back({mid, b.hi, vm, b.vhi});
+    todo.push_back({b.lo, mid, b.vlo, vm});
+  }
+  out.insert(out.end(), found.begin(), found.end());
+}
+
+// Order roots of distinct (coprime) factors, which are never equal: refine
+// both until they are apart.
+bool less(AlgebraicRoot& a, AlgebraicRoot& b) {
+  for (int it = 0; it < 100000; ++it) {
+    if (a.exact && b.exact) return cmp(a.lo, b.lo) < 0;
+    if (a.exact || b.exact) {
+      const int s = a.exact ? compare(b, a.lo) : -compare(a, b.lo);  // sign(b − a)
+      if (s == 0) break;
+      return s > 0;
+    }
+    if (cmp(a.hi, b.lo) <= 0) return true;
+    if (cmp(b.hi, a.lo) <= 0) return false;
+    a.bisect();
+    b.bisect();
+  }
+  throw std::logic_error("graze exact: two roots of coprime factors did not separate");
+}
+
+std::vector<AlgebraicRoot> sorted_positive_roots(const std::vector<std::pair<ZPoly, int>>& factors) {
+  std::vector<AlgebraicRoot> roots;
+  for (const auto& [g, m] : factors) positive_roots(g, m, roots);
+  // Insertion sort (≤ 6 roots): each comparison refines as it needs.
+  for (std::size_t i = 1; i < roots.size(); ++i)
+    for (std::size_t j = i; j > 0 && less(roots[j], roots[j - 1]); --j) std::swap(roots[j], roots[j - 1]);
+  return roots;
+}
+
+// p with the factor t^m0 removed; m0 returned.
+int strip_zero_roots(ZPoly& p) {
+  int m0 = 0;
+  while (!p.empty() && sgn(p[m0]) == 0) ++m0;
+  p.erase(p.begin(), p.begin() + m0);
+  return m0;
+}
+
+// The positive roots of p (any integer polynomial, p(0) may be 0), sorted,
+// with multiplicities; the factors are kept in `factors` (roots point into it).
+std::vector<AlgebraicRoot> roots_of(ZPoly p, std::vector<std::pair<ZPoly, int>>& factors, int& zero_multiplicity) {
+  zero_multiplicity = strip_zero_roots(p);
+  factors = square_free(p);
+  return sorted_positive_roots(factors);
+}
+
+}  // namespace
+}  // namespace detail
+
+namespace {
+
+using detail::Mpfr;
+using detail::Q;
+
+void check(const ImplicitInput& in) {
+  pre::ray(in.o, in.d);
+  switch (in.shape) {
+    case ImplicitShape::terms: {
+      bool any = false;
+      for (int n = 0; n < in.term_count; ++n) {
+        const auto& m = in.terms[n];
+        pre::finite(m.coef, "terms");
+        if (m.i < 0 || m.j < 0 || m.k < 0 || m.i + m.j + m.k > 6)
+          throw BadInput("field \"terms\": exponents must be ≥ 0 with degree ≤ 6");
+        any = any || m.coef != 0;
+      }
+      if (!any) throw BadInput("field \"terms\": every coefficient is zero (not a surface)");
+      break;
+    }
+    case ImplicitShape::torus:
+      pre::finite3(in.center, "torus.center");
+      pre::finite(in.R, "torus.R");
+      pre::finite(in.r, "torus.r");
+      if (!(in.r > 0 && in.R > in.r)) throw BadInput("field \"torus\": needs R > r > 0");
+      if (in.axis < 0 || in.axis > 2) throw BadInput("field \"torus.axis\": must be x, y or z");
+      break;
+    case ImplicitShape::tanglecube:
+      pre::finite3(in.center, "tanglecube.center");
+      pre::finite(in.scale, "tanglecube.scale");
+      if (!(in.scale > 0)) throw BadInput("field \"tanglecube.scale\": must be > 0");
+      break;
+    case ImplicitShape::superellipsoid:
+      pre::finite3(in.center, "superellipsoid.center");
+      pre::finite3(in.radii, "superellipsoid.radii");
+      for (double a : in.radii)
+        if (!(a > 0)) throw BadInput("field \"superellipsoid.radii\": must be > 0");
+      if (in.exponent != 2 && in.exponent != 4 && in.exponent != 6)
+        throw BadInput("field \"superellipsoid.n\": must be 2, 4 or 6");
+      break;
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> implicit_polynomial(const ImplicitInput& in) {
+  check(in);
+  std::vector<std::string> out;
+  for (const Q& c : detail::ray_polynomial(in)) out.push_back(c.get_str());
+  return out;
+}
+
+ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
+  using namespace detail;
+  check(in);
+  ImplicitResult res;
+  const ZPoly P = primitive(ray_polynomial(in));
+  res.degree = degree(P);
+  if (P.empty()) {
+    res.verdict = RayVerdict::on_surface;
+    res.has_t = true;
+    res.t = round_all(Q(0), formats);
+    res.roots.push_back(res.t);
+    res.multiplicities.push_back(0);
+    return res;
+  }
+  std::vector<std::pair<ZPoly, int>> factors;
+  int m0 = 0;
+  std::vector<AlgebraicRoot> roots = roots_of(P, factors, m0);
+  std::vector<Mpfr> guesses(roots.size());
+  if (m0 > 0) {
+    res.roots.push_back(round_all(Q(0), formats));
+    res.multiplicities.push_back(m0);
+  }
+  for (std::size_t i = 0; i < roots.size(); ++i) {
+    guess(roots[i], guesses[i].v);
+    res.roots.push_back(round_all(roots[i], guesses[i].v, formats));
+    res.multiplicities.push_back(roots[i].multiplicity);
+  }
+  if (!res.roots.empty()) {
+    res.has_t = true;
+    res.t = res.roots[0];
+    res.multiplicity = res.multiplicities[0];
+    res.verdict = res.multiplicity % 2 ? RayVerdict::hit : RayVerdict::tangent;
+  }
+
+  // Cancellation: the first positive simple root's condition number.
+  const ZPoly dP = derivative(P);
+  Mpfr value, slope, scratch, absval;
+  if (res.has_t && m0 == 0) {
+    if (res.multiplicity > 1) {
+      res.cancellation_bits = std::numeric_limits<double>::infinity();
+    } else {
+      const mpfr_t& t = guesses[0].v;
+      ZPoly absP = P;
+      for (auto& c : absP) c = abs(c);
+      eval_mpfr(absP, t, absval.v, scratch.v);  // Σ |p_i| tⁱ (t > 0)
+      eval_mpfr(P, t, value.v, slope.v);
+      mpfr_mul(slope.v, slope.v, t, MPFR_RNDN);
+      mpfr_abs(slope.v, slope.v, MPFR_RNDN);
+      if (!mpfr_zero_p(slope.v)) res.cancellation_bits = std::max(0.0, log2_ratio(absval.v, slope.v));
+    }
+  }
+
+  // Grazing: the critical points before the second root ≥ 0 (oracle.hpp).
+  if (res.has_t && res.multiplicity > 1) {
+    res.grazing = 0.0;
+  } else {
+    std::vector<std::pair<ZPoly, int>> dfactors;
+    int dm0 = 0;
+    std::vector<AlgebraicRoot> crit = roots_of(dP, dfactors, dm0);
+    // The second root ≥ 0, if any, as a guess (a figure's range, not a decision).
+    const mpfr_t* second = nullptr;
+    const std::size_t second_index = m0 > 0 ? 0 : 1;
+    if (res.has_t && second_index < roots.size()) second = &guesses[second_index].v;
+    double best = std::numeric_limits<double>::quiet_NaN();
+    Mpfr tc, high, g;
+    for (auto& c : crit) {
+      // t_c is a root of p' of multiplicity μ (exact): p^(k), k = μ + 1, is
+      // its first nonzero derivative; an even k is an extremum, where a
+      // pair of roots meets; an odd k an inflection, where none does.
+      const int k = c.multiplicity + 1;
+      if (k % 2 != 0) continue;
+      guess(c, tc.v);
+      if (second && mpfr_greaterequal_p(tc.v, *second)) break;
+      ZPoly dk = P;
+      unsigned long factorial = 1;
+      for (int i = 1; i <= k; ++i) dk = derivative(dk), factorial *= static_cast<unsigned long>(i);
+      eval_mpfr(P, tc.v, value.v, scratch.v);
+      eval_mpfr(dk, tc.v, high.v, scratch.v);
+      if (mpfr_zero_p(high.v)) continue;
+      // |p(t_c)| k! / |p^(k)(t_c)| is (t − t_c)^k at the local model's roots.
+      mpfr_div(g.v, value.v, high.v, MPFR_RNDN);
+      const int sign = mpfr_sgn(g.v);
+      mpfr_abs(g.v, g.v, MPFR_RNDN);
+      mpfr_mul_ui(g.v, g.v, factorial, MPFR_RNDN);
+      if (k > 2) mpfr_rootn_ui(g.v, g.v, static_cast<unsigned long>(k / 2), MPFR_RNDN);
+      mpfr_div(g.v, g.v, tc.v, MPFR_RNDN);
+      mpfr_div(g.v, g.v, tc.v, MPFR_RNDN);
+      const double gd = sign * mpfr_get_d(g.v, MPFR_RNDN);
+      if (std::isnan(best) || std::fabs(gd) < std::fabs(best)) best = gd;
+    }
+    res.grazing = best;
+  }
+  return res;
+}
+
+}  // namespace graze::exact
