@@ -64,9 +64,12 @@ audit() {
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
   for g in $gens; do
-    local f=${g//\//-}
+    local f=${g//\//-} n=$count
+    # Implicit surfaces: 33 root finders, some of hundreds of steps, and an
+    # oracle of ~0.1-0.3 ms a case: fewer cases, as for the elephant.
+    [ "${g%%/*}" = implicit ] && n=${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}
     echo
-    "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$count" --seed 1 \
+    "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$n" --seed 1 \
       --db "$out/campaign.db" --chunk 20000 --json "$out/$f.json"
   done
   # A real modelled mesh (CGAL's elephant, 5 558 triangles, from Debian's

@@ -250,6 +250,19 @@ int sign_at(const ZPoly& p, const Q& x) {
   if (p.empty()) return 0;
   const mpz_class& n = x.get_num();
   const mpz_class& m = x.get_den();
+  const mp_bitcnt_t e = mpz_scan1(m.get_mpz_t(), 0);
+  if (mpz_sizeinbase(m.get_mpz_t(), 2) == e + 1) {
+    // A dyadic x = n / 2^e (every isolation and bisection point): shifts.
+    mpz_class acc = p.back(), term;
+    mp_bitcnt_t shift = 0;
+    for (int i = degree(p) - 1; i >= 0; --i) {
+      shift += e;
+      acc *= n;
+      mpz_mul_2exp(term.get_mpz_t(), p[i].get_mpz_t(), shift);
+      acc += term;
+    }
+    return sgn(acc);
+  }
   mpz_class acc = p.back(), mp = 1;
   for (int i = degree(p) - 1; i >= 0; --i) {
     mp *= m;

@@ -22,8 +22,10 @@
 //                     falling back to ω = 1 when the spheres do not overlap
 //   interval          Mitchell 1990: interval bisection of the chord with
 //                     outward rounding and a monotonicity test (f' over the
-//                     box): it may answer a hit where there is none, never
-//                     a miss where there is a root in the ball
+//                     box); a monotone box whose ends' enclosures differ in
+//                     sign holds exactly one root, found by point bisection.
+//                     It may answer a hit where there is none, never a miss
+//                     where there is a root in the ball
 #pragma once
 
 #include <algorithm>
@@ -414,6 +416,23 @@ template <class T> std::optional<T> implicit_interval(const Ray<T>& ray, const I
       const I a = eval(b.lo, b.lo).v, c = eval(b.hi, b.hi).v;
       iterations += 2;
       if ((a.lo > 0 && c.lo > 0) || (a.hi < 0 && c.hi < 0)) continue;
+      if ((a.hi < 0 && c.lo > 0) || (a.lo > 0 && c.hi < 0)) {
+        // Exactly one root, and every box before this one is empty: point
+        // bisection inside it (its signs may err by rounding, its answer
+        // stays in the box).
+        T lo = b.lo, hi = b.hi;
+        const bool rising = a.hi < 0;
+        for (int k = 0; k < 200; ++k) {
+          const T m = lo + (hi - lo) / 2;
+          if (!(m > lo && m < hi)) break;
+          const T fm = f_at(ray, S, m);
+          ++iterations;
+          if (fm == 0) return m;
+          if ((fm < 0) == rising) lo = m;
+          else hi = m;
+        }
+        return lo + (hi - lo) / 2;
+      }
     }
     const T mid = b.lo + (b.hi - b.lo) / 2;
     const bool narrow = !(mid > b.lo && mid < b.hi) || b.hi - b.lo <= 4 * eps * std::max(std::fabs(b.lo), std::fabs(b.hi));

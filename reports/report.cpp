@@ -401,6 +401,18 @@ std::string joined(const std::vector<std::string>& v, std::size_t most = 6) {
   return s;
 }
 
+// Whether a campaign's routines count iterations (the implicit root
+// finders), and a routine's "mean / max" cell ("" when it does not).
+bool has_iterations(const json& c) {
+  for (const auto& r : c["summary"]["routines"])
+    if (r.contains("iterations")) return true;
+  return false;
+}
+std::string iterations_cell(const json& r) {
+  if (!r.contains("iterations")) return "";
+  return fmt("%.1f", r["iterations"]["mean"]).append(" / ").append(std::to_string(r["iterations"]["max"].get<long long>()));
+}
+
 constexpr std::size_t kHeadlineModes = 40;
 
 constexpr const char* kComparisonNote =
@@ -485,13 +497,17 @@ std::string report_markdown(const json& report) {
     md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
     if (const std::string st = shard_status(c); !st.empty()) md << "**" << st << "**\n\n";  // numbers only
+    const bool iters = has_iterations(c);
     md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
-          "cancellation max |\n|---|---|---|---|---|---|---|---|---|---|\n";
+          "cancellation max |"
+       << (iters ? " iterations mean / max |" : "") << "\n|---|---|---|---|---|---|---|---|---|---|"
+       << (iters ? "---|" : "") << "\n";
     for (const auto& r : c["summary"]["routines"]) {
       md << "| `" << r["routine"].get<std::string>() << "` | " << r["strict"] << " | " << pct(r["misclassified_rate"])
          << " | " << r["false_hit"] << " | " << r["false_miss"] << " | " << r["wrong_root"] << " | "
          << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["p99"]) << " | "
-         << fmt("%.2f", r["bits"]["max"]) << " | " << fmt("%.1f", r["cancellation_bits"]["max"]) << " |\n";
+         << fmt("%.2f", r["bits"]["max"]) << " | " << fmt("%.1f", r["cancellation_bits"]["max"]) << " |"
+         << (iters ? std::string(" ").append(iterations_cell(r)).append(" |") : std::string()) << "\n";
     }
     // The family's own figures, in a table of their own.
     if (const Family* fam = campaign_family(c); fam && !fam->figures().empty()) {
@@ -674,7 +690,10 @@ std::string report_html(const json& report) {
     h << "<table><tr><th>routine</th><th>strict</th><th>boundary</th><th>misclassified (95% CI)</th><th>false hit</th>"
          "<th>false miss</th><th>wrong root</th>";
     for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
-    h << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th></tr>\n";
+    h << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th>";
+    const bool iters = has_iterations(c);
+    if (iters) h << "<th>iterations mean / max</th>";
+    h << "</tr>\n";
     for (const auto& r : c["summary"]["routines"]) {
       const bool bad = r["misclassified"].get<double>() > 0;
       h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"]) << "</td><td>"
@@ -682,7 +701,9 @@ std::string report_html(const json& report) {
         << r["false_hit"] << "</td><td>" << r["false_miss"] << "</td><td>" << r["wrong_root"] << "</td><td>";
       for (const Figure& f : figs) h << html_escape(figure_cell(r, f)) << "</td><td>";
       h << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
-        << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td></tr>\n";
+        << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td>";
+      if (iters) h << "<td>" << html_escape(iterations_cell(r)) << "</td>";
+      h << "</tr>\n";
     }
     h << "</table>\n";
     const std::string axis = fam ? fam->grazing_axis() : std::string("|grazing parameter|");

@@ -78,6 +78,8 @@ set_source_files_properties(exact/test_cgal_crosscheck.cpp bench/bench_oracle.cp
 # -Wuse-after-free in CGAL's own headers.
 set_source_files_properties(exact/test_implicit_cgal.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-use-after-free>)
+set_source_files_properties(bench/bench_oracle.cpp PROPERTIES
+                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-use-after-free>")
 
 if(GRAZE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -106,7 +106,7 @@ class ImplicitFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "implicit"; }
   std::string grazing_axis() const override {
-    return "|grazing|: |2 p(tc) / (p''(tc) tc^2)| at the critical point tc where two roots of p meet";
+    return "|grazing|: |2 p / (t^2 d2p/dt2)| at the critical point where two roots of p(t) meet";
   }
 
   std::any read(const json& obj) const override {

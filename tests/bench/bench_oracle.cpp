@@ -11,7 +11,9 @@
 // Run: build/tests/graze_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <CGAL/Algebraic_kernel_d_1.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Gmpz.h>
 #include <CGAL/intersections.h>
 #include <gmpxx.h>
 
@@ -19,6 +21,7 @@
 
 #include "exact/oracle.hpp"
 #include "float/quadric.hpp"
+#include "src/families/implicit.hpp"
 #include "src/families/sphere.hpp"
 #include "src/plugin.hpp"
 #include "fuzz/generators.hpp"
@@ -147,6 +150,47 @@ BENCHMARK_CAPTURE(family_oracle, polygon_uniform, "polygon/uniform");
 BENCHMARK_CAPTURE(family_routine, polygon_winding_f64, "polygon/uniform", "polygon/winding/f64");
 BENCHMARK_CAPTURE(family_oracle, mesh_seams, "mesh/seams");
 BENCHMARK_CAPTURE(family_routine, mesh_watertight_f64, "mesh/seams", "mesh/watertight/f64");
+
+// Implicit surfaces: graze's oracle (exact p(t), Yun + Sturm isolation,
+// every root ≥ 0 rounded, grazing and cancellation) beside CGAL's
+// Algebraic_kernel_d_1 isolating the real roots of the same p(t) alone
+// (Descartes, with multiplicities; the polynomials are built before the
+// loop), and beside three of its routines.
+void implicit_cgal_solve(benchmark::State& st, const char* gen) {
+  using AK = CGAL::Algebraic_kernel_d_1<CGAL::Gmpz>;
+  std::vector<AK::Polynomial_1> ps;
+  for (const auto& c : cases_of(gen)) {
+    const auto in = graze::implicit_input(c.as<graze::ImplicitCase>());
+    std::vector<mpq_class> q;
+    for (const auto& s : graze::exact::implicit_polynomial(in)) q.emplace_back(s);
+    mpz_class l = 1;
+    for (const auto& x : q) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), x.get_den_mpz_t());
+    std::vector<CGAL::Gmpz> z;
+    for (const auto& x : q) {
+      const mpz_class v = x.get_num() * (l / x.get_den());
+      z.emplace_back(v.get_mpz_t());
+    }
+    ps.emplace_back(z.begin(), z.end());
+  }
+  AK ak;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    std::vector<std::pair<AK::Algebraic_real_1, AK::Multiplicity_type>> roots;
+    ak.solve_1_object()(ps[i++ & 1023], std::back_inserter(roots));
+    benchmark::DoNotOptimize(roots.size());
+  }
+}
+
+BENCHMARK_CAPTURE(family_oracle, implicit_torus_uniform, "implicit/torus-uniform");
+BENCHMARK_CAPTURE(implicit_cgal_solve, torus_uniform, "implicit/torus-uniform");
+BENCHMARK_CAPTURE(family_oracle, implicit_torus_silhouette, "implicit/torus-silhouette");
+BENCHMARK_CAPTURE(implicit_cgal_solve, torus_silhouette, "implicit/torus-silhouette");
+BENCHMARK_CAPTURE(family_oracle, implicit_superellipsoid, "implicit/superellipsoid-uniform");
+BENCHMARK_CAPTURE(implicit_cgal_solve, superellipsoid, "implicit/superellipsoid-uniform");
+BENCHMARK_CAPTURE(family_routine, implicit_closed_form_f64, "implicit/torus-uniform", "implicit/closed-form/f64");
+BENCHMARK_CAPTURE(family_routine, implicit_newton_f64, "implicit/torus-uniform", "implicit/newton/f64");
+BENCHMARK_CAPTURE(family_routine, implicit_bisection64_f64, "implicit/torus-uniform", "implicit/bisection-64/f64");
+BENCHMARK_CAPTURE(family_routine, implicit_interval_f64, "implicit/torus-uniform", "implicit/interval/f64");
 
 }  // namespace
 

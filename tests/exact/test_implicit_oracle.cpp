@@ -202,3 +202,17 @@ TEST(ImplicitOracle, BadInputNamesTheField) {
     EXPECT_NE(std::string(e.what()).find("terms"), std::string::npos);
   }
 }
+
+TEST(ImplicitOracle, RegressionAnOriginOnTheSurfaceWithAHugeDirectionHasOneRootAhead) {
+  // Found by fuzz/fuzz_implicit.cpp (its property was too strong, not the
+  // oracle): o on the outer equator, d almost along the equator's tangent
+  // with |d| = 2^759. p = t (c1 + c2 t + ...) with c1 ~ 2^-1041 and
+  // c2 ~ 2^1518: the other root near 0 is at about −2^-2559, behind the
+  // origin, and ahead the line stays outside (distance from the axis ≥ 3).
+  ImplicitInput in = torus(0x1.8p+1, 0, 0, 0x0.0000002p-1022, 0x1.2p+759, -0x1.fedff8p+2);
+  const ImplicitResult r = implicit(in);
+  EXPECT_EQ(r.verdict, RayVerdict::hit);
+  ASSERT_EQ(r.roots.size(), 1u);
+  EXPECT_EQ(r.roots[0].f64, 0.0);
+  EXPECT_EQ(r.multiplicities[0], 1);
+}
