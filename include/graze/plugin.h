@@ -41,6 +41,20 @@
  *     physics engine's): returns GRAZE_HIT with *t0 the first point of the
  *     polyhedron's surface on the ray (where it enters, or where it leaves
  *     from an origin inside), or GRAZE_MISS; *t1 is not read.
+ *   implicit    int f(const T o[3], const T d[3], int shape, const T *params, int count, T *t)
+ *                 shape GRAZE_IMPLICIT_TORUS: params = cx cy cz axis R r
+ *                   (axis 0, 1, 2 for x, y, z; ((X²+Y²+Z²) + R² − r²)² −
+ *                   4R²(the two coordinates across the axis)², X = x − cx);
+ *                 GRAZE_IMPLICIT_TANGLECUBE: params = cx cy cz s
+ *                   (X⁴ − 5X² + Y⁴ − 5Y² + Z⁴ − 5Z² + 11.8, X = (x − cx)/s);
+ *                 GRAZE_IMPLICIT_SUPERELLIPSOID: params = cx cy cz a b c n
+ *                   ((X/a)ⁿ + (Y/b)ⁿ + (Z/c)ⁿ − 1, n = 2, 4 or 6);
+ *                 GRAZE_IMPLICIT_TERMS: params = bx by bz bradius (the ball
+ *                   to search) then count rows of coef i j k (Σ coef xⁱ yʲ zᵏ,
+ *                   i + j + k <= 6; the exponents as values of T);
+ *                 count is the number of terms (0 for the named shapes).
+ *     returns 1 and sets *t (the first root t >= 0), 0 for a miss, or
+ *     GRAZE_NOT_APPLICABLE (a routine for tori only returns it for the rest).
  *   quadratic   int f(T a, T b, T c, T roots[2])
  *     returns the number of real roots (0, 1 or 2), smaller first.
  *   mesh        three functions, so that an acceleration structure is built
@@ -78,6 +92,12 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
 #define GRAZE_REPORTS_HITS 2u /* meshes: reports every triangle hit */
 #define GRAZE_FIRST_SURFACE 4u /* polyhedra: reports the first surface point only (see below) */
 
+/* Implicit surfaces: the shape argument. */
+#define GRAZE_IMPLICIT_TERMS 0
+#define GRAZE_IMPLICIT_TORUS 1
+#define GRAZE_IMPLICIT_TANGLECUBE 2
+#define GRAZE_IMPLICIT_SUPERELLIPSOID 3
+
 /* Return values. */
 #define GRAZE_MISS 0
 #define GRAZE_HIT 1
@@ -88,7 +108,7 @@ typedef void (*graze_function)(void); /* cast to the family's signature above */
 
 typedef struct graze_routine {
   const char *name;        /* the variant, [a-z0-9_-]+, e.g. "fast" */
-  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "quadratic", "mesh" */
+  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "quadratic", "mesh", "implicit" */
   graze_scalar type;
   const char *description; /* one line: the formula and where it fails */
   unsigned flags;

@@ -45,6 +45,10 @@ class Table {
   template <class F> Table& polyhedron(const char* n, const char* desc, F f, unsigned flags = 0) {
     return each<F>(n, "polyhedron", desc, flags, f, Cast<F, SigPolyhedron>{});
   }
+  // int f(const T o[3], const T d[3], int shape, const T* params, int count, T* t) (graze/plugin.h)
+  template <class F> Table& implicit(const char* n, const char* desc, F f, unsigned flags = 0) {
+    return each<F>(n, "implicit", desc, flags, f, Cast<F, SigImplicit>{});
+  }
   template <class F> Table& quadratic(const char* n, const char* desc, F f, unsigned flags = 0) {
     return each<F>(n, "quadratic", desc, flags, f, Cast<F, SigQuadratic>{});
   }
@@ -74,6 +78,7 @@ class Table {
   template <class T> using SigPolygon = int (*)(const T*, const T*, const T*, int, T*);
   template <class T> using SigPolyhedron = int (*)(const T*, const T*, const T*, int, T*, T*);
   template <class T> using SigQuadratic = int (*)(T, T, T, T*);
+  template <class T> using SigImplicit = int (*)(const T*, const T*, int, const T*, int, T*);
   // F as the family's function pointer for T, callable only where F converts.
   template <class F, template <class> class Sig>
   struct Cast {

@@ -17,6 +17,7 @@
 #include "float/implicit.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/families/ray_family.hpp"
 #include "src/judgement.hpp"
 
@@ -357,7 +358,44 @@ class ImplicitFamily final : public RayFamily {
     }
     return v;
   }
-  int plugin_shape() const override { return -1; }
+  // int f(const T o[3], const T d[3], int shape, const T* params, int count, T* t)
+  bool plugin_encode(const Case& cs, PluginCase& p) const override {
+    const auto& c = cs.as<ImplicitCase>();
+    p.reals = {c.ray.o[0], c.ray.o[1], c.ray.o[2], c.ray.d[0], c.ray.d[1], c.ray.d[2]};
+    const double* ctr = c.center.data();
+    int shape = GRAZE_IMPLICIT_TERMS;
+    switch (c.shape) {
+      case ImplicitShape::terms:
+        p.reals.insert(p.reals.end(), c.bound_center.begin(), c.bound_center.end());
+        p.reals.push_back(c.bound_radius);
+        for (const auto& m : c.terms) p.reals.insert(p.reals.end(), {m.coef, double(m.i), double(m.j), double(m.k)});
+        break;
+      case ImplicitShape::torus:
+        shape = GRAZE_IMPLICIT_TORUS;
+        p.reals.insert(p.reals.end(), {ctr[0], ctr[1], ctr[2], double(c.axis), c.R, c.r});
+        break;
+      case ImplicitShape::tanglecube:
+        shape = GRAZE_IMPLICIT_TANGLECUBE;
+        p.reals.insert(p.reals.end(), {ctr[0], ctr[1], ctr[2], c.scale});
+        break;
+      case ImplicitShape::superellipsoid:
+        shape = GRAZE_IMPLICIT_SUPERELLIPSOID;
+        p.reals.insert(p.reals.end(), {ctr[0], ctr[1], ctr[2], c.radii[0], c.radii[1], c.radii[2], double(c.exponent)});
+        break;
+    }
+    p.ints = {shape, static_cast<long long>(c.shape == ImplicitShape::terms ? c.terms.size() : 0)};
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      T t = 0;
+      using Fn = int (*)(const T*, const T*, int, const T*, int, T*);
+      const int k = plugin_abi::function_of<Fn>(r)(v.data(), v.data() + 3, static_cast<int>(in.ints.at(0)),
+                                                   v.data() + 6, static_cast<int>(in.ints.at(1)), &t);
+      return plugin_abi::ray_result(k, t);
+    });
+  }
 };
 
 }  // namespace

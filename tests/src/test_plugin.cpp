@@ -112,6 +112,40 @@ TEST(Plugins, RoutinesAreListedUnderTheirPrefix) {
   EXPECT_NE(r.out.find("sphere/textbook"), std::string::npos);  // the built-in ones still there
 }
 
+TEST(Plugins, AnImplicitRoutineSeesTheShapeAndDeclinesTheOthers) {
+  TempDir d;
+  // A head-on torus (first root t = 7) and a tanglecube, given as cases.
+  {
+    std::ofstream c(d / "c.jsonl");
+    c << R"({"kind":"implicit","ray":{"o":[-10,0,0],"d":[1,0,0]},"torus":{"center":[0,0,0],"axis":"z","R":2,"r":1}})"
+      << "\n"
+      << R"({"kind":"implicit","ray":{"o":[-10,0.1,0.2],"d":[1,0,0]},"tanglecube":{"center":[0,0,0],"scale":1}})"
+      << "\n";
+  }
+  const auto s = run_json("--plugin " + plugin("plugin_torus") + " --routines 'implicit/torus.march/f64' --cases " +
+                              d / "c.jsonl",
+                          d);
+  ASSERT_EQ(s["routines"].size(), 1u);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["invalid"], 1);  // the tanglecube: not applicable
+  EXPECT_EQ(r["strict"], 1);
+  EXPECT_EQ(r["misclassified"], 0);
+  EXPECT_LE(r["ulps"]["max"].get<double>(), 2.0);
+}
+
+TEST(Plugins, AnImplicitRoutineGivesTheSameFiguresInAndOutOfProcess) {
+  TempDir d;
+  auto figures = [](nlohmann::json j) {
+    for (const char* k : {"seconds", "threads", "timing"}) j.erase(k);
+    return j;
+  };
+  const std::string args = "--plugin " + plugin("plugin_torus") +
+                           " --routines 'implicit/torus.march/f64' --generator implicit/torus-silhouette --count 500";
+  const auto a = figures(run_json(args, d)), b = figures(run_json(args + " --in-process", d));
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a["routines"][0]["cases"], 500);
+}
+
 // ---------------------------------------------------------------- isolation
 
 TEST(PluginIsolation, ACrashIsAFindingAndTheCampaignGoesOn) {
