@@ -64,13 +64,14 @@ audit() {
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
   for g in $gens; do
-    local f=${g//\//-} n=$count
-    # Implicit surfaces: 33 root finders, some of hundreds of steps, and an
-    # oracle of ~0.1-0.3 ms a case: fewer cases, as for the elephant.
-    [ "${g%%/*}" = implicit ] && n=${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}
+    local f=${g//\//-} n=$count chunk=20000
+    # Implicit surfaces: 33 root finders, some of thousands of steps, and an
+    # oracle of ~0.1-0.3 ms a case: fewer cases (in chunks that keep both
+    # cores busy), as for the elephant.
+    if [ "${g%%/*}" = implicit ]; then n=${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}; chunk=5000; fi
     echo
     "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$n" --seed 1 \
-      --db "$out/campaign.db" --chunk 20000 --json "$out/$f.json"
+      --db "$out/campaign.db" --chunk "$chunk" --json "$out/$f.json"
   done
   # A real modelled mesh (CGAL's elephant, 5 558 triangles, from Debian's
   # libcgal-demo): fewer cases, as each costs every routine 5 558 triangles.

@@ -107,11 +107,12 @@ QPoly ray_polynomial(const ImplicitInput& in) {
       return add(mul(q, q), scaled(across, Q(-4 * R * R)));
     }
     case ImplicitShape::tanglecube: {
-      const Q s(in.scale), s2 = s * s;
-      QPoly p{Q(Q(59, 5) * s2 * s2)};
+      // The classic form in u = X/s (what the routines evaluate).
+      const Q inv = 1 / Q(in.scale);
+      QPoly p{Q(59, 5)};
       for (int a = 0; a < 3; ++a) {
-        QPoly X2 = mul(shifted(a), shifted(a));
-        p = add(p, add(mul(X2, X2), scaled(X2, Q(-5 * s2))));
+        const QPoly u = scaled(shifted(a), inv), u2 = mul(u, u);
+        p = add(p, add(mul(u2, u2), scaled(u2, Q(-5))));
       }
       return p;
     }
@@ -552,6 +553,20 @@ std::vector<std::string> implicit_polynomial(const ImplicitInput& in) {
   check(in);
   std::vector<std::string> out;
   for (const Q& c : detail::ray_polynomial(in)) out.push_back(c.get_str());
+  return out;
+}
+
+std::vector<Quantity> implicit_intermediates(const ImplicitInput& in) {
+  check(in);
+  std::vector<Quantity> out;
+  const auto p = detail::ray_polynomial(in);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    Quantity q;
+    q.name = std::string("p[").append(std::to_string(k)).append("] (t^").append(std::to_string(k)).append(")");
+    q.sign = sgn(p[k]);
+    q.value = detail::to_double_rn(p[k]);
+    out.push_back(q);
+  }
   return out;
 }
 

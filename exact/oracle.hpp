@@ -261,8 +261,9 @@ MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats);
 // doubles: the tanglecube's 59/5, a torus's R² − r²):
 //   torus           ((X² + Y² + Z²) + R² − r²)² − 4R² (the two coordinates
 //                   across the axis)², X = x − cx, ...; axis 0, 1 or 2; R > r > 0
-//   tanglecube      X⁴ − 5s²X² + Y⁴ − 5s²Y² + Z⁴ − 5s²Z² + (59/5)s⁴, s > 0:
-//                   the classic x⁴ − 5x² + … + 11.8 = 0 scaled by s about c
+//   tanglecube      u⁴ − 5u² + v⁴ − 5v² + w⁴ − 5w² + 59/5, u = X/s, v = Y/s,
+//                   w = Z/s, s > 0: the classic x⁴ − 5x² + … + 11.8 = 0
+//                   scaled by s about c
 //   superellipsoid  (X/a)ⁿ + (Y/b)ⁿ + (Z/c)ⁿ − 1, n ∈ {2, 4, 6}
 enum class ImplicitShape { terms, torus, tanglecube, superellipsoid };
 std::string_view to_string(ImplicitShape s);  // "terms", "torus", "tanglecube", "superellipsoid"
@@ -341,6 +342,7 @@ std::vector<Quantity> quadric_intermediates(const QuadricInput& in);
 std::vector<Quantity> quadratic_intermediates(double a, double b, double c);
 std::vector<Quantity> polygon_intermediates(const PolygonInput& in);      // Newell plane
 std::vector<Quantity> polyhedron_intermediates(const PolyhedronInput& in);  // N and D per halfspace
+std::vector<Quantity> implicit_intermediates(const ImplicitInput& in);      // p(t)'s coefficients
 
 // ------------------------------------------------------------ numbers
 

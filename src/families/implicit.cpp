@@ -330,6 +330,22 @@ class ImplicitFamily final : public RayFamily {
         });
   }
 
+  // Replay: p(t)'s coefficients, exact and as the closed form expands them
+  // in each type (for the given d, not normalised).
+  std::vector<exact::Quantity> exact_intermediates(const Case& cs) const override {
+    return exact::implicit_intermediates(implicit_input(cs.as<ImplicitCase>()));
+  }
+  std::vector<FloatQuantity> float_intermediates(const Case& cs, Scalar type) const override {
+    const auto& c = cs.as<ImplicitCase>();
+    return adapt::with_type(type, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      const auto p = fp::implicit_coefficients(adapt::ray<T>(c.ray), surface<T>(c));
+      for (std::size_t k = 0; k < p.size(); ++k)
+        out.push_back({std::string("p[").append(std::to_string(k)).append("] (t^").append(std::to_string(k)).append(")"), p[k]});
+      return out;
+    });
+  }
+
   std::vector<gen::Generator> generators() const override { return gen::implicit_generators(); }
 
   std::vector<double*> numbers(Case& cs) const override {
