@@ -496,8 +496,11 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
   out << "generator " << s["generator"].get<std::string>() << ", seed " << s["seed"] << ", " << s["count"]
       << " cases\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s\n", "routine", "strict", "bndry",
-                "f.hit", "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max");
+  // Iterative routines (implicit surfaces) add their mean evaluations.
+  bool iters = false;
+  for (const auto& r : s["routines"]) iters = iters || r.contains("iterations");
+  std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s%s\n", "routine", "strict", "bndry",
+                "f.hit", "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max", iters ? "   iters" : "");
   out << line;
   std::string not_applicable;
   for (const auto& r : s["routines"]) {
@@ -505,13 +508,18 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
       not_applicable.append(" ").append(r["routine"].get<std::string>());
       continue;
     }
-    std::snprintf(line, sizeof line, "%-34s %7llu %6llu %7llu %7llu %7llu %9.2e %7.2f %7.2f %7.2f\n",
+    std::snprintf(line, sizeof line, "%-34s %7llu %6llu %7llu %7llu %7llu %9.2e %7.2f %7.2f %7.2f",
                   r["routine"].get<std::string>().c_str(), r["strict"].get<unsigned long long>(),
                   r["boundary"].get<unsigned long long>(), r["false_hit"].get<unsigned long long>(),
                   r["false_miss"].get<unsigned long long>(), r["wrong_root"].get<unsigned long long>(),
                   r["misclassified_rate"]["rate"].get<double>(), r["bits"]["mean"].get<double>(),
                   r["bits"]["p99"].get<double>(), r["bits"]["max"].get<double>());
     out << line;
+    if (r.contains("iterations")) {
+      std::snprintf(line, sizeof line, " %7.1f", r["iterations"]["mean"].get<double>());
+      out << line;
+    }
+    out << '\n';
   }
   if (!not_applicable.empty()) out << "no valid case for:" << not_applicable << '\n';
   // Audited code's faults, where there were any.
