@@ -412,14 +412,17 @@ void guess(const AlgebraicRoot& r, mpfr_t out) {
 }
 
 // The distinct positive roots of the square-free g (g(0) ≠ 0), isolated.
-void positive_roots(const ZPoly& g, int multiplicity, std::vector<AlgebraicRoot>& out) {
+// Those below `upper` only, when it is given (> 0, not a root of g): the
+// grazing parameter needs the critical points before the second root alone.
+void positive_roots(const ZPoly& g, int multiplicity, std::vector<AlgebraicRoot>& out, const Q* upper = nullptr) {
   if (degree(g) < 1) return;
   const Sturm st(g);
   struct Box {
     Q lo, hi;
     int vlo, vhi;
   };
-  const Q B = root_bound(g);
+  Q B = root_bound(g);
+  if (upper && sgn(*upper) > 0 && cmp(*upper, B) < 0 && sign_at(g, *upper) != 0) B = *upper;
   std::vector<Box> todo{{Q(0), B, st.variations(Q(0)), st.variations(B)}};
   std::vector<AlgebraicRoot> found;
   while (!todo.empty()) {
@@ -476,9 +479,10 @@ bool less(AlgebraicRoot& a, AlgebraicRoot& b) {
   throw std::logic_error("graze exact: two roots of coprime factors did not separate");
 }
 
-std::vector<AlgebraicRoot> sorted_positive_roots(const std::vector<std::pair<ZPoly, int>>& factors) {
+std::vector<AlgebraicRoot> sorted_positive_roots(const std::vector<std::pair<ZPoly, int>>& factors,
+                                                 const Q* upper = nullptr) {
   std::vector<AlgebraicRoot> roots;
-  for (const auto& [g, m] : factors) positive_roots(g, m, roots);
+  for (const auto& [g, m] : factors) positive_roots(g, m, roots, upper);
   // Insertion sort (≤ 6 roots): each comparison refines as it needs.
   for (std::size_t i = 1; i < roots.size(); ++i)
     for (std::size_t j = i; j > 0 && less(roots[j], roots[j - 1]); --j) std::swap(roots[j], roots[j - 1]);
@@ -495,10 +499,11 @@ int strip_zero_roots(ZPoly& p) {
 
 // The positive roots of p (any integer polynomial, p(0) may be 0), sorted,
 // with multiplicities; the factors are kept in `factors` (roots point into it).
-std::vector<AlgebraicRoot> roots_of(ZPoly p, std::vector<std::pair<ZPoly, int>>& factors, int& zero_multiplicity) {
+std::vector<AlgebraicRoot> roots_of(ZPoly p, std::vector<std::pair<ZPoly, int>>& factors, int& zero_multiplicity,
+                                    const Q* upper = nullptr) {
   zero_multiplicity = strip_zero_roots(p);
   factors = square_free(p);
-  return sorted_positive_roots(factors);
+  return sorted_positive_roots(factors, upper);
 }
 
 }  // namespace
@@ -628,11 +633,16 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
   } else {
     std::vector<std::pair<ZPoly, int>> dfactors;
     int dm0 = 0;
-    std::vector<AlgebraicRoot> crit = roots_of(dP, dfactors, dm0);
-    // The second root ≥ 0, if any, as a guess (a figure's range, not a decision).
+    // The second root ≥ 0, if any, as a guess (a figure's range, not a
+    // decision); critical points are sought below its interval's end.
     const mpfr_t* second = nullptr;
+    const Q* upper = nullptr;
     const std::size_t second_index = m0 > 0 ? 0 : 1;
-    if (res.has_t && second_index < roots.size()) second = &guesses[second_index].v;
+    if (res.has_t && second_index < roots.size()) {
+      second = &guesses[second_index].v;
+      upper = &roots[second_index].hi;
+    }
+    std::vector<AlgebraicRoot> crit = roots_of(dP, dfactors, dm0, upper);
     double best = std::numeric_limits<double>::quiet_NaN();
     Mpfr tc, high, g;
     for (auto& c : crit) {
