@@ -392,7 +392,7 @@ void validate_against(const nlohmann::json& v, const nlohmann::json& schema, con
 TEST(Report, JsonValidatesAgainstItsSchema) {
   TempDir d;
   std::ostringstream log;
-  for (const char* g : {"sphere/grazing", "polyhedron/uniform", "mesh/seams"}) {
+  for (const char* g : {"sphere/grazing", "polyhedron/uniform", "mesh/seams", "implicit/torus-silhouette"}) {
     auto o = options(g, std::string(g).substr(0, std::string(g).find('/')) + "/*", 600);
     o.db = d / "s.db";
     run(o, log);
@@ -404,7 +404,7 @@ TEST(Report, JsonValidatesAgainstItsSchema) {
   std::vector<std::string> errors;
   validate_against(j, schema, "report", errors);
   EXPECT_TRUE(errors.empty()) << errors.size() << " errors, first: " << (errors.empty() ? "" : errors[0]);
-  EXPECT_EQ(j["campaigns"].size(), 3u);
+  EXPECT_EQ(j["campaigns"].size(), 4u);
   EXPECT_GT(j["findings"].size(), 0u);
   // And a report that is not one fails it.
   auto bad = j;
