@@ -65,7 +65,7 @@ audit() {
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
   for g in $gens; do
     local f=${g//\//-} n=$count chunk=20000
-    # Implicit surfaces: 33 root finders, some of thousands of steps, and an
+    # Implicit surfaces: 36 root-finder routines, some of thousands of steps, and an
     # oracle of ~0.1-0.3 ms a case: fewer cases (in chunks that keep both
     # cores busy), as for the elephant.
     if [ "${g%%/*}" = implicit ]; then n=${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}; chunk=5000; fi

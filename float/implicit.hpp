@@ -20,6 +20,8 @@
 //                     ball; stop at |f| / λ ≤ ρ 2^-(p/2) (ρ the ball's radius)
 //   sphere-tracing-relaxed  over-relaxed (ω = 1.6, Keinert et al. 2014),
 //                     falling back to ω = 1 when the spheres do not overlap
+//   sphere-tracing-sdf  tori only: the torus's exact distance function
+//                     (λ = 1), as shader code traces it
 //   interval          Mitchell 1990: interval bisection of the chord with
 //                     outward rounding and a monotonicity test (f' over the
 //                     box); a monotone box whose ends' enclosures differ in
@@ -382,6 +384,33 @@ std::optional<T> implicit_sphere_tracing(const Ray<T>& ray, const Implicit<T>& S
     step = omega * r / len;
     prev_r = r;
     t += step;
+    if (!(t <= t1)) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// Sphere tracing a torus by its exact distance function, as shader code
+// does: d(p) = |(|p_across| − R, p_axis)| − r, 1-Lipschitz (λ = 1); stops
+// at d ≤ ρ 2^-(p/2) like the polynomial variant. Tori only.
+template <class T> std::optional<T> implicit_sphere_tracing_sdf(const Ray<T>& ray, const Implicit<T>& S, long& iterations) {
+  using std::sqrt;
+  iterations = 0;
+  T t0, t1;
+  if (!ball_chord(ray, S, t0, t1)) return std::nullopt;
+  const T len = length(ray.d);
+  const T tol = S.bound_r * std::ldexp(T(1), -std::numeric_limits<T>::digits / 2);
+  T t = t0;
+  for (int k = 0; k < 4096; ++k) {
+    const Vec3<T> p = (ray.o + t * ray.d) - S.c;
+    const T P[3] = {p.x, p.y, p.z};
+    T across = 0;
+    for (int a = 0; a < 3; ++a)
+      if (a != S.axis) across += P[a] * P[a];
+    const T q = sqrt(across) - S.R, h = P[S.axis];
+    const T dist = sqrt(q * q + h * h) - S.r;
+    ++iterations;
+    if (dist <= tol) return t;
+    t += dist / len;
     if (!(t <= t1)) return std::nullopt;
   }
   return std::nullopt;

@@ -323,6 +323,12 @@ class ImplicitFamily final : public RayFamily {
           t = fp::implicit_sphere_tracing(ray, s, true, it);
           return true;
         });
+    add("sphere-tracing-sdf", "tori only: sphere tracing by the torus's exact distance function (L = 1), as shaders do",
+        [](const auto& ray, const auto& s, long& it, auto& t) {
+          if (s.kind != fp::ImplicitKind::torus) return false;
+          t = fp::implicit_sphere_tracing_sdf(ray, s, it);
+          return true;
+        });
     add("interval", "Mitchell 1990: interval bisection with outward rounding and a monotonicity test; never misses",
         [](const auto& ray, const auto& s, long& it, auto& t) {
           t = fp::implicit_interval(ray, s, it);

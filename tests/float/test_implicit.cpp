@@ -101,6 +101,11 @@ TYPED_TEST(ImplicitRoutines, EveryMethodFindsTheFirstRootHeadOn) {
     EXPECT_NEAR(static_cast<double>(*t), 7.0, 8 * std::ldexp(3.2, -std::numeric_limits<T>::digits / 2));
     EXPECT_LE(*t, T(7));  // it approaches from outside
   }
+  // By the exact distance (λ = 1) it stops within the tolerance itself.
+  const auto t = implicit_sphere_tracing_sdf(ray, s, it);
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(static_cast<double>(*t), 7.0, 1.01 * std::ldexp(3.1875, -std::numeric_limits<T>::digits / 2));
+  EXPECT_LE(*t, T(7));
 }
 
 TYPED_TEST(ImplicitRoutines, MethodsCountTheirEvaluations) {
