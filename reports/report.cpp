@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -384,10 +385,20 @@ Reproducer reproducer(const FailureMode& m) {
 }
 
 // The headline failure modes with their reproducers, at most `limit`.
+// At most `limit` modes, shared out among the families that have any (at
+// least 4 each), in failure_modes' order: the last family in the list
+// (implicit surfaces) is not crowded out by the first ones.
 std::vector<std::pair<FailureMode, Reproducer>> headline_modes(const json& report, std::size_t limit) {
+  std::vector<FailureMode> all = failure_modes(report);
+  std::vector<std::string> families;
+  for (const auto& m : all)
+    if (std::find(families.begin(), families.end(), m.family) == families.end()) families.push_back(m.family);
+  const std::size_t per = families.empty() ? limit : std::max<std::size_t>(4, limit / families.size());
+  std::map<std::string, std::size_t> taken;
   std::vector<std::pair<FailureMode, Reproducer>> v;
-  for (auto& m : failure_modes(report)) {
+  for (auto& m : all) {
     if (v.size() >= limit) break;
+    if (taken[m.family]++ >= per) continue;
     Reproducer r = reproducer(m);
     v.push_back({std::move(m), std::move(r)});
   }
