@@ -128,21 +128,23 @@ QPoly ray_polynomial(const ImplicitInput& in) {
   throw std::logic_error("graze exact: an implicit shape without a polynomial");
 }
 
+// p divided by its content (the gcd of its coefficients, > 0): signs kept.
+void divide_content(ZPoly& p) {
+  mpz_class g = 0;
+  for (const auto& c : p) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), c.get_mpz_t());
+  if (g > 1)
+    for (auto& c : p) mpz_divexact(c.get_mpz_t(), c.get_mpz_t(), g.get_mpz_t());
+}
+
 // The primitive integer polynomial with the roots of q (a positive multiple).
 ZPoly primitive(const QPoly& q) {
   ZPoly z;
   if (q.empty()) return z;
   mpz_class l = 1;
   for (const Q& c : q) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), c.get_den_mpz_t());
-  mpz_class g = 0;
   z.reserve(q.size());
-  for (const Q& c : q) {
-    mpz_class v = c.get_num() * (l / c.get_den());
-    mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), v.get_mpz_t());
-    z.push_back(v);
-  }
-  if (g > 1)
-    for (auto& v : z) mpz_divexact(v.get_mpz_t(), v.get_mpz_t(), g.get_mpz_t());
+  for (const Q& c : q) z.push_back(c.get_num() * (l / c.get_den()));
+  divide_content(z);
   trim(z);
   return z;
 }
@@ -286,10 +288,7 @@ ZPoly positive_remainder(ZPoly a, const ZPoly& b) {
     for (std::size_t i = 0; i < b.size(); ++i) a[i + shift] -= lead * b[i];
     trim(a);
   }
-  mpz_class g = 0;
-  for (const auto& c : a) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), c.get_mpz_t());
-  if (g > 1)
-    for (auto& c : a) mpz_divexact(c.get_mpz_t(), c.get_mpz_t(), g.get_mpz_t());
+  divide_content(a);
   return a;
 }
 

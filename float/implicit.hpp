@@ -106,24 +106,25 @@ template <class N> Dual<N> operator-(Dual<N> a, Dual<N> b) { return {a.v - b.v, 
 template <class N> Dual<N> operator*(Dual<N> a, Dual<N> b) { return {a.v * b.v, a.v * b.d + a.d * b.v}; }
 template <class N> Dual<N> sqr(Dual<N> a) { return {sqr(a.v), (a.v + a.v) * a.d}; }
 
-// Constants as a number type: exactly, or (a ratio p/q) enclosed.
+// Constants as a number type: an integer exactly (`whole`), or a ratio p/q
+// that is not one (rounded to nearest for T, enclosed for intervals).
 template <class N> struct Lift {
   template <class T> static N of(T v) { return static_cast<N>(v); }
+  static N whole(long k) { return static_cast<N>(k); }
   static N ratio(long p, long q) { return static_cast<N>(p) / static_cast<N>(q); }
 };
 template <class T> struct Lift<Interval<T>> {
   static Interval<T> of(T v) { return {v, v}; }
+  static Interval<T> whole(long k) { return {static_cast<T>(k), static_cast<T>(k)}; }
   static Interval<T> ratio(long p, long q) {
     const T m = static_cast<T>(p) / static_cast<T>(q);
     return {round_down(m), round_up(m)};
   }
 };
 template <class N> struct Lift<Dual<N>> {
-  template <class T> static Dual<N> of(T v) { return {Lift<N>::of(v), Lift<N>::of(static_cast<T>(0))}; }
-  static Dual<N> ratio(long p, long q) {
-    const N z = Lift<N>::ratio(0, 1);
-    return {Lift<N>::ratio(p, q), z};
-  }
+  template <class T> static Dual<N> of(T v) { return {Lift<N>::of(v), Lift<N>::whole(0)}; }
+  static Dual<N> whole(long k) { return {Lift<N>::whole(k), Lift<N>::whole(0)}; }
+  static Dual<N> ratio(long p, long q) { return {Lift<N>::ratio(p, q), Lift<N>::whole(0)}; }
 };
 
 // x / s for s > 0 (rounded to nearest for T, enclosed for intervals).
@@ -132,7 +133,7 @@ template <class T> Interval<T> quot(Interval<T> x, T s) { return {round_down(x.l
 template <class N, class T> Dual<N> quot(Dual<N> x, T s) { return {quot(x.v, s), quot(x.d, s)}; }
 
 template <class N> N ipow(const N& x, int n) {
-  if (n == 0) return Lift<N>::ratio(1, 1);
+  if (n == 0) return Lift<N>::whole(1);
   if (n % 2 == 0) return sqr(ipow(x, n / 2));
   return x * ipow(x, n - 1);
 }
@@ -146,7 +147,7 @@ template <class N, class T> N implicit_value(const Implicit<T>& S, const N& x, c
   using L = Lift<N>;
   switch (S.kind) {
     case ImplicitKind::terms: {
-      N sum = L::ratio(0, 1);
+      N sum = L::whole(0);
       for (const auto& m : S.terms) sum = sum + L::of(m.coef) * ipow(x, m.i) * ipow(y, m.j) * ipow(z, m.k);
       return sum;
     }
@@ -154,25 +155,25 @@ template <class N, class T> N implicit_value(const Implicit<T>& S, const N& x, c
       const N X[3] = {x - L::of(S.c.x), y - L::of(S.c.y), z - L::of(S.c.z)};
       const N R = L::of(S.R), r = L::of(S.r);
       const N q = sqr(X[0]) + sqr(X[1]) + sqr(X[2]) + (sqr(R) - sqr(r));
-      N across = L::ratio(0, 1);
+      N across = L::whole(0);
       for (int a = 0; a < 3; ++a)
         if (a != S.axis) across = across + sqr(X[a]);
-      return sqr(q) - L::ratio(4, 1) * sqr(R) * across;
+      return sqr(q) - L::whole(4) * sqr(R) * across;
     }
     case ImplicitKind::tanglecube: {
       const N X[3] = {quot(x - L::of(S.c.x), S.s), quot(y - L::of(S.c.y), S.s), quot(z - L::of(S.c.z), S.s)};
       N sum = L::ratio(59, 5);
-      for (const N& v : X) sum = sum + ipow(v, 4) - L::ratio(5, 1) * sqr(v);
+      for (const N& v : X) sum = sum + ipow(v, 4) - L::whole(5) * sqr(v);
       return sum;
     }
     case ImplicitKind::superellipsoid: {
       const N X[3] = {quot(x - L::of(S.c.x), S.a.x), quot(y - L::of(S.c.y), S.a.y), quot(z - L::of(S.c.z), S.a.z)};
-      N sum = L::ratio(-1, 1);
+      N sum = L::whole(-1);
       for (const N& v : X) sum = sum + ipow(v, S.n);
       return sum;
     }
   }
-  return L::ratio(0, 1);
+  return L::whole(0);
 }
 
 template <class T> T f_at(const Ray<T>& ray, const Implicit<T>& S, T t) {
