@@ -56,7 +56,8 @@ add_library(graze_exact STATIC
   exact/implicit.cpp
   exact/mesh_file.cpp
   exact/intermediates.cpp
-  exact/numbers.cpp)
+  exact/numbers.cpp
+  exact/affine.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(graze_exact
@@ -99,6 +100,7 @@ add_library(graze_core STATIC
   reports/overview.cpp
   fuzz/rng.cpp
   fuzz/generators.cpp
+  fuzz/transforms.cpp
   fuzz/search.cpp)
 add_library(graze::core ALIAS graze_core)
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "exact/affine.hpp"
 #include "exact/oracle.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
@@ -77,11 +78,28 @@ QPoly power(const QPoly& a, int n) {
   return r;
 }
 
-// The exact polynomial p(t) of the input.
+using detail::checked_affine;
+using detail::D3;
+using detail::ExactAffine;
+
+// The exact polynomial p(t) of the input. Under a transform the ray is the
+// model ray o' = A⁻¹(o − b), d' = A⁻¹ d in rationals (exact/affine.hpp's
+// adj/det): the world surface is f∘M⁻¹, whose restriction to the world ray
+// is this same polynomial, so the world path is the model path here.
 QPoly ray_polynomial(const ImplicitInput& in) {
+  Q o[3], d[3];
+  if (in.transform) {
+    const ExactAffine X = checked_affine(*in.transform);
+    D3 O, U;
+    model_ray(X, in.o, in.d, O, U);
+    const Q det = to_q(X.det);
+    for (int i = 0; i < 3; ++i) o[i] = to_q(O[i]) / det, d[i] = to_q(U[i]) / det;
+  } else {
+    for (int i = 0; i < 3; ++i) o[i] = in.o[i], d[i] = in.d[i];
+  }
   QPoly lin[3];
-  for (int i = 0; i < 3; ++i) lin[i] = {Q(in.o[i]), Q(in.d[i])};
-  auto shifted = [&](int i) { return QPoly{Q(Q(in.o[i]) - Q(in.center[i])), Q(in.d[i])}; };
+  for (int i = 0; i < 3; ++i) lin[i] = {o[i], d[i]};
+  auto shifted = [&](int i) { return QPoly{Q(o[i] - Q(in.center[i])), d[i]}; };
   switch (in.shape) {
     case ImplicitShape::terms: {
       std::vector<QPoly> pw[3];

@@ -48,8 +48,12 @@ struct FilterStats {
 };
 FilterStats filter_stats();
 
-// Which formats to round results to (a bit mask).
-enum Format : unsigned { kF32 = 1u, kF64 = 2u, kF80 = 4u, kAllFormats = 7u };
+// Which formats to round results to (a bit mask). kNormal also asks a ray
+// family's oracle for the world normal at the first hit (in the formats
+// asked for), which costs more than t.
+// kWorldPath makes a transformed case's oracle compute on the world path
+// (see Affine below) rather than the model path.
+enum Format : unsigned { kF32 = 1u, kF64 = 2u, kF80 = 4u, kAllFormats = 7u, kNormal = 8u, kWorldPath = 16u };
 
 // One exact real value, correctly rounded to each requested format; the
 // formats not requested hold NaN. Beyond a format's range: ±infinity.
@@ -63,6 +67,43 @@ template <> inline float Rounded::get<float>() const { return f32; }
 template <> inline double Rounded::get<double>() const { return f64; }
 template <> inline long double Rounded::get<long double>() const { return f80; }
 
+// ------------------------------------------------------------ transforms
+
+// A modelling transform x ↦ A x + b, row-major [A | b] (12 doubles): the
+// object of a case is given in model space, the scene's object is its image
+// under the map, and the ray is in world space, with t the world ray's
+// parameter (which the map preserves: o + t d = M(o' + t d') for the model
+// ray o' = A⁻¹(o − b), d' = A⁻¹ d). Every ray family's input takes one
+// (nullptr: the identity) and the path the oracle computes on: the model
+// path (the ray mapped into model space by the exact inverse) or the world
+// path (the object mapped into world space exactly). The two are exact and
+// agree (tests/exact/test_transform_oracle.cpp); the figures (cancellation,
+// grazing) are those of the space computed in. exact/affine.hpp says how
+// each stays in integers.
+struct Affine {
+  double m[12];
+};
+enum class Space { model, world };
+// The exact sign of det A; 0 for a singular map (or a non-finite entry).
+int determinant_sign(const Affine& M);
+// The exact inverse x ↦ A⁻¹ x − A⁻¹ b, each entry correctly rounded (what an
+// instancing API that stores both matrices holds). BadInput if singular.
+std::array<Rounded, 12> inverse(const Affine& M, unsigned formats = kAllFormats);
+
+// The world-space normal at a ray family's first hit, as a unit vector with
+// each component correctly rounded (to the formats asked for with kNormal):
+// the gradient of the quadric or implicit surface, the polygon's or
+// triangle's normal (its winding's, by the right hand), the normal of the
+// halfspace or plane that decides t, mapped by the inverse transpose of the
+// transform. It faces whichever way the surface's own normal does; it is
+// absent (has_normal false) for a miss, a ray in a plane, and where the
+// normal is undefined (a zero gradient, an edge or vertex of a polyhedron
+// where several halfspaces decide t).
+struct Normal {
+  bool has_normal = false;
+  Rounded n[3];
+};
+
 // ------------------------------------------------------------ ray × quadric
 
 enum class RayVerdict { miss, hit, tangent, on_surface };
@@ -71,9 +112,13 @@ inline bool is_boundary(RayVerdict v) { return v == RayVerdict::tangent || v == 
 
 struct SphereInput {
   double o[3], d[3], center[3], radius;
+  const Affine* transform = nullptr;
+  Space space = Space::model;
 };
 struct QuadricInput {
   double o[3], d[3], coef[10];  // A B C D E F G H J K (C is the xz term)
+  const Affine* transform = nullptr;
+  Space space = Space::model;
 };
 
 struct RayQuadricResult {
@@ -92,6 +137,7 @@ struct RayQuadricResult {
   // Quadric: −Δ / max(b², |4ac|). NaN when a = 0. (Rounded to double.)
   double grazing = std::numeric_limits<double>::quiet_NaN();
   int discriminant_sign = 0;  // sign of Δ (0 also when a = 0)
+  Normal normal;               // with kNormal, at t (hit, tangent)
 };
 
 // Preconditions (BadInput otherwise): finite inputs, d ≠ 0, radius > 0; a
@@ -140,6 +186,8 @@ struct PolyhedronInput {
   double o[3], d[3];
   const std::array<double, 4>* halfspaces;  // a, b, c, d each
   int count;
+  const Affine* transform = nullptr;
+  Space space = Space::model;
 };
 
 struct PolyhedronResult {
@@ -170,6 +218,7 @@ struct PolyhedronResult {
   // the line crosses the polyhedron, > 0 when it misses; NaN when T0 or T1
   // is infinite or the line is cut off by a parallel halfspace.
   double grazing = std::numeric_limits<double>::quiet_NaN();
+  Normal normal;  // with kNormal: the halfspace through which the ray enters at t0, when it is one
 };
 
 PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats);
@@ -189,6 +238,8 @@ struct PolygonInput {
   double o[3], d[3];
   const std::array<double, 3>* vertices;
   int count;
+  const Affine* transform = nullptr;
+  Space space = Space::model;
 };
 
 struct PolygonResult {
@@ -206,6 +257,7 @@ struct PolygonResult {
   // relative to its longest edge (in the dominant-axis projection), < 0
   // inside; NaN for a ray parallel to the plane. Rounded to double.
   double grazing = std::numeric_limits<double>::quiet_NaN();
+  Normal normal;  // with kNormal: Newell's normal of the polygon (hit, edge, vertex)
 };
 PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats);
 
@@ -225,6 +277,8 @@ struct MeshInput {
   // degenerate (a mesh file, checked once when read): culled triangles then
   // skip their exact check. Unchecked meshes keep it.
   bool checked_nondegenerate = false;
+  const Affine* transform = nullptr;  // the cull is off under a transform
+  Space space = Space::model;
 };
 
 // The triangles of a mesh whose three vertices are exactly collinear (zero
@@ -250,6 +304,7 @@ struct MeshResult {
   bool in_plane = false;           // the ray lies in the plane of a triangle it meets
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
   double grazing = std::numeric_limits<double>::quiet_NaN();
+  Normal normal;  // with kNormal: the normal of `triangle` (v1 − v0) × (v2 − v0)
 };
 MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats);
 
@@ -284,6 +339,8 @@ struct ImplicitInput {
   double scale = 1;                     // tanglecube
   double radii[3] = {1, 1, 1};          // superellipsoid
   int exponent = 4;                     // superellipsoid
+  const Affine* transform = nullptr;
+  Space space = Space::model;
 };
 
 // p(t) = f(o + t d) is formed exactly (integers); its real roots are found
@@ -317,6 +374,7 @@ struct ImplicitResult {
   // first root is multiple; NaN with no critical point. A figure: t_c found
   // to about 180 bits, p and p^(k) evaluated in MPFR.
   double grazing = std::numeric_limits<double>::quiet_NaN();
+  Normal normal;  // with kNormal: ∇f at t (hit, tangent), where ∇f ≠ 0
 };
 // Preconditions (BadInput otherwise): finite inputs, d ≠ 0, degree ≤ 6 and
 // exponents ≥ 0, not every coefficient zero; a torus's R > r > 0 and axis

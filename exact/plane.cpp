@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "exact/affine.hpp"
 #include "exact/integers.hpp"
+#include "exact/normals.hpp"
 #include "exact/preconditions.hpp"
 
 namespace graze::exact {
@@ -30,18 +32,46 @@ PlaneResult plane(const PlaneInput& in, unsigned formats) {
   if (in.plane[0] == 0 && in.plane[1] == 0 && in.plane[2] == 0)
     throw BadInput("field \"plane\": the normal (a, b, c) is zero");
 
-  // Step 1: integers.
-  const long E = detail::common_exponent({in.plane[0], in.plane[1], in.plane[2], in.plane[3]});
-  const long F = std::min(0L, detail::common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]}));
-  mpz_class A[3], O[3], U[3];
-  for (int i = 0; i < 3; ++i) {
-    A[i] = detail::scaled(in.plane[i], E);
-    O[i] = detail::scaled(in.o[i], F);
-    U[i] = detail::scaled(in.d[i], F);
+  // Step 1: integers. Under a transform the terms are exact dyadics
+  // (exact/affine.hpp): the model path's s n·y'' + |det| d = 0 against the
+  // ray adj(o − b) + t adj d, or the world path's plane n_w = s adjᵀn,
+  // d_w = |det| d − n_w·b against the world ray, over one power of two.
+  mpz_class A[3], U[3];  // the normal and the direction, for the grazing figure
+  mpz_class n0, n1, n2, Dd, d0, d1, d2;
+  detail::D3 normal;  // the world normal direction, under a transform
+  if (!in.transform) {
+    const long E = detail::common_exponent({in.plane[0], in.plane[1], in.plane[2], in.plane[3]});
+    const long F = std::min(0L, detail::common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]}));
+    mpz_class O[3];
+    for (int i = 0; i < 3; ++i) {
+      A[i] = detail::scaled(in.plane[i], E);
+      O[i] = detail::scaled(in.o[i], F);
+      U[i] = detail::scaled(in.d[i], F);
+    }
+    Dd = detail::scaled(in.plane[3], E) * detail::pow2(-F);
+    n0 = A[0] * O[0], n1 = A[1] * O[1], n2 = A[2] * O[2];
+    d0 = A[0] * U[0], d1 = A[1] * U[1], d2 = A[2] * U[2];
+  } else {
+    const detail::ExactAffine X = detail::checked_affine(*in.transform);
+    detail::D3 O, V, n{detail::dyadic(in.plane[0]), detail::dyadic(in.plane[1]), detail::dyadic(in.plane[2])};
+    detail::Dyadic d = X.abs_det * detail::dyadic(in.plane[3]);
+    normal = detail::inverse_transpose(X, n);
+    if (in.space == Space::model) {
+      detail::model_ray(X, in.o, in.d, O, V);
+      if (X.det_sign < 0) n = {-n[0], -n[1], -n[2]};
+    } else {
+      O = detail::d3(in.o), V = detail::d3(in.d);
+      n = normal;
+      d = d - detail::dot(normal, {X.b[0], X.b[1], X.b[2]});
+    }
+    const detail::Dyadic t[7] = {n[0] * O[0], n[1] * O[1], n[2] * O[2], d, n[0] * V[0], n[1] * V[1], n[2] * V[2]};
+    const long E = detail::common_exponent(t, t + 7);
+    n0 = detail::scaled(t[0], E), n1 = detail::scaled(t[1], E), n2 = detail::scaled(t[2], E);
+    Dd = detail::scaled(t[3], E);
+    d0 = detail::scaled(t[4], E), d1 = detail::scaled(t[5], E), d2 = detail::scaled(t[6], E);
+    const long En = detail::common_exponent(n.begin(), n.end()), Ev = detail::common_exponent(V.begin(), V.end());
+    for (int i = 0; i < 3; ++i) A[i] = detail::scaled(n[i], En), U[i] = detail::scaled(V[i], Ev);
   }
-  const mpz_class Dd = detail::scaled(in.plane[3], E) * detail::pow2(-F);
-  const mpz_class n0 = A[0] * O[0], n1 = A[1] * O[1], n2 = A[2] * O[2];
-  const mpz_class d0 = A[0] * U[0], d1 = A[1] * U[1], d2 = A[2] * U[2];
   const mpz_class N = n0 + n1 + n2 + Dd, D = d0 + d1 + d2;
 
   // Step 2: the verdict from two exact signs.
@@ -74,12 +104,22 @@ PlaneResult plane(const PlaneInput& in, unsigned formats) {
   } else {
     // D / (|A| |U|) in MPFR, rounded to double.
     const mpz_class AA = A[0] * A[0] + A[1] * A[1] + A[2] * A[2], UU = U[0] * U[0] + U[1] * U[1] + U[2] * U[2];
-    detail::Mpfr num(D.get_mpz_t()), aa(AA.get_mpz_t()), uu(UU.get_mpz_t()), g;
+    const mpz_class DA = A[0] * U[0] + A[1] * U[1] + A[2] * U[2];  // D on the scale of A and U
+    detail::Mpfr num(DA.get_mpz_t()), aa(AA.get_mpz_t()), uu(UU.get_mpz_t()), g;
     mpfr_mul(g.v, aa.v, uu.v, MPFR_RNDN);
     mpfr_sqrt(g.v, g.v, MPFR_RNDN);
     mpfr_div(g.v, num.v, g.v, MPFR_RNDN);
     const double s = std::fabs(mpfr_get_d(g.v, MPFR_RNDN));
     r.grazing = r.verdict == PlaneVerdict::hit ? -s : s;
+  }
+  if ((formats & kNormal) && r.has_t) {
+    if (!in.transform) {
+      r.normal = detail::unit_normal(A, formats);
+    } else {
+      const long En = detail::common_exponent(normal.begin(), normal.end());
+      const mpz_class n[3] = {detail::scaled(normal[0], En), detail::scaled(normal[1], En), detail::scaled(normal[2], En)};
+      r.normal = detail::unit_normal(n, formats);
+    }
   }
   return r;
 }

@@ -22,6 +22,8 @@ std::string_view to_string(PlaneVerdict v);  // "miss", "hit", "origin-on", "in-
 struct PlaneInput {
   double o[3], d[3];
   double plane[4];  // a, b, c, d
+  const Affine* transform = nullptr;
+  Space space = Space::model;
 };
 
 struct PlaneResult {
@@ -35,6 +37,7 @@ struct PlaneResult {
   // signed: < 0 on the hit side (t* > 0), > 0 on the miss side, 0 for a
   // parallel ray. Rounded to double: a figure, not a decision.
   double grazing = std::numeric_limits<double>::quiet_NaN();
+  Normal normal;  // with kNormal: (a, b, c) mapped by the inverse transpose (hit, origin-on)
 };
 
 // Preconditions (BadInput otherwise): finite inputs, u ≠ 0, (a, b, c) ≠ 0.

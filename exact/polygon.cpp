@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "exact/error_bounds.hpp"
+#include "exact/affine.hpp"
 #include "exact/integers.hpp"
+#include "exact/normals.hpp"
 #include "exact/oracle.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
@@ -86,6 +88,50 @@ Scaled scale_all(const double o[3], const double d[3], const std::array<double, 
   s.cache.resize(static_cast<std::size_t>(n));
   return s;
 }
+// Under a transform (exact/affine.hpp): the model path's ray adj(o − b),
+// adj d against the vertices det·v, or the world path's ray against A v + b,
+// every vertex made integers at once over one power of two.
+Scaled scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
+                         const detail::ExactAffine& X, Space space) {
+  detail::D3 O, U;
+  std::vector<detail::D3> V(static_cast<std::size_t>(n));
+  if (space == Space::model) {
+    detail::model_ray(X, o, d, O, U);
+    for (int i = 0; i < n; ++i) V[i] = detail::times_det(X, vs[i].data());
+  } else {
+    O = detail::d3(o), U = detail::d3(d);
+    for (int i = 0; i < n; ++i) V[i] = detail::apply(X, vs[i].data());
+  }
+  std::vector<detail::Dyadic> all(O.begin(), O.end());
+  all.insert(all.end(), U.begin(), U.end());
+  for (const auto& v : V) all.insert(all.end(), v.begin(), v.end());
+  Scaled s;
+  s.E = detail::common_exponent(all.begin(), all.end());
+  auto z3 = [&](const detail::D3& v) { return Z3{detail::scaled(v[0], s.E), detail::scaled(v[1], s.E), detail::scaled(v[2], s.E)}; };
+  s.o = z3(O), s.u = z3(U);
+  s.cache.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) s.cache[i] = z3(V[i]);
+  return s;
+}
+// The world normal of a face whose normal in the space computed in is N
+// (Newell's, or a triangle's cross product): the inverse transpose of the
+// model normal, s adjᵀ N on the model path; on the world path N is already
+// cof(A) N_model = adjᵀ N_model, turned by s = sign det (a mirroring map
+// reverses the winding, not the normal).
+Normal face_normal(const Z3& N, const detail::ExactAffine* X, Space space, unsigned formats) {
+  if (!X) return detail::unit_normal(N.data(), formats);
+  Z3 w = N;
+  if (space == Space::model) {
+    const detail::D3 n{detail::Dyadic{N[0], 0}, detail::Dyadic{N[1], 0}, detail::Dyadic{N[2], 0}};
+    const detail::D3 m = detail::inverse_transpose(*X, n);
+    const long E = detail::common_exponent(m.begin(), m.end());
+    for (int k = 0; k < 3; ++k) w[k] = detail::scaled(m[k], E);
+  } else if (X->det_sign < 0) {
+    for (auto& x : w) x = -x;
+  }
+  return detail::unit_normal(w.data(), formats);
+}
+
 std::vector<Z3> all_vertices(const Scaled& s) {
   std::vector<Z3> v;
   for (std::size_t i = 0; i < s.cache.size(); ++i) v.push_back(s.vertex(static_cast<long long>(i)));
@@ -319,7 +365,10 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
   for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
   PolygonResult r;
-  const Scaled s = scale_all(in.o, in.d, in.vertices, in.count);
+  std::optional<detail::ExactAffine> X;
+  if (in.transform) X = detail::checked_affine(*in.transform);
+  const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)
+                     : scale_all(in.o, in.d, in.vertices, in.count);
   const std::vector<Z3> verts = all_vertices(s);
   const Prepared pr = prepare(verts);
   if (!pr.error.empty()) {
@@ -340,6 +389,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   if (sh.has_t) {
     r.has_t = true;
     r.t = detail::round_ratio(sh.p, sh.q, formats);
+    if (formats & kNormal) r.normal = face_normal(pr.normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
 }
@@ -468,7 +518,11 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
       if (k < 0 || k >= in.vertex_count)
         throw BadInput("field \"triangles\": vertex index " + std::to_string(k) + " out of range");
   MeshResult r;
-  const Scaled s = scale_all(in.o, in.d, in.vertices, in.vertex_count);
+  std::optional<detail::ExactAffine> X;
+  if (in.transform) X = detail::checked_affine(*in.transform);
+  const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
+                     : scale_all(in.o, in.d, in.vertices, in.vertex_count);
+  const bool cull = in.cull && !X;
   struct Hit {
     int tri;
     Shot shot;
@@ -478,7 +532,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
   std::vector<Hit> hits;
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
-    if (in.cull && line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]])) {
+    if (cull && line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]])) {
       // Still validated exactly: a degenerate triangle is an error, culled or not.
       if (!in.checked_nondegenerate && is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
         r.valid = false;
@@ -573,6 +627,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
     r.crossing = !r.border && vertex_crossing(in, s, vtx);
   } else {
     r.on = Contact::face;
+    if (formats & kNormal) r.normal = face_normal(hits[best].pr.normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
 }

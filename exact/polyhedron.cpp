@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "exact/affine.hpp"
 #include "exact/integers.hpp"
+#include "exact/normals.hpp"
 #include "exact/oracle.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
@@ -93,35 +95,74 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
     if (in.halfspaces[i][0] == 0 && in.halfspaces[i][1] == 0 && in.halfspaces[i][2] == 0)
       throw BadInput("field \"halfspaces\": a halfspace has a zero normal");
   }
-  // Step 1: integers over common powers of two.
-  std::vector<double> coefs;
-  coefs.reserve(4 * in.count);
-  for (int i = 0; i < in.count; ++i)
-    for (int k = 0; k < 4; ++k) coefs.push_back(in.halfspaces[i][k]);
-  const long Ek = detail::common_exponent(coefs.begin(), coefs.end());
-  const long Ex = std::min(0L, detail::common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]}));
-  const mpz_class s = detail::pow2(-Ex);
-  const mpz_class ox = detail::scaled(in.o[0], Ex), oy = detail::scaled(in.o[1], Ex), oz = detail::scaled(in.o[2], Ex);
-  const mpz_class ux = detail::scaled(in.d[0], Ex), uy = detail::scaled(in.d[1], Ex), uz = detail::scaled(in.d[2], Ex);
-
-  // Step 2: N and D for every halfspace; the lower bounds (D < 0), the upper
-  // bounds (D > 0), the parallel ones (D = 0).
+  // Step 1: integers. Without a transform over common powers of two; under
+  // one, each halfspace's terms exactly in dyadics (exact/affine.hpp) over
+  // its own power of two (each t* = −N/D is a ratio of one halfspace's
+  // integers, and the rank of the normals does not see a row's scale).
   std::vector<Plane> pl(in.count);
+  std::vector<detail::D3> normals;  // the world normal directions, under a transform
+  if (!in.transform) {
+    std::vector<double> coefs;
+    coefs.reserve(4 * in.count);
+    for (int i = 0; i < in.count; ++i)
+      for (int k = 0; k < 4; ++k) coefs.push_back(in.halfspaces[i][k]);
+    const long Ek = detail::common_exponent(coefs.begin(), coefs.end());
+    const long Ex = std::min(0L, detail::common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]}));
+    const mpz_class s = detail::pow2(-Ex);
+    const mpz_class ox = detail::scaled(in.o[0], Ex), oy = detail::scaled(in.o[1], Ex), oz = detail::scaled(in.o[2], Ex);
+    const mpz_class ux = detail::scaled(in.d[0], Ex), uy = detail::scaled(in.d[1], Ex), uz = detail::scaled(in.d[2], Ex);
+    for (int i = 0; i < in.count; ++i) {
+      Plane& p = pl[i];
+      p.a = detail::scaled(in.halfspaces[i][0], Ek);
+      p.b = detail::scaled(in.halfspaces[i][1], Ek);
+      p.c = detail::scaled(in.halfspaces[i][2], Ek);
+      const mpz_class d = detail::scaled(in.halfspaces[i][3], Ek) * s;
+      const mpz_class nx = p.a * ox, ny = p.b * oy, nz = p.c * oz;
+      const mpz_class dx = p.a * ux, dy = p.b * uy, dz = p.c * uz;
+      p.N = nx + ny + nz + d;
+      p.D = dx + dy + dz;
+      p.cancel_N = detail::sum_cancellation({nx, ny, nz, d});
+      p.cancel_D = detail::sum_cancellation({dx, dy, dz});
+    }
+  } else {
+    const detail::ExactAffine X = detail::checked_affine(*in.transform);
+    detail::D3 O, U;
+    if (in.space == Space::model) detail::model_ray(X, in.o, in.d, O, U);
+    else O = detail::d3(in.o), U = detail::d3(in.d);
+    for (int i = 0; i < in.count; ++i) {
+      const auto& h = in.halfspaces[i];
+      detail::D3 n{detail::dyadic(h[0]), detail::dyadic(h[1]), detail::dyadic(h[2])};
+      detail::Dyadic d = X.abs_det * detail::dyadic(h[3]);
+      // Model: s n·y'' + |det| d ≤ 0. World: n_w = s adjᵀ n, d_w = |det| d − n_w·b.
+      const detail::D3 nw = detail::inverse_transpose(X, n);
+      if (in.space == Space::model) {
+        if (X.det_sign < 0) n = {-n[0], -n[1], -n[2]};
+      } else {
+        n = nw;
+        d = d - detail::dot(nw, {X.b[0], X.b[1], X.b[2]});
+      }
+      normals.push_back(nw);
+      const detail::Dyadic terms[7] = {n[0] * O[0], n[1] * O[1], n[2] * O[2], d, n[0] * U[0], n[1] * U[1], n[2] * U[2]};
+      const long E = detail::common_exponent(terms, terms + 7);
+      mpz_class z[7];
+      for (int k = 0; k < 7; ++k) z[k] = detail::scaled(terms[k], E);
+      Plane& p = pl[i];
+      const long En = detail::common_exponent(n.begin(), n.end());
+      p.a = detail::scaled(n[0], En), p.b = detail::scaled(n[1], En), p.c = detail::scaled(n[2], En);
+      p.N = z[0] + z[1] + z[2] + z[3];
+      p.D = z[4] + z[5] + z[6];
+      p.cancel_N = detail::sum_cancellation({z[0], z[1], z[2], z[3]});
+      p.cancel_D = detail::sum_cancellation({z[4], z[5], z[6]});
+    }
+  }
+
+  // Step 2: the lower bounds (D < 0), the upper bounds (D > 0), the
+  // parallel ones (D = 0).
   std::vector<int> lower, upper, cutting;
   bool in_face_plane = false;
   std::optional<Frac> T0, T1;
   for (int i = 0; i < in.count; ++i) {
-    Plane& p = pl[i];
-    p.a = detail::scaled(in.halfspaces[i][0], Ek);
-    p.b = detail::scaled(in.halfspaces[i][1], Ek);
-    p.c = detail::scaled(in.halfspaces[i][2], Ek);
-    const mpz_class d = detail::scaled(in.halfspaces[i][3], Ek) * s;
-    const mpz_class nx = p.a * ox, ny = p.b * oy, nz = p.c * oz;
-    const mpz_class dx = p.a * ux, dy = p.b * uy, dz = p.c * uz;
-    p.N = nx + ny + nz + d;
-    p.D = dx + dy + dz;
-    p.cancel_N = detail::sum_cancellation({nx, ny, nz, d});
-    p.cancel_D = detail::sum_cancellation({dx, dy, dz});
+    const Plane& p = pl[i];
     const int sd = sgn(p.D);
     if (sd == 0) {
       if (sgn(p.N) > 0) cutting.push_back(i);
@@ -173,6 +214,19 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
       r.enter_on = r.leave_on = contact_of(normal_rank(pl, both));
     } else {
       r.enter_on = contact_of(normal_rank(pl, lower));
+    }
+    // The normal of the halfspace through which the ray enters, when one
+    // face (or several with one normal direction) decides t0.
+    if ((formats & kNormal) && r.enter_on == Contact::face) {
+      if (normals.empty()) {
+        const mpz_class n[3] = {pl[lower[0]].a, pl[lower[0]].b, pl[lower[0]].c};
+        r.normal = detail::unit_normal(n, formats);
+      } else {
+        const auto& nw = normals[lower[0]];
+        const long En = detail::common_exponent(nw.begin(), nw.end());
+        const mpz_class n[3] = {detail::scaled(nw[0], En), detail::scaled(nw[1], En), detail::scaled(nw[2], En)};
+        r.normal = detail::unit_normal(n, formats);
+      }
     }
   } else {
     r.verdict = T1 ? PolyVerdict::inside : PolyVerdict::inside_unbounded;

@@ -10,7 +10,9 @@
 #include <initializer_list>
 #include <stdexcept>
 
+#include "exact/affine.hpp"
 #include "exact/oracle.hpp"
+#include "exact/normals.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/integers.hpp"
 #include "exact/rounding.hpp"
@@ -413,6 +415,163 @@ std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsig
   return round_simple_root(k, ap, !larger, formats);
 }
 
+// ================================================================ transforms, normals
+//
+// A quadric yᵀS y + 2gᵀy + K in dyadics (exact/affine.hpp): under a
+// transform, the model path scales model space by det (S, det·g, det²·K
+// against the ray adj(o − b) + t adj d), the world path maps the quadric
+// (det²·Q(A⁻¹(x − b)): S' = WᵀSW, g' = WᵀS w + det Wᵀg, K' = wᵀS w +
+// 2 det gᵀw + det² K with W = adj A, w = −W b) against the world ray. Both
+// give the ray's quadratic a t² + b t + c exactly, times a positive factor.
+
+using detail::D3;
+using detail::Dyadic;
+using detail::dyadic;
+using detail::ExactAffine;
+using detail::d3;
+
+struct DQuadric {
+  Dyadic S[3][3];
+  D3 g;
+  Dyadic K;
+};
+Dyadic half(const Dyadic& x) { return sgn(x.m) == 0 ? x : Dyadic{x.m, x.e - 1}; }
+
+DQuadric dquadric_of_sphere(const double c[3], double r) {
+  DQuadric q;
+  for (int i = 0; i < 3; ++i) {
+    q.S[i][i] = dyadic(1);
+    q.g[i] = -dyadic(c[i]);
+  }
+  const D3 C = d3(c);
+  q.K = detail::dot(C, C) - dyadic(r) * dyadic(r);
+  return q;
+}
+DQuadric dquadric_of(const double k[10]) {  // A B C D E F G H J K
+  DQuadric q;
+  q.S[0][0] = dyadic(k[0]), q.S[1][1] = dyadic(k[3]), q.S[2][2] = dyadic(k[5]);
+  q.S[0][1] = q.S[1][0] = half(dyadic(k[1]));
+  q.S[0][2] = q.S[2][0] = half(dyadic(k[2]));
+  q.S[1][2] = q.S[2][1] = half(dyadic(k[4]));
+  q.g = {half(dyadic(k[6])), half(dyadic(k[7])), half(dyadic(k[8]))};
+  q.K = dyadic(k[9]);
+  return q;
+}
+D3 mulv(const Dyadic S[3][3], const D3& v) {
+  D3 r;
+  for (int i = 0; i < 3; ++i) r[i] = S[i][0] * v[0] + S[i][1] * v[1] + S[i][2] * v[2];
+  return r;
+}
+D3 mulTv(const Dyadic W[3][3], const D3& v) {  // Wᵀ v
+  D3 r;
+  for (int j = 0; j < 3; ++j) r[j] = W[0][j] * v[0] + W[1][j] * v[1] + W[2][j] * v[2];
+  return r;
+}
+DQuadric model_scaled(const DQuadric& q, const ExactAffine& X) {
+  DQuadric m = q;
+  for (auto& x : m.g) x = X.det * x;
+  m.K = X.det * X.det * q.K;
+  return m;
+}
+DQuadric world_quadric(const DQuadric& q, const ExactAffine& X) {
+  DQuadric w;
+  const auto& W = X.adj;
+  Dyadic SW[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) SW[i][j] = q.S[i][0] * W[0][j] + q.S[i][1] * W[1][j] + q.S[i][2] * W[2][j];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) w.S[i][j] = W[0][i] * SW[0][j] + W[1][i] * SW[1][j] + W[2][i] * SW[2][j];
+  const D3 wv = [&] {
+    D3 r = mulv(W, {X.b[0], X.b[1], X.b[2]});
+    for (auto& x : r) x = -x;
+    return r;
+  }();
+  const D3 Sw = mulv(q.S, wv), WtSw = mulTv(W, Sw), Wtg = mulTv(W, q.g);
+  for (int i = 0; i < 3; ++i) w.g[i] = WtSw[i] + X.det * Wtg[i];
+  w.K = detail::dot(wv, Sw) + dyadic(2) * X.det * detail::dot(q.g, wv) + X.det * X.det * q.K;
+  return w;
+}
+struct DRay {
+  Dyadic a, b, c;
+};
+DRay along(const DQuadric& q, const D3& O, const D3& U) {
+  const D3 SO = mulv(q.S, O), SU = mulv(q.S, U);
+  return {detail::dot(U, SU), dyadic(2) * (detail::dot(U, SO) + detail::dot(q.g, U)),
+          detail::dot(O, SO) + dyadic(2) * detail::dot(q.g, O) + q.K};
+}
+IntQuadratic int_of(const DRay& k) {
+  const Dyadic all[3] = {k.a, k.b, k.c};
+  const long E = common_exponent(all, all + 3);
+  return int_quadratic(detail::scaled(k.a, E), detail::scaled(k.b, E), detail::scaled(k.c, E));
+}
+
+// The quadric's gradient (S y + g) at the first root t ≥ 0 of the ray
+// O + t U, mapped by `map`ᵀ when given (the model path's adjᵀ), as a
+// correctly rounded unit vector. t is rational (a linear or double root,
+// or t = 0 on the surface) or (−b + σ√Δ)/2a with σ chosen by Vieta, as the
+// solver chose the root.
+Normal quadric_normal(const DQuadric& q, const D3& O, const D3& U, const Dyadic (*map)[3], unsigned formats) {
+  const DRay k = along(q, O, U);
+  const Q a = to_q(k.a), b = to_q(k.b), c = to_q(k.c);
+  Q D = 0;
+  detail::QS t;
+  if (sgn(a) == 0) {
+    t.a = sgn(b) == 0 ? Q(0) : Q(-c / b);
+  } else {
+    D = b * b - 4 * a * c;
+    if (sgn(D) <= 0) {
+      t.a = -b / (2 * a);
+      D = 0;
+    } else {
+      const int P = sgn(c) * sgn(a), Ssum = -sgn(b) * sgn(a);
+      const bool smaller = P >= 0 && Ssum >= 0;
+      const int sigma = smaller ? -sgn(a) : sgn(a);
+      t.a = -b / (2 * a);
+      t.b = Q(sigma) / (2 * a);
+    }
+  }
+  D3 alpha = mulv(q.S, O), beta = mulv(q.S, U);
+  for (int i = 0; i < 3; ++i) alpha[i] = alpha[i] + q.g[i];
+  if (map) alpha = mulTv(map, alpha), beta = mulTv(map, beta);
+  detail::QS n[3];
+  for (int i = 0; i < 3; ++i) n[i] = detail::QS{to_q(alpha[i]), 0} + detail::scale(t, to_q(beta[i]));
+  return detail::unit_normal(n, D, formats);
+}
+
+// The transformed (or, with X = nullptr, plain) ray × quadric on the model
+// or world path; `sphere_r2` > 0 asks for the sphere's grazing figure
+// (h − r)/r on the model path.
+RayQuadricResult solve_quadric(const DQuadric& model, const double o[3], const double d[3], const ExactAffine* X,
+                               Space space, unsigned formats, Method m, const Dyadic* sphere_r) {
+  DQuadric q;
+  D3 O, U;
+  const Dyadic(*map)[3] = nullptr;
+  if (!X) {
+    q = model, O = d3(o), U = d3(d);
+  } else if (space == Space::model) {
+    q = model_scaled(model, *X);
+    detail::model_ray(*X, o, d, O, U);
+    map = X->adj;
+  } else {
+    q = world_quadric(model, *X);
+    O = d3(o), U = d3(d);
+  }
+  const DRay k = along(q, O, U);
+  RayQuadricResult r;
+  if (m == Method::fast) r = fast_solve_ray(int_of(k), formats);
+  else r = solve_ray(ExactQuadratic(to_q(k.a), to_q(k.b), to_q(k.c)), formats);
+  if (sphere_r && (!X || space == Space::model)) {
+    // e = h²/r² − 1 = −Δ / (4 a r²) for the (scaled) model sphere.
+    const Q a = to_q(k.a), b = to_q(k.b), c = to_q(k.c);
+    const Q R = X ? Q(to_q(X->abs_det) * to_q(*sphere_r)) : to_q(*sphere_r);
+    const Q den = 4 * a * R * R, e = -(b * b - 4 * a * c) / den;
+    const double ed = detail::to_double_rn(e);
+    r.grazing = ed / (std::sqrt(detail::to_double_rn(Q(e + 1))) + 1.0);
+  }
+  if ((formats & kNormal) && r.has_t) r.normal = quadric_normal(q, O, U, map, formats);
+  return r;
+}
+
 }  // namespace
 
 namespace detail {
@@ -426,6 +585,12 @@ RayQuadricResult sphere(const SphereInput& in, unsigned formats, Method m) {
   pre::finite3(in.center, "center");
   pre::finite(in.radius, "radius");
   if (!(in.radius > 0)) throw BadInput("field \"radius\": must be > 0");
+  if (in.transform || (formats & kNormal)) {
+    std::optional<ExactAffine> X;
+    if (in.transform) X = detail::checked_affine(*in.transform);
+    const Dyadic r = dyadic(in.radius);
+    return solve_quadric(dquadric_of_sphere(in.center, in.radius), in.o, in.d, X ? &*X : nullptr, in.space, formats, m, &r);
+  }
   return m == Method::fast ? fast_sphere(in, formats) : reference_sphere(in, formats);
 }
 RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
@@ -436,6 +601,11 @@ RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
     all_zero = all_zero && c == 0;
   }
   if (all_zero) throw BadInput("field \"coef\": every coefficient is zero (not a surface)");
+  if (in.transform || (formats & kNormal)) {
+    std::optional<ExactAffine> X;
+    if (in.transform) X = detail::checked_affine(*in.transform);
+    return solve_quadric(dquadric_of(in.coef), in.o, in.d, X ? &*X : nullptr, in.space, formats, m, nullptr);
+  }
   return m == Method::fast ? fast_quadric(in, formats) : reference_quadric(in, formats);
 }
 QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method m) {

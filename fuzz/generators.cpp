@@ -4,6 +4,9 @@
 #include <deque>
 #include <mutex>
 
+#include "fuzz/transforms.hpp"
+#include "src/case.hpp"
+
 namespace graze {
 
 std::optional<gen::Generator> Family::generator_with_argument(const std::string&, std::string&) const {
@@ -36,22 +39,28 @@ const Generator* find_generator(const std::string& name) {
     if (g.name == name) return &g;
   static std::mutex mu;
   static std::deque<Generator> made;  // never freed: callers keep pointers
-  std::lock_guard<std::mutex> lock(mu);
-  for (const auto& g : made)
-    if (g.name == name) return &g;
-  for (const Family* f : families()) {
-    std::string error;
-    if (auto g = f->generator_with_argument(name, error)) {
-      made.push_back(std::move(*g));
-      return &made.back();
-    }
-    if (!error.empty()) {
-      last_error = error;
-      return nullptr;
-    }
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    for (const auto& g : made)
+      if (g.name == name) return &g;
   }
-  last_error = "unknown generator '" + name + "' (see 'graze list')";
-  return nullptr;
+  // Made outside the lock: "base@kind" looks its base up first.
+  std::optional<Generator> g;
+  std::string error;
+  g = transformed_generator(name, error);
+  for (const Family* f : families()) {
+    if (g || !error.empty()) break;
+    g = f->generator_with_argument(name, error);
+  }
+  if (!g) {
+    last_error = !error.empty() ? error : "unknown generator '" + name + "' (see 'graze list')";
+    return nullptr;
+  }
+  std::lock_guard<std::mutex> lock(mu);
+  for (const auto& x : made)
+    if (x.name == name) return &x;  // another thread made it meanwhile
+  made.push_back(std::move(*g));
+  return &made.back();
 }
 
 Case generate(const Generator& g, std::uint64_t seed, std::uint64_t index) {

@@ -59,6 +59,14 @@ Case read_case(const json& obj) {
   Case c;
   c.family = f;
   c.data = f->read(obj);
+  if (auto t = obj.find("transform"); t != obj.end() && !t->is_null()) {
+    if (!f->transformable())
+      throw FieldError("transform", "a " + std::string(f->name()) + " case takes no transform (only the ray families do)");
+    const auto m = fields::numbers<12>(*t, "transform");
+    exact::Affine a;
+    for (int i = 0; i < 12; ++i) a.m[i] = m[i];
+    c.transform = a;
+  }
   if (auto g = obj.find("grazing"); g != obj.end() && !g->is_null()) c.grazing = fields::number(*g, "grazing");
   if (auto s = obj.find("sweep"); s != obj.end() && s->is_object()) {
     if (auto n = s->find("name"); n != s->end() && n->is_string()) c.sweep_name = n->get<std::string>();
@@ -71,6 +79,12 @@ Case read_case(const json& obj) {
 
 std::string validate(const Case& c) {
   if (!c.family) return "field \"kind\": missing";
+  if (c.transform) {
+    for (int i = 0; i < 12; ++i)
+      if (!std::isfinite(c.transform->m[i]))
+        return "field \"transform[" + std::to_string(i) + "]\": not finite (NaN or infinity)";
+    if (exact::determinant_sign(*c.transform) == 0) return "field \"transform\": singular (det A = 0 exactly)";
+  }
   return c.family->validate(c);
 }
 
@@ -185,6 +199,11 @@ json to_json(const Case& c) {
   if (!c.id.empty()) j["id"] = c.id;
   j["kind"] = std::string(c.family->name());
   c.family->write(c, j);
+  if (c.transform) {
+    json m = json::array();
+    for (double x : c.transform->m) m.push_back(hex(x));
+    j["transform"] = m;
+  }
   if (!std::isnan(c.grazing)) j["grazing"] = c.grazing;
   if (!c.sweep_name.empty()) j["sweep"] = {{"name", c.sweep_name}, {"value", c.sweep}};
   return j;
@@ -192,6 +211,11 @@ json to_json(const Case& c) {
 
 std::string to_json_line(const Case& c) { return dump_json(to_json(c)); }
 
-Case rounded_to_float(const Case& c) { return c.family->rounded_to_float(c); }
+Case rounded_to_float(const Case& c) {
+  Case r = c.family->rounded_to_float(c);
+  if (r.transform)
+    for (double& x : r.transform->m) x = static_cast<double>(static_cast<float>(x));
+  return r;
+}
 
 }  // namespace graze

@@ -56,6 +56,11 @@ struct Case {
   // 20): what error is plotted against besides the grazing parameter.
   std::string sweep_name;
   double sweep = std::numeric_limits<double>::quiet_NaN();
+  // A ray family's modelling transform (exact/oracle.hpp's Affine): the
+  // family's object is in model space, the ray in world space. Read,
+  // checked, written and rounded to float here, for every family that
+  // takes one (Family::transformable).
+  std::optional<exact::Affine> transform;
 
   // A case of the family whose struct T is (T::family() names it).
   template <class T> static Case of(T data) {
@@ -85,6 +90,7 @@ struct ExactAnswer {
   bool boundary = false;  // a case where either answer is right (tangent, on an edge, ...)
   bool has_t = false;     // ray families: the first hit's t
   exact::Rounded t;
+  exact::Normal normal;   // ray families, when asked for (exact::kNormal): the world normal at t
   int root_count = 0;  // the real roots of the underlying quadratic, smaller first
   exact::Rounded roots[2];
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
@@ -151,6 +157,10 @@ class Family {
   virtual ~Family() = default;
   // The case kind, the routines' and generators' prefix: "sphere".
   virtual std::string_view name() const = 0;
+  // Whether a case may carry "transform" (the ray families), and the
+  // case's world-space ray (nullptr for a family without one).
+  virtual bool transformable() const { return false; }
+  virtual Ray* ray(Case&) const { return nullptr; }
   // What the grazing parameter is for this family, as a plot's axis says it.
   virtual std::string grazing_axis() const { return "|grazing parameter|"; }
 

@@ -49,7 +49,7 @@ bool open_input(const std::string& name, Input& input) {
 }
 
 json classify_json(const graze::Case& c, graze::exact::Method method) {
-  const graze::ExactAnswer e = graze::oracle(c, graze::exact::kF64, method);
+  const graze::ExactAnswer e = graze::oracle(c, graze::exact::kF64 | graze::exact::kNormal, method);
   json j;
   if (!c.id.empty()) j["id"] = c.id;
   if (!e.valid) {

@@ -110,6 +110,7 @@ class ImplicitFamily final : public RayFamily {
     return "|grazing|: |2 p / (t^2 d2p/dt2)| at the critical point where two roots of p(t) meet";
   }
 
+  Ray* ray(Case& c) const override { return &c.as<ImplicitCase>().ray; }
   std::any read(const json& obj) const override {
     ImplicitCase c;
     c.ray = fields::read_ray(obj);
@@ -231,7 +232,9 @@ class ImplicitFamily final : public RayFamily {
 
   ExactAnswer oracle(const Case& cs, unsigned formats, exact::Method) const override {
     const auto& c = cs.as<ImplicitCase>();
-    exact::ImplicitResult r = exact::implicit(implicit_input(c), formats);
+    auto in = implicit_input(c);
+    set_transform(in, cs, formats);
+    exact::ImplicitResult r = exact::implicit(in, formats);
     const bool boundary = exact::is_boundary(r.verdict);
     return first_hit_answer(std::move(r), std::string(exact::to_string(r.verdict)), boundary);
   }

@@ -108,6 +108,7 @@ class MeshFamily final : public RayFamily {
   std::string_view name() const override { return "mesh"; }
   std::string grazing_axis() const override { return "|grazing|: the distance of the hit point from the triangle boundary / the longest edge"; }
 
+  Ray* ray(Case& c) const override { return &c.as<MeshCase>().ray; }
   std::any read(const json& obj) const override {
     MeshCase m;
     m.ray = fields::read_ray(obj);
@@ -172,7 +173,9 @@ class MeshFamily final : public RayFamily {
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
-    exact::MeshResult r = exact::mesh(mesh_input(c.as<MeshCase>()), formats);
+    auto in = mesh_input(c.as<MeshCase>());
+    set_transform(in, c, formats);
+    exact::MeshResult r = exact::mesh(in, formats);
     ExactAnswer e;
     e.valid = r.valid;
     e.error = r.error;
@@ -182,10 +185,12 @@ class MeshFamily final : public RayFamily {
     e.boundary = r.in_plane || (on_shared(r) && (r.border || !r.crossing));
     e.cancellation_bits = r.cancellation_bits;
     e.grazing = r.grazing;
+    e.normal = r.normal;
     e.detail = std::move(r);
     return e;
   }
   void classify(const ExactAnswer& e, json& j) const override {
+    RayFamily::classify(e, j);
     const auto& m = e.as<exact::MeshResult>();
     j["t"] = m.hit ? json(hex(m.t.f64)) : json(nullptr);
     if (m.hit) {

@@ -43,6 +43,7 @@ class PlaneFamily final : public RayFamily {
   std::string_view name() const override { return "plane"; }
   std::string grazing_axis() const override { return "|grazing|: |sin| of the angle between the ray and the plane"; }
 
+  Ray* ray(Case& c) const override { return &c.as<PlaneCase>().ray; }
   std::any read(const json& obj) const override {
     PlaneCase p;
     p.ray = fields::read_ray(obj);
@@ -71,7 +72,9 @@ class PlaneFamily final : public RayFamily {
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
-    exact::PlaneResult r = exact::plane(plane_input(c.as<PlaneCase>()), formats);
+    auto in = plane_input(c.as<PlaneCase>());
+    set_transform(in, c, formats);
+    exact::PlaneResult r = exact::plane(in, formats);
     const bool boundary = r.verdict == exact::PlaneVerdict::origin_on || r.verdict == exact::PlaneVerdict::in_plane;
     return first_hit_answer(std::move(r), std::string(exact::to_string(r.verdict)), boundary);
   }

@@ -43,6 +43,7 @@ class PolygonFamily final : public RayFamily {
   std::string_view name() const override { return "polygon"; }
   std::string grazing_axis() const override { return "|grazing|: the distance of the plane point from the boundary / the longest edge"; }
 
+  Ray* ray(Case& c) const override { return &c.as<PolygonCase>().ray; }
   std::any read(const json& obj) const override {
     PolygonCase p;
     p.ray = fields::read_ray(obj);
@@ -73,7 +74,9 @@ class PolygonFamily final : public RayFamily {
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
-    exact::PolygonResult r = exact::polygon(polygon_input(c.as<PolygonCase>()), formats);
+    auto in = polygon_input(c.as<PolygonCase>());
+    set_transform(in, c, formats);
+    exact::PolygonResult r = exact::polygon(in, formats);
     const bool valid = r.valid;
     const std::string error = r.error;
     std::string verdict = valid ? std::string(exact::to_string(r.verdict)) : "invalid";
@@ -85,7 +88,7 @@ class PolygonFamily final : public RayFamily {
   }
   void classify(const ExactAnswer& e, json& j) const override {
     const auto& p = e.as<exact::PolygonResult>();
-    j["t"] = p.has_t ? json(hex(p.t.f64)) : json(nullptr);
+    RayFamily::classify(e, j);
     if (p.verdict == exact::PolygonVerdict::edge) j["edge"] = p.where;
     if (p.verdict == exact::PolygonVerdict::vertex) j["vertex"] = p.where;
     j["convex"] = p.convex;

@@ -17,6 +17,7 @@
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
 #include "src/families/plugin_calls.hpp"
+#include "src/families/ray_family.hpp"
 #include "src/judgement.hpp"
 
 namespace graze {
@@ -96,6 +97,7 @@ class PolyhedronFamily final : public Family {
   std::string_view name() const override { return "polyhedron"; }
   std::string grazing_axis() const override { return "|grazing|: |T0 - T1| / max(|T0|, |T1|), the gap between entry and exit"; }
 
+  Ray* ray(Case& c) const override { return &c.as<PolyhedronCase>().ray; }
   std::any read(const json& obj) const override {
     PolyhedronCase p;
     p.ray = fields::read_ray(obj);
@@ -130,7 +132,9 @@ class PolyhedronFamily final : public Family {
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
-    exact::PolyhedronResult r = exact::polyhedron(polyhedron_input(c.as<PolyhedronCase>()), formats);
+    auto in = polyhedron_input(c.as<PolyhedronCase>());
+    set_transform(in, c, formats);
+    exact::PolyhedronResult r = exact::polyhedron(in, formats);
     ExactAnswer e;
     e.verdict = std::string(exact::to_string(r.verdict));
     e.boundary = r.boundary;
@@ -138,10 +142,13 @@ class PolyhedronFamily final : public Family {
     e.t = r.t0;
     e.cancellation_bits = r.cancellation_bits;
     e.grazing = r.grazing;
+    e.normal = r.normal;
     e.detail = std::move(r);
     return e;
   }
+  bool transformable() const override { return true; }
   void classify(const ExactAnswer& e, json& j) const override {
+    classify_normal(e, j);
     const auto& p = e.as<exact::PolyhedronResult>();
     // The contract's t: t0 for hit and touch, t1 for inside.
     j["t"] = p.has_t0 ? json(hex(p.t0.f64)) : p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);

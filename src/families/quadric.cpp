@@ -45,6 +45,7 @@ class QuadricFamily final : public RayFamily {
   std::string_view name() const override { return "quadric"; }
   std::string grazing_axis() const override { return "|grazing|: |discriminant| / max(b^2, |4ac|) of the ray's quadratic"; }
 
+  Ray* ray(Case& c) const override { return &c.as<QuadricCase>().ray; }
   std::any read(const json& obj) const override {
     QuadricCase q;
     q.ray = fields::read_ray(obj);
@@ -76,7 +77,9 @@ class QuadricFamily final : public RayFamily {
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
-    return ray_quadric::answer(exact::quadric(quadric_input(c.as<QuadricCase>()), formats, m));
+    auto in = quadric_input(c.as<QuadricCase>());
+    set_transform(in, c, formats);
+    return ray_quadric::answer(exact::quadric(in, formats, m));
   }
 
   void add_routines(std::vector<Routine>& out) const override {

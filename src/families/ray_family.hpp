@@ -23,14 +23,31 @@ template <class R> ExactAnswer first_hit_answer(R&& r, std::string verdict, bool
   e.t = r.t;
   e.cancellation_bits = r.cancellation_bits;
   e.grazing = r.grazing;
+  e.normal = r.normal;
   e.detail = std::forward<R>(r);
   return e;
 }
 
+// The transform's pointer and path for an oracle input (exact::kWorldPath
+// in formats asks for the world path).
+template <class In> void set_transform(In& in, const Case& c, unsigned formats) {
+  in.transform = c.transform ? &*c.transform : nullptr;
+  in.space = (formats & exact::kWorldPath) ? exact::Space::world : exact::Space::model;
+}
+
+// classify's "normal": the exact world unit normal at t in f64, or null.
+inline void classify_normal(const ExactAnswer& e, nlohmann::json& j) {
+  j["normal"] = e.normal.has_normal
+                    ? nlohmann::json::array({hex(e.normal.n[0].f64), hex(e.normal.n[1].f64), hex(e.normal.n[2].f64)})
+                    : nlohmann::json(nullptr);
+}
+
 class RayFamily : public Family {
  public:
+  bool transformable() const override { return true; }
   void classify(const ExactAnswer& e, nlohmann::json& j) const override {
     j["t"] = e.has_t ? nlohmann::json(hex(e.t.f64)) : nlohmann::json(nullptr);
+    classify_normal(e, j);
   }
   Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
     if (auto o = settled_before_comparing(a, ex)) return *o;

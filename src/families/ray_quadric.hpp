@@ -22,6 +22,7 @@ inline ExactAnswer answer(const exact::RayQuadricResult& r) {
   e.roots[1] = r.roots[1];
   e.cancellation_bits = r.cancellation_bits;
   e.grazing = r.grazing;
+  e.normal = r.normal;
   return e;
 }
 

@@ -42,6 +42,7 @@ class SphereFamily final : public RayFamily {
   std::string_view name() const override { return "sphere"; }
   std::string grazing_axis() const override { return "|grazing|: |h - r| / r, the distance h of the line from the centre, against the radius"; }
 
+  Ray* ray(Case& c) const override { return &c.as<SphereCase>().ray; }
   std::any read(const json& obj) const override {
     SphereCase s;
     s.ray = fields::read_ray(obj);
@@ -73,7 +74,9 @@ class SphereFamily final : public RayFamily {
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
-    return ray_quadric::answer(exact::sphere(sphere_input(c.as<SphereCase>()), formats, m));
+    auto in = sphere_input(c.as<SphereCase>());
+    set_transform(in, c, formats);
+    return ray_quadric::answer(exact::sphere(in, formats, m));
   }
 
   void add_routines(std::vector<Routine>& out) const override {

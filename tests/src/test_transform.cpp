@@ -1,0 +1,218 @@
+// Modelling transforms: the case field, and the exact oracle under a
+// transform — its two exact paths (model and world) agree, the identity and
+// power-of-two scales change nothing they must not, and the world normal is
+// the inverse transpose's (values stated by hand).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "fuzz/generators.hpp"
+#include "fuzz/transforms.hpp"
+#include "src/case.hpp"
+#include "src/runner.hpp"
+
+namespace {
+
+using namespace graze;
+
+Case parse(const std::string& line) {
+  ParsedLine p = parse_case_line(line, 1);
+  EXPECT_TRUE(p.c) << p.error;
+  return p.c ? *p.c : Case{};
+}
+
+template <class F> bool same_bits(F a, F b) {
+  if (std::isnan(a) && std::isnan(b)) return true;
+  return std::memcmp(&a, &b, sizeof(F) == 16 ? 10 : sizeof(F)) == 0;
+}
+bool same(const exact::Rounded& a, const exact::Rounded& b) {
+  return same_bits(a.f32, b.f32) && same_bits(a.f64, b.f64) && same_bits(a.f80, b.f80);
+}
+bool same_figure(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+// What the two answers must share: the verdict, boundary, t and the normal.
+void expect_same_answer(const ExactAnswer& a, const ExactAnswer& b, const std::string& what) {
+  ASSERT_EQ(a.valid, b.valid) << what;
+  EXPECT_EQ(a.verdict, b.verdict) << what;
+  EXPECT_EQ(a.boundary, b.boundary) << what;
+  ASSERT_EQ(a.has_t, b.has_t) << what;
+  if (a.has_t) {
+    EXPECT_TRUE(same(a.t, b.t)) << what << " t " << a.t.f64 << " vs " << b.t.f64;
+  }
+  ASSERT_EQ(a.normal.has_normal, b.normal.has_normal) << what;
+  if (a.normal.has_normal) {
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(same(a.normal.n[k], b.normal.n[k])) << what << " normal[" << k << "]";
+  }
+}
+
+constexpr unsigned kAll = exact::kAllFormats | exact::kNormal;
+
+std::vector<const gen::Generator*> ray_generators() {
+  std::vector<const gen::Generator*> v;
+  for (const auto& g : gen::generators())
+    if (g.family->transformable()) v.push_back(&g);
+  return v;
+}
+
+}  // namespace
+
+TEST(TransformCases, AreReadCheckedAndWrittenBack) {
+  const Case c = parse(R"({"kind":"sphere","ray":{"o":[-10,0,0],"d":[1,0,0]},"center":[0,0,0],"radius":1,)"
+                       R"("transform":[2,0,0,0, 0,1,0,0, 0,0,1,"0x1p-3"]})");
+  ASSERT_TRUE(c.transform);
+  EXPECT_EQ(c.transform->m[11], 0.125);
+  const Case back = parse(to_json_line(c));
+  ASSERT_TRUE(back.transform);
+  EXPECT_EQ(std::memcmp(back.transform->m, c.transform->m, sizeof c.transform->m), 0);
+}
+
+TEST(TransformCases, ASingularTransformIsAnErrorNamingTheField) {
+  const ParsedLine p = parse_case_line(
+      R"({"kind":"sphere","ray":{"o":[-10,0,0],"d":[1,0,0]},"center":[0,0,0],"radius":1,"transform":[1,2,3,0, 2,4,6,0, 0,0,1,0]})", 7);
+  EXPECT_EQ(p.error, "line 7: field \"transform\": singular (det A = 0 exactly)");
+}
+
+TEST(TransformCases, ANearlySingularTransformIsACase) {
+  // det = 2^-1074 · 1 · 1: the smallest subnormal, exactly nonzero.
+  const ParsedLine p = parse_case_line(
+      R"({"kind":"sphere","ray":{"o":[-10,0,0],"d":[1,0,0]},"center":[0,0,0],"radius":1,"transform":["0x1p-1074",0,0,0, 0,1,0,0, 0,0,1,0]})", 1);
+  EXPECT_EQ(p.error, "");
+}
+
+TEST(TransformCases, ATransformWithTooFewNumbersIsAnError) {
+  const ParsedLine p = parse_case_line(
+      R"({"kind":"plane","ray":{"o":[0,0,0],"d":[1,0,0]},"plane":[1,0,0,-1],"transform":[1,0,0]})", 2);
+  EXPECT_EQ(p.error, "line 2: field \"transform\": expected 12 numbers, got 3");
+}
+
+TEST(TransformCases, AQuadraticTakesNoTransform) {
+  const ParsedLine p = parse_case_line(R"({"kind":"quadratic","coef":[1,2,3],"transform":[1,0,0,0,0,1,0,0,0,0,1,0]})", 3);
+  EXPECT_EQ(p.error, "line 3: field \"transform\": a quadratic case takes no transform (only the ray families do)");
+}
+
+TEST(TransformCases, RoundingToFloatRoundsTheTransform) {
+  const Case c = parse(R"({"kind":"plane","ray":{"o":[0,0,0],"d":[1,0,0]},"plane":[1,0,0,-1],)"
+                       R"("transform":["0x1.0000000000001p+0",0,0,0, 0,1,0,0, 0,0,1,0]})");
+  EXPECT_EQ(rounded_to_float(c).transform->m[0], 1.0);
+}
+
+TEST(TransformOracle, TheIdentityChangesNoFigure) {
+  for (const auto* g : ray_generators())
+    for (int i = 0; i < 12; ++i) {
+      const Case c = gen::generate(*g, 5, i);
+      Case id = c;
+      gen::Rng r(1, 1);
+      id.transform = gen::make_transform(gen::TransformKind::identity, r).m;
+      const ExactAnswer a = oracle(c, kAll), b = oracle(id, kAll);
+      const std::string what = g->name + " " + to_json_line(c);
+      expect_same_answer(a, b, what);
+      EXPECT_TRUE(same_figure(a.grazing, b.grazing)) << what;
+      EXPECT_TRUE(same_figure(a.cancellation_bits, b.cancellation_bits)) << what;
+    }
+}
+
+// The reference method (rationals and CGAL's Root_of_2 for quadrics, where
+// it differs) agrees as well.
+TEST(TransformOracle, ModelAndWorldPathsAgreeOnEveryGeneratorAndKind) {
+  int compared = 0, hits = 0;
+  for (const auto* g : ray_generators())
+    for (int kind = 1; kind <= static_cast<int>(gen::TransformKind::chain); ++kind) {
+      const auto* w = gen::find_generator(g->name + "@" + std::string(gen::to_string(static_cast<gen::TransformKind>(kind))));
+      ASSERT_NE(w, nullptr) << gen::generator_error();
+      for (int i = 0; i < 16; ++i) {
+        const Case c = gen::generate(*w, 6, i);
+        ASSERT_EQ(validate(c), "") << to_json_line(c);
+        const ExactAnswer model = oracle(c, kAll), world = oracle(c, kAll | exact::kWorldPath);
+        expect_same_answer(model, world, w->name + " " + to_json_line(c));
+        expect_same_answer(model, oracle(c, kAll, exact::Method::reference), "reference " + w->name + " " + to_json_line(c));
+        ++compared;
+        hits += model.has_t;
+      }
+    }
+  EXPECT_GT(compared, 3000);
+  EXPECT_GT(hits, compared / 5);  // not a test of misses only
+}
+
+TEST(TransformOracle, APowerOfTwoScaleOfTheWholeSceneKeepsTExactly) {
+  // The model object under M = 2^k I seen by the ray 2^k o + t 2^k d is the
+  // untransformed case scaled by 2^k: the same t, bit for bit.
+  for (const auto* g : ray_generators())
+    for (int i = 0; i < 8; ++i) {
+      const Case c = gen::generate(*g, 7, i);
+      for (int k : {-40, -3, 1, 17, 60}) {
+        Case s = c;
+        Ray& r = *s.family->ray(s);
+        bool finite = true;
+        for (int a = 0; a < 3; ++a) {
+          r.o[a] = std::ldexp(r.o[a], k), r.d[a] = std::ldexp(r.d[a], k);
+          finite = finite && std::isfinite(r.o[a]) && std::isfinite(r.d[a]) && (r.o[a] == 0 || std::fabs(r.o[a]) > 0x1p-1000) &&
+                   (r.d[a] == 0 || std::fabs(r.d[a]) > 0x1p-1000);
+        }
+        if (!finite) continue;  // the scaled ray must stay exact
+        exact::Affine m{};
+        m.m[0] = m.m[5] = m.m[10] = std::ldexp(1.0, k);
+        s.transform = m;
+        const ExactAnswer a = oracle(c, kAll), b = oracle(s, kAll);
+        expect_same_answer(a, b, g->name + " k=" + std::to_string(k) + " " + to_json_line(c));
+      }
+    }
+}
+
+TEST(TransformOracle, ThePlaneNormalUnderDiag211IsTheInverseTransposeOne) {
+  // x + y = 2 with normal (1, 1, 0); under diag(2, 1, 1) the world plane is
+  // x/2 + y = 2, normal A⁻ᵀ(1, 1, 0) = (1/2, 1, 0) ∝ (1, 2, 0)/√5. Rounded
+  // by hand (60 digits): 1/√5 = 0x1.c9f25c5bfedd9p-2, 2/√5 = 0x1.c9f25c5bfedd9p-1.
+  const Case c = parse(R"({"kind":"plane","ray":{"o":[0,0,0],"d":[1,1,0]},"plane":[1,1,0,-2],"transform":[2,0,0,0, 0,1,0,0, 0,0,1,0]})");
+  for (unsigned path : {0u, unsigned(exact::kWorldPath)}) {
+    const ExactAnswer e = oracle(c, kAll | path);
+    ASSERT_TRUE(e.normal.has_normal);
+    EXPECT_EQ(e.normal.n[0].f64, 0x1.c9f25c5bfedd9p-2);
+    EXPECT_EQ(e.normal.n[1].f64, 0x1.c9f25c5bfedd9p-1);
+    EXPECT_EQ(e.normal.n[2].f64, 0.0);
+    EXPECT_EQ(e.t.f64, 4.0 / 3.0);  // t/2 + t = 2
+  }
+}
+
+TEST(TransformOracle, TheSphereNormalUnderDiag211IsTheInverseTransposeOne) {
+  // The unit sphere under diag(2, 1, 1): x²/4 + y² + z² = 1. The ray y = 3/5
+  // from x = −10 meets it at x = −8/5 (t = 42/5), the model point
+  // (−4/5, 3/5, 0), whose normal (−4/5, 3/5, 0) maps to (−2/5, 3/5, 0) ∝
+  // (−2, 3, 0)/√13: −2/√13 = −0x1.1c01aa03be896p-1, 3/√13 = 0x1.aa027f059dce1p-1.
+  // 3/5 is not a double: the ray is at y = 0x1.3333333333333p-1, which
+  // moves the answer by far less than the last place of neither.
+  const Case c = parse(R"({"kind":"sphere","ray":{"o":[-10,0.6,0],"d":[1,0,0]},"center":[0,0,0],"radius":1,"transform":[2,0,0,0, 0,1,0,0, 0,0,1,0]})");
+  for (unsigned path : {0u, unsigned(exact::kWorldPath)}) {
+    const ExactAnswer e = oracle(c, kAll | path);
+    ASSERT_TRUE(e.normal.has_normal);
+    EXPECT_NEAR(e.normal.n[0].f64, -0x1.1c01aa03be896p-1, 0x1p-48);
+    EXPECT_NEAR(e.normal.n[1].f64, 0x1.aa027f059dce1p-1, 0x1p-48);
+    EXPECT_EQ(e.normal.n[2].f64, 0.0);
+    EXPECT_NEAR(e.t.f64, 8.4, 1e-13);
+  }
+}
+
+TEST(TransformOracle, TheUntransformedSphereNormalIsCorrectlyRounded) {
+  // The unit sphere and the ray y = 3/4 from x = −10: the hit
+  // (−√7/4, 3/4, 0) has the normal (−√7/4, 3/4, 0), whose components round
+  // to −0x1.52a7fa9d2f8eap-1 (√7/4 to 60 digits, by hand) and 0.75.
+  const Case c = parse(R"({"kind":"sphere","ray":{"o":[-10,0.75,0],"d":[1,0,0]},"center":[0,0,0],"radius":1})");
+  const ExactAnswer e = oracle(c, kAll);
+  ASSERT_TRUE(e.normal.has_normal);
+  EXPECT_EQ(e.normal.n[0].f64, -0x1.52a7fa9d2f8eap-1);
+  EXPECT_EQ(e.normal.n[1].f64, 0.75);
+  EXPECT_EQ(e.normal.n[1].f32, 0.75f);
+}
+
+TEST(TransformOracle, AMirrorKeepsTheInverseTransposeNormal) {
+  // The triangle z = 0 wound counter-clockwise (normal +z) under z ↦ 1 − 3z:
+  // A⁻ᵀ(0, 0, 1) = (0, 0, −1/3): the normal is −z on both paths, though the
+  // mirrored triangle's winding gives +z in world space.
+  const Case c = parse(R"({"kind":"polygon","ray":{"o":[0.2,0.2,5],"d":[0,0,-1]},"vertices":[[0,0,0],[1,0,0],[0,1,0]],"transform":[1,0,0,0, 0,1,0,0, 0,0,-3,1]})");
+  for (unsigned path : {0u, unsigned(exact::kWorldPath)}) {
+    const ExactAnswer e = oracle(c, kAll | path);
+    ASSERT_TRUE(e.normal.has_normal);
+    EXPECT_EQ(e.normal.n[2].f64, -1.0);
+    EXPECT_EQ(e.t.f64, 4.0);
+  }
+}
