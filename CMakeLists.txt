@@ -75,6 +75,7 @@ set(GRAZE_FAMILY_SOURCES
   src/families/polyhedron.cpp
   src/families/plane.cpp
   src/families/implicit.cpp
+  src/families/strategies.cpp
   fuzz/generators_quadric.cpp
   fuzz/generators_polygon.cpp
   fuzz/generators_polyhedron.cpp

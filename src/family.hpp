@@ -11,6 +11,7 @@
 #pragma once
 
 #include <any>
+#include <memory>
 #include <optional>
 #include <array>
 #include <cmath>
@@ -43,6 +44,20 @@ struct Ray {
   Vec3d o{}, d{};
 };
 
+// What a transform strategy (src/families/strategies.cpp) gives a routine
+// in place of the case's own numbers, computed in the routine's type and
+// held exactly as long double: the model-space ray, or the object carried
+// into world space. Never read or written; empty parts are the case's own.
+struct TypedView {
+  bool has_ray = false;
+  std::array<long double, 3> o{}, d{};
+  std::vector<std::array<long double, 3>> points;  // world vertices (polygon, mesh)
+  std::vector<std::array<long double, 4>> planes;  // world planes or halfspaces (plane, polyhedron)
+  bool has_quadric = false;
+  std::array<long double, 10> quadric{};           // a world quadric (quadric)
+  int det_sign = 1;  // of the transform in the routine's type: a mirror reverses a world winding
+};
+
 // One case: what every family has (id, the generator's annotations) and the
 // family's own struct, held by value in `data` (SphereCase, MeshCase, ...).
 struct Case {
@@ -61,6 +76,8 @@ struct Case {
   // checked, written and rounded to float here, for every family that
   // takes one (Family::transformable).
   std::optional<exact::Affine> transform;
+  // Set only while a strategy runs a routine on a copy of the case.
+  std::shared_ptr<const TypedView> view;
 
   // A case of the family whose struct T is (T::family() names it).
   template <class T> static Case of(T data) {
@@ -161,6 +178,21 @@ class Family {
   // case's world-space ray (nullptr for a family without one).
   virtual bool transformable() const { return false; }
   virtual Ray* ray(Case&) const { return nullptr; }
+  // The surface normal at p (any orientation the family defines: the
+  // gradient, the winding's, the halfspace's outward one), computed in the
+  // type s from the object as a routine of that type sees it (c.view's
+  // world object when set); the answer says where a family needs more (a
+  // mesh's triangle). nullopt: no normal there. Families with a normal get
+  // the transform strategies (src/families/strategies.cpp).
+  virtual std::optional<std::array<long double, 3>> float_normal(const Case&, Scalar, const std::array<long double, 3>&,
+                                                                const Answer&) const {
+    return std::nullopt;
+  }
+  // The object carried into world space in type s, for the @world
+  // strategy; nullptr: the family has none (its routines cannot take the
+  // world object: an implicit surface, a sphere becoming a quadric).
+  virtual std::shared_ptr<const TypedView> world_view(const Case&, Scalar) const { return nullptr; }
+  virtual bool world_strategy() const { return false; }  // world_view is implemented
   // What the grazing parameter is for this family, as a plot's axis says it.
   virtual std::string grazing_axis() const { return "|grazing parameter|"; }
 

@@ -41,6 +41,13 @@ struct Outcome {
   std::uint32_t figures = 0;  // bit i: the family's figures()[i] holds (mesh: seam, crack, double hit)
   std::string fault;          // faulted: "crash:SIGSEGV", "timeout", "return:7"
   long iterations = -1;       // Answer::iterations, carried to the statistics
+  // Under a transform, a strict hit the routine got right with a normal:
+  // the angle (radians) between its normal and the exact one, the largest
+  // component error in units of ε = ulp(1) of its type, and whether it faces
+  // the other way along the ray than the exact normal does.
+  bool has_normal = false;
+  double normal_angle = 0, normal_ulps = 0;
+  bool normal_flipped = false;
   unsigned fpenv = 0;         // the call left the floating-point environment changed (kFpenv* bits)
   bool misclassified() const { return false_hit || false_miss || wrong_root; }
   bool has(std::size_t figure) const { return (figures >> figure) & 1u; }

@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "fuzz/generators.hpp"
+#include "fuzz/transforms.hpp"
+#include "src/families/strategies.hpp"
 #include "src/case.hpp"
 #include "src/registry.hpp"
 #include "src/replay.hpp"
@@ -154,14 +156,29 @@ int cmd_classify(const std::string& file, graze::exact::Method method) {
 int cmd_list() {
   std::cout << "routines (family/variant/type; each variant for f32, f64, f80):\n";
   std::string last;
+  const graze::Family* family = nullptr;
+  auto strategies_of = [&](const graze::Family* f) {
+    if (!f || !f->transformable()) return;
+    for (const auto& [suffix, summary] : graze::strategies()) {
+      if (suffix == "@world" && !f->world_strategy()) continue;
+      const std::string fv = std::string(f->name()) + "/*" + suffix;
+      std::printf("  %-28s %s (each routine above, on transformed cases)\n", fv.c_str(), summary.c_str());
+    }
+  };
   for (const auto& r : graze::routines()) {
+    if (r.variant.find('@') != std::string::npos) continue;  // listed once per family below
+    if (r.family != family && r.plugin.empty()) strategies_of(family), family = r.family;
     std::string fv = std::string(r.family->name()) + "/" + r.variant;
     if (fv == last) continue;
     last = fv;
     std::printf("  %-28s %s\n", fv.c_str(), r.summary.c_str());
   }
+  strategies_of(family);
   std::cout << "generators:\n";
   for (const auto& g : graze::gen::generators()) std::printf("  %-28s %s\n", g.name.c_str(), g.summary.c_str());
+  std::printf("  %-28s %s\n", "NAME@KIND",
+              ("any ray family's generator NAME under a transform; KIND is " + graze::gen::transform_kind_names() +
+               " (fuzz/transforms.hpp)").c_str());
   return kOk;
 }
 

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "src/families/strategies.hpp"
 
 namespace graze {
 
@@ -34,7 +35,11 @@ namespace {
 std::deque<Routine>& registry() {
   static std::deque<Routine> all = [] {
     std::vector<Routine> v;
-    for (const Family* f : families()) f->add_routines(v);
+    for (const Family* f : families()) {
+      const std::size_t first = v.size();
+      f->add_routines(v);
+      if (f->transformable()) add_strategies(*f, v, first);
+    }
     return std::deque<Routine>(std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
   }();
   return all;
@@ -122,8 +127,11 @@ std::vector<const Routine*> select_routines(std::string_view patterns) {
       bool any = false;
       for (const Routine& r : routines()) {
         // A bare family or family/variant selects every type under it.
-        bool m = glob_match(pat, r.name) || glob_match(std::string(pat) + "/*", r.name) ||
-                 glob_match(plugin_pattern(pat), r.name);
+        // A transform strategy ("textbook@world") only where the pattern names one.
+        const bool strategy = r.variant.find('@') != std::string::npos;
+        bool m = (!strategy || pat.find('@') != std::string_view::npos) &&
+                 (glob_match(pat, r.name) || glob_match(std::string(pat) + "/*", r.name) ||
+                  glob_match(plugin_pattern(pat), r.name));
         if (m) {
           any = true;
           bool dup = false;

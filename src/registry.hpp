@@ -47,6 +47,10 @@ struct Answer {
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
   int triangle = -1;               // meshes: the triangle of the first hit, where the routine says
+  // Under a transform: the world normal the routine's strategy forms at its
+  // hit (unit, in its type), for the normal figures.
+  bool has_normal = false;
+  long double normal[3] = {0, 0, 0};
   // Iterative routines (implicit surfaces): evaluations of f the answer
   // took; −1 for a routine that does not count them.
   long iterations = -1;
@@ -81,6 +85,9 @@ struct Routine {
   // runner uses it when set.
   std::function<std::vector<Answer>(const std::vector<const Case*>&)> run_batch;
   std::string plugin;  // the plugin's file, for plugin routines
+  // The routine can take its family's world-space object (Family::world_view)
+  // under the @world strategy (a sphere routine cannot take a quadric).
+  bool takes_world_object = true;
 };
 
 // Every routine: the families' own, then the plugins' (add_routines). The

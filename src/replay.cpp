@@ -35,7 +35,7 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   CaseResult cr = evaluate_case(c, rs);
   // The header shows the exact answer in every format, whichever routines
   // were asked for.
-  cr.exact64 = oracle(c, exact::kAllFormats);
+  cr.exact64 = oracle(c, exact::kAllFormats | (c.transform ? exact::kNormal : 0u));
   json j;
   j["case"] = to_json(c);
   j["exact"] = {{"verdict", cr.exact64.verdict}, {"boundary", cr.exact64.boundary}};
@@ -43,6 +43,10 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   if (cr.exact64.has_t)
     j["exact"]["t"] = {{"f32", hex(cr.exact64.t.f32)}, {"f64", hex(cr.exact64.t.f64)}, {"f80", hex(cr.exact64.t.f80)}};
   c.family->describe_exact(cr.exact64, j["exact"]);
+  if (cr.exact64.normal.has_normal) {
+    const auto& n = cr.exact64.normal.n;
+    j["exact"]["normal"] = json::array({hex(n[0].f64), hex(n[1].f64), hex(n[2].f64)});
+  }
   if (cr.exact64.root_count > 0 && !cr.exact64.has_t) {
     json roots = json::array();
     for (int i = 0; i < cr.exact64.root_count; ++i) roots.push_back(hex(cr.exact64.roots[i].f64));
@@ -55,9 +59,11 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   if (std::isfinite(cr.exact64.cancellation_bits)) j["exact"]["cancellation_bits"] = cr.exact64.cancellation_bits;
   if (!std::isnan(cr.exact64.grazing)) j["exact"]["grazing"] = cr.exact64.grazing;
 
-  // Intermediates: exact (on the inputs as given) beside each type's value.
+  // Intermediates: exact (on the inputs as given) beside each type's value;
+  // a transformed case's are not shown (they are the model object's against
+  // the world ray: not the quantities any routine forms).
   json im = json::array();
-  if (cr.exact64.valid) {
+  if (cr.exact64.valid && !c.transform) {
     const auto ex = c.family->exact_intermediates(c);
     const auto f32 = c.family->float_intermediates(c, Scalar::f32), f64 = c.family->float_intermediates(c, Scalar::f64),
                f80 = c.family->float_intermediates(c, Scalar::f80);
@@ -114,6 +120,12 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
       if (an.triangle >= 0) a["triangle"] = an.triangle;
     }
     if (an.fpenv) a["fpenv"] = fpenv_reason(an.fpenv);
+    if (an.has_normal)
+      a["normal"] = json::array({hex_in(r.type, an.normal[0]), hex_in(r.type, an.normal[1]), hex_in(r.type, an.normal[2])});
+    if (pr.outcome.has_normal) {
+      a["normal_angle"] = pr.outcome.normal_angle;
+      a["normal_flipped"] = pr.outcome.normal_flipped;
+    }
     if (pr.outcome.has_error) {
       a["exact_t"] = hex_in(r.type, pr.outcome.exact_t);
       a["ulps"] = pr.outcome.err.ulps;
@@ -136,6 +148,9 @@ void print_replay(const json& r, std::ostream& out) {
   if (e.contains("t1")) out << ", t1 = " << e["t1"].get<std::string>();
   if (e.contains("roots")) out << ", roots " << dump_json(e["roots"]);
   if (e.contains("grazing")) out << ", grazing " << e["grazing"].get<double>();
+  if (e.contains("normal"))
+    out << ", normal (" << e["normal"][0].get<std::string>() << ", " << e["normal"][1].get<std::string>() << ", "
+        << e["normal"][2].get<std::string>() << ")";
   if (e.contains("error")) out << " — " << e["error"].get<std::string>();
   if (e.contains("f32_inputs")) out << "\n  (rounded to f32, the inputs give: " << e["f32_inputs"].get<std::string>() << ")";
   out << "\n";
@@ -162,7 +177,10 @@ void print_replay(const json& r, std::ostream& out) {
   int width = 34;  // the routine column fits the longest name (plugin names run long)
   for (const auto& a : r["routines"]) width = std::max(width, static_cast<int>(a["routine"].get<std::string>().size()));
   width = std::min(width, 200);
-  std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s\n", width, "routine", "outcome", "answer", "exact t", "bits");
+  bool normals = false;
+  for (const auto& a : r["routines"]) normals = normals || a.contains("normal_angle");
+  std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s%s\n", width, "routine", "outcome", "answer", "exact t", "bits",
+                normals ? "  normal error (rad)" : "");
   out << line;
   for (const auto& a : r["routines"]) {
     std::string ans = a["answer"].is_string() ? a["answer"].get<std::string>() : dump_json(a["answer"]);
@@ -170,8 +188,14 @@ void print_replay(const json& r, std::ostream& out) {
     if (a.contains("t0")) ans.append(" ").append(a["t0"].get<std::string>());
     if (a.contains("t1") && a["answer"] == "inside") ans.append(" ").append(a["t1"].get<std::string>());
     std::string bits = a.contains("bits") ? (std::ostringstream() << std::fixed << std::setprecision(2) << a["bits"].get<double>()).str() : "";
-    std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s\n", width, a["routine"].get<std::string>().c_str(),
-                  a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str());
+    std::string normal;
+    if (a.contains("normal_angle")) {
+      normal = (std::ostringstream() << "  " << std::setprecision(3) << a["normal_angle"].get<double>()).str();
+      if (a["normal_flipped"].get<bool>()) normal.append(" flipped");
+    }
+    std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s%s\n", width, a["routine"].get<std::string>().c_str(),
+                  a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str(),
+                  normal.c_str());
     out << line;
   }
 }

@@ -41,6 +41,37 @@ ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method) {
   return c.family->oracle(c, formats, method);
 }
 
+namespace {
+
+// The normal figures of a strict hit answered right, against the exact
+// world normal (in f80 where it was rounded there: ample for every type).
+void judge_normal(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, Outcome& o) {
+  if (!a.has_normal || !ex.normal.has_normal || o.cls != Outcome::strict || !a.hit || o.misclassified()) return;
+  long double n[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto& x = ex.normal.n[k];
+    n[k] = !std::isnan(x.f80) ? x.f80 : !std::isnan(x.f64) ? static_cast<long double>(x.f64) : x.f32;
+  }
+  const long double* m = a.normal;
+  const long double dot = m[0] * n[0] + m[1] * n[1] + m[2] * n[2];
+  const long double cx = m[1] * n[2] - m[2] * n[1], cy = m[2] * n[0] - m[0] * n[2], cz = m[0] * n[1] - m[1] * n[0];
+  const long double eps = r.type == Scalar::f32 ? 0x1p-23L : r.type == Scalar::f64 ? 0x1p-52L : 0x1p-63L;
+  long double worst = 0;
+  for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(m[k] - n[k]));
+  o.has_normal = true;
+  o.normal_angle = static_cast<double>(std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), dot));
+  o.normal_ulps = static_cast<double>(worst / eps);
+  // Flipped: the two normals face opposite ways along the ray; where the
+  // exact one is within 2^-40 of perpendicular to it, neither way is told.
+  Case s = seen;
+  const Ray& ray = *s.family->ray(s);
+  long double dn = 0, dm = 0, dd = 0;
+  for (int k = 0; k < 3; ++k) dn += n[k] * ray.d[k], dm += m[k] * ray.d[k], dd += ray.d[k] * static_cast<long double>(ray.d[k]);
+  o.normal_flipped = std::fabs(dn) > 0x1p-40L * std::sqrt(dd) && ((dn > 0) != (dm > 0) || dm == 0);
+}
+
+}  // namespace
+
 Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m) {
   Outcome o;
   if (!a.fault.empty()) {
@@ -51,6 +82,7 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
   }
   o.fpenv = a.fpenv;
   o.iterations = a.iterations;
+  judge_normal(r, seen, a, ex, o);
   return o;
 }
 
@@ -58,7 +90,10 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
                          const std::vector<const Answer*>* given) {
   CaseResult cr;
   bool any_f32 = false;
-  const unsigned formats = formats_needed(routines, c.family, any_f32);
+  unsigned formats = formats_needed(routines, c.family, any_f32);
+  // A transformed case's routines answer normals: the exact one, in f80.
+  const unsigned normal = c.transform ? exact::kNormal | exact::kF80 : 0u;
+  formats |= normal;
   cr.exact64 = oracle(c, formats, method);
   Case c32;
   if (any_f32) {
@@ -66,7 +101,7 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     c32 = rounded_to_float(c);
     cr.f32_error = validate(c32);
     cr.f32_valid = cr.f32_error.empty();
-    if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32, method);
+    if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32 | normal, method);
   }
   for (std::size_t k = 0; k < routines.size(); ++k) {
     const Routine* r = routines[k];
@@ -77,7 +112,10 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
       cr.per_routine.push_back(pr);  // invalid: the inputs do not survive rounding to f32
       continue;
     }
-    pr.answer = given && (*given)[k] ? *(*given)[k] : r->run(c);
+    // The plugin ABI has no transform: a plugin routine does not apply to a
+    // transformed case (the strategies run graze's own routines).
+    if (c.transform && !r->plugin.empty()) pr.answer.applicable = false;
+    else pr.answer = given && (*given)[k] ? *(*given)[k] : r->run(c);
     pr.outcome = judge_answer(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
     cr.per_routine.push_back(pr);
   }
@@ -497,10 +535,13 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
       << " cases\n";
   char line[256];
   // Iterative routines (implicit surfaces) add their mean evaluations.
-  bool iters = false;
-  for (const auto& r : s["routines"]) iters = iters || r.contains("iterations");
-  std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s%s\n", "routine", "strict", "bndry",
-                "f.hit", "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max", iters ? "   iters" : "");
+  // Transformed cases add the normals' p99 error (in ε of the type) and
+  // how many faced the wrong way.
+  bool iters = false, normals = false;
+  for (const auto& r : s["routines"]) iters = iters || r.contains("iterations"), normals = normals || r.contains("normal");
+  std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s%s%s\n", "routine", "strict", "bndry",
+                "f.hit", "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max", iters ? "   iters" : "",
+                normals ? "  n.p99eps  n.flip" : "");
   out << line;
   std::string not_applicable;
   for (const auto& r : s["routines"]) {
@@ -517,6 +558,13 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
     out << line;
     if (r.contains("iterations")) {
       std::snprintf(line, sizeof line, " %7.1f", r["iterations"]["mean"].get<double>());
+      out << line;
+    } else if (iters) {
+      out << "        ";
+    }
+    if (r.contains("normal")) {
+      std::snprintf(line, sizeof line, " %9.3g %7llu", r["normal"]["ulps"]["p99"].get<double>(),
+                    r["normal"]["flipped"].get<unsigned long long>());
       out << line;
     }
     out << '\n';

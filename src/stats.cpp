@@ -203,6 +203,12 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   ++cases;
   if (!c.sweep_name.empty()) sweep_name = c.sweep_name;
   fpenv += o.fpenv != 0;
+  if (o.has_normal) {
+    ++normal_cases;
+    normal_flipped += o.normal_flipped;
+    normal_ulps.add_ulps(o.normal_ulps, std::log2(1 + o.normal_ulps));
+    normal_angle_max = std::max(normal_angle_max, o.normal_angle);
+  }
   if (o.iterations >= 0) {
     const auto n = static_cast<std::uint64_t>(o.iterations);
     ++iteration_cases;
@@ -274,6 +280,8 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
 void RoutineStats::merge(RoutineStats&& b) {
   for (const Counter& c : kCounters) this->*c.field += b.*c.field;
   iteration_max = std::max(iteration_max, b.iteration_max);
+  normal_angle_max = std::max(normal_angle_max, b.normal_angle_max);
+  normal_ulps.merge(b.normal_ulps);
   for (const auto& [k, n] : b.figures) figures[k] += n;
   errors.merge(b.errors);
   cancellation.merge(b.cancellation);
@@ -300,6 +308,13 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
     j["iterations"] = {{"cases", iteration_cases},
                        {"mean", static_cast<double>(iteration_sum) / static_cast<double>(iteration_cases)},
                        {"max", iteration_max}};
+  if (normal_cases > 0)
+    j["normal"] = {{"cases", normal_cases},
+                   {"flipped", normal_flipped},
+                   {"flipped_rate", interval_json(wilson(normal_flipped, normal_cases))},
+                   {"angle_max", normal_angle_max},
+                   {"ulps", {{"median", normal_ulps.quantile_ulps(0.5)}, {"p99", normal_ulps.quantile_ulps(0.99)},
+                             {"max", normal_ulps.max_ulps()}}}};
   j["misclassified"] = mis;
   j["misclassified_rate"] = interval_json(wilson(mis, strict));
   auto count_of = [&](const std::string& name) {

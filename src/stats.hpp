@@ -94,6 +94,11 @@ struct RoutineStats {
   // Iterative routines: the cases that counted evaluations, their sum and
   // the largest count (summary "iterations": mean and max).
   std::uint64_t iteration_cases = 0, iteration_sum = 0, iteration_max = 0;
+  // Transformed cases: the judged normals (summary "normal"), the flipped
+  // ones, their errors in ε of the type, and the largest angle.
+  std::uint64_t normal_cases = 0, normal_flipped = 0;
+  Hist normal_ulps{Hist::ulps};
+  double normal_angle_max = 0;
   std::map<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
   std::map<double, Bucket> by_sweep;
   std::string sweep_name;
@@ -142,6 +147,8 @@ inline constexpr Counter kCounters[] = {
     {"fpenv", &RoutineStats::fpenv, true},
     {"iteration_cases", &RoutineStats::iteration_cases, false},  // under iterations
     {"iteration_sum", &RoutineStats::iteration_sum, false},
+    {"normal_cases", &RoutineStats::normal_cases, false},  // under normal
+    {"normal_flipped", &RoutineStats::normal_flipped, false},
 };
 // In the order of format 1's positional list.
 inline constexpr CounterOf<Bucket> kBucketCounters[] = {

@@ -69,6 +69,10 @@ json RoutineStats::state() const {
   for (const Counter& k : kCounters) c[k.name] = this->*k.field;
   j["counts"] = c;
   if (iteration_max > 0) j["iteration_max"] = iteration_max;
+  if (normal_cases > 0) {
+    j["normal_ulps"] = normal_ulps.state();
+    j["normal_angle_max"] = normal_angle_max;
+  }
   j["figures"] = figures;
   j["errors"] = errors.state();
   j["cancellation"] = cancellation.state();
@@ -122,6 +126,8 @@ RoutineStats RoutineStats::from_state(const json& j) {
     s.cancellation = Hist::from_state(j.at("cancellation"));
     s.input_ulps = Hist::from_state(j.at("input_ulps"));
     if (j.contains("iteration_max")) s.iteration_max = j.at("iteration_max").get<std::uint64_t>();
+    if (j.contains("normal_ulps")) s.normal_ulps = Hist::from_state(j.at("normal_ulps"));
+    if (j.contains("normal_angle_max")) s.normal_angle_max = j.at("normal_angle_max").get<double>();
     if (j.contains("cost_ps")) s.cost = Hist::from_state(j.at("cost_ps"));  // absent before timing was measured
     s.sweep_name = j.at("sweep_name").get<std::string>();
     s.worst_errors = worst_from(j.at("worst_errors"));

@@ -22,6 +22,21 @@ template <class T> std::vector<fp::Vec3<T>> points(const std::vector<Vec3d>& vs)
   for (const auto& v : vs) p.push_back(vec<T>(v));
   return p;
 }
+// The ray and points a routine runs on: a strategy's view (in T already)
+// when the case carries one, else the case's own rounded to T.
+template <class T> fp::Ray<T> ray(const Case& c, const Ray& own) {
+  if (!c.view || !c.view->has_ray) return ray<T>(own);
+  const auto& v = *c.view;
+  return {{static_cast<T>(v.o[0]), static_cast<T>(v.o[1]), static_cast<T>(v.o[2])},
+          {static_cast<T>(v.d[0]), static_cast<T>(v.d[1]), static_cast<T>(v.d[2])}};
+}
+template <class T, class Own> std::vector<fp::Vec3<T>> points(const Case& c, const Own& own) {
+  if (!c.view || c.view->points.empty()) return points<T>(own);
+  std::vector<fp::Vec3<T>> p;
+  p.reserve(c.view->points.size());
+  for (const auto& v : c.view->points) p.push_back({static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])});
+  return p;
+}
 
 template <class T>
 Answer ray_answer(std::optional<T> t) {

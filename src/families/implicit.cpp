@@ -271,12 +271,26 @@ class ImplicitFamily final : public RayFamily {
     return o;
   }
 
+  // ∇f at p by forward-mode dual numbers, one axis at a time.
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>& p,
+                                                        const Answer&) const override {
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      const fp::Implicit<T> s = surface<T>(c.as<ImplicitCase>());
+      const fp::Vec3<T> x = as_typed<T>(p);
+      using D = fp::Dual<T>;
+      const T g0 = fp::implicit_value<D>(s, D{x.x, 1}, D{x.y, 0}, D{x.z, 0}).d;
+      const T g1 = fp::implicit_value<D>(s, D{x.x, 0}, D{x.y, 1}, D{x.z, 0}).d;
+      const T g2 = fp::implicit_value<D>(s, D{x.x, 0}, D{x.y, 0}, D{x.z, 1}).d;
+      return std::array<long double, 3>{g0, g1, g2};
+    });
+  }
+
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
       each_type([&]<class T>() {
         out.push_back(make_routine<T>(*this, variant, Shape::ray, summary, [fn](const Case& cs) {
           const auto& c = cs.as<ImplicitCase>();
-          const fp::Ray<T> ray = adapt::ray<T>(c.ray);
+          const fp::Ray<T> ray = adapt::ray<T>(cs, c.ray);
           const fp::Implicit<T> s = surface<T>(c);
           long iterations = -1;
           std::optional<T> t;

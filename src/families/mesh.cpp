@@ -203,14 +203,30 @@ class MeshFamily final : public RayFamily {
     if (m.in_plane) j["in_plane"] = true;
   }
 
+  // The normal (v1 − v0) × (v2 − v0) of the triangle the routine hit.
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>&,
+                                                        const Answer& a) const override {
+    const auto& m = c.as<MeshCase>();
+    if (a.triangle < 0 || a.triangle >= static_cast<int>(m.triangles.size())) return std::nullopt;
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      const auto& tri = m.triangles[static_cast<std::size_t>(a.triangle)];
+      const auto v = adapt::points<T>(c, m.vertices);
+      return face_normal_of(c, fp::cross(v[tri[1]] - v[tri[0]], v[tri[2]] - v[tri[0]]));
+    });
+  }
+  bool world_strategy() const override { return true; }
+  std::shared_ptr<const TypedView> world_view(const Case& c, Scalar t) const override {
+    return world_points(c, c.as<MeshCase>().vertices, t);
+  }
+
   void add_routines(std::vector<Routine>& out) const override {
     triangles::each_routine([&](const std::string& variant, const std::string& summary, auto fn) {
       each_type([&]<class T>() {
         out.push_back(make_routine<T>(*this, variant, Shape::ray, summary + ", over every triangle, closest hit",
                                       [fn](const Case& c) {
                                         const auto& m = c.as<MeshCase>();
-                                        const auto v = adapt::points<T>(m.vertices);
-                                        const auto r = adapt::ray<T>(m.ray);
+                                        const auto v = adapt::points<T>(c, m.vertices);
+                                        const auto r = adapt::ray<T>(c, m.ray);
                                         Answer a;
                                         for (std::size_t i = 0; i < m.triangles.size(); ++i) {
                                           const auto& t = m.triangles[i];

@@ -79,6 +79,25 @@ class PlaneFamily final : public RayFamily {
     return first_hit_answer(std::move(r), std::string(exact::to_string(r.verdict)), boundary);
   }
 
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>&,
+                                                        const Answer&) const override {
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      auto p = plane_of<T>(c.as<PlaneCase>());
+      if (c.view) apply_view(p, *c.view);
+      return as_ld(p.n);
+    });
+  }
+  bool world_strategy() const override { return true; }
+  std::shared_ptr<const TypedView> world_view(const Case& c, Scalar t) const override {
+    return adapt::with_type(t, [&]<class T>() {
+      auto v = std::make_shared<TypedView>();
+      const auto p = plane_of<T>(c.as<PlaneCase>());
+      const auto w = fp::world_plane<T>({p.n.x, p.n.y, p.n.z, p.d}, typed_inverse<T>(c));
+      v->planes.push_back({w[0], w[1], w[2], w[3]});
+      return std::shared_ptr<const TypedView>(v);
+    });
+  }
+
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
       add_ray<PlaneCase>(out, variant, summary, []<class T>(const PlaneCase& x) { return plane_of<T>(x); }, fn);

@@ -94,6 +94,19 @@ class PolygonFamily final : public RayFamily {
     j["convex"] = p.convex;
   }
 
+  // Newell's normal of the polygon as T sees it; the world vertices' is
+  // turned by the sign of det M (a mirror reverses the winding).
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>&,
+                                                        const Answer&) const override {
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      return face_normal_of(c, fp::detail::newell_normal(adapt::points<T>(c, c.as<PolygonCase>().vertices)));
+    });
+  }
+  bool world_strategy() const override { return true; }
+  std::shared_ptr<const TypedView> world_view(const Case& c, Scalar t) const override {
+    return world_points(c, c.as<PolygonCase>().vertices, t);
+  }
+
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, bool convex_only, auto fn) {
       each_type([&]<class T>() {
@@ -101,7 +114,7 @@ class PolygonFamily final : public RayFamily {
             *this, variant, Shape::ray, summary,
             [fn](const Case& c) {
               const auto& p = c.as<PolygonCase>();
-              return adapt::ray_answer<T>(fn(adapt::ray<T>(p.ray), adapt::points<T>(p.vertices)));
+              return adapt::ray_answer<T>(fn(adapt::ray<T>(c, p.ray), adapt::points<T>(c, p.vertices)));
             },
             convex_only ? kConvexOnly : 0));
       });
@@ -123,8 +136,8 @@ class PolygonFamily final : public RayFamily {
         out.push_back(make_routine<T>(*this, variant, Shape::ray, summary + " (triangles only)", [fn](const Case& c) {
           const auto& p = c.as<PolygonCase>();
           if (p.vertices.size() != 3) return adapt::not_applicable();
-          const auto v = adapt::points<T>(p.vertices);
-          return adapt::ray_answer<T>(fn(adapt::ray<T>(p.ray), v[0], v[1], v[2]));
+          const auto v = adapt::points<T>(c, p.vertices);
+          return adapt::ray_answer<T>(fn(adapt::ray<T>(c, p.ray), v[0], v[1], v[2]));
         }));
       });
     });

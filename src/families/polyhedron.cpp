@@ -44,6 +44,14 @@ template <class T> std::vector<fp::Halfspace<T>> halfspaces(const PolyhedronCase
     hs.push_back({static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])});
   return hs;
 }
+// As a routine sees them: a strategy's world halfspaces when set.
+template <class T> std::vector<fp::Halfspace<T>> halfspaces(const Case& c, const PolyhedronCase& p) {
+  if (!c.view || c.view->planes.empty()) return halfspaces<T>(p);
+  std::vector<fp::Halfspace<T>> hs;
+  for (const auto& h : c.view->planes)
+    hs.push_back({static_cast<T>(h[0]), static_cast<T>(h[1]), static_cast<T>(h[2]), static_cast<T>(h[3])});
+  return hs;
+}
 
 template <class T>
 Answer interval_answer(const fp::PolyAnswer<T>& p) {
@@ -169,12 +177,44 @@ class PolyhedronFamily final : public Family {
     if (p.has_t1) j["t1"] = hex(p.t1.f64);
   }
 
+  // The normal of the halfspace through which the ray enters last (the
+  // largest t of those with n·d < 0), as T computes it.
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>&,
+                                                        const Answer&) const override {
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      const auto hs = halfspaces<T>(c, c.as<PolyhedronCase>());
+      const fp::Ray<T> r = adapt::ray<T>(c, c.as<PolyhedronCase>().ray);
+      std::optional<std::array<long double, 3>> best;
+      T best_t = 0;
+      for (const auto& h : hs) {
+        const fp::Vec3<T> n{h[0], h[1], h[2]};
+        const T D = fp::dot(n, r.d);
+        if (!(D < 0)) continue;
+        const T ti = -(fp::dot(n, r.o) + h[3]) / D;
+        if (!best || ti > best_t) best = as_ld(n), best_t = ti;
+      }
+      return best;
+    });
+  }
+  bool world_strategy() const override { return true; }
+  std::shared_ptr<const TypedView> world_view(const Case& c, Scalar t) const override {
+    return adapt::with_type(t, [&]<class T>() {
+      auto v = std::make_shared<TypedView>();
+      const auto Minv = typed_inverse<T>(c);
+      for (const auto& h : halfspaces<T>(c.as<PolyhedronCase>())) {
+        const auto w = fp::world_plane<T>(h, Minv);
+        v->planes.push_back({w[0], w[1], w[2], w[3]});
+      }
+      return std::shared_ptr<const TypedView>(v);
+    });
+  }
+
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
       each_type([&]<class T>() {
         out.push_back(make_routine<T>(*this, variant, Shape::interval, summary, [fn](const Case& c) {
           const auto& p = c.as<PolyhedronCase>();
-          return interval_answer<T>(fn(adapt::ray<T>(p.ray), halfspaces<T>(p)));
+          return interval_answer<T>(fn(adapt::ray<T>(c, p.ray), halfspaces<T>(c, p)));
         }));
       });
     };

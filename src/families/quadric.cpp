@@ -82,6 +82,19 @@ class QuadricFamily final : public RayFamily {
     return ray_quadric::answer(exact::quadric(in, formats, m));
   }
 
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>& p,
+                                                        const Answer&) const override {
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      auto q = quadric<T>(c.as<QuadricCase>());
+      if (c.view) apply_view(q, *c.view);
+      return as_ld(fp::quadric_gradient(q.coef, as_typed<T>(p)));
+    });
+  }
+  bool world_strategy() const override { return true; }
+  std::shared_ptr<const TypedView> world_view(const Case& c, Scalar t) const override {
+    return adapt::with_type(t, [&]<class T>() { return world_quadric_view(c, quadric<T>(c.as<QuadricCase>()).coef); });
+  }
+
   void add_routines(std::vector<Routine>& out) const override {
     auto add = [&](const std::string& variant, const std::string& summary, auto fn) {
       add_ray<QuadricCase>(out, variant, summary, []<class T>(const QuadricCase& x) { return quadric<T>(x); }, fn);

@@ -36,6 +36,12 @@ namespace {
 using nlohmann::json;
 
 template <class T> fp::Sphere<T> sphere(const SphereCase& s) { return {adapt::vec<T>(s.center), static_cast<T>(s.radius)}; }
+// The sphere as a general quadric, expanded in T: x² + y² + z² − 2c·x + |c|² − r².
+template <class T> fp::Quadric<T> as_quadric(const SphereCase& s) {
+  const fp::Vec3<T> c = adapt::vec<T>(s.center);
+  const T r = static_cast<T>(s.radius);
+  return {{T(1), T(0), T(0), T(1), T(0), T(1), T(-2) * c.x, T(-2) * c.y, T(-2) * c.z, fp::dot(c, c) - r * r}};
+}
 
 class SphereFamily final : public RayFamily {
  public:
@@ -92,6 +98,37 @@ class SphereFamily final : public RayFamily {
         [](const auto& r, const auto& s) { return fp::sphere_geometric_stable(r, s); });
     add("glm", "glm::intersectRaySphere on normalize(d), r²; t = distance/|d|",
         [](const auto& r, const auto& s) { return fp::sphere_glm(r, s); });
+    // Routines on a sphere object cannot take the world-space quadric.
+    for (auto& r : out)
+      if (r.family == this) r.takes_world_object = false;
+    // The sphere expanded into a general quadric in T: the form a
+    // world-space intersector receives (M⁻ᵀ Q M⁻¹ under @world).
+    auto add_q = [&](const std::string& variant, const std::string& summary, auto fn) {
+      add_ray<SphereCase>(out, variant, summary, []<class T>(const SphereCase& x) { return as_quadric<T>(x); }, fn);
+    };
+    add_q("as-quadric", "the sphere expanded into quadric coefficients in T; textbook roots",
+          [](const auto& r, const auto& q) { return fp::quadric_textbook(r, q); });
+    add_q("as-quadric-stable", "the sphere expanded into quadric coefficients in T; stable roots",
+          [](const auto& r, const auto& q) { return fp::quadric_stable(r, q); });
+  }
+
+  // The normal at p: the centre to p, or a world quadric's gradient.
+  std::optional<std::array<long double, 3>> float_normal(const Case& c, Scalar t, const std::array<long double, 3>& p,
+                                                        const Answer&) const override {
+    return adapt::with_type(t, [&]<class T>() -> std::optional<std::array<long double, 3>> {
+      const fp::Vec3<T> x = as_typed<T>(p);
+      if (c.view && c.view->has_quadric) {
+        std::array<T, 10> k;
+        for (int i = 0; i < 10; ++i) k[i] = static_cast<T>(c.view->quadric[i]);
+        return as_ld(fp::quadric_gradient(k, x));
+      }
+      return as_ld(x - sphere<T>(c.as<SphereCase>()).center);
+    });
+  }
+  // The sphere becomes the quadric M⁻ᵀ Q M⁻¹ (its as-quadric routines take it).
+  bool world_strategy() const override { return true; }
+  std::shared_ptr<const TypedView> world_view(const Case& c, Scalar t) const override {
+    return adapt::with_type(t, [&]<class T>() { return world_quadric_view(c, as_quadric<T>(c.as<SphereCase>()).coef); });
   }
 
   std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {

@@ -92,7 +92,7 @@ TEST(Cli, RunOnGivenCases) {
   EXPECT_EQ(r.status, 0);
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["count"], 7);
-  EXPECT_EQ(j["routines"].size(), 15u);
+  EXPECT_EQ(j["routines"].size(), 21u);  // 7 sphere variants × 3 types
   EXPECT_EQ(j["routines"][0]["cases"], 3);
 }
 
@@ -173,7 +173,7 @@ TEST(Cli, ReplayShowsEveryRoutineAndTheIntermediates) {
   EXPECT_EQ(r.status, 0);
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["exact"]["verdict"], "hit");
-  EXPECT_EQ(j["routines"].size(), 15u);
+  EXPECT_EQ(j["routines"].size(), 21u);
   bool has_disc = false;
   for (const auto& q : j["intermediates"])
     if (q["name"] == "discriminant") {

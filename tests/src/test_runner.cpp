@@ -65,7 +65,11 @@ TEST(Runner, TextbookFailsWhereGeometricDoesNot) {
 }
 
 TEST(Runner, SelectRoutinesByGlob) {
-  EXPECT_EQ(select_routines("sphere/*/f32").size(), 5u);
+  // Seven sphere variants; the strategies ("textbook@world") only where a
+  // pattern names one with '@'.
+  EXPECT_EQ(select_routines("sphere/*/f32").size(), 7u);
+  EXPECT_EQ(select_routines("sphere/*@world/f32").size(), 2u);  // the as-quadric ones take the world quadric
+  EXPECT_EQ(select_routines("sphere/textbook@*/f64").size(), 4u);
   EXPECT_EQ(select_routines("quadratic/herbie-*").size(), 6u);
   EXPECT_EQ(select_routines("sphere/glm").size(), 3u);
   EXPECT_THROW(select_routines("nothing/*"), std::invalid_argument);

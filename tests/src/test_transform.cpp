@@ -216,3 +216,130 @@ TEST(TransformOracle, AMirrorKeepsTheInverseTransposeNormal) {
     EXPECT_EQ(e.t.f64, 4.0);
   }
 }
+
+// The model strategy's normal, on cases it hits right, is the exact normal
+// to far better than 10⁻⁶ rad on well-conditioned transforms (rotations),
+// in every family that forms one: the two normals are one convention. (A
+// hit near an edge may go to the neighbouring face, whose normal it then
+// has: a mesh's hit on another triangle is left out, and a polyhedron's
+// near an edge, where the nearly tied faces' order is a rounding, may miss
+// by a face in at most 5% of its judged cases.)
+TEST(TransformStrategies, TheModelNormalMatchesTheExactOneUnderRotations) {
+  const char* gens[] = {"sphere/uniform", "quadric/uniform", "plane/uniform", "polygon/uniform",
+                        "mesh/seams",     "polyhedron/uniform", "implicit/torus-uniform"};
+  for (const char* name : gens) {
+    const auto* g = gen::find_generator(std::string(name) + "@rotation");
+    ASSERT_NE(g, nullptr);
+    const std::string fam = std::string(name).substr(0, std::string(name).find('/'));
+    const Routine* r = nullptr;
+    for (const Routine& x : routines())
+      if (x.family == g->family && x.type == Scalar::f64 && x.variant.find('@') == std::string::npos && !r) r = &x;
+    ASSERT_NE(r, nullptr);
+    int judged = 0, off = 0;
+    for (int i = 0; i < 200; ++i) {
+      const Case c = gen::generate(*g, 8, i);
+      const CaseResult cr = evaluate_case(c, {r}, exact::Method::fast);
+      const Outcome& o = cr.per_routine[0].outcome;
+      if (!o.has_normal) continue;
+      if (fam == "mesh" && cr.per_routine[0].answer.triangle != cr.exact64.as<exact::MeshResult>().triangle) continue;
+      ++judged;
+      if (fam == "polyhedron" && o.normal_angle >= 1e-6) {
+        ++off;
+        continue;
+      }
+      EXPECT_LT(o.normal_angle, 1e-6) << r->name << " " << to_json_line(c);
+      EXPECT_FALSE(o.normal_flipped) << r->name << " " << to_json_line(c);
+    }
+    if (fam != "implicit") {
+      EXPECT_GT(judged, 10) << name;
+    }
+    EXPECT_LE(off * 20, judged) << name;
+  }
+}
+
+namespace {
+const Routine& routine(const std::string& name) {
+  const Routine* r = find_routine(name);
+  EXPECT_NE(r, nullptr) << name;
+  return *r;
+}
+}  // namespace
+
+TEST(TransformStrategies, UnderDiag211TheMatrixNormalMissesBy36Point87Degrees) {
+  // x + y = 2, normal (1, 1, 0)/√2, under diag(2, 1, 1). The right world
+  // normal is A⁻ᵀ n ∝ (1, 2, 0); the matrix gives A n ∝ (2, 1, 0). The angle
+  // between (1, 2) and (2, 1): cos = 4/5, acos(4/5) = 0.6435011087932844 rad
+  // = 36.8699°, by hand.
+  const Case c = parse(R"({"kind":"plane","ray":{"o":[0,0,0],"d":[1,1,0]},"plane":[1,1,0,-2],"transform":[2,0,0,0, 0,1,0,0, 0,0,1,0]})");
+  const Routine& right = routine("plane/textbook/f64");
+  const Routine& wrong = routine("plane/textbook@normal-matrix/f64");
+  const CaseResult cr = evaluate_case(c, {&right, &wrong}, exact::Method::fast);
+  const Outcome& a = cr.per_routine[0].outcome;
+  const Outcome& b = cr.per_routine[1].outcome;
+  ASSERT_TRUE(a.has_normal);
+  ASSERT_TRUE(b.has_normal);
+  EXPECT_LE(a.normal_ulps, 4.0);
+  EXPECT_NEAR(b.normal_angle, 0.6435011087932844, 1e-12);
+  EXPECT_FALSE(b.normal_flipped);  // wrong, but on the same side
+}
+
+TEST(TransformStrategies, TheIdentityChangesNoRoutinesAnswer) {
+  // Under the identity, every strategy but the normalising ones maps the
+  // ray and the object exactly (x·1 + y·0 + z·0 = x), so each routine
+  // answers what it answers on the untransformed case, bit for bit. The
+  // generators here give no −0 coordinates, which x + 0 would turn into +0.
+  const char* gens[] = {"sphere/grazing", "quadric/grazing", "plane/near-parallel", "polygon/edges",
+                        "mesh/seams",     "polyhedron/edges", "implicit/torus-silhouette"};
+  for (const char* name : gens) {
+    const auto* g = gen::find_generator(name);
+    ASSERT_NE(g, nullptr);
+    std::vector<const Routine*> plain, strategies;
+    for (const Routine& r : routines()) {
+      if (r.family != g->family || r.type == Scalar::f80) continue;
+      const bool normalising = r.variant.find("@model-normalized") != std::string::npos;
+      if (r.variant.find('@') == std::string::npos) plain.push_back(&r);
+      else if (!normalising) strategies.push_back(&r);
+    }
+    for (int i = 0; i < 30; ++i) {
+      const Case c = gen::generate(*g, 9, i);
+      Case id = c;
+      gen::Rng rng(1, 1);
+      id.transform = gen::make_transform(gen::TransformKind::identity, rng).m;
+      for (const Routine* r : plain) {
+        const Answer a = r->run(c), b = r->run(id);
+        ASSERT_EQ(a.hit, b.hit) << r->name << " " << to_json_line(c);
+        if (a.hit) {
+          EXPECT_TRUE(same_bits(a.t, b.t)) << r->name << " " << to_json_line(c);
+        }
+        const std::string base = r->variant;
+        for (const Routine* s : strategies) {
+          if (s->type != r->type || s->variant.rfind(base + "@", 0) != 0) continue;
+          const Answer x = s->run(id);
+          if (!x.applicable) continue;
+          ASSERT_EQ(a.hit, x.hit) << s->name << " " << to_json_line(c);
+          if (a.hit) {
+            EXPECT_TRUE(same_bits(a.t, x.t)) << s->name << " " << to_json_line(c);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(TransformStrategies, NormalizingWithoutRescalingGetsTWrongByTheModelLength) {
+  // The unit sphere under a uniform scale by 4, the ray from x = −10 along
+  // +x: the world hit is at x = −4, t = 6. In model space d' = (1/4, 0, 0):
+  // normalised, the model t is 6/4 = 1.5, which the bug reports as is.
+  const Case c = parse(R"({"kind":"sphere","ray":{"o":[-10,0,0],"d":[1,0,0]},"center":[0,0,0],"radius":1,"transform":[4,0,0,0, 0,4,0,0, 0,0,4,0]})");
+  EXPECT_EQ(routine("sphere/textbook/f64").run(c).t, 6.0L);
+  EXPECT_EQ(routine("sphere/textbook@model-normalized/f64").run(c).t, 6.0L);
+  EXPECT_EQ(routine("sphere/textbook@model-normalized-bug/f64").run(c).t, 1.5L);
+  EXPECT_EQ(routine("sphere/as-quadric@world/f64").run(c).t, 6.0L);
+}
+
+TEST(TransformStrategies, StrategiesDoNotApplyWithoutATransform) {
+  const Case c = parse(R"({"kind":"sphere","ray":{"o":[-10,0,0],"d":[1,0,0]},"center":[0,0,0],"radius":1})");
+  EXPECT_FALSE(routine("sphere/textbook@model-inverse/f64").run(c).applicable);
+  EXPECT_FALSE(routine("sphere/as-quadric@world/f64").run(c).applicable);
+  EXPECT_EQ(find_routine("sphere/textbook@world/f64"), nullptr);  // a sphere routine takes no quadric
+}

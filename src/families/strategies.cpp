@@ -1,0 +1,139 @@
+// src/families/strategies.cpp — every ray family's routines under the
+// transform strategies (src/families/strategies.hpp).
+#include "src/families/strategies.hpp"
+
+#include <memory>
+
+#include "float/transform.hpp"
+#include "src/families/adapters.hpp"
+
+namespace graze {
+
+namespace {
+
+enum class Strategy { model, model_inverse, model_normalized, model_normalized_bug, normal_matrix, world };
+
+struct StrategyInfo {
+  Strategy s;
+  const char* suffix;
+  const char* summary;
+};
+constexpr StrategyInfo kStrategies[] = {
+    {Strategy::model_inverse, "@model-inverse", "model space by the exact inverse rounded to T (both matrices stored)"},
+    {Strategy::model_normalized, "@model-normalized", "model direction normalised, t rescaled by 1/|d'|"},
+    {Strategy::model_normalized_bug, "@model-normalized-bug",
+     "model direction normalised, t not rescaled (the classic mistake; known bad)"},
+    {Strategy::normal_matrix, "@normal-matrix", "model space, the normal mapped by M, not by its inverse transpose (known bad)"},
+    {Strategy::world, "@world", "the object carried into world space in T, then the routine there"},
+};
+
+template <class T> std::array<long double, 3> ld(fp::Vec3<T> v) { return {v.x, v.y, v.z}; }
+template <class T> fp::Vec3<T> typed(const std::array<long double, 3>& v) {
+  return {static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])};
+}
+
+// M⁻¹ exactly, each entry rounded to T (M as T sees it: an f32 routine's
+// case is rounded to float, transform and all).
+template <class T> fp::Affine<T> exact_inverse(const fp::Affine<T>& M) {
+  exact::Affine m;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m.m[4 * i + j] = static_cast<double>(M.a[i][j]);
+    m.m[4 * i + 3] = static_cast<double>(M.b[i]);
+  }
+  const unsigned f = std::is_same_v<T, float> ? exact::kF32 : std::is_same_v<T, double> ? exact::kF64 : exact::kF80;
+  const auto r = exact::inverse(m, f);
+  fp::Affine<T> R;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) R.a[i][j] = r[4 * i + j].get<T>();
+    R.b[i] = r[4 * i + 3].get<T>();
+  }
+  return R;
+}
+
+template <class T> bool finite(fp::Vec3<T> v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+template <class T>
+Answer run_strategy(const Family& f, Scalar type, const std::function<Answer(const Case&)>& base, Strategy st,
+                    const Case& c) {
+  if (!c.transform) return st == Strategy::model ? base(c) : adapt::not_applicable();
+  const fp::Affine<T> M = fp::affine<T>(c.transform->m);
+  Case v = c;
+  const Ray own = *f.ray(v);
+  const fp::Ray<T> world = adapt::ray<T>(own);
+  std::shared_ptr<TypedView> view;
+  fp::Affine<T> Minv{};
+  fp::Ray<T> r = world;
+  T len = 1;
+  if (st == Strategy::world) {
+    auto w = f.world_view(c, type);
+    if (!w) return adapt::not_applicable();
+    view = std::make_shared<TypedView>(*w);
+  } else {
+    view = std::make_shared<TypedView>();
+    Minv = st == Strategy::model_inverse ? exact_inverse(M) : fp::inverse(M);
+    r = {fp::apply(Minv, world.o), fp::linear(Minv, world.d)};
+    if (st == Strategy::model_normalized || st == Strategy::model_normalized_bug) {
+      len = fp::length(r.d);
+      r.d = fp::normalize(r.d);
+    }
+    view->has_ray = true;
+    view->o = ld(r.o);
+    view->d = ld(r.d);
+  }
+  view->det_sign = fp::determinant(M) < 0 ? -1 : 1;
+  v.view = view;
+  Answer a = base(v);
+  if (!a.applicable || !a.fault.empty() || !a.hit) return a;
+  const T t = static_cast<T>(a.t);
+  if (st == Strategy::model_normalized) {
+    a.t = t / len;
+    if (!std::isnan(a.t1)) a.t1 = static_cast<T>(a.t1) / len;
+  }
+  if (a.inside) return a;  // no entry point, no normal
+  const fp::Vec3<T> p = r.o + t * r.d;
+  const auto n = f.float_normal(v, type, ld(p), a);
+  if (!n) return a;
+  fp::Vec3<T> nw = typed<T>(*n);
+  if (st == Strategy::normal_matrix) nw = fp::linear(M, nw);
+  else if (st != Strategy::world) nw = fp::transpose_linear(Minv, nw);
+  nw = fp::normalize(nw);
+  if (!finite(nw)) return a;
+  a.has_normal = true;
+  a.normal[0] = nw.x, a.normal[1] = nw.y, a.normal[2] = nw.z;
+  return a;
+}
+
+std::function<Answer(const Case&)> wrapped(const Family& f, Scalar type, std::function<Answer(const Case&)> base,
+                                           Strategy st) {
+  return [&f, type, base = std::move(base), st](const Case& c) {
+    return adapt::with_type(type, [&]<class T>() { return run_strategy<T>(f, type, base, st, c); });
+  };
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> strategies() {
+  std::vector<std::pair<std::string, std::string>> v;
+  for (const auto& info : kStrategies) v.emplace_back(info.suffix, info.summary);
+  return v;
+}
+
+void add_strategies(const Family& f, std::vector<Routine>& out, std::size_t first) {
+  const std::size_t end = out.size();
+  // Strategy by strategy, each over the routines in their order (a
+  // variant's three types together, as `graze list` shows them).
+  for (const auto& info : kStrategies)
+    for (std::size_t i = first; i < end; ++i) {
+      const Routine& base = out[i];
+      if (info.s == Strategy::world && (!f.world_strategy() || !base.takes_world_object)) continue;
+      Routine r = base;
+      r.variant = base.variant + info.suffix;
+      r.name = std::string(f.name()) + "/" + r.variant + "/" + std::string(to_string(r.type));
+      r.summary = base.summary + "; " + info.summary;
+      r.run = wrapped(f, r.type, base.run, info.s);
+      out.push_back(std::move(r));
+    }
+  for (std::size_t i = first; i < end; ++i) out[i].run = wrapped(f, out[i].type, out[i].run, Strategy::model);
+}
+
+}  // namespace graze
