@@ -62,7 +62,7 @@ audit() {
   local plugins=()
   for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
   local gens
-  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF {print $1}')
+  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF && $1 !~ /@/ {print $1}')
   for g in $gens; do
     local f=${g//\//-} n=$count chunk=20000
     # Implicit surfaces: 36 root-finder routines, some of thousands of steps, and an
@@ -72,6 +72,17 @@ audit() {
     echo
     "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$n" --seed 1 \
       --db "$out/campaign.db" --chunk "$chunk" --json "$out/$f.json"
+  done
+  # Modelling transforms: one generator per ray family under a transform
+  # kind (each sweeps it: scale, translation, condition number, ...), every
+  # routine of the family under every strategy (src/families/strategies.hpp),
+  # so that the report sets model space beside world space.
+  for g in sphere/far@translate quadric/uniform@condition plane/near-parallel@scale polygon/edges@rotation \
+           mesh/seams@chain polyhedron/uniform@shear implicit/torus-uniform@scale; do
+    local fam=${g%%/*} f=${g//\//-}
+    echo
+    "$BUILD/bin/graze" run --routines "$fam/*,$fam/*@*" --generator "$g" --count "${GRAZE_AUDIT_TRANSFORM_COUNT:-10000}" \
+      --seed 1 --db "$out/campaign.db" --chunk 5000 --json "$out/${f//@/-at-}.json"
   done
   # A real modelled mesh (CGAL's elephant, 5 558 triangles, from Debian's
   # libcgal-demo): fewer cases, as each costs every routine 5 558 triangles.

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "exact/affine.hpp"
+#include "exact/integers.hpp"
 #include "exact/oracle.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
@@ -82,24 +83,68 @@ using detail::checked_affine;
 using detail::D3;
 using detail::ExactAffine;
 
-// The exact polynomial p(t) of the input. Under a transform the ray is the
-// model ray o' = A⁻¹(o − b), d' = A⁻¹ d in rationals (exact/affine.hpp's
-// adj/det): the world surface is f∘M⁻¹, whose restriction to the world ray
-// is this same polynomial, so the world path is the model path here.
-QPoly ray_polynomial(const ImplicitInput& in) {
-  Q o[3], d[3];
-  if (in.transform) {
-    const ExactAffine X = checked_affine(*in.transform);
-    D3 O, U;
-    model_ray(X, in.o, in.d, O, U);
-    const Q det = to_q(X.det);
-    for (int i = 0; i < 3; ++i) o[i] = to_q(O[i]) / det, d[i] = to_q(U[i]) / det;
-  } else {
-    for (int i = 0; i < 3; ++i) o[i] = in.o[i], d[i] = in.d[i];
+// The line and the surface's numbers as the exact polynomial p(t) is formed
+// from them. Without a transform, the given doubles. Under one, the model
+// line o' + t d' = (O + t U)/det (exact/affine.hpp) is carried to
+// L(t) = |det|·(o' + t d') = s(O + t U), s = sign det, with every length of
+// the shape scaled by |det| (centre, R, r, the tanglecube's s, the radii):
+// each named shape is even in its coordinates and a function of X/length,
+// or (the torus) homogeneous of degree 4 in both, so p is unchanged up to a
+// positive factor; a monomial of degree k gets the factor |det|^(6−k) (p
+// times |det|^6); and the tanglecube and superellipsoid are formed without
+// a division (times 5s⁴, times Π a_j^n). All those lengths are dyadic and are put over one power
+// of two, so that the arithmetic is on integers (rationals with big odd
+// denominators, as o' itself has, made p 10× slower to form). The world path
+// is the model path here: f∘M⁻¹ restricted to the world ray is this p.
+struct LineShape {
+  Q o[3], d[3], center[3], R, r, scale, radii[3];
+  std::vector<Q> coef;  // the terms' coefficients
+};
+LineShape line_shape(const ImplicitInput& in) {
+  LineShape ls;
+  if (!in.transform) {
+    for (int i = 0; i < 3; ++i) {
+      ls.o[i] = in.o[i], ls.d[i] = in.d[i], ls.center[i] = in.center[i], ls.radii[i] = in.radii[i];
+    }
+    ls.R = in.R, ls.r = in.r, ls.scale = in.scale;
+    for (int n = 0; n < in.term_count; ++n) ls.coef.push_back(Q(in.terms[n].coef));
+    return ls;
   }
+  using detail::Dyadic;
+  using detail::dyadic;
+  const ExactAffine X = checked_affine(*in.transform);
+  D3 O, U;
+  model_ray(X, in.o, in.d, O, U);
+  std::vector<Dyadic> len;  // s O, s U, |det| c, |det| R, |det| r, |det| scale, |det| radii, |det|
+  for (int i = 0; i < 3; ++i) len.push_back(X.det_sign < 0 ? -O[i] : O[i]);
+  for (int i = 0; i < 3; ++i) len.push_back(X.det_sign < 0 ? -U[i] : U[i]);
+  for (int i = 0; i < 3; ++i) len.push_back(X.abs_det * dyadic(in.center[i]));
+  for (double v : {in.R, in.r, in.scale}) len.push_back(X.abs_det * dyadic(v));
+  for (int i = 0; i < 3; ++i) len.push_back(X.abs_det * dyadic(in.radii[i]));
+  len.push_back(X.abs_det);
+  const long E = detail::common_exponent(len.begin(), len.end());
+  std::vector<Q> z;
+  for (const auto& x : len) z.push_back(Q(detail::scaled(x, E)));
+  for (int i = 0; i < 3; ++i) ls.o[i] = z[i], ls.d[i] = z[3 + i], ls.center[i] = z[6 + i], ls.radii[i] = z[12 + i];
+  ls.R = z[9], ls.r = z[10], ls.scale = z[11];
+  const Q& det = z[15];
+  for (int n = 0; n < in.term_count; ++n) {
+    const auto& m = in.terms[n];
+    Q c(m.coef);
+    for (int k = m.i + m.j + m.k; k < 6; ++k) c *= det;
+    ls.coef.push_back(c);
+  }
+  return ls;
+}
+// f along the line of ls, from the shape of in.
+QPoly ray_polynomial_q(const ImplicitInput& in, const LineShape& ls);
+QPoly ray_polynomial(const ImplicitInput& in) { return ray_polynomial_q(in, line_shape(in)); }
+QPoly ray_polynomial_q(const ImplicitInput& in, const LineShape& ls) {
+  const Q* o = ls.o;
+  const Q* d = ls.d;
   QPoly lin[3];
   for (int i = 0; i < 3; ++i) lin[i] = {o[i], d[i]};
-  auto shifted = [&](int i) { return QPoly{Q(o[i] - Q(in.center[i])), d[i]}; };
+  auto shifted = [&](int i) { return QPoly{Q(o[i] - ls.center[i]), d[i]}; };
   switch (in.shape) {
     case ImplicitShape::terms: {
       std::vector<QPoly> pw[3];
@@ -111,13 +156,13 @@ QPoly ray_polynomial(const ImplicitInput& in) {
       for (int n = 0; n < in.term_count; ++n) {
         const ImplicitTerm& m = in.terms[n];
         if (m.coef == 0) continue;
-        p = add(p, scaled(mul(mul(pw[0][m.i], pw[1][m.j]), pw[2][m.k]), Q(m.coef)));
+        p = add(p, scaled(mul(mul(pw[0][m.i], pw[1][m.j]), pw[2][m.k]), ls.coef[n]));
       }
       return p;
     }
     case ImplicitShape::torus: {
       QPoly X[3] = {shifted(0), shifted(1), shifted(2)};
-      const Q R(in.R), r(in.r);
+      const Q &R = ls.R, &r = ls.r;
       QPoly q = add(add(mul(X[0], X[0]), mul(X[1], X[1])), add(mul(X[2], X[2]), QPoly{Q(R * R - r * r)}));
       QPoly across;
       for (int a = 0; a < 3; ++a)
@@ -125,8 +170,20 @@ QPoly ray_polynomial(const ImplicitInput& in) {
       return add(mul(q, q), scaled(across, Q(-4 * R * R)));
     }
     case ImplicitShape::tanglecube: {
+      if (in.transform) {
+        // Without a division (ls's lengths are big integers, whose
+        // reciprocals would make every product reduce a fraction): the
+        // classic form times 5s⁴, 5ΣX⁴ − 25s²ΣX² + 59s⁴.
+        const Q s2 = ls.scale * ls.scale;
+        QPoly p{Q(59 * s2 * s2)};
+        for (int a = 0; a < 3; ++a) {
+          const QPoly x = shifted(a), x2 = mul(x, x);
+          p = add(p, add(scaled(mul(x2, x2), Q(5)), scaled(x2, Q(-25 * s2))));
+        }
+        return p;
+      }
       // The classic form in u = X/s (what the routines evaluate).
-      const Q inv = 1 / Q(in.scale);
+      const Q inv = 1 / ls.scale;
       QPoly p{Q(59, 5)};
       for (int a = 0; a < 3; ++a) {
         const QPoly u = scaled(shifted(a), inv), u2 = mul(u, u);
@@ -135,9 +192,21 @@ QPoly ray_polynomial(const ImplicitInput& in) {
       return p;
     }
     case ImplicitShape::superellipsoid: {
+      if (in.transform) {
+        // Times Π a_j^n (n even: > 0): Σ_i X_i^n Π_{j≠i} a_j^n − Π a_j^n.
+        Q an[3], all = 1;
+        for (int a = 0; a < 3; ++a) {
+          an[a] = 1;
+          for (int k = 0; k < in.exponent; ++k) an[a] *= ls.radii[a];
+          all *= an[a];
+        }
+        QPoly p{Q(-all)};
+        for (int a = 0; a < 3; ++a) p = add(p, scaled(power(shifted(a), in.exponent), Q(all / an[a])));
+        return p;
+      }
       QPoly p{Q(-1)};
       for (int a = 0; a < 3; ++a) {
-        Q inv = 1 / Q(in.radii[a]);
+        Q inv = 1 / ls.radii[a];
         p = add(p, power(QPoly{Q(shifted(a)[0] * inv), Q(shifted(a)[1] * inv)}, in.exponent));
       }
       return p;
@@ -381,6 +450,57 @@ inline int compare(const AlgebraicRoot& r, const Q& x) {
   return s == r.sign_lo ? 1 : -1;
 }
 
+// ---- the normal at a root: signs of polynomials there
+
+Q eval_q(const QPoly& p, const Q& x) {
+  Q v = 0;
+  for (int i = degree(p); i >= 0; --i) v = v * x + p[i];
+  return v;
+}
+
+// sign P(t*) at the root r, exactly, refining r in place. Where P(t*) ≠ 0,
+// P(mid) has its sign once |P(mid)| > L (hi − lo)/2, L = Σ k|p_k| M^(k−1)
+// (M = max(|lo|, |hi|)) bounding |P'| on [lo, hi] ∋ t*, so that
+// |P(t*) − P(mid)| < L (hi − lo)/2. Whether P(t*) = 0 is decided, if the
+// bisections run long, by gcd(P, g): r's factor g is square-free with one
+// root in (lo, hi) and g(lo), g(hi) ≠ 0, so t* is a root of the gcd (a
+// factor of g) iff the gcd changes sign there.
+int sign_at_root(const QPoly& P, AlgebraicRoot& r) {
+  if (P.empty()) return 0;
+  bool zero_checked = false;
+  for (int it = 0; it < 20000; ++it) {
+    if (r.exact) return sgn(eval_q(P, r.lo));
+    const Q mid = (r.lo + r.hi) / 2, v = eval_q(P, mid);
+    const Q M = std::max(Q(abs(r.lo)), Q(abs(r.hi)));
+    Q L = 0, Mk = 1;
+    for (int k = 1; k <= degree(P); ++k) L += k * abs(P[k]) * Mk, Mk *= M;
+    if (abs(v) > L * (r.hi - r.lo) / 2) return sgn(v);
+    if (!zero_checked && it >= 256) {
+      zero_checked = true;
+      const QPoly G = gcd(P, to_q(*r.g));
+      if (degree(G) >= 1 && sgn(eval_q(G, r.lo)) * sgn(eval_q(G, r.hi)) < 0) return 0;
+    }
+    r.bisect();
+  }
+  throw std::logic_error("graze exact: the sign of the normal at a root did not settle");
+}
+
+// Component i of N(t*)/|N(t*)| as a value exact/rounding.hpp rounds.
+struct RootUnitComponent {
+  const QPoly* n;  // N_0, N_1, N_2 as polynomials in t
+  int i;
+  QPoly norm2;     // Σ N_k²
+  AlgebraicRoot* r;
+};
+int compare(const RootUnitComponent& v, const Q& m) {
+  const int sx = sign_at_root(v.n[v.i], *v.r), sm = sgn(m);
+  if (sx > 0 && sm <= 0) return 1;
+  if (sx < 0 && sm >= 0) return -1;
+  if (sx == 0) return sm > 0 ? -1 : sm < 0 ? 1 : 0;
+  const int s = sign_at_root(add(mul(v.n[v.i], v.n[v.i]), scaled(v.norm2, Q(-m * m))), *v.r);
+  return sx > 0 ? s : -s;
+}
+
 namespace {
 
 // p at x in MPFR (Horner, kGuessPrecision bits), and p' with it.
@@ -592,6 +712,80 @@ std::vector<Quantity> implicit_intermediates(const ImplicitInput& in) {
   return out;
 }
 
+// ∇f at the root t* of the model ray, mapped to world space by the inverse
+// transpose (s adjᵀ), as a correctly rounded unit vector. Each ∂f/∂x_i
+// along the line is a polynomial in t, found exactly from f on six lines
+// shifted by s e_i, s = ±1, ±2, ±3: as a polynomial of degree ≤ 6 in s,
+// its derivative at 0 is the central difference
+// (−q(−3) + 9q(−2) − 45q(−1) + 45q(1) − 9q(2) + q(3)) / 60, exactly.
+Normal root_normal(const ImplicitInput& in, detail::AlgebraicRoot r, unsigned formats) {
+  using namespace detail;
+  // The shift is in the line's own units (|det| 2^-E per model unit under
+  // a transform): any fixed positive step gives the gradient up to a
+  // positive factor, the same for the three components.
+  const LineShape ls = line_shape(in);
+  static const int kS[6] = {-3, -2, -1, 1, 2, 3};
+  static const int kW[6] = {-1, 9, -45, 45, -9, 1};
+  QPoly G[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 6; ++k) {
+      LineShape shifted = ls;
+      shifted.o[i] += kS[k];
+      G[i] = add(G[i], scaled(ray_polynomial_q(in, shifted), Q(kW[k], 60)));
+    }
+    trim(G[i]);
+  }
+  QPoly N[3];
+  if (in.transform) {
+    const ExactAffine X = checked_affine(*in.transform);
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 3; ++i) N[j] = add(N[j], scaled(G[i], Q(X.det_sign) * to_q(X.adj[i][j])));
+      trim(N[j]);
+    }
+  } else {
+    for (int j = 0; j < 3; ++j) N[j] = G[j];
+  }
+  Normal out;
+  QPoly norm2;
+  for (const auto& n : N) norm2 = add(norm2, mul(n, n));
+  trim(norm2);
+  if (sign_at_root(norm2, r) == 0) return out;  // a singular point of the surface
+  out.has_normal = true;
+  Mpfr t, c[3], len, x, cf;
+  guess(r, t.v);
+  // Narrow r to a dyadic interval of relative width ~2^-170 about the MPFR
+  // guess, checked by two exact signs of its factor (the root is the one
+  // in (lo, hi), so a sign change inside it brackets the root): the sign
+  // tests below then settle at their first midpoint, almost always.
+  if (!r.exact && !mpfr_zero_p(t.v)) {
+    Q g;
+    mpfr_get_q(g.get_mpq_t(), t.v);
+    Q delta = abs(g);
+    mpq_div_2exp(delta.get_mpq_t(), delta.get_mpq_t(), 170);
+    const Q lo = g - delta, hi = g + delta;
+    if (cmp(lo, r.lo) > 0 && cmp(hi, r.hi) < 0) {
+      const int sl = sign_at(*r.g, lo), sh = sign_at(*r.g, hi);
+      if (sl != 0 && sh != 0 && sl == r.sign_lo && sh == -r.sign_lo) r.lo = lo, r.hi = hi;
+    }
+  }
+  mpfr_set_zero(len.v, 1);
+  for (int k = 0; k < 3; ++k) {
+    mpfr_set_zero(c[k].v, 1);
+    for (int j = degree(N[k]); j >= 0; --j) {
+      mpfr_mul(c[k].v, c[k].v, t.v, MPFR_RNDN);
+      mpfr_set_q(cf.v, N[k][j].get_mpq_t(), MPFR_RNDN);
+      mpfr_add(c[k].v, c[k].v, cf.v, MPFR_RNDN);
+    }
+    mpfr_fma(len.v, c[k].v, c[k].v, len.v, MPFR_RNDN);
+  }
+  mpfr_sqrt(len.v, len.v, MPFR_RNDN);
+  for (int k = 0; k < 3; ++k) {
+    mpfr_div(x.v, c[k].v, len.v, MPFR_RNDN);
+    out.n[k] = round_all(RootUnitComponent{N, k, norm2, &r}, x.v, formats & kAllFormats);
+  }
+  return out;
+}
+
 ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
   using namespace detail;
   check(in);
@@ -623,6 +817,16 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
     res.has_t = true;
     res.t = res.roots[0];
     res.multiplicity = res.multiplicities[0];
+    if (formats & kNormal) {
+      detail::AlgebraicRoot first;
+      if (m0 > 0) {
+        first.exact = true;
+        first.lo = first.hi = 0;
+      } else {
+        first = roots[0];
+      }
+      res.normal = root_normal(in, first, formats);
+    }
     res.verdict = res.multiplicity % 2 ? RayVerdict::hit : RayVerdict::tangent;
   }
 

@@ -374,7 +374,11 @@ struct ImplicitResult {
   // first root is multiple; NaN with no critical point. A figure: t_c found
   // to about 180 bits, p and p^(k) evaluated in MPFR.
   double grazing = std::numeric_limits<double>::quiet_NaN();
-  Normal normal;  // with kNormal: ∇f at t (hit, tangent), where ∇f ≠ 0
+  // With kNormal: ∇f at t (hit, tangent), where ∇f ≠ 0. Each ∂f/∂x_i along
+  // the line is a polynomial in t formed exactly; its sign and the unit
+  // vector's midpoint comparisons at the algebraic t are exact (a Lipschitz
+  // bound on a refined isolating interval, and a gcd for a zero).
+  Normal normal;
 };
 // Preconditions (BadInput otherwise): finite inputs, d ≠ 0, degree ≤ 6 and
 // exponents ≥ 0, not every coefficient zero; a torus's R > r > 0 and axis

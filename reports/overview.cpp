@@ -284,6 +284,13 @@ std::string type_colour(const std::string& type) {
   if (type == "f32") return "#E69F00";
   if (type == "f64") return "#0072B2";
   if (type == "f80") return "#009E73";
+  // Transform strategies (the report's per-strategy curves), same palette.
+  if (type == "model (plain)") return "#0072B2";
+  if (type == "model-inverse") return "#56B4E9";
+  if (type == "model-normalized") return "#009E73";
+  if (type == "model-normalized-bug") return "#D55E00";
+  if (type == "normal-matrix") return "#F0E442";
+  if (type == "world") return "#E69F00";
   return "#CC79A7";
 }
 

@@ -433,6 +433,83 @@ constexpr const char* kComparisonNote =
 
 }  // namespace
 
+
+// ---- transform strategies (src/families/strategies.hpp)
+
+// "textbook@world" → ("textbook", "@world"); a plain variant → (variant, "").
+std::pair<std::string, std::string> split_strategy(const std::string& variant) {
+  const auto at = variant.find('@');
+  if (at == std::string::npos) return {variant, ""};
+  return {variant.substr(0, at), variant.substr(at)};
+}
+bool has_normals(const json& c) {
+  for (const auto& r : c["summary"]["routines"])
+    if (r.contains("normal")) return true;
+  return false;
+}
+std::string normal_cell(const json& r) {
+  if (!r.contains("normal")) return "";
+  const auto& n = r["normal"];
+  return fmt("%.3g", n["ulps"]["p99"]) + " / " + fmt("%.3g", n["ulps"]["max"]) + " ε, " +
+         std::to_string(n["flipped"].get<unsigned long long>()) + " flipped";
+}
+// The strategies side by side: one row per plain routine (variant/type),
+// one column per strategy present, each cell the mean bits of error and the
+// misclassified rate (and the normal's p99 error in ε) of that routine
+// under that strategy. Empty when the campaign ran no strategy.
+struct StrategyTable {
+  std::vector<std::string> strategies;  // "" (model, the plain variant) first
+  std::vector<std::string> rows;        // "textbook/f64"
+  std::map<std::pair<std::string, std::string>, const json*> cells;
+};
+StrategyTable strategy_table(const json& c) {
+  StrategyTable t;
+  bool any = false;
+  for (const auto& r : c["summary"]["routines"]) {
+    const auto [base, st] = split_strategy(r["variant"].get<std::string>());
+    any = any || !st.empty();
+    const std::string row = base + "/" + r["type"].get<std::string>();
+    if (std::find(t.strategies.begin(), t.strategies.end(), st) == t.strategies.end()) t.strategies.push_back(st);
+    if (std::find(t.rows.begin(), t.rows.end(), row) == t.rows.end()) t.rows.push_back(row);
+    t.cells[{row, st}] = &r;
+  }
+  if (!any) return {};
+  std::stable_sort(t.strategies.begin(), t.strategies.end(), [](const auto& a, const auto& b) { return a.empty() && !b.empty(); });
+  return t;
+}
+std::string strategy_name(const std::string& st) { return st.empty() ? "model (plain)" : st.substr(1); }
+std::string strategy_cell(const json* r) {
+  if (!r || (*r)["strict"].get<double>() == 0) return "";
+  std::string s = fmt("%.2f", (*r)["bits"]["mean"]) + " b, " + fmt("%.3g", 100 * (*r)["misclassified_rate"]["rate"].get<double>()) + "%";
+  if (r->contains("normal")) s += ", n " + fmt("%.3g", (*r)["normal"]["ulps"]["p99"]) + " ε";
+  return s;
+}
+// Mean bits of error against the sweep (scale, translation, condition),
+// one curve per strategy: the mean over its f64 routines of each bucket's
+// mean, weighted by the bucket's strict cases.
+std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> strategy_sweep(const json& c, std::string& name) {
+  std::map<std::string, std::map<double, std::pair<double, double>>> acc;  // strategy → value → (Σ w·mean, Σ w)
+  for (const auto& r : c["summary"]["routines"]) {
+    if (r["type"] != "f64" || !r.contains("by_sweep")) continue;
+    name = r["by_sweep"].value("name", std::string("sweep"));
+    const std::string st = strategy_name(split_strategy(r["variant"].get<std::string>()).second);
+    for (const auto& b : r["by_sweep"]["buckets"]) {
+      const double w = b["strict"].get<double>();
+      if (w <= 0) continue;
+      auto& a = acc[st][b["value"].get<double>()];
+      a.first += w * b["bits"]["mean"].get<double>();
+      a.second += w;
+    }
+  }
+  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> out;
+  for (const auto& [st, m] : acc) {
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& [x, a] : m) pts.push_back({x, a.first / a.second});
+    if (pts.size() >= 2) out.push_back({st, pts});
+  }
+  return out;
+}
+
 std::string report_markdown(const json& report) {
   std::ostringstream md;
   md << "# graze report\n\n";
@@ -508,17 +585,33 @@ std::string report_markdown(const json& report) {
     md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
     if (const std::string st = shard_status(c); !st.empty()) md << "**" << st << "**\n\n";  // numbers only
-    const bool iters = has_iterations(c);
+    const bool iters = has_iterations(c), normals = has_normals(c);
     md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
           "cancellation max |"
-       << (iters ? " iterations mean / max |" : "") << "\n|---|---|---|---|---|---|---|---|---|---|"
-       << (iters ? "---|" : "") << "\n";
+       << (iters ? " iterations mean / max |" : "") << (normals ? " normal p99 / max, flipped |" : "")
+       << "\n|---|---|---|---|---|---|---|---|---|---|" << (iters ? "---|" : "") << (normals ? "---|" : "") << "\n";
     for (const auto& r : c["summary"]["routines"]) {
       md << "| `" << r["routine"].get<std::string>() << "` | " << r["strict"] << " | " << pct(r["misclassified_rate"])
          << " | " << r["false_hit"] << " | " << r["false_miss"] << " | " << r["wrong_root"] << " | "
          << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["p99"]) << " | "
          << fmt("%.2f", r["bits"]["max"]) << " | " << fmt("%.1f", r["cancellation_bits"]["max"]) << " |"
-         << (iters ? std::string(" ").append(iterations_cell(r)).append(" |") : std::string()) << "\n";
+         << (iters ? std::string(" ").append(iterations_cell(r)).append(" |") : std::string())
+         << (normals ? std::string(" ").append(normal_cell(r)).append(" |") : std::string()) << "\n";
+    }
+    if (const StrategyTable st = strategy_table(c); !st.rows.empty()) {
+      md << "\nStrategies side by side (mean bits of error, misclassified, the normal's p99 error in ε):\n\n| routine |";
+      for (const auto& x : st.strategies) md << " " << strategy_name(x) << " |";
+      md << "\n|---|";
+      for (std::size_t i = 0; i < st.strategies.size(); ++i) md << "---|";
+      md << "\n";
+      for (const auto& row : st.rows) {
+        md << "| `" << row << "` |";
+        for (const auto& x : st.strategies) {
+          const auto it = st.cells.find({row, x});
+          md << " " << strategy_cell(it == st.cells.end() ? nullptr : it->second) << " |";
+        }
+        md << "\n";
+      }
     }
     // The family's own figures, in a table of their own.
     if (const Family* fam = campaign_family(c); fam && !fam->figures().empty()) {
@@ -702,8 +795,9 @@ std::string report_html(const json& report) {
          "<th>false miss</th><th>wrong root</th>";
     for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
     h << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th>";
-    const bool iters = has_iterations(c);
+    const bool iters = has_iterations(c), normals = has_normals(c);
     if (iters) h << "<th>iterations mean / max</th>";
+    if (normals) h << "<th>normal p99 / max, flipped</th>";
     h << "</tr>\n";
     for (const auto& r : c["summary"]["routines"]) {
       const bool bad = r["misclassified"].get<double>() > 0;
@@ -714,9 +808,36 @@ std::string report_html(const json& report) {
       h << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
         << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td>";
       if (iters) h << "<td>" << html_escape(iterations_cell(r)) << "</td>";
+      if (normals) h << "<td>" << html_escape(normal_cell(r)) << "</td>";
       h << "</tr>\n";
     }
     h << "</table>\n";
+    if (const StrategyTable st = strategy_table(c); !st.rows.empty()) {
+      h << "<h3>Strategies side by side</h3>\n<p class='note'>Each routine under each transform strategy: mean bits "
+           "of error, misclassified rate, and the world normal's p99 error in ε of the type (model (plain): M⁻¹ "
+           "computed in the type; see <code>graze list</code>).</p>\n<table><tr><th>routine</th>";
+      for (const auto& x : st.strategies) h << "<th>" << html_escape(strategy_name(x)) << "</th>";
+      h << "</tr>\n";
+      for (const auto& row : st.rows) {
+        h << "<tr><td class='l'>" << html_escape(row) << "</td>";
+        for (const auto& x : st.strategies) {
+          const auto it = st.cells.find({row, x});
+          const json* r = it == st.cells.end() ? nullptr : it->second;
+          const bool bad = r && (*r)["misclassified"].get<double>() > 0;
+          h << "<td" << (bad ? " class='bad'" : "") << ">" << html_escape(strategy_cell(r)) << "</td>";
+        }
+        h << "</tr>\n";
+      }
+      h << "</table>\n";
+      std::string sweep_name;
+      const auto series = strategy_sweep(c, sweep_name);
+      const auto svg = plot_svg(gen + ": mean bits of error of the f64 routines, per strategy", "mean bits of error",
+                                false, series, /*logx=*/false, sweep_name);
+      if (!svg.empty()) {
+        h << "<div class='plot'>" << svg << "</div>\n";
+        ++plots;
+      }
+    }
     const std::string axis = fam ? fam->grazing_axis() : std::string("|grazing parameter|");
     const auto bits = small_multiples_svg(gen + ": mean bits of error on the hit side, per variant", axis,
                                           "mean bits of error", false, grazing_panels(c["summary"], false));

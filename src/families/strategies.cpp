@@ -3,6 +3,7 @@
 #include "src/families/strategies.hpp"
 
 #include <memory>
+#include <optional>
 
 #include "float/transform.hpp"
 #include "src/families/adapters.hpp"
@@ -34,12 +35,15 @@ template <class T> fp::Vec3<T> typed(const std::array<long double, 3>& v) {
 
 // M⁻¹ exactly, each entry rounded to T (M as T sees it: an f32 routine's
 // case is rounded to float, transform and all).
-template <class T> fp::Affine<T> exact_inverse(const fp::Affine<T>& M) {
+// nullopt where M, as T sees it, is singular (an f32 routine's rounded
+// matrix may be): no inverse to store, the strategy does not apply.
+template <class T> std::optional<fp::Affine<T>> exact_inverse(const fp::Affine<T>& M) {
   exact::Affine m;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) m.m[4 * i + j] = static_cast<double>(M.a[i][j]);
     m.m[4 * i + 3] = static_cast<double>(M.b[i]);
   }
+  if (exact::determinant_sign(m) == 0) return std::nullopt;
   const unsigned f = std::is_same_v<T, float> ? exact::kF32 : std::is_same_v<T, double> ? exact::kF64 : exact::kF80;
   const auto r = exact::inverse(m, f);
   fp::Affine<T> R;
@@ -70,7 +74,13 @@ Answer run_strategy(const Family& f, Scalar type, const std::function<Answer(con
     view = std::make_shared<TypedView>(*w);
   } else {
     view = std::make_shared<TypedView>();
-    Minv = st == Strategy::model_inverse ? exact_inverse(M) : fp::inverse(M);
+    if (st == Strategy::model_inverse) {
+      const auto inv = exact_inverse(M);
+      if (!inv) return adapt::not_applicable();
+      Minv = *inv;
+    } else {
+      Minv = fp::inverse(M);
+    }
     r = {fp::apply(Minv, world.o), fp::linear(Minv, world.d)};
     if (st == Strategy::model_normalized || st == Strategy::model_normalized_bug) {
       len = fp::length(r.d);

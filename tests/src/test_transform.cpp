@@ -343,3 +343,40 @@ TEST(TransformStrategies, StrategiesDoNotApplyWithoutATransform) {
   EXPECT_FALSE(routine("sphere/as-quadric@world/f64").run(c).applicable);
   EXPECT_EQ(find_routine("sphere/textbook@world/f64"), nullptr);  // a sphere routine takes no quadric
 }
+
+TEST(TransformStrategies, AMatrixSingularInFloatIsNotApplicableThere) {
+  // det = 2^-40 in double; rounded to float, 1 + 2^-40 is 1 and the matrix
+  // is singular: the f32 routine that stores the exact inverse has none to
+  // store (it threw, ending a campaign in its timing pass).
+  const Case c = parse(R"({"kind":"sphere","ray":{"o":[-10,0,0],"d":[1,0,0]},"center":[0,0,0],"radius":1,)"
+                       R"("transform":[1,1,0,0, 1,"0x1.0000000001p+0",0,0, 0,0,1,0]})");
+  EXPECT_FALSE(routine("sphere/textbook@model-inverse/f32").run(c).applicable);
+  EXPECT_TRUE(routine("sphere/textbook@model-inverse/f64").run(c).applicable);
+  EXPECT_NE(validate(rounded_to_float(c)), "");
+}
+
+TEST(TransformOracle, AnImplicitSphereHasTheQuadricsNormal) {
+  // The same surface in two families, whose oracles share no code for the
+  // normal: x² + y² + z² − r² (integer r) as monomials and as a quadric,
+  // under rotations and shears. Both round the same exact unit normal.
+  gen::Rng rng(11, 0);
+  int hits = 0;
+  for (int i = 0; i < 60; ++i) {
+    const int r = static_cast<int>(rng.range(1, 3));
+    const auto o = rng.in_ball3();
+    const auto d = rng.unit3();
+    const auto M = gen::make_transform(i % 2 ? gen::TransformKind::rotation : gen::TransformKind::shear, rng).m;
+    nlohmann::json ray = {{"o", {-4 * d[0] + o[0], -4 * d[1] + o[1], -4 * d[2] + o[2]}}, {"d", {d[0], d[1], d[2]}}};
+    nlohmann::json m = nlohmann::json::array();
+    for (double x : M.m) m.push_back(x);
+    nlohmann::json imp = {{"kind", "implicit"}, {"ray", ray}, {"transform", m},
+                          {"terms", {{1, 2, 0, 0}, {1, 0, 2, 0}, {1, 0, 0, 2}, {-r * r, 0, 0, 0}}},
+                          {"bound", {{"center", {0, 0, 0}}, {"radius", r}}}};
+    nlohmann::json quad = {{"kind", "quadric"}, {"ray", ray}, {"transform", m},
+                           {"coef", {1, 0, 0, 1, 0, 1, 0, 0, 0, -r * r}}};
+    const ExactAnswer a = oracle(parse(imp.dump()), kAll), b = oracle(parse(quad.dump()), kAll);
+    expect_same_answer(a, b, imp.dump());
+    hits += a.normal.has_normal;
+  }
+  EXPECT_GT(hits, 20);
+}
