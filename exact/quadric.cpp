@@ -511,31 +511,45 @@ IntQuadratic int_of(const DRay& k) {
 // or t = 0 on the surface) or (−b + σ√Δ)/2a with σ chosen by Vieta, as the
 // solver chose the root.
 Normal quadric_normal(const DQuadric& q, const D3& O, const D3& U, const Dyadic (*map)[3], unsigned formats) {
+  // In integers (rationals would spend most of the time reducing
+  // fractions): a, b, c over one power of two and α, β over another (t is
+  // a ratio of the first, N = α + tβ homogeneous in the second); then
+  // N scaled by the positive 2|a| (or |b| for a linear root) is
+  //   sgn(a)·[(2aα − bβ) + σβ√Δ]   (simple root, σ as Vieta chose it)
+  //   sgn(a)·(2aα − bβ)            (double root, t = −b/2a)
+  //   sgn(b)·(bα − cβ)             (linear, t = −c/b), α (t = 0 on the surface).
   const DRay k = along(q, O, U);
-  const Q a = to_q(k.a), b = to_q(k.b), c = to_q(k.c);
-  Q D = 0;
-  detail::QS t;
+  D3 alpha = mulv(q.S, O), beta = mulv(q.S, U);
+  for (int i = 0; i < 3; ++i) alpha[i] = alpha[i] + q.g[i];
+  if (map) alpha = mulTv(map, alpha), beta = mulTv(map, beta);
+  const Dyadic kk[3] = {k.a, k.b, k.c};
+  const long Ek = common_exponent(kk, kk + 3);
+  const mpz_class a = detail::scaled(k.a, Ek), b = detail::scaled(k.b, Ek), c = detail::scaled(k.c, Ek);
+  Dyadic ab[6];
+  for (int i = 0; i < 3; ++i) ab[i] = alpha[i], ab[3 + i] = beta[i];
+  const long Eg = common_exponent(ab, ab + 6);
+  mpz_class A[3], B[3];
+  for (int i = 0; i < 3; ++i) A[i] = detail::scaled(alpha[i], Eg), B[i] = detail::scaled(beta[i], Eg);
+  mpz_class D = 0;
+  detail::QS n[3];
   if (sgn(a) == 0) {
-    t.a = sgn(b) == 0 ? Q(0) : Q(-c / b);
+    for (int i = 0; i < 3; ++i) n[i].a = sgn(b) == 0 ? Q(A[i]) : Q(sgn(b) * (b * A[i] - c * B[i]));
   } else {
     D = b * b - 4 * a * c;
+    int sigma = 0;
     if (sgn(D) <= 0) {
-      t.a = -b / (2 * a);
       D = 0;
     } else {
       const int P = sgn(c) * sgn(a), Ssum = -sgn(b) * sgn(a);
       const bool smaller = P >= 0 && Ssum >= 0;
-      const int sigma = smaller ? -sgn(a) : sgn(a);
-      t.a = -b / (2 * a);
-      t.b = Q(sigma) / (2 * a);
+      sigma = smaller ? -sgn(a) : sgn(a);
+    }
+    for (int i = 0; i < 3; ++i) {
+      n[i].a = Q(sgn(a) * (2 * a * A[i] - b * B[i]));
+      n[i].b = Q(sgn(a) * sigma * B[i]);
     }
   }
-  D3 alpha = mulv(q.S, O), beta = mulv(q.S, U);
-  for (int i = 0; i < 3; ++i) alpha[i] = alpha[i] + q.g[i];
-  if (map) alpha = mulTv(map, alpha), beta = mulTv(map, beta);
-  detail::QS n[3];
-  for (int i = 0; i < 3; ++i) n[i] = detail::QS{to_q(alpha[i]), 0} + detail::scale(t, to_q(beta[i]));
-  return detail::unit_normal(n, D, formats);
+  return detail::unit_normal(n, Q(D), formats);
 }
 
 // The transformed (or, with X = nullptr, plain) ray × quadric on the model

@@ -397,6 +397,11 @@ TEST(Report, JsonValidatesAgainstItsSchema) {
     o.db = d / "s.db";
     run(o, log);
   }
+  {  // a transformed campaign under every strategy: the summaries' normal blocks
+    auto o = options("polygon/uniform@scale", "polygon/winding,polygon/winding@*", 600);
+    o.db = d / "s.db";
+    run(o, log);
+  }
   Store s(d / "s.db", false);
   const auto j = report_json(s);
   std::ifstream in(std::string(GRAZE_SOURCE_DIR) + "/reports/report.schema.json");
@@ -404,8 +409,12 @@ TEST(Report, JsonValidatesAgainstItsSchema) {
   std::vector<std::string> errors;
   validate_against(j, schema, "report", errors);
   EXPECT_TRUE(errors.empty()) << errors.size() << " errors, first: " << (errors.empty() ? "" : errors[0]);
-  EXPECT_EQ(j["campaigns"].size(), 4u);
+  EXPECT_EQ(j["campaigns"].size(), 5u);
   EXPECT_GT(j["findings"].size(), 0u);
+  bool normals = false;
+  for (const auto& c : j["campaigns"])
+    for (const auto& r : c["summary"]["routines"]) normals = normals || r.contains("normal");
+  EXPECT_TRUE(normals);
   // And a report that is not one fails it.
   auto bad = j;
   bad["findings"][0]["reason"] = "oops";
@@ -434,6 +443,22 @@ TEST(Report, JsonHasItsSchemaAndHtmlItsPlots) {
   EXPECT_NE(html.find("graze replay"), std::string::npos);
   const std::string md = report_markdown(j);
   EXPECT_NE(md.find("| `sphere/textbook/f32` |"), std::string::npos);
+}
+
+TEST(Report, ATransformedCampaignSetsTheStrategiesSideBySide) {
+  TempDir d;
+  auto o = options("plane/uniform@scale", "plane/textbook,plane/textbook@*", 2000);
+  o.db = d / "r.db";
+  std::ostringstream log;
+  run(o, log);
+  Store s(o.db, false);
+  const auto j = report_json(s);
+  const std::string html = report_html(j), md = report_markdown(j);
+  EXPECT_NE(html.find("Strategies side by side"), std::string::npos);
+  EXPECT_NE(html.find("per strategy"), std::string::npos);  // the plot against log2_scale
+  EXPECT_NE(md.find("| routine | model (plain) | model-inverse | model-normalized | model-normalized-bug | normal-matrix | world |"),
+            std::string::npos);
+  EXPECT_NE(md.find("normal p99 / max, flipped"), std::string::npos);
 }
 
 }  // namespace
