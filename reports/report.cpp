@@ -373,6 +373,11 @@ Reproducer reproducer(const FailureMode& m) {
   const Routine* r = find_routine(m.example.value("routine", ""));
   auto p = parse_case_json(m.example["case"]);
   if (!r || !p.c || m.reason.rfind("crash", 0) == 0 || m.reason == "timeout") return out;
+  // A case of thousands of numbers (a modelled mesh) is shown as found:
+  // each shrink step would judge it whole (the elephant's 5 558 triangles
+  // took the report past 7 minutes once its scaling move had made the mesh
+  // no longer the file's own).
+  if (Case big = *p.c; big.family->geometry(big).size() > 3000) return out;
   try {
     const auto s = gen::shrink(*p.c, *r);
     if (s.failed_initially && s.after < s.before) {

@@ -144,6 +144,24 @@ void family_routine(benchmark::State& st, const char* gen, const char* routine) 
   for (auto _ : st) benchmark::DoNotOptimize(r->run(cs[i++ & 1023]));
 }
 
+// Under modelling transforms (NAME@KIND): the oracle's t, and with the
+// world normal (what a run's transformed cases cost), beside the plain case
+// and beside the routine under the model strategy.
+void family_oracle_normal(benchmark::State& st, const char* gen) {
+  const auto& cs = cases_of(gen);
+  std::size_t i = 0;
+  for (auto _ : st)
+    benchmark::DoNotOptimize(graze::oracle(cs[i++ & 1023], graze::exact::kAllFormats | graze::exact::kNormal));
+}
+BENCHMARK_CAPTURE(family_oracle, sphere_uniform, "sphere/uniform");
+BENCHMARK_CAPTURE(family_oracle, sphere_uniform_rotation, "sphere/uniform@rotation");
+BENCHMARK_CAPTURE(family_oracle_normal, sphere_uniform_rotation, "sphere/uniform@rotation");
+BENCHMARK_CAPTURE(family_routine, sphere_geometric_stable_f64_rotation, "sphere/uniform@rotation", "sphere/geometric-stable/f64");
+BENCHMARK_CAPTURE(family_oracle, polygon_uniform_rotation, "polygon/uniform@rotation");
+BENCHMARK_CAPTURE(family_oracle_normal, polygon_uniform_rotation, "polygon/uniform@rotation");
+BENCHMARK_CAPTURE(family_routine, polygon_winding_f64_rotation, "polygon/uniform@rotation", "polygon/winding/f64");
+BENCHMARK_CAPTURE(family_oracle, mesh_seams_rotation, "mesh/seams@rotation");
+BENCHMARK_CAPTURE(family_oracle_normal, implicit_torus_uniform_rotation, "implicit/torus-uniform@rotation");
 BENCHMARK_CAPTURE(family_oracle, polyhedron_uniform, "polyhedron/uniform");
 BENCHMARK_CAPTURE(family_routine, polyhedron_lecture_f64, "polyhedron/uniform", "polyhedron/lecture/f64");
 BENCHMARK_CAPTURE(family_oracle, polygon_uniform, "polygon/uniform");
