@@ -197,6 +197,10 @@ ShrinkResult shrink(const Case& c, const Routine& r, double min_bits) {
   for (int k : {-64, -16, -4, -1, 1, 4, 16, 64}) {
     Case t = res.shrunk;
     for (double* x : t.family->geometry(t)) *x = std::ldexp(*x, k);
+    // An instance's translation scales with the scene (A 2^k v + 2^k b):
+    // the world geometry is then exactly the old one scaled.
+    if (t.transform)
+      for (int i = 0; i < 3; ++i) t.transform->m[4 * i + 3] = std::ldexp(t.transform->m[4 * i + 3], k);
     try_accept(t);
   }
   // Greedy passes over the numbers: each replaced by the simplest candidate
