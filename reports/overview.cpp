@@ -74,6 +74,9 @@ std::vector<FamilyOverview> overview(const json& report) {
     std::string fam;
     for (const auto& r : c["summary"]["routines"]) {
       fam = str(r, "family");
+      // Transform strategies ("textbook@world") are compared in their
+      // campaigns' own tables; the ranking is of the routines.
+      if (str(r, "variant").find('@') != std::string::npos) continue;
       RoutineOverview& o = rows[fam][str(r, "routine")];
       o.routine = str(r, "routine");
       o.family = fam;
@@ -94,7 +97,9 @@ std::vector<FamilyOverview> overview(const json& report) {
         o.max_bits = max_bits(r);
         o.max_bits_generator = gen;
       }
-      if (const double ns = ns_per_case(c["summary"], o.routine); !std::isnan(ns))
+      // Not under a transform, where the strategy's own machinery (a copy
+      // of the case, M⁻¹) is most of a fast routine's time.
+      if (const double ns = gen.find('@') == std::string::npos ? ns_per_case(c["summary"], o.routine) : NAN; !std::isnan(ns))
         // The campaigns' medians, combined as the slowest (the cost on the hardest inputs).
         o.ns_per_case = std::isnan(o.ns_per_case) ? ns : std::max(o.ns_per_case, ns);
     }
@@ -142,6 +147,7 @@ std::vector<FailureMode> failure_modes(const json& report) {
     if (reason == kErrorReason) continue;  // bits lost, the verdict right: not a failure mode
     const auto a = routine.find('/'), b = routine.rfind('/');
     if (a == std::string::npos || b == a) continue;
+    if (routine.substr(a + 1, b - a - 1).find('@') != std::string::npos) continue;  // a strategy: its campaign's table
     FailureMode& m = modes[{routine.substr(0, a), routine.substr(a + 1, b - a - 1), reason}];
     m.family = routine.substr(0, a);
     m.variant = routine.substr(a + 1, b - a - 1);

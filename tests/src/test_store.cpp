@@ -2,6 +2,8 @@
 // foreign files get clear errors, the report validates.
 #include <gtest/gtest.h>
 
+#include "reports/overview.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -459,6 +461,11 @@ TEST(Report, ATransformedCampaignSetsTheStrategiesSideBySide) {
   EXPECT_NE(md.find("| routine | model (plain) | model-inverse | model-normalized | model-normalized-bug | normal-matrix | world |"),
             std::string::npos);
   EXPECT_NE(md.find("normal p99 / max, flipped"), std::string::npos);
+  // The first screen ranks the routines, not their strategies (which
+  // would crowd it five to one, on one generator each).
+  for (const auto& fo : overview(j))
+    for (const auto& r : fo.routines) EXPECT_EQ(r.routine.find('@'), std::string::npos) << r.routine;
+  for (const auto& m : failure_modes(j)) EXPECT_EQ(m.variant.find('@'), std::string::npos) << m.variant;
 }
 
 }  // namespace
