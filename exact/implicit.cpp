@@ -718,12 +718,11 @@ std::vector<Quantity> implicit_intermediates(const ImplicitInput& in) {
 // shifted by s e_i, s = ±1, ±2, ±3: as a polynomial of degree ≤ 6 in s,
 // its derivative at 0 is the central difference
 // (−q(−3) + 9q(−2) − 45q(−1) + 45q(1) − 9q(2) + q(3)) / 60, exactly.
-Normal root_normal(const ImplicitInput& in, detail::AlgebraicRoot r, unsigned formats) {
+Normal root_normal(const ImplicitInput& in, const detail::LineShape& ls, detail::AlgebraicRoot r, unsigned formats) {
   using namespace detail;
   // The shift is in the line's own units (|det| 2^-E per model unit under
   // a transform): any fixed positive step gives the gradient up to a
   // positive factor, the same for the three components.
-  const LineShape ls = line_shape(in);
   static const int kS[6] = {-3, -2, -1, 1, 2, 3};
   static const int kW[6] = {-1, 9, -45, 45, -9, 1};
   QPoly G[3];
@@ -790,7 +789,8 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
   using namespace detail;
   check(in);
   ImplicitResult res;
-  const ZPoly P = primitive(ray_polynomial(in));
+  const detail::LineShape line = detail::line_shape(in);  // once: p here, ∇f for the normal below
+  const ZPoly P = primitive(detail::ray_polynomial_q(in, line));
   res.degree = degree(P);
   if (P.empty()) {
     res.verdict = RayVerdict::on_surface;
@@ -825,7 +825,7 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
       } else {
         first = roots[0];
       }
-      res.normal = root_normal(in, first, formats);
+      res.normal = root_normal(in, line, first, formats);
     }
     res.verdict = res.multiplicity % 2 ? RayVerdict::hit : RayVerdict::tangent;
   }

@@ -510,7 +510,8 @@ IntQuadratic int_of(const DRay& k) {
 // correctly rounded unit vector. t is rational (a linear or double root,
 // or t = 0 on the surface) or (−b + σ√Δ)/2a with σ chosen by Vieta, as the
 // solver chose the root.
-Normal quadric_normal(const DQuadric& q, const D3& O, const D3& U, const Dyadic (*map)[3], unsigned formats) {
+Normal quadric_normal(const DQuadric& q, const D3& O, const D3& U, const DRay& k, const Dyadic (*map)[3],
+                      unsigned formats) {
   // In integers (rationals would spend most of the time reducing
   // fractions): a, b, c over one power of two and α, β over another (t is
   // a ratio of the first, N = α + tβ homogeneous in the second); then
@@ -518,7 +519,7 @@ Normal quadric_normal(const DQuadric& q, const D3& O, const D3& U, const Dyadic 
   //   sgn(a)·[(2aα − bβ) + σβ√Δ]   (simple root, σ as Vieta chose it)
   //   sgn(a)·(2aα − bβ)            (double root, t = −b/2a)
   //   sgn(b)·(bα − cβ)             (linear, t = −c/b), α (t = 0 on the surface).
-  const DRay k = along(q, O, U);
+  // k is the ray's quadratic along(q, O, U), as the solver had it.
   D3 alpha = mulv(q.S, O), beta = mulv(q.S, U);
   for (int i = 0; i < 3; ++i) alpha[i] = alpha[i] + q.g[i];
   if (map) alpha = mulTv(map, alpha), beta = mulTv(map, beta);
@@ -582,7 +583,7 @@ RayQuadricResult solve_quadric(const DQuadric& model, const double o[3], const d
     const double ed = detail::to_double_rn(e);
     r.grazing = ed / (std::sqrt(detail::to_double_rn(Q(e + 1))) + 1.0);
   }
-  if ((formats & kNormal) && r.has_t) r.normal = quadric_normal(q, O, U, map, formats);
+  if ((formats & kNormal) && r.has_t) r.normal = quadric_normal(q, O, U, k, map, formats);
   return r;
 }
 

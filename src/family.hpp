@@ -178,6 +178,8 @@ class Family {
   // case's world-space ray (nullptr for a family without one).
   virtual bool transformable() const { return false; }
   virtual Ray* ray(Case&) const { return nullptr; }
+  // The same, read-only (judgement reads the ray without copying the case).
+  const Ray* ray(const Case& c) const { return ray(const_cast<Case&>(c)); }
   // The surface normal at p (any orientation the family defines: the
   // gradient, the winding's, the halfspace's outward one), computed in the
   // type s from the object as a routine of that type sees it (c.view's

@@ -63,8 +63,7 @@ void judge_normal(const Routine& r, const Case& seen, const Answer& a, const Exa
   o.normal_ulps = static_cast<double>(worst / eps);
   // Flipped: the two normals face opposite ways along the ray; where the
   // exact one is within 2^-40 of perpendicular to it, neither way is told.
-  Case s = seen;
-  const Ray& ray = *s.family->ray(s);
+  const Ray& ray = *seen.family->ray(seen);
   long double dn = 0, dm = 0, dd = 0;
   for (int k = 0; k < 3; ++k) dn += n[k] * ray.d[k], dm += m[k] * ray.d[k], dd += ray.d[k] * static_cast<long double>(ray.d[k]);
   o.normal_flipped = std::fabs(dn) > 0x1p-40L * std::sqrt(dd) && ((dn > 0) != (dm > 0) || dm == 0);
