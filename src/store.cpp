@@ -15,6 +15,8 @@
 #include <ctime>
 #include <thread>
 
+#include <unistd.h>
+
 namespace graze {
 
 namespace {
@@ -136,7 +138,30 @@ void Store::exec(const std::string& sql) {
   }
 }
 
+namespace {
+// SQLITE_BUSY met while opening a store, before its busy handler could wait
+// (SQLite answers a lock upgrade that could deadlock, such as two processes
+// switching a new store to WAL at once, at once): the open is tried again.
+struct BusyOnOpen {};
+}  // namespace
+
 Store::Store(const std::string& path, bool create) : path_(path) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int attempt = 0;; ++attempt) {
+    try {
+      open(create);
+      return;
+    } catch (const BusyOnOpen&) {
+      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (waited >= store_wait_seconds()) throw StoreError(path + ": " + sqlite_message_busy());
+      // 5..20 ms, varied per process so that two racing opens part.
+      std::this_thread::sleep_for(std::chrono::milliseconds(5 + (attempt * 7 + getpid()) % 16));
+    }
+  }
+}
+
+void Store::open(bool create) {
+  const std::string& path = path_;
   // A store opened to be read is opened read-only: a report of a store on
   // read-only media, or one the user may not write, works.
   const int flags = create ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;
@@ -230,7 +255,7 @@ Store::Store(const std::string& path, bool create) : path_(path) {
     const int code = sqlite3_errcode(db_);
     sqlite3_close(db_);
     db_ = nullptr;
-    if (code == SQLITE_BUSY || code == SQLITE_LOCKED) throw StoreError(path + ": " + sqlite_message_busy());
+    if (code == SQLITE_BUSY || code == SQLITE_LOCKED) throw BusyOnOpen{};
     throw StoreError(path + ": not a graze campaign database (" + e.bare + ")");
   } catch (const StoreError&) {  // graze's own checks name the store already
     sqlite3_close(db_);

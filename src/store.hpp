@@ -95,6 +95,7 @@ class Store {
 
  private:
   void exec(const std::string& sql);
+  void open(bool create);  // one attempt; throws BusyOnOpen (store.cpp) on SQLITE_BUSY
   // commit_chunk's writes, inside a transaction the caller holds.
   void write_chunk(std::int64_t run, std::uint64_t chunk, std::vector<std::pair<std::string, RoutineStats>>&& states,
                    const std::vector<Finding>& fs);

@@ -335,8 +335,12 @@ TEST(Hostile, AReadOnlyStoreIsReported) {
 
 // Two processes creating one store at once: both runs succeed (the second
 // finds the tables the first made), neither says "table meta already exists".
+// About one race in thirty failed with "the store stayed locked ... 60 s" at
+// once: SQLite answers SQLITE_BUSY without calling the busy handler when two
+// connections switching a new store to WAL could deadlock; the open is now
+// tried again. Twenty rounds make a regression likely to show.
 TEST(Hostile, TwoProcessesCreatingOneStoreBothWork) {
-  for (int round = 0; round < 5; ++round) {
+  for (int round = 0; round < 20; ++round) {
     const auto db = temp("race.db").string();
     for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
     const std::string a = "run --generator sphere/uniform --count 500 --quiet --routines sphere/textbook/f64 --db " + db;
