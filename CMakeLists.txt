@@ -57,7 +57,8 @@ add_library(graze_exact STATIC
   exact/mesh_file.cpp
   exact/intermediates.cpp
   exact/numbers.cpp
-  exact/affine.cpp)
+  exact/affine.cpp
+  exact/real.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(graze_exact
@@ -74,12 +75,14 @@ set(GRAZE_FAMILY_SOURCES
   src/families/mesh.cpp
   src/families/polyhedron.cpp
   src/families/plane.cpp
+  src/families/scene.cpp
   src/families/implicit.cpp
   src/families/strategies.cpp
   fuzz/generators_quadric.cpp
   fuzz/generators_polygon.cpp
   fuzz/generators_polyhedron.cpp
   fuzz/generators_plane.cpp
+  fuzz/generators_scene.cpp
   fuzz/generators_implicit.cpp)
 
 add_library(graze_core STATIC

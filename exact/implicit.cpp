@@ -22,8 +22,10 @@
 #include <string>
 #include <vector>
 
+#include "exact/real.hpp"
 #include "exact/affine.hpp"
 #include "exact/integers.hpp"
+#include "exact/polynomial.hpp"
 #include "exact/oracle.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
@@ -43,41 +45,6 @@ std::string_view to_string(ImplicitShape s) {
 namespace detail {
 namespace {
 
-using QPoly = std::vector<Q>;          // lowest coefficient first
-using ZPoly = std::vector<mpz_class>;  // lowest coefficient first
-
-template <class P> void trim(P& p) {
-  while (!p.empty() && sgn(p.back()) == 0) p.pop_back();
-}
-template <class P> int degree(const P& p) { return static_cast<int>(p.size()) - 1; }
-
-QPoly add(const QPoly& a, const QPoly& b) {
-  QPoly r(std::max(a.size(), b.size()), Q(0));
-  for (std::size_t i = 0; i < a.size(); ++i) r[i] += a[i];
-  for (std::size_t i = 0; i < b.size(); ++i) r[i] += b[i];
-  trim(r);
-  return r;
-}
-QPoly mul(const QPoly& a, const QPoly& b) {
-  if (a.empty() || b.empty()) return {};
-  QPoly r(a.size() + b.size() - 1, Q(0));
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (sgn(a[i]) != 0)
-      for (std::size_t j = 0; j < b.size(); ++j) r[i + j] += a[i] * b[j];
-  trim(r);
-  return r;
-}
-QPoly scaled(const QPoly& a, const Q& s) {
-  QPoly r = a;
-  for (Q& x : r) x *= s;
-  trim(r);
-  return r;
-}
-QPoly power(const QPoly& a, int n) {
-  QPoly r{Q(1)};
-  for (int i = 0; i < n; ++i) r = mul(r, a);
-  return r;
-}
 
 using detail::checked_affine;
 using detail::D3;
@@ -215,67 +182,6 @@ QPoly ray_polynomial_q(const ImplicitInput& in, const LineShape& ls) {
   throw std::logic_error("graze exact: an implicit shape without a polynomial");
 }
 
-// p divided by its content (the gcd of its coefficients, > 0): signs kept.
-void divide_content(ZPoly& p) {
-  mpz_class g = 0;
-  for (const auto& c : p) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), c.get_mpz_t());
-  if (g > 1)
-    for (auto& c : p) mpz_divexact(c.get_mpz_t(), c.get_mpz_t(), g.get_mpz_t());
-}
-
-// The primitive integer polynomial with the roots of q (a positive multiple).
-ZPoly primitive(const QPoly& q) {
-  ZPoly z;
-  if (q.empty()) return z;
-  mpz_class l = 1;
-  for (const Q& c : q) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), c.get_den_mpz_t());
-  z.reserve(q.size());
-  for (const Q& c : q) z.push_back(c.get_num() * (l / c.get_den()));
-  divide_content(z);
-  trim(z);
-  return z;
-}
-QPoly to_q(const ZPoly& z) {
-  QPoly q;
-  for (const auto& c : z) q.push_back(Q(c));
-  return q;
-}
-template <class P> P derivative(const P& p) {
-  P d;
-  for (std::size_t i = 1; i < p.size(); ++i) d.push_back(p[i] * static_cast<unsigned long>(i));
-  trim(d);
-  return d;
-}
-
-// a = quot · b + rem over Q (b ≠ 0).
-void divmod(QPoly a, const QPoly& b, QPoly& quot, QPoly& rem) {
-  trim(a);
-  quot.assign(std::max<int>(0, degree(a) - degree(b) + 1), Q(0));
-  while (!a.empty() && degree(a) >= degree(b)) {
-    const int shift = degree(a) - degree(b);
-    const Q f = a.back() / b.back();
-    quot[shift] = f;
-    for (std::size_t i = 0; i < b.size(); ++i) a[i + shift] -= f * b[i];
-    a.pop_back();  // exactly zero now
-    trim(a);
-  }
-  rem = a;
-}
-QPoly exact_quotient(const QPoly& a, const QPoly& b) {
-  QPoly q, r;
-  divmod(a, b, q, r);
-  if (!r.empty()) throw std::logic_error("graze exact: an exact polynomial division left a remainder");
-  return q;
-}
-QPoly gcd(const QPoly& a, const QPoly& b) {
-  QPoly x = a, y = b, q, r;
-  while (!y.empty()) {
-    divmod(x, y, q, r);
-    x = std::move(y);
-    y = std::move(r);
-  }
-  return x;
-}
 
 // Whether f is square-free, proven modulo a prime p that does not divide
 // its leading coefficient: a common factor g of f and f' over Q (primitive
@@ -335,31 +241,6 @@ std::vector<std::pair<ZPoly, int>> square_free(const ZPoly& fz) {
   return out;
 }
 
-// The sign of p at the rational x = n/m (m > 0): Σ p_i nⁱ m^(deg−i).
-int sign_at(const ZPoly& p, const Q& x) {
-  if (p.empty()) return 0;
-  const mpz_class& n = x.get_num();
-  const mpz_class& m = x.get_den();
-  const mp_bitcnt_t e = mpz_scan1(m.get_mpz_t(), 0);
-  if (mpz_sizeinbase(m.get_mpz_t(), 2) == e + 1) {
-    // A dyadic x = n / 2^e (every isolation and bisection point): shifts.
-    mpz_class acc = p.back(), term;
-    mp_bitcnt_t shift = 0;
-    for (int i = degree(p) - 1; i >= 0; --i) {
-      shift += e;
-      acc *= n;
-      mpz_mul_2exp(term.get_mpz_t(), p[i].get_mpz_t(), shift);
-      acc += term;
-    }
-    return sgn(acc);
-  }
-  mpz_class acc = p.back(), mp = 1;
-  for (int i = degree(p) - 1; i >= 0; --i) {
-    mp *= m;
-    acc = acc * n + p[i] * mp;
-  }
-  return sgn(acc);
-}
 
 // A positive multiple of the remainder of a by b, in integers: each step
 // scales by |lc(b)| > 0 and subtracts sign(lc b)·lead·x^k·b, then the
@@ -452,11 +333,6 @@ inline int compare(const AlgebraicRoot& r, const Q& x) {
 
 // ---- the normal at a root: signs of polynomials there
 
-Q eval_q(const QPoly& p, const Q& x) {
-  Q v = 0;
-  for (int i = degree(p); i >= 0; --i) v = v * x + p[i];
-  return v;
-}
 
 // sign P(t*) at the root r, exactly, refining r in place. Where P(t*) ≠ 0,
 // P(mid) has its sign once |P(mid)| > L (hi − lo)/2, L = Σ k|p_k| M^(k−1)
@@ -796,6 +672,7 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
     res.verdict = RayVerdict::on_surface;
     res.has_t = true;
     res.t = round_all(Q(0), formats);
+    if (formats & kExactT) res.t_exact = rational_real(Q(0), res.t);
     res.roots.push_back(res.t);
     res.multiplicities.push_back(0);
     return res;
@@ -817,6 +694,11 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
     res.has_t = true;
     res.t = res.roots[0];
     res.multiplicity = res.multiplicities[0];
+    if (formats & kExactT) {
+      if (m0 > 0) res.t_exact = rational_real(Q(0), res.t);
+      else if (roots[0].exact) res.t_exact = rational_real(roots[0].lo, res.t);
+      else res.t_exact = algebraic_real(*roots[0].g, roots[0].lo, roots[0].hi, roots[0].sign_lo, res.t);
+    }
     if (formats & kNormal) {
       detail::AlgebraicRoot first;
       if (m0 > 0) {

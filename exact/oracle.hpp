@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -53,7 +54,11 @@ FilterStats filter_stats();
 // asked for), which costs more than t.
 // kWorldPath makes a transformed case's oracle compute on the world path
 // (see Affine below) rather than the model path.
-enum Format : unsigned { kF32 = 1u, kF64 = 2u, kF80 = 4u, kAllFormats = 7u, kNormal = 8u, kWorldPath = 16u };
+// kExactT also asks for the first hit's t as an ExactReal (below), which
+// orders hits across objects and families exactly.
+enum Format : unsigned {
+  kF32 = 1u, kF64 = 2u, kF80 = 4u, kAllFormats = 7u, kNormal = 8u, kWorldPath = 16u, kExactT = 32u
+};
 
 // One exact real value, correctly rounded to each requested format; the
 // formats not requested hold NaN. Beyond a format's range: ±infinity.
@@ -66,6 +71,23 @@ struct Rounded {
 template <> inline float Rounded::get<float>() const { return f32; }
 template <> inline double Rounded::get<double>() const { return f64; }
 template <> inline long double Rounded::get<long double>() const { return f80; }
+
+// An exact real value (a first hit's t), opaque here (exact/real.hpp):
+// a rational, or an algebraic number given by an integer polynomial and an
+// isolating interval. What the scene family needs to say which object a
+// ray meets first, and whether it meets two at once.
+struct ExactReal;
+using ExactRealPtr = std::shared_ptr<const ExactReal>;
+// sign(a − b), exactly: refines copies of the intervals until they part,
+// after a gcd has shown the two unequal (equal values answer 0).
+int compare(const ExactReal& a, const ExactReal& b);
+// sign(a − x) for a double x, exactly.
+int compare(const ExactReal& a, double x);
+// The value to about 64 bits (for messages and plots; never a decision).
+long double approximate(const ExactReal& a);
+// Σ a_i b_i exactly, rounded once to the nearest double (a camera's pixel
+// direction).
+double dot_rounded(const double* a, const double* b, int n);
 
 // ------------------------------------------------------------ transforms
 
@@ -125,6 +147,7 @@ struct RayQuadricResult {
   RayVerdict verdict = RayVerdict::miss;
   bool has_t = false;  // hit, tangent, on-surface
   Rounded t;           // the first root t ≥ 0 (0 for on-surface)
+  ExactRealPtr t_exact;  // with kExactT: t exactly
   // The real roots of the ray's quadratic a t² + b t + c, of any sign,
   // smaller first; a double root once; none when a = b = 0.
   int root_count = 0;
@@ -196,6 +219,7 @@ struct PolyhedronResult {
   // inside-unbounded: t1 = T1 (+inf for inside-unbounded).
   bool has_t0 = false, has_t1 = false;
   Rounded t0, t1;
+  ExactRealPtr t0_exact, t1_exact;  // with kExactT: t0, t1 (finite) exactly
   // The halfspaces through which the ray enters (at T0 > 0) and leaves (at
   // T1 < ∞), all of them where several tie (an edge or vertex), and the kind
   // of contact there.
@@ -248,6 +272,7 @@ struct PolygonResult {
   PolygonVerdict verdict = PolygonVerdict::miss;
   bool has_t = false;  // hit, edge, vertex: the plane parameter
   Rounded t;
+  ExactRealPtr t_exact;  // with kExactT: t exactly
   int where = -1;      // edge i (v_i to v_i+1) or vertex i
   bool convex = false;
   // Exact cancellation of the plane numerator n·(v0 − o) and of n·u, in
@@ -291,6 +316,7 @@ struct MeshResult {
   std::string error;
   bool hit = false;
   Rounded t;                       // the first hit
+  ExactRealPtr t_exact;            // with kExactT: t exactly
   Contact on = Contact::none;      // face, edge or vertex of the mesh
   bool border = false;             // that edge or vertex lies on the mesh's open border
   // The ray crosses the surface there. False where it only grazes: an edge
@@ -352,6 +378,7 @@ struct ImplicitResult {
   RayVerdict verdict = RayVerdict::miss;  // hit (odd root), tangent (even root), on-surface (p ≡ 0), miss
   bool has_t = false;
   Rounded t;              // the first root t ≥ 0 (0 for on-surface)
+  ExactRealPtr t_exact;   // with kExactT: t exactly
   int multiplicity = 0;   // of that root
   // Every distinct real root t ≥ 0 of p, increasing, with its multiplicity.
   std::vector<Rounded> roots;

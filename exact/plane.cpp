@@ -4,6 +4,7 @@
 // With n, d = A·2^E, Dd·2^E and o, u = O·2^F, U·2^F (F ≤ 0, so that 2^−F is
 // an integer): N = 2^(E+F) (A·O + Dd·2^−F) and D = 2^(E+F) (A·U), so the
 // verdict is the signs of two integers and t* = −(A·O + Dd·2^−F) / (A·U).
+#include "exact/real.hpp"
 #include "exact/plane.hpp"
 
 #include <algorithm>
@@ -89,11 +90,13 @@ PlaneResult plane(const PlaneInput& in, unsigned formats) {
   if (r.verdict == PlaneVerdict::hit) {
     r.has_t = true;
     r.t = detail::round_ratio(sD > 0 ? mpz_class(-N) : N, abs(D), formats);
+    if (formats & kExactT) r.t_exact = detail::rational_real(sD > 0 ? mpz_class(-N) : N, abs(D), r.t);
   } else if (r.verdict == PlaneVerdict::origin_on) {
     r.has_t = true;
     if (formats & kF32) r.t.f32 = 0;
     if (formats & kF64) r.t.f64 = 0;
     if (formats & kF80) r.t.f80 = 0;
+    if (formats & kExactT) r.t_exact = detail::rational_real(detail::Q(0), r.t);
   }
 
   // Step 4: the figures.

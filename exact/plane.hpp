@@ -30,6 +30,7 @@ struct PlaneResult {
   PlaneVerdict verdict = PlaneVerdict::miss;
   bool has_t = false;  // hit, origin-on
   Rounded t;
+  ExactRealPtr t_exact;  // with kExactT: t exactly
   // Exact cancellation of N and of D, the larger, in bits
   // (log2(max |term| / |sum|)); +inf where one is exactly 0 with nonzero terms.
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();

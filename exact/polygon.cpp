@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "exact/real.hpp"
 #include "exact/error_bounds.hpp"
 #include "exact/affine.hpp"
 #include "exact/integers.hpp"
@@ -389,6 +390,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats) {
   if (sh.has_t) {
     r.has_t = true;
     r.t = detail::round_ratio(sh.p, sh.q, formats);
+    if (formats & kExactT) r.t_exact = detail::rational_real(sh.p, sh.q, r.t);
     if (formats & kNormal) r.normal = face_normal(pr.normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
@@ -564,6 +566,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
   const Shot& b = hits[best].shot;
   r.hit = true;
   r.t = detail::round_ratio(b.p, b.q, formats);
+  if (formats & kExactT) r.t_exact = detail::rational_real(b.p, b.q, r.t);
   r.cancellation_bits = b.cancellation;
   r.grazing = b.grazing;
   std::vector<const Hit*> first;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "exact/real.hpp"
 #include "exact/affine.hpp"
 #include "exact/integers.hpp"
 #include "exact/normals.hpp"
@@ -207,6 +208,7 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
     r.verdict = touch ? PolyVerdict::touch : PolyVerdict::hit;
     r.has_t0 = true;
     r.t0 = detail::round_ratio(T0->p, T0->q, formats);
+    if (formats & kExactT) r.t0_exact = detail::rational_real(T0->p, T0->q, r.t0);
     r.enter = lower;
     if (touch) {
       std::vector<int> both = lower;
@@ -235,6 +237,7 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
   r.has_t1 = true;
   if (T1) {
     r.t1 = detail::round_ratio(T1->p, T1->q, formats);
+    if (formats & kExactT) r.t1_exact = detail::rational_real(T1->p, T1->q, r.t1);
     r.leave = upper;
     if (r.leave_on == Contact::none) r.leave_on = contact_of(normal_rank(pl, upper));
   } else {

@@ -10,6 +10,7 @@
 #include <initializer_list>
 #include <stdexcept>
 
+#include "exact/real.hpp"
 #include "exact/affine.hpp"
 #include "exact/oracle.hpp"
 #include "exact/normals.hpp"
@@ -93,6 +94,7 @@ RayQuadricResult solve_ray(const ExactQuadratic& k, unsigned formats) {
         r.verdict = RayVerdict::on_surface;
         r.has_t = true;
         r.t = detail::round_all(Q(0), formats);
+        if (formats & kExactT) r.t_exact = detail::rational_real(Q(0), r.t);
       }
       return r;
     }
@@ -103,6 +105,7 @@ RayQuadricResult solve_ray(const ExactQuadratic& k, unsigned formats) {
       r.verdict = RayVerdict::hit;
       r.has_t = true;
       r.t = r.roots[0];
+      if (formats & kExactT) r.t_exact = detail::rational_real(t, r.t);
     }
     return r;
   }
@@ -118,6 +121,7 @@ RayQuadricResult solve_ray(const ExactQuadratic& k, unsigned formats) {
       r.verdict = RayVerdict::tangent;
       r.has_t = true;
       r.t = r.roots[0];
+      if (formats & kExactT) r.t_exact = detail::rational_real(t, r.t);
     }
     return r;
   }
@@ -134,6 +138,7 @@ RayQuadricResult solve_ray(const ExactQuadratic& k, unsigned formats) {
     r.has_t = true;
     r.t = hi.rounded;
   }
+  if (r.has_t && (formats & kExactT)) r.t_exact = detail::quadratic_real(k.a, k.b, k.c, CGAL::sign(lo.value) >= 0, r.t);
   return r;
 }
 
@@ -284,6 +289,7 @@ RayQuadricResult fast_solve_ray(const IntQuadratic& k, unsigned formats) {
         r.verdict = RayVerdict::on_surface;
         r.has_t = true;
         r.t = detail::round_all(Q(0), formats);
+        if (formats & kExactT) r.t_exact = detail::rational_real(Q(0), r.t);
       }
       return r;
     }
@@ -293,6 +299,7 @@ RayQuadricResult fast_solve_ray(const IntQuadratic& k, unsigned formats) {
       r.verdict = RayVerdict::hit;
       r.has_t = true;
       r.t = r.roots[0];
+      if (formats & kExactT) r.t_exact = detail::rational_real(mpz_class(-k.C), k.B, r.t);
     }
     return r;
   }
@@ -307,6 +314,7 @@ RayQuadricResult fast_solve_ray(const IntQuadratic& k, unsigned formats) {
       r.verdict = RayVerdict::tangent;
       r.has_t = true;
       r.t = r.roots[0];
+      if (formats & kExactT) r.t_exact = detail::rational_real(mpz_class(-k.B), mpz_class(2 * k.A), r.t);
     }
     return r;
   }
@@ -323,6 +331,7 @@ RayQuadricResult fast_solve_ray(const IntQuadratic& k, unsigned formats) {
     r.verdict = RayVerdict::hit;
     r.has_t = true;
     r.t = first ? r.roots[0] : r.roots[1];
+    if (formats & kExactT) r.t_exact = detail::quadratic_real(Q(k.A), Q(k.B), Q(k.C), first, r.t);
   }
   return r;
 }

@@ -299,33 +299,6 @@ Case mesh_case(Ray r, std::vector<V> vs, std::vector<std::array<long long, 3>> t
   return Case::of(MeshCase{r, std::move(vs), std::move(tris), {}});
 }
 
-// An octahedron subdivided `levels` times, vertices pushed to the unit
-// sphere (rounded), scaled by r about centre. Closed: no border.
-void sphere_mesh(int levels, double r, V centre, std::vector<V>& vs, std::vector<std::array<long long, 3>>& ts) {
-  vs = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  ts = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int l = 0; l < levels; ++l) {
-    std::vector<std::array<long long, 3>> next;
-    std::vector<std::pair<std::pair<long long, long long>, long long>> mids;
-    auto mid = [&](long long a, long long b) {
-      auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      for (auto& m : mids)
-        if (m.first == key) return m.second;
-      vs.push_back(normalize(add(vs[a], vs[b])));
-      mids.push_back({key, static_cast<long long>(vs.size() - 1)});
-      return mids.back().second;
-    };
-    for (auto t : ts) {
-      const long long a = mid(t[0], t[1]), b = mid(t[1], t[2]), c = mid(t[2], t[0]);
-      next.push_back({t[0], a, c});
-      next.push_back({t[1], b, a});
-      next.push_back({t[2], c, b});
-      next.push_back({a, b, c});
-    }
-    ts = next;
-  }
-  for (auto& v : vs) v = add(centre, scale(r, v));
-}
 
 // A fine grid coordinate: a multiple of 2^-15 in [−4, 4] (18 bits), so that
 // seam points P = a + (b − a) j/16 still fit in a float's 24 bits while the
@@ -453,6 +426,34 @@ Case mesh_file_case(Rng& g, const std::shared_ptr<const FileMesh>& file) {
 }
 
 }  // namespace
+
+// An octahedron subdivided `levels` times, vertices pushed to the unit
+// sphere (rounded), scaled by r about centre. Closed: no border.
+void geom::sphere_mesh(int levels, double r, V centre, std::vector<V>& vs, std::vector<std::array<long long, 3>>& ts) {
+  vs = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  ts = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int l = 0; l < levels; ++l) {
+    std::vector<std::array<long long, 3>> next;
+    std::vector<std::pair<std::pair<long long, long long>, long long>> mids;
+    auto mid = [&](long long a, long long b) {
+      auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      for (auto& m : mids)
+        if (m.first == key) return m.second;
+      vs.push_back(geom::normalize(geom::add(vs[a], vs[b])));
+      mids.push_back({key, static_cast<long long>(vs.size() - 1)});
+      return mids.back().second;
+    };
+    for (auto t : ts) {
+      const long long a = mid(t[0], t[1]), b = mid(t[1], t[2]), c = mid(t[2], t[0]);
+      next.push_back({t[0], a, c});
+      next.push_back({t[1], b, a});
+      next.push_back({t[2], c, b});
+      next.push_back({a, b, c});
+    }
+    ts = next;
+  }
+  for (auto& v : vs) v = geom::add(centre, geom::scale(r, v));
+}
 
 std::optional<Generator> mesh_file_generator(const std::string& path, std::string& error) {
   const auto m = load_mesh_file(path, error);

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "fuzz/rng.hpp"
 #include "src/family.hpp"
@@ -34,5 +35,10 @@ inline double ulp_step(double x, long n) {
   for (; n < 0; ++n) x = std::nextafter(x, -INFINITY);
   return x;
 }
+
+// An octahedron subdivided `levels` times, vertices pushed to the unit
+// sphere (rounded), scaled by r about centre. Closed: no border.
+// (fuzz/generators_polygon.cpp)
+void sphere_mesh(int levels, double r, V centre, std::vector<V>& vs, std::vector<std::array<long long, 3>>& ts);
 
 }  // namespace graze::gen::geom

@@ -108,6 +108,12 @@ struct ExactAnswer {
   bool has_t = false;     // ray families: the first hit's t
   exact::Rounded t;
   exact::Normal normal;   // ray families, when asked for (exact::kNormal): the world normal at t
+  // Ray families, with exact::kExactT: the first point of the surface along
+  // the ray, t ≥ 0 (the first hit; a solid's exit where the origin is
+  // inside it), rounded and exactly. The scene family orders objects by it.
+  bool has_surface = false;
+  exact::Rounded surface_t;
+  exact::ExactRealPtr surface_exact;
   int root_count = 0;  // the real roots of the underlying quadratic, smaller first
   exact::Rounded roots[2];
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();

@@ -34,6 +34,9 @@ struct Outcome {
   // outside its ABI); `fault` says which.
   enum Class { invalid, boundary, strict, faulted } cls = invalid;
   bool false_hit = false, false_miss = false, wrong_root = false;
+  // A family's own misclassification beyond those three (a scene's hit on
+  // the wrong object), counted among the misclassified.
+  bool wrong_other = false;
   bool has_error = false;  // ulps/bits below are meaningful
   Error err;
   long double routine_t = 0, exact_t = 0;  // the values compared, for reports
@@ -49,7 +52,7 @@ struct Outcome {
   double normal_angle = 0, normal_ulps = 0;
   bool normal_flipped = false;
   unsigned fpenv = 0;         // the call left the floating-point environment changed (kFpenv* bits)
-  bool misclassified() const { return false_hit || false_miss || wrong_root; }
+  bool misclassified() const { return false_hit || false_miss || wrong_root || wrong_other; }
   bool has(std::size_t figure) const { return (figures >> figure) & 1u; }
 };
 

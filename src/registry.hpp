@@ -47,6 +47,7 @@ struct Answer {
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
   int triangle = -1;               // meshes: the triangle of the first hit, where the routine says
+  int object = -1;                 // scenes: the object of the first hit
   // Under a transform: the world normal the routine's strategy forms at its
   // hit (unit, in its type), for the normal figures.
   bool has_normal = false;

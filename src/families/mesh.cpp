@@ -186,6 +186,7 @@ class MeshFamily final : public RayFamily {
     e.cancellation_bits = r.cancellation_bits;
     e.grazing = r.grazing;
     e.normal = r.normal;
+    if (r.hit && r.t_exact) e.has_surface = true, e.surface_t = r.t, e.surface_exact = r.t_exact;
     e.detail = std::move(r);
     return e;
   }

@@ -151,6 +151,11 @@ class PolyhedronFamily final : public Family {
     e.cancellation_bits = r.cancellation_bits;
     e.grazing = r.grazing;
     e.normal = r.normal;
+    if (r.has_t0 && r.t0_exact) {
+      e.has_surface = true, e.surface_t = r.t0, e.surface_exact = r.t0_exact;
+    } else if (r.verdict == exact::PolyVerdict::inside && r.t1_exact) {  // leaving through t1
+      e.has_surface = true, e.surface_t = r.t1, e.surface_exact = r.t1_exact;
+    }
     e.detail = std::move(r);
     return e;
   }

@@ -27,6 +27,11 @@ template <class R> ExactAnswer first_hit_answer(R&& r, std::string verdict, bool
   e.cancellation_bits = r.cancellation_bits;
   e.grazing = r.grazing;
   e.normal = r.normal;
+  if (r.has_t && r.t_exact) {
+    e.has_surface = true;
+    e.surface_t = r.t;
+    e.surface_exact = r.t_exact;
+  }
   e.detail = std::forward<R>(r);
   return e;
 }

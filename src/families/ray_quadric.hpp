@@ -23,6 +23,7 @@ inline ExactAnswer answer(const exact::RayQuadricResult& r) {
   e.cancellation_bits = r.cancellation_bits;
   e.grazing = r.grazing;
   e.normal = r.normal;
+  if (r.has_t && r.t_exact) e.has_surface = true, e.surface_t = r.t, e.surface_exact = r.t_exact;
   return e;
 }
 

@@ -7,6 +7,7 @@
 #include "src/families/polyhedron.hpp"
 #include "src/families/quadratic.hpp"
 #include "src/families/quadric.hpp"
+#include "src/families/scene.hpp"
 #include "src/families/sphere.hpp"
 #include "src/registry.hpp"
 
@@ -16,7 +17,7 @@ const std::vector<const Family*>& families() {
   static const std::vector<const Family*> all = {
       &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
       &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(),
-      &PlaneCase::family(),     &ImplicitCase::family(),
+      &PlaneCase::family(),     &ImplicitCase::family(), &SceneCase::family(),
   };
   return all;
 }

@@ -1,0 +1,55 @@
+// src/families/scene.hpp — the scene family: objects of any ray family
+// (each with its own transform) and one ray; which object the ray meets
+// first. Its case struct; everything else is in src/families/scene.cpp.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "fuzz/generators.hpp"
+#include "src/family.hpp"
+
+namespace graze {
+
+struct SceneCase {
+  Ray ray;
+  // Cases of ray families; each one's own ray is the scene's (kept equal by
+  // the family: object_with_ray).
+  std::vector<Case> objects;
+  static const Family& family();
+};
+
+// The oracle's per-object answers and what they decide.
+struct SceneResult {
+  std::vector<ExactAnswer> objects;
+  int nearest = -1;          // the object met first (−1: none)
+  std::vector<int> tied;     // every object met at exactly that t (2 or more: a tie)
+  int second = -1;           // the object met next after the first ones, if any
+  double gap = std::numeric_limits<double>::quiet_NaN();  // (t_second − t_first) / t_first, to double
+};
+
+// An object as the scene's ray meets it: `o` itself when its ray is the
+// scene's, else a copy in `scratch` with the ray set.
+const Case& object_with_ray(const Case& o, const Ray& r, Case& scratch);
+
+// A scene case of the given objects (each given as a case of its family;
+// their rays are replaced by r).
+Case scene_of(std::vector<Case> objects, const Ray& r);
+
+// A camera: the eye E and a screen of width × height pixels, the pixel
+// (i, j) centred at P = corner + (i + ½) right + (j + ½) up (j = 0 the
+// bottom row). The pixel ray is E + t (P − E): o = E and d = P − E, each
+// component the exact sum corner − E + (i + ½) right + (j + ½) up rounded
+// once to nearest (exactly P − E when the numbers allow, as the built-in
+// scenes' do).
+struct Camera {
+  Vec3d eye{}, corner{}, right{}, up{};
+  int width = 0, height = 0;
+};
+Ray pixel_ray(const Camera& cam, int i, int j);
+
+namespace gen {
+std::vector<Generator> scene_generators();  // fuzz/generators_scene.cpp
+}
+
+}  // namespace graze
