@@ -116,8 +116,11 @@ add_library(graze_plugin_headers INTERFACE)
 add_library(graze::plugin ALIAS graze_plugin_headers)
 target_include_directories(graze_plugin_headers INTERFACE ${PROJECT_SOURCE_DIR}/include)
 
-add_executable(graze src/main.cpp)
-target_link_libraries(graze PRIVATE graze::core CLI11::CLI11)
+# `graze render` writes PNG images (libpng): in the executable only, so that
+# the installed library asks nothing more of the projects that link it.
+find_package(PNG REQUIRED)
+add_executable(graze src/main.cpp src/render.cpp)
+target_link_libraries(graze PRIVATE graze::core CLI11::CLI11 PNG::PNG)
 
 # The package other projects build plugins against: cmake --install build
 # --prefix P gives P/bin/graze, P/include/graze/plugin.h(pp) and

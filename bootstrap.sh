@@ -17,7 +17,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libglm-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
-  clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium
+  clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium libpng-dev
   # The libraries audited by plugins/ (each plugin is built when its package is there).
   libembree-dev libbullet-dev libode-dev libopenscenegraph-dev
   # CGAL's demo data: the audit's real mesh (data/meshes/elephant.off) comes from it.
@@ -62,13 +62,16 @@ audit() {
   local plugins=()
   for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
   local gens
-  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} g && NF && $1 !~ /@/ {print $1}')
+  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} /^scenes/{g=0} g && NF && $1 !~ /@/ {print $1}')
   for g in $gens; do
     local f=${g//\//-} n=$count chunk=20000
     # Implicit surfaces: 36 root-finder routines, some of thousands of steps, and an
     # oracle of ~0.1-0.3 ms a case: fewer cases (in chunks that keep both
     # cores busy), as for the elephant.
     if [ "${g%%/*}" = implicit ]; then n=${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}; chunk=5000; fi
+    # Scenes: every object's oracle and every kit's routines per case (tori,
+    # tessellated spheres among them): fewer cases, as for implicit surfaces.
+    if [ "${g%%/*}" = scene ]; then n=${GRAZE_AUDIT_SCENE_COUNT:-20000}; chunk=5000; fi
     echo
     "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$n" --seed 1 \
       --db "$out/campaign.db" --chunk "$chunk" --json "$out/$f.json"
@@ -95,10 +98,24 @@ audit() {
   (cd "$BUILD/meshes" && "$BUILD/bin/graze" run "${plugins[@]}" --routines "mesh/*" --generator mesh/file:elephant.off \
     --count "${GRAZE_AUDIT_MESH_COUNT:-10000}" --seed 1 --db "$out/campaign.db" --chunk 5000 \
     --json "$out/mesh-file-elephant.json")
+  # Error images: every built-in scene at the origin and 2^20 from it, the
+  # naive and the robust kit in f32 and f64 (graze render), for the report.
+  rm -rf "$out/images"
+  mkdir -p "$out/images"
+  local scenes
+  scenes=$("$BUILD/bin/graze" list | awk '/^scenes/{s=1; next} s && NF {print $1}')
+  for s in $scenes; do
+    for scale in "" 20; do
+      echo
+      "$BUILD/bin/graze" render "builtin:$s" ${scale:+--scale "$scale"} --png "$out/images" \
+        --routines scene/naive/f32,scene/robust/f32,scene/naive/f64,scene/robust/f64 \
+        --json "$out/images/$s${scale:+-2^$scale}.json"
+    done
+  done
   (cd "$BUILD/meshes" && "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
-    --json "$out/report.json")
+    --json "$out/report.json" --render "$out/images")
   echo
-  echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator)"
+  echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator, images/)"
 }
 
 # The whole suite again, built with AddressSanitizer and UBSan in a build

@@ -227,7 +227,104 @@ Case scene_instanced(Rng& g) {
   return s;
 }
 
+// ---------------------------------------------------------------- built-in scenes
+
+// A camera at eye looking along +z with the screen at z = eye_z + dist,
+// w × h pixels of side `step` (powers of two keep every pixel ray exact),
+// centred on the axis (offset by cy pixels vertically).
+Camera axis_camera(V eye, double dist, double step, int w, int h, double cy = 0) {
+  Camera c;
+  c.eye = eye;
+  c.corner = {eye[0] - 0.5 * w * step, eye[1] - (0.5 * h - cy) * step, eye[2] + dist};
+  c.right = {step, 0, 0};
+  c.up = {0, step, 0};
+  c.width = w;
+  c.height = h;
+  return c;
+}
+
 }  // namespace
+
+}  // namespace gen
+
+namespace gen {
+namespace {
+// A pixel of a built-in scene (any of them, at the origin or 2^k from it,
+// k = 0..40): the scenes `graze render` draws, as a campaign samples them.
+Case scene_pictures(Rng& g) {
+  const auto names = builtin_scene_names();
+  const std::string& n = names[g.below(names.size())].first;
+  const long k = g.range(-1, 40);
+  const BuiltinScene b = *builtin_scene(n, k < 0 ? std::nullopt : std::optional<int>(static_cast<int>(k)));
+  const int i = static_cast<int>(g.below(static_cast<std::uint64_t>(b.camera.width)));
+  const int j = static_cast<int>(g.below(static_cast<std::uint64_t>(b.camera.height)));
+  Case s = scene_of(b.objects, pixel_ray(b.camera, i, j));
+  s.sweep_name = "log2_distance";
+  s.sweep = static_cast<double>(k);
+  return s;
+}
+}  // namespace
+}  // namespace gen
+
+std::vector<std::pair<std::string, std::string>> builtin_scene_names() {
+  return {
+      {"far-sphere", "a unit sphere 2^10 from the eye: the textbook discriminant's cancellation, 2 log2(L/r) bits"},
+      {"tessellated-sphere", "an octahedron subdivided twice (128 triangles): cracks and double hits along the seams"},
+      {"wall", "a wall of 8 x 8 split quads seen at grazing angles towards the horizon"},
+      {"box-edge-on", "a box turned 45 degrees, an edge towards the eye, the eye in its top face's plane"},
+      {"torus", "a torus (R = 1, r = 0.4) seen from above its plane: the quartic's grazing silhouette and hole"},
+      {"two-spheres", "two unit spheres 2^-20 apart: the nearest object decided by bits near their contact"},
+  };
+}
+
+std::optional<BuiltinScene> builtin_scene(const std::string& name, std::optional<int> k) {
+  using namespace gen;
+  using namespace gen::geom;
+  const double L = k ? std::ldexp(1.0, *k) : 0.0;
+  const V O = {L, 0.5 * L, 0.25 * L};  // the scene's place: 2^k from the origin
+  auto at = [&](V p) { return add(O, p); };
+  BuiltinScene b;
+  b.name = name;
+  for (const auto& [n, summary] : builtin_scene_names())
+    if (n == name) b.summary = summary;
+  if (b.summary.empty()) return std::nullopt;
+  if (name == "far-sphere") {
+    b.objects.push_back(sphere(at({0, 0, 1024}), 1));
+    b.camera = axis_camera(at({0, 0, 0}), 1024, 0x1.4p-7, 256, 192);
+  } else if (name == "tessellated-sphere") {
+    b.objects.push_back(tessellated_sphere(at({0, 0, 0}), 1, 2));
+    b.camera = axis_camera(at({0, 0, -4}), 3, 0x1p-7, 256, 192);
+  } else if (name == "wall") {
+    b.objects.push_back(wall(at({-2, 0, 0}), {4, 0, 0}, {0, 0, 16}, 8));
+    b.camera = axis_camera(at({0, 0.25, -1}), 1, 0x1p-7, 256, 192, -64);
+  } else if (name == "box-edge-on") {
+    // |x + z|, |x − z| ≤ 1.5 and |y| ≤ 1: a box turned 45° about y, an
+    // edge along y towards the eye, which lies in the top face's plane.
+    const double top = O[1] + 1, bottom = O[1] - 1;
+    PolyhedronCase p;
+    const double s = O[0] + O[2], dlt = O[0] - O[2];
+    p.halfspaces = {{1, 0, 1, -(1.5 + s)}, {-1, 0, -1, -(1.5 - s)}, {1, 0, -1, -(1.5 + dlt)},
+                    {-1, 0, 1, -(1.5 - dlt)}, {0, 1, 0, -top}, {0, -1, 0, bottom}};
+    b.objects.push_back(Case::of(p));
+    // Row 96 of 193 is centred on the eye's height: its rays lie in the top
+    // face's plane exactly (for k ≤ 44, where 96.5 · 2^-8 survives the offset).
+    b.camera = axis_camera({O[0], top, O[2] - 5}, 1, 0x1p-8, 256, 193);
+  } else if (name == "torus") {
+    b.objects.push_back(torus(at({0, 0, 0}), 1, 1, 0.4));
+    Camera c = axis_camera(at({0, 1.25, -4}), 2, 0x1.8p-7, 256, 192);
+    c.up = {0, 0x1.8p-7 * 0.875, 0x1.8p-7 * 0.5};  // tilted down towards the torus
+    c.corner = add(c.corner, {0, -1.0, 0});
+    b.camera = c;
+  } else {  // two-spheres
+    const double g = 0x1p-21;
+    b.objects.push_back(sphere(at({-1 - g, 0, 0}), 1));
+    b.objects.push_back(sphere(at({1 + g, 0, 0}), 1));
+    b.camera = axis_camera(at({0, 0, -6}), 3, 0x1.8p-7, 256, 192);
+  }
+  return b;
+}
+
+namespace gen {
 
 std::vector<Generator> scene_generators() {
   const Family* f = &SceneCase::family();
@@ -243,6 +340,10 @@ std::vector<Generator> scene_generators() {
        scene_scale},
       {"scene/instanced", f, "one sphere, tessellated sphere or box instanced 3-5 times by transforms; rays through",
        scene_instanced},
+      {"scene/pictures", f,
+       "a pixel of a built-in scene of graze render (far sphere, tessellated sphere, wall, box edge-on, torus, two "
+       "spheres), at the origin or 2^k (k = 0..40) from it",
+       scene_pictures},
   };
 }
 

@@ -172,10 +172,88 @@ std::string html_escape(const std::string& s) {
       case '>': o += "&gt;"; break;
       case '&': o += "&amp;"; break;
       case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;  // attributes here are single-quoted
       default: o += c;
     }
   }
   return o;
+}
+
+// ---- error images (graze render's summaries)
+
+const char* const kPixelClasses[] = {"false_hit", "false_miss", "wrong_object", "wrong_root", "boundary", "fault", "invalid"};
+
+std::string base64(const std::string& bytes) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string o;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    o += t[v >> 18], o += t[(v >> 12) & 63], o += t[(v >> 6) & 63], o += t[v & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    o += t[v >> 18], o += t[(v >> 12) & 63];
+    o += i + 1 < bytes.size() ? t[(v >> 6) & 63] : '=';
+    o += '=';
+  }
+  return o;
+}
+
+// Text for a Markdown table cell: no pipes, backquotes or line breaks.
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char c : s) o += (c == '|' || c == '`' || c == '\n' || c == '\r') ? ' ' : c;
+  return o;
+}
+
+void renders_html(std::ostream& h, const json& renders) {
+  h << "<h2 id='images'>Error images</h2>\n<p class='note'>Built-in scenes drawn by <code>graze render</code>, one "
+       "pixel ray each: per routine, the exact view (each object its colour, shaded by the exact normal; ties and "
+       "boundaries white), the routine's error map (false hit red, false miss blue, wrong object magenta, wrong root "
+       "yellow, boundary grey, over the exact view in grey where it is right) and its bits of error on the hits it got "
+       "right (dark is good; the bar runs from 0 to the type's precision).</p>\n";
+  for (const auto& r : renders) {
+    h << "<h3>" << html_escape(r.value("scene", std::string())) << "</h3>\n<p class='note'>"
+      << html_escape(r.value("summary", std::string())) << " (" << r.value("width", 0) << " × " << r.value("height", 0)
+      << " pixels)</p>\n<table><tr><th>routine</th>";
+    for (const char* c : kPixelClasses) h << "<th>" << html_escape(std::string(c)) << "</th>";
+    h << "<th>bits mean</th><th>bits max</th></tr>\n";
+    for (const auto& x : r["routines"]) {
+      h << "<tr><td class='l'>" << html_escape(x.value("routine", std::string())) << "</td>";
+      for (const char* c : kPixelClasses) h << "<td>" << x["pixels"].value(c, 0L) << "</td>";
+      const json& b = x["bits"];
+      h << "<td>" << (b["mean"].is_number() ? fmt("%.2f", b["mean"].get<double>()) : "—") << "</td><td>"
+        << (b["max"].is_number() ? fmt("%.2f", b["max"].get<double>()) : "—") << "</td></tr>\n";
+    }
+    h << "</table>\n<div style='display:flex;flex-wrap:wrap;gap:8px;margin:1em 0'>\n";
+    for (const auto& x : r["routines"])
+      if (x.contains("png_base64"))
+        h << "<img alt='" << html_escape(x.value("routine", std::string())) << " on "
+          << html_escape(r.value("scene", std::string())) << "' src='data:image/png;base64,"
+          << x["png_base64"].get<std::string>() << "'>\n";
+    h << "</div>\n";
+  }
+}
+
+void renders_markdown(std::ostream& md, const json& renders) {
+  md << "## Error images\n\nPixels of each class per routine (`graze render`; the images are in the HTML report).\n\n";
+  for (const auto& r : renders) {
+    md << "### " << md_cell(r.value("scene", std::string())) << "\n\n| routine |";
+    for (const char* c : kPixelClasses) md << " " << c << " |";
+    md << " bits mean |\n|---|";
+    for (std::size_t i = 0; i < std::size(kPixelClasses); ++i) md << "---|";
+    md << "---|\n";
+    for (const auto& x : r["routines"]) {
+      md << "| `" << md_cell(x.value("routine", std::string())) << "` |";
+      for (const char* c : kPixelClasses) md << " " << x["pixels"].value(c, 0L) << " |";
+      const json& b = x["bits"];
+      md << " " << (b["mean"].is_number() ? fmt("%.2f", b["mean"].get<double>()) : "—") << " |\n";
+    }
+    md << "\n";
+  }
 }
 
 // A gnuplot string literal of untrusted text (a generator or routine name
@@ -641,7 +719,70 @@ std::string report_markdown(const json& report) {
     }
     md << "\n";
   }
+  if (report.contains("renders") && !report["renders"].empty()) renders_markdown(md, report["renders"]);
   return md.str();
+}
+
+json load_renders(const std::string& dir, bool with_images, std::vector<std::string>& problems) {
+  json out = json::array();
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  if (ec) {
+    problems.push_back(valid_utf8(dir) + ": " + ec.message());
+    return out;
+  }
+  std::sort(files.begin(), files.end());
+  auto plain_name = [](const std::string& n) {
+    if (n.empty() || n.size() > 200 || n[0] == '.') return false;
+    for (unsigned char c : n)
+      if (!std::isalnum(c) && c != '_' && c != '-' && c != '.') return false;
+    return true;
+  };
+  for (const auto& f : files) {
+    const std::string where = valid_utf8(f.string());
+    try {
+      std::ifstream in(f, std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      const json j = json::parse(ss.str());
+      if (!j.is_object() || j.value("schema", std::string()) != "graze.render/1") continue;  // not a render summary
+      json r = {{"scene", valid_utf8(j.at("scene").get<std::string>())},
+                {"summary", valid_utf8(j.value("summary", std::string()))},
+                {"width", j.at("width").get<int>()},
+                {"height", j.at("height").get<int>()},
+                {"routines", json::array()}};
+      for (const auto& x : j.at("routines")) {
+        json y = {{"routine", valid_utf8(x.at("routine").get<std::string>())}, {"pixels", json::object()}};
+        for (const char* c : kPixelClasses) y["pixels"][c] = x.at("pixels").value(c, 0L);
+        y["pixels"]["correct"] = x.at("pixels").value("correct", 0L);
+        const json& b = x.at("bits");
+        y["bits"] = {{"measured", b.value("measured", 0L)},
+                     {"mean", b["mean"].is_number() ? b["mean"] : json(nullptr)},
+                     {"max", b["max"].is_number() ? b["max"] : json(nullptr)}};
+        const std::string png = x.at("png").get<std::string>();
+        if (!plain_name(png)) throw std::runtime_error("image name '" + valid_utf8(png) + "' is not a plain file name");
+        y["png"] = png;
+        if (with_images) {
+          const auto path = std::filesystem::path(dir) / png;
+          if (std::filesystem::file_size(path, ec) > (16u << 20) || ec)
+            throw std::runtime_error("image '" + png + "' is missing or larger than 16 MiB");
+          std::ifstream pin(path, std::ios::binary);
+          std::stringstream ps;
+          ps << pin.rdbuf();
+          const std::string bytes = ps.str();
+          if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) throw std::runtime_error("'" + png + "' is not a PNG image");
+          y["png_base64"] = base64(bytes);
+        }
+        r["routines"].push_back(std::move(y));
+      }
+      out.push_back(std::move(r));
+    } catch (const std::exception& e) {
+      problems.push_back(where + ": not a render summary graze can read (" + valid_utf8(e.what()) + "); left out");
+    }
+  }
+  return out;
 }
 
 std::string report_html(const json& report) {
@@ -666,6 +807,8 @@ std::string report_html(const json& report) {
   for (std::size_t k = 0; k < ov.size(); ++k)
     h << (k ? ", " : "") << "<a href='#glance-" << html_escape(ov[k].family) << "'>" << html_escape(ov[k].family) << "</a>";
   h << "</li>";
+  if (report.contains("renders") && !report["renders"].empty())
+    h << "<li><a href='#images'>Error images</a> (" << report["renders"].size() << " scenes)</li>";
   if (!modes.empty()) h << "<li><a href='#modes'>Failure modes</a> (" << modes.size() << ")</li>";
   if (!library_rows(report).empty()) h << "<li><a href='#libraries'>Libraries</a></li>";
   for (const auto& f : ov) {
@@ -750,6 +893,7 @@ std::string report_html(const json& report) {
       ++plots;
     }
   }
+  if (report.contains("renders") && !report["renders"].empty()) renders_html(h, report["renders"]);
   if (!modes.empty()) {
     h << "<h2 id='modes'>Failure modes</h2>\n<p class='note'>Each variant of a family failing one way, over its types "
          "and generators, with one reproducer, shrunk by graze's shrinker where the routine is built in (fewer "

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -29,5 +30,13 @@ std::string report_markdown(const nlohmann::json& report);
 // gnuplot is looked up on PATH; without it the HTML says the plots are
 // missing rather than failing.
 std::string report_html(const nlohmann::json& report);
+
+// The summaries `graze render --json` wrote into a folder (schema
+// graze.render/1), for report["renders"]: checked as untrusted input (an
+// image is a plain file name in the folder that begins as a PNG does, at
+// most 16 MiB), each problem a line in `problems` and the summary left out.
+// With images, each image is carried as base64 ("png_base64") for the HTML
+// report, which shows them; JSON and Markdown take the figures alone.
+nlohmann::json load_renders(const std::string& dir, bool with_images, std::vector<std::string>& problems);
 
 }  // namespace graze

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -13,6 +14,7 @@
 
 #include "fuzz/generators.hpp"
 #include "fuzz/transforms.hpp"
+#include "src/render.hpp"
 #include "src/families/strategies.hpp"
 #include "src/case.hpp"
 #include "src/registry.hpp"
@@ -179,6 +181,27 @@ int cmd_list() {
   std::printf("  %-28s %s\n", "NAME@KIND",
               ("any ray family's generator NAME under a transform; KIND is " + graze::gen::transform_kind_names() +
                " (fuzz/transforms.hpp)").c_str());
+  std::cout << "scenes (graze render builtin:NAME):\n";
+  for (const auto& [name, summary] : graze::builtin_scene_names())
+    std::printf("  %-28s %s\n", name.c_str(), summary.c_str());
+  return kOk;
+}
+
+int cmd_render(const std::string& scene, const graze::RenderOptions& o, int scale, const std::string& js) {
+  try {
+    std::error_code ec;
+    std::filesystem::create_directories(o.png_dir, ec);  // before --json, which may be in it
+    OutputFile out_js(js);
+    if (!out_js.opened()) throw graze::RenderError("cannot write '" + out_js.path() + "'");
+    const auto s = graze::load_render_scene(scene, scale >= 0 ? std::optional<int>(scale) : std::nullopt);
+    std::cerr << "graze render: " << s.name << ", " << s.camera.width << " x " << s.camera.height << " pixels\n";
+    const json r = graze::render(s, o, std::cout);
+    if (out_js.wanted())
+      if (std::string e = out_js.write_and_close(graze::dump_json(r, 1) + "\n"); !e.empty()) throw graze::RenderError(e);
+  } catch (const graze::RenderError& e) {
+    std::cerr << "graze render: " << e.what() << '\n';
+    return kUsage;
+  }
   return kOk;
 }
 
@@ -379,7 +402,7 @@ int cmd_merge(const std::vector<std::string>& inputs, const std::string& into) {
 }
 
 int cmd_report(const std::string& db, const std::string& html, const std::string& md, const std::string& js,
-               const std::string& csv, const std::string& baseline) {
+               const std::string& csv, const std::string& baseline, const std::string& renders) {
   try {
     OutputFile out_js(js), out_md(md), out_html(html), out_csv(csv);
     for (const OutputFile* o : {&out_js, &out_md, &out_html, &out_csv})
@@ -391,11 +414,20 @@ int cmd_report(const std::string& db, const std::string& html, const std::string
       r["comparison"] = graze::compare_reports(r, graze::report_json(old));
       r["comparison"]["baseline"] = baseline;
     }
+    std::vector<std::string> problems;
+    if (!renders.empty()) r["renders"] = graze::load_renders(renders, false, problems);
+    for (const auto& p : problems) std::cerr << "graze report: --render: " << p << '\n';
     std::string e;
     if (e.empty() && out_csv.wanted()) e = out_csv.write_and_close(graze::report_csv(r));
     if (e.empty() && out_js.wanted()) e = out_js.write_and_close(graze::dump_json(r, 1) + "\n");
     if (e.empty() && out_md.wanted()) e = out_md.write_and_close(graze::report_markdown(r));
-    if (e.empty() && out_html.wanted()) e = out_html.write_and_close(graze::report_html(r));
+    if (e.empty() && out_html.wanted()) {
+      if (!renders.empty()) {  // the images too, for the HTML alone
+        std::vector<std::string> again;
+        r["renders"] = graze::load_renders(renders, true, again);
+      }
+      e = out_html.write_and_close(graze::report_html(r));
+    }
     if (!e.empty()) throw graze::StoreError(e);
     if (js.empty() && md.empty() && html.empty() && csv.empty()) std::cout << graze::report_markdown(r);
     std::cerr << "graze report: " << r["campaigns"].size() << " campaigns, " << r["findings"].size() << " findings\n";
@@ -670,6 +702,23 @@ int main(int argc, char** argv) {
   replay->add_flag("--json", replay_json, "JSON instead of the tables");
   replay_plugins.add_to(replay);
 
+  std::string render_scene, render_json, render_oracle = "fast";
+  graze::RenderOptions render_opts;
+  int render_scale = -1;
+  auto* renderc = app.add_subcommand("render", "a scene drawn pixel by pixel: the exact view beside each routine's "
+                                               "error map and bits of error, as PNG images");
+  renderc->add_option("scene", render_scene, "builtin:NAME (see 'graze list') or a scene file "
+                                             "{\"objects\":[...],\"camera\":{...}}")
+      ->required();
+  renderc->add_option("--routines", render_opts.routines, "scene routines (default scene/*)");
+  renderc->add_option("--png", render_opts.png_dir, "the folder the images are written to")->required();
+  renderc->add_option("--scale", render_scale, "K: a built-in scene 2^K from the origin (0 to 600)")
+      ->check(CLI::Range(0, 600));
+  renderc->add_option("--threads", render_opts.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 256));
+  renderc->add_option("--json", render_json, "write the summary here (schema graze.render/1)");
+  renderc->add_option("--oracle", render_oracle, "exact method: fast (default) or reference")
+      ->check(CLI::IsMember({"fast", "reference"}));
+
   std::string search_routine, search_generator, search_objective = "bits", search_json;
   std::uint64_t search_budget = 2000, search_seed = 1;
   bool search_compare = false;
@@ -715,13 +764,16 @@ int main(int argc, char** argv) {
   merge->add_option("inputs", merge_inputs, "campaign files")->required();
   merge->add_option("--into", merge_into, "the combined file (created if absent)")->required();
 
-  std::string report_db, report_html, report_md, report_js, report_csv, report_baseline;
+  std::string report_db, report_html, report_md, report_js, report_csv, report_baseline, report_render;
   auto* report = app.add_subcommand("report", "a campaign file as HTML (with plots), Markdown and JSON");
   report->add_option("db", report_db, "the campaign file (graze run --db)")->required();
   report->add_option("--html", report_html, "one self-contained HTML file");
   report->add_option("--md", report_md, "Markdown, for a bug tracker");
   report->add_option("--json", report_js, "JSON (schema graze.report/1)");
   report->add_option("--csv", report_csv, "the figures as one tidy table: a row per generator x routine x bucket");
+  report->add_option("--render", report_render,
+                     "a folder of graze render's images and --json summaries: the HTML shows the images, JSON and "
+                     "Markdown their figures");
   report->add_option("--baseline", report_baseline,
                      "an earlier campaign file: what changed, with 95% intervals, regressions first");
 
@@ -757,8 +809,12 @@ int main(int argc, char** argv) {
       return !search_plugins.load("search") ? kUsage : cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
                         search_json);
     if (*shrinkc) return !shrink_plugins.load("shrink") ? kUsage : cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
-    if (*report) return cmd_report(report_db, report_html, report_md, report_js, report_csv, report_baseline);
+    if (*report) return cmd_report(report_db, report_html, report_md, report_js, report_csv, report_baseline, report_render);
     if (*merge) return cmd_merge(merge_inputs, merge_into);
+    if (*renderc) {
+      render_opts.method = method_of(render_oracle);
+      return cmd_render(render_scene, render_opts, render_scale, render_json);
+    }
     if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
     if (*replay) return !replay_plugins.load("replay") ? kUsage : cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
     return kUsage;

@@ -86,13 +86,13 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
 }
 
 CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method,
-                         const std::vector<const Answer*>* given) {
+                         const std::vector<const Answer*>* given, unsigned extra_formats) {
   CaseResult cr;
   bool any_f32 = false;
   unsigned formats = formats_needed(routines, c.family, any_f32);
   // A transformed case's routines answer normals: the exact one, in f80.
   const unsigned normal = c.transform ? exact::kNormal | exact::kF80 : 0u;
-  formats |= normal;
+  formats |= normal | extra_formats;
   cr.exact64 = oracle(c, formats, method);
   Case c32;
   if (any_f32) {

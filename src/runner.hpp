@@ -56,10 +56,11 @@ struct CaseResult {
 };
 // Routines of other families than the case's are left out. `given`, when
 // not null, holds for each routine an answer computed beforehand (a plugin
-// routine's, from a batch) or nullptr to run it here.
+// routine's, from a batch) or nullptr to run it here. `extra_formats` asks
+// the oracle for more (exact::kNormal: `graze render` shades by it).
 CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines,
                          exact::Method method = exact::Method::fast,
-                         const std::vector<const Answer*>* given = nullptr);
+                         const std::vector<const Answer*>* given = nullptr, unsigned extra_formats = 0);
 // The outcome of an answer: the family's judgement, or the fault of audited
 // code that gave none.
 Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m);

@@ -233,6 +233,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   if (o.false_hit) ++false_hit;
   if (o.false_miss) ++false_miss;
   if (o.wrong_root) ++wrong_root;
+  if (o.wrong_other) ++wrong_other;
   if (o.figures) {
     const auto& figs = r.family->figures();
     for (std::size_t i = 0; i < figs.size(); ++i)
@@ -296,7 +297,7 @@ void RoutineStats::merge(RoutineStats&& b) {
 
 nlohmann::json RoutineStats::summary(const Routine& r) const {
   using nlohmann::json;
-  const std::uint64_t mis = false_hit + false_miss + wrong_root;
+  const std::uint64_t mis = false_hit + false_miss + wrong_root + wrong_other;
   json j;
   j["routine"] = r.name;
   j["family"] = std::string(r.family->name());

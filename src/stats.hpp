@@ -78,6 +78,7 @@ struct WorstCase {
 struct RoutineStats {
   std::uint64_t cases = 0, strict = 0, boundary = 0, invalid = 0;
   std::uint64_t false_hit = 0, false_miss = 0, wrong_root = 0;
+  std::uint64_t wrong_other = 0;    // a family's own misclassifications (Outcome::wrong_other: a scene's wrong object)
   std::uint64_t boundary_hits = 0;  // boundary cases the routine called a hit
   std::map<std::string, std::uint64_t> figures;  // the family's own figures, by name (Figure::name)
   // Audited code: no answer (a signal or an exit, the timeout, a return value
@@ -138,6 +139,7 @@ inline constexpr Counter kCounters[] = {
     {"false_hit", &RoutineStats::false_hit, true},
     {"false_miss", &RoutineStats::false_miss, true},
     {"wrong_root", &RoutineStats::wrong_root, true},
+    {"wrong_other", &RoutineStats::wrong_other, false},  // under the family's figure (wrong_objects) and misclassified
     {"boundary_hits", &RoutineStats::boundary_hits, true},
     {"input_verdict_changes", &RoutineStats::input_verdict_changes, false},  // under input_rounding
     {"input_compared", &RoutineStats::input_compared, false},

@@ -18,7 +18,7 @@ std::uint64_t count(const json& obj, const char* key) {
   return it->get<std::uint64_t>();
 }
 
-// Format 1's positional list: kCounters' first 8, then the mesh family's
+// Format 1's positional list: the eight counters below, then the mesh family's
 // three figures, then the two input-rounding counters.
 constexpr std::uint64_t RoutineStats::*kFormat1Counts[] = {
     &RoutineStats::cases,     &RoutineStats::strict,     &RoutineStats::boundary,   &RoutineStats::invalid,

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "fuzz/generators.hpp"
@@ -47,6 +50,18 @@ struct Camera {
   int width = 0, height = 0;
 };
 Ray pixel_ray(const Camera& cam, int i, int j);
+
+// The built-in scenes `graze render` draws (fuzz/generators_scene.cpp):
+// objects and a camera, the whole scene 2^k from the origin (k ≥ 0) or at
+// it (no offset), its coordinates rounded there as a renderer's world
+// space holds them.
+struct BuiltinScene {
+  std::string name, summary;
+  std::vector<Case> objects;
+  Camera camera;
+};
+std::vector<std::pair<std::string, std::string>> builtin_scene_names();  // name, summary
+std::optional<BuiltinScene> builtin_scene(const std::string& name, std::optional<int> k);
 
 namespace gen {
 std::vector<Generator> scene_generators();  // fuzz/generators_scene.cpp
