@@ -76,6 +76,7 @@ set(GRAZE_FAMILY_SOURCES
   src/families/polyhedron.cpp
   src/families/plane.cpp
   src/families/scene.cpp
+  src/families/spawn.cpp
   src/families/implicit.cpp
   src/families/strategies.cpp
   fuzz/generators_quadric.cpp

@@ -16,6 +16,7 @@
 #include "src/families/polyhedron.hpp"
 #include "src/families/quadric.hpp"
 #include "src/families/scene.hpp"
+#include "src/families/spawn.hpp"
 #include "src/families/sphere.hpp"
 
 namespace graze {
@@ -243,6 +244,128 @@ Camera axis_camera(V eye, double dist, double step, int w, int h, double cy = 0)
   return c;
 }
 
+// ---------------------------------------------------------------- spawned rays
+
+SpawnKind any_kind(Rng& g) {
+  const auto k = g.below(3);
+  return k == 0 ? SpawnKind::shadow : k == 1 ? SpawnKind::reflect : SpawnKind::refract;
+}
+
+// One object (a sphere, a plane, a triangle, a box, an ellipsoid, a
+// tessellated sphere) about a point 2^k (k = 0..40) from the origin, the
+// eye and the light among it: shadow, reflection and refraction rays.
+Case spawn_scale(Rng& g) {
+  const long k = g.range(0, 40);
+  const V at = scale(std::ldexp(1.0, static_cast<int>(k)), g.unit3());
+  const V c = add(at, box(g, 1));
+  const double r = g.uniform(0.5, 2);
+  Case obj;
+  switch (g.below(6)) {
+    case 0: obj = sphere(c, r); break;
+    case 1: {
+      PlaneCase pl;
+      const V n = g.unit3();
+      pl.plane = {n[0], n[1], n[2], -dot(n, c)};
+      obj = Case::of(pl);
+      break;
+    }
+    case 2:
+      obj = polygon({add(c, scale(3 * r, g.unit3())), add(c, scale(3 * r, g.unit3())), add(c, scale(3 * r, g.unit3()))});
+      break;
+    case 3: obj = cuboid(sub(c, {r, r, r}), add(c, {r, r, r})); break;
+    case 4: obj = ellipsoid(c, {r, g.uniform(0.5, 2), g.uniform(0.5, 2)}); break;
+    default: obj = tessellated_sphere(c, r, 1); break;
+  }
+  const V eye = add(c, scale(g.uniform(4, 12), g.unit3()));
+  const V light = add(c, scale(g.uniform(4, 12), g.unit3()));
+  const V aim = add(c, scale(0.9 * r, g.in_ball3()));
+  Case s = spawn_of(scene_of({obj}, toward(eye, aim)), any_kind(g), light);
+  s.sweep_name = "log2_distance";
+  s.sweep = static_cast<double>(k);
+  return s;
+}
+
+// The shadow terminator: a sphere hit near a point where the light is
+// 2^-j (j = 0..30) above or below the tangent plane.
+Case spawn_terminator(Rng& g) {
+  const long j = g.range(0, 30);
+  const V c = box(g, 2);
+  const double r = g.uniform(0.5, 2);
+  const V n = g.unit3();
+  const V q = add(c, scale(r, n));  // a surface point (rounded)
+  const V tangent = perpendicular(g, n);
+  const double angle = g.sign() * std::ldexp(1.0, static_cast<int>(-j));
+  const V light = add(q, scale(g.uniform(4, 16), add(tangent, scale(angle, n))));
+  const V eye = add(q, scale(g.uniform(3, 8), add(n, scale(0.5, g.in_ball3()))));
+  Case s = spawn_of(scene_of({sphere(c, r)}, toward(eye, q)), SpawnKind::shadow, light);
+  s.sweep_name = "log2_light_angle";
+  s.sweep = static_cast<double>(-j);
+  return s;
+}
+
+// A wall of thickness 2^-k (k = 1..40), two split quads; the primary ray
+// hits its front, the light behind it (the back face must shadow) or in
+// front; reflections off it too.
+Case spawn_thin_wall(Rng& g) {
+  const long k = g.range(1, 40);
+  const double h = std::ldexp(1.0, static_cast<int>(-k));
+  const V n = g.unit3();
+  const V u = perpendicular(g, n), v = cross(n, u);
+  const V p = box(g, 4);
+  const V back = add(p, scale(-h, n));
+  const V corner = add(p, scale(-2, add(u, v))), corner_b = add(back, scale(-2, add(u, v)));
+  std::vector<Case> objs{wall(corner, scale(4, u), scale(4, v), 2), wall(corner_b, scale(4, u), scale(4, v), 2)};
+  const V target = add(p, scale(1.5, add(scale(g.uniform(-1, 1), u), scale(g.uniform(-1, 1), v))));
+  const V eye = add(target, scale(g.uniform(2, 8), add(n, scale(0.7, g.in_ball3()))));
+  const bool behind = g.below(4) != 0;
+  const V light = add(p, scale(behind ? -g.uniform(2, 8) : g.uniform(2, 8), add(n, scale(0.7, g.in_ball3()))));
+  const SpawnKind kind = g.below(4) == 0 ? SpawnKind::reflect : SpawnKind::shadow;
+  Case s = spawn_of(scene_of(std::move(objs), toward(eye, target)), kind, light);
+  s.sweep_name = "log2_thickness";
+  s.sweep = static_cast<double>(-k);
+  return s;
+}
+
+// A sphere nested in another with a gap 2^-k (k = 2..52): the eye in the
+// gap, the primary ray at the inner sphere, the light outside both (the
+// outer sphere shadows it, a gap away).
+Case spawn_nested(Rng& g) {
+  const long k = g.range(2, 52);
+  const V c = box(g, 2);
+  const double R = std::ldexp(1.0, static_cast<int>(g.range(-1, 3)));
+  const double gap = std::ldexp(R, static_cast<int>(-k));
+  const double ri = R - gap;
+  const V dir = g.unit3();
+  const V eye = add(c, scale(R - gap / 2, dir));
+  const V aim = add(c, scale(ri, normalize(add(dir, scale(0.3, g.in_ball3())))));
+  const V light = add(c, scale(4 * R, normalize(add(dir, scale(0.5, g.in_ball3())))));
+  const SpawnKind kind = g.coin() ? SpawnKind::shadow : SpawnKind::reflect;
+  Case s = spawn_of(scene_of({sphere(c, R), sphere(c, ri)}, toward(eye, aim)), kind, light);
+  s.sweep_name = "log2_gap";
+  s.sweep = static_cast<double>(-k);
+  return s;
+}
+
+// A plane 2^k (k = 0..40) from the origin, rays from 1-8 above it
+// reflected (and shadows to a light above): the reflection that re-hits
+// the plane it leaves.
+Case spawn_plane_far(Rng& g) {
+  const long k = g.range(0, 40);
+  const V n = g.unit3();
+  const double L = std::ldexp(g.uniform(1, 2), static_cast<int>(k));
+  const V foot = scale(L, n);
+  PlaneCase pl;
+  pl.plane = {n[0], n[1], n[2], -L};
+  const V target = add(foot, scale(4, cross(n, perpendicular(g, n))));
+  const V eye = add(target, scale(g.uniform(1, 8), add(n, scale(0.8, g.in_ball3()))));
+  const V light = add(target, scale(g.uniform(2, 8), add(n, scale(0.8, g.in_ball3()))));
+  const SpawnKind kind = g.coin() ? SpawnKind::reflect : SpawnKind::shadow;
+  Case s = spawn_of(scene_of({Case::of(pl)}, toward(eye, target)), kind, light);
+  s.sweep_name = "log2_distance";
+  s.sweep = static_cast<double>(k);
+  return s;
+}
+
 }  // namespace
 
 }  // namespace gen
@@ -325,6 +448,21 @@ std::optional<BuiltinScene> builtin_scene(const std::string& name, std::optional
 }
 
 namespace gen {
+
+std::vector<Generator> spawn_generators() {
+  const Family* f = &SpawnCase::family();
+  return {
+      {"spawn/scale", f, "one object of any family 2^k (k = 0..40) from the origin; shadow, reflection and refraction rays",
+       spawn_scale},
+      {"spawn/terminator", f, "shadow rays from a sphere where the light is 2^-j (j = 0..30) off the tangent plane",
+       spawn_terminator},
+      {"spawn/thin-wall", f, "a wall of thickness 2^-k (k = 1..40), the light behind it or in front; shadows, reflections",
+       spawn_thin_wall},
+      {"spawn/nested", f, "the eye in a gap 2^-k (k = 2..52) between nested spheres, the light outside; shadows, reflections",
+       spawn_nested},
+      {"spawn/plane-far", f, "a plane 2^k (k = 0..40) from the origin; reflections and shadows from it", spawn_plane_far},
+  };
+}
 
 std::vector<Generator> scene_generators() {
   const Family* f = &SceneCase::family();

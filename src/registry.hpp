@@ -48,6 +48,14 @@ struct Answer {
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
   int triangle = -1;               // meshes: the triangle of the first hit, where the routine says
   int object = -1;                 // scenes: the object of the first hit
+  // Spawned rays (the spawn family): the secondary ray the routine made, in
+  // its type (f32 and f64 values, exact as doubles), the nearest parameter
+  // it accepts (t_min), the object its primary ray hit (and left) and the
+  // object its secondary query skipped (−1: none).
+  bool spawned = false;
+  double spawn_o[3] = {0, 0, 0}, spawn_d[3] = {0, 0, 0};
+  double spawn_tmin = 0;
+  int spawn_left = -1, spawn_skip = -1;
   // Under a transform: the world normal the routine's strategy forms at its
   // hit (unit, in its type), for the normal figures.
   bool has_normal = false;

@@ -8,6 +8,7 @@
 #include "src/families/quadratic.hpp"
 #include "src/families/quadric.hpp"
 #include "src/families/scene.hpp"
+#include "src/families/spawn.hpp"
 #include "src/families/sphere.hpp"
 #include "src/registry.hpp"
 
@@ -17,7 +18,7 @@ const std::vector<const Family*>& families() {
   static const std::vector<const Family*> all = {
       &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
       &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(),
-      &PlaneCase::family(),     &ImplicitCase::family(), &SceneCase::family(),
+      &PlaneCase::family(),     &ImplicitCase::family(), &SceneCase::family(), &SpawnCase::family(),
   };
   return all;
 }

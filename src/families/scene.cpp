@@ -132,8 +132,17 @@ class KitRoutines {
   mutable std::vector<const Routine*> table_;
 };
 
-// The first surface point a routine's answer gives: t, or a solid's exit
-// where the routine says the origin is inside.
+const std::vector<std::shared_ptr<KitRoutines>>& kit_tables() {
+  static const std::vector<std::shared_ptr<KitRoutines>> t = [] {
+    std::vector<std::shared_ptr<KitRoutines>> v;
+    for (const Kit& k : kits()) v.push_back(std::make_shared<KitRoutines>(k));
+    return v;
+  }();
+  return t;
+}
+
+}  // namespace
+
 std::optional<long double> surface_t(const Routine& r, const Answer& a) {
   if (r.shape == Shape::interval && a.inside) {
     if (std::isfinite(a.t1)) return a.t1;
@@ -142,6 +151,14 @@ std::optional<long double> surface_t(const Routine& r, const Answer& a) {
   if (a.hit) return a.t;
   return std::nullopt;
 }
+
+const Routine* kit_routine(const std::string& kit, const Family& f, Scalar s) {
+  for (std::size_t i = 0; i < kits().size(); ++i)
+    if (kit == kits()[i].name) return kit_tables()[i]->get(f, s);
+  return nullptr;
+}
+
+namespace {
 
 class SceneFamily final : public Family {
  public:
@@ -298,8 +315,9 @@ class SceneFamily final : public Family {
   }
 
   void add_routines(std::vector<Routine>& out) const override {
-    for (const Kit& k : kits()) {
-      auto table = std::make_shared<KitRoutines>(k);
+    for (std::size_t ki = 0; ki < kits().size(); ++ki) {
+      const Kit& k = kits()[ki];
+      auto table = kit_tables()[ki];
       for (Scalar s : {Scalar::f32, Scalar::f64, Scalar::f80}) {
         Routine r;
         r.family = this;

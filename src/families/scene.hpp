@@ -39,6 +39,13 @@ const Case& object_with_ray(const Case& o, const Ray& r, Case& scratch);
 // their rays are replaced by r).
 Case scene_of(std::vector<Case> objects, const Ray& r);
 
+// The routine of family f that a scene kit ("naive", "epsilon", "robust")
+// runs in type s (nullptr: no such kit), and the first surface point a
+// routine's answer gives (t; a solid's exit t1 where it says the origin is
+// inside).
+const Routine* kit_routine(const std::string& kit, const Family& f, Scalar s);
+std::optional<long double> surface_t(const Routine& r, const Answer& a);
+
 // A camera: the eye E and a screen of width × height pixels, the pixel
 // (i, j) centred at P = corner + (i + ½) right + (j + ½) up (j = 0 the
 // bottom row). The pixel ray is E + t (P − E): o = E and d = P − E, each
