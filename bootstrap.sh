@@ -71,7 +71,8 @@ audit() {
     if [ "${g%%/*}" = implicit ]; then n=${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}; chunk=5000; fi
     # Scenes: every object's oracle and every kit's routines per case (tori,
     # tessellated spheres among them): fewer cases, as for implicit surfaces.
-    if [ "${g%%/*}" = scene ]; then n=${GRAZE_AUDIT_SCENE_COUNT:-20000}; chunk=5000; fi
+    # Spawned rays likewise (two scene queries per case and routine).
+    case "${g%%/*}" in scene | spawn) n=${GRAZE_AUDIT_SCENE_COUNT:-20000}; chunk=5000 ;; esac
     echo
     "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$n" --seed 1 \
       --db "$out/campaign.db" --chunk "$chunk" --json "$out/$f.json"

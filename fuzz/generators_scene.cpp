@@ -151,18 +151,31 @@ Case scene_nested(Rng& g) {
   return s;
 }
 
+// A wall of thickness 2^-k (k = 1..40): its front and back faces as two
+// split quads 4 × 4 about p, n the front's normal, u and v along it.
+struct ThinWall {
+  long k;
+  V n, u, v, p;
+  std::vector<Case> objs;
+};
+ThinWall thin_wall(Rng& g) {
+  ThinWall w;
+  w.k = g.range(1, 40);
+  const double h = std::ldexp(1.0, static_cast<int>(-w.k));
+  w.n = g.unit3();
+  w.u = perpendicular(g, w.n), w.v = cross(w.n, w.u);
+  w.p = box(g, 4);
+  const V back = add(w.p, scale(-h, w.n));
+  const V corner = add(w.p, scale(-2, add(w.u, w.v))), corner_b = add(back, scale(-2, add(w.u, w.v)));
+  w.objs = {wall(corner, scale(4, w.u), scale(4, w.v), 2), wall(corner_b, scale(4, w.u), scale(4, w.v), 2)};
+  return w;
+}
+
 // A wall of thickness 2^-k (k = 1..40) as two parallel quads (split), and
 // rays at angles 2^-j to it from its front: the back face must not be met
 // first.
 Case scene_thin_wall(Rng& g) {
-  const long k = g.range(1, 40);
-  const double h = std::ldexp(1.0, static_cast<int>(-k));
-  const V n = g.unit3();
-  const V u = perpendicular(g, n), v = cross(n, u);
-  const V p = box(g, 4);
-  const V back = add(p, scale(-h, n));
-  const V corner = add(p, scale(-2, add(u, v))), corner_b = add(back, scale(-2, add(u, v)));
-  std::vector<Case> objs{wall(corner, scale(4, u), scale(4, v), 2), wall(corner_b, scale(4, u), scale(4, v), 2)};
+  auto [k, n, u, v, p, objs] = thin_wall(g);
   const double angle = std::ldexp(1.0, static_cast<int>(-g.range(0, 30)));
   const V target = add(p, scale(1.5, add(scale(g.uniform(-1, 1), u), scale(g.uniform(-1, 1), v))));
   const V from = add(target, scale(g.uniform(1, 8), add(scale(angle, n), scale(g.sign(), u))));
@@ -307,14 +320,7 @@ Case spawn_terminator(Rng& g) {
 // hits its front, the light behind it (the back face must shadow) or in
 // front; reflections off it too.
 Case spawn_thin_wall(Rng& g) {
-  const long k = g.range(1, 40);
-  const double h = std::ldexp(1.0, static_cast<int>(-k));
-  const V n = g.unit3();
-  const V u = perpendicular(g, n), v = cross(n, u);
-  const V p = box(g, 4);
-  const V back = add(p, scale(-h, n));
-  const V corner = add(p, scale(-2, add(u, v))), corner_b = add(back, scale(-2, add(u, v)));
-  std::vector<Case> objs{wall(corner, scale(4, u), scale(4, v), 2), wall(corner_b, scale(4, u), scale(4, v), 2)};
+  auto [k, n, u, v, p, objs] = thin_wall(g);
   const V target = add(p, scale(1.5, add(scale(g.uniform(-1, 1), u), scale(g.uniform(-1, 1), v))));
   const V eye = add(target, scale(g.uniform(2, 8), add(n, scale(0.7, g.in_ball3()))));
   const bool behind = g.below(4) != 0;

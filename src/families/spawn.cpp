@@ -310,13 +310,15 @@ class SpawnFamily final : public Family {
     const ExactAnswer e2 = sec.family->oracle(sec, exact::kAllFormats, m);
     const auto& es = e2.as<SceneResult>();
     const bool shadow = sp.kind == SpawnKind::shadow;
-    // Near the start: within 2^(−p/2) (1 + max |o_i|) of the origin, p the
-    // type's precision (beyond rounding error, far below any object's size).
+    // Near the start: within 2^(16−p) (1 + max |o_i|) of the origin, p the
+    // type's precision: 65536 units of rounding error at the origin's
+    // magnitude (every offset strategy's moves are below it), below the
+    // size of any object the type can still tell from a point.
     const int prec = r.type == Scalar::f32 ? 24 : 53;
     const long double dl = std::sqrt(static_cast<long double>(r2.d[0]) * r2.d[0] + static_cast<long double>(r2.d[1]) * r2.d[1] +
                                      static_cast<long double>(r2.d[2]) * r2.d[2]);
     const long double big = 1 + std::max({std::fabs(r2.o[0]), std::fabs(r2.o[1]), std::fabs(r2.o[2])});
-    auto near = [&](long double t) { return t * dl <= std::ldexp(big, -prec / 2); };
+    auto near = [&](long double t) { return t * dl <= std::ldexp(big, 16 - prec); };
     const int k = a.spawn_left;
     // The ray as made crosses the surface it left at its start. Its origin
     // lies on the wrong side where the ray heads for the side the primary
