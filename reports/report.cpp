@@ -782,6 +782,10 @@ json load_renders(const std::string& dir, bool with_images, std::vector<std::str
       problems.push_back(where + ": not a render summary graze can read (" + valid_utf8(e.what()) + "); left out");
     }
   }
+  // By scene name: a scene at the origin before its copies far from it.
+  std::stable_sort(out.begin(), out.end(), [](const json& a, const json& b) {
+    return a["scene"].get<std::string>() < b["scene"].get<std::string>();
+  });
   return out;
 }
 
