@@ -299,6 +299,7 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
                                    static_cast<double>(e.normal.n[2].f80)};
               const double len = std::sqrt(r.d[0] * r.d[0] + r.d[1] * r.d[1] + r.d[2] * r.d[2]);
               shade = 0.2 + 0.8 * std::fabs((n[0] * r.d[0] + n[1] * r.d[1] + n[2] * r.d[2]) / len);
+              if (!std::isfinite(shade)) shade = 0.6;  // a direction too long for its square in double
             }
             px.exact = scaled(kPalette[sr.nearest % 7], shade);
           }

@@ -297,7 +297,8 @@ class SpawnFamily final : public Family {
     };
     // The primary hit: the routine's must be the exact one's object.
     if (ps.nearest < 0) return a.spawned ? fail(kPrimary) : o;
-    if (!a.spawned || a.spawn_left != ps.nearest) return fail(kPrimary);
+    if (!a.spawned || a.spawn_left != ps.nearest || a.spawn_left >= static_cast<int>(ps.objects.size()))
+      return fail(kPrimary);
     // The secondary ray as the routine made it, by the exact oracle.
     o.figures |= 1u << kSpawned;
     const auto& sc = sp.scene.as<SceneCase>();
