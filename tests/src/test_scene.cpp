@@ -127,7 +127,8 @@ TEST(Scene, ACaseWritesAndReadsBackTheSame) {
       R"({"kind":"polygon","vertices":[[-1,-1,5],[1,-1,5],[0,1,5]]}]})");
   const std::string line = to_json_line(c);
   EXPECT_EQ(to_json_line(parse(line)), line);
-  for (const auto& o : nlohmann::json::parse(line).at("objects")) EXPECT_FALSE(o.contains("ray")) << line;
+  const nlohmann::json j = nlohmann::json::parse(line);  // kept: a range over parse(...).at(...) outlives the temporary
+  for (const auto& o : j.at("objects")) EXPECT_FALSE(o.contains("ray")) << line;
 }
 
 // A renderer's loop that picks the other sphere is a wrong object, counted
