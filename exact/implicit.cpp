@@ -337,10 +337,14 @@ inline int compare(const AlgebraicRoot& r, const Q& x) {
 // sign P(t*) at the root r, exactly, refining r in place. Where P(t*) ≠ 0,
 // P(mid) has its sign once |P(mid)| > L (hi − lo)/2, L = Σ k|p_k| M^(k−1)
 // (M = max(|lo|, |hi|)) bounding |P'| on [lo, hi] ∋ t*, so that
-// |P(t*) − P(mid)| < L (hi − lo)/2. Whether P(t*) = 0 is decided, if the
-// bisections run long, by gcd(P, g): r's factor g is square-free with one
-// root in (lo, hi) and g(lo), g(hi) ≠ 0, so t* is a root of the gcd (a
-// factor of g) iff the gcd changes sign there.
+// |P(t*) − P(mid)| < L (hi − lo)/2. Whether P(t*) = 0 is decided, after 16
+// bisections, by gcd(P, g): r's factor g is square-free with one root in
+// (lo, hi) and g(lo), g(hi) ≠ 0, so t* is a root of the gcd (a factor of g)
+// iff the gcd changes sign there. (After 256 it was: a zero component of a
+// normal, as an axis-aligned tangent has, then cost 256 bisections per
+// call, on an interval the calls share and keep narrowing, so the numbers
+// grew with every call — 43 s for one torus under a transform, which the
+// libFuzzer transform harness found.)
 int sign_at_root(const QPoly& P, AlgebraicRoot& r) {
   if (P.empty()) return 0;
   bool zero_checked = false;
@@ -351,7 +355,7 @@ int sign_at_root(const QPoly& P, AlgebraicRoot& r) {
     Q L = 0, Mk = 1;
     for (int k = 1; k <= degree(P); ++k) L += k * abs(P[k]) * Mk, Mk *= M;
     if (abs(v) > L * (r.hi - r.lo) / 2) return sgn(v);
-    if (!zero_checked && it >= 256) {
+    if (!zero_checked && it >= 16) {
       zero_checked = true;
       const QPoly G = gcd(P, to_q(*r.g));
       if (degree(G) >= 1 && sgn(eval_q(G, r.lo)) * sgn(eval_q(G, r.hi)) < 0) return 0;

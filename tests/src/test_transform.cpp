@@ -380,3 +380,24 @@ TEST(TransformOracle, AnImplicitSphereHasTheQuadricsNormal) {
   }
   EXPECT_GT(hits, 20);
 }
+
+// The regression of a slow path the libFuzzer transform harness found: a
+// torus under a transform, met tangentially (double roots) where its world
+// normal is (0, 0, 1), two components exactly zero. Each zero component was
+// decided only after 256 bisections per comparison, on an interval every
+// call narrowed further (43 s for the two paths). Both paths agree, and the
+// normal is there.
+TEST(TransformOracle, AZeroNormalComponentAtATangentTorusRootIsDecided) {
+  const Case c = parse(
+      R"({"kind":"implicit","ray":{"d":["0x0p+0","0x1p-12","0x0p+0"],"o":["-0x1.4p-9","0x0p+0","0x1p-13"]},)"
+      R"("torus":{"R":"0x1p+1","axis":"x","center":["0x0p+0","0x0p+0","0x0p+0"],"r":"0x1p+0"},)"
+      R"("transform":["0x1p-12","0x0p+0","0x1.ff8p+7","0x0p+0","0x1.801p+9","0x1p+3","0x1.fe8p-9","0x1.fep-9",)"
+      R"("0x1p-13","0x0p+0","0x0p+0","0x0p+0"]})");
+  const unsigned all = exact::kAllFormats | exact::kNormal;
+  const ExactAnswer model = oracle(c, all), world = oracle(c, all | exact::kWorldPath);
+  EXPECT_EQ(model.verdict, "tangent");
+  expect_same_answer(model, world, "tangent torus");
+  ASSERT_TRUE(model.normal.has_normal);
+  EXPECT_EQ(model.normal.n[0].f64, 0.0);
+  EXPECT_EQ(model.normal.n[1].f64, 0.0);
+}
