@@ -123,7 +123,8 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
   const auto& sp = c.as<SpawnCase>();
   const auto& sc = sp.scene.as<SceneCase>();
   Answer out;
-  const Routine* primary = find_routine(std::string("scene/robust/") + std::string(to_string(scalar_of<T>())));
+  // Looked up once (it was a name built and searched for on every case).
+  static const Routine* const primary = find_routine(std::string("scene/robust/") + std::string(to_string(scalar_of<T>())));
   if (!primary) return adapt::not_applicable();
   Answer a = primary->run(sp.scene);
   if (!a.fault.empty()) return a;
