@@ -58,7 +58,8 @@ add_library(graze_exact STATIC
   exact/intermediates.cpp
   exact/numbers.cpp
   exact/affine.cpp
-  exact/real.cpp)
+  exact/real.cpp
+  exact/filter.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(graze_exact

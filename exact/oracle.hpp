@@ -39,8 +39,24 @@ struct BadInput : std::invalid_argument {
 //    roots' signs), and rounding settled by a proven MPFR enclosure, falling
 //    back to exact comparison where the enclosure straddles a midpoint;
 //  - reference: GMP rationals throughout, roots as CGAL Root_of_2, signs and
-//    every rounding decision by exact comparison.
-enum class Method { fast, reference };
+//    every rounding decision by exact comparison;
+//  - filtered: a floating-point stage first (exact/filter.hpp: double-word
+//    arithmetic with a proven error bound on every value), answering each
+//    decision and rounding only where its bound proves the answer, and the
+//    fast method wherever it cannot (tests/exact/test_methods.cpp checks all
+//    three agree). Families without a filter yet answer by the fast method.
+enum class Method { fast, reference, filtered };
+std::string_view to_string(Method m);  // "fast", "reference", "filtered"
+
+// Per decision of the filtered method (a name such as "quadric.signs"), how
+// often its filter answered and how often it fell to the exact stage, over
+// the whole process. A decision is counted where it is attempted: a case
+// that falls to exact at one decision does not attempt the later ones.
+struct DecisionCount {
+  std::string name;
+  unsigned long long filtered = 0, exact = 0;
+};
+std::vector<DecisionCount> decision_counts();
 
 // How often the fast method's rounding filter decided alone, and how often
 // it fell back to exact comparison (process-wide counters).

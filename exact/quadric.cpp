@@ -16,6 +16,7 @@
 #include "exact/normals.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/integers.hpp"
+#include "exact/filter.hpp"
 #include "exact/rounding.hpp"
 
 namespace graze::exact {
@@ -424,6 +425,169 @@ std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsig
   return round_simple_root(k, ap, !larger, formats);
 }
 
+// ================================================================ filtered
+//
+// The filtered stage (exact/filter.hpp has the arithmetic and its bounds):
+// the quadratic a t² + 2h t + c (h = b/2, exact) in double-word values with
+// proven error bounds. Signs decide the verdict as the fast method does
+// (Vieta), Δ' = h² − a c = Δ/4 decides how many roots; the roots by the
+// stable form q = −(h + sign(h)√Δ'), roots q/a and c/q (no cancellation in
+// q: h and sign(h)√Δ' share a sign), each rounded where its enclosure
+// proves it; the cancellation and the grazing parameter are the same
+// ratios as the exact stage's (the factor 4 cancels) rounded the same way.
+// Any step it cannot prove returns false, and the caller answers by the
+// fast method. Not filtered (the fast method answers): a = 0 or Δ = 0
+// exactly, and the exact-t, normal and transformed paths.
+
+namespace flt = filter;
+using flt::BV;
+using flt::Decision;
+
+// What the filtered solve proves, in the terms of both result structs.
+struct FilteredSolve {
+  int disc_sign = 0;
+  bool first = false, second = false;  // Vieta: the smaller root ≥ 0; some root ≥ 0
+  int root_count = 0;
+  Rounded roots[2];
+  double cancellation_bits = 0, grazing = 0;
+};
+
+// One simple root: v rounded to the formats, or the error-free zero.
+bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
+  if (flt::sign(v) == 0) {
+    out = detail::round_all(Q(0), formats);
+    return true;
+  }
+  return flt::round_all(v, formats, out);
+}
+
+// `r2` (the sphere's r², with its a) asks for the sphere's grazing figure
+// (h − r)/r; without it, −Δ / max(b², |4ac|).
+bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out) {
+  const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
+  const BV disc = flt::sub(h2, ac);
+  const int sa = flt::sign(a), sh = flt::sign(h), sc = flt::sign(c), sd = flt::sign(disc), sac = flt::sign(ac);
+  // max(h², |ac|): h² − |ac| is Δ' itself when ac ≥ 0.
+  const int sbig = sac >= 0 ? sd : flt::sign(flt::add(h2, ac));
+  if (!flt::decided(Decision::quadric_signs, sa != 0 && sa != 2 && sh != 2 && sc != 2 && sd != 0 && sd != 2 &&
+                                                  sac != 2 && sbig != 2))
+    return false;
+  out.disc_sign = sd;
+  const int P = sc * sa, S = -sh * sa;
+  out.first = P >= 0 && S >= 0;
+  out.second = !(P > 0 && S < 0);
+  if (sd > 0) {
+    const BV root = flt::sqrt(disc);
+    const BV q = sh >= 0 ? flt::neg(flt::add(h, root)) : flt::sub(root, h);
+    const int sq = flt::sign(q);
+    bool ok = sq == 1 || sq == -1;
+    if (ok) {
+      const BV x1 = flt::div(q, a), x2 = flt::div(c, q);
+      // q/a is the smaller root when a and q have opposite signs.
+      const bool x1_smaller = (sa > 0) == (sq < 0);
+      ok = filtered_root(x1_smaller ? x1 : x2, formats, out.roots[0]) &&
+           filtered_root(x1_smaller ? x2 : x1, formats, out.roots[1]);
+    }
+    if (!flt::decided(Decision::quadric_roots, ok)) return false;
+    out.root_count = 2;
+  }
+  // Figures: cancellation log2(max(h², |ac|) / |Δ'|) ≥ 0, and the grazing.
+  const BV big = sbig >= 0 ? h2 : (sac >= 0 ? ac : flt::neg(ac));
+  const BV adisc = sd > 0 ? disc : flt::neg(disc);
+  double bits = 0;
+  bool ok = flt::log2_ratio(big, adisc, bits);
+  out.cancellation_bits = std::max(0.0, bits);
+  if (ok && r2) {
+    // e = −Δ'/(a r²), and (a r² − Δ')/(a r²) = 1 + e, each rounded to double.
+    const BV ar2 = flt::mul(a, *r2);
+    ok = flt::round<double>(flt::div(flt::neg(disc), ar2), out.grazing);
+    double one_plus_e = 0;
+    ok = ok && flt::round<double>(flt::div(flt::sub(ar2, disc), ar2), one_plus_e);
+    out.grazing = out.grazing / (std::sqrt(one_plus_e) + 1.0);
+  } else if (ok) {
+    ok = flt::round<double>(flt::div(flt::neg(disc), big), out.grazing);
+  }
+  return flt::decided(Decision::quadric_figures, ok);
+}
+
+bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r) {
+  FilteredSolve s;
+  if (!filtered_solve(a, h, c, r2, formats, s)) return false;
+  r.discriminant_sign = s.disc_sign;
+  r.cancellation_bits = s.cancellation_bits;
+  r.grazing = s.grazing;
+  r.root_count = s.root_count;
+  r.roots[0] = s.roots[0], r.roots[1] = s.roots[1];
+  if (s.root_count == 2 && (s.first || s.second)) {
+    r.verdict = RayVerdict::hit;
+    r.has_t = true;
+    r.t = s.first ? s.roots[0] : s.roots[1];
+  }
+  return true;
+}
+
+BV half(const BV& x) { return {x.hi / 2, x.lo / 2, x.err / 2}; }  // exact in the filter's range
+
+std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned formats) {
+  if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2], in.center[0], in.center[1],
+                         in.center[2], in.radius))
+    return std::nullopt;
+  BV f[3], d[3];
+  for (int i = 0; i < 3; ++i) f[i] = flt::sum_exact(in.o[i], -in.center[i]), d[i] = flt::exact(in.d[i]);
+  const BV a = flt::add(flt::add(flt::prod_exact(in.d[0], in.d[0]), flt::prod_exact(in.d[1], in.d[1])),
+                        flt::prod_exact(in.d[2], in.d[2]));
+  const BV h = flt::dot3(f, d);
+  const BV r2 = flt::prod_exact(in.radius, in.radius);
+  const BV c = flt::sub(flt::dot3(f, f), r2);
+  RayQuadricResult r;
+  if (!filtered_ray(a, h, c, &r2, formats, r)) return std::nullopt;
+  return r;
+}
+
+std::optional<RayQuadricResult> filtered_quadric(const QuadricInput& in, unsigned formats) {
+  const double* q = in.coef;
+  if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) ||
+      !flt::all_in_range(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9]))
+    return std::nullopt;
+  using flt::exact;
+  using flt::mul;
+  using flt::add;
+  using flt::prod_exact;
+  const double ox = in.o[0], oy = in.o[1], oz = in.o[2], dx = in.d[0], dy = in.d[1], dz = in.d[2];
+  auto m3 = [](double x, double y, double z) { return mul(prod_exact(x, y), exact(z)); };
+  // a = A dx² + B dx dy + C dx dz + D dy² + E dy dz + F dz²
+  const BV a = add(add(add(m3(q[0], dx, dx), m3(q[1], dx, dy)), add(m3(q[2], dx, dz), m3(q[3], dy, dy))),
+                   add(m3(q[4], dy, dz), m3(q[5], dz, dz)));
+  // h = b/2 = A ox dx + D oy dy + F oz dz + (B(ox dy + oy dx) + C(ox dz + oz dx) + E(oy dz + oz dy)
+  //     + G dx + H dy + J dz)/2
+  const BV sq = add(add(m3(q[0], ox, dx), m3(q[3], oy, dy)), m3(q[5], oz, dz));
+  const BV mixed = add(add(add(mul(exact(q[1]), add(prod_exact(ox, dy), prod_exact(oy, dx))),
+                               mul(exact(q[2]), add(prod_exact(ox, dz), prod_exact(oz, dx)))),
+                           mul(exact(q[4]), add(prod_exact(oy, dz), prod_exact(oz, dy)))),
+                       add(add(prod_exact(q[6], dx), prod_exact(q[7], dy)), prod_exact(q[8], dz)));
+  const BV h = add(sq, half(mixed));
+  // c = A ox² + B ox oy + C ox oz + D oy² + E oy oz + F oz² + G ox + H oy + J oz + K
+  const BV c = add(add(add(add(m3(q[0], ox, ox), m3(q[1], ox, oy)), add(m3(q[2], ox, oz), m3(q[3], oy, oy))),
+                       add(m3(q[4], oy, oz), m3(q[5], oz, oz))),
+                   add(add(add(prod_exact(q[6], ox), prod_exact(q[7], oy)), prod_exact(q[8], oz)), exact(q[9])));
+  RayQuadricResult r;
+  if (!filtered_ray(a, h, c, nullptr, formats, r)) return std::nullopt;
+  return r;
+}
+
+std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, unsigned formats) {
+  if (!flt::all_in_range(a, b, c)) return std::nullopt;
+  FilteredSolve s;
+  if (!filtered_solve(flt::exact(a), flt::exact(b / 2), flt::exact(c), nullptr, formats, s)) return std::nullopt;
+  QuadraticResult r;
+  r.verdict = s.disc_sign > 0 ? QuadraticVerdict::two : QuadraticVerdict::none;
+  r.root_count = s.root_count;
+  r.roots[0] = s.roots[0], r.roots[1] = s.roots[1];
+  r.cancellation_bits = s.cancellation_bits;
+  r.grazing = s.grazing;
+  return r;
+}
+
 // ================================================================ transforms, normals
 //
 // A quadric yᵀS y + 2gᵀy + K in dyadics (exact/affine.hpp): under a
@@ -582,7 +746,7 @@ RayQuadricResult solve_quadric(const DQuadric& model, const double o[3], const d
   }
   const DRay k = along(q, O, U);
   RayQuadricResult r;
-  if (m == Method::fast) r = fast_solve_ray(int_of(k), formats);
+  if (m != Method::reference) r = fast_solve_ray(int_of(k), formats);
   else r = solve_ray(ExactQuadratic(to_q(k.a), to_q(k.b), to_q(k.c)), formats);
   if (sphere_r && (!X || space == Space::model)) {
     // e = h²/r² − 1 = −Δ / (4 a r²) for the (scaled) model sphere.
@@ -615,7 +779,9 @@ RayQuadricResult sphere(const SphereInput& in, unsigned formats, Method m) {
     const Dyadic r = dyadic(in.radius);
     return solve_quadric(dquadric_of_sphere(in.center, in.radius), in.o, in.d, X ? &*X : nullptr, in.space, formats, m, &r);
   }
-  return m == Method::fast ? fast_sphere(in, formats) : reference_sphere(in, formats);
+  if (m == Method::filtered && !(formats & kExactT))
+    if (auto r = filtered_sphere(in, formats)) return *r;
+  return m == Method::reference ? reference_sphere(in, formats) : fast_sphere(in, formats);
 }
 RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
   pre::ray(in.o, in.d);
@@ -630,15 +796,19 @@ RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
     if (in.transform) X = detail::checked_affine(*in.transform);
     return solve_quadric(dquadric_of(in.coef), in.o, in.d, X ? &*X : nullptr, in.space, formats, m, nullptr);
   }
-  return m == Method::fast ? fast_quadric(in, formats) : reference_quadric(in, formats);
+  if (m == Method::filtered && !(formats & kExactT))
+    if (auto r = filtered_quadric(in, formats)) return *r;
+  return m == Method::reference ? reference_quadric(in, formats) : fast_quadric(in, formats);
 }
 QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method m) {
   for (double x : {a, b, c}) pre::finite(x, "coef");
-  return m == Method::fast ? fast_quadratic(a, b, c, formats) : reference_quadratic(a, b, c, formats);
+  if (m == Method::filtered)
+    if (auto r = filtered_quadratic(a, b, c, formats)) return *r;
+  return m == Method::reference ? reference_quadratic(a, b, c, formats) : fast_quadratic(a, b, c, formats);
 }
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats, Method m) {
   for (double x : {a, b, c}) pre::finite(x, "coef");
-  return m == Method::fast ? fast_herbie(a, b, c, sign, formats) : reference_herbie(a, b, c, sign, formats);
+  return m == Method::reference ? reference_herbie(a, b, c, sign, formats) : fast_herbie(a, b, c, sign, formats);
 }
 
 }  // namespace graze::exact

@@ -479,7 +479,7 @@ struct RunArgs {
   std::string json_out;
   unsigned threads = 0;
   bool quiet = false;
-  std::string oracle = "fast";
+  std::string oracle = "filtered";
   std::string db, shard;
   unsigned shards = 0;  // --shards N, for --shard auto under a Kubernetes Indexed Job
   bool resume = false;
@@ -488,8 +488,13 @@ struct RunArgs {
   std::string fail_if;
 };
 
+constexpr const char* kOracleHelp =
+    "exact method: filtered (default: floating-point filters with proven error bounds, the fast method where they "
+    "cannot decide), fast (GMP integers) or reference (CGAL/mpq, every decision exact); all give the same answers";
+
 graze::exact::Method method_of(const std::string& s) {
-  return s == "reference" ? graze::exact::Method::reference : graze::exact::Method::fast;
+  if (s == "reference") return graze::exact::Method::reference;
+  return s == "fast" ? graze::exact::Method::fast : graze::exact::Method::filtered;
 }
 
 int cmd_run(const RunArgs& a) {
@@ -649,13 +654,12 @@ int main(int argc, char** argv) {
   PluginArgs list_plugins, run_plugins, replay_plugins, search_plugins, shrink_plugins;
   list_plugins.add_to(list);
 
-  std::string classify_file, classify_oracle = "fast";
+  std::string classify_file, classify_oracle = "filtered";
   auto* classify = app.add_subcommand("classify", "exact verdicts of cases (JSON Lines) as JSON Lines");
   classify->add_option("cases", classify_file, "a JSON Lines file of cases, or - for standard input")->required();
   classify->add_option("--oracle", classify_oracle,
-                       "exact method: fast (filtered, default) or reference (CGAL/mpq, every decision exact); "
-                       "both give the same answers")
-      ->check(CLI::IsMember({"fast", "reference"}));
+                       kOracleHelp)
+      ->check(CLI::IsMember({"filtered", "fast", "reference"}));
 
   RunArgs ra;
   auto* run = app.add_subcommand("run", "routines beside the exact oracle on generated or given cases");
@@ -667,8 +671,8 @@ int main(int argc, char** argv) {
   run->add_option("--json", ra.json_out, "write the JSON summary here");
   run->add_option("--threads", ra.threads, "worker threads (default: all cores; at most 256)")->check(CLI::Range(1u, 256u));
   run->add_flag("--quiet", ra.quiet, "no table on standard output");
-  run->add_option("--oracle", ra.oracle, "exact method: fast (default) or reference")
-      ->check(CLI::IsMember({"fast", "reference"}));
+  run->add_option("--oracle", ra.oracle, kOracleHelp)
+      ->check(CLI::IsMember({"filtered", "fast", "reference"}));
   run->add_option("--db", ra.db, "commit figures and findings to this campaign file (SQLite) chunk by chunk");
   run->add_flag("--resume", ra.resume, "continue the campaign in --db, skipping its committed chunks");
   run->add_option("--shard", ra.shard,
@@ -702,7 +706,7 @@ int main(int argc, char** argv) {
   replay->add_flag("--json", replay_json, "JSON instead of the tables");
   replay_plugins.add_to(replay);
 
-  std::string render_scene, render_json, render_oracle = "fast";
+  std::string render_scene, render_json, render_oracle = "filtered";
   graze::RenderOptions render_opts;
   int render_scale = -1;
   auto* renderc = app.add_subcommand("render", "a scene drawn pixel by pixel: the exact view beside each routine's "
@@ -716,8 +720,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 600));
   renderc->add_option("--threads", render_opts.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 256));
   renderc->add_option("--json", render_json, "write the summary here (schema graze.render/1)");
-  renderc->add_option("--oracle", render_oracle, "exact method: fast (default) or reference")
-      ->check(CLI::IsMember({"fast", "reference"}));
+  renderc->add_option("--oracle", render_oracle, kOracleHelp)
+      ->check(CLI::IsMember({"filtered", "fast", "reference"}));
 
   std::string search_routine, search_generator, search_objective = "bits", search_json;
   std::uint64_t search_budget = 2000, search_seed = 1;

@@ -28,7 +28,7 @@ struct RenderOptions {
   std::string routines = "scene/*";
   std::string png_dir;
   unsigned threads = 0;
-  exact::Method method = exact::Method::fast;
+  exact::Method method = exact::Method::filtered;
 };
 
 // Draws the scene for each routine into png_dir/<scene>__<routine>.png (and

@@ -278,7 +278,7 @@ nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::v
   j["count"] = n;
   if (opt.shards > 1) j["shard"] = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
   j["cases_without_routine"] = skipped;
-  j["oracle"] = opt.method == exact::Method::fast ? "fast" : "reference";
+  j["oracle"] = {{"method", std::string(exact::to_string(opt.method))}};
   nlohmann::json rs = nlohmann::json::array(), timing = nlohmann::json::object();
   for (std::size_t k = 0; k < stats.size(); ++k) {
     if (stats[k].cases > 0) rs.push_back(stats[k].summary(*routines[k]));
@@ -336,6 +336,9 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     if (std::find(runs.begin(), runs.end(), row.id) == runs.end()) continue;
     opt.generator = gen::find_generator(row.key.generator);
     opt.seed = row.key.seed;
+    opt.method = row.key.oracle == "reference" ? exact::Method::reference
+                 : row.key.oracle == "fast"    ? exact::Method::fast
+                                               : exact::Method::filtered;
     count = std::max(count, row.key.count);
     // A run's totals at a time (an older store's chunk states merged as
     // read: memory flat in the number of chunks); the worst cases are kept
@@ -382,8 +385,28 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
   return summary_json(opt, count, stats, rs, 0);
 }
 
+namespace {
+
+// The filtered oracle's decisions since `before` (decision_counts() is
+// process-wide): per decision, how often its filter answered and how often
+// it fell to the exact stage; decisions not attempted are left out.
+nlohmann::json decisions_since(const std::vector<exact::DecisionCount>& before) {
+  nlohmann::json d = nlohmann::json::object();
+  const auto now = exact::decision_counts();
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    const auto f = now[i].filtered - (i < before.size() ? before[i].filtered : 0);
+    const auto e = now[i].exact - (i < before.size() ? before[i].exact : 0);
+    if (f + e == 0) continue;
+    d[now[i].name] = {{"filtered", f}, {"exact", e}, {"filtered_rate", static_cast<double>(f) / static_cast<double>(f + e)}};
+  }
+  return d;
+}
+
+}  // namespace
+
 nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
+  const auto decisions_before = exact::decision_counts();
   const std::uint64_t n = opt.generator ? opt.count : opt.cases.size();
   const std::uint64_t positions = opt.generator ? shard_length(opt, n) : n;
   const std::uint64_t chunks = chunks_of(positions, opt.chunk);
@@ -399,7 +422,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
     if (!opt.generator) throw StoreError("--db needs a generator (given cases have no campaign to resume)");
     store = std::make_unique<Store>(opt.db, true);
     RunKey key{opt.generator->name, opt.seed, opt.count, opt.shard, opt.shards, opt.routine_patterns,
-               opt.method == exact::Method::fast ? "fast" : "reference", opt.chunk};
+               std::string(exact::to_string(opt.method)), opt.chunk};
     run_id = store->find_run(key);
     if (run_id >= 0 && !opt.resume)
       throw StoreError(opt.db + ": this campaign is already there; --resume continues it");
@@ -510,6 +533,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
 
   if (!opt.generator) with_given_cases(opt, total);
   nlohmann::json j = store ? summarize(*store, {run_id}) : summary_json(opt, n, total, opt.routines, skipped);
+  j["oracle"]["decisions"] = decisions_since(decisions_before);
   if (store) {
     j["seed"] = opt.seed;
     j["count"] = n;

@@ -25,7 +25,7 @@ struct RunOptions {
   std::uint64_t count = 0;
   std::uint64_t seed = 1;
   unsigned threads = 1;
-  exact::Method method = exact::Method::fast;
+  exact::Method method = exact::Method::filtered;
   std::string routine_patterns = "*";  // as given, for the campaign's key
   // Campaigns (generated cases only):
   unsigned shard = 0, shards = 1;  // this process takes the indices ≡ shard (mod shards)
@@ -59,13 +59,13 @@ struct CaseResult {
 // routine's, from a batch) or nullptr to run it here. `extra_formats` asks
 // the oracle for more (exact::kNormal: `graze render` shades by it).
 CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines,
-                         exact::Method method = exact::Method::fast,
+                         exact::Method method = exact::Method::filtered,
                          const std::vector<const Answer*>* given = nullptr, unsigned extra_formats = 0);
 // The outcome of an answer: the family's judgement, or the fault of audited
 // code that gave none.
 Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m);
 // The oracle on a case (its family's), rounded to `formats`.
-ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::fast);
+ExactAnswer oracle(const Case& c, unsigned formats, exact::Method method = exact::Method::filtered);
 
 // The summary (schema graze.run/1). Progress and timing go to `log`. With
 // opt.db, every chunk is committed to the store as it is done, and the

@@ -112,6 +112,12 @@ BENCHMARK_CAPTURE(oracle, fast_f64_uniform, "sphere/uniform", kF64, graze::exact
 BENCHMARK_CAPTURE(oracle, fast_f64_grazing, "sphere/grazing", kF64, graze::exact::Method::fast);
 BENCHMARK_CAPTURE(oracle, fast_all_uniform, "sphere/uniform", kAllFormats, graze::exact::Method::fast);
 BENCHMARK_CAPTURE(oracle, fast_all_grazing, "sphere/grazing", kAllFormats, graze::exact::Method::fast);
+BENCHMARK_CAPTURE(oracle, filtered_verdict_uniform, "sphere/uniform", 0u, graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(oracle, filtered_verdict_grazing, "sphere/grazing", 0u, graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(oracle, filtered_f64_uniform, "sphere/uniform", kF64, graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(oracle, filtered_f64_grazing, "sphere/grazing", kF64, graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(oracle, filtered_all_uniform, "sphere/uniform", kAllFormats, graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(oracle, filtered_all_grazing, "sphere/grazing", kAllFormats, graze::exact::Method::filtered);
 BENCHMARK_CAPTURE(oracle, reference_verdict_uniform, "sphere/uniform", 0u, graze::exact::Method::reference);
 BENCHMARK_CAPTURE(oracle, reference_verdict_grazing, "sphere/grazing", 0u, graze::exact::Method::reference);
 BENCHMARK_CAPTURE(oracle, reference_f64_uniform, "sphere/uniform", kF64, graze::exact::Method::reference);

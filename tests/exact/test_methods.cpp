@@ -1,5 +1,6 @@
-// The fast and the reference exact methods must agree on every case, to the
-// bit: verdicts, every rounding, the cancellation and the grazing parameter.
+// The three exact methods (reference, fast, filtered) must agree on every
+// case, to the bit: verdicts, every rounding, the cancellation and the
+// grazing parameter.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,31 +44,37 @@ void expect_same(const ex::RayQuadricResult& f, const ex::RayQuadricResult& r, c
   EXPECT_TRUE(same_bits(f.grazing, r.grazing)) << what << " " << f.grazing << " vs " << r.grazing;
 }
 
-void check_case(const graze::Case& c) {
+void check_quadratic(const graze::QuadraticCase& qc, ex::Method m, const std::string& what) {
+  const auto& q = qc.coef;
+  auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, m);
+  auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
+  ASSERT_EQ(f.verdict, r.verdict) << what;
+  ASSERT_EQ(f.root_count, r.root_count) << what;
+  for (int i = 0; i < f.root_count; ++i) expect_same(f.roots[i], r.roots[i], what);
+  EXPECT_TRUE(same_bits(f.cancellation_bits, r.cancellation_bits)) << what;
+  EXPECT_TRUE(same_bits(f.grazing, r.grazing)) << what;
+  for (int s : {+1, -1}) {
+    auto hf = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, m);
+    auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
+    ASSERT_EQ(hf.has_value(), hr.has_value()) << what;
+    if (hf) expect_same(*hf, *hr, what + " herbie");
+  }
+}
+
+// Each of fast and filtered against reference, in the formats given.
+void check_case(const graze::Case& c, unsigned formats = ex::kAllFormats) {
   const std::string what = graze::to_json_line(c);
-  if (c.is<graze::SphereCase>()) {
+  for (ex::Method m : {ex::Method::fast, ex::Method::filtered}) {
+    const std::string w = std::string(ex::to_string(m)) + " " + what;
+    if (c.is<graze::SphereCase>()) {
       const ex::SphereInput in = graze::sphere_input(c.as<graze::SphereCase>());
-      expect_same(ex::sphere(in, ex::kAllFormats, ex::Method::fast),
-                  ex::sphere(in, ex::kAllFormats, ex::Method::reference), what);
-  } else if (c.is<graze::QuadricCase>()) {
+      expect_same(ex::sphere(in, formats, m), ex::sphere(in, formats, ex::Method::reference), w);
+    } else if (c.is<graze::QuadricCase>()) {
       const ex::QuadricInput in = graze::quadric_input(c.as<graze::QuadricCase>());
-      expect_same(ex::quadric(in, ex::kAllFormats, ex::Method::fast),
-                  ex::quadric(in, ex::kAllFormats, ex::Method::reference), what);
-  } else if (c.is<graze::QuadraticCase>()) {
-      const auto& q = c.as<graze::QuadraticCase>().coef;
-      auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::fast);
-      auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
-      ASSERT_EQ(f.verdict, r.verdict) << what;
-      ASSERT_EQ(f.root_count, r.root_count) << what;
-      for (int i = 0; i < f.root_count; ++i) expect_same(f.roots[i], r.roots[i], what);
-      EXPECT_TRUE(same_bits(f.cancellation_bits, r.cancellation_bits)) << what;
-      EXPECT_TRUE(same_bits(f.grazing, r.grazing)) << what;
-      for (int s : {+1, -1}) {
-        auto hf = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::fast);
-        auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
-        ASSERT_EQ(hf.has_value(), hr.has_value()) << what;
-        if (hf) expect_same(*hf, *hr, what + " herbie");
-      }
+      expect_same(ex::quadric(in, formats, m), ex::quadric(in, formats, ex::Method::reference), w);
+    } else if (c.is<graze::QuadraticCase>()) {
+      check_quadratic(c.as<graze::QuadraticCase>(), m, w);
+    }
   }
 }
 

@@ -1,0 +1,293 @@
+// exact/filter.hpp — internal to exact/: the floating-point filters in front
+// of the exact work (Method::filtered). Double-word ("double-double")
+// arithmetic with a proven bound on every value's error, exact signs when
+// the bound allows, and correct rounding to f32, f64 and f80 when the
+// enclosure lies strictly between two rounding midpoints. Whatever the
+// filter cannot prove, it says so (false, or sign 2), and the caller goes to
+// the exact stage: the filter never guesses.
+//
+// Header-only, no GMP: plain doubles and long doubles.
+//
+// ---------------------------------------------------------------- the model
+//
+// IEEE 754 binary64, round to nearest, ties to even (the process never
+// changes the rounding mode; routines that do run in a plugin's own
+// process), u = 2^-53, no FMA contraction (-ffp-contract=off: the error-free
+// transformations below depend on it). The standard model fl(a op b) =
+// (a op b)(1 + δ), |δ| ≤ u, holds without underflow and overflow; the
+// callers check that every input is zero or has its magnitude within
+// 2^±kRange (kInputRange), which for the degrees the families compute (at
+// most 6) keeps every intermediate value within 2^±(6 kRange + 8) and every
+// rounding error of a nonzero product above 2^-1022 (normal), so the
+// standard model holds and the error-free transformations are exact.
+//
+// ---------------------------------------------------------------- a bounded value
+//
+// BV {hi, lo, err}: the double-word value v = hi + lo (|lo| ≤ ulp(hi)/2 after
+// every operation, by the final Fast2Sum) of an exact real x with
+// |v − x| ≤ err. Operations:
+//
+//  add(x, y): v = AccurateDWPlusDW(x, y), whose relative error against the
+//    exact v_x + v_y is at most ρ₊ = 3u² + 13u³ (Joldes, Muller, Popescu,
+//    "Tight and rigorous error bounds for basic building blocks of
+//    double-word arithmetic", ACM TOMS 44(2), 2017, theorem 3.?, algorithm 6).
+//    Then |v − (x + y)| ≤ err_x + err_y + ρ₊ |v_x + v_y|, and
+//    |v_x + v_y| ≤ |v| / (1 − ρ₊) ≤ |hi| (1 + u) / (1 − ρ₊). With
+//    kAddRel = 2^-103 ≥ ρ₊ (1 + u) / (1 − ρ₊) (3u² = 2^-104.4):
+//      err = err_x + err_y + kAddRel |hi|.
+//  mul(x, y): v = DWTimesDW1(x, y) (algorithm 10 there; its 2Prod by
+//    Dekker's splitting, exact without FMA in the range above), relative
+//    error at most ρ× = 7u² against v_x v_y (theorem 5.1 there). Then
+//    |v − x y| ≤ |v_x| err_y + |v_y| err_x + err_x err_y + ρ× |v_x v_y|, and
+//    with kMulRel = 2^-102 (16u² ≥ 7u² (1 + u) / (1 − ρ×)):
+//      err = |v_x| err_y + |v_y| err_x + err_x err_y + kMulRel |hi|,
+//    |v_x| taken as |hi_x| + |lo_x| (a double sum, rounded up below).
+//  div(x, y), sqrt(x): an approximation z in double-word, then the error
+//    a posteriori from the residual, which only needs add and mul:
+//      |x/y − z| ≤ (|x − z y|) / |y|, and x − z y = (v_x − z v_y) + (x − v_x)
+//      − z (y − v_y), so with r = v_x − z v_y computed as a BV (error e_r):
+//      |x/y − z| ≤ (|r| + e_r + err_x + |z| err_y) / (|v_y| − err_y);
+//      |√x − z| = |x − z²| / (√x + z) ≤ (|r| + e_r + err_x) / z for z > 0,
+//      r = v_x − z², x ≥ 0 known (its sign decided first).
+//  Every bound is itself computed in double from nonnegative terms, at most
+//  7 roundings deep, each ≤ u relative: up() multiplies by 1 + 2^-49, whose
+//  rounded product exceeds (1 − u)^-7 ≥ the accumulated factor, so every
+//  err is an upper bound (round-to-nearest bound arithmetic, made safe).
+//
+// ---------------------------------------------------------------- signs
+//
+// sign(x): +1 or −1 when |hi| (1 − 2^-50) > err (|v| ≥ |hi| (1 − u)); 0 when
+// hi = lo = err = 0 (an error-free zero: every operation above gives a zero
+// value only for a zero exact input to it — a relative error bound — and err
+// 0 means every input was exact); else 2, undecided.
+//
+// ---------------------------------------------------------------- rounding
+//
+// round<F>(x): the candidate c = RN_F(v) (f64: fl(hi + lo), the correctly
+// rounded exact sum of two doubles; f32: RN_32(hi) refined below; f80: the
+// x87 sum (long double)hi + lo, one rounding to 64 bits), the residual
+// r = v − c = (hi − c) + lo with hi − c exact (Sterbenz: c is within a factor
+// 2 of hi) and one rounding in the last sum (|r̃ − r| ≤ u_F' |r| in the
+// working type), and the half-gap g = min(c − pred(c), succ(c) − c) / 2 (exact).
+// If |r| + err < g strictly, every real in [v − err, v + err] lies strictly
+// between c's two rounding midpoints, so RN_F(x) = c — no tie is possible.
+// Zero, subnormal and near-overflow candidates are left to the exact stage.
+#pragma once
+
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "exact/oracle.hpp"
+
+namespace graze::exact::filter {
+
+// ---------------------------------------------------------------- decisions
+
+// The decisions the filters make, each counted (decision_counts()).
+enum class Decision : int {
+  quadric_signs,    // the signs of a, b, c and Δ (verdict, which root is first)
+  quadric_roots,    // each root correctly rounded to each requested format
+  quadric_figures,  // the cancellation and the grazing parameter
+  polyhedron_signs, // the signs of each halfspace's N and D
+  polyhedron_order, // which halfspaces bound t0 and t1, and t0, t1 against 0
+  polyhedron_round, // t0, t1 rounded, the cancellation and the grazing
+  triangle_side,    // a mesh triangle: the line's side of each edge (Plücker)
+  triangle_t,       // a mesh triangle hit: the sign of its t and the nearest
+  count
+};
+inline constexpr const char* kDecisionNames[] = {
+    "quadric.signs",    "quadric.roots",    "quadric.figures", "polyhedron.signs",
+    "polyhedron.order", "polyhedron.round", "mesh.side",       "mesh.nearest"};
+static_assert(sizeof kDecisionNames / sizeof *kDecisionNames == static_cast<int>(Decision::count));
+void count(Decision d, bool filtered);  // exact/filter.cpp
+// Counts d and passes ok through.
+inline bool decided(Decision d, bool ok) {
+  count(d, ok);
+  return ok;
+}
+
+inline constexpr double kAddRel = 0x1p-103;
+inline constexpr double kMulRel = 0x1p-102;
+inline constexpr int kInputRange = 120;  // inputs 0 or within 2^±120
+
+inline double up(double x) { return x * 0x1.0000000000008p0; }  // × (1 + 2^-49)
+
+// Every nonzero input within 2^±kInputRange (NaN and infinity fail).
+inline bool in_range(double x) {
+  const double a = std::fabs(x);
+  return x == 0 || (a >= 0x1p-120 && a <= 0x1p+120);
+}
+template <class... D>
+bool all_in_range(D... x) {
+  return (in_range(x) && ...);
+}
+
+// ---------------------------------------------------------------- error-free transformations
+
+struct DW {
+  double hi, lo;
+};
+inline DW two_sum(double a, double b) {
+  const double s = a + b, bb = s - a;
+  return {s, (a - (s - bb)) + (b - bb)};
+}
+inline DW fast_two_sum(double a, double b) {  // |a| ≥ |b| or a = 0
+  const double s = a + b;
+  return {s, b - (s - a)};
+}
+inline DW split(double a) {
+  const double c = 134217729.0 * a;  // 2^27 + 1
+  const double h = c - (c - a);
+  return {h, a - h};
+}
+inline DW two_prod(double a, double b) {  // Dekker: exact in the range above
+  const double p = a * b;
+  const DW x = split(a), y = split(b);
+  return {p, ((x.hi * y.hi - p) + x.hi * y.lo + x.lo * y.hi) + x.lo * y.lo};
+}
+inline DW dw_add(DW x, DW y) {  // AccurateDWPlusDW
+  const DW s = two_sum(x.hi, y.hi), t = two_sum(x.lo, y.lo);
+  const DW v = fast_two_sum(s.hi, s.lo + t.hi);
+  return fast_two_sum(v.hi, t.lo + v.lo);
+}
+inline DW dw_mul(DW x, DW y) {  // DWTimesDW1
+  const DW c = two_prod(x.hi, y.hi);
+  const double cl3 = c.lo + (x.hi * y.lo + x.lo * y.hi);
+  return fast_two_sum(c.hi, cl3);
+}
+
+// ---------------------------------------------------------------- bounded values
+
+struct BV {
+  double hi = 0, lo = 0, err = 0;
+};
+inline BV exact(double x) { return {x, 0, 0}; }
+inline double mag(const BV& x) { return std::fabs(x.hi) + std::fabs(x.lo); }  // ≥ |v| up to one rounding
+inline BV neg(const BV& x) { return {-x.hi, -x.lo, x.err}; }
+
+inline BV add(const BV& x, const BV& y) {
+  const DW v = dw_add({x.hi, x.lo}, {y.hi, y.lo});
+  return {v.hi, v.lo, up(x.err + y.err + kAddRel * std::fabs(v.hi))};
+}
+inline BV sub(const BV& x, const BV& y) { return add(x, neg(y)); }
+inline BV mul(const BV& x, const BV& y) {
+  const DW v = dw_mul({x.hi, x.lo}, {y.hi, y.lo});
+  return {v.hi, v.lo, up(mag(x) * y.err + mag(y) * x.err + x.err * y.err + kMulRel * std::fabs(v.hi))};
+}
+// a + b of two doubles, exactly.
+inline BV sum_exact(double a, double b) {
+  const DW s = two_sum(a, b);
+  return {s.hi, s.lo, 0};
+}
+// a b of two doubles, exactly.
+inline BV prod_exact(double a, double b) {
+  const DW p = two_prod(a, b);
+  return {p.hi, p.lo, 0};
+}
+inline BV dot3(const BV a[3], const BV b[3]) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
+
+// +1, −1, 0 (an error-free zero) or 2 (undecided).
+inline int sign(const BV& x) {
+  if (std::fabs(x.hi) * (1 - 0x1p-50) > x.err) return x.hi > 0 ? 1 : -1;
+  if (x.hi == 0 && x.lo == 0 && x.err == 0) return 0;
+  return 2;
+}
+
+// x / y with y's sign decided (|v_y| > err_y).
+inline BV div(const BV& x, const BV& y) {
+  const double q1 = x.hi / y.hi;
+  // One correction step: z = q1 + (v_x − q1 v_y) / hi_y, a double-word.
+  const DW p = dw_mul({q1, 0}, {y.hi, y.lo});
+  const DW r1 = dw_add({x.hi, x.lo}, {-p.hi, -p.lo});
+  const DW z = fast_two_sum(q1, r1.hi / y.hi);
+  // The residual r = v_x − z v_y as a BV, and the bound of the comment.
+  const BV r = sub(BV{x.hi, x.lo, 0}, mul(BV{z.hi, z.lo, 0}, BV{y.hi, y.lo, 0}));
+  const double den = (std::fabs(y.hi) * (1 - 0x1p-50) - y.err) * (1 - 0x1p-50);  // ≤ |v_y| − err_y
+  const double num = up(mag(r) + r.err + x.err + (std::fabs(z.hi) + std::fabs(z.lo)) * y.err);
+  return {z.hi, z.lo, up(num / den)};
+}
+
+// √x for x > 0 decided (sign(x) = 1).
+inline BV sqrt(const BV& x) {
+  const double s1 = std::sqrt(x.hi);
+  const DW p = two_prod(s1, s1);
+  const DW r1 = dw_add({x.hi, x.lo}, {-p.hi, -p.lo});
+  const DW z = fast_two_sum(s1, r1.hi / (2 * s1));
+  const BV zz{z.hi, z.lo, 0};
+  const BV r = sub(BV{x.hi, x.lo, 0}, mul(zz, zz));
+  const double den = z.hi * (1 - 0x1p-50);  // ≤ z (z > 0: s1 > 0 and |z.lo| tiny)
+  return {z.hi, z.lo, up(up(mag(r) + r.err + x.err) / den)};
+}
+
+// ---------------------------------------------------------------- rounding
+
+// The half-gap of c's two rounding midpoints (the smaller side), exact.
+template <class F>
+F half_gap(F c) {
+  const F a = c - std::nextafter(c, -std::numeric_limits<F>::infinity());
+  const F b = std::nextafter(c, std::numeric_limits<F>::infinity()) - c;
+  return (a < b ? a : b) / 2;
+}
+
+// RN_F(x) when the enclosure proves it; false otherwise. The candidate must
+// be a normal number of F not at ±max.
+template <class F>
+bool round(const BV& x, F& out);
+
+template <>
+inline bool round<double>(const BV& x, double& out) {
+  const double c = x.hi + x.lo;
+  const double a = std::fabs(c);
+  if (!(a >= 0x1p-1000) || a >= 0x1p+1020) return false;
+  const double r = (x.hi - c) + x.lo;
+  if (!(up(std::fabs(r) * (1 + 0x1p-51) + x.err) < half_gap(c))) return false;
+  out = c;
+  return true;
+}
+template <>
+inline bool round<float>(const BV& x, float& out) {
+  const float c = static_cast<float>(x.hi + x.lo);
+  const double a = std::fabs(static_cast<double>(c));
+  if (!(a >= 0x1p-100) || a >= 0x1p+125) return false;
+  const double r = (x.hi - static_cast<double>(c)) + x.lo;  // hi − c exact (Sterbenz)
+  if (!(up(std::fabs(r) * (1 + 0x1p-51) + x.err) < static_cast<double>(half_gap(c)))) return false;
+  out = c;
+  return true;
+}
+template <>
+inline bool round<long double>(const BV& x, long double& out) {
+  const long double c = static_cast<long double>(x.hi) + static_cast<long double>(x.lo);
+  const long double a = std::fabs(c);
+  if (!(a >= 0x1p-1000L) || a >= 0x1p+1020L) return false;
+  const long double r = (static_cast<long double>(x.hi) - c) + static_cast<long double>(x.lo);
+  // r rounds once in 64 bits (relative 2^-64); the bound's terms are long
+  // doubles rounded to nearest, each sum and product a factor ≤ 1 + 2^-64.
+  const long double bound = (std::fabs(r) * (1 + 0x1p-62L) + static_cast<long double>(x.err)) * (1 + 0x1p-60L);
+  if (!(bound < half_gap(c))) return false;
+  out = c;
+  return true;
+}
+
+// Every requested format, or false.
+inline bool round_all(const BV& x, unsigned formats, Rounded& out) {
+  if ((formats & kF32) && !round<float>(x, out.f32)) return false;
+  if ((formats & kF64) && !round<double>(x, out.f64)) return false;
+  if ((formats & kF80) && !round<long double>(x, out.f80)) return false;
+  return true;
+}
+
+// log2(x / y) as detail::log2_ratio reports it (the quotient correctly
+// rounded to 64 bits, its significand then to 53, e + log2(m)), from the
+// quotient's enclosure; false if its 64-bit rounding is not proven.
+inline bool log2_ratio(const BV& x, const BV& y, double& out) {
+  long double q;
+  if (!round<long double>(div(x, y), q)) return false;
+  int e = 0;
+  const long double m = std::frexp(q, &e);
+  out = static_cast<double>(e) + std::log2(static_cast<double>(m));
+  return true;
+}
+
+}  // namespace graze::exact::filter
