@@ -37,4 +37,21 @@ constexpr double plucker_side_bound(double monomial_sum) {
   return kPluckerSideRelative * monomial_sum + kPluckerSideAbsolute;
 }
 
+// ---- The mesh's degeneracy filter (exact/polygon.cpp)
+//
+// A triangle is degenerate iff c = (v1 − v0) × (v2 − v0) = 0 exactly. In
+// double, each component a_y b_z − a_z b_y (a = v1 − v0, b = v2 − v0) goes
+// through 4 roundings per monomial (the two differences, the product, the
+// final difference): |c̃ − c| ≤ γ4 (|a_y b_z| + |a_z b_y|) (Higham, lemma
+// 3.3), and the magnitude computed from the rounded factors, M̃ (3 roundings
+// more), is at least (1 − γ4)(1 − γ3) of the exact one. So a component with
+// |c̃| > γ4 / ((1 − γ4)(1 − γ3)) · M̃ (rounded up) is nonzero: the triangle is
+// proven nondegenerate. Same range check as the cull (every input 0 or
+// within 2^±300: no overflow, no underflow of a nonzero product).
+inline constexpr int kCrossRoundings = 4;
+inline constexpr double kCrossRelative = 0x1p-49;  // 16 u
+static_assert(kCrossRelative >= gamma(kCrossRoundings) / ((1 - gamma(kCrossRoundings)) * (1 - gamma(3))) *
+                                    (1 + kUnitRoundoff),
+              "the degeneracy filter's relative bound must cover gamma(4) / ((1 - gamma(4))(1 - gamma(3))), rounded");
+
 }  // namespace graze::exact::bounds

@@ -49,6 +49,8 @@
 //      |x/y − z| ≤ (|r| + e_r + err_x + |z| err_y) / (|v_y| − err_y);
 //      |√x − z| = |x − z²| / (√x + z) ≤ (|r| + e_r + err_x) / z for z > 0,
 //      r = v_x − z², x ≥ 0 known (its sign decided first).
+//  Where both operands are plain doubles held exactly (lo = 0, err = 0),
+//  add and mul are 2Sum and 2Prod, exact: err = 0.
 //  Every bound is itself computed in double from nonnegative terms, at most
 //  7 roundings deep, each ≤ u relative: up() multiplies by 1 + 2^-49, whose
 //  rounded product exceeds (1 − u)^-7 ≥ the accumulated factor, so every
@@ -74,6 +76,7 @@
 // Zero, subnormal and near-overflow candidates are left to the exact stage.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -93,13 +96,16 @@ enum class Decision : int {
   polyhedron_signs, // the signs of each halfspace's N and D
   polyhedron_order, // which halfspaces bound t0 and t1, and t0, t1 against 0
   polyhedron_round, // t0, t1 rounded, the cancellation and the grazing
-  triangle_side,    // a mesh triangle: the line's side of each edge (Plücker)
-  triangle_t,       // a mesh triangle hit: the sign of its t and the nearest
+  triangle_cull,        // a mesh triangle the line provably misses (Plücker sides)
+  triangle_degenerate,  // a culled mesh triangle's area provably nonzero
+  triangle_crossing,    // a mesh triangle not culled: crossed strictly inside, t signed
+  mesh_first,           // the first of the crossed triangles, its t rounded, its figures
   count
 };
 inline constexpr const char* kDecisionNames[] = {
     "quadric.signs",    "quadric.roots",    "quadric.figures", "polyhedron.signs",
-    "polyhedron.order", "polyhedron.round", "mesh.side",       "mesh.nearest"};
+    "polyhedron.order", "polyhedron.round", "mesh.cull",       "mesh.degenerate", "mesh.crossing",
+    "mesh.first"};
 static_assert(sizeof kDecisionNames / sizeof *kDecisionNames == static_cast<int>(Decision::count));
 void count(Decision d, bool filtered);  // exact/filter.cpp
 // Counts d and passes ok through.
@@ -166,13 +172,24 @@ struct BV {
 inline BV exact(double x) { return {x, 0, 0}; }
 inline double mag(const BV& x) { return std::fabs(x.hi) + std::fabs(x.lo); }  // ≥ |v| up to one rounding
 inline BV neg(const BV& x) { return {-x.hi, -x.lo, x.err}; }
+inline BV abs(const BV& x) { return x.hi < 0 ? neg(x) : x; }  // for x of decided sign
 
 inline BV add(const BV& x, const BV& y) {
+  // Two doubles held exactly add exactly (2Sum): no error term, so that
+  // exact zeros (a ray parallel to an axis-aligned face) stay provable.
+  if (x.lo == 0 && y.lo == 0 && x.err == 0 && y.err == 0) {
+    const DW s = two_sum(x.hi, y.hi);
+    return {s.hi, s.lo, 0};
+  }
   const DW v = dw_add({x.hi, x.lo}, {y.hi, y.lo});
   return {v.hi, v.lo, up(x.err + y.err + kAddRel * std::fabs(v.hi))};
 }
 inline BV sub(const BV& x, const BV& y) { return add(x, neg(y)); }
 inline BV mul(const BV& x, const BV& y) {
+  if (x.lo == 0 && y.lo == 0 && x.err == 0 && y.err == 0) {  // two doubles: 2Prod, exact
+    const DW p = two_prod(x.hi, y.hi);
+    return {p.hi, p.lo, 0};
+  }
   const DW v = dw_mul({x.hi, x.lo}, {y.hi, y.lo});
   return {v.hi, v.lo, up(mag(x) * y.err + mag(y) * x.err + x.err * y.err + kMulRel * std::fabs(v.hi))};
 }
@@ -270,8 +287,23 @@ inline bool round<long double>(const BV& x, long double& out) {
   return true;
 }
 
-// Every requested format, or false.
+// A double: the error-free zero as +0, else round<double>.
+inline bool round_d(const BV& x, double& out) {
+  if (x.hi == 0 && x.lo == 0 && x.err == 0) {
+    out = 0.0;
+    return true;
+  }
+  return round<double>(x, out);
+}
+
+// Every requested format, or false. The error-free zero is +0.
 inline bool round_all(const BV& x, unsigned formats, Rounded& out) {
+  if (x.hi == 0 && x.lo == 0 && x.err == 0) {
+    if (formats & kF32) out.f32 = 0.0f;
+    if (formats & kF64) out.f64 = 0.0;
+    if (formats & kF80) out.f80 = 0.0L;
+    return true;
+  }
   if ((formats & kF32) && !round<float>(x, out.f32)) return false;
   if ((formats & kF64) && !round<double>(x, out.f64)) return false;
   if ((formats & kF80) && !round<long double>(x, out.f80)) return false;
@@ -287,6 +319,36 @@ inline bool log2_ratio(const BV& x, const BV& y, double& out) {
   int e = 0;
   const long double m = std::frexp(q, &e);
   out = static_cast<double>(e) + std::log2(static_cast<double>(m));
+  return true;
+}
+
+// detail::sum_cancellation of n terms and their sum: log2(max |term| /
+// |sum|), ≥ 0; 0 when every term is 0, +inf when the sum is (an error-free
+// zero); false where a sign, the largest term or the rounding is unproven.
+inline bool sum_cancellation(const BV* terms, int n, const BV& sum, double& out) {
+  BV big = exact(0);
+  for (int i = 0; i < n; ++i) {
+    const int st = sign(terms[i]);
+    if (st == 2) return false;
+    if (st == 0) continue;
+    const BV a = abs(terms[i]);
+    const int c = sign(big.hi == 0 && big.err == 0 ? a : sub(a, big));
+    if (c == 2) return false;
+    if (c > 0) big = a;
+  }
+  if (big.hi == 0) {
+    out = 0.0;
+    return true;
+  }
+  const int ss = sign(sum);
+  if (ss == 2) return false;
+  if (ss == 0) {
+    out = std::numeric_limits<double>::infinity();
+    return true;
+  }
+  double bits = 0;
+  if (!log2_ratio(big, abs(sum), bits)) return false;
+  out = std::max(0.0, bits);
   return true;
 }
 

@@ -261,7 +261,7 @@ struct PolyhedronResult {
   Normal normal;  // with kNormal: the halfspace through which the ray enters at t0, when it is one
 };
 
-PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats);
+PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
 
 // ------------------------------------------------------------ polygon, mesh
 
@@ -300,7 +300,7 @@ struct PolygonResult {
   double grazing = std::numeric_limits<double>::quiet_NaN();
   Normal normal;  // with kNormal: Newell's normal of the polygon (hit, edge, vertex)
 };
-PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats);
+PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
 
 // An indexed triangle mesh; shared vertices are shared by index.
 struct MeshInput {
@@ -348,7 +348,7 @@ struct MeshResult {
   double grazing = std::numeric_limits<double>::quiet_NaN();
   Normal normal;  // with kNormal: the normal of `triangle` (v1 − v0) × (v2 − v0)
 };
-MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats);
+MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
 
 // ------------------------------------------------------------ implicit
 

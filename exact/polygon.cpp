@@ -19,6 +19,7 @@
 #include "exact/integers.hpp"
 #include "exact/normals.hpp"
 #include "exact/oracle.hpp"
+#include "exact/filter.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
 
@@ -179,13 +180,14 @@ double to_d(const Z& num, const Z& den) { return detail::ratio_rn(num, den); }
 
 // Signed distance of the point from the polygon's boundary relative to its
 // longest edge, in double from the exact point (a label for plots).
-double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool inside) {
-  const double px = to_d(pq.x, q), py = to_d(pq.y, q);
-  const int n = static_cast<int>(poly.size());
+// The same from the point and the projected vertices in double (the
+// filtered stage's: binary scaling of every input commutes with each
+// rounding here, so scaled and unscaled inputs in range give the same bits).
+double grazing_of(const std::array<double, 2>* poly, int n, double px, double py, bool inside) {
   double best = INFINITY, longest = 0;
   for (int i = 0; i < n; ++i) {
-    const double ax = poly[i].x.get_d(), ay = poly[i].y.get_d();
-    const double bx = poly[(i + 1) % n].x.get_d(), by = poly[(i + 1) % n].y.get_d();
+    const double ax = poly[i][0], ay = poly[i][1];
+    const double bx = poly[(i + 1) % n][0], by = poly[(i + 1) % n][1];
     const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
     longest = std::max(longest, std::sqrt(l2));
     double s = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0;
@@ -195,6 +197,12 @@ double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool in
   }
   if (!(longest > 0) || !std::isfinite(longest)) return std::numeric_limits<double>::quiet_NaN();
   return (inside ? -best : best) / longest;
+}
+double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool inside) {
+  std::vector<std::array<double, 2>> p(poly.size());
+  for (std::size_t i = 0; i < poly.size(); ++i) p[i] = {poly[i].x.get_d(), poly[i].y.get_d()};
+  return grazing_of(p.data(), static_cast<int>(p.size()), to_d(pq.x, q),
+                    to_d(pq.y, q), inside);
 }
 
 // A polygon's validity, normal and projection.
@@ -361,7 +369,7 @@ static bool in_plane_ray_meets(const Scaled& s, const Prepared& pr) {
   return false;
 }
 
-PolygonResult polygon(const PolygonInput& in, unsigned formats) {
+PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   pre::ray(in.o, in.d);
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
   for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
@@ -456,15 +464,18 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
 // (Plücker), so the triangle cannot be hit, nor be an in-plane contact
 // (those have every side product exactly 0). Inputs beyond 2^±300 are not
 // filtered (products could overflow or underflow).
-bool line_misses_triangle(const double o[3], const double d[3], const std::array<double, 3>& v0,
-                          const std::array<double, 3>& v1, const std::array<double, 3>& v2) {
+// The line's side of each edge of the triangle: +1, −1, or 2 where the
+// bound cannot tell (or the inputs are out of the filter's range: all 2).
+void plucker_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                   const std::array<double, 3>& v1, const std::array<double, 3>& v2, int side_sign[3]) {
+  side_sign[0] = side_sign[1] = side_sign[2] = 2;
   auto in_range = [](const std::array<double, 3>& a) {
     for (double x : a)
       if (!(std::fabs(x) < 0x1p+300) || (x != 0 && std::fabs(x) < 0x1p-300)) return false;
     return true;
   };
   const std::array<double, 3> O{o[0], o[1], o[2]}, D{d[0], d[1], d[2]};
-  if (!in_range(O) || !in_range(D) || !in_range(v0) || !in_range(v1) || !in_range(v2)) return false;
+  if (!in_range(O) || !in_range(D) || !in_range(v0) || !in_range(v1) || !in_range(v2)) return;
   auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
     return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
   };
@@ -480,7 +491,6 @@ bool line_misses_triangle(const double o[3], const double d[3], const std::array
     return std::array<double, 3>{std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])};
   };
   const auto m = cross(O, D), am = abs_cross(O, D), ad = absv(D);
-  int pos = 0, neg = 0;
   const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
   for (int e = 0; e < 3; ++e) {
     const auto& v = *vs[e];
@@ -491,11 +501,36 @@ bool line_misses_triangle(const double o[3], const double d[3], const std::array
     const double side = dot(D, cross(v, w)) + dot(m, wv);
     const double M = dot(ad, abs_cross(v, w)) + dot(am, sum_abs);
     const double bound = bounds::plucker_side_bound(M);
-    if (!std::isfinite(side) || !std::isfinite(bound)) return false;
-    pos += side > bound;
-    neg += side < -bound;
+    if (!std::isfinite(side) || !std::isfinite(bound)) continue;
+    side_sign[e] = side > bound ? 1 : side < -bound ? -1 : 2;
   }
+}
+
+bool line_misses_triangle(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                          const std::array<double, 3>& v1, const std::array<double, 3>& v2) {
+  int sg[3];
+  plucker_sides(o, d, v0, v1, v2, sg);
+  const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
   return pos > 0 && neg > 0;
+}
+
+// The degeneracy filter (exact/error_bounds.hpp): true when the double
+// cross product proves the triangle has a nonzero area; false when it
+// cannot tell (then the exact test decides).
+bool proven_nondegenerate(const std::array<double, 3>& v0, const std::array<double, 3>& v1,
+                          const std::array<double, 3>& v2) {
+  for (const auto* v : {&v0, &v1, &v2})
+    for (double x : *v)
+      if (!(std::fabs(x) < 0x1p+300) || (x != 0 && std::fabs(x) < 0x1p-300)) return false;
+  const double a[3] = {v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]};
+  const double b[3] = {v2[0] - v0[0], v2[1] - v0[1], v2[2] - v0[2]};
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const double c = a[i] * b[j] - a[j] * b[i];
+    const double M = std::fabs(a[i] * b[j]) + std::fabs(a[j] * b[i]);
+    if (std::fabs(c) > bounds::kCrossRelative * M) return true;
+  }
+  return false;
 }
 
 std::vector<int> degenerate_triangles(const std::array<double, 3>* vertices, int vertex_count,
@@ -511,7 +546,153 @@ std::vector<int> degenerate_triangles(const std::array<double, 3>* vertices, int
   return out;
 }
 
-MeshResult mesh(const MeshInput& in, unsigned formats) {
+// ================================================================ filtered
+//
+// The mesh oracle's filtered stage (exact/filter.hpp), which answers a case
+// whole or not at all. Every triangle is either culled by the Plücker
+// filter (its nonzero area proven by the degeneracy filter, unless the mesh
+// was checked when read) or crossed strictly inside: its three side
+// products of one sign beyond their bounds, so that its area is nonzero
+// (the side products sum to d·N) and the line is not in its plane, with
+// t = N·(v0 − o) / N·d, N = (v1 − v0) × (v2 − v0), a bounded double-word
+// value whose sign is decided. The first hit is decided among the crossed
+// triangles by disjoint enclosures, its t rounded, and its figures (the
+// cancellation of N·w and N·d, the grazing label from the hit point
+// projected on N's dominant axis) computed as the exact stage computes
+// them. Anything else (a side or t it cannot sign, an edge or vertex
+// contact, an in-plane ray, a near tie, a rounding it cannot prove, the
+// exact t or the normal asked for) gives the case to the exact stage.
+namespace {
+
+using filter::BV;
+
+std::array<const std::array<double, 3>*, 3> vs_of(const std::array<double, 3>& a, const std::array<double, 3>& b,
+                                                  const std::array<double, 3>& c) {
+  return {&a, &b, &c};
+}
+
+// The side product s = d·(v × w) + m·(w − v), m = o × d, as a bounded
+// double-word value (inputs in the filter's range): its sign, or 2 (also
+// for an exact zero, which only the exact stage proves).
+int plucker_side_dw(const double o[3], const double d[3], const std::array<double, 3>& v,
+                    const std::array<double, 3>& w) {
+  using namespace filter;
+  BV s = exact(0);
+  for (int k = 0; k < 3; ++k) {
+    const int p = (k + 1) % 3, q = (k + 2) % 3;
+    const BV vw = sub(prod_exact(v[p], w[q]), prod_exact(v[q], w[p]));
+    const BV m = sub(prod_exact(o[p], d[q]), prod_exact(o[q], d[p]));
+    s = add(s, add(mul(exact(d[k]), vw), mul(m, sum_exact(w[k], -v[k]))));
+  }
+  const int sg = sign(s);
+  return sg == 0 ? 2 : sg;
+}
+
+struct Crossing {
+  int tri;
+  BV t, N[3], nw[3], nd[3], num, den;
+};
+
+bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
+  using namespace filter;
+  if (formats & (kExactT | kNormal)) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  std::vector<Crossing> hits;
+  unsigned long long culled = 0, proven_area = 0;
+  for (int i = 0; i < in.triangle_count; ++i) {
+    const auto& t = in.triangles[i];
+    const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
+    for (const auto* v : {&v0, &v1, &v2})
+      if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(Decision::triangle_crossing, false);
+    int sg[3];
+    plucker_sides(in.o, in.d, v0, v1, v2, sg);
+    // Where the double bound cannot sign a side, the side in double-word.
+    for (int e = 0; e < 3; ++e)
+      if (sg[e] == 2) sg[e] = plucker_side_dw(in.o, in.d, *vs_of(v0, v1, v2)[e], *vs_of(v0, v1, v2)[(e + 1) % 3]);
+    const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
+    if (pos > 0 && neg > 0) {
+      ++culled;
+      if (!in.checked_nondegenerate) {
+        if (!proven_nondegenerate(v0, v1, v2)) return decided(Decision::triangle_degenerate, false);
+        ++proven_area;
+      }
+      continue;
+    }
+    if (pos != 3 && neg != 3) return decided(Decision::triangle_crossing, false);
+    // Crossed strictly inside: t = N·w / N·d, w = v0 − o.
+    Crossing c;
+    c.tri = i;
+    const BV a[3] = {sum_exact(v1[0], -v0[0]), sum_exact(v1[1], -v0[1]), sum_exact(v1[2], -v0[2])};
+    const BV b[3] = {sum_exact(v2[0], -v0[0]), sum_exact(v2[1], -v0[1]), sum_exact(v2[2], -v0[2])};
+    for (int k = 0; k < 3; ++k) {
+      const int p = (k + 1) % 3, q = (k + 2) % 3;
+      c.N[k] = sub(mul(a[p], b[q]), mul(a[q], b[p]));
+    }
+    for (int k = 0; k < 3; ++k) {
+      c.nw[k] = mul(c.N[k], sum_exact(v0[k], -in.o[k]));
+      c.nd[k] = mul(c.N[k], exact(in.d[k]));
+    }
+    c.num = add(add(c.nw[0], c.nw[1]), c.nw[2]);
+    c.den = add(add(c.nd[0], c.nd[1]), c.nd[2]);
+    const int sn = sign(c.num), sd = sign(c.den);
+    if (sd != 1 && sd != -1) return decided(Decision::triangle_crossing, false);
+    if (sn != 1 && sn != -1) return decided(Decision::triangle_crossing, false);  // t = 0 or unsigned
+    count(Decision::triangle_crossing, true);
+    if (sn != sd) continue;  // behind the origin
+    c.t = div(c.num, c.den);
+    hits.push_back(c);
+  }
+  for (unsigned long long k = 0; k < culled; ++k) count(Decision::triangle_cull, true);
+  for (unsigned long long k = 0; k < proven_area; ++k) count(Decision::triangle_degenerate, true);
+  if (hits.empty()) return true;  // a miss (r as constructed)
+  // The first hit, by disjoint enclosures.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < hits.size(); ++i) {
+    const int c = sign(sub(hits[i].t, hits[best].t));
+    if (c == 2 || c == 0) return decided(Decision::mesh_first, false);
+    if (c < 0) best = i;
+  }
+  const Crossing& h = hits[best];
+  MeshResult out;
+  if (!round_all(h.t, formats, out.t)) return decided(Decision::mesh_first, false);
+  double cn = 0, cd = 0;
+  if (!sum_cancellation(h.nw, 3, h.num, cn) || !sum_cancellation(h.nd, 3, h.den, cd))
+    return decided(Decision::mesh_first, false);
+  // The dominant axis of N (the first of equal magnitudes), then the hit
+  // point and the vertices projected, as the exact stage's grazing label.
+  int axis = 0;
+  for (int i = 1; i < 3; ++i) {
+    const int si = sign(h.N[i]), sk = sign(h.N[axis]);
+    if (si == 2 || sk == 2) return decided(Decision::mesh_first, false);
+    if (si == 0) continue;
+    const int c = sk == 0 ? 1 : sign(sub(abs(h.N[i]), abs(h.N[axis])));
+    if (c == 2) return decided(Decision::mesh_first, false);
+    if (c > 0) axis = i;
+  }
+  const int px_k = axis == 0 ? 1 : axis == 1 ? 2 : 0, py_k = axis == 0 ? 2 : axis == 1 ? 0 : 1;
+  double px = 0, py = 0;
+  if (!round_d(add(exact(in.o[px_k]), mul(h.t, exact(in.d[px_k]))), px) ||
+      !round_d(add(exact(in.o[py_k]), mul(h.t, exact(in.d[py_k]))), py))
+    return decided(Decision::mesh_first, false);
+  count(Decision::mesh_first, true);
+  std::array<double, 2> poly[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto& v = in.vertices[in.triangles[h.tri][k]];
+    poly[k] = {v[px_k], v[py_k]};
+  }
+  out.hit = true;
+  out.on = Contact::face;
+  out.triangle = h.tri;
+  out.first_hits = {h.tri};
+  out.cancellation_bits = std::max(cn, cd);
+  out.grazing = grazing_of(poly, 3, px, py, true);
+  r = std::move(out);
+  return true;
+}
+
+}  // namespace
+
+MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   pre::ray(in.o, in.d);
   if (in.triangle_count < 1) throw BadInput("field \"triangles\": a mesh needs at least one triangle");
   for (int i = 0; i < in.vertex_count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
@@ -520,6 +701,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
       if (k < 0 || k >= in.vertex_count)
         throw BadInput("field \"triangles\": vertex index " + std::to_string(k) + " out of range");
   MeshResult r;
+  if (m == Method::filtered && !in.transform && in.cull && filtered_mesh(in, formats, r)) return r;
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
   const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
@@ -534,9 +716,13 @@ MeshResult mesh(const MeshInput& in, unsigned formats) {
   std::vector<Hit> hits;
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
-    if (cull && line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]])) {
+    if (cull && filter::decided(filter::Decision::triangle_cull,
+                                 line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) {
       // Still validated exactly: a degenerate triangle is an error, culled or not.
-      if (!in.checked_nondegenerate && is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
+      if (!in.checked_nondegenerate &&
+          !(m == Method::filtered && filter::decided(filter::Decision::triangle_degenerate,
+                           proven_nondegenerate(in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) &&
+          is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
         r.valid = false;
         r.error = "triangle " + std::to_string(i) + ": degenerate: all vertices are collinear (zero area)";
         return r;

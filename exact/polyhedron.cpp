@@ -15,6 +15,7 @@
 #include "exact/integers.hpp"
 #include "exact/normals.hpp"
 #include "exact/oracle.hpp"
+#include "exact/filter.hpp"
 #include "exact/preconditions.hpp"
 #include "exact/rounding.hpp"
 
@@ -88,13 +89,148 @@ Rounded infinite(unsigned formats) {
 
 }  // namespace
 
-PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats) {
+// ================================================================ filtered
+//
+// The filtered stage (exact/filter.hpp), which answers a case whole or not
+// at all: each halfspace's N = n·o + d and D = n·u as bounded double-word
+// values (each product exact, the sums bounded), D's sign (and N's where
+// D = 0) decided, t* = −N/D bounded; T0 and T1 the maximum and minimum by
+// disjoint enclosures, each decided by one halfspace (a tie — an edge or
+// vertex — goes to the exact stage, as does a t equal to 0 or T0 = T1);
+// then the verdict as the exact stage reaches it, t0 and t1 rounded, the
+// deciding halfspaces' cancellation and the gap (T0 − T1) / max(|T0|, |T1|)
+// rounded as the exact stage rounds them. The exact t and the normal are
+// left to the exact stage.
+namespace {
+
+using filter::BV;
+
+struct FPlane {
+  BV N, D, t, terms[7];  // terms: n·o's three, d, n·u's three
+  int sd = 0, sn = 0;
+};
+
+bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, PolyhedronResult& out) {
+  using namespace filter;
+  using filter::sign;
+  if (formats & (kExactT | kNormal)) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  std::vector<FPlane> pl(in.count);
+  int lo = -1, up = -1;  // the halfspaces deciding T0 and T1
+  std::vector<int> cutting;
+  bool in_face_plane = false;
+  for (int i = 0; i < in.count; ++i) {
+    const auto& h = in.halfspaces[i];
+    if (!all_in_range(h[0], h[1], h[2], h[3])) return decided(Decision::polyhedron_signs, false);
+    FPlane& p = pl[i];
+    for (int k = 0; k < 3; ++k) p.terms[k] = prod_exact(h[k], in.o[k]), p.terms[4 + k] = prod_exact(h[k], in.d[k]);
+    p.terms[3] = exact(h[3]);
+    p.N = add(add(add(p.terms[0], p.terms[1]), p.terms[2]), p.terms[3]);
+    p.D = add(add(p.terms[4], p.terms[5]), p.terms[6]);
+    p.sd = sign(p.D);
+    p.sn = sign(p.N);
+    if (p.sd == 2 || (p.sd == 0 && p.sn == 2)) return decided(Decision::polyhedron_signs, false);
+    if (p.sd == 0) {
+      if (p.sn > 0) cutting.push_back(i);
+      else if (p.sn == 0) in_face_plane = true;
+      continue;
+    }
+    p.t = div(neg(p.N), p.D);
+  }
+  count(Decision::polyhedron_signs, true);
+  PolyhedronResult r;
+  auto cancellation_of = [&](std::initializer_list<int> set, double& m) {
+    m = 0;
+    for (int i : set) {
+      if (i < 0) continue;
+      double cn = 0, cd = 0;
+      if (!sum_cancellation(pl[i].terms, 4, pl[i].N, cn) || !sum_cancellation(pl[i].terms + 4, 3, pl[i].D, cd))
+        return false;
+      m = std::max({m, cn, cd});
+    }
+    return true;
+  };
+  if (!cutting.empty()) {
+    // A parallel halfspace excludes the whole line: a miss.
+    double m = 0;
+    for (int i : cutting) {
+      double c = 0;
+      if (!cancellation_of({i}, c)) return decided(Decision::polyhedron_round, false);
+      m = std::max(m, c);
+    }
+    count(Decision::polyhedron_round, true);
+    r.cancellation_bits = m;
+    out = std::move(r);
+    return true;
+  }
+  for (int i = 0; i < in.count; ++i) {
+    const FPlane& p = pl[i];
+    if (p.sd == 0) continue;
+    int& best = p.sd < 0 ? lo : up;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const int c = sign(sub(p.t, pl[best].t));
+    if (c == 2 || c == 0) return decided(Decision::polyhedron_order, false);
+    if ((p.sd < 0 && c > 0) || (p.sd > 0 && c < 0)) best = i;
+  }
+  const BV* T0 = lo >= 0 ? &pl[lo].t : nullptr;
+  const BV* T1 = up >= 0 ? &pl[up].t : nullptr;
+  const int s0 = T0 ? sign(*T0) : -1, s1 = T1 ? sign(*T1) : 1;
+  const int s01 = T0 && T1 ? sign(sub(*T0, *T1)) : -1;
+  // An exact 0 (error-free: the origin on a face plane) is decided too; a
+  // touch (T0 = T1) needs the exact contact.
+  if (s0 == 2 || s1 == 2 || s01 == 2 || s01 == 0) return decided(Decision::polyhedron_order, false);
+  count(Decision::polyhedron_order, true);
+  bool ok = true;
+  if (T0 && T1) {
+    // (T0 − T1) / max(|T0|, |T1|), rounded to double.
+    const int c = sign(sub(abs(*T0), abs(*T1)));
+    ok = c != 2 && round<double>(div(sub(*T0, *T1), c >= 0 ? abs(*T0) : abs(*T1)), r.grazing);
+  }
+  ok = ok && cancellation_of({lo, up}, r.cancellation_bits);
+  if (s01 > 0 || s1 < 0) return decided(Decision::polyhedron_round, ok) && (out = std::move(r), true);  // empty, behind
+  if (s0 > 0) {
+    r.verdict = PolyVerdict::hit;
+    r.has_t0 = true;
+    ok = ok && round_all(*T0, formats, r.t0);
+    r.enter = {lo};
+    r.enter_on = Contact::face;
+  } else {
+    r.verdict = T1 ? PolyVerdict::inside : PolyVerdict::inside_unbounded;
+    r.origin_on_boundary = (T0 && s0 == 0) || (T1 && s1 == 0);
+  }
+  r.has_t1 = true;
+  if (T1) {
+    ok = ok && round_all(*T1, formats, r.t1);
+    r.leave = {up};
+    r.leave_on = Contact::face;
+  } else {
+    if (formats & kF32) r.t1.f32 = std::numeric_limits<float>::infinity();
+    if (formats & kF64) r.t1.f64 = std::numeric_limits<double>::infinity();
+    if (formats & kF80) r.t1.f80 = std::numeric_limits<long double>::infinity();
+  }
+  r.in_face_plane = in_face_plane;
+  r.boundary = in_face_plane || (r.verdict == PolyVerdict::inside && T1 && s1 == 0);
+  if (!decided(Decision::polyhedron_round, ok)) return false;
+  out = std::move(r);
+  return true;
+}
+
+}  // namespace
+
+PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method m) {
   pre::ray(in.o, in.d);
   if (in.count <= 0) throw BadInput("field \"halfspaces\": a polyhedron needs at least one halfspace");
   for (int i = 0; i < in.count; ++i) {
     for (double x : in.halfspaces[i]) pre::finite(x, "halfspaces");
     if (in.halfspaces[i][0] == 0 && in.halfspaces[i][1] == 0 && in.halfspaces[i][2] == 0)
       throw BadInput("field \"halfspaces\": a halfspace has a zero normal");
+  }
+  if (m == Method::filtered && !in.transform) {
+    PolyhedronResult r;
+    if (filtered_polyhedron(in, formats, r)) return r;
   }
   // Step 1: integers. Without a transform over common powers of two; under
   // one, each halfspace's terms exactly in dyadics (exact/affine.hpp) over

@@ -172,10 +172,10 @@ class MeshFamily final : public RayFamily {
     return r;
   }
 
-  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = mesh_input(c.as<MeshCase>());
     set_transform(in, c, formats);
-    exact::MeshResult r = exact::mesh(in, formats);
+    exact::MeshResult r = exact::mesh(in, formats, m);
     ExactAnswer e;
     e.valid = r.valid;
     e.error = r.error;

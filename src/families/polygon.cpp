@@ -73,10 +73,10 @@ class PolygonFamily final : public RayFamily {
     return r;
   }
 
-  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = polygon_input(c.as<PolygonCase>());
     set_transform(in, c, formats);
-    exact::PolygonResult r = exact::polygon(in, formats);
+    exact::PolygonResult r = exact::polygon(in, formats, m);
     const bool valid = r.valid;
     const std::string error = r.error;
     std::string verdict = valid ? std::string(exact::to_string(r.verdict)) : "invalid";

@@ -139,10 +139,10 @@ class PolyhedronFamily final : public Family {
     return r;
   }
 
-  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = polyhedron_input(c.as<PolyhedronCase>());
     set_transform(in, c, formats);
-    exact::PolyhedronResult r = exact::polyhedron(in, formats);
+    exact::PolyhedronResult r = exact::polyhedron(in, formats, m);
     ExactAnswer e;
     e.verdict = std::string(exact::to_string(r.verdict));
     e.boundary = r.boundary;
