@@ -135,30 +135,30 @@ bool all_in_range(D... x) {
 struct DW {
   double hi, lo;
 };
-inline DW two_sum(double a, double b) {
+[[gnu::always_inline]] inline DW two_sum(double a, double b) {
   const double s = a + b, bb = s - a;
   return {s, (a - (s - bb)) + (b - bb)};
 }
-inline DW fast_two_sum(double a, double b) {  // |a| ≥ |b| or a = 0
+[[gnu::always_inline]] inline DW fast_two_sum(double a, double b) {  // |a| ≥ |b| or a = 0
   const double s = a + b;
   return {s, b - (s - a)};
 }
-inline DW split(double a) {
+[[gnu::always_inline]] inline DW split(double a) {
   const double c = 134217729.0 * a;  // 2^27 + 1
   const double h = c - (c - a);
   return {h, a - h};
 }
-inline DW two_prod(double a, double b) {  // Dekker: exact in the range above
+[[gnu::always_inline]] inline DW two_prod(double a, double b) {  // Dekker: exact in the range above
   const double p = a * b;
   const DW x = split(a), y = split(b);
   return {p, ((x.hi * y.hi - p) + x.hi * y.lo + x.lo * y.hi) + x.lo * y.lo};
 }
-inline DW dw_add(DW x, DW y) {  // AccurateDWPlusDW
+[[gnu::always_inline]] inline DW dw_add(DW x, DW y) {  // AccurateDWPlusDW
   const DW s = two_sum(x.hi, y.hi), t = two_sum(x.lo, y.lo);
   const DW v = fast_two_sum(s.hi, s.lo + t.hi);
   return fast_two_sum(v.hi, t.lo + v.lo);
 }
-inline DW dw_mul(DW x, DW y) {  // DWTimesDW1
+[[gnu::always_inline]] inline DW dw_mul(DW x, DW y) {  // DWTimesDW1
   const DW c = two_prod(x.hi, y.hi);
   const double cl3 = c.lo + (x.hi * y.lo + x.lo * y.hi);
   return fast_two_sum(c.hi, cl3);
@@ -174,7 +174,7 @@ inline double mag(const BV& x) { return std::fabs(x.hi) + std::fabs(x.lo); }  //
 inline BV neg(const BV& x) { return {-x.hi, -x.lo, x.err}; }
 inline BV abs(const BV& x) { return x.hi < 0 ? neg(x) : x; }  // for x of decided sign
 
-inline BV add(const BV& x, const BV& y) {
+[[gnu::always_inline]] inline BV add(const BV& x, const BV& y) {
   // Two doubles held exactly add exactly (2Sum): no error term, so that
   // exact zeros (a ray parallel to an axis-aligned face) stay provable.
   if (x.lo == 0 && y.lo == 0 && x.err == 0 && y.err == 0) {
@@ -184,8 +184,8 @@ inline BV add(const BV& x, const BV& y) {
   const DW v = dw_add({x.hi, x.lo}, {y.hi, y.lo});
   return {v.hi, v.lo, up(x.err + y.err + kAddRel * std::fabs(v.hi))};
 }
-inline BV sub(const BV& x, const BV& y) { return add(x, neg(y)); }
-inline BV mul(const BV& x, const BV& y) {
+[[gnu::always_inline]] inline BV sub(const BV& x, const BV& y) { return add(x, neg(y)); }
+[[gnu::always_inline]] inline BV mul(const BV& x, const BV& y) {
   if (x.lo == 0 && y.lo == 0 && x.err == 0 && y.err == 0) {  // two doubles: 2Prod, exact
     const DW p = two_prod(x.hi, y.hi);
     return {p.hi, p.lo, 0};
@@ -206,7 +206,7 @@ inline BV prod_exact(double a, double b) {
 inline BV dot3(const BV a[3], const BV b[3]) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
 
 // +1, −1, 0 (an error-free zero) or 2 (undecided).
-inline int sign(const BV& x) {
+[[gnu::always_inline]] inline int sign(const BV& x) {
   if (std::fabs(x.hi) * (1 - 0x1p-50) > x.err) return x.hi > 0 ? 1 : -1;
   if (x.hi == 0 && x.lo == 0 && x.err == 0) return 0;
   return 2;
@@ -246,6 +246,15 @@ F half_gap(F c) {
   const F a = c - std::nextafter(c, -std::numeric_limits<F>::infinity());
   const F b = std::nextafter(c, std::numeric_limits<F>::infinity()) - c;
   return (a < b ? a : b) / 2;
+}
+
+// f80 by its exponent (nextafterl is a slow library call): a normal c =
+// m 2^e, m in [0.5, 1), has ulp 2^(e−64), and half that below a power of 2.
+template <>
+inline long double half_gap<long double>(long double c) {
+  int e = 0;
+  const long double m = std::frexp(c, &e);
+  return std::ldexp(1.0L, (m == 0.5L || m == -0.5L) ? e - 66 : e - 65);
 }
 
 // RN_F(x) when the enclosure proves it; false otherwise. The candidate must

@@ -369,7 +369,7 @@ static bool in_plane_ray_meets(const Scaled& s, const Prepared& pr) {
   return false;
 }
 
-PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
+PolygonResult polygon(const PolygonInput& in, unsigned formats, Method) {  // no filtered stage yet (see the README)
   pre::ray(in.o, in.d);
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
   for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");

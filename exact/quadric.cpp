@@ -343,24 +343,33 @@ IntQuadratic int_quadratic(mpz_class A, mpz_class B, mpz_class C) {
   return k;
 }
 
-RayQuadricResult fast_sphere(const SphereInput& in, unsigned formats) {
+// The sphere's quadratic in scaled integers, and 4 a r² on the same scale.
+IntQuadratic sphere_int(const SphereInput& in, mpz_class& den) {
   const long E = common_exponent({in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2], in.center[0],
                                   in.center[1], in.center[2], in.radius});
   const Z3 o = z3(in.o, E), d = z3(in.d, E), c = z3(in.center, E);
   const Z3 f{o.x - c.x, o.y - c.y, o.z - c.z};
   const mpz_class R = scaled(in.radius, E);
   const mpz_class dd = zdot(d, d), rr = R * R;
-  IntQuadratic k = int_quadratic(dd, 2 * zdot(d, f), zdot(f, f) - rr);
-  RayQuadricResult res = fast_solve_ray(k, formats);
-  // e = h²/r² − 1 = −Δ / (4 a r²); δ = e / (√(1 + e) + 1), as in the reference.
-  const mpz_class den = 4 * dd * rr;
+  den = 4 * dd * rr;
+  return int_quadratic(dd, 2 * zdot(d, f), zdot(f, f) - rr);
+}
+// e = h²/r² − 1 = −Δ / (4 a r²); δ = e / (√(1 + e) + 1), as in the reference.
+double sphere_grazing(const IntQuadratic& k, const mpz_class& den) {
   const double ed = detail::ratio_rn(mpz_class(-k.D), den);
   const double h_over_r = std::sqrt(detail::ratio_rn(mpz_class(den - k.D), den));
-  res.grazing = ed / (h_over_r + 1.0);
+  return ed / (h_over_r + 1.0);
+}
+
+RayQuadricResult fast_sphere(const SphereInput& in, unsigned formats) {
+  mpz_class den;
+  const IntQuadratic k = sphere_int(in, den);
+  RayQuadricResult res = fast_solve_ray(k, formats);
+  res.grazing = sphere_grazing(k, den);
   return res;
 }
 
-RayQuadricResult fast_quadric(const QuadricInput& in, unsigned formats) {
+IntQuadratic quadric_int(const QuadricInput& in) {
   const double* q = in.coef;
   const long Ek = common_exponent({q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9]});
   // Ex ≤ 0, so that the linear terms and K scale up by integer powers of 2.
@@ -376,8 +385,9 @@ RayQuadricResult fast_quadric(const QuadricInput& in, unsigned formats) {
                 C * (ox * dz + oz * dx) + E * (oy * dz + oz * dy) + s * (G * dx + H * dy + J * dz);
   mpz_class c = A * ox * ox + B * ox * oy + C * ox * oz + D * oy * oy + E * oy * oz + F * oz * oz +
                 s * (G * ox + H * oy + J * oz) + s * s * KK;
-  return fast_solve_ray(int_quadratic(std::move(a), std::move(b), std::move(c)), formats);
+  return int_quadratic(std::move(a), std::move(b), std::move(c));
 }
+RayQuadricResult fast_quadric(const QuadricInput& in, unsigned formats) { return fast_solve_ray(quadric_int(in), formats); }
 
 IntQuadratic int_quadratic_of(double a, double b, double c) {
   const long E = common_exponent({a, b, c});
@@ -436,7 +446,10 @@ std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsig
 // proves it; the cancellation and the grazing parameter are the same
 // ratios as the exact stage's (the factor 4 cancels) rounded the same way.
 // Any step it cannot prove returns false, and the caller answers by the
-// fast method. Not filtered (the fast method answers): a = 0 or Δ = 0
+// fast method — but for the figures alone: where their bounds cannot prove
+// them (near tangency, where Δ cancels beyond double-word precision), they
+// come from the exact integers, the verdict and roots staying filtered.
+// Not filtered (the fast method answers): a = 0 or Δ = 0
 // exactly, and the exact-t, normal and transformed paths.
 
 namespace flt = filter;
@@ -463,7 +476,11 @@ bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
 
 // `r2` (the sphere's r², with its a) asks for the sphere's grazing figure
 // (h − r)/r; without it, −Δ / max(b², |4ac|).
-bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out) {
+// The figures, when the filter cannot prove them, from the exact integers
+// (the fast method's own computation); `figures_exact` says so.
+bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out,
+                    bool& figures_exact) {
+  figures_exact = false;
   const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
   const BV disc = flt::sub(h2, ac);
   const int sa = flt::sign(a), sh = flt::sign(h), sc = flt::sign(c), sd = flt::sign(disc), sac = flt::sign(ac);
@@ -507,12 +524,21 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
   } else if (ok) {
     ok = flt::round<double>(flt::div(flt::neg(disc), big), out.grazing);
   }
-  return flt::decided(Decision::quadric_figures, ok);
+  figures_exact = !flt::decided(Decision::quadric_figures, ok);
+  return true;
 }
 
-bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r) {
+// The exact figures of an integer quadratic (A ≠ 0), as fast_solve_ray
+// computes them.
+void exact_figures(const IntQuadratic& k, double& cancellation, double& grazing) {
+  cancellation = detail::cancellation_bits(mpz_class(k.B * k.B), mpz_class(4 * k.A * k.C));
+  grazing = int_grazing(k);
+}
+
+bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r,
+                  bool& figures_exact) {
   FilteredSolve s;
-  if (!filtered_solve(a, h, c, r2, formats, s)) return false;
+  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact)) return false;
   r.discriminant_sign = s.disc_sign;
   r.cancellation_bits = s.cancellation_bits;
   r.grazing = s.grazing;
@@ -540,7 +566,15 @@ std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned 
   const BV r2 = flt::prod_exact(in.radius, in.radius);
   const BV c = flt::sub(flt::dot3(f, f), r2);
   RayQuadricResult r;
-  if (!filtered_ray(a, h, c, &r2, formats, r)) return std::nullopt;
+  bool figures_exact = false;
+  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact)) return std::nullopt;
+  if (figures_exact) {
+    mpz_class den;
+    const IntQuadratic k = sphere_int(in, den);
+    double grazing_unused = 0;
+    exact_figures(k, r.cancellation_bits, grazing_unused);
+    r.grazing = sphere_grazing(k, den);
+  }
   return r;
 }
 
@@ -571,14 +605,19 @@ std::optional<RayQuadricResult> filtered_quadric(const QuadricInput& in, unsigne
                        add(m3(q[4], oy, oz), m3(q[5], oz, oz))),
                    add(add(add(prod_exact(q[6], ox), prod_exact(q[7], oy)), prod_exact(q[8], oz)), exact(q[9])));
   RayQuadricResult r;
-  if (!filtered_ray(a, h, c, nullptr, formats, r)) return std::nullopt;
+  bool figures_exact = false;
+  if (!filtered_ray(a, h, c, nullptr, formats, r, figures_exact)) return std::nullopt;
+  if (figures_exact) exact_figures(quadric_int(in), r.cancellation_bits, r.grazing);
   return r;
 }
 
 std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, unsigned formats) {
   if (!flt::all_in_range(a, b, c)) return std::nullopt;
   FilteredSolve s;
-  if (!filtered_solve(flt::exact(a), flt::exact(b / 2), flt::exact(c), nullptr, formats, s)) return std::nullopt;
+  bool figures_exact = false;
+  if (!filtered_solve(flt::exact(a), flt::exact(b / 2), flt::exact(c), nullptr, formats, s, figures_exact))
+    return std::nullopt;
+  if (figures_exact) exact_figures(int_quadratic_of(a, b, c), s.cancellation_bits, s.grazing);
   QuadraticResult r;
   r.verdict = s.disc_sign > 0 ? QuadraticVerdict::two : QuadraticVerdict::none;
   r.root_count = s.root_count;

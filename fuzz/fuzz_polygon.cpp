@@ -4,6 +4,7 @@
 // as a one-triangle mesh gives the same hit and t; doubling the direction
 // halves t.
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <stdexcept>
 
@@ -37,8 +38,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto rf = ex::polygon(polygon_input(f.as<PolygonCase>()), ex::kF64);
     graze::fuzz::check(rf.verdict == base.verdict && same_t(rf), "reversing the vertices: " + what);
     const MeshCase m{c.as<PolygonCase>().ray, c.as<PolygonCase>().vertices, {{0, 1, 2}}, {}};
-    const auto rm = ex::mesh(mesh_input(m), ex::kF64);
+    const auto rm = ex::mesh(mesh_input(m), ex::kAllFormats);
     graze::fuzz::check(rm.valid, "a valid triangle is an invalid mesh: " + what);
+    // The filtered method: the same answer, to the bit.
+    const auto mf = ex::mesh(mesh_input(m), ex::kAllFormats, ex::Method::filtered);
+    graze::fuzz::check(mf.valid == rm.valid && mf.hit == rm.hit && mf.on == rm.on && mf.triangle == rm.triangle &&
+                           mf.first_hits == rm.first_hits && mf.in_plane == rm.in_plane &&
+                           (!rm.hit || (std::memcmp(&mf.t.f64, &rm.t.f64, 8) == 0 && mf.t.f32 == rm.t.f32 &&
+                                        mf.t.f80 == rm.t.f80)) &&
+                           std::memcmp(&mf.grazing, &rm.grazing, 8) == 0 &&
+                           std::memcmp(&mf.cancellation_bits, &rm.cancellation_bits, 8) == 0,
+                       "the filtered mesh oracle differs: " + what);
     if (base.verdict != ex::PolygonVerdict::in_plane) {
       graze::fuzz::check(rm.hit == base.has_t && (!rm.hit || rm.t.f64 == base.t.f64), "mesh and polygon disagree: " + what);
       if (rm.hit)

@@ -4,6 +4,7 @@
 // permuting the halfspaces, changes nothing but what it must.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "exact/oracle.hpp"
@@ -28,6 +29,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string what = to_json_line(c);
   try {
     const auto base = ex::polyhedron(polyhedron_input(c.as<PolyhedronCase>()), ex::kF64);
+    // The filtered method: the same answer, to the bit.
+    {
+      const auto a = ex::polyhedron(polyhedron_input(c.as<PolyhedronCase>()), ex::kAllFormats);
+      const auto f = ex::polyhedron(polyhedron_input(c.as<PolyhedronCase>()), ex::kAllFormats, ex::Method::filtered);
+      auto same_r = [](const ex::Rounded& x, const ex::Rounded& y) {
+        return std::memcmp(&x.f64, &y.f64, 8) == 0 && std::memcmp(&x.f32, &y.f32, 4) == 0 &&
+               std::memcmp(&x.f80, &y.f80, 10) == 0;
+      };
+      graze::fuzz::check(a.verdict == f.verdict && a.has_t0 == f.has_t0 && a.has_t1 == f.has_t1 &&
+                             (!a.has_t0 || same_r(a.t0, f.t0)) && (!a.has_t1 || same_r(a.t1, f.t1)) &&
+                             a.enter == f.enter && a.leave == f.leave && a.enter_on == f.enter_on &&
+                             a.leave_on == f.leave_on && a.boundary == f.boundary && a.in_face_plane == f.in_face_plane &&
+                             a.origin_on_boundary == f.origin_on_boundary &&
+                             std::memcmp(&a.grazing, &f.grazing, 8) == 0 &&
+                             std::memcmp(&a.cancellation_bits, &f.cancellation_bits, 8) == 0,
+                         "the filtered polyhedron oracle differs: " + what);
+    }
     graze::fuzz::check(!(base.has_t0 && base.has_t1) || !(base.t0.f64 > base.t1.f64), "t0 > t1: " + what);
     // Scale halfspace i by 2^(i mod 5 − 2): same verdict, same t.
     Case s = c;

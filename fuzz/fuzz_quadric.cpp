@@ -1,7 +1,8 @@
 // fuzz/fuzz_quadric.cpp — the quadric family's oracle under libFuzzer.
 // Properties: the oracle never gives up (no exception), and its fast and
-// reference methods agree to the bit on every answer (verdict, every
-// rounding, cancellation, grazing); the quadratic's roots are ordered.
+// filtered methods each agree with the reference to the bit on every answer
+// (verdict, every rounding, cancellation, grazing); the quadratic's roots
+// are ordered.
 #include <cstring>
 #include <stdexcept>
 
@@ -62,28 +63,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!validate(c).empty()) return 0;
   const std::string what = to_json_line(c);
   try {
-    if (c.is<QuadraticCase>()) {
-      const auto& q = c.as<QuadraticCase>().coef;
-      const auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::fast);
-      const auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
-      graze::fuzz::check(f.verdict == r.verdict && f.root_count == r.root_count, "quadratic verdicts differ: " + what);
-      for (int i = 0; i < f.root_count; ++i) graze::fuzz::check(same(f.roots[i], r.roots[i]), "roots differ: " + what);
-      if (f.root_count == 2) graze::fuzz::check(!(f.roots[0].f64 > f.roots[1].f64), "roots out of order: " + what);
-      for (int s : {1, -1}) {
-        auto hf = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::fast);
-        auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
-        graze::fuzz::check(hf.has_value() == hr.has_value() && (!hf || same(*hf, *hr)), "herbie differs: " + what);
+    for (ex::Method m : {ex::Method::fast, ex::Method::filtered}) {
+      const std::string how = std::string(ex::to_string(m)) + " and reference ";
+      if (c.is<QuadraticCase>()) {
+        const auto& q = c.as<QuadraticCase>().coef;
+        const auto f = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, m);
+        const auto r = ex::quadratic(q[0], q[1], q[2], ex::kAllFormats, ex::Method::reference);
+        graze::fuzz::check(f.verdict == r.verdict && f.root_count == r.root_count, how + "quadratic verdicts differ: " + what);
+        for (int i = 0; i < f.root_count; ++i) graze::fuzz::check(same(f.roots[i], r.roots[i]), how + "roots differ: " + what);
+        graze::fuzz::check(same(f.cancellation_bits, r.cancellation_bits) && same(f.grazing, r.grazing),
+                           how + "quadratic figures differ: " + what);
+        if (f.root_count == 2) graze::fuzz::check(!(f.roots[0].f64 > f.roots[1].f64), "roots out of order: " + what);
+        for (int s : {1, -1}) {
+          auto hf = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, m);
+          auto hr = ex::herbie_quadratic(q[0], q[1], q[2], s, ex::kAllFormats, ex::Method::reference);
+          graze::fuzz::check(hf.has_value() == hr.has_value() && (!hf || same(*hf, *hr)), how + "herbie differs: " + what);
+        }
+      } else if (c.is<SphereCase>()) {
+        const auto in2 = sphere_input(c.as<SphereCase>());
+        graze::fuzz::check(same(ex::sphere(in2, ex::kAllFormats, m), ex::sphere(in2, ex::kAllFormats, ex::Method::reference)),
+                           how + "sphere methods differ: " + what);
+      } else {
+        const auto in2 = quadric_input(c.as<QuadricCase>());
+        graze::fuzz::check(same(ex::quadric(in2, ex::kAllFormats, m), ex::quadric(in2, ex::kAllFormats, ex::Method::reference)),
+                           how + "quadric methods differ: " + what);
       }
-    } else if (c.is<SphereCase>()) {
-      const auto in2 = sphere_input(c.as<SphereCase>());
-      graze::fuzz::check(same(ex::sphere(in2, ex::kAllFormats, ex::Method::fast),
-                              ex::sphere(in2, ex::kAllFormats, ex::Method::reference)),
-                         "sphere methods differ: " + what);
-    } else {
-      const auto in2 = quadric_input(c.as<QuadricCase>());
-      graze::fuzz::check(same(ex::quadric(in2, ex::kAllFormats, ex::Method::fast),
-                              ex::quadric(in2, ex::kAllFormats, ex::Method::reference)),
-                         "quadric methods differ: " + what);
     }
   } catch (const std::exception& e) {
     graze::fuzz::check(false, std::string("the oracle gave up (") + e.what() + "): " + what);

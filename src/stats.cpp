@@ -51,8 +51,20 @@ double Hist::ulps_of(std::int64_t key) const {
   if (key < static_cast<std::int64_t>(kExactUlps)) return static_cast<double>(key);
   return std::exp2(bits_of(key)) - 1;
 }
+void Hist::fold() const {
+  if (!small_used_) return;
+  for (int k = 0; k < kSmall; ++k)
+    if (small_[k]) bins_[k] += small_[k], small_[k] = 0;
+  small_used_ = false;
+}
 void Hist::add_ulps(double ulps, double bits) {
-  ++bins_[key_of(ulps, bits)];
+  const std::int64_t k = key_of(ulps, bits);
+  if (k >= 0 && k < kSmall) {
+    ++small_[static_cast<std::size_t>(k)];
+    small_used_ = true;
+  } else {
+    ++bins_[k];
+  }
   ++n_;
   sum_ += static_cast<__int128>(std::llround(bits * kFixed));
   max_bits_ = std::max(max_bits_, bits);
@@ -60,6 +72,8 @@ void Hist::add_ulps(double ulps, double bits) {
 }
 void Hist::add_bits(double bits) { add_ulps(0, bits); }
 void Hist::merge(const Hist& h) {
+  h.fold();
+  fold();
   for (const auto& [k, c] : h.bins_) bins_[k] += c;
   n_ += h.n_;
   sum_ += h.sum_;
@@ -71,6 +85,7 @@ double Hist::mean_bits() const {
 }
 // Nearest rank: the key holding the ceil(q n)-th value.
 std::int64_t Hist::quantile_key(double q) const {
+  fold();
   std::uint64_t rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(n_)));
   rank = std::max<std::uint64_t>(rank, 1);
   std::uint64_t seen = 0;
@@ -86,6 +101,7 @@ double Hist::quantile_bits(double q) const {
   return mode_ == Hist::ulps && k < static_cast<std::int64_t>(kExactUlps) ? bits_of(k) : std::min(bits_of(k), max_bits_);
 }
 nlohmann::json Hist::histogram(double width) const {
+  fold();
   std::map<std::int64_t, std::uint64_t> coarse;
   for (const auto& [k, c] : bins_) coarse[static_cast<std::int64_t>(std::floor(bits_of(k) / width))] += c;
   nlohmann::json a = nlohmann::json::array();
@@ -98,6 +114,7 @@ double Hist::quantile_ulps(double q) const {
   return std::min(ulps_of(quantile_key(q)), max_ulps_);
 }
 nlohmann::json Hist::state() const {
+  fold();
   nlohmann::json b = nlohmann::json::array();
   for (const auto& [k, c] : bins_) b.push_back({k, c});
   // The sum as two 64-bit halves (JSON has no 128-bit integers).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -51,8 +52,15 @@ class Hist {
   double ulps_of(std::int64_t key) const;
   double bits_of(std::int64_t key) const;
   std::int64_t quantile_key(double q) const;
+  // Keys 0..kSmall−1 (0 to 63 ulps, the common case) are counted in an
+  // array and folded into bins_ before any read: a map insertion per case
+  // and histogram was most of a campaign's time.
+  static constexpr int kSmall = 64;
+  void fold() const;
   Mode mode_;
-  std::map<std::int64_t, std::uint64_t> bins_;
+  mutable std::array<std::uint64_t, kSmall> small_{};
+  mutable bool small_used_ = false;
+  mutable std::map<std::int64_t, std::uint64_t> bins_;
   std::uint64_t n_ = 0;
   __int128 sum_ = 0;  // Σ round(bits · 2^32)
   double max_bits_ = 0, max_ulps_ = 0;

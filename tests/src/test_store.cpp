@@ -45,6 +45,9 @@ RunOptions options(const std::string& gen, const std::string& routines, std::uin
 // The figures only (no timing, threads, storage fields).
 nlohmann::json figures(nlohmann::json j) {
   for (const char* k : {"seconds", "threads", "timing", "db", "complete", "findings", "shard", "cases_without_routine"}) j.erase(k);
+  // The oracle's decision counts are this invocation's work, not a figure
+  // of the campaign (a store's summary has the method alone).
+  if (j.contains("oracle") && j["oracle"].is_object()) j["oracle"].erase("decisions");
   return j;
 }
 
@@ -111,7 +114,7 @@ TEST(Store, TwoWritersOfOneCampaignCountEachChunkOnce) {
   {
     Store s(o.db, true);
     s.add_run({o.generator->name, o.seed, o.count, 0, 1, o.routine_patterns,
-               o.method == exact::Method::fast ? "fast" : "reference", o.chunk});
+               std::string(exact::to_string(o.method)), o.chunk});
   }
   o.resume = true;
   nlohmann::json ja, jb;
@@ -250,10 +253,12 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
     }
   };
   fix_wilson(expected);
-  // Fields added to a campaign since: which shards are missing or incomplete.
+  // Fields added to a campaign since: which shards are missing or incomplete;
+  // and a summary's oracle, a method name then, an object now.
   for (auto& c : expected["campaigns"]) {
     c["shards_missing"] = nlohmann::json::array();
     c["shards_incomplete"] = nlohmann::json::array();
+    if (c["summary"]["oracle"].is_string()) c["summary"]["oracle"] = {{"method", c["summary"]["oracle"]}};
   }
   Store s(d / "v1.db", false);
   EXPECT_EQ(report_json(s), expected);
@@ -269,6 +274,7 @@ TEST(StoreVersions, AFormat1StoreOpenedForWritingIsFoldedIntoTotals) {
   o.chunk = 100;
   o.db = d / "v1.db";
   o.resume = true;
+  o.method = exact::Method::fast;  // the fixture's campaign was run with the fast oracle
   std::ostringstream log;
   const auto before = figures(run(o, log));
   EXPECT_EQ(before["routines"][0]["cases"], 200);
