@@ -100,12 +100,14 @@ enum class Decision : int {
   triangle_degenerate,  // a culled mesh triangle's area provably nonzero
   triangle_crossing,    // a mesh triangle not culled: crossed strictly inside, t signed
   mesh_first,           // the first of the crossed triangles, its t rounded, its figures
+  plane_signs,          // a plane: the signs of N and D
+  plane_round,          // a plane: t rounded, the cancellation and the grazing
   count
 };
 inline constexpr const char* kDecisionNames[] = {
     "quadric.signs",    "quadric.roots",    "quadric.figures", "polyhedron.signs",
     "polyhedron.order", "polyhedron.round", "mesh.cull",       "mesh.degenerate", "mesh.crossing",
-    "mesh.first"};
+    "mesh.first", "plane.signs", "plane.round"};
 static_assert(sizeof kDecisionNames / sizeof *kDecisionNames == static_cast<int>(Decision::count));
 void count(Decision d, bool filtered);  // exact/filter.cpp
 // Counts d and passes ok through.

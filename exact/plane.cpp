@@ -14,6 +14,7 @@
 #include "exact/integers.hpp"
 #include "exact/normals.hpp"
 #include "exact/preconditions.hpp"
+#include "exact/filter.hpp"
 
 namespace graze::exact {
 
@@ -27,11 +28,81 @@ std::string_view to_string(PlaneVerdict v) {
   return "?";
 }
 
-PlaneResult plane(const PlaneInput& in, unsigned formats) {
+// The filtered stage (exact/filter.hpp), answering the case whole or not
+// at all: N = n·o + d and D = n·u bounded (each product exact), their signs
+// decided (an exact zero only where every operation was exact), t = −N/D
+// rounded, the cancellation of both sums, and the grazing figure
+// D / √(|n|² |u|²). The exact stage computes that figure in MPFR at 192 bits
+// (three roundings: relative error ≤ 3 · 2^-192 < 2^-188) and rounds it to
+// double once, so where the enclosure widened by 2^-188 |g| lies strictly
+// between two double midpoints, both give the same double. The exact t and
+// the normal are left to the exact stage (as is every transformed case).
+namespace {
+
+bool filtered_plane(const PlaneInput& in, unsigned formats, PlaneResult& out) {
+  using namespace filter;
+  using filter::sign;
+  using filter::sqrt;
+  if (formats & (kExactT | kNormal)) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) ||
+      !all_in_range(in.plane[0], in.plane[1], in.plane[2], in.plane[3]))
+    return false;
+  BV terms[7];
+  for (int k = 0; k < 3; ++k) terms[k] = prod_exact(in.plane[k], in.o[k]), terms[4 + k] = prod_exact(in.plane[k], in.d[k]);
+  terms[3] = exact(in.plane[3]);
+  const BV N = add(add(add(terms[0], terms[1]), terms[2]), terms[3]);
+  const BV D = add(add(terms[4], terms[5]), terms[6]);
+  const int sN = sign(N), sD = sign(D);
+  if (!decided(Decision::plane_signs, sN != 2 && sD != 2)) return false;
+  PlaneResult r;
+  if (sD == 0) {
+    r.verdict = sN == 0 ? PlaneVerdict::in_plane : PlaneVerdict::miss;
+  } else if (sN == 0) {
+    r.verdict = PlaneVerdict::origin_on;
+  } else {
+    r.verdict = sN * sD < 0 ? PlaneVerdict::hit : PlaneVerdict::miss;
+  }
+  bool ok = true;
+  if (r.verdict == PlaneVerdict::hit) {
+    r.has_t = true;
+    ok = round_all(div(neg(N), D), formats, r.t);
+  } else if (r.verdict == PlaneVerdict::origin_on) {
+    r.has_t = true;
+    if (formats & kF32) r.t.f32 = 0;
+    if (formats & kF64) r.t.f64 = 0;
+    if (formats & kF80) r.t.f80 = 0;
+  }
+  double cn = 0, cd = 0;
+  ok = ok && sum_cancellation(terms, 4, N, cn) && sum_cancellation(terms + 4, 3, D, cd);
+  r.cancellation_bits = std::max(cn, cd);
+  if (sD == 0) {
+    r.grazing = 0;
+  } else if (ok) {
+    BV n[3], u[3];
+    for (int k = 0; k < 3; ++k) n[k] = exact(in.plane[k]), u[k] = exact(in.d[k]);
+    BV g = div(D, sqrt(mul(dot3(n, n), dot3(u, u))));
+    g.err = up(g.err + 0x1p-188 * mag(g));
+    double s = 0;
+    ok = round<double>(g, s);
+    s = std::fabs(s);
+    r.grazing = r.verdict == PlaneVerdict::hit ? -s : s;
+  }
+  if (!decided(Decision::plane_round, ok)) return false;
+  out = std::move(r);
+  return true;
+}
+
+}  // namespace
+
+PlaneResult plane(const PlaneInput& in, unsigned formats, Method m) {
   pre::ray(in.o, in.d);
   for (double x : in.plane) pre::finite(x, "plane");
   if (in.plane[0] == 0 && in.plane[1] == 0 && in.plane[2] == 0)
     throw BadInput("field \"plane\": the normal (a, b, c) is zero");
+  if (m == Method::filtered && !in.transform) {
+    PlaneResult r;
+    if (filtered_plane(in, formats, r)) return r;
+  }
 
   // Step 1: integers. Under a transform the terms are exact dyadics
   // (exact/affine.hpp): the model path's s n·y'' + |det| d = 0 against the

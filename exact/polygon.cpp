@@ -220,6 +220,26 @@ Prepared prepare(const std::vector<Z3>& v) {
     p.error = "a polygon needs at least 3 vertices";
     return p;
   }
+  if (n == 3) {
+    // A triangle: planar; with distinct vertices and a nonzero cross product
+    // (Newell's normal is that cross product) simple and convex, with no
+    // fold — the general checks below give the same answer, at several
+    // times the cost (a mesh's every candidate triangle pays this).
+    for (int i = 0; i < 3; ++i)
+      if (v[i] == v[(i + 1) % 3]) {
+        p.error = "degenerate: vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % 3) + " coincide";
+        return p;
+      }
+    p.normal = cross3(sub3(v[1], v[0]), sub3(v[2], v[0]));
+    if (is_zero(p.normal)) {
+      p.error = "degenerate: all vertices are collinear (zero area)";
+      return p;
+    }
+    p.axis = dominant_axis(p.normal);
+    for (const auto& x : v) p.proj.push_back(project(x, p.axis));
+    p.convex = true;
+    return p;
+  }
   for (int i = 0; i < n; ++i)
     if (v[i] == v[(i + 1) % n]) {
       p.error = "degenerate: vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";

@@ -515,11 +515,12 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
   bool ok = flt::log2_ratio(big, adisc, bits);
   out.cancellation_bits = std::max(0.0, bits);
   if (ok && r2) {
-    // e = −Δ'/(a r²), and (a r² − Δ')/(a r²) = 1 + e, each rounded to double.
-    const BV ar2 = flt::mul(a, *r2);
-    ok = flt::round<double>(flt::div(flt::neg(disc), ar2), out.grazing);
+    // e = −Δ'/(a r²), and (a r² − Δ')/(a r²) = 1 + e (from e's enclosure:
+    // one more bounded sum, no second division), each rounded to double.
+    const BV e = flt::div(flt::neg(disc), flt::mul(a, *r2));
+    ok = flt::round<double>(e, out.grazing);
     double one_plus_e = 0;
-    ok = ok && flt::round<double>(flt::div(flt::sub(ar2, disc), ar2), one_plus_e);
+    ok = ok && flt::round<double>(flt::add(flt::exact(1), e), one_plus_e);
     out.grazing = out.grazing / (std::sqrt(one_plus_e) + 1.0);
   } else if (ok) {
     ok = flt::round<double>(flt::div(flt::neg(disc), big), out.grazing);

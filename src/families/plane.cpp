@@ -71,10 +71,10 @@ class PlaneFamily final : public RayFamily {
     return r;
   }
 
-  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method) const override {
+  ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = plane_input(c.as<PlaneCase>());
     set_transform(in, c, formats);
-    exact::PlaneResult r = exact::plane(in, formats);
+    exact::PlaneResult r = exact::plane(in, formats, m);
     const bool boundary = r.verdict == exact::PlaneVerdict::origin_on || r.verdict == exact::PlaneVerdict::in_plane;
     return first_hit_answer(std::move(r), std::string(exact::to_string(r.verdict)), boundary);
   }

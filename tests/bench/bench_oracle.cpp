@@ -2,8 +2,9 @@
 // straightforward exact evaluations, on uniform and on grazing spheres:
 //   textbook f64        the floating-point routine (the unit of cost)
 //   oracle/M_verdict    graze's oracle, verdict only (no rounding), M = fast
-//                       (scaled integers + MPFR filter) or reference (mpq +
-//                       CGAL Root_of_2, every decision exact)
+//                       (scaled integers + MPFR filter), filtered (the
+//                       double-word filters in front of fast) or reference
+//                       (mpq + CGAL Root_of_2, every decision exact)
 //   oracle/M_f64        verdict and t correctly rounded to double
 //   oracle/M_all        t correctly rounded to f32, f64 and f80
 //   mpq discriminant    the sign of b² − 4ac in plain GMP rationals
@@ -143,6 +144,14 @@ void family_oracle(benchmark::State& st, const char* gen) {
   for (auto _ : st) benchmark::DoNotOptimize(graze::oracle(cs[i++ & 1023], graze::exact::kF64));
 }
 
+// The family's oracle by a given method, t rounded to all three formats
+// (what a run asks when f32, f64 and f80 routines are judged).
+void family_oracle_all(benchmark::State& st, const char* gen, graze::exact::Method m) {
+  const auto& cs = cases_of(gen);
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(graze::oracle(cs[i++ & 1023], graze::exact::kAllFormats, m));
+}
+
 void family_routine(benchmark::State& st, const char* gen, const char* routine) {
   const auto& cs = cases_of(gen);
   const graze::Routine* r = graze::select_routines(routine).front();
@@ -159,6 +168,18 @@ void family_oracle_normal(benchmark::State& st, const char* gen) {
   for (auto _ : st)
     benchmark::DoNotOptimize(graze::oracle(cs[i++ & 1023], graze::exact::kAllFormats | graze::exact::kNormal));
 }
+BENCHMARK_CAPTURE(family_oracle_all, quadric_uniform_fast, "quadric/uniform", graze::exact::Method::fast);
+BENCHMARK_CAPTURE(family_oracle_all, quadric_uniform_filtered, "quadric/uniform", graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(family_oracle_all, quadric_grazing_fast, "quadric/grazing", graze::exact::Method::fast);
+BENCHMARK_CAPTURE(family_oracle_all, quadric_grazing_filtered, "quadric/grazing", graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(family_routine, quadric_textbook_f64_uniform, "quadric/uniform", "quadric/textbook/f64");
+BENCHMARK_CAPTURE(family_routine, quadric_textbook_f64_grazing, "quadric/grazing", "quadric/textbook/f64");
+BENCHMARK_CAPTURE(family_oracle_all, polyhedron_uniform_fast, "polyhedron/uniform", graze::exact::Method::fast);
+BENCHMARK_CAPTURE(family_oracle_all, polyhedron_uniform_filtered, "polyhedron/uniform", graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(family_oracle_all, polygon_uniform_fast, "polygon/uniform", graze::exact::Method::fast);
+BENCHMARK_CAPTURE(family_oracle_all, polygon_uniform_filtered, "polygon/uniform", graze::exact::Method::filtered);
+BENCHMARK_CAPTURE(family_oracle_all, mesh_seams_fast, "mesh/seams", graze::exact::Method::fast);
+BENCHMARK_CAPTURE(family_oracle_all, mesh_seams_filtered, "mesh/seams", graze::exact::Method::filtered);
 BENCHMARK_CAPTURE(family_oracle, sphere_uniform, "sphere/uniform");
 BENCHMARK_CAPTURE(family_oracle, sphere_uniform_rotation, "sphere/uniform@rotation");
 BENCHMARK_CAPTURE(family_oracle_normal, sphere_uniform_rotation, "sphere/uniform@rotation");
