@@ -100,6 +100,8 @@ enum class Decision : int {
   triangle_degenerate,  // a culled mesh triangle's area provably nonzero
   triangle_crossing,    // a mesh triangle not culled: crossed strictly inside, t signed
   mesh_first,           // the first of the crossed triangles, its t rounded, its figures
+  polygon_triangle,     // a triangle polygon: crossed inside or missed, t signed
+  polygon_round,        // a triangle polygon: t rounded, the cancellation and the grazing
   plane_signs,          // a plane: the signs of N and D
   plane_round,          // a plane: t rounded, the cancellation and the grazing
   count
@@ -107,7 +109,7 @@ enum class Decision : int {
 inline constexpr const char* kDecisionNames[] = {
     "quadric.signs",    "quadric.roots",    "quadric.figures", "polyhedron.signs",
     "polyhedron.order", "polyhedron.round", "mesh.cull",       "mesh.degenerate", "mesh.crossing",
-    "mesh.first", "plane.signs", "plane.round"};
+    "mesh.first", "polygon.triangle", "polygon.round", "plane.signs", "plane.round"};
 static_assert(sizeof kDecisionNames / sizeof *kDecisionNames == static_cast<int>(Decision::count));
 void count(Decision d, bool filtered);  // exact/filter.cpp
 // Counts d and passes ok through.

@@ -389,11 +389,18 @@ static bool in_plane_ray_meets(const Scaled& s, const Prepared& pr) {
   return false;
 }
 
-PolygonResult polygon(const PolygonInput& in, unsigned formats, Method) {  // no filtered stage yet (see the README)
+namespace {
+bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& out);  // below
+}  // namespace
+
+PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   pre::ray(in.o, in.d);
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
   for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
   PolygonResult r;
+  // A triangle by the filtered stage; larger polygons need the exact
+  // planarity and simplicity tests.
+  if (m == Method::filtered && in.count == 3 && !in.transform && filtered_triangle(in, formats, r)) return r;
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
   const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)
@@ -613,6 +620,107 @@ struct Crossing {
   BV t, N[3], nw[3], nd[3], num, den;
 };
 
+// N = (v1 − v0) × (v2 − v0) (Newell's normal of the triangle), the terms
+// N_k w_k and N_k d_k (w = v0 − o) and their sums N·w and N·d, bounded.
+void triangle_plane(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                    const std::array<double, 3>& v1, const std::array<double, 3>& v2, Crossing& c) {
+  using namespace filter;
+  const BV a[3] = {sum_exact(v1[0], -v0[0]), sum_exact(v1[1], -v0[1]), sum_exact(v1[2], -v0[2])};
+  const BV b[3] = {sum_exact(v2[0], -v0[0]), sum_exact(v2[1], -v0[1]), sum_exact(v2[2], -v0[2])};
+  for (int k = 0; k < 3; ++k) {
+    const int p = (k + 1) % 3, q = (k + 2) % 3;
+    c.N[k] = sub(mul(a[p], b[q]), mul(a[q], b[p]));
+  }
+  for (int k = 0; k < 3; ++k) {
+    c.nw[k] = mul(c.N[k], sum_exact(v0[k], -o[k]));
+    c.nd[k] = mul(c.N[k], exact(d[k]));
+  }
+  c.num = add(add(c.nw[0], c.nw[1]), c.nw[2]);
+  c.den = add(add(c.nd[0], c.nd[1]), c.nd[2]);
+}
+
+// The dominant axis of N (the first of equal magnitudes), or −1 where the
+// bounds cannot order the components.
+int dominant_axis_of(const BV N[3]) {
+  using namespace filter;
+  using filter::sign;
+  int axis = 0;
+  for (int i = 1; i < 3; ++i) {
+    const int si = sign(N[i]), sk = sign(N[axis]);
+    if (si == 2 || sk == 2) return -1;
+    if (si == 0) continue;
+    const int c = sk == 0 ? 1 : sign(sub(abs(N[i]), abs(N[axis])));
+    if (c == 2) return -1;
+    if (c > 0) axis = i;
+  }
+  return axis;
+}
+
+// The grazing label of the plane point o + t d against the triangle, as the
+// exact stage computes it (grazing_of on the dominant-axis projection).
+bool triangle_grazing(const double o[3], const double d[3], const std::array<double, 3>* v[3], const Crossing& c,
+                      const BV& t, bool inside, double& out) {
+  using namespace filter;
+  const int axis = dominant_axis_of(c.N);
+  if (axis < 0) return false;
+  const int px_k = axis == 0 ? 1 : axis == 1 ? 2 : 0, py_k = axis == 0 ? 2 : axis == 1 ? 0 : 1;
+  double px = 0, py = 0;
+  if (!round_d(add(exact(o[px_k]), mul(t, exact(d[px_k]))), px) ||
+      !round_d(add(exact(o[py_k]), mul(t, exact(d[py_k]))), py))
+    return false;
+  std::array<double, 2> poly[3];
+  for (int k = 0; k < 3; ++k) poly[k] = {(*v[k])[px_k], (*v[k])[py_k]};
+  out = grazing_of(poly, 3, px, py, inside);
+  return true;
+}
+
+// The filtered stage of a triangle (a polygon of 3 vertices): a line that
+// crosses it strictly inside (three Plücker sides of one sign) or misses
+// its closure (two of opposite signs, its area proven nonzero), with the
+// plane parameter's sign decided; then the verdict, t, the cancellation and
+// the grazing label as the exact stage gives them. Anything else (an edge
+// or vertex, a ray parallel to the plane, the normal or exact t asked for)
+// goes to the exact stage.
+bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& out) {
+  using namespace filter;
+  using filter::sign;
+  if (formats & (kExactT | kNormal)) return false;
+  const auto &v0 = in.vertices[0], &v1 = in.vertices[1], &v2 = in.vertices[2];
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  for (const auto* v : {&v0, &v1, &v2})
+    if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return false;
+  int sg[3];
+  plucker_sides(in.o, in.d, v0, v1, v2, sg);
+  for (int e = 0; e < 3; ++e)
+    if (sg[e] == 2) sg[e] = plucker_side_dw(in.o, in.d, *vs_of(v0, v1, v2)[e], *vs_of(v0, v1, v2)[(e + 1) % 3]);
+  const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
+  const bool inside = pos == 3 || neg == 3;
+  if (!inside && !(pos > 0 && neg > 0)) return decided(Decision::polygon_triangle, false);
+  if (!inside && !proven_nondegenerate(v0, v1, v2)) return decided(Decision::polygon_triangle, false);
+  Crossing c;
+  triangle_plane(in.o, in.d, v0, v1, v2, c);
+  const int sn = sign(c.num), sd = sign(c.den);
+  // A parallel ray (D = 0) or an origin on the plane goes to the exact stage.
+  if (!decided(Decision::polygon_triangle, (sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return false;
+  const BV t = div(c.num, c.den);
+  PolygonResult r;
+  r.convex = true;
+  bool ok = true;
+  if (inside && sn == sd) {
+    r.verdict = PolygonVerdict::hit;
+    r.has_t = true;
+    ok = round_all(t, formats, r.t);
+  }
+  double cn = 0, cd = 0;
+  ok = ok && sum_cancellation(c.nw, 3, c.num, cn) && sum_cancellation(c.nd, 3, c.den, cd);
+  r.cancellation_bits = std::max(cn, cd);
+  const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
+  ok = ok && triangle_grazing(in.o, in.d, vs, c, t, inside, r.grazing);
+  if (!decided(Decision::polygon_round, ok)) return false;
+  out = std::move(r);
+  return true;
+}
+
 bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
   using namespace filter;
   if (formats & (kExactT | kNormal)) return false;
@@ -642,18 +750,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
     // Crossed strictly inside: t = N·w / N·d, w = v0 − o.
     Crossing c;
     c.tri = i;
-    const BV a[3] = {sum_exact(v1[0], -v0[0]), sum_exact(v1[1], -v0[1]), sum_exact(v1[2], -v0[2])};
-    const BV b[3] = {sum_exact(v2[0], -v0[0]), sum_exact(v2[1], -v0[1]), sum_exact(v2[2], -v0[2])};
-    for (int k = 0; k < 3; ++k) {
-      const int p = (k + 1) % 3, q = (k + 2) % 3;
-      c.N[k] = sub(mul(a[p], b[q]), mul(a[q], b[p]));
-    }
-    for (int k = 0; k < 3; ++k) {
-      c.nw[k] = mul(c.N[k], sum_exact(v0[k], -in.o[k]));
-      c.nd[k] = mul(c.N[k], exact(in.d[k]));
-    }
-    c.num = add(add(c.nw[0], c.nw[1]), c.nw[2]);
-    c.den = add(add(c.nd[0], c.nd[1]), c.nd[2]);
+    triangle_plane(in.o, in.d, v0, v1, v2, c);
     const int sn = sign(c.num), sd = sign(c.den);
     if (sd != 1 && sd != -1) return decided(Decision::triangle_crossing, false);
     if (sn != 1 && sn != -1) return decided(Decision::triangle_crossing, false);  // t = 0 or unsigned
@@ -678,34 +775,17 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
   double cn = 0, cd = 0;
   if (!sum_cancellation(h.nw, 3, h.num, cn) || !sum_cancellation(h.nd, 3, h.den, cd))
     return decided(Decision::mesh_first, false);
-  // The dominant axis of N (the first of equal magnitudes), then the hit
-  // point and the vertices projected, as the exact stage's grazing label.
-  int axis = 0;
-  for (int i = 1; i < 3; ++i) {
-    const int si = sign(h.N[i]), sk = sign(h.N[axis]);
-    if (si == 2 || sk == 2) return decided(Decision::mesh_first, false);
-    if (si == 0) continue;
-    const int c = sk == 0 ? 1 : sign(sub(abs(h.N[i]), abs(h.N[axis])));
-    if (c == 2) return decided(Decision::mesh_first, false);
-    if (c > 0) axis = i;
-  }
-  const int px_k = axis == 0 ? 1 : axis == 1 ? 2 : 0, py_k = axis == 0 ? 2 : axis == 1 ? 0 : 1;
-  double px = 0, py = 0;
-  if (!round_d(add(exact(in.o[px_k]), mul(h.t, exact(in.d[px_k]))), px) ||
-      !round_d(add(exact(in.o[py_k]), mul(h.t, exact(in.d[py_k]))), py))
-    return decided(Decision::mesh_first, false);
+  // The hit point and the vertices projected on N's dominant axis, as the
+  // exact stage's grazing label.
+  const std::array<double, 3>* vs[3] = {&in.vertices[in.triangles[h.tri][0]], &in.vertices[in.triangles[h.tri][1]],
+                                        &in.vertices[in.triangles[h.tri][2]]};
+  if (!triangle_grazing(in.o, in.d, vs, h, h.t, true, out.grazing)) return decided(Decision::mesh_first, false);
   count(Decision::mesh_first, true);
-  std::array<double, 2> poly[3];
-  for (int k = 0; k < 3; ++k) {
-    const auto& v = in.vertices[in.triangles[h.tri][k]];
-    poly[k] = {v[px_k], v[py_k]};
-  }
   out.hit = true;
   out.on = Contact::face;
   out.triangle = h.tri;
   out.first_hits = {h.tri};
   out.cancellation_bits = std::max(cn, cd);
-  out.grazing = grazing_of(poly, 3, px, py, true);
   r = std::move(out);
   return true;
 }
