@@ -458,6 +458,7 @@ using flt::Decision;
 
 // What the filtered solve proves, in the terms of both result structs.
 struct FilteredSolve {
+  bool linear = false;  // a = 0 exactly: one root −c/b, or none (b = 0)
   int disc_sign = 0;
   bool first = false, second = false;  // Vieta: the smaller root ≥ 0; some root ≥ 0
   int root_count = 0;
@@ -481,6 +482,22 @@ bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
 bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out,
                     bool& figures_exact) {
   figures_exact = false;
+  if (flt::sign(a) == 0) {
+    // a = 0 exactly (every operation forming it exact): the linear root
+    // −c/b = −c/(2h), hit when it is ≥ 0; no discriminant, no figures (NaN).
+    const int sh = flt::sign(h), sc = flt::sign(c);
+    if (!flt::decided(Decision::quadric_signs, sh != 2 && sc != 2)) return false;
+    out.linear = true;
+    out.cancellation_bits = out.grazing = std::numeric_limits<double>::quiet_NaN();
+    if (sh == 0) {  // b = 0: every t a root (c = 0) or none
+      out.first = sc == 0;
+      return true;
+    }
+    out.root_count = 1;
+    out.first = sc * sh <= 0;
+    const BV root = flt::div(flt::neg(c), flt::add(h, h));
+    return flt::decided(Decision::quadric_roots, filtered_root(root, formats, out.roots[0]));
+  }
   const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
   const BV disc = flt::sub(h2, ac);
   const int sa = flt::sign(a), sh = flt::sign(h), sc = flt::sign(c), sd = flt::sign(disc), sac = flt::sign(ac);
@@ -540,6 +557,24 @@ bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned 
                   bool& figures_exact) {
   FilteredSolve s;
   if (!filtered_solve(a, h, c, r2, formats, s, figures_exact)) return false;
+  if (s.linear) {
+    if (s.root_count == 0) {
+      if (s.first) {  // the ray lies on the surface
+        r.verdict = RayVerdict::on_surface;
+        r.has_t = true;
+        r.t = detail::round_all(Q(0), formats);
+      }
+      return true;
+    }
+    r.root_count = 1;
+    r.roots[0] = s.roots[0];
+    if (s.first) {
+      r.verdict = RayVerdict::hit;
+      r.has_t = true;
+      r.t = s.roots[0];
+    }
+    return true;
+  }
   r.discriminant_sign = s.disc_sign;
   r.cancellation_bits = s.cancellation_bits;
   r.grazing = s.grazing;
@@ -620,6 +655,12 @@ std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, 
     return std::nullopt;
   if (figures_exact) exact_figures(int_quadratic_of(a, b, c), s.cancellation_bits, s.grazing);
   QuadraticResult r;
+  if (s.linear) {
+    r.verdict = s.root_count == 1 ? QuadraticVerdict::linear : QuadraticVerdict::degenerate;
+    r.root_count = s.root_count;
+    r.roots[0] = s.roots[0];
+    return r;
+  }
   r.verdict = s.disc_sign > 0 ? QuadraticVerdict::two : QuadraticVerdict::none;
   r.root_count = s.root_count;
   r.roots[0] = s.roots[0], r.roots[1] = s.roots[1];
