@@ -209,15 +209,19 @@ inline BV prod_exact(double a, double b) {
 }
 inline BV dot3(const BV a[3], const BV b[3]) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
 
-// +1, −1, 0 (an error-free zero) or 2 (undecided).
+// +1, −1, 0 (an error-free zero) or 2 (undecided; also for an unbounded
+// or NaN err, where both comparisons fail).
 [[gnu::always_inline]] inline int sign(const BV& x) {
   if (std::fabs(x.hi) * (1 - 0x1p-50) > x.err) return x.hi > 0 ? 1 : -1;
   if (x.hi == 0 && x.lo == 0 && x.err == 0) return 0;
   return 2;
 }
 
-// x / y with y's sign decided (|v_y| > err_y).
+// x / y. Where y's sign is not decided (|hi_y| (1 − 2^-50) ≤ err_y) the
+// quotient is unbounded: err = +∞, and every sign and rounding of it, or of
+// anything computed from it, is undecided.
 inline BV div(const BV& x, const BV& y) {
+  if (!(std::fabs(y.hi) * (1 - 0x1p-50) > y.err)) return {0, 0, std::numeric_limits<double>::infinity()};
   const double q1 = x.hi / y.hi;
   // One correction step: z = q1 + (v_x − q1 v_y) / hi_y, a double-word.
   const DW p = dw_mul({q1, 0}, {y.hi, y.lo});
@@ -230,8 +234,9 @@ inline BV div(const BV& x, const BV& y) {
   return {z.hi, z.lo, up(num / den)};
 }
 
-// √x for x > 0 decided (sign(x) = 1).
+// √x; unbounded (err = +∞) unless x > 0 is decided.
 inline BV sqrt(const BV& x) {
+  if (!(x.hi > 0 && x.hi * (1 - 0x1p-50) > x.err)) return {0, 0, std::numeric_limits<double>::infinity()};
   const double s1 = std::sqrt(x.hi);
   const DW p = two_prod(s1, s1);
   const DW r1 = dw_add({x.hi, x.lo}, {-p.hi, -p.lo});
