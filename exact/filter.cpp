@@ -9,8 +9,8 @@ std::atomic<unsigned long long> g_counts[kDecisions][2];
 }  // namespace
 
 namespace filter {
-void count(Decision d, bool filtered) {
-  g_counts[static_cast<int>(d)][filtered ? 0 : 1].fetch_add(1, std::memory_order_relaxed);
+void count(Decision d, bool filtered, unsigned long long n) {
+  g_counts[static_cast<int>(d)][filtered ? 0 : 1].fetch_add(n, std::memory_order_relaxed);
 }
 }  // namespace filter
 

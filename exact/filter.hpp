@@ -111,12 +111,30 @@ inline constexpr const char* kDecisionNames[] = {
     "polyhedron.order", "polyhedron.round", "mesh.cull",       "mesh.degenerate", "mesh.crossing",
     "mesh.first", "polygon.triangle", "polygon.round", "plane.signs", "plane.round"};
 static_assert(sizeof kDecisionNames / sizeof *kDecisionNames == static_cast<int>(Decision::count));
-void count(Decision d, bool filtered);  // exact/filter.cpp
+void count(Decision d, bool filtered, unsigned long long n = 1);  // exact/filter.cpp
 // Counts d and passes ok through.
 inline bool decided(Decision d, bool ok) {
   count(d, ok);
   return ok;
 }
+// A decision made once per item of a loop (a mesh's triangles), counted
+// locally and added to the shared counters once, when it goes out of scope:
+// an atomic add per item would be contended between the worker threads.
+struct Tally {
+  Decision d;
+  unsigned long long yes = 0, no = 0;
+  explicit Tally(Decision d_) : d(d_) {}
+  bool operator()(bool ok) {
+    ++(ok ? yes : no);
+    return ok;
+  }
+  ~Tally() {
+    if (yes) count(d, true, yes);
+    if (no) count(d, false, no);
+  }
+  Tally(const Tally&) = delete;
+  Tally& operator=(const Tally&) = delete;
+};
 
 inline constexpr double kAddRel = 0x1p-103;
 inline constexpr double kMulRel = 0x1p-102;

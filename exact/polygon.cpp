@@ -593,11 +593,6 @@ namespace {
 
 using filter::BV;
 
-std::array<const std::array<double, 3>*, 3> vs_of(const std::array<double, 3>& a, const std::array<double, 3>& b,
-                                                  const std::array<double, 3>& c) {
-  return {&a, &b, &c};
-}
-
 // The side product s = d·(v × w) + m·(w − v), m = o × d, as a bounded
 // double-word value (inputs in the filter's range): its sign, or 2 (also
 // for an exact zero, which only the exact stage proves).
@@ -613,6 +608,16 @@ int plucker_side_dw(const double o[3], const double d[3], const std::array<doubl
   }
   const int sg = sign(s);
   return sg == 0 ? 2 : sg;
+}
+
+// The line's side of each edge: by the double bound (plucker_sides), and
+// where that cannot tell, in double-word.
+void triangle_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                    const std::array<double, 3>& v1, const std::array<double, 3>& v2, int sg[3]) {
+  plucker_sides(o, d, v0, v1, v2, sg);
+  const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
+  for (int e = 0; e < 3; ++e)
+    if (sg[e] == 2) sg[e] = plucker_side_dw(o, d, *vs[e], *vs[(e + 1) % 3]);
 }
 
 struct Crossing {
@@ -690,9 +695,7 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
   for (const auto* v : {&v0, &v1, &v2})
     if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return false;
   int sg[3];
-  plucker_sides(in.o, in.d, v0, v1, v2, sg);
-  for (int e = 0; e < 3; ++e)
-    if (sg[e] == 2) sg[e] = plucker_side_dw(in.o, in.d, *vs_of(v0, v1, v2)[e], *vs_of(v0, v1, v2)[(e + 1) % 3]);
+  triangle_sides(in.o, in.d, v0, v1, v2, sg);
   const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
   const bool inside = pos == 3 || neg == 3;
   if (!inside && !(pos > 0 && neg > 0)) return decided(Decision::polygon_triangle, false);
@@ -733,10 +736,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
     for (const auto* v : {&v0, &v1, &v2})
       if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(Decision::triangle_crossing, false);
     int sg[3];
-    plucker_sides(in.o, in.d, v0, v1, v2, sg);
-    // Where the double bound cannot sign a side, the side in double-word.
-    for (int e = 0; e < 3; ++e)
-      if (sg[e] == 2) sg[e] = plucker_side_dw(in.o, in.d, *vs_of(v0, v1, v2)[e], *vs_of(v0, v1, v2)[(e + 1) % 3]);
+    triangle_sides(in.o, in.d, v0, v1, v2, sg);
     const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
     if (pos > 0 && neg > 0) {
       ++culled;
@@ -759,8 +759,9 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
     c.t = div(c.num, c.den);
     hits.push_back(c);
   }
-  for (unsigned long long k = 0; k < culled; ++k) count(Decision::triangle_cull, true);
-  for (unsigned long long k = 0; k < proven_area; ++k) count(Decision::triangle_degenerate, true);
+  // Counted only now: on a failure the exact stage culls them again, and counts them there.
+  count(Decision::triangle_cull, true, culled);
+  count(Decision::triangle_degenerate, true, proven_area);
   if (hits.empty()) return true;  // a miss (r as constructed)
   // The first hit, by disjoint enclosures.
   std::size_t best = 0;
@@ -814,14 +815,13 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     Prepared pr;
   };
   std::vector<Hit> hits;
+  filter::Tally culled(filter::Decision::triangle_cull), area(filter::Decision::triangle_degenerate);
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
-    if (cull && filter::decided(filter::Decision::triangle_cull,
-                                 line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) {
+    if (cull && culled(line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) {
       // Still validated exactly: a degenerate triangle is an error, culled or not.
       if (!in.checked_nondegenerate &&
-          !(m == Method::filtered && filter::decided(filter::Decision::triangle_degenerate,
-                           proven_nondegenerate(in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) &&
+          !(m == Method::filtered && area(proven_nondegenerate(in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) &&
           is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0]))))) {
         r.valid = false;
         r.error = "triangle " + std::to_string(i) + ": degenerate: all vertices are collinear (zero area)";
