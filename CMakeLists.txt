@@ -59,7 +59,8 @@ add_library(graze_exact STATIC
   exact/numbers.cpp
   exact/affine.cpp
   exact/real.cpp
-  exact/filter.cpp)
+  exact/filter.cpp
+  exact/predicates.cpp)
 add_library(graze::exact ALIAS graze_exact)
 target_include_directories(graze_exact PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(graze_exact

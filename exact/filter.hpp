@@ -80,6 +80,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "exact/oracle.hpp"
@@ -101,7 +102,9 @@ enum class Decision : int {
   triangle_crossing,    // a mesh triangle not culled: crossed strictly inside, t signed
   mesh_first,           // the first of the crossed triangles, its t rounded, its figures
   polygon_triangle,     // a triangle polygon: crossed inside or missed, t signed
-  polygon_round,        // a triangle polygon: t rounded, the cancellation and the grazing
+  polygon_round,        // a polygon: t rounded, the cancellation and the grazing
+  polygon_valid,        // a polygon of 4+ vertices: validity, its normal's dominant axes
+  polygon_locate,       // a polygon of 4+ vertices: t signed, the plane point inside or outside
   plane_signs,          // a plane: the signs of N and D
   plane_round,          // a plane: t rounded, the cancellation and the grazing
   count
@@ -109,7 +112,8 @@ enum class Decision : int {
 inline constexpr const char* kDecisionNames[] = {
     "quadric.signs",    "quadric.roots",    "quadric.figures", "polyhedron.signs",
     "polyhedron.order", "polyhedron.round", "mesh.cull",       "mesh.degenerate", "mesh.crossing",
-    "mesh.first", "polygon.triangle", "polygon.round", "plane.signs", "plane.round"};
+    "mesh.first", "polygon.triangle", "polygon.round", "polygon.valid", "polygon.locate", "plane.signs",
+    "plane.round"};
 static_assert(sizeof kDecisionNames / sizeof *kDecisionNames == static_cast<int>(Decision::count));
 void count(Decision d, bool filtered, unsigned long long n = 1);  // exact/filter.cpp
 // Counts d and passes ok through.
@@ -267,21 +271,48 @@ inline BV sqrt(const BV& x) {
 
 // ---------------------------------------------------------------- rounding
 
-// The half-gap of c's two rounding midpoints (the smaller side), exact.
-template <class F>
-F half_gap(F c) {
-  const F a = c - std::nextafter(c, -std::numeric_limits<F>::infinity());
-  const F b = std::nextafter(c, std::numeric_limits<F>::infinity()) - c;
-  return (a < b ? a : b) / 2;
+// The half-gap of c's two rounding midpoints (the smaller side), exact, for
+// a normal c of the callers' ranges (|c| ≥ 2^-1000 in f64 and f80, 2^-100 in
+// f32, so every result below is a representable power of two): with 2^e
+// the power of two at or below |c| (c's exponent field, significand
+// cleared), the gaps on both sides are ulp = 2^(e − p + 1) (p the
+// precision), and the one below is half that when c is a power of two;
+// half the smaller gap is 2^(e − p), or 2^(e − p − 1) at a power of two.
+// By the bits, not by nextafter or frexp (library calls, a tenth of the
+// filtered sphere's time by perf).
+inline double half_gap(double c) {
+  std::uint64_t b;
+  std::memcpy(&b, &c, sizeof b);
+  const std::uint64_t e = b & 0x7ff0000000000000ULL;
+  double p;
+  std::memcpy(&p, &e, sizeof p);
+  return (b & 0x000fffffffffffffULL) ? p * 0x1p-53 : p * 0x1p-54;
 }
-
-// f80 by its exponent (nextafterl is a slow library call): a normal c =
-// m 2^e, m in [0.5, 1), has ulp 2^(e−64), and half that below a power of 2.
-template <>
-inline long double half_gap<long double>(long double c) {
-  int e = 0;
-  const long double m = std::frexp(c, &e);
-  return std::ldexp(1.0L, (m == 0.5L || m == -0.5L) ? e - 66 : e - 65);
+inline float half_gap(float c) {
+  std::uint32_t b;
+  std::memcpy(&b, &c, sizeof b);
+  const std::uint32_t e = b & 0x7f800000U;
+  float p;
+  std::memcpy(&p, &e, sizeof p);
+  return (b & 0x007fffffU) ? p * 0x1p-24f : p * 0x1p-25f;
+}
+// x87 extended: a 64-bit significand with its leading bit explicit, then 15
+// bits of exponent and the sign.
+inline long double half_gap(long double c) {
+  unsigned char raw[sizeof(long double)] = {};
+  std::memcpy(raw, &c, 10);
+  std::uint64_t m;
+  std::uint16_t se;
+  std::memcpy(&m, raw, 8);
+  std::memcpy(&se, raw + 8, 2);
+  unsigned char pw[sizeof(long double)] = {};
+  const std::uint64_t lead = 1ULL << 63;
+  const std::uint16_t ex = se & 0x7fff;
+  std::memcpy(pw, &lead, 8);
+  std::memcpy(pw + 8, &ex, 2);
+  long double p;
+  std::memcpy(&p, pw, sizeof p);
+  return m != lead ? p * 0x1p-64L : p * 0x1p-65L;
 }
 
 // RN_F(x) when the enclosure proves it; false otherwise. The candidate must
@@ -352,8 +383,17 @@ inline bool round_all(const BV& x, unsigned formats, Rounded& out) {
 inline bool log2_ratio(const BV& x, const BV& y, double& out) {
   long double q;
   if (!round<long double>(div(x, y), q)) return false;
-  int e = 0;
-  const long double m = std::frexp(q, &e);
+  // frexp by the bits (q normal: round<> proved it): q = m 2^e, m in [0.5, 1),
+  // e the exponent field − 16382, m the significand under the field 16382.
+  unsigned char raw[sizeof(long double)] = {};
+  std::memcpy(raw, &q, 10);
+  std::uint16_t se;
+  std::memcpy(&se, raw + 8, 2);
+  const int e = static_cast<int>(se & 0x7fff) - 16382;
+  se = static_cast<std::uint16_t>((se & 0x8000) | 16382);
+  std::memcpy(raw + 8, &se, 2);
+  long double m;
+  std::memcpy(&m, raw, sizeof m);
   out = static_cast<double>(e) + std::log2(static_cast<double>(m));
   return true;
 }

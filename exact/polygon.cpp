@@ -21,6 +21,7 @@
 #include "exact/oracle.hpp"
 #include "exact/filter.hpp"
 #include "exact/preconditions.hpp"
+#include "exact/predicates.hpp"
 #include "exact/rounding.hpp"
 
 namespace graze::exact {
@@ -51,13 +52,29 @@ Z3 cross3(const Z3& a, const Z3& b) {
 }
 bool is_zero(const Z3& a) { return sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0; }
 Z orient(const Z2& a, const Z2& b, const Z2& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
-bool between(const Z& a, const Z& b, const Z& x) { return (a <= x && x <= b) || (b <= x && x <= a); }
+// The orientation's sign, on integers or (exactly, by CGAL's filtered
+// predicates) on doubles: the checks below are written once for both.
+int orient_sign(const Z2& a, const Z2& b, const Z2& c) { return sgn(orient(a, b, c)); }
+int orient_sign(const pred::P2& a, const pred::P2& b, const pred::P2& c) { return pred::orientation(a, b, c); }
+// The sign of (b − a)·(c − b): negative where the path a → b → c turns back.
+int turn_dot_sign(const Z2& a, const Z2& b, const Z2& c) {
+  return sgn(Z((b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y)));
+}
+int turn_dot_sign(const pred::P2& a, const pred::P2& b, const pred::P2& c) { return -pred::angle(a, b, c); }
+template <class T>
+bool between(const T& a, const T& b, const T& x) {
+  return (a <= x && x <= b) || (b <= x && x <= a);
+}
 // c on the closed segment [a, b], given orient(a, b, c) = 0.
-bool on_segment(const Z2& a, const Z2& b, const Z2& c) { return between(a.x, b.x, c.x) && between(a.y, b.y, c.y); }
+template <class P>
+bool on_segment(const P& a, const P& b, const P& c) {
+  return between(a.x, b.x, c.x) && between(a.y, b.y, c.y);
+}
 
 // Closed segments [a, b] and [c, d] meet.
-bool segments_meet(const Z2& a, const Z2& b, const Z2& c, const Z2& d) {
-  const int o1 = sgn(orient(a, b, c)), o2 = sgn(orient(a, b, d)), o3 = sgn(orient(c, d, a)), o4 = sgn(orient(c, d, b));
+template <class P>
+bool segments_meet(const P& a, const P& b, const P& c, const P& d) {
+  const int o1 = orient_sign(a, b, c), o2 = orient_sign(a, b, d), o3 = orient_sign(c, d, a), o4 = orient_sign(c, d, b);
   if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
          (o4 == 0 && on_segment(c, d, b));
@@ -205,65 +222,84 @@ double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool in
                     to_d(pq.y, q), inside);
 }
 
-// A polygon's validity, normal and projection.
-struct Prepared {
+// A polygon's validity, normal and projection, on any exact representation
+// of its vertices: K gives the vertex count n and
+//   same(i, j)        vertices i and j coincide
+//   plane_triple()    the first k ≥ 2 with v0, v1, vk not collinear (−1: none)
+//   off_plane(i)      vertex i is off the plane of v0, v1 and that vk
+//   plane_axis()      the dominant axis of (v1 − v0) × (vk − v0)
+//   newell(N)         Newell's normal N, its dominant axis (the first of
+//                     equal magnitudes; for a triangle the cross product)
+//   proj(i, axis)     vertex i projected along the axis (a point with
+//                     ordered .x, .y, and orient_sign, turn_dot_sign)
+// where plane_axis and newell return −1 for a zero vector and −2 when they
+// cannot decide (the double-word representation's bounds): the result is
+// then `undecided`, and only the integer representation, which always
+// decides, answers.
+template <class P2, class N3>
+struct PreparedOf {
   std::string error;
-  Z3 normal;
+  N3 normal;
   int axis = 2;
-  std::vector<Z2> proj;
+  std::vector<P2> proj;
   bool convex = false;
+  bool undecided = false;
 };
-Prepared prepare(const std::vector<Z3>& v) {
-  Prepared p;
-  const int n = static_cast<int>(v.size());
+
+template <class K>
+PreparedOf<typename K::P2, typename K::N3> prepare_with(K& k) {
+  PreparedOf<typename K::P2, typename K::N3> p;
+  const int n = k.n;
   if (n < 3) {
     p.error = "a polygon needs at least 3 vertices";
     return p;
   }
+  for (int i = 0; i < n; ++i)
+    if (k.same(i, (i + 1) % n)) {
+      p.error = "degenerate: vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";
+      return p;
+    }
+  auto project_all = [&] {
+    p.proj.clear();
+    for (int i = 0; i < n; ++i) p.proj.push_back(k.proj(i, p.axis));
+  };
   if (n == 3) {
     // A triangle: planar; with distinct vertices and a nonzero cross product
     // (Newell's normal is that cross product) simple and convex, with no
     // fold — the general checks below give the same answer, at several
     // times the cost (a mesh's every candidate triangle pays this).
-    for (int i = 0; i < 3; ++i)
-      if (v[i] == v[(i + 1) % 3]) {
-        p.error = "degenerate: vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % 3) + " coincide";
-        return p;
-      }
-    p.normal = cross3(sub3(v[1], v[0]), sub3(v[2], v[0]));
-    if (is_zero(p.normal)) {
+    const int axis = k.newell(p.normal);
+    if (axis == -2) {
+      p.undecided = true;
+      return p;
+    }
+    if (axis < 0) {
       p.error = "degenerate: all vertices are collinear (zero area)";
       return p;
     }
-    p.axis = dominant_axis(p.normal);
-    for (const auto& x : v) p.proj.push_back(project(x, p.axis));
+    p.axis = axis;
+    project_all();
     p.convex = true;
     return p;
   }
-  for (int i = 0; i < n; ++i)
-    if (v[i] == v[(i + 1) % n]) {
-      p.error = "degenerate: vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";
-      return p;
-    }
   // A non-collinear triple v0, v1, vk gives the plane every vertex must lie on.
-  int k3 = -1;
-  Z3 tri{0, 0, 0};
-  for (int k = 2; k < n && k3 < 0; ++k) {
-    tri = cross3(sub3(v[1], v[0]), sub3(v[k], v[0]));
-    if (!is_zero(tri)) k3 = k;
-  }
+  const int k3 = k.plane_triple();
   if (k3 < 0) {
     p.error = "degenerate: all vertices are collinear (zero area)";
     return p;
   }
   for (int i = 2; i < n; ++i)
-    if (sgn(dot3(tri, sub3(v[i], v[0]))) != 0) {
+    if (k.off_plane(i)) {
       p.error = "not planar: vertex " + std::to_string(i) + " is off the plane of vertices 0, 1 and " +
                 std::to_string(k3);
       return p;
     }
-  p.axis = dominant_axis(tri);
-  for (const auto& x : v) p.proj.push_back(project(x, p.axis));
+  p.axis = k.plane_axis();
+  if (p.axis < 0) {
+    p.undecided = true;
+    return p;
+  }
+  project_all();
   // Simple: no two non-adjacent edges meet; adjacent ones do not fold back.
   // The first fold, and the first meeting pair (i, j) in (i, j) order — the
   // error the plain O(n²) loop would give — found by a sweep in x: only
@@ -271,15 +307,15 @@ Prepared prepare(const std::vector<Z3>& v) {
   // n²: 10^4 vertices in milliseconds, not 35 s).
   int fold = -1;
   for (int i = 0; i < n && fold < 0; ++i) {
-    const Z2 &a = p.proj[i], &b = p.proj[(i + 1) % n], &c = p.proj[(i + 2) % n];
-    if (sgn(orient(a, b, c)) == 0 && sgn((b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y)) < 0) fold = i;
+    const auto &a = p.proj[i], &b = p.proj[(i + 1) % n], &c = p.proj[(i + 2) % n];
+    if (orient_sign(a, b, c) == 0 && turn_dot_sign(a, b, c) < 0) fold = i;
   }
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
-  auto lo_x = [&](int i) -> const Z& { return std::min(p.proj[i].x, p.proj[(i + 1) % n].x); };
-  auto hi_x = [&](int i) -> const Z& { return std::max(p.proj[i].x, p.proj[(i + 1) % n].x); };
-  auto lo_y = [&](int i) -> const Z& { return std::min(p.proj[i].y, p.proj[(i + 1) % n].y); };
-  auto hi_y = [&](int i) -> const Z& { return std::max(p.proj[i].y, p.proj[(i + 1) % n].y); };
+  auto lo_x = [&](int i) -> const auto& { return std::min(p.proj[i].x, p.proj[(i + 1) % n].x); };
+  auto hi_x = [&](int i) -> const auto& { return std::max(p.proj[i].x, p.proj[(i + 1) % n].x); };
+  auto lo_y = [&](int i) -> const auto& { return std::min(p.proj[i].y, p.proj[(i + 1) % n].y); };
+  auto hi_y = [&](int i) -> const auto& { return std::max(p.proj[i].y, p.proj[(i + 1) % n].y); };
   std::sort(order.begin(), order.end(), [&](int a, int b) { return lo_x(a) < lo_x(b); });
   std::pair<int, int> meet{n, n};
   for (int a = 0; a < n; ++a) {
@@ -304,26 +340,63 @@ Prepared prepare(const std::vector<Z3>& v) {
     return p;
   }
   // Newell's normal: twice the area vector; nonzero for a simple polygon.
-  p.normal = {0, 0, 0};
-  for (int i = 0; i < n; ++i) {
-    const Z3 c = cross3(v[i], v[(i + 1) % n]);
-    for (int k = 0; k < 3; ++k) p.normal[k] += c[k];
+  const int axis = k.newell(p.normal);
+  if (axis == -2) {
+    p.undecided = true;
+    return p;
   }
-  if (is_zero(p.normal)) {
+  if (axis < 0) {
     p.error = "degenerate: zero area";
     return p;
   }
-  p.axis = dominant_axis(p.normal);
-  p.proj.clear();
-  for (const auto& x : v) p.proj.push_back(project(x, p.axis));
+  p.axis = axis;
+  project_all();
   int pos = 0, neg = 0;
   for (int i = 0; i < n; ++i) {
-    const int s = sgn(orient(p.proj[i], p.proj[(i + 1) % n], p.proj[(i + 2) % n]));
+    const int s = orient_sign(p.proj[i], p.proj[(i + 1) % n], p.proj[(i + 2) % n]);
     pos += s > 0;
     neg += s < 0;
   }
   p.convex = pos == 0 || neg == 0;
   return p;
+}
+
+// The integer representation (scaled vertices): every answer decided.
+struct IntegerVertices {
+  using P2 = Z2;
+  using N3 = Z3;
+  const std::vector<Z3>& v;
+  int n = static_cast<int>(v.size());
+  Z3 tri{0, 0, 0};
+  bool same(int i, int j) const { return v[i] == v[j]; }
+  int plane_triple() {
+    for (int k = 2; k < n; ++k) {
+      tri = cross3(sub3(v[1], v[0]), sub3(v[k], v[0]));
+      if (!is_zero(tri)) return k;
+    }
+    return -1;
+  }
+  bool off_plane(int i) const { return sgn(dot3(tri, sub3(v[i], v[0]))) != 0; }
+  int plane_axis() const { return dominant_axis(tri); }
+  int newell(Z3& N) const {
+    if (n == 3) {
+      N = cross3(sub3(v[1], v[0]), sub3(v[2], v[0]));
+    } else {
+      N = {0, 0, 0};
+      for (int i = 0; i < n; ++i) {
+        const Z3 c = cross3(v[i], v[(i + 1) % n]);
+        for (int k = 0; k < 3; ++k) N[k] += c[k];
+      }
+    }
+    return is_zero(N) ? -1 : dominant_axis(N);
+  }
+  Z2 proj(int i, int axis) const { return project(v[i], axis); }
+};
+
+using Prepared = PreparedOf<Z2, Z3>;
+Prepared prepare(const std::vector<Z3>& v) {
+  IntegerVertices k{v};
+  return prepare_with(k);
 }
 
 // The ray against a prepared polygon: the plane parameter p / q (q > 0) and
@@ -336,7 +409,9 @@ struct Shot {
   double cancellation = std::numeric_limits<double>::quiet_NaN();
   double grazing = std::numeric_limits<double>::quiet_NaN();
 };
-Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
+// `known` (triangles only): side signs already proven by the filter (±1;
+// 2 where not), so that only the others are computed in integers.
+Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const int* known = nullptr) {
   Shot sh;
   const Z3 w = sub3(v[0], s.o);
   const Z3& n = pr.normal;
@@ -348,6 +423,33 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
   sh.p = sgn(den) > 0 ? num : Z(-num);
   sh.q = abs(den);
   if (sgn(sh.p) < 0) return sh;  // behind the origin
+  if (v.size() == 3) {
+    // A triangle (every mesh candidate): where the line meets the plane,
+    // from the signs of its Plücker side products [u, a − o, b − o] with the
+    // edges a → b (degree 3, against the plane point P q's degree 4 and its
+    // orientations' degree 8). Their sum is u·N ≠ 0, so not all three
+    // vanish; one zero side is P on that edge's line, two are P at their
+    // common vertex; P is in the closed triangle when the nonzero sides
+    // share a sign — the answers, edge and vertex indices included, that
+    // locate() gives.
+    int sg[3], zeros = 0, pos = 0, neg = 0;
+    for (int e = 0; e < 3; ++e) {
+      sg[e] = known && known[e] != 2 ? known[e] : sgn(dot3(s.u, cross3(sub3(v[e], s.o), sub3(v[(e + 1) % 3], s.o))));
+      zeros += sg[e] == 0, pos += sg[e] > 0, neg += sg[e] < 0;
+    }
+    if (pos > 0 && neg > 0) return sh;  // outside
+    if (zeros == 0) {
+      sh.verdict = PolygonVerdict::hit;
+    } else if (zeros == 1) {
+      sh.verdict = PolygonVerdict::edge;
+      sh.where = sg[0] == 0 ? 0 : sg[1] == 0 ? 1 : 2;
+    } else {  // edges e and e + 1 meet at vertex e + 1
+      sh.verdict = PolygonVerdict::vertex;
+      sh.where = sg[0] != 0 ? 2 : sg[1] != 0 ? 0 : 1;
+    }
+    sh.has_t = true;
+    return sh;
+  }
   const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
   const Where w2 = locate(pr.proj, project(pq, pr.axis), sh.q);
   sh.verdict = w2.verdict;
@@ -391,6 +493,9 @@ static bool in_plane_ray_meets(const Scaled& s, const Prepared& pr) {
 
 namespace {
 bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& out);  // below
+void triangle_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                    const std::array<double, 3>& v1, const std::array<double, 3>& v2, int sg[3]);  // below
+bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out);   // below
 }  // namespace
 
 PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
@@ -398,9 +503,11 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
   for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
   PolygonResult r;
-  // A triangle by the filtered stage; larger polygons need the exact
-  // planarity and simplicity tests.
-  if (m == Method::filtered && in.count == 3 && !in.transform && filtered_triangle(in, formats, r)) return r;
+  // The filtered stage: a triangle by its Plücker sides, a larger polygon
+  // by exact predicates on the doubles and its bounded plane point.
+  if (m == Method::filtered && !in.transform &&
+      (in.count == 3 ? filtered_triangle(in, formats, r) : filtered_polygon(in, formats, r)))
+    return r;
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
   const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)
@@ -493,52 +600,52 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
 // filtered (products could overflow or underflow).
 // The line's side of each edge of the triangle: +1, −1, or 2 where the
 // bound cannot tell (or the inputs are out of the filter's range: all 2).
-void plucker_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
-                   const std::array<double, 3>& v1, const std::array<double, 3>& v2, int side_sign[3]) {
-  side_sign[0] = side_sign[1] = side_sign[2] = 2;
-  auto in_range = [](const std::array<double, 3>& a) {
+// The line's side products by the double bound, one edge at a time (m =
+// o × d and its magnitudes formed once).
+struct LineSides {
+  bool ok = false;
+  std::array<double, 3> D, m, am, ad;
+  static bool in_range(const std::array<double, 3>& a) {
     for (double x : a)
       if (!(std::fabs(x) < 0x1p+300) || (x != 0 && std::fabs(x) < 0x1p-300)) return false;
     return true;
-  };
-  const std::array<double, 3> O{o[0], o[1], o[2]}, D{d[0], d[1], d[2]};
-  if (!in_range(O) || !in_range(D) || !in_range(v0) || !in_range(v1) || !in_range(v2)) return;
-  auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  };
-  auto abs_cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return std::array<double, 3>{std::fabs(a[1] * b[2]) + std::fabs(a[2] * b[1]),
-                                 std::fabs(a[2] * b[0]) + std::fabs(a[0] * b[2]),
-                                 std::fabs(a[0] * b[1]) + std::fabs(a[1] * b[0])};
-  };
-  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  }
+  static std::array<double, 3> cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  }
+  static std::array<double, 3> abs_cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return {std::fabs(a[1] * b[2]) + std::fabs(a[2] * b[1]), std::fabs(a[2] * b[0]) + std::fabs(a[0] * b[2]),
+            std::fabs(a[0] * b[1]) + std::fabs(a[1] * b[0])};
+  }
+  static double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  };
-  auto absv = [](const std::array<double, 3>& a) {
-    return std::array<double, 3>{std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])};
-  };
-  const auto m = cross(O, D), am = abs_cross(O, D), ad = absv(D);
-  const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
-  for (int e = 0; e < 3; ++e) {
-    const auto& v = *vs[e];
-    const auto& w = *vs[(e + 1) % 3];
+  }
+  LineSides(const double o[3], const double d[3]) {
+    const std::array<double, 3> O{o[0], o[1], o[2]};
+    D = {d[0], d[1], d[2]};
+    ok = in_range(O) && in_range(D);
+    m = cross(O, D), am = abs_cross(O, D), ad = {std::fabs(D[0]), std::fabs(D[1]), std::fabs(D[2])};
+  }
+  // The side of the edge v → w: +1, −1, or 2 where the bound cannot tell.
+  int side(const std::array<double, 3>& v, const std::array<double, 3>& w) const {
+    if (!ok || !in_range(v) || !in_range(w)) return 2;
     const std::array<double, 3> wv{w[0] - v[0], w[1] - v[1], w[2] - v[2]};
     const std::array<double, 3> sum_abs{std::fabs(w[0]) + std::fabs(v[0]), std::fabs(w[1]) + std::fabs(v[1]),
                                         std::fabs(w[2]) + std::fabs(v[2])};
-    const double side = dot(D, cross(v, w)) + dot(m, wv);
+    const double s = dot(D, cross(v, w)) + dot(m, wv);
     const double M = dot(ad, abs_cross(v, w)) + dot(am, sum_abs);
     const double bound = bounds::plucker_side_bound(M);
-    if (!std::isfinite(side) || !std::isfinite(bound)) continue;
-    side_sign[e] = side > bound ? 1 : side < -bound ? -1 : 2;
+    if (!std::isfinite(s) || !std::isfinite(bound)) return 2;
+    return s > bound ? 1 : s < -bound ? -1 : 2;
   }
-}
+};
 
-bool line_misses_triangle(const double o[3], const double d[3], const std::array<double, 3>& v0,
-                          const std::array<double, 3>& v1, const std::array<double, 3>& v2) {
-  int sg[3];
-  plucker_sides(o, d, v0, v1, v2, sg);
-  const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
-  return pos > 0 && neg > 0;
+void plucker_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
+                   const std::array<double, 3>& v1, const std::array<double, 3>& v2, int side_sign[3]) {
+  const LineSides ls(o, d);
+  side_sign[0] = ls.side(v0, v1);
+  side_sign[1] = ls.side(v1, v2);
+  side_sign[2] = ls.side(v2, v0);
 }
 
 // The degeneracy filter (exact/error_bounds.hpp): true when the double
@@ -661,22 +768,48 @@ int dominant_axis_of(const BV N[3]) {
   return axis;
 }
 
-// The grazing label of the plane point o + t d against the triangle, as the
-// exact stage computes it (grazing_of on the dominant-axis projection).
-bool triangle_grazing(const double o[3], const double d[3], const std::array<double, 3>* v[3], const Crossing& c,
-                      const BV& t, bool inside, double& out) {
+// The grazing label of the plane point o + t d against a polygon, as the
+// exact stage computes it (grazing_of on the projection along `axis`, N's
+// dominant axis).
+bool plane_point_grazing(const double o[3], const double d[3], const std::array<double, 3>* const* v, int n, int axis,
+                         const BV& t, bool inside, double& out) {
   using namespace filter;
-  const int axis = dominant_axis_of(c.N);
-  if (axis < 0) return false;
-  const int px_k = axis == 0 ? 1 : axis == 1 ? 2 : 0, py_k = axis == 0 ? 2 : axis == 1 ? 0 : 1;
+  const int px_k = (axis + 1) % 3, py_k = (axis + 2) % 3;
   double px = 0, py = 0;
   if (!round_d(add(exact(o[px_k]), mul(t, exact(d[px_k]))), px) ||
       !round_d(add(exact(o[py_k]), mul(t, exact(d[py_k]))), py))
     return false;
-  std::array<double, 2> poly[3];
-  for (int k = 0; k < 3; ++k) poly[k] = {(*v[k])[px_k], (*v[k])[py_k]};
-  out = grazing_of(poly, 3, px, py, inside);
+  std::vector<std::array<double, 2>> poly(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) poly[k] = {(*v[k])[px_k], (*v[k])[py_k]};
+  out = grazing_of(poly.data(), n, px, py, inside);
   return true;
+}
+bool triangle_grazing(const double o[3], const double d[3], const std::array<double, 3>* v[3], const Crossing& c,
+                      const BV& t, bool inside, double& out) {
+  const int axis = dominant_axis_of(c.N);
+  return axis >= 0 && plane_point_grazing(o, d, v, 3, axis, t, inside, out);
+}
+
+// A polygon's answer from its bounded plane — the terms N_k w_k and N_k d_k
+// (w = v0 − o), their sums N·w and N·d of proven signs sn, sd — and whether
+// its plane point is inside: the verdict, t rounded, the cancellation of
+// both sums and the grazing label in the projection along `axis`, each as
+// the exact stage gives it; false where a rounding is not proven.
+bool plane_answer(const PolygonInput& in, int axis, const BV nw[3], const BV nd[3], const BV& num, const BV& den,
+                  int sn, int sd, bool inside, unsigned formats, PolygonResult& r) {
+  using namespace filter;
+  const BV t = div(num, den);
+  if (inside && sn == sd) {
+    r.verdict = PolygonVerdict::hit;
+    r.has_t = true;
+    if (!round_all(t, formats, r.t)) return false;
+  }
+  double cn = 0, cd = 0;
+  if (!sum_cancellation(nw, 3, num, cn) || !sum_cancellation(nd, 3, den, cd)) return false;
+  r.cancellation_bits = std::max(cn, cd);
+  std::vector<const std::array<double, 3>*> vs(static_cast<std::size_t>(in.count));
+  for (int i = 0; i < in.count; ++i) vs[i] = &in.vertices[i];
+  return plane_point_grazing(in.o, in.d, vs.data(), in.count, axis, t, inside, r.grazing);
 }
 
 // The filtered stage of a triangle (a polygon of 3 vertices): a line that
@@ -705,21 +838,141 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
   const int sn = sign(c.num), sd = sign(c.den);
   // A parallel ray (D = 0) or an origin on the plane goes to the exact stage.
   if (!decided(Decision::polygon_triangle, (sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return false;
-  const BV t = div(c.num, c.den);
+  const int axis = dominant_axis_of(c.N);
   PolygonResult r;
   r.convex = true;
-  bool ok = true;
-  if (inside && sn == sd) {
-    r.verdict = PolygonVerdict::hit;
-    r.has_t = true;
-    ok = round_all(t, formats, r.t);
+  if (!decided(Decision::polygon_round, axis >= 0 && plane_answer(in, axis, c.nw, c.nd, c.num, c.den, sn, sd, inside,
+                                                                   formats, r)))
+    return false;
+  out = std::move(r);
+  return true;
+}
+
+// ---- Polygons of four or more vertices.
+//
+// The validity checks of prepare_with on the vertices as doubles: the
+// coincidences, collinearities, coplanarities, 2D orientations and turns
+// are CGAL's exact predicates on the doubles themselves (exact/predicates),
+// so they decide exactly what the integer checks decide; the dominant axes
+// and Newell's normal N are bounded double-word values (N from the
+// vertices' differences to v0: the same vector, with less cancellation
+// for a polygon far from the origin), undecided on a near or exact tie.
+struct DoubleVertices {
+  using P2 = pred::P2;
+  struct N3 {
+    BV c[3];
+  };
+  const std::array<double, 3>* v;
+  int n;
+  int k3 = -1;
+  bool same(int i, int j) const { return v[i] == v[j]; }
+  int plane_triple() {
+    for (int k = 2; k < n; ++k)
+      if (!pred::collinear(v[0], v[1], v[k])) return k3 = k;
+    return -1;
   }
-  double cn = 0, cd = 0;
-  ok = ok && sum_cancellation(c.nw, 3, c.num, cn) && sum_cancellation(c.nd, 3, c.den, cd);
-  r.cancellation_bits = std::max(cn, cd);
-  const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
-  ok = ok && triangle_grazing(in.o, in.d, vs, c, t, inside, r.grazing);
-  if (!decided(Decision::polygon_round, ok)) return false;
+  bool off_plane(int i) const { return pred::orientation(v[0], v[1], v[k3], v[i]) != 0; }
+  BV diff(int i, int k) const { return filter::sum_exact(v[i][k], -v[0][k]); }
+  int plane_axis() const {
+    using namespace filter;
+    BV N[3];
+    for (int k = 0; k < 3; ++k) {
+      const int p = (k + 1) % 3, q = (k + 2) % 3;
+      N[k] = sub(mul(diff(1, p), diff(k3, q)), mul(diff(1, q), diff(k3, p)));
+    }
+    const int axis = dominant_axis_of(N);
+    return axis < 0 ? -2 : axis;
+  }
+  int newell(N3& N) const {
+    using namespace filter;
+    for (auto& c : N.c) c = exact(0);
+    for (int i = 1; i + 1 < n; ++i)  // Σ (v_i − v0) × (v_i+1 − v0): the terms at v0 vanish
+      for (int k = 0; k < 3; ++k) {
+        const int p = (k + 1) % 3, q = (k + 2) % 3;
+        N.c[k] = add(N.c[k], sub(mul(diff(i, p), diff(i + 1, q)), mul(diff(i, q), diff(i + 1, p))));
+      }
+    int zeros = 0;
+    for (const auto& c : N.c) {
+      const int sg = filter::sign(c);
+      if (sg == 2) return -2;
+      zeros += sg == 0;
+    }
+    if (zeros == 3) return -1;
+    const int axis = dominant_axis_of(N.c);
+    return axis < 0 ? -2 : axis;
+  }
+  P2 proj(int i, int axis) const { return {v[i][(axis + 1) % 3], v[i][(axis + 2) % 3]}; }
+};
+
+// The filtered stage of a polygon of 4 or more vertices: valid or not (with
+// the exact stage's error) by prepare_with on the doubles; then the plane
+// parameter t = N·(v0 − o) / N·d of signed numerator and denominator, and
+// the plane point P = o + t d located by Sunday's winding number in the
+// projection along N's dominant axis k without forming P: for an edge
+// a → b, orient_k(a, b, P) = λ N_k where (b − a) × (P − a) = λ N, and the
+// line's Plücker side of the edge is [d, a − o, b − o] = [d, a − P, b − P]
+// = λ N·d, so sign orient_k = sign(side) sign(N·d) sign(N_k); and P's
+// second projected coordinate against a vertex's, sign(P_y − a_y) =
+// sign((o_y − a_y) N·d + N·w d_y) sign(N·d). Every side and every such
+// comparison must be a proven nonzero sign: a point on the boundary, on a
+// vertex's level, a ray parallel to the plane or an origin on it goes to
+// the exact stage, as does any rounding it cannot prove.
+bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out) {
+  using namespace filter;
+  using filter::sign;
+  if (formats & (kExactT | kNormal)) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  const int n = in.count;
+  for (int i = 0; i < n; ++i)
+    if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2])) return false;
+  DoubleVertices k{in.vertices, n};
+  const auto pr = prepare_with(k);
+  if (!decided(Decision::polygon_valid, !pr.undecided)) return false;
+  PolygonResult r;
+  if (!pr.error.empty()) {
+    r.valid = false;
+    r.error = pr.error;
+    out = std::move(r);
+    return true;
+  }
+  const BV* N = pr.normal.c;
+  BV nw[3], nd[3];
+  for (int j = 0; j < 3; ++j) {
+    nw[j] = mul(N[j], sum_exact(in.vertices[0][j], -in.o[j]));
+    nd[j] = mul(N[j], exact(in.d[j]));
+  }
+  const BV num = add(add(nw[0], nw[1]), nw[2]), den = add(add(nd[0], nd[1]), nd[2]);
+  const int sn = sign(num), sd = sign(den);
+  const int axis = pr.axis, yk = (axis + 2) % 3;
+  if (!((sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return decided(Decision::polygon_locate, false);
+  const int s_axis = sign(N[axis]);  // nonzero: the dominant component of a nonzero N
+  // P_y − v_y for every vertex, signed.
+  std::vector<int> above(static_cast<std::size_t>(n));  // sign(P_y − v_y)
+  for (int i = 0; i < n; ++i) {
+    const int sy = sign(add(mul(sum_exact(in.o[yk], -in.vertices[i][yk]), den), mul(num, exact(in.d[yk]))));
+    if (sy != 1 && sy != -1) return decided(Decision::polygon_locate, false);
+    above[i] = sy * sd;
+  }
+  const LineSides ls(in.o, in.d);
+  int winding = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const auto &a = in.vertices[i], &b = in.vertices[j];
+    int side = ls.side(a, b);
+    if (side == 2) side = plucker_side_dw(in.o, in.d, a, b);
+    if (side == 2) return decided(Decision::polygon_locate, false);
+    const int o = side * sd * s_axis;
+    // Sunday's winding number, as locate counts it: a.y ≤ P.y is above[i] > 0.
+    if (above[i] > 0) {
+      if (above[j] < 0 && o > 0) ++winding;
+    } else if (above[j] > 0 && o < 0) {
+      --winding;
+    }
+  }
+  count(Decision::polygon_locate, true);
+  r.convex = pr.convex;
+  if (!decided(Decision::polygon_round, plane_answer(in, axis, nw, nd, num, den, sn, sd, winding != 0, formats, r)))
+    return false;
   out = std::move(r);
   return true;
 }
@@ -818,7 +1071,19 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   filter::Tally culled(filter::Decision::triangle_cull), area(filter::Decision::triangle_degenerate);
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
-    if (cull && culled(line_misses_triangle(in.o, in.d, in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) {
+    // The line's sides of the edges, where the filter proves them: by the
+    // double bound (every method), then in double-word (the filtered one).
+    int sg[3] = {2, 2, 2};
+    if (cull) {
+      const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
+      if (m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) &&
+          filter::all_in_range(v0[0], v0[1], v0[2], v1[0], v1[1], v1[2], v2[0], v2[1], v2[2]))
+        triangle_sides(in.o, in.d, v0, v1, v2, sg);
+      else
+        plucker_sides(in.o, in.d, v0, v1, v2, sg);
+    }
+    const bool opposite = (sg[0] == 1 || sg[1] == 1 || sg[2] == 1) && (sg[0] == -1 || sg[1] == -1 || sg[2] == -1);
+    if (cull && culled(opposite)) {
       // Still validated exactly: a degenerate triangle is an error, culled or not.
       if (!in.checked_nondegenerate &&
           !(m == Method::filtered && area(proven_nondegenerate(in.vertices[t[0]], in.vertices[t[1]], in.vertices[t[2]]))) &&
@@ -836,7 +1101,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       r.error = "triangle " + std::to_string(i) + ": " + pr.error;
       return r;
     }
-    Shot sh = shoot(s, v, pr);
+    Shot sh = shoot(s, v, pr, sg);
     if (sh.verdict == PolygonVerdict::in_plane) {
       r.in_plane = r.in_plane || in_plane_ray_meets(s, pr);
       continue;

@@ -510,7 +510,9 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
   const int P = sc * sa, S = -sh * sa;
   out.first = P >= 0 && S >= 0;
   out.second = !(P > 0 && S < 0);
-  if (sd > 0) {
+  if (sd > 0 && formats == 0) {
+    out.root_count = 2;  // no format asked: the roots stay unrounded (NaN), as the fast stage leaves them
+  } else if (sd > 0) {
     const BV root = flt::sqrt(disc);
     const BV q = sh >= 0 ? flt::neg(flt::add(h, root)) : flt::sub(root, h);
     const int sq = flt::sign(q);

@@ -2,7 +2,9 @@
 // triangles (always planar). Properties, each exact: the verdict does not
 // depend on where the vertex list starts or on its orientation; a triangle
 // as a one-triangle mesh gives the same hit and t; doubling the direction
-// halves t.
+// halves t; the filtered method gives the fast method's answer to the bit.
+// Then, from the bytes left, a polygon of 4-7 vertices in a coordinate plane
+// (exactly planar, or made non-planar by one byte), filtered against fast.
 #include <algorithm>
 #include <cstring>
 #include <cmath>
@@ -14,10 +16,50 @@
 #include "src/families/mesh.hpp"
 #include "src/families/polygon.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+namespace {
+
+template <class T>
+bool same_bits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof(T) == 16 ? 10 : sizeof(T)) == 0;
+}
+
+void polygon_properties(graze::fuzz::Bytes& in) {
   using namespace graze;
   namespace ex = graze::exact;
-  graze::fuzz::Bytes in(data, size);
+  if (in.empty()) return;
+  const int n = 4 + in.byte() % 4;
+  const int axis = in.byte() % 3;  // the coordinate the plane fixes
+  Case c = Case::of(PolygonCase{});
+  auto& p = c.as<PolygonCase>();
+  for (double& x : p.ray.o) x = in.real();
+  for (double& x : p.ray.d) x = in.real();
+  const double level = in.real();
+  for (int i = 0; i < n; ++i) {
+    std::array<double, 3> v{in.real(), in.real(), in.real()};
+    v[axis] = level;
+    p.vertices.push_back(v);
+  }
+  if (in.byte() == 1) p.vertices.back()[axis] = in.real();  // off the plane (or not)
+  if (!validate(c).empty()) return;
+  const std::string what = to_json_line(c);
+  try {
+    const auto in_ = polygon_input(p);
+    const auto f = ex::polygon(in_, ex::kAllFormats, ex::Method::fast);
+    const auto g = ex::polygon(in_, ex::kAllFormats, ex::Method::filtered);
+    graze::fuzz::check(f.valid == g.valid && f.error == g.error && f.verdict == g.verdict && f.where == g.where &&
+                           f.convex == g.convex && f.has_t == g.has_t &&
+                           (!f.has_t || (same_bits(f.t.f32, g.t.f32) && same_bits(f.t.f64, g.t.f64) &&
+                                         same_bits(f.t.f80, g.t.f80))) &&
+                           same_bits(f.cancellation_bits, g.cancellation_bits) && same_bits(f.grazing, g.grazing),
+                       "the filtered polygon oracle differs: " + what);
+  } catch (const std::exception& e) {
+    graze::fuzz::check(false, std::string("the oracle gave up (") + e.what() + "): " + what);
+  }
+}
+
+int triangle_properties(graze::fuzz::Bytes& in) {
+  using namespace graze;
+  namespace ex = graze::exact;
   Case c = Case::of(PolygonCase{});
   for (double& x : c.as<PolygonCase>().ray.o) x = in.real();
   for (double& x : c.as<PolygonCase>().ray.d) x = in.real();
@@ -65,5 +107,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::exception& e) {
     graze::fuzz::check(false, std::string("the oracle gave up (") + e.what() + "): " + what);
   }
+  return 0;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  graze::fuzz::Bytes in(data, size);
+  triangle_properties(in);
+  polygon_properties(in);
   return 0;
 }

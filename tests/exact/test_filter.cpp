@@ -74,3 +74,25 @@ TEST(Filter, InputsOutsideTheRangeAreNotFiltered) {
 }
 
 }  // namespace
+
+// The half-gap, read from the bits, against its definition by nextafter:
+// half the smaller of the gaps to c's neighbours, in each format, at powers
+// of two (where the gap below is half the gap above), negative values and
+// the ends of the callers' ranges.
+template <class F>
+F half_gap_by_neighbours(F c) {
+  const F below = c - std::nextafter(c, -std::numeric_limits<F>::infinity());
+  const F above = std::nextafter(c, std::numeric_limits<F>::infinity()) - c;
+  return (below < above ? below : above) / 2;
+}
+TEST(Filter, HalfGapsAreHalfTheSmallerGapToANeighbour) {
+  for (double c : {1.0, 1.5, -1.0, -3.0, 0x1.fffffffffffffp0, 0x1p-1000, -0x1.8p-1000, 0x1.fffffffffffffp+1019, 1e300}) {
+    EXPECT_EQ(flt::half_gap(c), half_gap_by_neighbours(c)) << c;
+    const long double l = c;
+    EXPECT_EQ(flt::half_gap(l), half_gap_by_neighbours(l)) << c;
+  }
+  EXPECT_EQ(flt::half_gap(0x1.fffffffffffffffep0L), half_gap_by_neighbours(0x1.fffffffffffffffep0L));
+  for (float c : {1.0f, 1.5f, -1.0f, -3.0f, 0x1.fffffep0f, 0x1p-100f, -0x1.8p-100f, 0x1.fffffep+124f}) {
+    EXPECT_EQ(flt::half_gap(c), half_gap_by_neighbours(c)) << c;
+  }
+}

@@ -8,6 +8,11 @@
 
 #include "exact/oracle.hpp"
 
+namespace graze::exact {
+// What GoogleTest prints for a method parameter: its name.
+void PrintTo(Method m, std::ostream* os) { *os << to_string(m); }
+}  // namespace graze::exact
+
 namespace {
 
 namespace ex = graze::exact;
@@ -16,19 +21,30 @@ using V = std::array<double, 3>;
 
 const std::vector<V> kTri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
 
+// Every polygon test runs under each oracle method (the filtered one
+// answers most of these cases itself: PolygonFilter below checks that it
+// does), against the answers stated here.
+ex::Method g_method = ex::Method::fast;
 ex::PolygonResult shoot(V o, V d, const std::vector<V>& vs = kTri) {
   ex::PolygonInput in{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, vs.data(), static_cast<int>(vs.size())};
-  return ex::polygon(in);
+  return ex::polygon(in, ex::kAllFormats, g_method);
 }
+class PolygonOracle : public ::testing::TestWithParam<ex::Method> {
+ protected:
+  void SetUp() override { g_method = GetParam(); }
+};
+std::string method_name(const ::testing::TestParamInfo<ex::Method>& i) { return std::string(ex::to_string(i.param)); }
+INSTANTIATE_TEST_SUITE_P(Methods, PolygonOracle,
+                         ::testing::Values(ex::Method::fast, ex::Method::filtered, ex::Method::reference), method_name);
 
-TEST(PolygonOracle, Interior) {
+TEST_P(PolygonOracle, Interior) {
   auto r = shoot({0.25, 0.25, -1}, {0, 0, 2});
   EXPECT_EQ(r.verdict, PV::hit);
   EXPECT_EQ(r.t.f64, 0.5);
   EXPECT_TRUE(r.convex);
 }
 
-TEST(PolygonOracle, EdgeAndVertex) {
+TEST_P(PolygonOracle, EdgeAndVertex) {
   auto e = shoot({0.5, 0.5, -1}, {0, 0, 1});  // on the hypotenuse, edge 1 (v1 to v2)
   EXPECT_EQ(e.verdict, PV::edge);
   EXPECT_EQ(e.where, 1);
@@ -39,7 +55,7 @@ TEST(PolygonOracle, EdgeAndVertex) {
   EXPECT_TRUE(ex::is_boundary(e.verdict));
 }
 
-TEST(PolygonOracle, JustOffTheEdge) {
+TEST_P(PolygonOracle, JustOffTheEdge) {
   // One ulp beyond the hypotenuse x + y = 1 along x.
   auto r = shoot({std::nextafter(0.5, 1.0), 0.5, -1}, {0, 0, 1});
   EXPECT_EQ(r.verdict, PV::miss);
@@ -47,7 +63,7 @@ TEST(PolygonOracle, JustOffTheEdge) {
   EXPECT_EQ(s.verdict, PV::hit);
 }
 
-TEST(PolygonOracle, OutsideBehindParallelInPlane) {
+TEST_P(PolygonOracle, OutsideBehindParallelInPlane) {
   EXPECT_EQ(shoot({0.75, 0.75, -1}, {0, 0, 1}).verdict, PV::miss);
   EXPECT_FALSE(shoot({0.75, 0.75, -1}, {0, 0, 1}).has_t);
   EXPECT_EQ(shoot({0.25, 0.25, 1}, {0, 0, 1}).verdict, PV::miss);    // the plane is behind
@@ -55,13 +71,13 @@ TEST(PolygonOracle, OutsideBehindParallelInPlane) {
   EXPECT_EQ(shoot({-1, 0.25, 0}, {1, 0, 0}).verdict, PV::in_plane);  // in its plane
 }
 
-TEST(PolygonOracle, OriginOnThePolygonIsAHitAtZero) {
+TEST_P(PolygonOracle, OriginOnThePolygonIsAHitAtZero) {
   auto r = shoot({0.25, 0.25, 0}, {0, 0, 1});
   EXPECT_EQ(r.verdict, PV::hit);
   EXPECT_EQ(r.t.f64, 0.0);
 }
 
-TEST(PolygonOracle, ConcavePolygon) {
+TEST_P(PolygonOracle, ConcavePolygon) {
   // An arrow notch: the point (1, 1.5) is in the notch, outside.
   const std::vector<V> notch = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 1, 0}, {0, 2, 0}};
   EXPECT_EQ(shoot({1, 1.5, 5}, {0, 0, -1}, notch).verdict, PV::miss);
@@ -70,7 +86,7 @@ TEST(PolygonOracle, ConcavePolygon) {
   EXPECT_FALSE(shoot({1, 0.5, 5}, {0, 0, -1}, notch).convex);
 }
 
-TEST(PolygonOracle, TiltedPlaneAndEveryDominantAxis) {
+TEST_P(PolygonOracle, TiltedPlaneAndEveryDominantAxis) {
   // The triangle of kTri mapped to the plane x = 1 + y/2 + z/4, in three
   // coordinate orders.
   const std::vector<V> tri = {{1, 0, 0}, {1.5, 1, 0}, {1.25, 0, 1}};
@@ -83,7 +99,7 @@ TEST(PolygonOracle, TiltedPlaneAndEveryDominantAxis) {
   EXPECT_EQ(shoot({0.25, 5, 0.25}, {0, -1, 0}, xz).verdict, PV::hit);
 }
 
-TEST(PolygonOracle, TIsCorrectlyRounded) {
+TEST_P(PolygonOracle, TIsCorrectlyRounded) {
   auto r = shoot({0.25, 0.25, -1}, {0, 0, 3});  // t = 1/3
   EXPECT_EQ(r.t.f64, 1.0 / 3.0);
   EXPECT_EQ(r.t.f32, 1.0f / 3.0f);
@@ -98,10 +114,13 @@ struct BadPolygon {
 void PrintTo(const BadPolygon& p, std::ostream* os) { *os << p.name; }
 
 class InvalidPolygons : public ::testing::TestWithParam<BadPolygon> {};
-TEST_P(InvalidPolygons, AreRejectedWithAReason) {
-  auto r = shoot({0, 0, -1}, {0, 0, 1}, GetParam().v);
-  EXPECT_FALSE(r.valid);
-  EXPECT_NE(r.error.find(GetParam().expect), std::string::npos) << r.error;
+TEST_P(InvalidPolygons, AreRejectedWithAReasonByEveryMethod) {
+  for (ex::Method m : {ex::Method::fast, ex::Method::filtered, ex::Method::reference}) {
+    g_method = m;
+    auto r = shoot({0, 0, -1}, {0, 0, 1}, GetParam().v);
+    EXPECT_FALSE(r.valid) << ex::to_string(m);
+    EXPECT_NE(r.error.find(GetParam().expect), std::string::npos) << ex::to_string(m) << ": " << r.error;
+  }
 }
 INSTANTIATE_TEST_SUITE_P(
     Cases, InvalidPolygons,
@@ -117,7 +136,7 @@ INSTANTIATE_TEST_SUITE_P(
 // (what the plain pairwise loop found; the sweep must agree): the bow tie's
 // diagonals 0 and 2; in EdgeCrossing edge 1 (x = 2) meets edges 3 and 4,
 // and 3 is named.
-TEST(PolygonOracle, SelfIntersectionNamesTheFirstPair) {
+TEST_P(PolygonOracle, SelfIntersectionNamesTheFirstPair) {
   EXPECT_NE(shoot({0, 0, -1}, {0, 0, 1}, {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}).error.find("edges 0 and 2 meet"),
             std::string::npos);
   EXPECT_NE(shoot({0, 0, -1}, {0, 0, 1}, {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}})
@@ -127,13 +146,48 @@ TEST(PolygonOracle, SelfIntersectionNamesTheFirstPair) {
 
 // A polygon of 4096 vertices (a regular one, rounded to doubles in the
 // plane z = 0, convex) is valid, and its centre is hit.
-TEST(PolygonOracle, ALargePolygonIsValid) {
+TEST_P(PolygonOracle, ALargePolygonIsValid) {
   std::vector<V> vs;
   for (int i = 0; i < 4096; ++i) vs.push_back({std::cos(i * 2 * M_PI / 4096), std::sin(i * 2 * M_PI / 4096), 0});
   const auto r = shoot({0x1p-4, 0, -1}, {0, 0, 1}, vs);
   EXPECT_TRUE(r.valid) << r.error;
   EXPECT_EQ(r.verdict, PV::hit);
   EXPECT_EQ(r.t.f64, 1.0);
+}
+
+// The filtered method answers a polygon of 4+ vertices itself where every
+// sign is clear: its decision counters move, not the exact stage's.
+std::pair<unsigned long long, unsigned long long> decisions(const char* name) {
+  for (const auto& d : ex::decision_counts())
+    if (d.name == std::string(name)) return {d.filtered, d.exact};
+  ADD_FAILURE() << "no decision " << name;
+  return {0, 0};
+}
+TEST(PolygonFilter, AnswersAConcavePolygonAndANonPlanarOneItself) {
+  g_method = ex::Method::filtered;
+  const std::vector<V> notch = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 1, 0}, {0, 2, 0}};
+  const auto valid0 = decisions("polygon.valid"), locate0 = decisions("polygon.locate");
+  EXPECT_EQ(shoot({1, 1.5, 5}, {0, 0, -1}, notch).verdict, PV::miss);
+  EXPECT_EQ(shoot({1, 0.5, 5}, {0, 0, -1}, notch).verdict, PV::hit);
+  const auto valid1 = decisions("polygon.valid"), locate1 = decisions("polygon.locate");
+  EXPECT_EQ(valid1.first - valid0.first, 2u);
+  EXPECT_EQ(locate1.first - locate0.first, 2u);
+  EXPECT_EQ(valid1.second, valid0.second);
+  EXPECT_EQ(locate1.second, locate0.second);
+  // Invalid: answered by the exact predicates on the doubles.
+  const auto r = shoot({0, 0, -1}, {0, 0, 1}, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0x1p-40}, {0, 1, 0}});
+  EXPECT_NE(r.error.find("not planar: vertex 3"), std::string::npos) << r.error;
+  EXPECT_EQ(decisions("polygon.valid").first - valid1.first, 1u);
+}
+
+// A point on an edge or at a vertex's level is left to the exact stage.
+TEST(PolygonFilter, LeavesTheBoundaryToTheExactStage) {
+  g_method = ex::Method::filtered;
+  const std::vector<V> notch = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 1, 0}, {0, 2, 0}};
+  const auto locate0 = decisions("polygon.locate");
+  EXPECT_EQ(shoot({1.5, 1.5, 5}, {0, 0, -1}, notch).verdict, PV::edge);
+  EXPECT_EQ(shoot({0.5, 1, 5}, {0, 0, -1}, notch).verdict, PV::hit);  // at vertex 3's level y = 1
+  EXPECT_EQ(decisions("polygon.locate").second - locate0.second, 2u);
 }
 
 // ---------------------------------------------------------------- meshes
