@@ -156,6 +156,30 @@ bool all_in_range(D... x) {
   return (in_range(x) && ...);
 }
 
+// Where a family's answer is invariant under scaling every input by one
+// power of two (a polygon's t, verdict, validity, cancellation and grazing
+// label: each a ratio of homogeneous terms of one degree, and every
+// rounding commutes with the scaling while nothing under- or overflows),
+// inputs beyond the range are scaled into it, when their binary exponents
+// span at most 2 kInputRange − 1 binades. `shift` gives the exponent s
+// (x → x 2^s, exact), 0 when every input is already in range.
+struct RangeShift {
+  int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
+  void add(double x) {
+    if (x == 0 || !std::isfinite(x)) return;
+    const int e = std::ilogb(x);
+    lo = std::min(lo, e), hi = std::max(hi, e);
+  }
+  bool shift(int& s) const {
+    s = 0;
+    if (lo > hi || (lo >= -kInputRange && hi < kInputRange)) return true;
+    const int from = -kInputRange - lo, to = kInputRange - 1 - hi;  // e + s in [−120, 119]
+    if (from > to) return false;
+    s = from + (to - from) / 2;
+    return true;
+  }
+};
+
 // ---------------------------------------------------------------- error-free transformations
 
 struct DW {

@@ -505,9 +505,25 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   PolygonResult r;
   // The filtered stage: a triangle by its Plücker sides, a larger polygon
   // by exact predicates on the doubles and its bounded plane point.
-  if (m == Method::filtered && !in.transform &&
-      (in.count == 3 ? filtered_triangle(in, formats, r) : filtered_polygon(in, formats, r)))
-    return r;
+  // Inputs beyond the filter's range are scaled into it by a power of two
+  // first (filter::RangeShift), where their exponents allow.
+  if (m == Method::filtered && !in.transform) {
+    filter::RangeShift range;
+    for (int k = 0; k < 3; ++k) range.add(in.o[k]), range.add(in.d[k]);
+    for (int i = 0; i < in.count; ++i)
+      for (double x : in.vertices[i]) range.add(x);
+    int shift = 0;
+    PolygonInput fin = in;
+    std::vector<std::array<double, 3>> scaled;
+    if (range.shift(shift) && shift != 0) {
+      for (int k = 0; k < 3; ++k) fin.o[k] = std::ldexp(in.o[k], shift), fin.d[k] = std::ldexp(in.d[k], shift);
+      scaled.resize(static_cast<std::size_t>(in.count));
+      for (int i = 0; i < in.count; ++i)
+        for (int k = 0; k < 3; ++k) scaled[i][k] = std::ldexp(in.vertices[i][k], shift);
+      fin.vertices = scaled.data();
+    }
+    if (fin.count == 3 ? filtered_triangle(fin, formats, r) : filtered_polygon(fin, formats, r)) return r;
+  }
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
   const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)

@@ -2,6 +2,7 @@
 #include "src/judgement.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "float/format.hpp"
@@ -19,7 +20,15 @@ Error error_of(T x, T y) {
   }
   const unsigned __int128 u = fp::ulp_distance(x, y);
   e.ulps = static_cast<double>(u);
-  e.bits = static_cast<double>(std::log2(1.0L + static_cast<long double>(u)));
+  // log2(1 + u) by a table for the small distances most answers have (the
+  // same expression, evaluated once: a tenth of a campaign's time was log2l).
+  static const auto small_bits = [] {
+    std::array<double, 64> t{};
+    for (unsigned k = 0; k < t.size(); ++k) t[k] = static_cast<double>(std::log2(1.0L + static_cast<long double>(k)));
+    return t;
+  }();
+  e.bits = u < small_bits.size() ? small_bits[static_cast<std::size_t>(u)]
+                                 : static_cast<double>(std::log2(1.0L + static_cast<long double>(u)));
   return e;
 }
 template Error error_of<float>(float, float);
@@ -173,14 +182,17 @@ const Figure* family_reason(std::string_view reason) {
 std::string failure_reason(const Family& family, const Outcome& o) {
   if (o.cls == Outcome::faulted) return o.fault;
   if (o.fpenv) return fpenv_reason(o.fpenv);
+  // The common reasons' ranks, looked up once (this runs per routine and case).
+  static const int error_rank = reason_rank(kErrorReason), false_hit_rank = reason_rank("false_hit"),
+                   false_miss_rank = reason_rank("false_miss"), wrong_root_rank = reason_rank("wrong_root");
   std::string_view best;
-  int best_rank = reason_rank(kErrorReason);
+  int best_rank = error_rank;
   auto offer = [&](bool holds, std::string_view name, int rank) {
     if (holds && rank < best_rank) best = name, best_rank = rank;
   };
-  offer(o.false_hit, "false_hit", reason_rank("false_hit"));
-  offer(o.false_miss, "false_miss", reason_rank("false_miss"));
-  offer(o.wrong_root, "wrong_root", reason_rank("wrong_root"));
+  offer(o.false_hit, "false_hit", false_hit_rank);
+  offer(o.false_miss, "false_miss", false_miss_rank);
+  offer(o.wrong_root, "wrong_root", wrong_root_rank);
   const auto& figs = family.figures();
   for (std::size_t i = 0; i < figs.size(); ++i) offer(figs[i].rank >= 0 && o.has(i), figs[i].name, figs[i].rank);
   return std::string(best);

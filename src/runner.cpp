@@ -102,13 +102,14 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     cr.f32_valid = cr.f32_error.empty();
     if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32 | normal, method);
   }
+  cr.per_routine.reserve(routines.size());
   for (std::size_t k = 0; k < routines.size(); ++k) {
     const Routine* r = routines[k];
     if (r->family != c.family) continue;
     CaseResult::PerRoutine pr{r, {}, {}};
     const bool f32 = r->type == Scalar::f32;
     if (f32 && !cr.f32_valid) {
-      cr.per_routine.push_back(pr);  // invalid: the inputs do not survive rounding to f32
+      cr.per_routine.push_back(std::move(pr));  // invalid: the inputs do not survive rounding to f32
       continue;
     }
     // The plugin ABI has no transform: a plugin routine does not apply to a
@@ -116,7 +117,7 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     if (c.transform && !r->plugin.empty()) pr.answer.applicable = false;
     else pr.answer = given && (*given)[k] ? *(*given)[k] : r->run(c);
     pr.outcome = judge_answer(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
-    cr.per_routine.push_back(pr);
+    cr.per_routine.push_back(std::move(pr));
   }
   return cr;
 }

@@ -52,10 +52,24 @@ double Hist::ulps_of(std::int64_t key) const {
   return std::exp2(bits_of(key)) - 1;
 }
 void Hist::fold() const {
-  if (!small_used_) return;
-  for (int k = 0; k < kSmall; ++k)
-    if (small_[k]) bins_[k] += small_[k], small_[k] = 0;
-  small_used_ = false;
+  if (small_used_) {
+    for (int k = 0; k < kSmall; ++k)
+      if (small_[k]) bins_[k] += small_[k], small_[k] = 0;
+    small_used_ = false;
+  }
+  if (!pending_.empty()) {
+    // Sorted, each run of one key is one insertion, placed by a hint.
+    std::sort(pending_.begin(), pending_.end());
+    auto hint = bins_.begin();
+    for (std::size_t i = 0; i < pending_.size();) {
+      std::size_t j = i;
+      while (j < pending_.size() && pending_[j] == pending_[i]) ++j;
+      hint = bins_.try_emplace(hint, pending_[i], 0);
+      hint->second += j - i;
+      i = j;
+    }
+    pending_.clear();
+  }
 }
 void Hist::add_ulps(double ulps, double bits) {
   const std::int64_t k = key_of(ulps, bits);
@@ -63,7 +77,8 @@ void Hist::add_ulps(double ulps, double bits) {
     ++small_[static_cast<std::size_t>(k)];
     small_used_ = true;
   } else {
-    ++bins_[k];
+    pending_.push_back(k);
+    if (pending_.size() >= kPending) fold();
   }
   ++n_;
   sum_ += static_cast<__int128>(std::llround(bits * kFixed));
@@ -218,7 +233,7 @@ nlohmann::json bucket_json(const Bucket& b) {
 
 void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, const ExactAnswer& ex, const Routine& r) {
   ++cases;
-  if (!c.sweep_name.empty()) sweep_name = c.sweep_name;
+  if (!c.sweep_name.empty() && sweep_name != c.sweep_name) sweep_name = c.sweep_name;
   fpenv += o.fpenv != 0;
   if (o.has_normal) {
     ++normal_cases;
@@ -290,8 +305,12 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   if (!reason.empty()) {
     if (would_keep_first(worst_misclassified, reason, index)) keep_first_per_reason(worst_misclassified, item(reason));
   }
+  // Only a case that `worse` would sort before the last one kept (the
+  // case's JSON is built only then): a tie in bits with a later index never
+  // displaces it.
   else if (o.has_error && o.err.bits > 0 &&
-           (worst_errors.size() < kWorstKept || o.err.bits >= worst_errors.back().bits))
+           (worst_errors.size() < kWorstKept || o.err.bits > worst_errors.back().bits ||
+            (o.err.bits == worst_errors.back().bits && index < worst_errors.back().index)))
     keep(worst_errors, item(kErrorReason), worse);
 }
 

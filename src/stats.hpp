@@ -56,6 +56,10 @@ class Hist {
   // array and folded into bins_ before any read: a map insertion per case
   // and histogram was most of a campaign's time.
   static constexpr int kSmall = 64;
+  // Larger keys wait in a buffer, folded in sorted runs (a map insertion
+  // per case was a sixth of a near-parallel polygon campaign by perf).
+  static constexpr std::size_t kPending = 256;
+  mutable std::vector<std::int64_t> pending_;
   void fold() const;
   Mode mode_;
   mutable std::array<std::uint64_t, kSmall> small_{};

@@ -96,3 +96,23 @@ TEST(Filter, HalfGapsAreHalfTheSmallerGapToANeighbour) {
     EXPECT_EQ(flt::half_gap(c), half_gap_by_neighbours(c)) << c;
   }
 }
+
+// The power of two that brings inputs into the filter's range 2^±120: none
+// needed in range; one for a span of at most 239 binades; none possible
+// beyond (a subnormal beside 1).
+TEST(Filter, RangeShiftBringsEveryInputIntoRangeOrSaysItCannot) {
+  auto shift_of = [](std::initializer_list<double> xs, int& s) {
+    flt::RangeShift r;
+    for (double x : xs) r.add(x);
+    return r.shift(s);
+  };
+  int s = 7;
+  EXPECT_TRUE(shift_of({0.0, 1.0, -0x1p100}, s));
+  EXPECT_EQ(s, 0);
+  EXPECT_TRUE(shift_of({0x1p-300, -0x1p-200, 0.0}, s));
+  for (double x : {0x1p-300, 0x1p-200}) EXPECT_TRUE(flt::in_range(std::ldexp(x, s))) << s;
+  EXPECT_TRUE(shift_of({0x1p-300, 0x1.fffffffffffffp-62}, s));  // exponents -300 and -62: 239 binades
+  for (double x : {0x1p-300, 0x1.fffffffffffffp-62}) EXPECT_TRUE(flt::in_range(std::ldexp(x, s))) << s;
+  EXPECT_FALSE(shift_of({0x1p-300, 0x1p-60}, s));
+  EXPECT_FALSE(shift_of({0x1p-1074, 1.0}, s));
+}

@@ -180,6 +180,22 @@ TEST(PolygonFilter, AnswersAConcavePolygonAndANonPlanarOneItself) {
   EXPECT_EQ(decisions("polygon.valid").first - valid1.first, 1u);
 }
 
+// Inputs far beyond the filter's range (2^±120) are scaled into it by one
+// power of two: the same answers (t is scale-free: 5 here), from the filter.
+TEST(PolygonFilter, ScalesInputsBeyondItsRangeByAPowerOfTwo) {
+  g_method = ex::Method::filtered;
+  for (int e : {-300, 300}) {
+    std::vector<V> notch = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 1, 0}, {0, 2, 0}};
+    for (auto& v : notch)
+      for (double& x : v) x = std::ldexp(x, e);
+    const auto valid0 = decisions("polygon.valid");
+    const auto r = shoot({std::ldexp(1.0, e), std::ldexp(0.5, e), std::ldexp(5.0, e)}, {0, 0, -std::ldexp(1.0, e)}, notch);
+    EXPECT_EQ(r.verdict, PV::hit) << e;
+    EXPECT_EQ(r.t.f64, 5.0) << e;
+    EXPECT_EQ(decisions("polygon.valid").first - valid0.first, 1u) << e;
+  }
+}
+
 // A point on an edge or at a vertex's level is left to the exact stage.
 TEST(PolygonFilter, LeavesTheBoundaryToTheExactStage) {
   g_method = ex::Method::filtered;
