@@ -86,6 +86,27 @@ TEST_P(PolygonOracle, ConcavePolygon) {
   EXPECT_FALSE(shoot({1, 0.5, 5}, {0, 0, -1}, notch).convex);
 }
 
+// The boundary of a polygon of more than three vertices, indices as stated:
+// the notch's reflex vertex 3, vertex 0, the middle of edge 0, and edge 4
+// (v4 → v0, x = 0) met by a tilted ray.
+TEST_P(PolygonOracle, ConcavePolygonEdgesAndVertices) {
+  const std::vector<V> notch = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 1, 0}, {0, 2, 0}};
+  const auto v3 = shoot({1, 1, 5}, {0, 0, -1}, notch);
+  EXPECT_EQ(v3.verdict, PV::vertex);
+  EXPECT_EQ(v3.where, 3);
+  const auto v0 = shoot({0, 0, 1}, {0, 0, -1}, notch);
+  EXPECT_EQ(v0.verdict, PV::vertex);
+  EXPECT_EQ(v0.where, 0);
+  const auto e0 = shoot({1, 0, 2}, {0, 0, -1}, notch);
+  EXPECT_EQ(e0.verdict, PV::edge);
+  EXPECT_EQ(e0.where, 0);
+  const auto e4 = shoot({-1, 1.5, 1}, {1, 0, -1}, notch);  // meets z = 0 at (0, 1.5)
+  EXPECT_EQ(e4.verdict, PV::edge);
+  EXPECT_EQ(e4.where, 4);
+  EXPECT_EQ(e4.t.f64, 1.0);
+  EXPECT_EQ(shoot({-1, 2.5, 1}, {1, 0, -1}, notch).verdict, PV::miss);  // (0, 2.5): beyond vertex 4
+}
+
 TEST_P(PolygonOracle, TiltedPlaneAndEveryDominantAxis) {
   // The triangle of kTri mapped to the plane x = 1 + y/2 + z/4, in three
   // coordinate orders.
