@@ -450,46 +450,14 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const 
     sh.has_t = true;
     return sh;
   }
-  // A larger polygon: locate()'s walk, with its orientations and comparisons
-  // of the plane point P taken from lower-degree signs (the filtered
-  // stage's relations, here exact): in the projection along axis k,
-  // orient(a, b, P) has the sign of the Plücker side [u, a − o, b − o]
-  // times sign(N·u) sign(N_k) (degree 3), and P's coordinate c against a
-  // vertex's the sign of (o_c − a_c) q + p u_c (degree 4; the x ones only
-  // where a side vanishes) — against degree 4 for P q and 8 for its
-  // orientations.
-  const int n_v = static_cast<int>(v.size()), xk = (pr.axis + 1) % 3, yk = (pr.axis + 2) % 3;
-  const int turn = sgn(den) * sgn(n[pr.axis]);
-  auto level = [&](int i, int k) { return sgn(Z((s.o[k] - v[i][k]) * sh.q + sh.p * s.u[k])); };  // sign(P_k − v_k)
-  std::vector<int> ly(static_cast<std::size_t>(n_v)), lx(static_cast<std::size_t>(n_v), 2);  // 2: not yet formed
-  for (int i = 0; i < n_v; ++i) ly[i] = level(i, yk);
-  auto level_x = [&](int i) { return lx[i] == 2 ? (lx[i] = level(i, xk)) : lx[i]; };
-  auto between = [](int la, int lb) { return (la >= 0 && lb <= 0) || (lb >= 0 && la <= 0); };  // from P − a, P − b
-  int winding = 0;
-  for (int i = 0; i < n_v; ++i) {
-    const int j = (i + 1) % n_v;
-    const int o = turn * sgn(dot3(s.u, cross3(sub3(v[i], s.o), sub3(v[j], s.o))));
-    if (o == 0 && between(level_x(i), level_x(j)) && between(ly[i], ly[j])) {
-      sh.has_t = true;
-      if (lx[i] == 0 && ly[i] == 0) {
-        sh.verdict = PolygonVerdict::vertex, sh.where = i;
-      } else if (lx[j] == 0 && ly[j] == 0) {
-        sh.verdict = PolygonVerdict::vertex, sh.where = j;
-      } else {
-        sh.verdict = PolygonVerdict::edge, sh.where = i;
-      }
-      return sh;
-    }
-    // Sunday's winding number, as locate() counts it (a.y ≤ P.y is ly ≥ 0).
-    if (ly[i] >= 0) {
-      if (ly[j] < 0 && o > 0) ++winding;
-    } else if (ly[j] >= 0 && o < 0) {
-      --winding;
-    }
-  }
-  if (winding != 0) sh.verdict = PolygonVerdict::hit, sh.has_t = true;
+  const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
+  const Where w2 = locate(pr.proj, project(pq, pr.axis), sh.q);
+  sh.verdict = w2.verdict;
+  sh.where = w2.index;
+  sh.has_t = w2.verdict != PolygonVerdict::miss;
   return sh;
 }
+
 // The reported figures of a shot (MPFR work: only for the answer given):
 // the cancellation of the plane numerator and denominator, the grazing
 // parameter of the plane point.
