@@ -409,8 +409,8 @@ struct Shot {
   double cancellation = std::numeric_limits<double>::quiet_NaN();
   double grazing = std::numeric_limits<double>::quiet_NaN();
 };
-// `known` (triangles only): side signs already proven by the filter (±1;
-// 2 where not), so that only the others are computed in integers.
+// `known` (a mesh's triangles): side signs already proven by the filter
+// (±1; 2 where not), so that only the others are computed in integers.
 Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const int* known = nullptr) {
   Shot sh;
   const Z3 w = sub3(v[0], s.o);
@@ -423,11 +423,14 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const 
   sh.p = sgn(den) > 0 ? num : Z(-num);
   sh.q = abs(den);
   if (sgn(sh.p) < 0) return sh;  // behind the origin
-  if (v.size() == 3) {
-    // A triangle (every mesh candidate): where the line meets the plane,
-    // from the signs of its Plücker side products [u, a − o, b − o] with the
-    // edges a → b (degree 3, against the plane point P q's degree 4 and its
-    // orientations' degree 8). Their sum is u·N ≠ 0, so not all three
+  if (v.size() == 3 && known) {
+    // A mesh's triangle: where the line meets the plane, from the signs of
+    // its Plücker side products [u, a − o, b − o] with the edges a → b
+    // (degree 3, against the plane point P q's degree 4 and its
+    // orientations' degree 8), most of them known from the cull's filter
+    // (callgrind, mesh/seams: the mesh oracle 24-28% fewer instructions; a
+    // polygon's own triangle, with no sign known, 6% more: it takes the
+    // walk below). Their sum is u·N ≠ 0, so not all three
     // vanish; one zero side is P on that edge's line, two are P at their
     // common vertex; P is in the closed triangle when the nonzero sides
     // share a sign — the answers, edge and vertex indices included, that
