@@ -302,23 +302,24 @@ inline BV sqrt(const BV& x) {
 // cleared), the gaps on both sides are ulp = 2^(e − p + 1) (p the
 // precision), and the one below is half that when c is a power of two;
 // half the smaller gap is 2^(e − p), or 2^(e − p − 1) at a power of two.
-// By the bits, not by nextafter or frexp (library calls, a tenth of the
+// By the bits, not by nextafter or frexp (library calls, 9% of the
 // filtered sphere's time by perf).
-inline double half_gap(double c) {
-  std::uint64_t b;
+// binary32 and binary64 by one rule: U the bits' type; `half` is 2^-p,
+// `quarter` 2^(−p−1) (p the precision).
+template <class F, class U, U kExponent, U kSignificand>
+F ieee_half_gap(F c, F half, F quarter) {
+  U b;
   std::memcpy(&b, &c, sizeof b);
-  const std::uint64_t e = b & 0x7ff0000000000000ULL;
-  double p;
-  std::memcpy(&p, &e, sizeof p);
-  return (b & 0x000fffffffffffffULL) ? p * 0x1p-53 : p * 0x1p-54;
+  const U e = b & kExponent;
+  F pw;
+  std::memcpy(&pw, &e, sizeof pw);
+  return pw * ((b & kSignificand) ? half : quarter);
+}
+inline double half_gap(double c) {
+  return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL>(c, 0x1p-53, 0x1p-54);
 }
 inline float half_gap(float c) {
-  std::uint32_t b;
-  std::memcpy(&b, &c, sizeof b);
-  const std::uint32_t e = b & 0x7f800000U;
-  float p;
-  std::memcpy(&p, &e, sizeof p);
-  return (b & 0x007fffffU) ? p * 0x1p-24f : p * 0x1p-25f;
+  return ieee_half_gap<float, std::uint32_t, 0x7f800000U, 0x007fffffU>(c, 0x1p-24f, 0x1p-25f);
 }
 // x87 extended: a 64-bit significand with its leading bit explicit, then 15
 // bits of exponent and the sign.

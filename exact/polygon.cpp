@@ -437,7 +437,7 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const 
     // locate() gives.
     int sg[3], zeros = 0, pos = 0, neg = 0;
     for (int e = 0; e < 3; ++e) {
-      sg[e] = known && known[e] != 2 ? known[e] : sgn(dot3(s.u, cross3(sub3(v[e], s.o), sub3(v[(e + 1) % 3], s.o))));
+      sg[e] = known[e] != 2 ? known[e] : sgn(dot3(s.u, cross3(sub3(v[e], s.o), sub3(v[(e + 1) % 3], s.o))));
       zeros += sg[e] == 0, pos += sg[e] > 0, neg += sg[e] < 0;
     }
     if (pos > 0 && neg > 0) return sh;  // outside
@@ -617,10 +617,9 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
 // (Plücker), so the triangle cannot be hit, nor be an in-plane contact
 // (those have every side product exactly 0). Inputs beyond 2^±300 are not
 // filtered (products could overflow or underflow).
-// The line's side of each edge of the triangle: +1, −1, or 2 where the
-// bound cannot tell (or the inputs are out of the filter's range: all 2).
 // The line's side products by the double bound, one edge at a time (m =
-// o × d and its magnitudes formed once).
+// o × d and its magnitudes formed once): +1, −1, or 2 where the bound
+// cannot tell or an input is beyond 2^±300.
 struct LineSides {
   bool ok = false;
   std::array<double, 3> D, m, am, ad;
@@ -738,12 +737,19 @@ int plucker_side_dw(const double o[3], const double d[3], const std::array<doubl
 
 // The line's side of each edge: by the double bound (plucker_sides), and
 // where that cannot tell, in double-word.
+// One edge's side: by the double bound, and where that cannot tell, in
+// double-word (inputs in the filter's range).
+int proven_side(const LineSides& ls, const double o[3], const double d[3], const std::array<double, 3>& v,
+                const std::array<double, 3>& w) {
+  const int s = ls.side(v, w);
+  return s != 2 ? s : plucker_side_dw(o, d, v, w);
+}
 void triangle_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
                     const std::array<double, 3>& v1, const std::array<double, 3>& v2, int sg[3]) {
-  plucker_sides(o, d, v0, v1, v2, sg);
-  const std::array<double, 3>* vs[3] = {&v0, &v1, &v2};
-  for (int e = 0; e < 3; ++e)
-    if (sg[e] == 2) sg[e] = plucker_side_dw(o, d, *vs[e], *vs[(e + 1) % 3]);
+  const LineSides ls(o, d);
+  sg[0] = proven_side(ls, o, d, v0, v1);
+  sg[1] = proven_side(ls, o, d, v1, v2);
+  sg[2] = proven_side(ls, o, d, v2, v0);
 }
 
 struct Crossing {
@@ -977,8 +983,7 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
     const auto &a = in.vertices[i], &b = in.vertices[j];
-    int side = ls.side(a, b);
-    if (side == 2) side = plucker_side_dw(in.o, in.d, a, b);
+    const int side = proven_side(ls, in.o, in.d, a, b);
     if (side == 2) return decided(Decision::polygon_locate, false);
     const int o = side * sd * s_axis;
     // Sunday's winding number, as locate counts it: a.y ≤ P.y is above[i] > 0.
@@ -1088,6 +1093,8 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   };
   std::vector<Hit> hits;
   filter::Tally culled(filter::Decision::triangle_cull), area(filter::Decision::triangle_degenerate);
+  const bool dw_sides =
+      m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]);
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
     // The line's sides of the edges, where the filter proves them: by the
@@ -1095,8 +1102,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     int sg[3] = {2, 2, 2};
     if (cull) {
       const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
-      if (m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) &&
-          filter::all_in_range(v0[0], v0[1], v0[2], v1[0], v1[1], v1[2], v2[0], v2[1], v2[2]))
+      if (dw_sides && filter::all_in_range(v0[0], v0[1], v0[2], v1[0], v1[1], v1[2], v2[0], v2[1], v2[2]))
         triangle_sides(in.o, in.d, v0, v1, v2, sg);
       else
         plucker_sides(in.o, in.d, v0, v1, v2, sg);
