@@ -426,31 +426,111 @@ inline bool log2_ratio(const BV& x, const BV& y, double& out) {
 // detail::sum_cancellation of n terms and their sum: log2(max |term| /
 // |sum|), ≥ 0; 0 when every term is 0, +inf when the sum is (an error-free
 // zero); false where a sign, the largest term or the rounding is unproven.
+inline bool max_cancellation(const BV* const* terms, const int* n, const BV* const* sums, int groups, double& out);
 inline bool sum_cancellation(const BV* terms, int n, const BV& sum, double& out) {
-  BV big = exact(0);
-  for (int i = 0; i < n; ++i) {
-    const int st = sign(terms[i]);
-    if (st == 2) return false;
-    if (st == 0) continue;
-    const BV a = abs(terms[i]);
-    const int c = sign(big.hi == 0 && big.err == 0 ? a : sub(a, big));
-    if (c == 2) return false;
-    if (c > 0) big = a;
+  const BV* s = &sum;
+  return max_cancellation(&terms, &n, &s, 1, out);
+}
+
+// ---------------------------------------------------------------- quick quotients
+
+// A plain double approximation of the quotient of two bounded values, with
+// a rigorous radius, for comparisons that rarely need more (which of a
+// polyhedron's halfspaces bounds t, which cancellation ratio is largest):
+// with X = hi_x, Y = hi_y, the exact values are x = X (1 + α), y = Y (1 + β),
+// |α| ≤ a = (|lo_x| + err_x)/|X|, |β| ≤ b likewise, and q = fl(X/Y) =
+// (X/Y)(1 + δ), |δ| ≤ u. So x/y = q (1 + α)/((1 + δ)(1 + β)), whose factor
+// differs from 1 by |α − δ − β − δβ| / |(1 + δ)(1 + β)| ≤ (a + b + 2u) /
+// (1 − 2^-9) ≤ (a + b + 2u)(1 + 2^-8) when b ≤ 2^-10 (checked; ub < u).
+// rad = |q| times that, each rounding covered by up(). An error-free zero x
+// gives q = 0, rad = 0; an x or y that may be zero (X = 0 with an error, or
+// b > 2^-10) is not approximated (ok = false).
+struct Quick {
+  double q = 0, rad = std::numeric_limits<double>::infinity();
+  bool ok = false;
+};
+inline Quick quick_div(const BV& x, const BV& y) {
+  Quick r;
+  if (y.hi == 0) return r;
+  const double b = up((std::fabs(y.lo) + y.err) / std::fabs(y.hi));
+  if (!(b <= 0x1p-10)) return r;
+  if (x.hi == 0) {
+    if (x.lo != 0 || x.err != 0) return r;
+    r.q = 0, r.rad = 0, r.ok = true;
+    return r;
   }
-  if (big.hi == 0) {
-    out = 0.0;
-    return true;
+  const double a = up((std::fabs(x.lo) + x.err) / std::fabs(x.hi));
+  r.q = x.hi / y.hi;
+  r.rad = up(std::fabs(r.q) * up((a + b + 0x1p-52) * (1 + 0x1p-8)));
+  r.ok = std::isfinite(r.rad);
+  return r;
+}
+// The sign of x − y for two quick quotients when their enclosures are
+// disjoint: d = fl(q_x − q_y) is within u of the difference of the q's, so
+// |q_x − q_y| ≥ |d| (1 − 2^-50); 2 when they overlap (or either failed).
+inline int quick_compare(const Quick& x, const Quick& y) {
+  if (!x.ok || !y.ok) return 2;
+  const double d = x.q - y.q;
+  if (std::fabs(d) * (1 - 0x1p-50) > up(x.rad + y.rad)) return d > 0 ? 1 : -1;
+  return 2;
+}
+
+// The largest of several sum_cancellation figures (a plane's numerator and
+// denominator, say), computing the logarithm only for the ratios that may
+// be the largest: the figure is a nondecreasing function of the ratio
+// max |term| / |sum| (rounded to 64 bits, then to 53, then log2: each step
+// monotone), so a ratio proven smaller than another cannot give a larger
+// figure. Group i is terms[i] (n[i] of them) and sums[i]. False where a
+// sign, a largest term or a needed rounding is unproven.
+inline bool max_cancellation(const BV* const* terms, const int* n, const BV* const* sums, int groups, double& out) {
+  constexpr int kMax = 4;
+  if (groups > kMax) return false;
+  BV big[kMax], den[kMax];
+  Quick ratio[kMax];
+  bool live[kMax] = {};
+  out = 0;
+  for (int g = 0; g < groups; ++g) {
+    BV b = exact(0);
+    for (int i = 0; i < n[g]; ++i) {
+      const int st = sign(terms[g][i]);
+      if (st == 2) return false;
+      if (st == 0) continue;
+      const BV a = abs(terms[g][i]);
+      const int c = sign(b.hi == 0 && b.err == 0 ? a : sub(a, b));
+      if (c == 2) return false;
+      if (c > 0) b = a;
+    }
+    if (b.hi == 0) continue;  // every term 0: the figure 0
+    const int ss = sign(*sums[g]);
+    if (ss == 2) return false;
+    if (ss == 0) {  // an error-free zero sum: +inf, the largest possible
+      out = std::numeric_limits<double>::infinity();
+      return true;
+    }
+    big[g] = b, den[g] = abs(*sums[g]);
+    ratio[g] = quick_div(big[g], den[g]);
+    live[g] = true;
   }
-  const int ss = sign(sum);
-  if (ss == 2) return false;
-  if (ss == 0) {
-    out = std::numeric_limits<double>::infinity();
-    return true;
+  double best = 0;
+  for (int g = 0; g < groups; ++g) {
+    if (!live[g]) continue;
+    bool smaller = false;  // proven below another live ratio
+    for (int h = 0; h < groups && !smaller; ++h)
+      smaller = h != g && live[h] && quick_compare(ratio[g], ratio[h]) < 0;
+    if (smaller) continue;
+    double bits = 0;
+    if (!log2_ratio(big[g], den[g], bits)) return false;
+    best = std::max(best, bits);
   }
-  double bits = 0;
-  if (!log2_ratio(big, abs(sum), bits)) return false;
-  out = std::max(0.0, bits);
+  out = std::max(0.0, best);
   return true;
+}
+// Two groups, as most callers have (a numerator and a denominator).
+inline bool max_cancellation(const BV* t0, int n0, const BV& s0, const BV* t1, int n1, const BV& s1, double& out) {
+  const BV* terms[2] = {t0, t1};
+  const int n[2] = {n0, n1};
+  const BV* sums[2] = {&s0, &s1};
+  return max_cancellation(terms, n, sums, 2, out);
 }
 
 }  // namespace graze::exact::filter

@@ -301,6 +301,11 @@ struct PolygonResult {
   Normal normal;  // with kNormal: Newell's normal of the polygon (hit, edge, vertex)
 };
 PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+// A polygon's validity alone (PolygonResult::valid and error, for any ray),
+// decided by exact predicates on the doubles where they can, else by the
+// integers; no decision is counted (generators call it, not the oracle).
+// Finite vertices (BadInput otherwise).
+bool polygon_valid(const std::array<double, 3>* vertices, int count, std::string* error = nullptr);
 
 // An indexed triangle mesh; shared vertices are shared by index.
 struct MeshInput {

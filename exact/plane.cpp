@@ -72,9 +72,7 @@ bool filtered_plane(const PlaneInput& in, unsigned formats, PlaneResult& out) {
     if (formats & kF64) r.t.f64 = 0;
     if (formats & kF80) r.t.f80 = 0;
   }
-  double cn = 0, cd = 0;
-  ok = ok && sum_cancellation(terms, 4, N, cn) && sum_cancellation(terms + 4, 3, D, cd);
-  r.cancellation_bits = std::max(cn, cd);
+  ok = ok && max_cancellation(terms, 4, N, terms + 4, 3, D, r.cancellation_bits);
   if (sD == 0) {
     r.grazing = 0;
   } else if (ok) {

@@ -499,6 +499,7 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
 void triangle_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
                     const std::array<double, 3>& v1, const std::array<double, 3>& v2, int sg[3]);  // below
 bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out);   // below
+bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::string* error, bool& decided);  // below
 }  // namespace
 
 PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
@@ -555,6 +556,22 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
     if (formats & kNormal) r.normal = face_normal(pr.normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
+}
+
+bool polygon_valid(const std::array<double, 3>* vertices, int count, std::string* error) {
+  if (count < 3) {
+    if (error) *error = "a polygon needs at least 3 vertices";
+    return false;
+  }
+  for (int i = 0; i < count; ++i) pre::finite3(vertices[i].data(), "vertices");
+  bool decided = false;
+  const bool valid = valid_by_doubles(vertices, count, error, decided);
+  if (decided) return valid;
+  const double o[3] = {0, 0, 0}, d[3] = {0, 0, 1};
+  const Scaled s = scale_all(o, d, vertices, count);
+  const Prepared pr = prepare(all_vertices(s));
+  if (error) *error = pr.error;
+  return pr.error.empty();
 }
 
 // The ray through mesh vertex vtx crosses the surface: every triangle around
@@ -829,9 +846,7 @@ bool plane_answer(const PolygonInput& in, int axis, const BV nw[3], const BV nd[
     r.has_t = true;
     if (!round_all(t, formats, r.t)) return false;
   }
-  double cn = 0, cd = 0;
-  if (!sum_cancellation(nw, 3, num, cn) || !sum_cancellation(nd, 3, den, cd)) return false;
-  r.cancellation_bits = std::max(cn, cd);
+  if (!max_cancellation(nw, 3, num, nd, 3, den, r.cancellation_bits)) return false;
   std::vector<const std::array<double, 3>*> vs(static_cast<std::size_t>(in.count));
   for (int i = 0; i < in.count; ++i) vs[i] = &in.vertices[i];
   return plane_point_grazing(in.o, in.d, vs.data(), in.count, axis, t, inside, r.grazing);
@@ -1001,6 +1016,22 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   return true;
 }
 
+// Validity without a ray: the double-word representation where every
+// vertex is in its range and it decides (its predicates are exact; only
+// a tie in the normal's dominant axis leaves it undecided), else the
+// integers'. The same checks as polygon()'s, so the same answer and error.
+bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::string* error, bool& decided) {
+  decided = false;
+  for (int i = 0; i < count; ++i)
+    if (!filter::all_in_range(vertices[i][0], vertices[i][1], vertices[i][2])) return false;
+  DoubleVertices k{vertices, count};
+  const auto pr = prepare_with(k);
+  if (pr.undecided) return false;
+  decided = true;
+  if (error) *error = pr.error;
+  return pr.error.empty();
+}
+
 bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
   using namespace filter;
   if (formats & (kExactT | kNormal)) return false;
@@ -1050,8 +1081,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
   const Crossing& h = hits[best];
   MeshResult out;
   if (!round_all(h.t, formats, out.t)) return decided(Decision::mesh_first, false);
-  double cn = 0, cd = 0;
-  if (!sum_cancellation(h.nw, 3, h.num, cn) || !sum_cancellation(h.nd, 3, h.den, cd))
+  if (!max_cancellation(h.nw, 3, h.num, h.nd, 3, h.den, out.cancellation_bits))
     return decided(Decision::mesh_first, false);
   // The hit point and the vertices projected on N's dominant axis, as the
   // exact stage's grazing label.
@@ -1063,7 +1093,6 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
   out.on = Contact::face;
   out.triangle = h.tri;
   out.first_hits = {h.tri};
-  out.cancellation_bits = std::max(cn, cd);
   r = std::move(out);
   return true;
 }

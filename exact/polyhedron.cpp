@@ -108,6 +108,8 @@ using filter::BV;
 struct FPlane {
   BV N, D, t, terms[7];  // terms: n·o's three, d, n·u's three
   int sd = 0, sn = 0;
+  filter::Quick quick;  // t* in plain double, for the order (filter::quick_div)
+  bool has_t = false;   // t computed (only for the halfspaces compared closely, and T0, T1)
 };
 
 bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, PolyhedronResult& out) {
@@ -135,20 +137,28 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
       else if (p.sn == 0) in_face_plane = true;
       continue;
     }
-    p.t = div(neg(p.N), p.D);
+    p.quick = quick_div(neg(p.N), p.D);
   }
+  // t* in double-word, with its bounded residual, where the order or the
+  // answer needs it.
+  auto t_of = [&](FPlane& p) -> const BV& {
+    if (!p.has_t) p.t = div(neg(p.N), p.D), p.has_t = true;
+    return p.t;
+  };
   count(Decision::polyhedron_signs, true);
   PolyhedronResult r;
+  // The largest cancellation of the numerators and denominators of the
+  // halfspaces in `set` (−1: none).
   auto cancellation_of = [&](std::initializer_list<int> set, double& m) {
-    m = 0;
+    const BV* terms[4];
+    const BV* sums[4];
+    int n[4], groups = 0;
     for (int i : set) {
       if (i < 0) continue;
-      double cn = 0, cd = 0;
-      if (!sum_cancellation(pl[i].terms, 4, pl[i].N, cn) || !sum_cancellation(pl[i].terms + 4, 3, pl[i].D, cd))
-        return false;
-      m = std::max({m, cn, cd});
+      terms[groups] = pl[i].terms, n[groups] = 4, sums[groups++] = &pl[i].N;
+      terms[groups] = pl[i].terms + 4, n[groups] = 3, sums[groups++] = &pl[i].D;
     }
-    return true;
+    return max_cancellation(terms, n, sums, groups, m);
   };
   if (!cutting.empty()) {
     // A parallel halfspace excludes the whole line: a miss.
@@ -171,12 +181,14 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
       best = i;
       continue;
     }
-    const int c = sign(sub(p.t, pl[best].t));
+    // The plain-double enclosures first; where they overlap, double-word.
+    int c = quick_compare(p.quick, pl[best].quick);
+    if (c == 2) c = sign(sub(t_of(pl[i]), t_of(pl[best])));
     if (c == 2 || c == 0) return decided(Decision::polyhedron_order, false);
     if ((p.sd < 0 && c > 0) || (p.sd > 0 && c < 0)) best = i;
   }
-  const BV* T0 = lo >= 0 ? &pl[lo].t : nullptr;
-  const BV* T1 = up >= 0 ? &pl[up].t : nullptr;
+  const BV* T0 = lo >= 0 ? &t_of(pl[lo]) : nullptr;
+  const BV* T1 = up >= 0 ? &t_of(pl[up]) : nullptr;
   const int s0 = T0 ? sign(*T0) : -1, s1 = T1 ? sign(*T1) : 1;
   const int s01 = T0 && T1 ? sign(sub(*T0, *T1)) : -1;
   // An exact 0 (error-free: the origin on a face plane) is decided too; a

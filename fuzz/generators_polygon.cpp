@@ -89,8 +89,7 @@ std::vector<P2> star(std::vector<P2> p) {
 }
 
 bool valid_polygon(const std::vector<V>& vs) {
-  exact::PolygonInput in{{0, 0, 0}, {0, 0, 1}, vs.data(), static_cast<int>(vs.size())};
-  return exact::polygon(in, 0).valid;
+  return exact::polygon_valid(vs.data(), static_cast<int>(vs.size()));
 }
 
 // A grid polygon of 3-8 vertices, convex or star-shaped, in a grid plane.

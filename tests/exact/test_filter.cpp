@@ -2,8 +2,11 @@
 // it must leave to the exact stage, on values whose answers are stated here.
 #include <gtest/gtest.h>
 
+#include <gmpxx.h>
+
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "exact/filter.hpp"
 
@@ -115,4 +118,74 @@ TEST(Filter, RangeShiftBringsEveryInputIntoRangeOrSaysItCannot) {
   for (double x : {0x1p-300, 0x1.fffffffffffffp-62}) EXPECT_TRUE(flt::in_range(std::ldexp(x, s))) << s;
   EXPECT_FALSE(shift_of({0x1p-300, 0x1p-60}, s));
   EXPECT_FALSE(shift_of({0x1p-1074, 1.0}, s));
+}
+
+// The plain-double quotient's radius encloses every quotient the two
+// bounded values allow: each corner (v_x ± err_x) / (v_y ± err_y), exact in
+// rationals, lies within q ± rad, for random double-words whose errors
+// range from none to 2^-12 relative.
+TEST(Filter, QuickQuotientEnclosesEveryQuotientItsOperandsAllow) {
+  std::mt19937_64 g(14);
+  std::uniform_real_distribution<double> unit(1, 2);
+  auto bv = [&](int e) {
+    const double hi = std::ldexp(unit(g), e) * (g() % 2 ? 1 : -1);
+    const double lo = std::ldexp(unit(g) - 1.5, e - 54);  // within half an ulp of hi
+    const double err = g() % 4 == 0 ? 0 : std::ldexp(unit(g), e - static_cast<int>(12 + g() % 100));
+    return BV{hi, lo, err};
+  };
+  for (int n = 0; n < 20000; ++n) {
+    const BV x = bv(static_cast<int>(g() % 200) - 100), y = bv(static_cast<int>(g() % 200) - 100);
+    const flt::Quick r = flt::quick_div(x, y);
+    ASSERT_TRUE(r.ok);
+    for (int sx : {-1, 1})
+      for (int sy : {-1, 1}) {
+        const mpq_class vx = mpq_class(x.hi) + mpq_class(x.lo) + sx * mpq_class(x.err);
+        const mpq_class vy = mpq_class(y.hi) + mpq_class(y.lo) + sy * mpq_class(y.err);
+        const mpq_class dist = abs(vx / vy - mpq_class(r.q));
+        ASSERT_LE(dist, mpq_class(r.rad)) << std::hexfloat << x.hi << " " << x.lo << " " << x.err << " / " << y.hi
+                                          << " " << y.lo << " " << y.err;
+      }
+  }
+  // A divisor that may be zero, or a dividend that may be, is not approximated.
+  EXPECT_FALSE(flt::quick_div(flt::exact(1), BV{0x1p-20, 0, 0x1p-12}).ok);
+  EXPECT_FALSE(flt::quick_div(BV{0, 0, 0x1p-60}, flt::exact(1)).ok);
+  const flt::Quick z = flt::quick_div(flt::exact(0), flt::exact(3));
+  EXPECT_TRUE(z.ok && z.q == 0 && z.rad == 0);
+}
+
+// Two quick quotients compare only when their enclosures are disjoint.
+TEST(Filter, QuickComparisonDecidesOnlyDisjointEnclosures) {
+  const flt::Quick third = flt::quick_div(flt::exact(1), flt::exact(3));
+  const flt::Quick half = flt::quick_div(flt::exact(1), flt::exact(2));
+  EXPECT_EQ(flt::quick_compare(third, half), -1);
+  EXPECT_EQ(flt::quick_compare(half, third), 1);
+  EXPECT_EQ(flt::quick_compare(third, third), 2);  // equal: left to the double-word comparison
+  // 1/3 against (1 + 2^-60)/3: distinct, but within the plain enclosures.
+  EXPECT_EQ(flt::quick_compare(third, flt::quick_div(flt::sum_exact(1, 0x1p-60), flt::exact(3))), 2);
+}
+
+// The largest cancellation of several groups: (1 − (1 − 2^-20)) loses 20
+// bits, (4 − (4 − 2^-8)) loses 10, and a sum that is an error-free zero
+// loses them all (+inf); a group of zeros loses none.
+TEST(Filter, MaxCancellationIsTheLargestGroupsFigure) {
+  const BV a[2] = {flt::exact(1), flt::exact(-(1 - 0x1p-20))}, b[2] = {flt::exact(4), flt::exact(-(4 - 0x1p-8))};
+  const BV sa = flt::add(a[0], a[1]), sb = flt::add(b[0], b[1]);
+  double m = -1;
+  ASSERT_TRUE(flt::max_cancellation(a, 2, sa, b, 2, sb, m));
+  EXPECT_EQ(m, 20);
+  ASSERT_TRUE(flt::max_cancellation(b, 2, sb, a, 2, sa, m));
+  EXPECT_EQ(m, 20);
+  const BV z[2] = {flt::exact(3), flt::exact(-3)}, zeros[2] = {flt::exact(0), flt::exact(0)};
+  ASSERT_TRUE(flt::max_cancellation(a, 2, sa, z, 2, flt::add(z[0], z[1]), m));
+  EXPECT_EQ(m, std::numeric_limits<double>::infinity());
+  ASSERT_TRUE(flt::max_cancellation(zeros, 2, flt::exact(0), b, 2, sb, m));
+  EXPECT_EQ(m, 10);
+  // Ratios too close for the plain enclosures: both logarithms are taken.
+  const BV c[2] = {flt::exact(1), flt::exact(-(1 - 0x1p-20))};
+  const BV c2[2] = {flt::sum_exact(1, 0x1p-70), flt::exact(-(1 - 0x1p-20))};
+  double m1 = 0, m2 = 0;
+  ASSERT_TRUE(flt::max_cancellation(c, 2, flt::add(c[0], c[1]), c2, 2, flt::add(c2[0], c2[1]), m));
+  ASSERT_TRUE(flt::sum_cancellation(c, 2, flt::add(c[0], c[1]), m1));
+  ASSERT_TRUE(flt::sum_cancellation(c2, 2, flt::add(c2[0], c2[1]), m2));
+  EXPECT_EQ(m, std::max(m1, m2));
 }

@@ -143,6 +143,19 @@ TEST_P(InvalidPolygons, AreRejectedWithAReasonByEveryMethod) {
     EXPECT_NE(r.error.find(GetParam().expect), std::string::npos) << ex::to_string(m) << ": " << r.error;
   }
 }
+
+// The ray-free validity check the generators use gives the same error, by
+// the doubles (in range) and by the integers (scaled beyond the range).
+TEST_P(InvalidPolygons, AreRejectedWithTheSameReasonWithoutARay) {
+  for (int shift : {0, 400}) {
+    std::vector<V> v = GetParam().v;
+    for (auto& p : v)
+      for (double& x : p) x = std::ldexp(x, shift);
+    std::string error;
+    EXPECT_FALSE(ex::polygon_valid(v.data(), static_cast<int>(v.size()), &error)) << shift;
+    EXPECT_NE(error.find(GetParam().expect), std::string::npos) << shift << ": " << error;
+  }
+}
 INSTANTIATE_TEST_SUITE_P(
     Cases, InvalidPolygons,
     ::testing::Values(BadPolygon{"NotPlanar", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0x1p-40}, {0, 1, 0}}, "not planar: vertex 3"},
@@ -174,6 +187,7 @@ TEST_P(PolygonOracle, ALargePolygonIsValid) {
   EXPECT_TRUE(r.valid) << r.error;
   EXPECT_EQ(r.verdict, PV::hit);
   EXPECT_EQ(r.t.f64, 1.0);
+  EXPECT_TRUE(ex::polygon_valid(vs.data(), static_cast<int>(vs.size())));
 }
 
 // The filtered method answers a polygon of 4+ vertices itself where every
