@@ -167,7 +167,12 @@ struct RangeShift {
   int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
   void add(double x) {
     if (x == 0 || !std::isfinite(x)) return;
-    const int e = std::ilogb(x);
+    // The exponent by the bits (ilogb was a library call per coordinate);
+    // subnormals, whose field is 0, by ilogb.
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    const int field = static_cast<int>((b >> 52) & 0x7ff);
+    const int e = field != 0 ? field - 1023 : std::ilogb(x);
     lo = std::min(lo, e), hi = std::max(hi, e);
   }
   bool shift(int& s) const {

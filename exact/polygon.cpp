@@ -39,6 +39,20 @@ std::string_view to_string(PolygonVerdict v) {
 
 namespace {
 
+// Scratch space of n values, on the stack for the small polygons most
+// cases have (a heap allocation per case was a tenth of the filter's time).
+template <class T, int N = 16>
+struct Scratch {
+  T local[N];
+  std::vector<T> heap;
+  T* p;
+  explicit Scratch(int n) : p(n <= N ? local : (heap.resize(static_cast<std::size_t>(n)), heap.data())) {}
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  T& operator[](int i) { return p[i]; }
+  T* data() { return p; }
+};
+
 using Z = mpz_class;
 using Z3 = std::array<Z, 3>;
 struct Z2 {
@@ -302,32 +316,47 @@ PreparedOf<typename K::P2, typename K::N3> prepare_with(K& k) {
   project_all();
   // Simple: no two non-adjacent edges meet; adjacent ones do not fold back.
   // The first fold, and the first meeting pair (i, j) in (i, j) order — the
-  // error the plain O(n²) loop would give — found by a sweep in x: only
-  // edges whose x ranges overlap are compared (n log n + the overlaps, not
-  // n²: 10^4 vertices in milliseconds, not 35 s).
+  // error the plain O(n²) loop would give — for more than 16 edges found by
+  // a sweep in x: only edges whose x ranges overlap are compared (n log n +
+  // the overlaps, not n²: 10^4 vertices in milliseconds, not 35 s).
   int fold = -1;
   for (int i = 0; i < n && fold < 0; ++i) {
     const auto &a = p.proj[i], &b = p.proj[(i + 1) % n], &c = p.proj[(i + 2) % n];
     if (orient_sign(a, b, c) == 0 && turn_dot_sign(a, b, c) < 0) fold = i;
   }
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i) order[i] = i;
   auto lo_x = [&](int i) -> const auto& { return std::min(p.proj[i].x, p.proj[(i + 1) % n].x); };
   auto hi_x = [&](int i) -> const auto& { return std::max(p.proj[i].x, p.proj[(i + 1) % n].x); };
   auto lo_y = [&](int i) -> const auto& { return std::min(p.proj[i].y, p.proj[(i + 1) % n].y); };
   auto hi_y = [&](int i) -> const auto& { return std::max(p.proj[i].y, p.proj[(i + 1) % n].y); };
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return lo_x(a) < lo_x(b); });
+  auto disjoint_boxes = [&](int i, int j) {
+    return lo_x(j) > hi_x(i) || lo_x(i) > hi_x(j) || lo_y(j) > hi_y(i) || lo_y(i) > hi_y(j);
+  };
   std::pair<int, int> meet{n, n};
-  for (int a = 0; a < n; ++a) {
-    const int i = order[a];
-    for (int b = a + 1; b < n; ++b) {
-      const int j = order[b];
-      if (lo_x(j) > hi_x(i)) break;
-      if (lo_y(j) > hi_y(i) || lo_y(i) > hi_y(j)) continue;
-      const int e = std::min(i, j), f = std::max(i, j);
-      if (f == e + 1 || (e == 0 && f == n - 1)) continue;  // adjacent
-      if (std::make_pair(e, f) < meet && segments_meet(p.proj[e], p.proj[(e + 1) % n], p.proj[f], p.proj[(f + 1) % n]))
-        meet = {e, f};
+  if (n <= 16) {
+    // Few edges: the pairs in (i, j) order, the first that meets (no sort).
+    for (int e = 0; e < n && meet.first == n; ++e)
+      for (int f = e + 2; f < n; ++f) {
+        if (e == 0 && f == n - 1) continue;  // adjacent
+        if (!disjoint_boxes(e, f) && segments_meet(p.proj[e], p.proj[(e + 1) % n], p.proj[f], p.proj[(f + 1) % n])) {
+          meet = {e, f};
+          break;
+        }
+      }
+  } else {
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return lo_x(a) < lo_x(b); });
+    for (int a = 0; a < n; ++a) {
+      const int i = order[a];
+      for (int b = a + 1; b < n; ++b) {
+        const int j = order[b];
+        if (lo_x(j) > hi_x(i)) break;
+        if (lo_y(j) > hi_y(i) || lo_y(i) > hi_y(j)) continue;
+        const int e = std::min(i, j), f = std::max(i, j);
+        if (f == e + 1 || (e == 0 && f == n - 1)) continue;  // adjacent
+        if (std::make_pair(e, f) < meet && segments_meet(p.proj[e], p.proj[(e + 1) % n], p.proj[f], p.proj[(f + 1) % n]))
+          meet = {e, f};
+      }
     }
   }
   if (fold >= 0 && fold <= meet.first) {
@@ -821,7 +850,7 @@ bool plane_point_grazing(const double o[3], const double d[3], const std::array<
   if (!round_d(add(exact(o[px_k]), mul(t, exact(d[px_k]))), px) ||
       !round_d(add(exact(o[py_k]), mul(t, exact(d[py_k]))), py))
     return false;
-  std::vector<std::array<double, 2>> poly(static_cast<std::size_t>(n));
+  Scratch<std::array<double, 2>> poly(n);
   for (int k = 0; k < n; ++k) poly[k] = {(*v[k])[px_k], (*v[k])[py_k]};
   out = grazing_of(poly.data(), n, px, py, inside);
   return true;
@@ -847,7 +876,7 @@ bool plane_answer(const PolygonInput& in, int axis, const BV nw[3], const BV nd[
     if (!round_all(t, formats, r.t)) return false;
   }
   if (!max_cancellation(nw, 3, num, nd, 3, den, r.cancellation_bits)) return false;
-  std::vector<const std::array<double, 3>*> vs(static_cast<std::size_t>(in.count));
+  Scratch<const std::array<double, 3>*> vs(in.count);
   for (int i = 0; i < in.count; ++i) vs[i] = &in.vertices[i];
   return plane_point_grazing(in.o, in.d, vs.data(), in.count, axis, t, inside, r.grazing);
 }
@@ -987,7 +1016,7 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   if (!((sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return decided(Decision::polygon_locate, false);
   const int s_axis = sign(N[axis]);  // nonzero: the dominant component of a nonzero N
   // P_y − v_y for every vertex, signed.
-  std::vector<int> above(static_cast<std::size_t>(n));  // sign(P_y − v_y)
+  Scratch<int> above(n);  // sign(P_y − v_y)
   for (int i = 0; i < n; ++i) {
     const int sy = sign(add(mul(sum_exact(in.o[yk], -in.vertices[i][yk]), den), mul(num, exact(in.d[yk]))));
     if (sy != 1 && sy != -1) return decided(Decision::polygon_locate, false);

@@ -176,6 +176,17 @@ TEST_P(PolygonOracle, SelfIntersectionNamesTheFirstPair) {
   EXPECT_NE(shoot({0, 0, -1}, {0, 0, 1}, {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}})
                 .error.find("edges 1 and 3 meet"),
             std::string::npos);
+  // The same crossing with 20 vertices on an arc below the bottom edge
+  // (beyond 16 edges the pairs are found by the sweep): edge 21 (x = 2)
+  // meets edges 23 and 24, and 23 is named; the arc meets nothing.
+  std::vector<V> v = {{0, 0, 0}};
+  for (int i = 1; i <= 20; ++i) {
+    const double x = 2.0 * i / 21;
+    v.push_back({x, -x * (2 - x) / 2, 0});
+  }
+  for (V p : std::vector<V>{{2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {3, 1, 0}}) v.push_back(p);
+  const std::string error = shoot({0, 0, -1}, {0, 0, 1}, v).error;
+  EXPECT_NE(error.find("edges 21 and 23 meet"), std::string::npos) << error;
 }
 
 // A polygon of 4096 vertices (a regular one, rounded to doubles in the
