@@ -51,25 +51,47 @@ double Hist::ulps_of(std::int64_t key) const {
   if (key < static_cast<std::int64_t>(kExactUlps)) return static_cast<double>(key);
   return std::exp2(bits_of(key)) - 1;
 }
+// Two sorted bin lists into one, counts of a key summed.
+void Hist::merge_into(Bins& into, const Bins& from) {
+  if (from.empty()) return;
+  if (into.empty()) {
+    into = from;
+    return;
+  }
+  Bins out;
+  out.reserve(into.size() + from.size());
+  auto a = into.cbegin();
+  auto b = from.cbegin();
+  while (a != into.cend() && b != from.cend()) {
+    if (a->first < b->first) out.push_back(*a++);
+    else if (b->first < a->first) out.push_back(*b++);
+    else out.push_back({a->first, a->second + b->second}), ++a, ++b;
+  }
+  out.insert(out.end(), a, into.cend());
+  out.insert(out.end(), b, from.cend());
+  into.swap(out);
+}
 void Hist::fold() const {
+  if (!small_used_ && pending_.empty()) return;
+  // The small keys (0..kSmall−1, ascending), then the pending ones (none of
+  // them small) sorted, one entry per run: distinct keys, sorted as they
+  // come unless a key were negative (key_of never gives one).
+  Bins add;
   if (small_used_) {
     for (int k = 0; k < kSmall; ++k)
-      if (small_[k]) bins_[k] += small_[k], small_[k] = 0;
+      if (small_[k]) add.push_back({k, small_[k]}), small_[k] = 0;
     small_used_ = false;
   }
-  if (!pending_.empty()) {
-    // Sorted, each run of one key is one insertion, placed by a hint.
-    std::sort(pending_.begin(), pending_.end());
-    auto hint = bins_.begin();
-    for (std::size_t i = 0; i < pending_.size();) {
-      std::size_t j = i;
-      while (j < pending_.size() && pending_[j] == pending_[i]) ++j;
-      hint = bins_.try_emplace(hint, pending_[i], 0);
-      hint->second += j - i;
-      i = j;
-    }
-    pending_.clear();
+  std::sort(pending_.begin(), pending_.end());
+  for (std::size_t i = 0; i < pending_.size();) {
+    std::size_t j = i;
+    while (j < pending_.size() && pending_[j] == pending_[i]) ++j;
+    add.push_back({pending_[i], j - i});
+    i = j;
   }
+  pending_.clear();
+  if (!std::is_sorted(add.begin(), add.end())) std::sort(add.begin(), add.end());
+  merge_into(bins_, add);
 }
 void Hist::add_ulps(double ulps, double bits) {
   const std::int64_t k = key_of(ulps, bits);
@@ -78,7 +100,7 @@ void Hist::add_ulps(double ulps, double bits) {
     small_used_ = true;
   } else {
     pending_.push_back(k);
-    if (pending_.size() >= kPending) fold();
+    if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
   }
   ++n_;
   sum_ += static_cast<__int128>(std::llround(bits * kFixed));
@@ -89,7 +111,7 @@ void Hist::add_bits(double bits) { add_ulps(0, bits); }
 void Hist::merge(const Hist& h) {
   h.fold();
   fold();
-  for (const auto& [k, c] : h.bins_) bins_[k] += c;
+  merge_into(bins_, h.bins_);
   n_ += h.n_;
   sum_ += h.sum_;
   max_bits_ = std::max(max_bits_, h.max_bits_);
@@ -108,7 +130,7 @@ std::int64_t Hist::quantile_key(double q) const {
     seen += c;
     if (seen >= rank) return k;
   }
-  return bins_.empty() ? 0 : bins_.rbegin()->first;
+  return bins_.empty() ? 0 : bins_.back().first;
 }
 double Hist::quantile_bits(double q) const {
   if (n_ == 0) return 0;
@@ -145,7 +167,10 @@ Hist Hist::from_state(const nlohmann::json& j) {
   h.sum_ = static_cast<__int128>(u);
   h.max_bits_ = j.at("max_bits").get<double>();
   h.max_ulps_ = j.at("max_ulps").get<double>();
-  for (const auto& kc : j.at("bins")) h.bins_[kc[0].get<std::int64_t>()] = kc[1].get<std::uint64_t>();
+  // As a map would take them: sorted by key, the last count of a repeated key.
+  std::map<std::int64_t, std::uint64_t> bins;
+  for (const auto& kc : j.at("bins")) bins[kc[0].get<std::int64_t>()] = kc[1].get<std::uint64_t>();
+  h.bins_.assign(bins.begin(), bins.end());
   return h;
 }
 

@@ -57,14 +57,20 @@ class Hist {
   // and histogram was most of a campaign's time.
   static constexpr int kSmall = 64;
   // Larger keys wait in a buffer, folded in sorted runs (a map insertion
-  // per case was a sixth of a near-parallel polygon campaign by perf).
+  // per case was a sixth of a near-parallel polygon campaign by perf); the
+  // buffer holds at least 256 keys and a quarter of the bins, so that each
+  // fold's linear merge costs O(1) per key added.
   static constexpr std::size_t kPending = 256;
   mutable std::vector<std::int64_t> pending_;
   void fold() const;
   Mode mode_;
   mutable std::array<std::uint64_t, kSmall> small_{};
   mutable bool small_used_ = false;
-  mutable std::map<std::int64_t, std::uint64_t> bins_;
+  // (key, count), sorted by key, keys distinct: merged linearly (a map's
+  // node allocations were a third of a grazing-sphere campaign by perf).
+  using Bins = std::vector<std::pair<std::int64_t, std::uint64_t>>;
+  mutable Bins bins_;
+  static void merge_into(Bins& into, const Bins& from);
   std::uint64_t n_ = 0;
   __int128 sum_ = 0;  // Σ round(bits · 2^32)
   double max_bits_ = 0, max_ulps_ = 0;
