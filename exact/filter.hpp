@@ -70,9 +70,11 @@
 // x87 sum (long double)hi + lo, one rounding to 64 bits), the residual
 // r = v − c = (hi − c) + lo with hi − c exact (Sterbenz: c is within a factor
 // 2 of hi) and one rounding in the last sum (|r̃ − r| ≤ u_F' |r| in the
-// working type), and the half-gap g = min(c − pred(c), succ(c) − c) / 2 (exact).
-// If |r| + err < g strictly, every real in [v − err, v + err] lies strictly
-// between c's two rounding midpoints, so RN_F(x) = c — no tie is possible.
+// working type), and the half-gaps to c's two rounding midpoints (exact;
+// they differ at a power of two). If |r| + err is strictly below the
+// half-gap on r's side and err below the other, every real in
+// [v − err, v + err] lies strictly between the midpoints, so RN_F(x) = c —
+// no tie is possible (proven_nearest).
 // Zero, subnormal and near-overflow candidates are left to the exact stage.
 #pragma once
 
@@ -258,6 +260,24 @@ inline BV prod_exact(double a, double b) {
   const DW p = two_prod(a, b);
   return {p.hi, p.lo, 0};
 }
+// The sum of n doubles (modified in place) as a bounded value whose error
+// is relative to the sum, not to its terms: two passes of error-free
+// 2Sums along the vector (Ogita, Rump, Oishi, "Accurate sum and dot
+// product", SIAM J. Sci. Comput. 26(6), 2005: VecSum, which keeps the
+// exact sum and gathers it in the last element), then the bounded sum of
+// the distilled terms — the bound is add()'s, so nothing new to prove: the
+// partial sums are small but for the last, whose relative bound is
+// kAddRel. For the callers' few terms (at most 20), where a sum cancels.
+inline BV distilled_sum(double* p, int n) {
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = 1; i < n; ++i) {
+      const DW s = two_sum(p[i], p[i - 1]);
+      p[i] = s.hi, p[i - 1] = s.lo;
+    }
+  BV acc = exact(p[0]);
+  for (int i = 1; i < n; ++i) acc = add(acc, exact(p[i]));
+  return acc;
+}
 inline BV dot3(const BV a[3], const BV b[3]) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
 
 // +1, −1, 0 (an error-free zero) or 2 (undecided; also for an unbounded
@@ -326,9 +346,18 @@ inline double half_gap(double c) {
 inline float half_gap(float c) {
   return ieee_half_gap<float, std::uint32_t, 0x7f800000U, 0x007fffffU>(c, 0x1p-24f, 0x1p-25f);
 }
+// The half-gap on the side away from zero (c − pred or succ − c, whichever
+// moves away from 0, halved): the same as half_gap but at a power of two,
+// where it is twice that (the binade above is twice as coarse).
+inline double half_gap_away(double c) {
+  return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL>(c, 0x1p-53, 0x1p-53);
+}
+inline float half_gap_away(float c) {
+  return ieee_half_gap<float, std::uint32_t, 0x7f800000U, 0x007fffffU>(c, 0x1p-24f, 0x1p-24f);
+}
 // x87 extended: a 64-bit significand with its leading bit explicit, then 15
 // bits of exponent and the sign.
-inline long double half_gap(long double c) {
+inline long double x87_half_gap(long double c, bool away) {
   unsigned char raw[sizeof(long double)] = {};
   std::memcpy(raw, &c, 10);
   std::uint64_t m;
@@ -342,7 +371,23 @@ inline long double half_gap(long double c) {
   std::memcpy(pw + 8, &ex, 2);
   long double p;
   std::memcpy(&p, pw, sizeof p);
-  return m != lead ? p * 0x1p-64L : p * 0x1p-65L;
+  return m != lead || away ? p * 0x1p-64L : p * 0x1p-65L;
+}
+inline long double half_gap(long double c) { return x87_half_gap(c, false); }
+inline long double half_gap_away(long double c) { return x87_half_gap(c, true); }
+
+// The candidate c is RN(x) when x − c lies strictly between the two
+// midpoints around c: −g_toward < x − c < g_away in the direction away from
+// zero, where g_away = half_gap_away(c) and g_toward = half_gap(c) (they
+// differ at a power of two, where the gap above in magnitude is twice the
+// gap below). With r the residual v − c rounded once (|r_true| ≤
+// |r| (1 + 2^-51), its sign exact) and err the enclosure's radius: when r
+// points away from zero, x − c ≤ |r_true| + err < g_away and x − c ≥
+// −err > −g_toward; when it points toward zero (or is 0), the same with
+// the sides exchanged — and g_toward ≤ g_away.
+inline bool proven_nearest(double r, bool c_positive, double err, double g_toward, double g_away) {
+  const bool away = r != 0 && (r > 0) == c_positive;
+  return up(std::fabs(r) * (1 + 0x1p-51) + err) < (away ? g_away : g_toward) && up(err) < g_toward;
 }
 
 // RN_F(x) when the enclosure proves it; false otherwise. The candidate must
@@ -356,7 +401,7 @@ inline bool round<double>(const BV& x, double& out) {
   const double a = std::fabs(c);
   if (!(a >= 0x1p-1000) || a >= 0x1p+1020) return false;
   const double r = (x.hi - c) + x.lo;
-  if (!(up(std::fabs(r) * (1 + 0x1p-51) + x.err) < half_gap(c))) return false;
+  if (!proven_nearest(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
   out = c;
   return true;
 }
@@ -366,7 +411,8 @@ inline bool round<float>(const BV& x, float& out) {
   const double a = std::fabs(static_cast<double>(c));
   if (!(a >= 0x1p-100) || a >= 0x1p+125) return false;
   const double r = (x.hi - static_cast<double>(c)) + x.lo;  // hi − c exact (Sterbenz)
-  if (!(up(std::fabs(r) * (1 + 0x1p-51) + x.err) < static_cast<double>(half_gap(c)))) return false;
+  if (!proven_nearest(r, c > 0, x.err, static_cast<double>(half_gap(c)), static_cast<double>(half_gap_away(c))))
+    return false;
   out = c;
   return true;
 }
@@ -379,7 +425,11 @@ inline bool round<long double>(const BV& x, long double& out) {
   // r rounds once in 64 bits (relative 2^-64); the bound's terms are long
   // doubles rounded to nearest, each sum and product a factor ≤ 1 + 2^-64.
   const long double bound = (std::fabs(r) * (1 + 0x1p-62L) + static_cast<long double>(x.err)) * (1 + 0x1p-60L);
-  if (!(bound < half_gap(c))) return false;
+  const long double small = half_gap(c);
+  const bool away = r != 0 && (r > 0) == (c > 0);
+  if (!(bound < (away ? half_gap_away(c) : small)) ||
+      !(static_cast<long double>(x.err) * (1 + 0x1p-60L) < small))
+    return false;
   out = c;
   return true;
 }

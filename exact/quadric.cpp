@@ -479,8 +479,11 @@ bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
 // (h − r)/r; without it, −Δ / max(b², |4ac|).
 // The figures, when the filter cannot prove them, from the exact integers
 // (the fast method's own computation); `figures_exact` says so.
+// `disc_in`, where given, is another enclosure of Δ' (the tighter is used);
+// `cross2` (a sphere's |f × d|² = a r² − Δ') gives its grazing's 1 + e
+// without the cancellation of 1 − Δ'/(a r²) on a line near the centre.
 bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out,
-                    bool& figures_exact) {
+                    bool& figures_exact, const BV* disc_in = nullptr, const BV* cross2 = nullptr) {
   figures_exact = false;
   if (flt::sign(a) == 0) {
     // a = 0 exactly (every operation forming it exact): the linear root
@@ -499,7 +502,9 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
     return flt::decided(Decision::quadric_roots, filtered_root(root, formats, out.roots[0]));
   }
   const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
-  const BV disc = flt::sub(h2, ac);
+  // Δ' as h² − ac, or the caller's enclosure of it where that is tighter.
+  BV disc = flt::sub(h2, ac);
+  if (disc_in && disc_in->err < disc.err) disc = *disc_in;
   const int sa = flt::sign(a), sh = flt::sign(h), sc = flt::sign(c), sd = flt::sign(disc), sac = flt::sign(ac);
   // max(h², |ac|): h² − |ac| is Δ' itself when ac ≥ 0.
   const int sbig = sac >= 0 ? sd : flt::sign(flt::add(h2, ac));
@@ -539,7 +544,8 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
     const BV e = flt::div(flt::neg(disc), flt::mul(a, *r2));
     ok = flt::round<double>(e, out.grazing);
     double one_plus_e = 0;
-    ok = ok && flt::round<double>(flt::add(flt::exact(1), e), one_plus_e);
+    // (round_d: a line through the centre gives an error-free 0.)
+    ok = ok && flt::round_d(cross2 ? flt::div(*cross2, flt::mul(a, *r2)) : flt::add(flt::exact(1), e), one_plus_e);
     out.grazing = out.grazing / (std::sqrt(one_plus_e) + 1.0);
   } else if (ok) {
     ok = flt::round<double>(flt::div(flt::neg(disc), big), out.grazing);
@@ -556,9 +562,9 @@ void exact_figures(const IntQuadratic& k, double& cancellation, double& grazing)
 }
 
 bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r,
-                  bool& figures_exact) {
+                  bool& figures_exact, const BV* disc_in = nullptr, const BV* cross2 = nullptr) {
   FilteredSolve s;
-  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact)) return false;
+  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, disc_in, cross2)) return false;
   if (s.linear) {
     if (s.root_count == 0) {
       if (s.first) {  // the ray lies on the surface
@@ -592,6 +598,11 @@ bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned 
 
 BV half(const BV& x) { return {x.hi / 2, x.lo / 2, x.err / 2}; }  // exact in the filter's range
 
+// A value whose bound exceeds this fraction of it is recomputed the more
+// accurate way (filtered_sphere): a cheap test, the dearer form only where
+// the first kept fewer than 80 bits (an f80 rounding needs some 66).
+constexpr double kNearRel = 0x1p-80;
+
 std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned formats) {
   if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2], in.center[0], in.center[1],
                          in.center[2], in.radius))
@@ -602,10 +613,52 @@ std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned 
                         flt::prod_exact(in.d[2], in.d[2]));
   const BV h = flt::dot3(f, d);
   const BV r2 = flt::prod_exact(in.radius, in.radius);
-  const BV c = flt::sub(flt::dot3(f, f), r2);
+  BV c = flt::sub(flt::dot3(f, f), r2);
+  // Where c = |f|² − r² cancels (an origin near the surface: its small
+  // root c/q needs c to its own precision, not its terms'), c from the
+  // error-free expansion of its terms: f_i = fh_i + fl_i exactly, so
+  // f_i² = fh² + 2 fh fl + fl², each product a 2Prod, and −r² (2Prod).
+  if (!(c.err <= kNearRel * std::fabs(c.hi))) {
+    double t[20];
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      const flt::DW p = flt::two_prod(f[i].hi, f[i].hi), q = flt::two_prod(f[i].hi, f[i].lo),
+                    l = flt::two_prod(f[i].lo, f[i].lo);
+      t[n++] = p.hi, t[n++] = p.lo, t[n++] = 2 * q.hi, t[n++] = 2 * q.lo, t[n++] = l.hi, t[n++] = l.lo;
+    }
+    t[n++] = -r2.hi, t[n++] = -r2.lo;
+    const BV better = flt::distilled_sum(t, n);
+    if (better.err < c.err) c = better;
+  }
+  // Where Δ' = h² − ac cancels beyond what a far sphere leaves (h² and ac
+  // both ≈ a|f|²), Δ' by Lagrange's identity instead: h² − ac =
+  // (f·d)² − |d|²(|f|² − r²) = a r² − |f × d|², each component of f × d
+  // from the error-free expansion of its four products (f_y d_z − f_z d_y
+  // with f = fh + fl), so that only the grazing's own cancellation
+  // (a r² against |f × d|²) remains. filtered_solve takes the tighter.
+  // The same |f × d|² gives the grazing's 1 + e = |f × d|²/(a r²) where
+  // the line passes so near the centre that 1 − Δ'/(a r²) cancels.
+  const BV disc0 = flt::sub(flt::mul(h, h), flt::mul(a, c));
+  BV disc_alt, cross2;
+  const BV* disc_in = nullptr;
+  const bool disc_cancels = !(disc0.err <= kNearRel * std::fabs(disc0.hi));
+  const bool through_centre = disc0.hi >= (1 - 0x1p-30) * (a.hi * r2.hi);
+  if (disc_cancels || through_centre) {
+    BV cross[3];
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      const flt::DW p1 = flt::two_prod(f[j].hi, in.d[k]), p2 = flt::two_prod(f[j].lo, in.d[k]),
+                    p3 = flt::two_prod(f[k].hi, in.d[j]), p4 = flt::two_prod(f[k].lo, in.d[j]);
+      double t[8] = {p1.hi, p1.lo, p2.hi, p2.lo, -p3.hi, -p3.lo, -p4.hi, -p4.lo};
+      cross[i] = flt::distilled_sum(t, 8);
+    }
+    cross2 = flt::dot3(cross, cross);
+    disc_alt = flt::sub(flt::mul(a, r2), cross2);
+    disc_in = &disc_alt;
+  }
   RayQuadricResult r;
   bool figures_exact = false;
-  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact)) return std::nullopt;
+  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, disc_in, disc_in ? &cross2 : nullptr)) return std::nullopt;
   if (figures_exact) {
     mpz_class den;
     const IntQuadratic k = sphere_int(in, den);

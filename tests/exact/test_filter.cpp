@@ -46,9 +46,23 @@ TEST(Filter, AValueOnADoubleMidpointIsLeftToTheExactStage) {
   ASSERT_TRUE(flt::round<double>(BV{0x1.8000000000001p0, -0x1p-54, 0}, d));  // above it
   EXPECT_EQ(d, 0x1.8000000000001p0);
   EXPECT_FALSE(flt::round<double>(BV{1.5, 0x1p-54, 0x1p-53}, d));  // an enclosure across it
-  // At a power of two the test takes the smaller half-gap (below 1 it is
-  // 2^-54): 1 + 2^-54 rounds to 1, but the filter leaves it to the exact stage.
-  EXPECT_FALSE(flt::round<double>(BV{1.0, 0x1p-54, 0}, d));
+  // At a power of two the midpoints are 1 − 2^-54 below and 1 + 2^-53
+  // above: 1 + 2^-54 and 1 − 2^-55 round to 1, and each midpoint is a tie.
+  ASSERT_TRUE(flt::round<double>(BV{1.0, 0x1p-54, 0}, d));
+  EXPECT_EQ(d, 1.0);
+  ASSERT_TRUE(flt::round<double>(BV{1.0, -0x1p-55, 0}, d));
+  EXPECT_EQ(d, 1.0);
+  EXPECT_FALSE(flt::round<double>(BV{1.0, 0x1p-53, 0}, d));
+  EXPECT_FALSE(flt::round<double>(BV{1.0, -0x1p-54, 0}, d));
+  // An enclosure must clear both midpoints: 1 + 2^-54 ± 2^-55 does;
+  // ± 1.5·2^-54 reaches the upper one, and 1 − 2^-56 ± 1.5·2^-55 the lower.
+  ASSERT_TRUE(flt::round<double>(BV{1.0, 0x1p-54, 0x1p-55}, d));
+  EXPECT_FALSE(flt::round<double>(BV{1.0, 0x1p-54, 0x1.8p-54}, d));
+  EXPECT_FALSE(flt::round<double>(BV{1.0, -0x1p-56, 0x1.8p-55}, d));
+  // The same at −1 (away from zero is below it).
+  ASSERT_TRUE(flt::round<double>(BV{-1.0, -0x1p-54, 0}, d));
+  EXPECT_EQ(d, -1.0);
+  EXPECT_FALSE(flt::round<double>(BV{-1.0, 0x1p-54, 0}, d));
 }
 
 TEST(Filter, F80AndF32RoundingHonourTheirOwnMidpoints) {

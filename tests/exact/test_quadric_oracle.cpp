@@ -262,4 +262,66 @@ TEST(Regression, GrazingRoundsOnceNotTwice) {
   EXPECT_EQ(ex::sphere(in, ex::kF64, ex::Method::fast).grazing, expected);
 }
 
+// The filtered method answers, itself, an origin a few ulps off a sphere
+// whose centre is not a short binary number (c = |o − centre|² − r² cancels
+// in its terms: the small root needs c to its own precision) and a sphere
+// 2^40 away (h² − ac cancels by ~80 bits: Δ' by Lagrange's identity): its
+// counters for the roots and the figures move, not the exact stage's, and
+// every answer equals the fast method's (the exact integers).
+std::pair<unsigned long long, unsigned long long> decisions(const char* name) {
+  for (const auto& d : ex::decision_counts())
+    if (d.name == std::string(name)) return {d.filtered, d.exact};
+  ADD_FAILURE() << "no decision " << name;
+  return {0, 0};
+}
+void expect_filtered_alone(const ex::SphereInput& in) {
+  const auto roots0 = decisions("quadric.roots"), figures0 = decisions("quadric.figures");
+  const ex::RayQuadricResult f = ex::sphere(in, ex::kAllFormats, ex::Method::filtered);
+  const auto roots1 = decisions("quadric.roots"), figures1 = decisions("quadric.figures");
+  EXPECT_EQ(roots1.first - roots0.first, 1u);
+  EXPECT_EQ(roots1.second, roots0.second);
+  EXPECT_EQ(figures1.first - figures0.first, 1u);
+  EXPECT_EQ(figures1.second, figures0.second);
+  const ex::RayQuadricResult e = ex::sphere(in, ex::kAllFormats, ex::Method::fast);
+  EXPECT_EQ(f.verdict, e.verdict);
+  ASSERT_EQ(f.root_count, 2);
+  ASSERT_EQ(e.root_count, 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(f.roots[i].f32, e.roots[i].f32) << i;
+    EXPECT_EQ(f.roots[i].f64, e.roots[i].f64) << i;
+    EXPECT_EQ(f.roots[i].f80, e.roots[i].f80) << i;
+  }
+  EXPECT_EQ(f.t.f64, e.t.f64);
+  EXPECT_EQ(f.cancellation_bits, e.cancellation_bits);
+  EXPECT_EQ(f.grazing, e.grazing);
+}
+TEST(SphereFilter, AnswersAnOriginNearTheSurfaceItself) {
+  // The surface point centre + r (0.6, 0, 0.8), the origin 3 ulps outside
+  // it in x, the ray inwards: roots ~1e-16 and ~1.2.
+  const double cx = 0x1.999999999999ap-4, cy = 0x1.999999999999ap-3, cz = 0x1.3333333333333p-2, r = 0.5;
+  const double px = cx + 0.6 * r, pz = cz + 0.8 * r;
+  ex::SphereInput in{{std::nextafter(std::nextafter(std::nextafter(px, 1.0), 1.0), 1.0), cy, pz}, {-0.6, 0, -0.8},
+                     {cx, cy, cz}, r};
+  const auto e = ex::sphere(in, ex::kF64, ex::Method::fast);
+  ASSERT_EQ(e.verdict, V::hit);
+  EXPECT_LT(std::fabs(e.roots[0].f64), 0x1p-40);  // the near root, a few ulps of x away
+  expect_filtered_alone(in);
+}
+// Through the centre from 2^-50 outside the unit sphere: roots 2^-50 and
+// 2 + 2^-50, grazing −1 (the line's distance 0): 1 + e is an error-free 0.
+TEST(SphereFilter, AnswersALineThroughTheCentreItself) {
+  ex::SphereInput in{{0, 0, -(1 + 0x1p-50)}, {0, 0, 1}, {0, 0, 0}, 1};
+  const auto f = ex::sphere(in, ex::kAllFormats, ex::Method::filtered);
+  EXPECT_EQ(f.roots[0].f64, 0x1p-50);
+  EXPECT_EQ(f.roots[1].f64, 2 + 0x1p-50);
+  EXPECT_EQ(f.grazing, -1.0);
+  expect_filtered_alone(in);
+}
+TEST(SphereFilter, AnswersASphereFarAwayItself) {
+  ex::SphereInput in{{0, 0, 0}, {1, 0x1.5p-41, -0x1.3p-42}, {0x1p40 + 0.1, 0.3, -0.7}, 3.0};
+  const auto e = ex::sphere(in, ex::kF64, ex::Method::fast);
+  ASSERT_EQ(e.verdict, V::hit);
+  expect_filtered_alone(in);
+}
+
 }  // namespace
