@@ -125,6 +125,24 @@ find_package(PNG REQUIRED)
 add_executable(graze src/main.cpp src/render.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11 PNG::PNG)
 
+# The allocator of the executables that run campaigns: the exact stages'
+# GMP integers allocate and free per operation, and glibc's malloc was a
+# fifth to a third of a boundary campaign's time (perf); gperftools'
+# tcmalloc (per-thread caches, Debian's libgoogle-perftools-dev) replaces
+# it. Not under the sanitizers, which bring their own allocator; linked
+# whether or not a symbol asks for it (--no-as-needed), so that it is the
+# process's malloc.
+set(GRAZE_ALLOCATOR "")
+if(NOT GRAZE_SANITIZE)
+  find_library(GRAZE_TCMALLOC tcmalloc_minimal)
+  if(GRAZE_TCMALLOC)
+    set(GRAZE_ALLOCATOR "-Wl,--no-as-needed" ${GRAZE_TCMALLOC} "-Wl,--as-needed")
+  else()
+    message(WARNING "tcmalloc_minimal not found (libgoogle-perftools-dev): graze runs on glibc's malloc")
+  endif()
+endif()
+target_link_libraries(graze PRIVATE ${GRAZE_ALLOCATOR})
+
 # The package other projects build plugins against: cmake --install build
 # --prefix P gives P/bin/graze, P/include/graze/plugin.h(pp) and
 # find_package(graze CONFIG) with graze::plugin, graze_add_plugin and

@@ -94,12 +94,19 @@ bool segments_meet(const P& a, const P& b, const P& c, const P& d) {
          (o4 == 0 && on_segment(c, d, b));
 }
 
-// The scaled integer geometry of a ray and a set of vertices. The common
-// exponent covers every input; a vertex becomes integers only when it is
-// first used (a mesh's culled triangles never pay for it).
+// The scaled integer geometry of a ray and a set of vertices: the points
+// (o and the vertices) are integers times 2^E, the direction u times 2^Eu,
+// each exponent common to its own inputs — the direction's scale does not
+// touch the points' integers (a direction 1 ulp off an axis has a
+// subnormal component: over one exponent every coordinate would be 1 100
+// bits, callgrind's Karatsuba products on mesh/seams). Every sign the
+// exact stages take is homogeneous in u, the plane point o q + u p is in
+// the points' units, and t = (p/q) 2^(E − Eu) (t_of). A vertex becomes
+// integers only when it is first used (a mesh's culled triangles never pay
+// for it).
 struct Scaled {
   Z3 o, u;
-  long E = 0;
+  long E = 0, Eu = 0;
   const std::array<double, 3>* src = nullptr;
   mutable std::vector<std::optional<Z3>> cache;
   const Z3& vertex(long long i) const {
@@ -109,13 +116,14 @@ struct Scaled {
   }
 };
 Scaled scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n) {
-  std::vector<double> all = {o[0], o[1], o[2], d[0], d[1], d[2]};
-  for (int i = 0; i < n; ++i) all.insert(all.end(), vs[i].begin(), vs[i].end());
+  std::vector<double> points = {o[0], o[1], o[2]};
+  for (int i = 0; i < n; ++i) points.insert(points.end(), vs[i].begin(), vs[i].end());
   Scaled s;
-  s.E = detail::common_exponent(all.begin(), all.end());
+  s.E = detail::common_exponent(points.begin(), points.end());
+  s.Eu = detail::common_exponent({d[0], d[1], d[2]});
   for (int k = 0; k < 3; ++k) {
     s.o[k] = detail::scaled(o[k], s.E);
-    s.u[k] = detail::scaled(d[k], s.E);
+    s.u[k] = detail::scaled(d[k], s.Eu);
   }
   s.src = vs;
   s.cache.resize(static_cast<std::size_t>(n));
@@ -123,7 +131,8 @@ Scaled scale_all(const double o[3], const double d[3], const std::array<double, 
 }
 // Under a transform (exact/affine.hpp): the model path's ray adj(o − b),
 // adj d against the vertices det·v, or the world path's ray against A v + b,
-// every vertex made integers at once over one power of two.
+// every vertex made integers at once, over the points' power of two (the
+// direction over its own, as in scale_all).
 Scaled scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
                          const detail::ExactAffine& X, Space space) {
   detail::D3 O, U;
@@ -135,15 +144,17 @@ Scaled scale_transformed(const double o[3], const double d[3], const std::array<
     O = detail::d3(o), U = detail::d3(d);
     for (int i = 0; i < n; ++i) V[i] = detail::apply(X, vs[i].data());
   }
-  std::vector<detail::Dyadic> all(O.begin(), O.end());
-  all.insert(all.end(), U.begin(), U.end());
-  for (const auto& v : V) all.insert(all.end(), v.begin(), v.end());
+  std::vector<detail::Dyadic> points(O.begin(), O.end());
+  for (const auto& v : V) points.insert(points.end(), v.begin(), v.end());
   Scaled s;
-  s.E = detail::common_exponent(all.begin(), all.end());
-  auto z3 = [&](const detail::D3& v) { return Z3{detail::scaled(v[0], s.E), detail::scaled(v[1], s.E), detail::scaled(v[2], s.E)}; };
-  s.o = z3(O), s.u = z3(U);
+  s.E = detail::common_exponent(points.begin(), points.end());
+  s.Eu = detail::common_exponent(U.begin(), U.end());
+  auto z3 = [](const detail::D3& v, long E) {
+    return Z3{detail::scaled(v[0], E), detail::scaled(v[1], E), detail::scaled(v[2], E)};
+  };
+  s.o = z3(O, s.E), s.u = z3(U, s.Eu);
   s.cache.resize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) s.cache[i] = z3(V[i]);
+  for (int i = 0; i < n; ++i) s.cache[i] = z3(V[i], s.E);
   return s;
 }
 // The world normal of a face whose normal in the space computed in is N
@@ -163,6 +174,14 @@ Normal face_normal(const Z3& N, const detail::ExactAffine* X, Space space, unsig
     for (auto& x : w) x = -x;
   }
   return detail::unit_normal(w.data(), formats);
+}
+
+// The plane parameter t = (p/q) 2^(E − Eu) of a shot's p/q, as one ratio.
+std::pair<Z, Z> t_of(const Scaled& s, const Z& p, const Z& q) {
+  std::pair<Z, Z> t{p, q};
+  if (s.E > s.Eu) mpz_mul_2exp(t.first.get_mpz_t(), t.first.get_mpz_t(), static_cast<mp_bitcnt_t>(s.E - s.Eu));
+  if (s.Eu > s.E) mpz_mul_2exp(t.second.get_mpz_t(), t.second.get_mpz_t(), static_cast<mp_bitcnt_t>(s.Eu - s.E));
+  return t;
 }
 
 std::vector<Z3> all_vertices(const Scaled& s) {
@@ -580,8 +599,9 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   r.grazing = sh.grazing;
   if (sh.has_t) {
     r.has_t = true;
-    r.t = detail::round_ratio(sh.p, sh.q, formats);
-    if (formats & kExactT) r.t_exact = detail::rational_real(sh.p, sh.q, r.t);
+    const auto [tp, tq] = t_of(s, sh.p, sh.q);
+    r.t = detail::round_ratio(tp, tq, formats);
+    if (formats & kExactT) r.t_exact = detail::rational_real(tp, tq, r.t);
     if (formats & kNormal) r.normal = face_normal(pr.normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
@@ -1061,10 +1081,13 @@ bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::str
   return pr.error.empty();
 }
 
-bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
+// `sides` keeps the Plücker side signs of the triangles it reached (the
+// first sides.size()), which the exact stage reuses when this fails.
+bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::vector<std::array<int, 3>>& sides) {
   using namespace filter;
   if (formats & (kExactT | kNormal)) return false;
   if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  sides.reserve(static_cast<std::size_t>(in.triangle_count));
   std::vector<Crossing> hits;
   unsigned long long culled = 0, proven_area = 0;
   for (int i = 0; i < in.triangle_count; ++i) {
@@ -1074,6 +1097,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r) {
       if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(Decision::triangle_crossing, false);
     int sg[3];
     triangle_sides(in.o, in.d, v0, v1, v2, sg);
+    sides.push_back({sg[0], sg[1], sg[2]});
     const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
     if (pos > 0 && neg > 0) {
       ++culled;
@@ -1137,7 +1161,8 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       if (k < 0 || k >= in.vertex_count)
         throw BadInput("field \"triangles\": vertex index " + std::to_string(k) + " out of range");
   MeshResult r;
-  if (m == Method::filtered && !in.transform && in.cull && filtered_mesh(in, formats, r)) return r;
+  std::vector<std::array<int, 3>> filter_sides;  // the filtered stage's, where it got to
+  if (m == Method::filtered && !in.transform && in.cull && filtered_mesh(in, formats, r, filter_sides)) return r;
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
   const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
@@ -1158,7 +1183,9 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     // The line's sides of the edges, where the filter proves them: by the
     // double bound (every method), then in double-word (the filtered one).
     int sg[3] = {2, 2, 2};
-    if (cull) {
+    if (cull && static_cast<std::size_t>(i) < filter_sides.size()) {  // the same triangle_sides, already taken
+      for (int k = 0; k < 3; ++k) sg[k] = filter_sides[i][k];
+    } else if (cull) {
       const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
       if (dw_sides && filter::all_in_range(v0[0], v0[1], v0[2], v1[0], v1[1], v1[2], v2[0], v2[1], v2[2]))
         triangle_sides(in.o, in.d, v0, v1, v2, sg);
@@ -1177,8 +1204,8 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       }
       continue;
     }
-    const std::vector<Z3> v = {s.vertex(t[0]), s.vertex(t[1]), s.vertex(t[2])};
-    const Prepared pr = prepare(v);
+    std::vector<Z3> v = {s.vertex(t[0]), s.vertex(t[1]), s.vertex(t[2])};
+    Prepared pr = prepare(v);
     if (!pr.error.empty()) {
       r.valid = false;
       r.error = "triangle " + std::to_string(i) + ": " + pr.error;
@@ -1189,7 +1216,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       r.in_plane = r.in_plane || in_plane_ray_meets(s, pr);
       continue;
     }
-    if (sh.has_t) hits.push_back({i, std::move(sh), v, pr});
+    if (sh.has_t) hits.push_back({i, std::move(sh), std::move(v), std::move(pr)});
   }
   if (hits.empty()) return r;
   // The first hit: the smallest p/q; every triangle at it.
@@ -1199,8 +1226,9 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   annotate(s, hits[best].v, hits[best].pr, hits[best].shot);
   const Shot& b = hits[best].shot;
   r.hit = true;
-  r.t = detail::round_ratio(b.p, b.q, formats);
-  if (formats & kExactT) r.t_exact = detail::rational_real(b.p, b.q, r.t);
+  const auto [tp, tq] = t_of(s, b.p, b.q);
+  r.t = detail::round_ratio(tp, tq, formats);
+  if (formats & kExactT) r.t_exact = detail::rational_real(tp, tq, r.t);
   r.cancellation_bits = b.cancellation;
   r.grazing = b.grazing;
   std::vector<const Hit*> first;

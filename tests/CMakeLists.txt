@@ -89,7 +89,8 @@ if(GRAZE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(graze_bench bench/bench_oracle.cpp)
   set_target_properties(graze_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-  target_link_libraries(graze_bench PRIVATE graze::core CGAL::CGAL PkgConfig::GRAZE_GMPXX benchmark::benchmark)
+  target_link_libraries(graze_bench PRIVATE graze::core CGAL::CGAL PkgConfig::GRAZE_GMPXX benchmark::benchmark
+                        ${GRAZE_ALLOCATOR})  # the campaigns' allocator (CMakeLists.txt)
   add_dependencies(graze_bench graze plugin_example_c)
   target_compile_definitions(graze_bench PRIVATE GRAZE_BINARY="$<TARGET_FILE:graze>"
                                                  GRAZE_EXAMPLE_PLUGIN="$<TARGET_FILE:plugin_example_c>")

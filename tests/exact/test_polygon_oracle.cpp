@@ -263,6 +263,28 @@ ex::MeshResult mesh(V o, V d, const std::vector<V>& vs, const std::vector<std::a
 const std::vector<V> kQuad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
 const std::vector<std::array<long long, 3>> kSplit = {{0, 1, 2}, {0, 2, 3}};
 
+// Regression (mesh/seams:1:399, a direction 1 ulp off an axis): with one
+// power of two over the points and the direction, a subnormal component
+// made every vertex an integer near 2^1076, whose conversion to double
+// overflowed and left the grazing label NaN. The plane point (1, 1) of the
+// triangle (0,0) (4,0) (0,4): 1 from the legs, the longest edge √32.
+TEST(Regression, ASubnormalDirectionKeepsTheGrazingLabel) {
+  const std::vector<V> tri = {{0, 0, 0}, {4, 0, 0}, {0, 4, 0}};
+  const V o = {1, 1, -1}, d = {0x0.0000000000001p-1022, 0, 1};
+  const double expected = -1.0 / std::sqrt(32.0);
+  const auto m = mesh(o, d, tri, {{0, 1, 2}});
+  EXPECT_TRUE(m.hit);
+  EXPECT_EQ(m.t.f64, 1.0);
+  EXPECT_EQ(m.grazing, expected);
+  for (ex::Method method : {ex::Method::fast, ex::Method::filtered}) {
+    g_method = method;
+    const auto p = shoot(o, d, tri);
+    EXPECT_EQ(p.verdict, PV::hit) << ex::to_string(method);
+    EXPECT_EQ(p.t.f64, 1.0) << ex::to_string(method);
+    EXPECT_EQ(p.grazing, expected) << ex::to_string(method);
+  }
+}
+
 TEST(MeshOracle, ThroughTheSharedDiagonal) {
   auto r = mesh({0.5, 0.5, -1}, {0, 0, 1}, kQuad, kSplit);
   EXPECT_TRUE(r.hit);
