@@ -127,18 +127,18 @@ target_link_libraries(graze PRIVATE graze::core CLI11::CLI11 PNG::PNG)
 
 # The allocator of the executables that run campaigns: the exact stages'
 # GMP integers allocate and free per operation, and glibc's malloc was a
-# fifth to a third of a boundary campaign's time (perf); gperftools'
-# tcmalloc (per-thread caches, Debian's libgoogle-perftools-dev) replaces
-# it. Not under the sanitizers, which bring their own allocator; linked
-# whether or not a symbol asks for it (--no-as-needed), so that it is the
-# process's malloc.
+# fifth to a third of a boundary campaign's time (perf); mimalloc (Debian's
+# libmimalloc-dev, thread-local heaps; gperftools' tcmalloc, tried too, made
+# some cheap two-thread campaigns slower than glibc) replaces it. Not under the
+# sanitizers, which bring their own allocator; linked whether or not a
+# symbol asks for it (--no-as-needed), so that it is the process's malloc.
 set(GRAZE_ALLOCATOR "")
-if(NOT GRAZE_SANITIZE)
-  find_library(GRAZE_TCMALLOC tcmalloc_minimal)
-  if(GRAZE_TCMALLOC)
-    set(GRAZE_ALLOCATOR "-Wl,--no-as-needed" ${GRAZE_TCMALLOC} "-Wl,--as-needed")
+if(NOT GRAZE_SANITIZE AND NOT GRAZE_FUZZ AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  find_library(GRAZE_MIMALLOC mimalloc)
+  if(GRAZE_MIMALLOC)
+    set(GRAZE_ALLOCATOR "-Wl,--no-as-needed" ${GRAZE_MIMALLOC} "-Wl,--as-needed")
   else()
-    message(WARNING "tcmalloc_minimal not found (libgoogle-perftools-dev): graze runs on glibc's malloc")
+    message(WARNING "mimalloc not found (libmimalloc-dev): graze runs on glibc's malloc")
   endif()
 endif()
 target_link_libraries(graze PRIVATE ${GRAZE_ALLOCATOR})

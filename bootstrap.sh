@@ -18,8 +18,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium libpng-dev
-  # tcmalloc, the campaigns' allocator (CMakeLists.txt: GMP allocates per operation).
-  libgoogle-perftools-dev
+  # mimalloc, the campaigns' allocator (CMakeLists.txt: GMP allocates per operation).
+  libmimalloc-dev
   # The libraries audited by plugins/ (each plugin is built when its package is there).
   libembree-dev libbullet-dev libode-dev libopenscenegraph-dev
   # CGAL's demo data: the audit's real mesh (data/meshes/elephant.off) comes from it.
