@@ -1,16 +1,50 @@
 // exact/filter.cpp — the filters' process-wide decision counters.
 #include "exact/filter.hpp"
 
+#include <algorithm>
+#include <mutex>
+#include <vector>
+
 namespace graze::exact {
 
 namespace {
 constexpr int kDecisions = static_cast<int>(filter::Decision::count);
-std::atomic<unsigned long long> g_counts[kDecisions][2];
+// Each thread counts in its own block (a plain load and store, no shared
+// cache line: one atomic add per decision on a shared counter made the two
+// workers trade its line several times a case); the blocks of live threads
+// are summed when read, and a thread's block is added to the retired
+// totals when it ends. The counts are atomics so that a reader on another
+// thread sees whole values.
+struct Block {
+  std::atomic<unsigned long long> c[kDecisions][2] = {};
+};
+std::mutex g_mutex;
+std::vector<const Block*> g_live;
+unsigned long long g_retired[kDecisions][2] = {};
+
+struct Local {
+  Block block;
+  Local() {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    g_live.push_back(&block);
+  }
+  ~Local() {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    for (int i = 0; i < kDecisions; ++i)
+      for (int k = 0; k < 2; ++k) g_retired[i][k] += block.c[i][k].load(std::memory_order_relaxed);
+    g_live.erase(std::find(g_live.begin(), g_live.end(), &block));
+  }
+};
+Block& local_block() {
+  thread_local Local local;
+  return local.block;
+}
 }  // namespace
 
 namespace filter {
 void count(Decision d, bool filtered, unsigned long long n) {
-  g_counts[static_cast<int>(d)][filtered ? 0 : 1].fetch_add(n, std::memory_order_relaxed);
+  auto& c = local_block().c[static_cast<int>(d)][filtered ? 0 : 1];
+  c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);  // this thread alone writes it
 }
 }  // namespace filter
 
@@ -24,9 +58,14 @@ std::string_view to_string(Method m) {
 }
 
 std::vector<DecisionCount> decision_counts() {
+  std::lock_guard<std::mutex> lock(g_mutex);
   std::vector<DecisionCount> out;
-  for (int i = 0; i < kDecisions; ++i)
-    out.push_back({filter::kDecisionNames[i], g_counts[i][0].load(), g_counts[i][1].load()});
+  for (int i = 0; i < kDecisions; ++i) {
+    unsigned long long n[2] = {g_retired[i][0], g_retired[i][1]};
+    for (const Block* b : g_live)
+      for (int k = 0; k < 2; ++k) n[k] += b->c[i][k].load(std::memory_order_relaxed);
+    out.push_back({filter::kDecisionNames[i], n[0], n[1]});
+  }
   return out;
 }
 
