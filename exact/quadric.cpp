@@ -638,11 +638,14 @@ std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned 
   // (a r² against |f × d|²) remains. filtered_solve takes the tighter.
   // The same |f × d|² gives the grazing's 1 + e = |f × d|²/(a r²) where
   // the line passes so near the centre that 1 − Δ'/(a r²) cancels.
-  const BV disc0 = flt::sub(flt::mul(h, h), flt::mul(a, c));
+  // Which, by plain doubles (only the choice of form rests on them; each
+  // form's bound is rigorous): h² − ac losing more than 26 of double-word's
+  // ~106 bits, or Δ' within 2^-30 of a r².
+  const double hh = h.hi * h.hi, acd = a.hi * c.hi, de = hh - acd;
   BV disc_alt, cross2;
   const BV* disc_in = nullptr;
-  const bool disc_cancels = !(disc0.err <= kNearRel * std::fabs(disc0.hi));
-  const bool through_centre = disc0.hi >= (1 - 0x1p-30) * (a.hi * r2.hi);
+  const bool disc_cancels = !(std::fabs(de) >= 0x1p-26 * std::max(std::fabs(hh), std::fabs(acd)));
+  const bool through_centre = de >= (1 - 0x1p-30) * (a.hi * r2.hi);
   if (disc_cancels || through_centre) {
     BV cross[3];
     for (int i = 0; i < 3; ++i) {
