@@ -128,8 +128,8 @@ target_link_libraries(graze PRIVATE graze::core CLI11::CLI11 PNG::PNG)
 # The allocator of the executables that run campaigns: the exact stages'
 # GMP integers allocate and free per operation, and glibc's malloc was a
 # fifth to a third of a boundary campaign's time (perf); mimalloc (Debian's
-# libmimalloc-dev, thread-local heaps; gperftools' tcmalloc, tried too, made
-# some cheap two-thread campaigns slower than glibc) replaces it. Not under the
+# libmimalloc-dev, thread-local heaps; gperftools' tcmalloc, tried too, was
+# slower than glibc on a cheap two-thread campaign in one session) replaces it. Not under the
 # sanitizers, which bring their own allocator; linked whether or not a
 # symbol asks for it (--no-as-needed), so that it is the process's malloc.
 set(GRAZE_ALLOCATOR "")

@@ -385,9 +385,16 @@ inline long double half_gap_away(long double c) { return x87_half_gap(c, true); 
 // points away from zero, x − c ≤ |r_true| + err < g_away and x − c ≥
 // −err > −g_toward; when it points toward zero (or is 0), the same with
 // the sides exchanged — and g_toward ≤ g_away.
-inline bool proven_nearest(double r, bool c_positive, double err, double g_toward, double g_away) {
+// T is the working type of r and the bound: double (f32 and f64 candidates:
+// r rounds once, relative 2^-53, the bound's sums within up()) or long
+// double (f80: relative 2^-64, each rounding a factor ≤ 1 + 2^-64, covered
+// by 1 + 2^-62 on r and 1 + 2^-60 on the sum).
+template <class T>
+bool proven_nearest(T r, bool c_positive, T err, T g_toward, T g_away) {
+  constexpr bool x87 = sizeof(T) > sizeof(double);
+  const T r_factor = x87 ? 1 + 0x1p-62L : 1 + 0x1p-51, sum_factor = x87 ? 1 + 0x1p-60L : 0x1.0000000000008p0;
   const bool away = r != 0 && (r > 0) == c_positive;
-  return up(std::fabs(r) * (1 + 0x1p-51) + err) < (away ? g_away : g_toward) && up(err) < g_toward;
+  return (std::fabs(r) * r_factor + err) * sum_factor < (away ? g_away : g_toward) && err * sum_factor < g_toward;
 }
 
 // RN_F(x) when the enclosure proves it; false otherwise. The candidate must
@@ -401,7 +408,7 @@ inline bool round<double>(const BV& x, double& out) {
   const double a = std::fabs(c);
   if (!(a >= 0x1p-1000) || a >= 0x1p+1020) return false;
   const double r = (x.hi - c) + x.lo;
-  if (!proven_nearest(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
+  if (!proven_nearest<double>(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
   out = c;
   return true;
 }
@@ -411,8 +418,7 @@ inline bool round<float>(const BV& x, float& out) {
   const double a = std::fabs(static_cast<double>(c));
   if (!(a >= 0x1p-100) || a >= 0x1p+125) return false;
   const double r = (x.hi - static_cast<double>(c)) + x.lo;  // hi − c exact (Sterbenz)
-  if (!proven_nearest(r, c > 0, x.err, static_cast<double>(half_gap(c)), static_cast<double>(half_gap_away(c))))
-    return false;
+  if (!proven_nearest<double>(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
   out = c;
   return true;
 }
@@ -422,14 +428,7 @@ inline bool round<long double>(const BV& x, long double& out) {
   const long double a = std::fabs(c);
   if (!(a >= 0x1p-1000L) || a >= 0x1p+1020L) return false;
   const long double r = (static_cast<long double>(x.hi) - c) + static_cast<long double>(x.lo);
-  // r rounds once in 64 bits (relative 2^-64); the bound's terms are long
-  // doubles rounded to nearest, each sum and product a factor ≤ 1 + 2^-64.
-  const long double bound = (std::fabs(r) * (1 + 0x1p-62L) + static_cast<long double>(x.err)) * (1 + 0x1p-60L);
-  const long double small = half_gap(c);
-  const bool away = r != 0 && (r > 0) == (c > 0);
-  if (!(bound < (away ? half_gap_away(c) : small)) ||
-      !(static_cast<long double>(x.err) * (1 + 0x1p-60L) < small))
-    return false;
+  if (!proven_nearest<long double>(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
   out = c;
   return true;
 }

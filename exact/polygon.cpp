@@ -40,7 +40,7 @@ std::string_view to_string(PolygonVerdict v) {
 namespace {
 
 // Scratch space of n values, on the stack for the small polygons most
-// cases have (a heap allocation per case was a tenth of the filter's time).
+// cases have (no heap allocation per case for them).
 template <class T, int N = 16>
 struct Scratch {
   T local[N];
@@ -101,7 +101,7 @@ bool segments_meet(const P& a, const P& b, const P& c, const P& d) {
 // subnormal component: over one exponent every coordinate would be 1 100
 // bits, callgrind's Karatsuba products on mesh/seams). Every sign the
 // exact stages take is homogeneous in u, the plane point o q + u p is in
-// the points' units, and t = (p/q) 2^(E − Eu) (t_of). A vertex becomes
+// the points' units, and t = (p/q) 2^(E − Eu) (round_t). A vertex becomes
 // integers only when it is first used (a mesh's culled triangles never pay
 // for it).
 struct Scaled {
@@ -176,12 +176,14 @@ Normal face_normal(const Z3& N, const detail::ExactAffine* X, Space space, unsig
   return detail::unit_normal(w.data(), formats);
 }
 
-// The plane parameter t = (p/q) 2^(E − Eu) of a shot's p/q, as one ratio.
-std::pair<Z, Z> t_of(const Scaled& s, const Z& p, const Z& q) {
-  std::pair<Z, Z> t{p, q};
-  if (s.E > s.Eu) mpz_mul_2exp(t.first.get_mpz_t(), t.first.get_mpz_t(), static_cast<mp_bitcnt_t>(s.E - s.Eu));
-  if (s.Eu > s.E) mpz_mul_2exp(t.second.get_mpz_t(), t.second.get_mpz_t(), static_cast<mp_bitcnt_t>(s.Eu - s.E));
-  return t;
+// The plane parameter t = (p/q) 2^(E − Eu) of a shot's p/q, rounded to
+// the formats (and exact, with kExactT).
+void round_t(const Scaled& s, const Z& p, const Z& q, unsigned formats, Rounded& t, ExactRealPtr& t_exact) {
+  Z tp = p, tq = q;
+  if (s.E > s.Eu) mpz_mul_2exp(tp.get_mpz_t(), tp.get_mpz_t(), static_cast<mp_bitcnt_t>(s.E - s.Eu));
+  if (s.Eu > s.E) mpz_mul_2exp(tq.get_mpz_t(), tq.get_mpz_t(), static_cast<mp_bitcnt_t>(s.Eu - s.E));
+  t = detail::round_ratio(tp, tq, formats);
+  if (formats & kExactT) t_exact = detail::rational_real(tp, tq, t);
 }
 
 std::vector<Z3> all_vertices(const Scaled& s) {
@@ -599,9 +601,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   r.grazing = sh.grazing;
   if (sh.has_t) {
     r.has_t = true;
-    const auto [tp, tq] = t_of(s, sh.p, sh.q);
-    r.t = detail::round_ratio(tp, tq, formats);
-    if (formats & kExactT) r.t_exact = detail::rational_real(tp, tq, r.t);
+    round_t(s, sh.p, sh.q, formats, r.t, r.t_exact);
     if (formats & kNormal) r.normal = face_normal(pr.normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
@@ -801,10 +801,8 @@ int plucker_side_dw(const double o[3], const double d[3], const std::array<doubl
   return sg == 0 ? 2 : sg;
 }
 
-// The line's side of each edge: by the double bound (plucker_sides), and
-// where that cannot tell, in double-word.
 // One edge's side: by the double bound, and where that cannot tell, in
-// double-word (inputs in the filter's range).
+// double-word (inputs in the filter's range); triangle_sides, each edge's.
 int proven_side(const LineSides& ls, const double o[3], const double d[3], const std::array<double, 3>& v,
                 const std::array<double, 3>& w) {
   const int s = ls.side(v, w);
@@ -1226,9 +1224,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   annotate(s, hits[best].v, hits[best].pr, hits[best].shot);
   const Shot& b = hits[best].shot;
   r.hit = true;
-  const auto [tp, tq] = t_of(s, b.p, b.q);
-  r.t = detail::round_ratio(tp, tq, formats);
-  if (formats & kExactT) r.t_exact = detail::rational_real(tp, tq, r.t);
+  round_t(s, b.p, b.q, formats, r.t, r.t_exact);
   r.cancellation_bits = b.cancellation;
   r.grazing = b.grazing;
   std::vector<const Hit*> first;

@@ -479,11 +479,12 @@ bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
 // (h − r)/r; without it, −Δ / max(b², |4ac|).
 // The figures, when the filter cannot prove them, from the exact integers
 // (the fast method's own computation); `figures_exact` says so.
-// `disc_in`, where given, is another enclosure of Δ' (the tighter is used);
-// `cross2` (a sphere's |f × d|² = a r² − Δ') gives its grazing's 1 + e
-// without the cancellation of 1 − Δ'/(a r²) on a line near the centre.
+// `cross2`, given with r2 (a sphere's |f × d|², Lagrange's identity:
+// Δ' = a r² − |f × d|²), gives another enclosure of Δ' (the tighter is
+// used) and the grazing's 1 + e = |f × d|²/(a r²) without the cancellation
+// of 1 − Δ'/(a r²) on a line near the centre.
 bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out,
-                    bool& figures_exact, const BV* disc_in = nullptr, const BV* cross2 = nullptr) {
+                    bool& figures_exact, const BV* cross2 = nullptr) {
   figures_exact = false;
   if (flt::sign(a) == 0) {
     // a = 0 exactly (every operation forming it exact): the linear root
@@ -502,9 +503,12 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
     return flt::decided(Decision::quadric_roots, filtered_root(root, formats, out.roots[0]));
   }
   const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
-  // Δ' as h² − ac, or the caller's enclosure of it where that is tighter.
+  // Δ' as h² − ac, or as a r² − |f × d|² where that is tighter.
   BV disc = flt::sub(h2, ac);
-  if (disc_in && disc_in->err < disc.err) disc = *disc_in;
+  if (cross2 && r2) {
+    const BV lagrange = flt::sub(flt::mul(a, *r2), *cross2);
+    if (lagrange.err < disc.err) disc = lagrange;
+  }
   const int sa = flt::sign(a), sh = flt::sign(h), sc = flt::sign(c), sd = flt::sign(disc), sac = flt::sign(ac);
   // max(h², |ac|): h² − |ac| is Δ' itself when ac ≥ 0.
   const int sbig = sac >= 0 ? sd : flt::sign(flt::add(h2, ac));
@@ -562,9 +566,9 @@ void exact_figures(const IntQuadratic& k, double& cancellation, double& grazing)
 }
 
 bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r,
-                  bool& figures_exact, const BV* disc_in = nullptr, const BV* cross2 = nullptr) {
+                  bool& figures_exact, const BV* cross2 = nullptr) {
   FilteredSolve s;
-  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, disc_in, cross2)) return false;
+  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, cross2)) return false;
   if (s.linear) {
     if (s.root_count == 0) {
       if (s.first) {  // the ray lies on the surface
@@ -635,15 +639,16 @@ std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned 
   // (f·d)² − |d|²(|f|² − r²) = a r² − |f × d|², each component of f × d
   // from the error-free expansion of its four products (f_y d_z − f_z d_y
   // with f = fh + fl), so that only the grazing's own cancellation
-  // (a r² against |f × d|²) remains. filtered_solve takes the tighter.
+  // (a r² against |f × d|²) remains: filtered_solve forms it from |f × d|²
+  // and takes the tighter.
   // The same |f × d|² gives the grazing's 1 + e = |f × d|²/(a r²) where
   // the line passes so near the centre that 1 − Δ'/(a r²) cancels.
   // Which, by plain doubles (only the choice of form rests on them; each
   // form's bound is rigorous): h² − ac losing more than 26 of double-word's
   // ~106 bits, or Δ' within 2^-30 of a r².
   const double hh = h.hi * h.hi, acd = a.hi * c.hi, de = hh - acd;
-  BV disc_alt, cross2;
-  const BV* disc_in = nullptr;
+  BV cross2;
+  bool lagrange = false;
   const bool disc_cancels = !(std::fabs(de) >= 0x1p-26 * std::max(std::fabs(hh), std::fabs(acd)));
   const bool through_centre = de >= (1 - 0x1p-30) * (a.hi * r2.hi);
   if (disc_cancels || through_centre) {
@@ -656,12 +661,11 @@ std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned 
       cross[i] = flt::distilled_sum(t, 8);
     }
     cross2 = flt::dot3(cross, cross);
-    disc_alt = flt::sub(flt::mul(a, r2), cross2);
-    disc_in = &disc_alt;
+    lagrange = true;
   }
   RayQuadricResult r;
   bool figures_exact = false;
-  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, disc_in, disc_in ? &cross2 : nullptr)) return std::nullopt;
+  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, lagrange ? &cross2 : nullptr)) return std::nullopt;
   if (figures_exact) {
     mpz_class den;
     const IntQuadratic k = sphere_int(in, den);
