@@ -158,12 +158,19 @@ struct ChunkResult {
   std::uint64_t skipped = 0;
 };
 
-ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint64_t positions) {
+// Part `part` of `parts` of a chunk (its positions split evenly; every part
+// is computed alike and their figures merged, which gives the chunk's own:
+// RoutineStats do not depend on the order in which cases are added). The
+// routines' own time is measured in part 0 only: one value per chunk.
+ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint64_t positions, unsigned part,
+                          unsigned parts) {
   ChunkResult cr_out;
   cr_out.stats.resize(opt.routines.size());
   if (!opt.generator)
     for (auto& st : cr_out.stats) st.keep_case_json = false;  // put back by with_given_cases
-  const std::uint64_t first = chunk * opt.chunk, last = std::min(positions, first + opt.chunk);
+  const std::uint64_t chunk_first = chunk * opt.chunk, chunk_last = std::min(positions, chunk_first + opt.chunk);
+  const std::uint64_t len = chunk_last - chunk_first;
+  const std::uint64_t first = chunk_first + len * part / parts, last = chunk_first + len * (part + 1) / parts;
   auto index_of = [&](std::uint64_t p) { return opt.generator ? p * opt.shards + opt.shard : p; };
   auto case_at = [&](std::uint64_t p) {
     return opt.generator ? gen::generate(*opt.generator, opt.seed, index_of(p)) : opt.cases[index_of(p)];
@@ -181,7 +188,7 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   // mesh routine over a file mesh costs as much as the judged pass).
   // Built-in routines only: a plugin's time would include its round trip.
   bool timed = false;
-  for (const Routine* r : opt.routines) timed = timed || (opt.measure_cost && !r->run_batch);
+  for (const Routine* r : opt.routines) timed = timed || (opt.measure_cost && !r->run_batch && part == 0);
   const std::uint64_t stride = std::max<std::uint64_t>(1, (last - first + 255) / 256);
   std::vector<Case> sample;
   if (any_batch) {
@@ -345,7 +352,7 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     // read: memory flat in the number of chunks); the worst cases are kept
     // by index and regenerated once, after the merge, only for those that
     // remain.
-    for (auto& [name, st] : store.totals(row.id)) by_routine[name].merge(std::move(st));
+    for (auto& [name, st] : store.current_totals(row.id)) by_routine[name].merge(std::move(st));
   }
   if (opt.generator)
     for (auto& [name, st] : by_routine)
@@ -468,6 +475,18 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   std::mutex mu;
   std::vector<RoutineStats> total(opt.routines.size());
   std::uint64_t skipped = 0;
+  // Each chunk (the unit a store commits) is computed in `parts` parts,
+  // one per thread, taken in turn by whichever thread is free, and
+  // committed by the thread that finishes its last part: with chunks whole,
+  // 5 chunks on 2 threads left one idle for the last chunk (a sixth of a
+  // flagship campaign's time). Parts in flight wait in `pending` (at most a
+  // chunk per thread).
+  const unsigned parts = threads;
+  struct Pending {
+    ChunkResult cr;
+    unsigned parts_done = 0;
+  };
+  std::map<std::uint64_t, Pending> pending;
   auto worker = [&] {
     for (;;) {
       if (opt.time_budget > 0 &&
@@ -476,12 +495,24 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
         return;
       }
       if (failed) return;
-      std::uint64_t chunk = 0;
-      do chunk = next++;
+      std::uint64_t task = 0, chunk = 0;
+      do task = next++, chunk = task / parts;
       while (chunk < chunks && std::binary_search(done.begin(), done.end(), chunk));
       if (chunk >= chunks) return;
+      const auto part = static_cast<unsigned>(task % parts);
       try {
-      ChunkResult cr = compute_chunk(opt, chunk, positions);
+      ChunkResult mine = compute_chunk(opt, chunk, positions, part, parts);
+      std::unique_lock<std::mutex> lock(mu);
+      Pending& pe = pending[chunk];
+      if (pe.parts_done == 0) {
+        pe.cr = std::move(mine);
+      } else {
+        for (std::size_t r = 0; r < pe.cr.stats.size(); ++r) pe.cr.stats[r].merge(std::move(mine.stats[r]));
+        pe.cr.skipped += mine.skipped;
+      }
+      if (++pe.parts_done < parts) continue;
+      ChunkResult cr = std::move(pe.cr);
+      pending.erase(chunk);
       const std::uint64_t in_chunk = std::min(positions, (chunk + 1) * opt.chunk) - chunk * opt.chunk;
       if (store) {
         const auto fs = findings_of(opt, cr);
@@ -494,11 +525,9 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
               for (auto& w : *list) w.item = {{"graze", w.item["graze"]}};
             states.push_back({opt.routines[r]->name, std::move(cr.stats[r])});
           }
-        std::lock_guard<std::mutex> lock(mu);
         store->commit_chunk(run_id, chunk, std::move(states), fs);
         findings += fs.size();
       } else {
-        std::lock_guard<std::mutex> lock(mu);
         for (std::size_t r = 0; r < total.size(); ++r) total[r].merge(std::move(cr.stats[r]));
         skipped += cr.skipped;
       }
@@ -524,7 +553,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
                   static_cast<unsigned long long>(findings.load()),
                   rate > 0 ? (remaining - std::min<double>(remaining, cases_done)) / rate : 0.0);
     log << line << std::flush;
-    if (cases_done >= remaining || out_of_time || failed || next >= chunks + threads) break;
+    if (cases_done >= remaining || out_of_time || failed || next >= chunks * parts + threads) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   for (auto& th : pool) th.join();

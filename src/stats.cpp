@@ -1,6 +1,8 @@
 // src/stats.cpp
 #include "src/stats.hpp"
 
+#include "src/json_out.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -151,13 +153,25 @@ double Hist::quantile_ulps(double q) const {
   return std::min(ulps_of(quantile_key(q)), max_ulps_);
 }
 nlohmann::json Hist::state() const {
+  JsonOut out;
+  write_state(out);
+  return nlohmann::json::parse(out.str());
+}
+void Hist::write_state(JsonOut& out) const {
   fold();
-  nlohmann::json b = nlohmann::json::array();
-  for (const auto& [k, c] : bins_) b.push_back({k, c});
   // The sum as two 64-bit halves (JSON has no 128-bit integers).
   const unsigned __int128 u = static_cast<unsigned __int128>(sum_);
-  return {{"mode", mode_ == Hist::ulps ? "ulps" : "bits"}, {"n", n_}, {"sum_hi", static_cast<std::uint64_t>(u >> 64)},
-          {"sum_lo", static_cast<std::uint64_t>(u)}, {"max_bits", max_bits_}, {"max_ulps", max_ulps_}, {"bins", b}};
+  out.begin_object()
+      .field("mode", mode_ == Hist::ulps ? "ulps" : "bits")
+      .field("n", n_)
+      .field("sum_hi", static_cast<std::uint64_t>(u >> 64))
+      .field("sum_lo", static_cast<std::uint64_t>(u))
+      .field("max_bits", max_bits_)
+      .field("max_ulps", max_ulps_)
+      .key("bins")
+      .begin_array();
+  for (const auto& [k, c] : bins_) out.begin_array().value(k).value(c).end_array();
+  out.end_array().end_object();
 }
 Hist Hist::from_state(const nlohmann::json& j) {
   Hist h(j.at("mode") == "ulps" ? Hist::ulps : Hist::bits);
@@ -349,8 +363,8 @@ void RoutineStats::merge(RoutineStats&& b) {
   cancellation.merge(b.cancellation);
   input_ulps.merge(b.input_ulps);
   cost.merge(b.cost);
-  for (auto& [k, v] : b.by_grazing) by_grazing[k].merge(v);
-  for (auto& [k, v] : b.by_sweep) by_sweep[k].merge(v);
+  for (const auto& [k, v] : b.by_grazing) by_grazing[k].merge(v);
+  for (const auto& [k, v] : b.by_sweep) by_sweep[k].merge(v);
   if (sweep_name.empty()) sweep_name = b.sweep_name;
   for (auto& w : b.worst_errors) keep(worst_errors, std::move(w), worse);
   for (auto& w : b.worst_misclassified) keep_first_per_reason(worst_misclassified, std::move(w));

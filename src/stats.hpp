@@ -3,8 +3,9 @@
 // JSON summary and their saved state.
 #pragma once
 
-#include <cstdint>
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -45,6 +46,7 @@ class Hist {
   // [[bits, count], ...] in bins of `width` bits (lower edges).
   nlohmann::json histogram(double width) const;
   nlohmann::json state() const;
+  void write_state(class JsonOut& out) const;  // the same, as text
   static Hist from_state(const nlohmann::json& j);
 
  private:
@@ -86,6 +88,55 @@ struct Bucket {
   void merge(const Bucket& b);
 };
 
+// A map from a few hundred keys at most (a sweep's values, a grazing
+// parameter's binades) to buckets: the keys in a sorted vector, found by
+// binary search over them alone (a few cache lines), each with the index of
+// its value in a vector the values are only appended to, so that a new key
+// moves 16-byte entries, not ~600-byte buckets. A std::map's walk over its
+// nodes was a sixth of a polygon/scale campaign by perf. Iterates in key
+// order, as std::map did (the summaries and states depend on it), giving
+// (key, value) pairs of references. K's operator< must be a strict weak
+// order on the keys used (the callers exclude NaN).
+template <class K, class V>
+class SortedMap {
+  using Entry = std::pair<K, std::size_t>;
+
+ public:
+  V& operator[](const K& k) {
+    const auto it = std::lower_bound(keys_.begin(), keys_.end(), k,
+                                     [](const Entry& e, const K& key) { return e.first < key; });
+    if (it != keys_.end() && !(k < it->first)) return values_[it->second];
+    keys_.insert(it, Entry{k, values_.size()});
+    return values_.emplace_back();
+  }
+  template <class M>
+  class Iter {
+   public:
+    Iter(M* m, std::size_t i) : m_(m), i_(i) {}
+    auto operator*() const {
+      const Entry& e = m_->keys_[i_];
+      return std::pair<const K&, decltype(m_->values_[0])>(e.first, m_->values_[e.second]);
+    }
+    Iter& operator++() {
+      ++i_;
+      return *this;
+    }
+    bool operator!=(const Iter& o) const { return i_ != o.i_; }
+
+   private:
+    M* m_;
+    std::size_t i_;
+  };
+  Iter<const SortedMap> begin() const { return {this, 0}; }
+  Iter<const SortedMap> end() const { return {this, keys_.size()}; }
+  std::size_t size() const { return keys_.size(); }
+  bool empty() const { return keys_.empty(); }
+
+ private:
+  std::vector<Entry> keys_;
+  std::vector<V> values_;
+};
+
 struct WorstCase {
   std::uint64_t index = 0;  // order of the case in the run: ties go to the first
   double bits = 0;
@@ -118,8 +169,8 @@ struct RoutineStats {
   std::uint64_t normal_cases = 0, normal_flipped = 0;
   Hist normal_ulps{Hist::ulps};
   double normal_angle_max = 0;
-  std::map<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
-  std::map<double, Bucket> by_sweep;
+  SortedMap<std::pair<int, int>, Bucket> by_grazing;  // (side, floor(log2|g|))
+  SortedMap<double, Bucket> by_sweep;
   std::string sweep_name;
   std::vector<WorstCase> worst_errors, worst_misclassified;
   // When false, a worst case keeps its index and annotation only (item
@@ -135,6 +186,7 @@ struct RoutineStats {
   // reads this format (kStateFormat) and migrates format 1 (positional
   // counters, graze 0.1 stores); any other throws StateError naming both.
   nlohmann::json state() const;
+  std::string state_text() const;  // the same, as JSON text (what a store saves)
   static RoutineStats from_state(const nlohmann::json& j);
 };
 

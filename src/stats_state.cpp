@@ -2,6 +2,7 @@
 // from format 2 or from format 1 (graze 0.1: positional counters).
 #include <string>
 
+#include "src/json_out.hpp"
 #include "src/stats.hpp"
 
 namespace graze {
@@ -26,10 +27,12 @@ constexpr std::uint64_t RoutineStats::*kFormat1Counts[] = {
 constexpr const char* kFormat1Figures[] = {"seam", "crack", "double_hit"};  // c[8], c[9], c[10]
 constexpr std::size_t kFormat1Counters = 13, kFormat1BucketCounters = 8;
 
-json bucket_state(const Bucket& b) {
-  json c;
-  for (const auto& k : kBucketCounters) c[k.name] = b.*k.field;
-  return {{"counts", c}, {"bits", b.bits.state()}};
+void write_bucket(JsonOut& out, const Bucket& b) {
+  out.begin_object().key("counts").begin_object();
+  for (const auto& k : kBucketCounters) out.field(k.name, b.*k.field);
+  out.end_object().key("bits");
+  b.bits.write_state(out);
+  out.end_object();
 }
 
 Bucket bucket_from(const json& j, int format) {
@@ -47,10 +50,11 @@ Bucket bucket_from(const json& j, int format) {
   return b;
 }
 
-json worst_state(const std::vector<WorstCase>& v) {
-  json a = json::array();
-  for (const auto& w : v) a.push_back({{"index", w.index}, {"bits", w.bits}, {"reason", w.reason}, {"item", w.item}});
-  return a;
+void write_worst(JsonOut& out, const std::vector<WorstCase>& v) {
+  out.begin_array();
+  for (const auto& w : v)
+    out.begin_object().field("index", w.index).field("bits", w.bits).field("reason", w.reason).field("item", w.item).end_object();
+  out.end_array();
 }
 std::vector<WorstCase> worst_from(const json& a) {
   std::vector<WorstCase> v;
@@ -62,32 +66,50 @@ std::vector<WorstCase> worst_from(const json& a) {
 
 }  // namespace
 
-json RoutineStats::state() const {
-  json j;
-  j["format"] = kStateFormat;
-  json c;
-  for (const Counter& k : kCounters) c[k.name] = this->*k.field;
-  j["counts"] = c;
-  if (iteration_max > 0) j["iteration_max"] = iteration_max;
+json RoutineStats::state() const { return json::parse(state_text()); }
+
+std::string RoutineStats::state_text() const {
+  JsonOut out;
+  out.begin_object().field("format", kStateFormat).key("counts").begin_object();
+  for (const Counter& k : kCounters) out.field(k.name, this->*k.field);
+  out.end_object();
+  if (iteration_max > 0) out.field("iteration_max", iteration_max);
   if (normal_cases > 0) {
-    j["normal_ulps"] = normal_ulps.state();
-    j["normal_angle_max"] = normal_angle_max;
+    out.key("normal_ulps");
+    normal_ulps.write_state(out);
+    out.field("normal_angle_max", normal_angle_max);
   }
-  j["figures"] = figures;
-  j["errors"] = errors.state();
-  j["cancellation"] = cancellation.state();
-  j["input_ulps"] = input_ulps.state();
-  if (cost.count() > 0) j["cost_ps"] = cost.state();
-  json g = json::array();
-  for (const auto& [k, b] : by_grazing) g.push_back({{"side", k.first}, {"log2", k.second}, {"bucket", bucket_state(b)}});
-  j["by_grazing"] = g;
-  json sw = json::array();
-  for (const auto& [k, b] : by_sweep) sw.push_back({{"value", k}, {"bucket", bucket_state(b)}});
-  j["by_sweep"] = sw;
-  j["sweep_name"] = sweep_name;
-  j["worst_errors"] = worst_state(worst_errors);
-  j["worst_misclassified"] = worst_state(worst_misclassified);
-  return j;
+  out.key("figures").begin_object();
+  for (const auto& [name, n] : figures) out.field(name, n);
+  out.end_object();
+  out.key("errors");
+  errors.write_state(out);
+  out.key("cancellation");
+  cancellation.write_state(out);
+  out.key("input_ulps");
+  input_ulps.write_state(out);
+  if (cost.count() > 0) {
+    out.key("cost_ps");
+    cost.write_state(out);
+  }
+  out.key("by_grazing").begin_array();
+  for (const auto& [k, b] : by_grazing) {
+    out.begin_object().field("side", k.first).field("log2", k.second).key("bucket");
+    write_bucket(out, b);
+    out.end_object();
+  }
+  out.end_array().key("by_sweep").begin_array();
+  for (const auto& [k, b] : by_sweep) {
+    out.begin_object().field("value", k).key("bucket");
+    write_bucket(out, b);
+    out.end_object();
+  }
+  out.end_array().field("sweep_name", sweep_name).key("worst_errors");
+  write_worst(out, worst_errors);
+  out.key("worst_misclassified");
+  write_worst(out, worst_misclassified);
+  out.end_object();
+  return out.take();
 }
 
 RoutineStats RoutineStats::from_state(const json& j) {

@@ -351,7 +351,7 @@ void Store::write_totals(std::int64_t run, const std::map<std::string, RoutineSt
                          const std::vector<std::string>& routines) {
   Stmt t(db_, "INSERT OR REPLACE INTO totals VALUES (?,?,?)");
   for (const auto& name : routines) {
-    t.bind(1, run).bind(2, name).bind(3, dump_json(totals.at(name).state()));
+    t.bind(1, run).bind(2, name).bind(3, totals.at(name).state_text());
     t.step();
     sqlite3_reset(t.s);
   }

@@ -80,6 +80,11 @@ class Store {
   // states merged (an older store read as it is). A state that cannot be
   // read is a StoreError naming the store, the run and the routine.
   std::map<std::string, RoutineStats> totals(std::int64_t run);
+  // The same, from the copy this process keeps of the totals it last wrote
+  // while no other writer has added a chunk to the run since (a campaign's
+  // own summary: reading back and parsing its states was a twentieth of a
+  // sphere campaign); read as `totals` otherwise.
+  std::map<std::string, RoutineStats> current_totals(std::int64_t run) { return totals_for(run); }
   std::vector<Finding> findings(const std::string& generator = "");
   std::uint64_t finding_count();
   // The finding with this signature (or a unique prefix of it).
