@@ -5,7 +5,8 @@
 // cases of 21 routines, mostly node allocations). What is written is read
 // back by nlohmann::json::parse, so only the text must be valid JSON of the
 // same values: numbers by std::to_chars (integers exactly, doubles shortest
-// round-trip, so they parse to the same double), strings escaped by
+// round-trip, so they parse to the same double, with a ".0" where
+// to_chars gives an integer's form, so that −0 keeps its sign), strings escaped by
 // nlohmann's own serializer (invalid UTF-8 replaced, as dump_json does),
 // non-finite doubles as null, as nlohmann writes them.
 #pragma once
@@ -39,12 +40,19 @@ class JsonOut {
   JsonOut& value(std::int64_t v) { return number(v); }
   JsonOut& value(int v) { return number(static_cast<std::int64_t>(v)); }
   JsonOut& value(double v) {
+    separate();
     if (!std::isfinite(v)) {
-      separate();
       s_ += "null";
       return *this;
     }
-    return number(v);
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s_.append(buf, r.ptr);
+    // A double always reads back as one: "-0" would parse as the integer 0
+    // and lose its sign (nlohmann writes "-0.0", "1.0" likewise).
+    if (std::string_view(buf, static_cast<std::size_t>(r.ptr - buf)).find_first_of(".e") == std::string_view::npos)
+      s_ += ".0";
+    return *this;
   }
   JsonOut& value(std::string_view v) {
     separate();

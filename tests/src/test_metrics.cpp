@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "src/judgement.hpp"
+#include "src/json_out.hpp"
 #include "src/runner.hpp"
 #include "src/stats.hpp"
 #include "src/families/quadratic.hpp"
@@ -204,6 +206,76 @@ TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
   ba.merge(std::move(b2));
   ba.merge(RoutineStats::from_state(a.state()));
   EXPECT_EQ(ab.summary(*r).dump(), ba.summary(*r).dump());
+}
+
+// The store's states are written as text by JsonOut: every number must
+// parse back to the same value, and any string (names read from a store or
+// a plugin) must stay valid JSON.
+TEST(JsonOut, NumbersParseBackToTheSameValues) {
+  using namespace graze;
+  const double ds[] = {0.1, -0.0, 0x1p-1074, 0x1.fffffffffffffp+1023, 0x1.0000000000001p0, -0x1.8p-1022, 1e23};
+  const std::int64_t is[] = {std::numeric_limits<std::int64_t>::min(), -1, 0, std::numeric_limits<std::int64_t>::max()};
+  JsonOut out;
+  out.begin_object().key("d").begin_array();
+  for (double d : ds) out.value(d);
+  out.end_array().key("i").begin_array();
+  for (std::int64_t i : is) out.value(i);
+  out.end_array().field("u", std::numeric_limits<std::uint64_t>::max()).field("inf", HUGE_VAL).field("nan", std::nan(""));
+  out.end_object();
+  const auto j = nlohmann::json::parse(out.str());
+  for (std::size_t k = 0; k < std::size(ds); ++k) {
+    const double back = j["d"][k].get<double>();
+    EXPECT_EQ(std::memcmp(&back, &ds[k], sizeof back), 0) << k << ": " << out.str();
+  }
+  for (std::size_t k = 0; k < std::size(is); ++k) EXPECT_EQ(j["i"][k].get<std::int64_t>(), is[k]);
+  EXPECT_EQ(j["u"].get<std::uint64_t>(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_TRUE(j["inf"].is_null());  // as nlohmann writes a non-finite double
+  EXPECT_TRUE(j["nan"].is_null());
+}
+
+TEST(JsonOut, AnyStringStaysOneJsonString) {
+  using namespace graze;
+  const std::string hostile[] = {"plain", "a \"quoted\" \\ back", "line\nbreak\ttab\x01", "caf\xc3\xa9",
+                                 "\xff\xfe not utf-8", "</script>", ""};
+  for (const auto& s : hostile) {
+    JsonOut out;
+    out.begin_object().field(s, s).end_object();
+    const auto j = nlohmann::json::parse(out.str());  // throws if the text is not JSON
+    ASSERT_EQ(j.size(), 1u) << out.str();
+    const std::string valid = nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    EXPECT_EQ(j.begin().value().dump(), valid);  // the string itself, or invalid UTF-8 replaced
+  }
+}
+
+TEST(RoutineStatsState, TextIsAFixedPointOfReadingBack) {
+  using namespace graze;
+  const Routine* r = nullptr;
+  for (const auto& x : routines())
+    if (x.name == "sphere/textbook/f64") r = &x;
+  Case c = sphere_case();
+  c.sweep_name = "a \"sweep\" \\ name\n";
+  RoutineStats a;
+  for (int i = 0; i < 60; ++i) {
+    Answer ans;
+    ans.hit = true;
+    ans.t = 1.0 + i * 0x1p-30;
+    c.sweep = 0.1 * (i % 5);
+    ExactAnswer ex;
+    ex.verdict = "hit";
+    ex.has_t = true;
+    ex.t.f64 = ex.t.f80 = 1;
+    ex.grazing = -std::ldexp(1.0, -(i % 9));
+    ex.cancellation_bits = 0.3 * i;
+    a.add(i, c, evaluate(*r, ans, ex), ex, *r);
+  }
+  const std::string text = a.state_text();
+  const RoutineStats back = RoutineStats::from_state(nlohmann::json::parse(text));
+  EXPECT_EQ(back.state_text(), text);
+  EXPECT_EQ(back.sweep_name, c.sweep_name);
+  std::vector<double> keys;
+  for (const auto& [k, b] : back.by_sweep) keys.push_back(k);
+  ASSERT_EQ(keys.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(keys[i], 0.1 * i);  // the same doubles, in order
 }
 
 }  // namespace
