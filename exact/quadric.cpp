@@ -951,6 +951,17 @@ QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method
 }
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats, Method m) {
   for (double x : {a, b, c}) pre::finite(x, "coef");
+  // Filtered: the quadratic's two proven roots (smaller first), of which
+  // (−b + sign √Δ)/2a is the larger when sign and a agree — as fast_herbie
+  // picks it. The filter never proves Δ = 0, a = 0 or Δ < 0 gives no root.
+  // (The expression judge called the integers on every case: a tenth of a
+  // quadratic campaign.)
+  if (m == Method::filtered)
+    if (auto r = filtered_quadratic(a, b, c, formats)) {
+      if (r->verdict != QuadraticVerdict::two) return std::nullopt;
+      const bool larger = (sign > 0) == (a > 0);
+      return r->roots[larger ? 1 : 0];
+    }
   return m == Method::reference ? reference_herbie(a, b, c, sign, formats) : fast_herbie(a, b, c, sign, formats);
 }
 

@@ -18,6 +18,7 @@
 #include "fuzz/generators.hpp"
 #include "fuzz/transforms.hpp"
 #include "src/case.hpp"
+#include "src/families/quadratic.hpp"
 #include "src/families/scene.hpp"
 #include "src/families/spawn.hpp"
 #include "src/runner.hpp"
@@ -100,6 +101,30 @@ std::vector<std::string> all_generators() {
         names.push_back(g.name + "@" + std::string(gen::to_string(static_cast<gen::TransformKind>(kind))));
   }
   return names;
+}
+
+// The expression routines' judge (Herbie's quadp and quadm) asks for one
+// root by its sign; filtered, it takes the quadratic's proven roots.
+TEST(ThreeWayHerbie, EverySignOnEveryQuadraticGeneratorAgreesToTheBit) {
+  for (const char* name : {"quadratic/uniform", "quadratic/bitpattern", "quadratic/bitpattern32"}) {
+    const auto* g = gen::find_generator(name);
+    ASSERT_NE(g, nullptr) << name;
+    for (int i = 0; i < 3 * count_per_generator(); ++i) {
+      const Case c = gen::generate(*g, 14, static_cast<std::uint64_t>(i));
+      const auto& k = c.as<QuadraticCase>().coef;
+      if (!std::isfinite(k[0]) || !std::isfinite(k[1]) || !std::isfinite(k[2])) continue;
+      for (int sign : {+1, -1}) {
+        const auto ref = exact::herbie_quadratic(k[0], k[1], k[2], sign, exact::kAllFormats, exact::Method::reference);
+        for (exact::Method m : {exact::Method::fast, exact::Method::filtered}) {
+          const auto got = exact::herbie_quadratic(k[0], k[1], k[2], sign, exact::kAllFormats, m);
+          ASSERT_EQ(got.has_value(), ref.has_value()) << exact::to_string(m) << " sign " << sign << " on " << to_json_line(c);
+          if (ref) {
+            ASSERT_TRUE(same(*got, *ref)) << exact::to_string(m) << " sign " << sign << " on " << to_json_line(c);
+          }
+        }
+      }
+    }
+  }
 }
 
 class ThreeWay : public ::testing::TestWithParam<std::string> {};
