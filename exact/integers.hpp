@@ -74,11 +74,12 @@ inline Rounded round_ratio(const mpz_class& num, const mpz_class& den, unsigned 
 
 // log2(max |term| / |sum|): +inf for a zero sum of nonzero terms, 0 when
 // every term is 0.
-inline double sum_cancellation(std::initializer_list<mpz_class> terms) {
+inline double sum_cancellation(const mpz_class* terms, int n) {
   mpz_class sum = 0, big = 0;
-  for (const auto& t : terms) {
+  for (int i = 0; i < n; ++i) {
+    const mpz_class& t = terms[i];
     sum += t;
-    if (abs(t) > big) big = abs(t);
+    if (mpz_cmpabs(t.get_mpz_t(), big.get_mpz_t()) > 0) big = abs(t);
   }
   if (sgn(big) == 0) return 0.0;
   if (sgn(sum) == 0) return std::numeric_limits<double>::infinity();
@@ -86,6 +87,9 @@ inline double sum_cancellation(std::initializer_list<mpz_class> terms) {
   Mpfr x(big.get_mpz_t()), y(sum.get_mpz_t());
   // Terms that add rather than cancel (|sum| > max |term|) lose no bits.
   return std::max(0.0, log2_ratio(x.v, y.v));
+}
+inline double sum_cancellation(std::initializer_list<mpz_class> terms) {
+  return sum_cancellation(terms.begin(), static_cast<int>(terms.size()));
 }
 
 }  // namespace graze::exact::detail

@@ -55,8 +55,15 @@ int compare(const Frac& a, const Frac& b) { return sgn(mpz_class(a.p * b.q - b.p
 struct Plane {
   mpz_class a, b, c;  // the normal, scaled
   mpz_class N, D;     // N + t D ≤ 0 along the ray, scaled
-  double cancel_N, cancel_D;
+  // N's four terms (n·o's three, d) and D's three (n·u's), for the
+  // cancellation, which is formed only for the deciding halfspaces (each is
+  // an MPFR quotient: formed for every halfspace, they were a fifth of a
+  // polyhedron/edges campaign).
+  mpz_class terms[7];
 };
+double cancellation_of(const Plane& p) {
+  return std::max(detail::sum_cancellation(p.terms, 4), detail::sum_cancellation(p.terms + 4, 3));
+}
 
 // The rank of the normals of a set of planes: 1, 2 or 3.
 int normal_rank(const std::vector<Plane>& pl, const std::vector<int>& idx) {
@@ -265,13 +272,12 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method 
       p.a = detail::scaled(in.halfspaces[i][0], Ek);
       p.b = detail::scaled(in.halfspaces[i][1], Ek);
       p.c = detail::scaled(in.halfspaces[i][2], Ek);
-      const mpz_class d = detail::scaled(in.halfspaces[i][3], Ek) * s;
-      const mpz_class nx = p.a * ox, ny = p.b * oy, nz = p.c * oz;
-      const mpz_class dx = p.a * ux, dy = p.b * uy, dz = p.c * uz;
-      p.N = nx + ny + nz + d;
-      p.D = dx + dy + dz;
-      p.cancel_N = detail::sum_cancellation({nx, ny, nz, d});
-      p.cancel_D = detail::sum_cancellation({dx, dy, dz});
+      mpz_class* z = p.terms;
+      z[3] = detail::scaled(in.halfspaces[i][3], Ek) * s;
+      z[0] = p.a * ox, z[1] = p.b * oy, z[2] = p.c * oz;
+      z[4] = p.a * ux, z[5] = p.b * uy, z[6] = p.c * uz;
+      p.N = z[0] + z[1] + z[2] + z[3];
+      p.D = z[4] + z[5] + z[6];
     }
   } else {
     const detail::ExactAffine X = detail::checked_affine(*in.transform);
@@ -293,15 +299,13 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method 
       normals.push_back(nw);
       const detail::Dyadic terms[7] = {n[0] * O[0], n[1] * O[1], n[2] * O[2], d, n[0] * U[0], n[1] * U[1], n[2] * U[2]};
       const long E = detail::common_exponent(terms, terms + 7);
-      mpz_class z[7];
-      for (int k = 0; k < 7; ++k) z[k] = detail::scaled(terms[k], E);
       Plane& p = pl[i];
+      mpz_class* z = p.terms;
+      for (int k = 0; k < 7; ++k) z[k] = detail::scaled(terms[k], E);
       const long En = detail::common_exponent(n.begin(), n.end());
       p.a = detail::scaled(n[0], En), p.b = detail::scaled(n[1], En), p.c = detail::scaled(n[2], En);
       p.N = z[0] + z[1] + z[2] + z[3];
       p.D = z[4] + z[5] + z[6];
-      p.cancel_N = detail::sum_cancellation({z[0], z[1], z[2], z[3]});
-      p.cancel_D = detail::sum_cancellation({z[4], z[5], z[6]});
     }
   }
 
@@ -337,7 +341,7 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method 
   auto deciding_cancellation = [&](const std::vector<int>& a, const std::vector<int>& b) {
     double m = 0;
     for (const auto* set : {&a, &b})
-      for (int i : *set) m = std::max({m, pl[i].cancel_N, pl[i].cancel_D});
+      for (int i : *set) m = std::max(m, cancellation_of(pl[i]));
     return m;
   };
   if (!cutting.empty()) {

@@ -106,18 +106,18 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
   for (std::size_t k = 0; k < routines.size(); ++k) {
     const Routine* r = routines[k];
     if (r->family != c.family) continue;
-    CaseResult::PerRoutine pr{r, {}, {}};
+    // Built in place: a PerRoutine is some 500 bytes, and building it aside
+    // and moving it in was most of this function's own time (perf).
+    CaseResult::PerRoutine& pr = cr.per_routine.emplace_back();
+    pr.routine = r;
     const bool f32 = r->type == Scalar::f32;
-    if (f32 && !cr.f32_valid) {
-      cr.per_routine.push_back(std::move(pr));  // invalid: the inputs do not survive rounding to f32
-      continue;
-    }
+    if (f32 && !cr.f32_valid) continue;  // invalid: the inputs do not survive rounding to f32
     // The plugin ABI has no transform: a plugin routine does not apply to a
     // transformed case (the strategies run graze's own routines).
     if (c.transform && !r->plugin.empty()) pr.answer.applicable = false;
-    else pr.answer = given && (*given)[k] ? *(*given)[k] : r->run(c);
+    else if (given && (*given)[k]) pr.answer = *(*given)[k];
+    else pr.answer = r->run(c);
     pr.outcome = judge_answer(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
-    cr.per_routine.push_back(std::move(pr));
   }
   return cr;
 }

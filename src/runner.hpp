@@ -48,7 +48,7 @@ struct CaseResult {
   bool f32_valid = true;
   std::string f32_error;
   struct PerRoutine {
-    const Routine* routine;
+    const Routine* routine = nullptr;
     Answer answer;
     Outcome outcome;
   };
