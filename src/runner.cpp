@@ -166,8 +166,11 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
                           unsigned parts) {
   ChunkResult cr_out;
   cr_out.stats.resize(opt.routines.size());
-  if (!opt.generator)
-    for (auto& st : cr_out.stats) st.keep_case_json = false;  // put back by with_given_cases
+  // Given cases are put back by with_given_cases; a store keeps a worst
+  // case by its index and annotation only (regenerated when it is read), so
+  // its inputs' JSON is not built while the chunk runs.
+  if (!opt.generator || !opt.db.empty())
+    for (auto& st : cr_out.stats) st.keep_case_json = false;
   const std::uint64_t chunk_first = chunk * opt.chunk, chunk_last = std::min(positions, chunk_first + opt.chunk);
   const std::uint64_t len = chunk_last - chunk_first;
   const std::uint64_t first = chunk_first + len * part / parts, last = chunk_first + len * (part + 1) / parts;
@@ -264,11 +267,22 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
 
 std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr) {
   std::vector<Finding> out;
+  // A store's chunks keep worst cases without their inputs (compute_chunk):
+  // a finding's case is generated again from its index, once per case.
+  std::map<std::uint64_t, nlohmann::json> made;
+  auto with_case = [&](const WorstCase& w) {
+    if (!opt.generator || w.item.contains("kind")) return w.item;
+    auto it = made.find(w.index);
+    if (it == made.end()) it = made.emplace(w.index, to_json(gen::generate(*opt.generator, opt.seed, w.index))).first;
+    nlohmann::json item = it->second;
+    item["graze"] = w.item.at("graze");
+    return item;
+  };
   for (std::size_t k = 0; k < opt.routines.size(); ++k) {
     const RoutineStats& st = cr.stats[k];
     auto add = [&](const WorstCase& w) {
       out.push_back({opt.routines[k]->name, opt.generator ? opt.generator->name : "file", w.reason, w.bits, w.index,
-                     w.item});
+                     with_case(w)});
     };
     for (const auto& w : st.worst_misclassified) add(w);
     for (const auto& w : st.worst_errors)
