@@ -610,7 +610,7 @@ constexpr double kNearRel = 0x1p-80;
 std::optional<RayQuadricResult> filtered_sphere(const SphereInput& in, unsigned formats) {
   if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2], in.center[0], in.center[1],
                          in.center[2], in.radius))
-    return std::nullopt;
+    return flt::decided(Decision::quadric_signs, false), std::nullopt;  // beyond the filter's range
   BV f[3], d[3];
   for (int i = 0; i < 3; ++i) f[i] = flt::sum_exact(in.o[i], -in.center[i]), d[i] = flt::exact(in.d[i]);
   const BV a = flt::add(flt::add(flt::prod_exact(in.d[0], in.d[0]), flt::prod_exact(in.d[1], in.d[1])),
@@ -680,7 +680,7 @@ std::optional<RayQuadricResult> filtered_quadric(const QuadricInput& in, unsigne
   const double* q = in.coef;
   if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) ||
       !flt::all_in_range(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9]))
-    return std::nullopt;
+    return flt::decided(Decision::quadric_signs, false), std::nullopt;  // beyond the filter's range
   using flt::exact;
   using flt::mul;
   using flt::add;
@@ -709,8 +709,7 @@ std::optional<RayQuadricResult> filtered_quadric(const QuadricInput& in, unsigne
   return r;
 }
 
-std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, unsigned formats) {
-  if (!flt::all_in_range(a, b, c)) return std::nullopt;
+std::optional<QuadraticResult> filtered_quadratic_in_range(double a, double b, double c, unsigned formats) {
   FilteredSolve s;
   bool figures_exact = false;
   if (!filtered_solve(flt::exact(a), flt::exact(b / 2), flt::exact(c), nullptr, formats, s, figures_exact))
@@ -728,6 +727,68 @@ std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, 
   r.roots[0] = s.roots[0], r.roots[1] = s.roots[1];
   r.cancellation_bits = s.cancellation_bits;
   r.grazing = s.grazing;
+  return r;
+}
+
+// A quadratic beyond the filter's range (Herbie's bit patterns: exponents
+// anywhere in ±1074) scaled into it, where the exponents allow: with
+// A = a 2^(2k+s), B = b 2^(k+s), C = c 2^s (exact: every scaled value is
+// normal), A y² + B y + C = 2^s (a (2^k y)² + b (2^k y) + c), so the roots
+// are y = t 2^-k; the verdict, the cancellation (max(B², |4AC|)/|B² − 4AC|)
+// and the grazing parameter (−Δ/max(B², |4AC|)) are unchanged, Δ and both
+// terms scaling by 2^(2k+2s). k equalises two of the exponents (each
+// pair's, and its neighbours: the spread is piecewise linear in k), s
+// centres them in [−120, 119]. A root rounded for y is t's rounding times
+// 2^k wherever both are normal numbers of the format (the grid and its
+// midpoints scale alike); where t is not (a subnormal or overflowing
+// root), the exact stage answers.
+struct QuadraticShift {
+  int s = 0, k = 0;
+};
+std::optional<QuadraticShift> quadratic_shift(double a, double b, double c) {
+  int e[3];
+  bool nz[3];
+  const double x[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) nz[i] = x[i] != 0, e[i] = nz[i] ? std::ilogb(x[i]) : 0;
+  auto spread = [&](int k, int& lo, int& hi) {
+    lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
+    const int scaled[3] = {e[0] + 2 * k, e[1] + k, e[2]};
+    for (int i = 0; i < 3; ++i)
+      if (nz[i]) lo = std::min(lo, scaled[i]), hi = std::max(hi, scaled[i]);
+    return hi - lo;
+  };
+  const int centres[] = {(e[2] - e[0]) / 2, e[2] - e[1], e[1] - e[0], 0};
+  std::optional<QuadraticShift> best;
+  int best_width = std::numeric_limits<int>::max();
+  for (int c0 : centres)
+    for (int k = c0 - 1; k <= c0 + 1; ++k) {
+      int lo = 0, hi = 0;
+      const int w = spread(k, lo, hi);
+      if (lo > hi) return QuadraticShift{};  // every coefficient 0
+      if (w > 2 * flt::kInputRange - 1 || w >= best_width) continue;
+      best_width = w;
+      best = QuadraticShift{-flt::kInputRange - lo + (2 * flt::kInputRange - 1 - w) / 2, k};
+    }
+  return best;
+}
+// x 2^k where it is a normal number of F (or zero), else false.
+template <class F>
+bool unscaled(F& x, int k) {
+  if (x == 0 || std::isnan(x)) return true;  // zero, or a format not asked for
+  x = std::ldexp(x, k);
+  return std::isfinite(x) && std::fabs(x) >= std::numeric_limits<F>::min();
+}
+
+std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, unsigned formats) {
+  if (flt::all_in_range(a, b, c)) return filtered_quadratic_in_range(a, b, c, formats);
+  const auto sh = quadratic_shift(a, b, c);
+  if (!sh) return flt::decided(Decision::quadric_signs, false), std::nullopt;  // beyond the range, unscalable
+  auto r = filtered_quadratic_in_range(std::ldexp(a, 2 * sh->k + sh->s), std::ldexp(b, sh->k + sh->s),
+                                       std::ldexp(c, sh->s), formats);
+  if (!r) return r;
+  for (int i = 0; i < r->root_count; ++i)
+    if (!unscaled(r->roots[i].f32, sh->k) || !unscaled(r->roots[i].f64, sh->k) || !unscaled(r->roots[i].f80, sh->k))
+      return flt::decided(Decision::quadric_roots, false), std::nullopt;
   return r;
 }
 

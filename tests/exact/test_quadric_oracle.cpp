@@ -317,6 +317,37 @@ TEST(SphereFilter, AnswersALineThroughTheCentreItself) {
   EXPECT_EQ(f.grazing, -1.0);
   expect_filtered_alone(in);
 }
+// A quadratic beyond the filter's range, scaled into it: 2^600 t² −
+// 3·2^300 t + 2 = (y² − 3y + 2) for t = 2^-300 y, roots 2^-300 and 2^-299
+// (f64 and f80; in f32 they underflow, so f32 is not asked: the exact stage
+// would answer it). Filtered by its own stage, and equal to the hand values.
+TEST(QuadraticFilter, ScalesCoefficientsBeyondItsRangeIntoIt) {
+  const unsigned formats = ex::kF64 | ex::kF80;
+  const auto roots0 = decisions("quadric.roots");
+  const auto f = ex::quadratic(0x1p600, -0x3p300, 2, formats, ex::Method::filtered);
+  const auto roots1 = decisions("quadric.roots");
+  EXPECT_EQ(roots1.first - roots0.first, 1u);
+  EXPECT_EQ(roots1.second, roots0.second);
+  ASSERT_EQ(f.verdict, QV::two);
+  EXPECT_EQ(f.roots[0].f64, 0x1p-300);
+  EXPECT_EQ(f.roots[1].f64, 0x1p-299);
+  EXPECT_EQ(f.roots[0].f80, 0x1p-300L);
+  EXPECT_EQ(f.roots[1].f80, 0x1p-299L);
+  // The figures are those of y² − 3y + 2: b² = 9 against 4ac = 8, Δ = 1.
+  EXPECT_EQ(f.cancellation_bits, std::log2(9.0));
+  const auto r = ex::quadratic(0x1p600, -0x3p300, 2, formats, ex::Method::reference);
+  EXPECT_EQ(f.cancellation_bits, r.cancellation_bits);
+  EXPECT_EQ(f.grazing, r.grazing);
+}
+// Where the root is not a normal number of a format asked for (2^-300 in
+// f32 underflows), the exact stage answers: +0 in f32.
+TEST(QuadraticFilter, LeavesARootBeyondAFormatsRangeToTheExactStage) {
+  const auto f = ex::quadratic(0x1p600, -0x3p300, 2, ex::kAllFormats, ex::Method::filtered);
+  ASSERT_EQ(f.verdict, QV::two);
+  EXPECT_EQ(f.roots[0].f32, 0.0f);
+  EXPECT_FALSE(std::signbit(f.roots[0].f32));
+  EXPECT_EQ(f.roots[0].f64, 0x1p-300);
+}
 TEST(SphereFilter, AnswersASphereFarAwayItself) {
   ex::SphereInput in{{0, 0, 0}, {1, 0x1.5p-41, -0x1.3p-42}, {0x1p40 + 0.1, 0.3, -0.7}, 3.0};
   const auto e = ex::sphere(in, ex::kF64, ex::Method::fast);
