@@ -46,7 +46,7 @@ bool filtered_plane(const PlaneInput& in, unsigned formats, PlaneResult& out) {
   if (formats & (kExactT | kNormal)) return false;
   if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) ||
       !all_in_range(in.plane[0], in.plane[1], in.plane[2], in.plane[3]))
-    return false;
+    return decided(Decision::plane_signs, false);  // beyond the filter's range
   BV terms[7];
   for (int k = 0; k < 3; ++k) terms[k] = prod_exact(in.plane[k], in.o[k]), terms[4 + k] = prod_exact(in.plane[k], in.d[k]);
   terms[3] = exact(in.plane[3]);

@@ -911,9 +911,11 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
   using filter::sign;
   if (formats & (kExactT | kNormal)) return false;
   const auto &v0 = in.vertices[0], &v1 = in.vertices[1], &v2 = in.vertices[2];
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  // Beyond the filter's range (after polygon()'s scaling, where it could
+  // not scale): counted as fallen to the exact stage.
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::polygon_triangle, false);
   for (const auto* v : {&v0, &v1, &v2})
-    if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return false;
+    if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(Decision::polygon_triangle, false);
   int sg[3];
   triangle_sides(in.o, in.d, v0, v1, v2, sg);
   const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
@@ -1008,10 +1010,10 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   using namespace filter;
   using filter::sign;
   if (formats & (kExactT | kNormal)) return false;
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::polygon_valid, false);
   const int n = in.count;
   for (int i = 0; i < n; ++i)
-    if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2])) return false;
+    if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2])) return decided(Decision::polygon_valid, false);
   DoubleVertices k{in.vertices, n};
   const auto pr = prepare_with(k);
   if (!decided(Decision::polygon_valid, !pr.undecided)) return false;
@@ -1084,7 +1086,7 @@ bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::str
 bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::vector<std::array<int, 3>>& sides) {
   using namespace filter;
   if (formats & (kExactT | kNormal)) return false;
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::mesh_first, false);
   sides.reserve(static_cast<std::size_t>(in.triangle_count));
   std::vector<Crossing> hits;
   unsigned long long culled = 0, proven_area = 0;

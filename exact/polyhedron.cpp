@@ -123,7 +123,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
   using namespace filter;
   using filter::sign;
   if (formats & (kExactT | kNormal)) return false;
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return false;
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::polyhedron_signs, false);
   std::vector<FPlane> pl(in.count);
   int lo = -1, up = -1;  // the halfspaces deciding T0 and T1
   std::vector<int> cutting;
