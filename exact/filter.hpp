@@ -75,7 +75,8 @@
 // half-gap on r's side and err below the other, every real in
 // [v − err, v + err] lies strictly between the midpoints, so RN_F(x) = c —
 // no tie is possible (proven_nearest).
-// Zero, subnormal and near-overflow candidates are left to the exact stage.
+// Zero, subnormal and near-overflow candidates are left to the exact stage
+// in f64 and f80; f32 rounds over its whole range (round<float>).
 #pragma once
 
 #include <algorithm>
@@ -321,8 +322,8 @@ inline BV sqrt(const BV& x) {
 // ---------------------------------------------------------------- rounding
 
 // The half-gap of c's two rounding midpoints (the smaller side), exact, for
-// a normal c of the callers' ranges (|c| ≥ 2^-1000 in f64 and f80, 2^-100 in
-// f32, so every result below is a representable power of two): with 2^e
+// a normal c of the callers' ranges (|c| ≥ 2^-1000 in f64 and f80, so every
+// result below is a representable power of two; f32 forms its own in double): with 2^e
 // the power of two at or below |c| (c's exponent field, significand
 // cleared), the gaps on both sides are ulp = 2^(e − p + 1) (p the
 // precision), and the one below is half that when c is a power of two;
@@ -343,18 +344,28 @@ F ieee_half_gap(F c, F half, F quarter) {
 inline double half_gap(double c) {
   return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL>(c, 0x1p-53, 0x1p-54);
 }
-inline float half_gap(float c) {
-  return ieee_half_gap<float, std::uint32_t, 0x7f800000U, 0x007fffffU>(c, 0x1p-24f, 0x1p-25f);
+// binary32 candidates: the same rule, but the half-gap formed in double,
+// where 2^(e − 25) is representable down to FLT_MIN (in float, 2^-151
+// would underflow). FLT_MIN itself, a power of two, has the largest
+// subnormal 2^-149 below it, as far as its neighbour above: 2^-150 on both
+// sides.
+inline double f32_half_gap(float c, bool away) {
+  std::uint32_t b;
+  std::memcpy(&b, &c, sizeof b);
+  const std::uint32_t e = b & 0x7f800000U;
+  float pw;
+  std::memcpy(&pw, &e, sizeof pw);
+  const bool uniform = (b & 0x007fffffU) || away || e == 0x00800000U;
+  return static_cast<double>(pw) * (uniform ? 0x1p-24 : 0x1p-25);
 }
+inline double half_gap(float c) { return f32_half_gap(c, false); }
 // The half-gap on the side away from zero (c − pred or succ − c, whichever
 // moves away from 0, halved): the same as half_gap but at a power of two,
 // where it is twice that (the binade above is twice as coarse).
 inline double half_gap_away(double c) {
   return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL>(c, 0x1p-53, 0x1p-53);
 }
-inline float half_gap_away(float c) {
-  return ieee_half_gap<float, std::uint32_t, 0x7f800000U, 0x007fffffU>(c, 0x1p-24f, 0x1p-24f);
-}
+inline double half_gap_away(float c) { return f32_half_gap(c, true); }
 // x87 extended: a 64-bit significand with its leading bit explicit, then 15
 // bits of exponent and the sign.
 inline long double x87_half_gap(long double c, bool away) {
@@ -412,14 +423,47 @@ inline bool round<double>(const BV& x, double& out) {
   out = c;
   return true;
 }
+// binary32 over its whole range (f32 coefficients' roots reach 2^±250):
+//  - overflow: every real ≥ 2^128 − 2^103 (FLT_MAX plus half its ulp; the
+//    tie rounds to the even 2^128, which overflows) rounds to ±∞, proven
+//    when the enclosure's lower bound (|v|(1 − 2^-50) − up(err))(1 − 2^-52)
+//    exceeds it (v = fl(hi + lo) is within u|v| of hi + lo; up() and the
+//    last factor cover the bound's own three roundings); nearer, undecided;
+//  - a normal candidate c = RN_32(v) (|c| ≥ 2^-126): the half-gap test, the
+//    gaps in double (f32_half_gap); the gap above FLT_MAX is its half-ulp to
+//    the overflow threshold, as for any other c;
+//  - a subnormal or zero candidate (|c| < 2^-126): the grid is uniform
+//    there, 2^-149, so both half-gaps are 2^-150; a zero candidate is ±0 by
+//    the sign of x, which must be decided (RN keeps the sign).
+// In each case r = (hi − c) + lo with hi − c exact: for c normal by
+// Sterbenz (c within a factor 2 of hi); for c subnormal both are multiples
+// of ulp(hi) (or of 2^-1074) and the difference is below 2^-149, so it
+// holds at most 53 bits; for c = 0 it is hi itself.
 template <>
 inline bool round<float>(const BV& x, float& out) {
-  const float c = static_cast<float>(x.hi + x.lo);
-  const double a = std::fabs(static_cast<double>(c));
-  if (!(a >= 0x1p-100) || a >= 0x1p+125) return false;
-  const double r = (x.hi - static_cast<double>(c)) + x.lo;  // hi − c exact (Sterbenz)
-  if (!proven_nearest<double>(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
-  out = c;
+  const double v = x.hi + x.lo;
+  if (!std::isfinite(v)) return false;
+  if (std::fabs(v) >= 0x1p127 && (std::fabs(v) * (1 - 0x1p-50) - up(x.err)) * (1 - 0x1p-52) > 0x1.ffffffp127) {
+    out = v > 0 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+    return true;
+  }
+  const float c = static_cast<float>(v);
+  if (std::isinf(c)) return false;  // near the overflow threshold: undecided
+  const double cd = static_cast<double>(c);
+  const double r = (x.hi - cd) + x.lo;
+  if (std::fabs(cd) >= 0x1p-126) {
+    if (!proven_nearest<double>(r, c > 0, x.err, half_gap(c), half_gap_away(c))) return false;
+    out = c;
+    return true;
+  }
+  if (!proven_nearest<double>(r, c > 0, x.err, 0x1p-150, 0x1p-150)) return false;
+  if (c != 0) {
+    out = c;
+    return true;
+  }
+  const int sx = sign(x);
+  if (sx == 2) return false;
+  out = sx < 0 ? -0.0f : 0.0f;
   return true;
 }
 template <>

@@ -102,6 +102,12 @@ F half_gap_by_neighbours(F c) {
   const F above = std::nextafter(c, std::numeric_limits<F>::infinity()) - c;
   return (below < above ? below : above) / 2;
 }
+// binary32's, in double (half of a subnormal step is not a float).
+double half_gap_f32_by_neighbours(float c) {
+  const double below = static_cast<double>(c) - std::nextafter(c, -std::numeric_limits<float>::infinity());
+  const double above = std::nextafter(c, std::numeric_limits<float>::infinity()) - static_cast<double>(c);
+  return std::isinf(above) ? below / 2 : (below < above ? below : above) / 2;
+}
 TEST(Filter, HalfGapsAreHalfTheSmallerGapToANeighbour) {
   for (double c : {1.0, 1.5, -1.0, -3.0, 0x1.fffffffffffffp0, 0x1p-1000, -0x1.8p-1000, 0x1.fffffffffffffp+1019, 1e300}) {
     EXPECT_EQ(flt::half_gap(c), half_gap_by_neighbours(c)) << c;
@@ -109,9 +115,44 @@ TEST(Filter, HalfGapsAreHalfTheSmallerGapToANeighbour) {
     EXPECT_EQ(flt::half_gap(l), half_gap_by_neighbours(l)) << c;
   }
   EXPECT_EQ(flt::half_gap(0x1.fffffffffffffffep0L), half_gap_by_neighbours(0x1.fffffffffffffffep0L));
-  for (float c : {1.0f, 1.5f, -1.0f, -3.0f, 0x1.fffffep0f, 0x1p-100f, -0x1.8p-100f, 0x1.fffffep+124f}) {
-    EXPECT_EQ(flt::half_gap(c), half_gap_by_neighbours(c)) << c;
+  for (float c : {1.0f, 1.5f, -1.0f, -3.0f, 0x1.fffffep0f, 0x1p-100f, -0x1.8p-100f, 0x1.fffffep+124f, 0x1p-126f,
+                  -0x1p-126f, 0x1.8p-126f, 0x1p-125f, 0x1.fffffep+127f}) {
+    // (in double: half of 2^-149 is not a float)
+    EXPECT_EQ(flt::half_gap(c), half_gap_f32_by_neighbours(c)) << c;
   }
+}
+
+// binary32 rounding over its whole range, against values stated by hand:
+// subnormals (a uniform grid of 2^-149), the signed zeros, the overflow
+// threshold 2^128 − 2^103 (FLT_MAX plus half its ulp, a tie that rounds to
+// infinity), and the ties themselves, which are never decided.
+TEST(Filter, RoundsBinary32OverItsWholeRange) {
+  auto r32 = [](double hi, double err, float& out) { return flt::round<float>(BV{hi, 0, err}, out); };
+  float f = 1;
+  ASSERT_TRUE(r32(0x3p-140, 0, f));  // 1536 · 2^-149: a subnormal, exactly
+  EXPECT_EQ(f, 0x3p-140f);
+  EXPECT_FALSE(r32(0x1.8p-149, 0, f));  // the midpoint of 2^-149 and 2^-148: a tie
+  ASSERT_TRUE(r32(0x1.8p-149 + 0x1p-170, 0x1p-190, f));  // above it, beyond the bound's margins
+  EXPECT_EQ(f, 0x1p-148f);
+  ASSERT_TRUE(r32(-0x1p-160, 0x1p-170, f));  // below half of 2^-149, negative: −0
+  EXPECT_EQ(f, 0.0f);
+  EXPECT_TRUE(std::signbit(f));
+  ASSERT_TRUE(r32(0x1p-160, 0x1p-170, f));
+  EXPECT_FALSE(std::signbit(f));
+  EXPECT_FALSE(r32(0x1p-160, 0x1p-150, f));  // the enclosure holds 0: the sign is undecided
+  ASSERT_TRUE(r32(0x1p-126 - 0x1p-151, 0, f));  // a quarter-step below FLT_MIN rounds to it
+  EXPECT_EQ(f, 0x1p-126f);
+  ASSERT_TRUE(r32(0x1p200, 0, f));
+  EXPECT_EQ(f, std::numeric_limits<float>::infinity());
+  ASSERT_TRUE(r32(-0x1p200, 0x1p150, f));
+  EXPECT_EQ(f, -std::numeric_limits<float>::infinity());
+  EXPECT_FALSE(r32(0x1.ffffffp127, 0, f));  // the overflow threshold itself
+  ASSERT_TRUE(r32(0x1.ffffffp127 + 0x1p100, 0, f));
+  EXPECT_EQ(f, std::numeric_limits<float>::infinity());
+  ASSERT_TRUE(r32(0x1.ffffffp127 - 0x1p100, 0, f));
+  EXPECT_EQ(f, 0x1.fffffep127f);  // FLT_MAX
+  ASSERT_TRUE(r32(0x1.fffffep127, 0, f));
+  EXPECT_EQ(f, 0x1.fffffep127f);
 }
 
 // The power of two that brings inputs into the filter's range 2^±120: none
