@@ -531,7 +531,8 @@ int cmd_run(const RunArgs& a) {
       n = std::stod(a.count, &used);
       if (used != a.count.size() || !(n >= 1) || n > 1e12 || n != std::floor(n)) throw std::invalid_argument("");
     } catch (...) {
-      std::cerr << "graze run: --count must be a whole number ≥ 1 (e.g. 10000 or 1e6), got '" << a.count << "'\n";
+      std::cerr << "graze run: --count must be a whole number from 1 to 10^12 (e.g. 10000 or 1e6), got '" << a.count
+                << "'\n";
       return kUsage;
     }
     opt.count = static_cast<std::uint64_t>(n);

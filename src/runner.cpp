@@ -480,9 +480,9 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
 
   // As many threads as asked, but not more than the cases still to do: a
   // chunk is computed in one part per thread (below), so that a single chunk
-  // still uses them all. (to_do chunks hold at most to_do · chunk cases;
-  // to_do ≤ chunks, so the product stays below positions + chunk.)
-  const std::uint64_t work = std::min<std::uint64_t>(positions, to_do * opt.chunk);
+  // still uses them all. (to_do chunks hold at most to_do · chunk cases,
+  // formed only where it is below positions, so that it cannot overflow.)
+  const std::uint64_t work = to_do >= positions / opt.chunk ? positions : to_do * opt.chunk;
   const auto threads = static_cast<unsigned>(std::max<std::uint64_t>(1, std::min<std::uint64_t>(opt.threads, work)));
   std::atomic<std::uint64_t> next{0};
   // An error in a worker thread (a store that stays locked, a full disk)

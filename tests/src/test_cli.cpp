@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 #include <vector>
 
+#include "tests/src/test_util.hpp"
+
 namespace {
 
 struct Result {
@@ -83,6 +85,17 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(sh("run --generator nope/nope").status, 2);
   EXPECT_EQ(sh("run --generator sphere/uniform --routines 'zzz/*'").status, 2);
   EXPECT_EQ(sh("run --generator sphere/uniform --count abc").status, 2);
+}
+
+// Beyond 10^12 cases --count is refused, and the message says the range
+// (the README once promised 2^64 − 1; the error said only "≥ 1").
+TEST(Cli, CountBeyondItsRangeIsRefusedNamingTheRange) {
+  int status = -1;
+  const std::string text = graze::test::shell(std::string(GRAZE_BINARY) +
+                                           " run --generator sphere/uniform --routines sphere/textbook/f64 --count 1e13",
+                                       status);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(text.find("--count must be a whole number from 1 to 10^12"), std::string::npos) << text;
 }
 
 TEST(Cli, HelpExitsZero) { EXPECT_EQ(sh("run --help").status, 0); }
