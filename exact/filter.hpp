@@ -166,18 +166,22 @@ bool all_in_range(D... x) {
 // inputs beyond the range are scaled into it, when their binary exponents
 // span at most 2 kInputRange − 1 binades. `shift` gives the exponent s
 // (x → x 2^s, exact), 0 when every input is already in range.
+// The binary exponent e of a finite nonzero x (2^e ≤ |x| < 2^(e+1)), by the
+// bits (ilogb was a library call per coordinate); subnormals, whose field is
+// 0, by ilogb.
+inline int binary_exponent(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  const int field = static_cast<int>((b >> 52) & 0x7ff);
+  return field != 0 ? field - 1023 : std::ilogb(x);
+}
 struct RangeShift {
   int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
   void add(double x) {
     if (x == 0 || !std::isfinite(x)) return;
-    // The exponent by the bits (ilogb was a library call per coordinate);
-    // subnormals, whose field is 0, by ilogb.
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    const int field = static_cast<int>((b >> 52) & 0x7ff);
-    const int e = field != 0 ? field - 1023 : std::ilogb(x);
-    lo = std::min(lo, e), hi = std::max(hi, e);
+    add_exponent(binary_exponent(x));
   }
+  void add_exponent(int e) { lo = std::min(lo, e), hi = std::max(hi, e); }
   bool shift(int& s) const {
     s = 0;
     if (lo > hi || (lo >= -kInputRange && hi < kInputRange)) return true;
@@ -322,49 +326,39 @@ inline BV sqrt(const BV& x) {
 // ---------------------------------------------------------------- rounding
 
 // The half-gap of c's two rounding midpoints (the smaller side), exact, for
-// a normal c of the callers' ranges (|c| ≥ 2^-1000 in f64 and f80, so every
-// result below is a representable power of two; f32 forms its own in double): with 2^e
-// the power of two at or below |c| (c's exponent field, significand
-// cleared), the gaps on both sides are ulp = 2^(e − p + 1) (p the
-// precision), and the one below is half that when c is a power of two;
-// half the smaller gap is 2^(e − p), or 2^(e − p − 1) at a power of two.
-// By the bits, not by nextafter or frexp (library calls, 9% of the
-// filtered sphere's time by perf).
-// binary32 and binary64 by one rule: U the bits' type; `half` is 2^-p,
-// `quarter` 2^(−p−1) (p the precision).
-template <class F, class U, U kExponent, U kSignificand>
-F ieee_half_gap(F c, F half, F quarter) {
+// a normal c: with 2^e the power of two at or below |c| (c's exponent
+// field, significand cleared), the gaps on both sides are ulp = 2^(e − p + 1)
+// (p the precision), and the one below is half that when c is a power of
+// two; half the smaller gap is 2^(e − p), or 2^(e − p − 1) at a power of two
+// — except at the smallest normal, whose neighbour below (the largest
+// subnormal) is one ulp away, as far as its neighbour above. By the bits,
+// not by nextafter or frexp (library calls, 9% of the filtered sphere's time
+// by perf). binary32 and binary64 by one rule, formed in double (for f32,
+// 2^-151 is not a float; the f64 callers keep |c| ≥ 2^-1000, where every
+// result is a double): U the bits' type, `half` 2^-p. `away`: the
+// half-gap on the side away from zero (c − pred or succ − c, whichever moves
+// away from 0, halved), which at a power of two is twice the other (the
+// binade above is twice as coarse).
+template <class F, class U, U kExponent, U kSignificand, U kMinNormal>
+double ieee_half_gap(F c, double half, bool away) {
   U b;
   std::memcpy(&b, &c, sizeof b);
   const U e = b & kExponent;
   F pw;
   std::memcpy(&pw, &e, sizeof pw);
-  return pw * ((b & kSignificand) ? half : quarter);
+  const bool uniform = (b & kSignificand) || away || e == kMinNormal;
+  return static_cast<double>(pw) * (uniform ? half : half / 2);
 }
-inline double half_gap(double c) {
-  return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL>(c, 0x1p-53, 0x1p-54);
+inline double f64_half_gap(double c, bool away) {
+  return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL, 0x0010000000000000ULL>(
+      c, 0x1p-53, away);
 }
-// binary32 candidates: the same rule, but the half-gap formed in double,
-// where 2^(e − 25) is representable down to FLT_MIN (in float, 2^-151
-// would underflow). FLT_MIN itself, a power of two, has the largest
-// subnormal 2^-149 below it, as far as its neighbour above: 2^-150 on both
-// sides.
 inline double f32_half_gap(float c, bool away) {
-  std::uint32_t b;
-  std::memcpy(&b, &c, sizeof b);
-  const std::uint32_t e = b & 0x7f800000U;
-  float pw;
-  std::memcpy(&pw, &e, sizeof pw);
-  const bool uniform = (b & 0x007fffffU) || away || e == 0x00800000U;
-  return static_cast<double>(pw) * (uniform ? 0x1p-24 : 0x1p-25);
+  return ieee_half_gap<float, std::uint32_t, 0x7f800000U, 0x007fffffU, 0x00800000U>(c, 0x1p-24, away);
 }
+inline double half_gap(double c) { return f64_half_gap(c, false); }
+inline double half_gap_away(double c) { return f64_half_gap(c, true); }
 inline double half_gap(float c) { return f32_half_gap(c, false); }
-// The half-gap on the side away from zero (c − pred or succ − c, whichever
-// moves away from 0, halved): the same as half_gap but at a power of two,
-// where it is twice that (the binade above is twice as coarse).
-inline double half_gap_away(double c) {
-  return ieee_half_gap<double, std::uint64_t, 0x7ff0000000000000ULL, 0x000fffffffffffffULL>(c, 0x1p-53, 0x1p-53);
-}
 inline double half_gap_away(float c) { return f32_half_gap(c, true); }
 // x87 extended: a 64-bit significand with its leading bit explicit, then 15
 // bits of exponent and the sign.

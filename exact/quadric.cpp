@@ -736,40 +736,31 @@ std::optional<QuadraticResult> filtered_quadratic_in_range(double a, double b, d
 // normal), A y² + B y + C = 2^s (a (2^k y)² + b (2^k y) + c), so the roots
 // are y = t 2^-k; the verdict, the cancellation (max(B², |4AC|)/|B² − 4AC|)
 // and the grazing parameter (−Δ/max(B², |4AC|)) are unchanged, Δ and both
-// terms scaling by 2^(2k+2s). k equalises two of the exponents (each
-// pair's, and its neighbours: the spread is piecewise linear in k), s
-// centres them in [−120, 119]. A root rounded for y is t's rounding times
-// 2^k wherever both are normal numbers of the format (the grid and its
-// midpoints scale alike); where t is not (a subnormal or overflowing
-// root), the exact stage answers.
+// terms scaling by 2^(2k+2s). For a k, s is filter::RangeShift's on the
+// exponents of a 2^2k, b 2^k and c; k is tried at 0 and where it equalises
+// two of them (each pair's, and its neighbours: the spread is piecewise
+// linear in k). A root rounded for y is t's rounding times 2^k wherever
+// both are normal numbers of the format (the grid and its midpoints scale
+// alike); where t is not (a subnormal or overflowing root), the exact stage
+// answers.
 struct QuadraticShift {
   int s = 0, k = 0;
 };
 std::optional<QuadraticShift> quadratic_shift(double a, double b, double c) {
-  int e[3];
-  bool nz[3];
   const double x[3] = {a, b, c};
-  for (int i = 0; i < 3; ++i) nz[i] = x[i] != 0, e[i] = nz[i] ? std::ilogb(x[i]) : 0;
-  auto spread = [&](int k, int& lo, int& hi) {
-    lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
-    const int scaled[3] = {e[0] + 2 * k, e[1] + k, e[2]};
-    for (int i = 0; i < 3; ++i)
-      if (nz[i]) lo = std::min(lo, scaled[i]), hi = std::max(hi, scaled[i]);
-    return hi - lo;
-  };
-  const int centres[] = {(e[2] - e[0]) / 2, e[2] - e[1], e[1] - e[0], 0};
-  std::optional<QuadraticShift> best;
-  int best_width = std::numeric_limits<int>::max();
-  for (int c0 : centres)
-    for (int k = c0 - 1; k <= c0 + 1; ++k) {
-      int lo = 0, hi = 0;
-      const int w = spread(k, lo, hi);
-      if (lo > hi) return QuadraticShift{};  // every coefficient 0
-      if (w > 2 * flt::kInputRange - 1 || w >= best_width) continue;
-      best_width = w;
-      best = QuadraticShift{-flt::kInputRange - lo + (2 * flt::kInputRange - 1 - w) / 2, k};
+  const int per_k[3] = {2, 1, 0};  // how the exponent of each moves with k
+  int e[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    if (x[i] != 0) e[i] = flt::binary_exponent(x[i]);
+  for (int k0 : {0, (e[2] - e[0]) / 2, e[2] - e[1], e[1] - e[0]})
+    for (int k = k0 - 1; k <= k0 + 1; ++k) {
+      flt::RangeShift range;
+      for (int i = 0; i < 3; ++i)
+        if (x[i] != 0) range.add_exponent(e[i] + per_k[i] * k);
+      QuadraticShift sh{0, k};
+      if (range.shift(sh.s)) return sh;
     }
-  return best;
+  return std::nullopt;
 }
 // x 2^k where it is a normal number of F (or zero), else false.
 template <class F>

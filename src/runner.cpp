@@ -265,18 +265,25 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   return cr_out;
 }
 
+// A worst case kept by index and annotation ({"graze": ...}), with its
+// generated case's inputs put back (an annotation missing from a store's
+// item, which is untrusted, stays null).
+nlohmann::json with_generated_case(const gen::Generator& g, std::uint64_t seed, const WorstCase& w) {
+  nlohmann::json item = to_json(gen::generate(g, seed, w.index));
+  const auto it = w.item.is_object() ? w.item.find("graze") : w.item.end();
+  item["graze"] = it != w.item.end() ? *it : nlohmann::json();
+  return item;
+}
+
+// A store campaign's findings (its chunks keep worst cases without their
+// inputs, compute_chunk): each finding's case generated again, once per case.
 std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr) {
   std::vector<Finding> out;
-  // A store's chunks keep worst cases without their inputs (compute_chunk):
-  // a finding's case is generated again from its index, once per case.
   std::map<std::uint64_t, nlohmann::json> made;
   auto with_case = [&](const WorstCase& w) {
-    if (!opt.generator || w.item.contains("kind")) return w.item;
     auto it = made.find(w.index);
-    if (it == made.end()) it = made.emplace(w.index, to_json(gen::generate(*opt.generator, opt.seed, w.index))).first;
-    nlohmann::json item = it->second;
-    item["graze"] = w.item.at("graze");
-    return item;
+    if (it == made.end()) it = made.emplace(w.index, with_generated_case(*opt.generator, opt.seed, w)).first;
+    return it->second;
   };
   for (std::size_t k = 0; k < opt.routines.size(); ++k) {
     const RoutineStats& st = cr.stats[k];
@@ -372,11 +379,7 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     for (auto& [name, st] : by_routine)
       for (auto* list : {&st.worst_errors, &st.worst_misclassified})
         for (auto& w : *list)
-          if (!w.item.contains("kind")) {
-            nlohmann::json item = to_json(gen::generate(*opt.generator, opt.seed, w.index));
-            item["graze"] = w.item["graze"];
-            w.item = std::move(item);
-          }
+          if (!w.item.contains("kind")) w.item = with_generated_case(*opt.generator, opt.seed, w);
   // The registry's order, so that the summary reads like a run's; then the
   // routines this process has not loaded (a plugin's, in a report made
   // without --plugin), described from their names.
@@ -535,15 +538,11 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
       const std::uint64_t in_chunk = std::min(positions, (chunk + 1) * opt.chunk) - chunk * opt.chunk;
       if (store) {
         const auto fs = findings_of(opt, cr);
+        // The worst cases are kept by index and annotation only (no case
+        // JSON was built, compute_chunk): regenerated when the store is read.
         std::vector<std::pair<std::string, RoutineStats>> states;
-        // The worst cases are kept by index and annotation only: generated
-        // cases are regenerated from their index when the store is read.
         for (std::size_t r = 0; r < opt.routines.size(); ++r)
-          if (cr.stats[r].cases > 0) {
-            for (auto* list : {&cr.stats[r].worst_errors, &cr.stats[r].worst_misclassified})
-              for (auto& w : *list) w.item = {{"graze", w.item["graze"]}};
-            states.push_back({opt.routines[r]->name, std::move(cr.stats[r])});
-          }
+          if (cr.stats[r].cases > 0) states.push_back({opt.routines[r]->name, std::move(cr.stats[r])});
         store->commit_chunk(run_id, chunk, std::move(states), fs);
         findings += fs.size();
       } else {

@@ -152,11 +152,6 @@ double Hist::quantile_ulps(double q) const {
   if (n_ == 0) return 0;
   return std::min(ulps_of(quantile_key(q)), max_ulps_);
 }
-nlohmann::json Hist::state() const {
-  JsonOut out;
-  write_state(out);
-  return nlohmann::json::parse(out.str());
-}
 void Hist::write_state(JsonOut& out) const {
   fold();
   // The sum as two 64-bit halves (JSON has no 128-bit integers).

@@ -45,8 +45,8 @@ class Hist {
   double quantile_ulps(double q) const;
   // [[bits, count], ...] in bins of `width` bits (lower edges).
   nlohmann::json histogram(double width) const;
-  nlohmann::json state() const;
-  void write_state(class JsonOut& out) const;  // the same, as text
+  // The saved state, as JSON text (RoutineStats::state_text), and back.
+  void write_state(class JsonOut& out) const;
   static Hist from_state(const nlohmann::json& j);
 
  private:

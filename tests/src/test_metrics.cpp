@@ -66,6 +66,23 @@ Outcome evaluate(const Routine& r, const Answer& a, const ExactAnswer& ex) {
   return r.family->judge(r, sphere_case(), a, ex, exact::Method::fast);
 }
 
+// Case i of a run of sphere/textbook/f64 added to its figures: the routine
+// hit at t, the exact hit at 1 with the given grazing and cancellation.
+void add_hit(RoutineStats& st, const Case& c, std::uint64_t i, long double t, double grazing,
+             double cancellation = std::numeric_limits<double>::quiet_NaN()) {
+  const Routine& r = routine("sphere/textbook/f64");
+  Answer ans;
+  ans.hit = true;
+  ans.t = t;
+  ExactAnswer ex;
+  ex.verdict = "hit";
+  ex.has_t = true;
+  ex.t.f64 = ex.t.f80 = 1;
+  ex.grazing = grazing;
+  ex.cancellation_bits = cancellation;
+  st.add(i, c, evaluate(r, ans, ex), ex, r);
+}
+
 ExactAnswer ray_exact(bool hit, double t, bool boundary = false) {
   ExactAnswer e;
   e.verdict = hit ? "hit" : "miss";
@@ -180,23 +197,13 @@ TEST(Hist, LargeValuesWithinABin) {
 
 TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
   using namespace graze;
-  const Routine* r = nullptr;
-  for (const auto& x : routines())
-    if (x.name == "sphere/textbook/f64") r = &x;
+  const Routine* r = &routine("sphere/textbook/f64");
   Case c = sphere_case();
   c.sweep_name = "k";
   RoutineStats a, b;
   for (int i = 0; i < 40; ++i) {
-    Answer ans;
-    ans.hit = true;
-    ans.t = 1.0 + i * 0x1p-40;
     c.sweep = i % 3;
-    ExactAnswer ex;
-    ex.verdict = "hit";
-    ex.has_t = true;
-    ex.t.f64 = ex.t.f80 = 1;
-    ex.grazing = std::ldexp(1.0, -(i % 7));
-    (i % 2 ? a : b).add(i, c, evaluate(*r, ans, ex), ex, *r);
+    add_hit(i % 2 ? a : b, c, i, 1.0 + i * 0x1p-40, std::ldexp(1.0, -(i % 7)));
   }
   RoutineStats a2 = RoutineStats::from_state(a.state()), b2 = RoutineStats::from_state(b.state());
   EXPECT_EQ(a2.summary(*r).dump(), a.summary(*r).dump());
@@ -249,24 +256,12 @@ TEST(JsonOut, AnyStringStaysOneJsonString) {
 
 TEST(RoutineStatsState, TextIsAFixedPointOfReadingBack) {
   using namespace graze;
-  const Routine* r = nullptr;
-  for (const auto& x : routines())
-    if (x.name == "sphere/textbook/f64") r = &x;
   Case c = sphere_case();
   c.sweep_name = "a \"sweep\" \\ name\n";
   RoutineStats a;
   for (int i = 0; i < 60; ++i) {
-    Answer ans;
-    ans.hit = true;
-    ans.t = 1.0 + i * 0x1p-30;
     c.sweep = 0.1 * (i % 5);
-    ExactAnswer ex;
-    ex.verdict = "hit";
-    ex.has_t = true;
-    ex.t.f64 = ex.t.f80 = 1;
-    ex.grazing = -std::ldexp(1.0, -(i % 9));
-    ex.cancellation_bits = 0.3 * i;
-    a.add(i, c, evaluate(*r, ans, ex), ex, *r);
+    add_hit(a, c, i, 1.0 + i * 0x1p-30, -std::ldexp(1.0, -(i % 9)), 0.3 * i);
   }
   const std::string text = a.state_text();
   const RoutineStats back = RoutineStats::from_state(nlohmann::json::parse(text));
