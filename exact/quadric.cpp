@@ -762,10 +762,16 @@ std::optional<QuadraticShift> quadratic_shift(double a, double b, double c) {
     }
   return std::nullopt;
 }
-// x 2^k where it is a normal number of F (or zero), else false.
+// t's rounding in F from y's (t = y 2^k): y's rounding times 2^k where both
+// are normal numbers of F; a zero only for a root that is exactly zero
+// (`exact_zero`): a y that rounds to zero, or to a subnormal, in F has
+// lost what t's rounding needs (regression: a root near 2^355 scaled to
+// y below binary32's range was given as 0 in f32, not +inf); else false.
 template <class F>
-bool unscaled(F& x, int k) {
-  if (x == 0 || std::isnan(x)) return true;  // zero, or a format not asked for
+bool unscaled(F& x, int k, bool exact_zero) {
+  if (std::isnan(x)) return true;  // a format not asked for
+  if (x == 0) return exact_zero;
+  if (std::isinf(x) || std::fabs(x) < std::numeric_limits<F>::min()) return false;
   x = std::ldexp(x, k);
   return std::isfinite(x) && std::fabs(x) >= std::numeric_limits<F>::min();
 }
@@ -777,9 +783,15 @@ std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, 
   auto r = filtered_quadratic_in_range(std::ldexp(a, 2 * sh->k + sh->s), std::ldexp(b, sh->k + sh->s),
                                        std::ldexp(c, sh->s), formats);
   if (!r) return r;
-  for (int i = 0; i < r->root_count; ++i)
-    if (!unscaled(r->roots[i].f32, sh->k) || !unscaled(r->roots[i].f64, sh->k) || !unscaled(r->roots[i].f80, sh->k))
+  // With c = 0 one root is exactly 0: the smaller where −b/a > 0, else the
+  // larger (the first where the other is absent: a or b zero).
+  const int zero_root = c != 0 ? -1 : (a == 0 || b == 0 || (a > 0) != (b > 0)) ? 0 : 1;
+  for (int i = 0; i < r->root_count; ++i) {
+    const bool z = i == zero_root;
+    if (!unscaled(r->roots[i].f32, sh->k, z) || !unscaled(r->roots[i].f64, sh->k, z) ||
+        !unscaled(r->roots[i].f80, sh->k, z))
       return flt::decided(Decision::quadric_roots, false), std::nullopt;
+  }
   return r;
 }
 

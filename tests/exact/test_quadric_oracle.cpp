@@ -348,6 +348,23 @@ TEST(QuadraticFilter, LeavesARootBeyondAFormatsRangeToTheExactStage) {
   EXPECT_FALSE(std::signbit(f.roots[0].f32));
   EXPECT_EQ(f.roots[0].f64, 0x1p-300);
 }
+// Regression (the libFuzzer harness): a x² + b x with a near the bottom of
+// the normal range and the root −b/a near 2^355 (beyond binary32: +inf
+// there). Every method gives the reference's roots in every format.
+TEST(Regression, AQuadraticWithATinyLeadingCoefficientRoundsAsTheReference) {
+  const double a = 0x1.69e6c00000041p-1017, b = -0x1.03da600696bc3p-661, c = 0;
+  const auto r = ex::quadratic(a, b, c, ex::kAllFormats, ex::Method::reference);
+  ASSERT_EQ(r.root_count, 2);
+  for (ex::Method m : {ex::Method::fast, ex::Method::filtered}) {
+    const auto f = ex::quadratic(a, b, c, ex::kAllFormats, m);
+    ASSERT_EQ(f.root_count, 2) << ex::to_string(m);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(f.roots[i].f32, r.roots[i].f32) << ex::to_string(m) << " root " << i;
+      EXPECT_EQ(f.roots[i].f64, r.roots[i].f64) << ex::to_string(m) << " root " << i << std::hexfloat << " " << f.roots[i].f64 << " " << r.roots[i].f64;
+      EXPECT_EQ(f.roots[i].f80, r.roots[i].f80) << ex::to_string(m) << " root " << i << std::hexfloat << " " << f.roots[i].f80 << " " << r.roots[i].f80;
+    }
+  }
+}
 TEST(SphereFilter, AnswersASphereFarAwayItself) {
   ex::SphereInput in{{0, 0, 0}, {1, 0x1.5p-41, -0x1.3p-42}, {0x1p40 + 0.1, 0.3, -0.7}, 3.0};
   const auto e = ex::sphere(in, ex::kF64, ex::Method::fast);
