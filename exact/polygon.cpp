@@ -459,9 +459,8 @@ struct Shot {
   double cancellation = std::numeric_limits<double>::quiet_NaN();
   double grazing = std::numeric_limits<double>::quiet_NaN();
 };
-// `known` (a mesh's triangles): side signs already proven by the filter
-// (±1; 2 where not), so that only the others are computed in integers.
-Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const int* known = nullptr) {
+// A polygon's: the plane point located by its projection (locate()).
+Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
   Shot sh;
   const Z3 w = sub3(v[0], s.o);
   const Z3& n = pr.normal;
@@ -473,42 +472,94 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, const 
   sh.p = sgn(den) > 0 ? num : Z(-num);
   sh.q = abs(den);
   if (sgn(sh.p) < 0) return sh;  // behind the origin
-  if (v.size() == 3 && known) {
-    // A mesh's triangle: where the line meets the plane, from the signs of
-    // its Plücker side products [u, a − o, b − o] with the edges a → b
-    // (degree 3, against the plane point P q's degree 4 and its
-    // orientations' degree 8), most of them known from the cull's filter
-    // (callgrind, mesh/seams: the mesh oracle 24-28% fewer instructions; a
-    // polygon's own triangle, with no sign known, 6% more: it takes the
-    // walk below). Their sum is u·N ≠ 0, so not all three
-    // vanish; one zero side is P on that edge's line, two are P at their
-    // common vertex; P is in the closed triangle when the nonzero sides
-    // share a sign — the answers, edge and vertex indices included, that
-    // locate() gives.
-    int sg[3], zeros = 0, pos = 0, neg = 0;
-    for (int e = 0; e < 3; ++e) {
-      sg[e] = known[e] != 2 ? known[e] : sgn(dot3(s.u, cross3(sub3(v[e], s.o), sub3(v[(e + 1) % 3], s.o))));
-      zeros += sg[e] == 0, pos += sg[e] > 0, neg += sg[e] < 0;
-    }
-    if (pos > 0 && neg > 0) return sh;  // outside
-    if (zeros == 0) {
-      sh.verdict = PolygonVerdict::hit;
-    } else if (zeros == 1) {
-      sh.verdict = PolygonVerdict::edge;
-      sh.where = sg[0] == 0 ? 0 : sg[1] == 0 ? 1 : 2;
-    } else {  // edges e and e + 1 meet at vertex e + 1
-      sh.verdict = PolygonVerdict::vertex;
-      sh.where = sg[0] != 0 ? 2 : sg[1] != 0 ? 0 : 1;
-    }
-    sh.has_t = true;
-    return sh;
-  }
   const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
   const Where w2 = locate(pr.proj, project(pq, pr.axis), sh.q);
   sh.verdict = w2.verdict;
   sh.where = w2.index;
   sh.has_t = w2.verdict != PolygonVerdict::miss;
   return sh;
+}
+
+// A mesh triangle in the exact stage, where most candidates miss: what
+// shoot() answers for it, from its normal N = (v1 − v0) × (v2 − v0), the
+// plane parameter p / q and where the line meets the plane, located by the
+// signs of the line's Plücker side products [u, a − o, b − o] with the
+// edges a → b (degree 3, against the plane point P q's degree 4 and its
+// orientations' degree 8), most of them known from the cull's filter
+// (`known`, 2 where not). Their sum is u·N ≠ 0, so not all three vanish;
+// one zero side is P on that edge's line, two are P at their common
+// vertex; P is in the closed triangle when the nonzero sides share a sign —
+// the answers, edge and vertex indices included, that locate() gives (a
+// test compares the mesh oracle with its triangles as polygons). Without
+// prepare()'s projections and copies, in integers of the thread's kept
+// between calls: the temporaries of prepare() and shoot(), one heap
+// allocation each, were a third of the mesh oracle's instructions
+// (callgrind; this and the sides took mesh/seams' oracle from 239 M to
+// 170 M instructions over 1 000 cases). False where N = 0 (prepare() names
+// the degeneracy) or the ray lies in the plane (the in-plane test needs the
+// prepared triangle): the caller takes prepare() and shoot() there.
+bool quick_triangle(const Scaled& s, const Z3* v[3], const int known[3], Shot& sh) {
+  struct Ints {
+    mpz_class a[3], b[3], n[3], r[3][3], num, den, c, side;
+  };
+  thread_local Ints z;
+  for (int k = 0; k < 3; ++k) {
+    mpz_sub(z.a[k].get_mpz_t(), (*v[1])[k].get_mpz_t(), (*v[0])[k].get_mpz_t());
+    mpz_sub(z.b[k].get_mpz_t(), (*v[2])[k].get_mpz_t(), (*v[0])[k].get_mpz_t());
+  }
+  for (int k = 0; k < 3; ++k) {  // n_k = a_{k+1} b_{k+2} − a_{k+2} b_{k+1}
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    mpz_mul(z.n[k].get_mpz_t(), z.a[i].get_mpz_t(), z.b[j].get_mpz_t());
+    mpz_submul(z.n[k].get_mpz_t(), z.a[j].get_mpz_t(), z.b[i].get_mpz_t());
+  }
+  if (sgn(z.n[0]) == 0 && sgn(z.n[1]) == 0 && sgn(z.n[2]) == 0) return false;
+  for (int e = 0; e < 3; ++e)
+    for (int k = 0; k < 3; ++k) mpz_sub(z.r[e][k].get_mpz_t(), (*v[e])[k].get_mpz_t(), s.o[k].get_mpz_t());
+  mpz_mul(z.num.get_mpz_t(), z.n[0].get_mpz_t(), z.r[0][0].get_mpz_t());
+  mpz_mul(z.den.get_mpz_t(), z.n[0].get_mpz_t(), s.u[0].get_mpz_t());
+  for (int k = 1; k < 3; ++k) {
+    mpz_addmul(z.num.get_mpz_t(), z.n[k].get_mpz_t(), z.r[0][k].get_mpz_t());
+    mpz_addmul(z.den.get_mpz_t(), z.n[k].get_mpz_t(), s.u[k].get_mpz_t());
+  }
+  const int ds = sgn(z.den), ns = sgn(z.num);
+  if (ds == 0) {
+    if (ns == 0) return false;  // in the plane
+    sh.verdict = PolygonVerdict::miss;
+    return true;
+  }
+  if (ns != 0 && ns != ds) return true;  // behind the origin: a miss
+  int sg[3], zeros = 0, pos = 0, neg = 0;
+  for (int e = 0; e < 3; ++e) {
+    if (known[e] != 2) {
+      sg[e] = known[e];
+    } else {  // u · ((v_e − o) × (v_{e+1} − o))
+      const auto& x = z.r[e];
+      const auto& y = z.r[(e + 1) % 3];
+      mpz_set_ui(z.side.get_mpz_t(), 0);
+      for (int k = 0; k < 3; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        mpz_mul(z.c.get_mpz_t(), x[i].get_mpz_t(), y[j].get_mpz_t());
+        mpz_submul(z.c.get_mpz_t(), x[j].get_mpz_t(), y[i].get_mpz_t());
+        mpz_addmul(z.side.get_mpz_t(), s.u[k].get_mpz_t(), z.c.get_mpz_t());
+      }
+      sg[e] = sgn(z.side);
+    }
+    zeros += sg[e] == 0, pos += sg[e] > 0, neg += sg[e] < 0;
+  }
+  if (pos > 0 && neg > 0) return true;  // outside
+  if (zeros == 0) {
+    sh.verdict = PolygonVerdict::hit;
+  } else if (zeros == 1) {
+    sh.verdict = PolygonVerdict::edge;
+    sh.where = sg[0] == 0 ? 0 : sg[1] == 0 ? 1 : 2;
+  } else {  // edges e and e + 1 meet at vertex e + 1
+    sh.verdict = PolygonVerdict::vertex;
+    sh.where = sg[0] != 0 ? 2 : sg[1] != 0 ? 0 : 1;
+  }
+  sh.has_t = true;
+  sh.p = ds > 0 ? z.num : mpz_class(-z.num);
+  sh.q = abs(z.den);
+  return true;
 }
 
 // The reported figures of a shot (MPFR work: only for the answer given):
@@ -784,36 +835,46 @@ namespace {
 
 using filter::BV;
 
-// The side product s = d·(v × w) + m·(w − v), m = o × d, as a bounded
-// double-word value (inputs in the filter's range): its sign, or 2 (also
-// for an exact zero, which only the exact stage proves).
-int plucker_side_dw(const double o[3], const double d[3], const std::array<double, 3>& v,
-                    const std::array<double, 3>& w) {
-  using namespace filter;
-  BV s = exact(0);
-  for (int k = 0; k < 3; ++k) {
-    const int p = (k + 1) % 3, q = (k + 2) % 3;
-    const BV vw = sub(prod_exact(v[p], w[q]), prod_exact(v[q], w[p]));
-    const BV m = sub(prod_exact(o[p], d[q]), prod_exact(o[q], d[p]));
-    s = add(s, add(mul(exact(d[k]), vw), mul(m, sum_exact(w[k], -v[k]))));
+// The line's side products of the edges a ray is tried against: by the
+// double bound (LineSides), and where that cannot tell, the side product
+// s = d·(v × w) + m·(w − v), m = o × d, as a bounded double-word value
+// (inputs in the filter's range): its sign, or 2 (also for an exact zero,
+// which only the exact stage proves). m is formed once per ray, not once
+// per edge (a third of each double-word side's products).
+struct SideFilter {
+  LineSides ls;
+  const double* d;
+  BV m[3];
+  SideFilter(const double o[3], const double d_[3]) : ls(o, d_), d(d_) {
+    using namespace filter;
+    for (int k = 0; k < 3; ++k) {
+      const int p = (k + 1) % 3, q = (k + 2) % 3;
+      m[k] = sub(prod_exact(o[p], d[q]), prod_exact(o[q], d[p]));
+    }
   }
-  const int sg = sign(s);
-  return sg == 0 ? 2 : sg;
-}
-
-// One edge's side: by the double bound, and where that cannot tell, in
-// double-word (inputs in the filter's range); triangle_sides, each edge's.
-int proven_side(const LineSides& ls, const double o[3], const double d[3], const std::array<double, 3>& v,
-                const std::array<double, 3>& w) {
-  const int s = ls.side(v, w);
-  return s != 2 ? s : plucker_side_dw(o, d, v, w);
-}
+  int side(const std::array<double, 3>& v, const std::array<double, 3>& w) const {
+    using namespace filter;
+    const int bound_side = ls.side(v, w);
+    if (bound_side != 2) return bound_side;
+    BV s = exact(0);
+    for (int k = 0; k < 3; ++k) {
+      const int p = (k + 1) % 3, q = (k + 2) % 3;
+      const BV vw = sub(prod_exact(v[p], w[q]), prod_exact(v[q], w[p]));
+      s = add(s, add(mul(exact(d[k]), vw), mul(m[k], sum_exact(w[k], -v[k]))));
+    }
+    const int sg = filter::sign(s);
+    return sg == 0 ? 2 : sg;
+  }
+  void triangle(const std::array<double, 3>& v0, const std::array<double, 3>& v1, const std::array<double, 3>& v2,
+                int sg[3]) const {
+    sg[0] = side(v0, v1);
+    sg[1] = side(v1, v2);
+    sg[2] = side(v2, v0);
+  }
+};
 void triangle_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
                     const std::array<double, 3>& v1, const std::array<double, 3>& v2, int sg[3]) {
-  const LineSides ls(o, d);
-  sg[0] = proven_side(ls, o, d, v0, v1);
-  sg[1] = proven_side(ls, o, d, v1, v2);
-  sg[2] = proven_side(ls, o, d, v2, v0);
+  SideFilter(o, d).triangle(v0, v1, v2, sg);
 }
 
 struct Crossing {
@@ -1042,12 +1103,12 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
     if (sy != 1 && sy != -1) return decided(Decision::polygon_locate, false);
     above[i] = sy * sd;
   }
-  const LineSides ls(in.o, in.d);
+  const SideFilter sides(in.o, in.d);
   int winding = 0;
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
     const auto &a = in.vertices[i], &b = in.vertices[j];
-    const int side = proven_side(ls, in.o, in.d, a, b);
+    const int side = sides.side(a, b);
     if (side == 2) return decided(Decision::polygon_locate, false);
     const int o = side * sd * s_axis;
     // Sunday's winding number, as locate counts it: a.y ≤ P.y is above[i] > 0.
@@ -1090,13 +1151,14 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
   sides.reserve(static_cast<std::size_t>(in.triangle_count));
   std::vector<Crossing> hits;
   unsigned long long culled = 0, proven_area = 0;
+  const SideFilter side_filter(in.o, in.d);
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
     const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
     for (const auto* v : {&v0, &v1, &v2})
       if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(Decision::triangle_crossing, false);
     int sg[3];
-    triangle_sides(in.o, in.d, v0, v1, v2, sg);
+    side_filter.triangle(v0, v1, v2, sg);
     sides.push_back({sg[0], sg[1], sg[2]});
     const int pos = (sg[0] == 1) + (sg[1] == 1) + (sg[2] == 1), neg = (sg[0] == -1) + (sg[1] == -1) + (sg[2] == -1);
     if (pos > 0 && neg > 0) {
@@ -1172,12 +1234,13 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     int tri;
     Shot shot;
     std::vector<Z3> v;
-    Prepared pr;
+    std::optional<Prepared> pr;  // prepared where needed: the first hit's
   };
   std::vector<Hit> hits;
   filter::Tally culled(filter::Decision::triangle_cull), area(filter::Decision::triangle_degenerate);
-  const bool dw_sides =
-      m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]);
+  std::optional<SideFilter> dw_sides;
+  if (m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]))
+    dw_sides.emplace(in.o, in.d);
   for (int i = 0; i < in.triangle_count; ++i) {
     const auto& t = in.triangles[i];
     // The line's sides of the edges, where the filter proves them: by the
@@ -1188,7 +1251,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     } else if (cull) {
       const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
       if (dw_sides && filter::all_in_range(v0[0], v0[1], v0[2], v1[0], v1[1], v1[2], v2[0], v2[1], v2[2]))
-        triangle_sides(in.o, in.d, v0, v1, v2, sg);
+        dw_sides->triangle(v0, v1, v2, sg);
       else
         plucker_sides(in.o, in.d, v0, v1, v2, sg);
     }
@@ -1204,14 +1267,20 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       }
       continue;
     }
-    std::vector<Z3> v = {s.vertex(t[0]), s.vertex(t[1]), s.vertex(t[2])};
+    const Z3* tv[3] = {&s.vertex(t[0]), &s.vertex(t[1]), &s.vertex(t[2])};  // the cache does not move
+    Shot quick;
+    if (quick_triangle(s, tv, sg, quick)) {
+      if (quick.has_t) hits.push_back({i, std::move(quick), {*tv[0], *tv[1], *tv[2]}, std::nullopt});
+      continue;
+    }
+    std::vector<Z3> v = {*tv[0], *tv[1], *tv[2]};
     Prepared pr = prepare(v);
     if (!pr.error.empty()) {
       r.valid = false;
       r.error = "triangle " + std::to_string(i) + ": " + pr.error;
       return r;
     }
-    Shot sh = shoot(s, v, pr, sg);
+    Shot sh = shoot(s, v, pr);
     if (sh.verdict == PolygonVerdict::in_plane) {
       r.in_plane = r.in_plane || in_plane_ray_meets(s, pr);
       continue;
@@ -1223,7 +1292,8 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   std::size_t best = 0;
   for (std::size_t i = 1; i < hits.size(); ++i)
     if (sgn(Z(hits[i].shot.p * hits[best].shot.q - hits[best].shot.p * hits[i].shot.q)) < 0) best = i;
-  annotate(s, hits[best].v, hits[best].pr, hits[best].shot);
+  if (!hits[best].pr) hits[best].pr = prepare(hits[best].v);  // a nonzero normal: no error
+  annotate(s, hits[best].v, *hits[best].pr, hits[best].shot);
   const Shot& b = hits[best].shot;
   r.hit = true;
   round_t(s, b.p, b.q, formats, r.t, r.t_exact);
@@ -1290,7 +1360,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     r.crossing = !r.border && vertex_crossing(in, s, vtx);
   } else {
     r.on = Contact::face;
-    if (formats & kNormal) r.normal = face_normal(hits[best].pr.normal, X ? &*X : nullptr, in.space, formats);
+    if (formats & kNormal) r.normal = face_normal(hits[best].pr->normal, X ? &*X : nullptr, in.space, formats);
   }
   return r;
 }

@@ -413,6 +413,53 @@ TEST(MeshOracle, CullingChangesNothing) {
   EXPECT_GT(culled_cases, 500);
 }
 
+// The mesh oracle against its triangles taken one at a time as polygons
+// (the polygon oracle locates the plane point by its projected
+// orientations, not by the line's Plücker sides the mesh oracle uses): the
+// first hit's t is the least t of a triangle met, the first hits are every
+// triangle met at that t, and the contact is theirs.
+TEST(MeshOracle, AgreesWithItsTrianglesAsPolygons) {
+  const auto* g = graze::gen::find_generator("mesh/seams");
+  int contacts = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const graze::Case cs = graze::gen::generate(*g, 23, i);
+    const auto& c = cs.as<graze::MeshCase>();
+    const auto in = graze::mesh_input(c);
+    const auto m = ex::mesh(in, ex::kF64 | ex::kExactT, ex::Method::filtered);
+    const std::string what = graze::to_json_line(cs);
+    ASSERT_TRUE(m.valid) << what;
+    std::vector<std::pair<int, ex::PolygonResult>> met;
+    for (int k = 0; k < in.triangle_count; ++k) {
+      const std::array<double, 3> tri[3] = {in.vertices[in.triangles[k][0]], in.vertices[in.triangles[k][1]],
+                                            in.vertices[in.triangles[k][2]]};
+      ex::PolygonInput pin{{in.o[0], in.o[1], in.o[2]}, {in.d[0], in.d[1], in.d[2]}, tri, 3};
+      auto p = ex::polygon(pin, ex::kF64 | ex::kExactT, ex::Method::reference);
+      ASSERT_TRUE(p.valid) << what;
+      if (p.has_t) met.emplace_back(k, std::move(p));
+    }
+    ASSERT_EQ(m.hit, !met.empty()) << what;
+    if (met.empty()) continue;
+    const ex::ExactReal* least = met[0].second.t_exact.get();
+    for (const auto& [k, p] : met)
+      if (ex::compare(*p.t_exact, *least) < 0) least = p.t_exact.get();
+    std::vector<int> first;
+    bool all_edge = true, all_vertex = true;
+    for (const auto& [k, p] : met)
+      if (ex::compare(*p.t_exact, *least) == 0) {
+        first.push_back(k);
+        all_edge = all_edge && p.verdict == PV::edge;
+        all_vertex = all_vertex && p.verdict == PV::vertex;
+      }
+    EXPECT_EQ(ex::compare(*m.t_exact, *least), 0) << what;
+    EXPECT_EQ(m.first_hits, first) << what;
+    EXPECT_EQ(m.triangle, first.front()) << what;
+    const auto on = all_edge ? ex::Contact::edge : all_vertex ? ex::Contact::vertex : ex::Contact::face;
+    EXPECT_EQ(m.on, on) << what;
+    contacts += on != ex::Contact::face;
+  }
+  EXPECT_GT(contacts, 300);  // the generator's seams: edges and vertices met exactly
+}
+
 TEST(MeshOracle, CullingKeepsInPlaneAndDegenerateTriangles) {
   // The ray in the plane z = 0 of the first triangle, far from the second.
   const std::vector<V> vs = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}, {7, 7, 7}};
