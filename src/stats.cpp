@@ -53,32 +53,54 @@ double Hist::ulps_of(std::int64_t key) const {
   if (key < static_cast<std::int64_t>(kExactUlps)) return static_cast<double>(key);
   return std::exp2(bits_of(key)) - 1;
 }
-// Two sorted bin lists into one, counts of a key summed.
+// Two sorted bin lists into one, counts of a key summed, in place: where
+// every key of `from` is already in `into` (the common case once a run is
+// under way) the counts are added where they stand; otherwise `into` grows
+// to the union's size and is merged from the back, each entry written at or
+// after the place it is read from. A new vector per merge (and the page
+// faults of fresh memory) was a tenth of a grazing-sphere campaign (perf).
 void Hist::merge_into(Bins& into, const Bins& from) {
   if (from.empty()) return;
   if (into.empty()) {
     into = from;
     return;
   }
-  Bins out;
-  out.reserve(into.size() + from.size());
-  auto a = into.cbegin();
-  auto b = from.cbegin();
-  while (a != into.cend() && b != from.cend()) {
-    if (a->first < b->first) out.push_back(*a++);
-    else if (b->first < a->first) out.push_back(*b++);
-    else out.push_back({a->first, a->second + b->second}), ++a, ++b;
+  std::size_t common = 0;
+  for (auto a = into.cbegin(), b = from.cbegin(); a != into.cend() && b != from.cend();) {
+    if (a->first < b->first) ++a;
+    else if (b->first < a->first) ++b;
+    else ++common, ++a, ++b;
   }
-  out.insert(out.end(), a, into.cend());
-  out.insert(out.end(), b, from.cend());
-  into.swap(out);
+  if (common == from.size()) {
+    auto a = into.begin();
+    for (const auto& [k, c] : from) {
+      while (a->first < k) ++a;
+      a->second += c;
+    }
+    return;
+  }
+  std::size_t i = into.size(), j = from.size(), w = into.size() + from.size() - common;
+  into.resize(w);
+  while (j > 0) {
+    if (i > 0 && into[i - 1].first > from[j - 1].first) {
+      into[--w] = into[--i];
+    } else if (i > 0 && into[i - 1].first == from[j - 1].first) {
+      into[--w] = {into[i - 1].first, into[i - 1].second + from[j - 1].second};
+      --i, --j;
+    } else {
+      into[--w] = from[--j];
+    }
+  }
+  // What is left of `into` (its first i entries) is where it belongs: w == i.
 }
 void Hist::fold() const {
   if (!small_used_ && pending_.empty()) return;
   // The small keys (0..kSmall−1, ascending), then the pending ones (none of
   // them small) sorted, one entry per run: distinct keys, sorted as they
-  // come unless a key were negative (key_of never gives one).
-  Bins add;
+  // come unless a key were negative (key_of never gives one). Built in a
+  // scratch list of the thread's, kept between folds.
+  thread_local Bins add;
+  add.clear();
   if (small_used_) {
     for (int k = 0; k < kSmall; ++k)
       if (small_[k]) add.push_back({k, small_[k]}), small_[k] = 0;
@@ -111,8 +133,14 @@ void Hist::add_ulps(double ulps, double bits) {
 }
 void Hist::add_bits(double bits) { add_ulps(0, bits); }
 void Hist::merge(const Hist& h) {
-  h.fold();
-  fold();
+  // h's small counts and pending keys join this one's as if added here
+  // (h is left as it was); its bins are merged.
+  if (h.small_used_) {
+    for (int k = 0; k < kSmall; ++k) small_[k] += h.small_[k];
+    small_used_ = true;
+  }
+  pending_.insert(pending_.end(), h.pending_.begin(), h.pending_.end());
+  if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
   merge_into(bins_, h.bins_);
   n_ += h.n_;
   sum_ += h.sum_;

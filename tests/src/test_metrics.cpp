@@ -195,6 +195,35 @@ TEST(Hist, LargeValuesWithinABin) {
   EXPECT_LE(h.quantile_bits(0.5), std::log2(1 + u));
 }
 
+// Merged histograms hold every value once: keys already present, new keys
+// before, between and after them, small counts and large (binned) values,
+// into a histogram already folded and into one not. Ranks stated by hand.
+TEST(Hist, MergeHoldsEveryValueOfBoth) {
+  auto add = [](graze::Hist& h, std::initializer_list<double> us) {
+    for (double u : us) h.add_ulps(u, std::log2(1 + u));
+  };
+  graze::Hist a, b, c, d;
+  add(a, {1, 100, 100, 0x1p20, 0x1p30});
+  add(b, {1, 100, 0x1p20, 0x1p30});  // keys a has
+  add(c, {5, 100, 200, 0x1p25, 0x1p40});  // one key a has, new keys between and after
+  add(d, {0});                       // a new key before, not folded
+  for (const graze::Hist* h : {&a, &b, &c}) (void)h->quantile_ulps(0.5);  // folded: keys in sorted bins
+  a.merge(b);
+  a.merge(c);
+  a.merge(d);
+  const double sorted[] = {0, 1, 1, 5, 100, 100, 100, 100, 200, 0x1p20, 0x1p20, 0x1p25, 0x1p30, 0x1p30, 0x1p40};
+  const int n = 15;
+  ASSERT_EQ(a.count(), static_cast<std::uint64_t>(n));
+  for (int r = 1; r <= n; ++r) {
+    const double q = a.quantile_ulps((r - 0.5) / n), want = sorted[r - 1];
+    if (want < 65536) EXPECT_EQ(q, want) << "rank " << r;
+    else EXPECT_NEAR(std::log2(1 + q), std::log2(1 + want), 1.0 / 64) << "rank " << r;
+  }
+  EXPECT_EQ(a.max_ulps(), 0x1p40);
+  EXPECT_EQ(b.count(), 4u);  // the merged-in histogram is left as it was
+  EXPECT_EQ(b.quantile_ulps(0.5), 100.0);
+}
+
 TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
   using namespace graze;
   const Routine* r = &routine("sphere/textbook/f64");
