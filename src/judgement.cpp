@@ -20,10 +20,12 @@ Error error_of(T x, T y) {
   }
   const unsigned __int128 u = fp::ulp_distance(x, y);
   e.ulps = static_cast<double>(u);
-  // log2(1 + u) by a table for the small distances most answers have (the
-  // same expression, evaluated once: a tenth of a campaign's time was log2l).
+  // log2(1 + u) by a table for the distances most answers have (the same
+  // expression, evaluated once: log2l was a tenth of a campaign's time with
+  // 64 entries, and still 6% of a grazing-sphere campaign, whose f32 and
+  // textbook routines are often hundreds of ulps off; 4096 entries, 32 KiB).
   static const auto small_bits = [] {
-    std::array<double, 64> t{};
+    std::array<double, 4096> t{};
     for (unsigned k = 0; k < t.size(); ++k) t[k] = static_cast<double>(std::log2(1.0L + static_cast<long double>(k)));
     return t;
   }();

@@ -494,7 +494,8 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   std::string failure;
   std::atomic<std::uint64_t> cases_done{0}, findings{0};
   std::atomic<bool> out_of_time{false};
-  std::mutex mu;
+  std::mutex mu;        // pending
+  std::mutex store_mu;  // the store (its commits), or the totals without one
   std::vector<RoutineStats> total(opt.routines.size());
   std::uint64_t skipped = 0;
   // Each chunk (the unit a store commits) is computed in `parts` parts,
@@ -524,17 +525,32 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
       const auto part = static_cast<unsigned>(task % parts);
       try {
       ChunkResult mine = compute_chunk(opt, chunk, positions, part, parts);
+      // The parts already in are merged into this one outside the lock
+      // (another may come in meanwhile: taken in turn), and the chunk is
+      // committed under the store's own lock by the thread that merges its
+      // last part — with both under one lock, a commit (a sixth of a
+      // grazing-sphere campaign's time) held up the other thread's parts.
+      unsigned merged = 1;
       std::unique_lock<std::mutex> lock(mu);
-      Pending& pe = pending[chunk];
-      if (pe.parts_done == 0) {
-        pe.cr = std::move(mine);
-      } else {
-        for (std::size_t r = 0; r < pe.cr.stats.size(); ++r) pe.cr.stats[r].merge(std::move(mine.stats[r]));
-        pe.cr.skipped += mine.skipped;
+      while (pending[chunk].parts_done > 0) {
+        Pending& pe = pending[chunk];
+        ChunkResult other = std::move(pe.cr);
+        merged += pe.parts_done;
+        pe.parts_done = 0;
+        lock.unlock();
+        for (std::size_t r = 0; r < mine.stats.size(); ++r) mine.stats[r].merge(std::move(other.stats[r]));
+        mine.skipped += other.skipped;
+        lock.lock();
       }
-      if (++pe.parts_done < parts) continue;
-      ChunkResult cr = std::move(pe.cr);
+      if (merged < parts) {
+        Pending& pe = pending[chunk];
+        pe.cr = std::move(mine);
+        pe.parts_done = merged;
+        continue;
+      }
       pending.erase(chunk);
+      lock.unlock();
+      ChunkResult cr = std::move(mine);
       const std::uint64_t in_chunk = std::min(positions, (chunk + 1) * opt.chunk) - chunk * opt.chunk;
       if (store) {
         const auto fs = findings_of(opt, cr);
@@ -543,9 +559,11 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
         std::vector<std::pair<std::string, RoutineStats>> states;
         for (std::size_t r = 0; r < opt.routines.size(); ++r)
           if (cr.stats[r].cases > 0) states.push_back({opt.routines[r]->name, std::move(cr.stats[r])});
+        std::lock_guard<std::mutex> committing(store_mu);
         store->commit_chunk(run_id, chunk, std::move(states), fs);
         findings += fs.size();
       } else {
+        std::lock_guard<std::mutex> adding(store_mu);
         for (std::size_t r = 0; r < total.size(); ++r) total[r].merge(std::move(cr.stats[r]));
         skipped += cr.skipped;
       }
