@@ -74,14 +74,12 @@ unsigned format_of(Scalar s) {
 }
 
 std::optional<Outcome> settled_before_comparing(const Answer& a, const ExactAnswer& ex) {
-  Outcome o;
+  if (a.applicable && ex.valid && !ex.boundary) return std::nullopt;  // strict: compared (most cases)
+  std::optional<Outcome> o(std::in_place);
   if (!a.applicable || !ex.valid) return o;  // invalid: the routine does not apply here
-  if (ex.boundary) {
-    o.cls = Outcome::boundary;
-    o.boundary_hit = a.hit;
-    return o;
-  }
-  return std::nullopt;
+  o->cls = Outcome::boundary;
+  o->boundary_hit = a.hit;
+  return o;
 }
 
 Outcome judge_first_hit(Scalar s, const Answer& a, const ExactAnswer& ex) {

@@ -72,12 +72,10 @@ void judge_normal(const Routine& r, const Case& seen, const Answer& a, const Exa
 }  // namespace
 
 Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m) {
-  Outcome o;
+  Outcome o = a.fault.empty() ? r.family->judge(r, seen, a, ex, m) : Outcome{};  // built in place, not assigned
   if (!a.fault.empty()) {
     o.cls = Outcome::faulted;
     o.fault = a.fault;
-  } else {
-    o = r.family->judge(r, seen, a, ex, m);
   }
   o.fpenv = a.fpenv;
   o.iterations = a.iterations;
@@ -85,9 +83,17 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
   return o;
 }
 
-CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method,
-                         const std::vector<const Answer*>* given, unsigned extra_formats) {
-  CaseResult cr;
+namespace {
+
+// The work of evaluate_case, each routine's answer and outcome handed to
+// `each(k, routine, answer, outcome)` (k its index in `routines`) as it is
+// judged, not kept: a campaign adds them to its figures at once (building a
+// ~500-byte record per routine and case, zeroed and then assigned, was a
+// seventh of a sphere campaign's time by perf). `cr` gets the oracle's
+// answers; its per_routine is left as it is.
+template <class Each>
+void evaluate_each(const Case& c, const std::vector<const Routine*>& routines, exact::Method method,
+                   const std::vector<const Answer*>* given, unsigned extra_formats, CaseResult& cr, Each&& each) {
   bool any_f32 = false;
   unsigned formats = formats_needed(routines, c.family, any_f32);
   // A transformed case's routines answer normals: the exact one, in f80.
@@ -102,23 +108,41 @@ CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routi
     cr.f32_valid = cr.f32_error.empty();
     if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32 | normal, method);
   }
-  cr.per_routine.reserve(routines.size());
   for (std::size_t k = 0; k < routines.size(); ++k) {
     const Routine* r = routines[k];
     if (r->family != c.family) continue;
-    // Built in place: a PerRoutine is some 500 bytes, and building it aside
-    // and moving it in was most of this function's own time (perf).
-    CaseResult::PerRoutine& pr = cr.per_routine.emplace_back();
-    pr.routine = r;
     const bool f32 = r->type == Scalar::f32;
-    if (f32 && !cr.f32_valid) continue;  // invalid: the inputs do not survive rounding to f32
+    if (f32 && !cr.f32_valid) {  // invalid: the inputs do not survive rounding to f32
+      each(k, *r, Answer{}, Outcome{});
+      continue;
+    }
     // The plugin ABI has no transform: a plugin routine does not apply to a
     // transformed case (the strategies run graze's own routines).
-    if (c.transform && !r->plugin.empty()) pr.answer.applicable = false;
-    else if (given && (*given)[k]) pr.answer = *(*given)[k];
-    else pr.answer = r->run(c);
-    pr.outcome = judge_answer(*r, f32 ? c32 : c, pr.answer, f32 ? cr.exact32 : cr.exact64, method);
+    auto judged = [&](const Answer& a) {
+      each(k, *r, a, judge_answer(*r, f32 ? c32 : c, a, f32 ? cr.exact32 : cr.exact64, method));
+    };
+    if (c.transform && !r->plugin.empty()) {
+      Answer none;
+      none.applicable = false;
+      judged(none);
+    } else if (given && (*given)[k]) {
+      judged(*(*given)[k]);
+    } else {
+      judged(r->run(c));
+    }
   }
+}
+
+}  // namespace
+
+CaseResult evaluate_case(const Case& c, const std::vector<const Routine*>& routines, exact::Method method,
+                         const std::vector<const Answer*>* given, unsigned extra_formats) {
+  CaseResult cr;
+  cr.per_routine.reserve(routines.size());
+  evaluate_each(c, routines, method, given, extra_formats, cr,
+                [&](std::size_t, const Routine& r, const Answer& a, const Outcome& o) {
+                  cr.per_routine.push_back({&r, a, o});
+                });
   return cr;
 }
 
@@ -227,22 +251,20 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
         if (s != static_cast<std::size_t>(-1)) given[k] = &batched[k][s];
       }
     }
-    CaseResult cr = evaluate_case(c, opt.routines, opt.method, any_batch ? &given : nullptr);
-    if (cr.per_routine.empty()) {
-      ++cr_out.skipped;
-      continue;
-    }
-    for (const auto& pr : cr.per_routine) {
-      const std::size_t k = static_cast<std::size_t>(
-          std::find(opt.routines.begin(), opt.routines.end(), pr.routine) - opt.routines.begin());
-      RoutineStats& st = cr_out.stats[k];
-      const bool f32 = pr.routine->type == Scalar::f32;
-      st.add(i, c, pr.outcome, f32 ? cr.exact32 : cr.exact64, *pr.routine);
-      if (pr.routine->shape != Shape::expression) {
-        if (f32 && cr.f32_valid) input_rounding(cr.exact64, cr.exact32, st);
-        else if (!f32) ++st.input_compared;  // f64 and f80 see the inputs exactly
-      }
-    }
+    CaseResult cr;
+    bool any = false;
+    evaluate_each(c, opt.routines, opt.method, any_batch ? &given : nullptr, 0, cr,
+                  [&](std::size_t k, const Routine& r, const Answer&, const Outcome& o) {
+                    any = true;
+                    RoutineStats& st = cr_out.stats[k];
+                    const bool f32 = r.type == Scalar::f32;
+                    st.add(i, c, o, f32 ? cr.exact32 : cr.exact64, r);
+                    if (r.shape != Shape::expression) {
+                      if (f32 && cr.f32_valid) input_rounding(cr.exact64, cr.exact32, st);
+                      else if (!f32) ++st.input_compared;  // f64 and f80 see the inputs exactly
+                    }
+                  });
+    if (!any) ++cr_out.skipped;
   }
   if (timed)
     for (std::size_t k = 0; k < opt.routines.size(); ++k) {

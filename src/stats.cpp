@@ -33,6 +33,16 @@ constexpr double kExactUlps = 65536;  // below: one bin per ulp count
 constexpr double kBinsPerBit = 64;     // errors (mode ulps, above 2^16 ulps)
 constexpr double kCoarseBinsPerBit = 8;  // plain bit counts: cancellation, per-bucket errors
 constexpr double kFixed = 4294967296.0;  // 2^32
+// std::llround(x) (halves away from zero) without the library call (a
+// call per value added): |x| < 2^62 truncated, plus one where the part cut
+// off, exact below 2^52 and 0 above, is at least a half.
+inline std::int64_t round_half_away(double x) {
+  const double a = std::fabs(x);
+  if (!(a < 0x1p62)) return std::llround(x);
+  auto i = static_cast<std::int64_t>(a);
+  if (a - static_cast<double>(i) >= 0.5) ++i;
+  return x < 0 ? -i : i;
+}
 }  // namespace
 
 std::int64_t Hist::key_of(double ulps, double bits) const {
@@ -127,7 +137,7 @@ void Hist::add_ulps(double ulps, double bits) {
     if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
   }
   ++n_;
-  sum_ += static_cast<__int128>(std::llround(bits * kFixed));
+  sum_ += static_cast<__int128>(round_half_away(bits * kFixed));
   max_bits_ = std::max(max_bits_, bits);
   max_ulps_ = std::max(max_ulps_, ulps);
 }
@@ -363,7 +373,10 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   };
   // The case's JSON is built only when it will be kept (a third of the cases
   // can be misclassified; the cap keeps five of each reason).
-  const std::string reason = failure_reason(*r.family, o);
+  // No reason without a fault, an environment change, a misclassification
+  // or a figure (failure_reason's own conditions; most outcomes have none).
+  const bool may_fail = o.cls == Outcome::faulted || o.fpenv || o.misclassified() || o.figures;
+  const std::string reason = may_fail ? failure_reason(*r.family, o) : std::string();
   if (!reason.empty()) {
     if (would_keep_first(worst_misclassified, reason, index)) keep_first_per_reason(worst_misclassified, item(reason));
   }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -103,9 +104,19 @@ class SortedMap {
 
  public:
   V& operator[](const K& k) {
+    // A key seen lately is found in a small direct-mapped table of keys and
+    // value indices (the values never move) before the binary search: a
+    // case's bucket is looked up once per routine, and the search was 5% of
+    // a sphere campaign by perf.
+    Recent& slot = recent_[slot_of(k)];
+    if (slot.index != kNone && !(slot.key < k) && !(k < slot.key)) return values_[slot.index];
     const auto it = std::lower_bound(keys_.begin(), keys_.end(), k,
                                      [](const Entry& e, const K& key) { return e.first < key; });
-    if (it != keys_.end() && !(k < it->first)) return values_[it->second];
+    if (it != keys_.end() && !(k < it->first)) {
+      slot = {k, it->second};
+      return values_[it->second];
+    }
+    slot = {k, values_.size()};
     keys_.insert(it, Entry{k, values_.size()});
     return values_.emplace_back();
   }
@@ -133,8 +144,23 @@ class SortedMap {
   bool empty() const { return keys_.empty(); }
 
  private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  static constexpr std::size_t kRecent = 32;
+  struct Recent {
+    K key{};
+    std::size_t index = kNone;
+  };
+  static std::size_t slot_of(const std::pair<int, int>& k) {
+    return (static_cast<std::size_t>(k.first + 1) * 7 + static_cast<std::size_t>(k.second)) % kRecent;
+  }
+  static std::size_t slot_of(double k) {
+    std::uint64_t b = 0;
+    std::memcpy(&b, &k, sizeof b);
+    return static_cast<std::size_t>((b * 0x9E3779B97F4A7C15ULL) >> 59) % kRecent;
+  }
   std::vector<Entry> keys_;
   std::vector<V> values_;
+  std::array<Recent, kRecent> recent_{};
 };
 
 struct WorstCase {

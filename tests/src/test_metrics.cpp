@@ -224,6 +224,38 @@ TEST(Hist, MergeHoldsEveryValueOfBoth) {
   EXPECT_EQ(b.quantile_ulps(0.5), 100.0);
 }
 
+// The mean is a fixed-point sum of each value times 2^32 rounded half away
+// from zero (as std::llround does): 2^-33 → 1, 2^-34 → 0, 1.5·2^-32 → 2,
+// 1.25·2^-32 → 1, a sum of 4 over 4 values (ties to even: 3, truncation: 2).
+TEST(Hist, MeanRoundsEachValueHalfAwayFromZero) {
+  graze::Hist h(graze::Hist::bits);
+  for (double b : {0x1p-33, 0x1p-34, 0x1.8p-32, 0x1.4p-32}) h.add_bits(b);
+  EXPECT_EQ(h.mean_bits(), 0x1p-32);
+}
+
+// Keys that share a slot of the map's table of recent keys, looked up in
+// turn, each find their own bucket; iteration stays in key order.
+TEST(SortedMap, KeysSharingARecentSlotKeepTheirOwnValues) {
+  graze::SortedMap<std::pair<int, int>, int> m;
+  // (side, e) and (side, e + 32) fall in one slot of 32.
+  const std::pair<int, int> keys[] = {{1, -3}, {1, 29}, {-1, 4}, {1, -35}, {0, 0}};
+  for (int round = 0; round < 3; ++round)
+    for (int i = 0; i < 5; ++i) m[keys[i]] += i + 1;
+  std::vector<std::pair<std::pair<int, int>, int>> seen;
+  for (const auto& [k, v] : m) seen.push_back({k, v});
+  const std::vector<std::pair<std::pair<int, int>, int>> want = {
+      {{-1, 4}, 9}, {{0, 0}, 15}, {{1, -35}, 12}, {{1, -3}, 3}, {{1, 29}, 6}};
+  EXPECT_EQ(seen, want);
+  graze::SortedMap<double, int> d;
+  for (int round = 0; round < 2; ++round)
+    for (double x : {0.5, -0.0, 0.0, 1e300, 0.25}) d[x] += 1;
+  std::vector<std::pair<double, int>> dseen;
+  for (const auto& [k, v] : d) dseen.push_back({k, v});
+  // -0 and +0 are one key (neither is less than the other).
+  const std::vector<std::pair<double, int>> dwant = {{-0.0, 4}, {0.25, 2}, {0.5, 2}, {1e300, 2}};
+  EXPECT_EQ(dseen, dwant);
+}
+
 TEST(RoutineStatsState, RoundTripsAndMergesInAnyOrder) {
   using namespace graze;
   const Routine* r = &routine("sphere/textbook/f64");
