@@ -37,6 +37,24 @@ template Error error_of<float>(float, float);
 template Error error_of<double>(double, double);
 template Error error_of<long double>(long double, long double);
 
+namespace {
+// error_of(s, x, y).ulps alone (no logarithm): where only distances are compared.
+double ulps_between(Scalar s, long double x, long double y) {
+  auto ulps = [](auto a, auto b) {
+    using T = decltype(a);
+    if (std::isnan(a) || (std::isinf(a) && !std::isinf(b)) || std::isnan(b))
+      return std::ldexp(1.0, fp::format_width<T>()) - 1;
+    return static_cast<double>(fp::ulp_distance(a, b));
+  };
+  switch (s) {
+    case Scalar::f32: return ulps(static_cast<float>(x), static_cast<float>(y));
+    case Scalar::f64: return ulps(static_cast<double>(x), static_cast<double>(y));
+    case Scalar::f80: return ulps(x, y);
+  }
+  return 0;
+}
+}  // namespace
+
 Error error_of(Scalar s, long double x, long double y) {
   switch (s) {
     case Scalar::f32: return error_of<float>(static_cast<float>(x), static_cast<float>(y));
@@ -101,7 +119,9 @@ Outcome judge_first_hit(Scalar s, const Answer& a, const ExactAnswer& ex) {
   if (ex.root_count == 2) {
     const long double r0 = rounded_in(ex.roots[0], s), r1 = rounded_in(ex.roots[1], s);
     const long double other = (r0 == o.exact_t) ? r1 : r0;
-    if (other != o.exact_t && !std::isnan(a.t) && error_of(s, a.t, other).ulps < o.err.ulps) o.wrong_root = true;
+    // (Only the distance: the other root is mostly far, and its logarithm
+    // was half of a sphere campaign's log2l calls.)
+    if (other != o.exact_t && !std::isnan(a.t) && ulps_between(s, a.t, other) < o.err.ulps) o.wrong_root = true;
   }
   return o;
 }

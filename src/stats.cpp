@@ -130,8 +130,8 @@ void Hist::fold() const {
 void Hist::add_ulps(double ulps, double bits) {
   const std::int64_t k = key_of(ulps, bits);
   if (k >= 0 && k < kSmall) {
-    ++small_[static_cast<std::size_t>(k)];
     small_used_ = true;
+    if (++small_[static_cast<std::size_t>(k)] == kSmallMax) fold();
   } else {
     pending_.push_back(k);
     if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
@@ -146,6 +146,13 @@ void Hist::merge(const Hist& h) {
   // h's small counts and pending keys join this one's as if added here
   // (h is left as it was); its bins are merged.
   if (h.small_used_) {
+    // Each count is below kSmallMax; where two would reach it, this one's
+    // are folded into its bins first.
+    for (int k = 0; k < kSmall; ++k)
+      if (std::uint64_t{small_[k]} + h.small_[k] >= kSmallMax) {
+        fold();
+        break;
+      }
     for (int k = 0; k < kSmall; ++k) small_[k] += h.small_[k];
     small_used_ = true;
   }

@@ -67,7 +67,11 @@ class Hist {
   mutable std::vector<std::int64_t> pending_;
   void fold() const;
   Mode mode_;
-  mutable std::array<std::uint64_t, kSmall> small_{};
+  // 32-bit counts (a histogram is touched once per case and routine: the
+  // half-size array keeps more of a chunk's figures in cache), folded before
+  // any would reach 2^32 − 1.
+  static constexpr std::uint32_t kSmallMax = 0xffffffffu;
+  mutable std::array<std::uint32_t, kSmall> small_{};
   mutable bool small_used_ = false;
   // (key, count), sorted by key, keys distinct: merged linearly (a map's
   // node allocations were a third of a grazing-sphere campaign by perf).

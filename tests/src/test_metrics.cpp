@@ -224,6 +224,22 @@ TEST(Hist, MergeHoldsEveryValueOfBoth) {
   EXPECT_EQ(b.quantile_ulps(0.5), 100.0);
 }
 
+// Small counts are 32-bit: merges that would carry one past 2^32 − 1 fold
+// first. Counts 2^33 of 1 ulp and 3·2^33 of 2 ulps, by 33 doublings.
+TEST(Hist, SmallCountsBeyond32BitsStayExact) {
+  graze::Hist h;
+  h.add_ulps(1, 1);
+  for (int i = 0; i < 3; ++i) h.add_ulps(2, std::log2(3.0));
+  for (int i = 0; i < 33; ++i) {
+    const graze::Hist copy = h;
+    h.merge(copy);
+  }
+  ASSERT_EQ(h.count(), 0x1p35);
+  EXPECT_EQ(h.quantile_ulps(0.25), 1.0);  // the 2^33-th value of 2^35
+  EXPECT_EQ(h.quantile_ulps(0.2500001), 2.0);
+  EXPECT_EQ(h.quantile_ulps(1.0), 2.0);
+}
+
 // The mean is a fixed-point sum of each value times 2^32 rounded half away
 // from zero (as std::llround does): 2^-33 → 1, 2^-34 → 0, 1.5·2^-32 → 2,
 // 1.25·2^-32 → 1, a sum of 4 over 4 values (ties to even: 3, truncation: 2).
