@@ -448,6 +448,20 @@ Prepared prepare(const std::vector<Z3>& v) {
   IntegerVertices k{v};
   return prepare_with(k);
 }
+// A polygon already found valid by the same checks on its doubles
+// (filtered_polygon; CGAL's exact predicates decide what the integer ones
+// do): only what the exact stage uses — Newell's normal in integers, the
+// projections on its dominant axis, and the convexity found there (the
+// validity checks, pairs of edges among them, were most of a polygon's exact
+// stage on polygon/edges).
+Prepared prepare_valid(const std::vector<Z3>& v, bool convex) {
+  IntegerVertices k{v};
+  Prepared p;
+  p.axis = k.newell(p.normal);  // ≥ 0: a valid polygon's Newell normal is nonzero
+  for (int i = 0; i < k.n; ++i) p.proj.push_back(k.proj(i, p.axis));
+  p.convex = convex;
+  return p;
+}
 
 // The ray against a prepared polygon: the plane parameter p / q (q > 0) and
 // where the point lies.
@@ -599,7 +613,10 @@ namespace {
 bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& out);  // below
 void triangle_sides(const double o[3], const double d[3], const std::array<double, 3>& v0,
                     const std::array<double, 3>& v1, const std::array<double, 3>& v2, int sg[3]);  // below
-bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out);   // below
+// `valid_convex`: where the filtered stage found the polygon valid, whether
+// it is convex (the exact stage then needs none of the checks again).
+bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out,
+                      std::optional<bool>& valid_convex);  // below
 bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::string* error, bool& decided);  // below
 }  // namespace
 
@@ -608,6 +625,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   if (in.count < 3) throw BadInput("field \"vertices\": a polygon needs at least 3 vertices");
   for (int i = 0; i < in.count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
   PolygonResult r;
+  std::optional<bool> valid_convex;
   // The filtered stage: a triangle by its Plücker sides, a larger polygon
   // by exact predicates on the doubles and its bounded plane point.
   // Inputs beyond the filter's range are scaled into it by a power of two
@@ -627,14 +645,15 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
         for (int k = 0; k < 3; ++k) scaled[i][k] = std::ldexp(in.vertices[i][k], shift);
       fin.vertices = scaled.data();
     }
-    if (fin.count == 3 ? filtered_triangle(fin, formats, r) : filtered_polygon(fin, formats, r)) return r;
+    if (fin.count == 3 ? filtered_triangle(fin, formats, r) : filtered_polygon(fin, formats, r, valid_convex))
+      return r;
   }
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
   const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)
                      : scale_all(in.o, in.d, in.vertices, in.count);
   const std::vector<Z3> verts = all_vertices(s);
-  const Prepared pr = prepare(verts);
+  const Prepared pr = valid_convex ? prepare_valid(verts, *valid_convex) : prepare(verts);
   if (!pr.error.empty()) {
     r.valid = false;
     r.error = pr.error;
@@ -1067,7 +1086,7 @@ struct DoubleVertices {
 // comparison must be a proven nonzero sign: a point on the boundary, on a
 // vertex's level, a ray parallel to the plane or an origin on it goes to
 // the exact stage, as does any rounding it cannot prove.
-bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out) {
+bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out, std::optional<bool>& valid_convex) {
   using namespace filter;
   using filter::sign;
   if (formats & (kExactT | kNormal)) return false;
@@ -1085,6 +1104,7 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
     out = std::move(r);
     return true;
   }
+  valid_convex = pr.convex;
   const BV* N = pr.normal.c;
   BV nw[3], nd[3];
   for (int j = 0; j < 3; ++j) {
