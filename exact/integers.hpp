@@ -48,6 +48,18 @@ inline mpz_class scaled(double x, long E) {
   return z;
 }
 
+// The same into z, which keeps its limbs (no allocation once it has grown).
+inline void scale_into(mpz_class& z, double x, long E) {
+  if (x == 0) {
+    z = 0;
+    return;
+  }
+  int e = 0;
+  const double m = std::frexp(x, &e);
+  mpz_set_si(z.get_mpz_t(), static_cast<long>(std::ldexp(m, 53)));  // exact: 53 bits
+  mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - 53 - E));
+}
+
 // 2^k for k ≥ 0.
 inline mpz_class pow2(long k) {
   mpz_class s;

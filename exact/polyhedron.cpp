@@ -255,7 +255,12 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method 
   // one, each halfspace's terms exactly in dyadics (exact/affine.hpp) over
   // its own power of two (each t* = −N/D is a ratio of one halfspace's
   // integers, and the rank of the normals does not see a row's scale).
-  std::vector<Plane> pl(in.count);
+  // The thread's planes, kept between calls: each integer keeps its limbs,
+  // so that the products below are formed in place (a heap allocation per
+  // temporary was a sixth of a polyhedron/edges campaign by perf).
+  thread_local std::vector<Plane> planes;
+  if (planes.size() < static_cast<std::size_t>(in.count)) planes.resize(static_cast<std::size_t>(in.count));
+  std::vector<Plane>& pl = planes;
   std::vector<detail::D3> normals;  // the world normal directions, under a transform
   if (!in.transform) {
     std::vector<double> coefs;
@@ -269,15 +274,19 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method 
     const mpz_class ux = detail::scaled(in.d[0], Ex), uy = detail::scaled(in.d[1], Ex), uz = detail::scaled(in.d[2], Ex);
     for (int i = 0; i < in.count; ++i) {
       Plane& p = pl[i];
-      p.a = detail::scaled(in.halfspaces[i][0], Ek);
-      p.b = detail::scaled(in.halfspaces[i][1], Ek);
-      p.c = detail::scaled(in.halfspaces[i][2], Ek);
+      detail::scale_into(p.a, in.halfspaces[i][0], Ek);
+      detail::scale_into(p.b, in.halfspaces[i][1], Ek);
+      detail::scale_into(p.c, in.halfspaces[i][2], Ek);
       mpz_class* z = p.terms;
-      z[3] = detail::scaled(in.halfspaces[i][3], Ek) * s;
+      detail::scale_into(z[3], in.halfspaces[i][3], Ek);
+      z[3] *= s;
       z[0] = p.a * ox, z[1] = p.b * oy, z[2] = p.c * oz;
       z[4] = p.a * ux, z[5] = p.b * uy, z[6] = p.c * uz;
-      p.N = z[0] + z[1] + z[2] + z[3];
-      p.D = z[4] + z[5] + z[6];
+      mpz_add(p.N.get_mpz_t(), z[0].get_mpz_t(), z[1].get_mpz_t());
+      mpz_add(p.N.get_mpz_t(), p.N.get_mpz_t(), z[2].get_mpz_t());
+      mpz_add(p.N.get_mpz_t(), p.N.get_mpz_t(), z[3].get_mpz_t());
+      mpz_add(p.D.get_mpz_t(), z[4].get_mpz_t(), z[5].get_mpz_t());
+      mpz_add(p.D.get_mpz_t(), p.D.get_mpz_t(), z[6].get_mpz_t());
     }
   } else {
     const detail::ExactAffine X = detail::checked_affine(*in.transform);
