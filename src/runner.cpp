@@ -395,7 +395,11 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     // read: memory flat in the number of chunks); the worst cases are kept
     // by index and regenerated once, after the merge, only for those that
     // remain.
-    for (auto& [name, st] : store.current_totals(row.id)) by_routine[name].merge(std::move(st));
+    for (auto& [name, st] : store.take_current_totals(row.id)) {
+      auto [it, fresh] = by_routine.try_emplace(name);
+      if (fresh) it->second = std::move(st);  // as merging into an empty one gives, without the walk
+      else it->second.merge(std::move(st));
+    }
   }
   if (opt.generator)
     for (auto& [name, st] : by_routine)

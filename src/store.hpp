@@ -80,11 +80,17 @@ class Store {
   // states merged (an older store read as it is). A state that cannot be
   // read is a StoreError naming the store, the run and the routine.
   std::map<std::string, RoutineStats> totals(std::int64_t run);
-  // The same, from the copy this process keeps of the totals it last wrote
-  // while no other writer has added a chunk to the run since (a campaign's
-  // own summary: reading back and parsing its states was a twentieth of a
-  // sphere campaign); read as `totals` otherwise.
-  std::map<std::string, RoutineStats> current_totals(std::int64_t run) { return totals_for(run); }
+  // The same, taken out of the copy this process keeps of the totals it
+  // last wrote while no other writer has added a chunk to the run since (a
+  // campaign's own summary, at its end: reading back and parsing its states
+  // was a twentieth of a sphere campaign, and copying every routine's
+  // buckets part of a sweep campaign's serial tail); read as `totals`
+  // otherwise. The next read of the run's totals reads the store.
+  std::map<std::string, RoutineStats> take_current_totals(std::int64_t run) {
+    auto t = std::move(totals_for(run));
+    cache_.erase(run);
+    return t;
+  }
   std::vector<Finding> findings(const std::string& generator = "");
   std::uint64_t finding_count();
   // The finding with this signature (or a unique prefix of it).
