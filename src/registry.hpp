@@ -90,6 +90,11 @@ struct Routine {
   // point on the ray, entry or exit; inside and t1 are not answered.
   bool first_surface = false;
   std::function<Answer(const Case&)> run;
+  // The same on a case without a transform, where `run` (under the model
+  // strategy, src/families/strategies.cpp) calls it and nothing else: the
+  // runner calls it directly there (one call and one answer's move fewer
+  // per routine and case). Empty where there is no such shortcut.
+  std::function<Answer(const Case&)> run_untransformed;
   // Plugins: a batch of cases at once (out of process, one round trip); the
   // runner uses it when set.
   std::function<std::vector<Answer>(const std::vector<const Case*>&)> run_batch;

@@ -141,9 +141,13 @@ void add_strategies(const Family& f, std::vector<Routine>& out, std::size_t firs
       r.name = std::string(f.name()) + "/" + r.variant + "/" + std::string(to_string(r.type));
       r.summary = base.summary + "; " + info.summary;
       r.run = wrapped(f, r.type, base.run, info.s);
+      r.run_untransformed = nullptr;  // not applicable without a transform: `run` says so
       out.push_back(std::move(r));
     }
-  for (std::size_t i = first; i < end; ++i) out[i].run = wrapped(f, out[i].type, out[i].run, Strategy::model);
+  for (std::size_t i = first; i < end; ++i) {
+    out[i].run_untransformed = out[i].run;  // what the model strategy runs on an untransformed case
+    out[i].run = wrapped(f, out[i].type, out[i].run, Strategy::model);
+  }
 }
 
 }  // namespace graze
