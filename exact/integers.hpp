@@ -38,17 +38,8 @@ long common_exponent(It first, It last) {
 }
 inline long common_exponent(std::initializer_list<double> xs) { return common_exponent(xs.begin(), xs.end()); }
 
-// x / 2^E as an exact integer (E ≤ low_exponent(x)).
-inline mpz_class scaled(double x, long E) {
-  if (x == 0) return 0;
-  int e = 0;
-  const double m = std::frexp(x, &e);
-  mpz_class z(static_cast<long>(std::ldexp(m, 53)));  // exact: 53 bits
-  mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - 53 - E));
-  return z;
-}
-
-// The same into z, which keeps its limbs (no allocation once it has grown).
+// x / 2^E as an exact integer (E ≤ low_exponent(x)), into z, which keeps
+// its limbs (no allocation once it has grown), or as a new integer.
 inline void scale_into(mpz_class& z, double x, long E) {
   if (x == 0) {
     z = 0;
@@ -58,6 +49,11 @@ inline void scale_into(mpz_class& z, double x, long E) {
   const double m = std::frexp(x, &e);
   mpz_set_si(z.get_mpz_t(), static_cast<long>(std::ldexp(m, 53)));  // exact: 53 bits
   mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<mp_bitcnt_t>(e - 53 - E));
+}
+inline mpz_class scaled(double x, long E) {
+  mpz_class z;
+  scale_into(z, x, E);
+  return z;
 }
 
 // 2^k for k ≥ 0.

@@ -452,8 +452,8 @@ Prepared prepare(const std::vector<Z3>& v) {
 // (filtered_polygon; CGAL's exact predicates decide what the integer ones
 // do): only what the exact stage uses — Newell's normal in integers, the
 // projections on its dominant axis, and the convexity found there (the
-// validity checks, pairs of edges among them, were most of a polygon's exact
-// stage on polygon/edges).
+// validity checks, pairs of edges among them, ran again here: polygon/edges
+// 2.63 → 2.18 s of CPU).
 Prepared prepare_valid(const std::vector<Z3>& v, bool convex) {
   IntegerVertices k{v};
   Prepared p;

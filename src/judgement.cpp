@@ -10,12 +10,31 @@
 
 namespace graze {
 
+namespace {
+// The distance in ulps where one side is NaN, or only x is infinite: the
+// whole format (its bit width).
+template <class T> bool incomparable(T x, T y) {
+  return std::isnan(x) || (std::isinf(x) && !std::isinf(y)) || std::isnan(y);
+}
+template <class T> double whole_format_ulps() { return std::ldexp(1.0, fp::format_width<T>()) - 1; }
+
+// fn(x, y) in the routine's type.
+template <class Fn> auto in_type(Scalar s, long double x, long double y, Fn fn) {
+  switch (s) {
+    case Scalar::f32: return fn(static_cast<float>(x), static_cast<float>(y));
+    case Scalar::f64: return fn(static_cast<double>(x), static_cast<double>(y));
+    case Scalar::f80: break;
+  }
+  return fn(x, y);
+}
+}  // namespace
+
 template <class T>
 Error error_of(T x, T y) {
   Error e;
-  if (std::isnan(x) || (std::isinf(x) && !std::isinf(y)) || std::isnan(y)) {
+  if (incomparable(x, y)) {
     e.bits = fp::format_width<T>();
-    e.ulps = std::ldexp(1.0, fp::format_width<T>()) - 1;
+    e.ulps = whole_format_ulps<T>();
     return e;
   }
   const unsigned __int128 u = fp::ulp_distance(x, y);
@@ -40,28 +59,15 @@ template Error error_of<long double>(long double, long double);
 namespace {
 // error_of(s, x, y).ulps alone (no logarithm): where only distances are compared.
 double ulps_between(Scalar s, long double x, long double y) {
-  auto ulps = [](auto a, auto b) {
+  return in_type(s, x, y, [](auto a, auto b) {
     using T = decltype(a);
-    if (std::isnan(a) || (std::isinf(a) && !std::isinf(b)) || std::isnan(b))
-      return std::ldexp(1.0, fp::format_width<T>()) - 1;
-    return static_cast<double>(fp::ulp_distance(a, b));
-  };
-  switch (s) {
-    case Scalar::f32: return ulps(static_cast<float>(x), static_cast<float>(y));
-    case Scalar::f64: return ulps(static_cast<double>(x), static_cast<double>(y));
-    case Scalar::f80: return ulps(x, y);
-  }
-  return 0;
+    return incomparable(a, b) ? whole_format_ulps<T>() : static_cast<double>(fp::ulp_distance(a, b));
+  });
 }
 }  // namespace
 
 Error error_of(Scalar s, long double x, long double y) {
-  switch (s) {
-    case Scalar::f32: return error_of<float>(static_cast<float>(x), static_cast<float>(y));
-    case Scalar::f64: return error_of<double>(static_cast<double>(x), static_cast<double>(y));
-    case Scalar::f80: return error_of<long double>(x, y);
-  }
-  return {};
+  return in_type(s, x, y, [](auto a, auto b) { return error_of(a, b); });
 }
 
 std::string hex_in(Scalar s, long double v) {
@@ -202,6 +208,9 @@ const Figure* family_reason(std::string_view reason) {
 std::string failure_reason(const Family& family, const Outcome& o) {
   if (o.cls == Outcome::faulted) return o.fault;
   if (o.fpenv) return fpenv_reason(o.fpenv);
+  // Neither misclassified nor with a figure: no reason (most outcomes; this
+  // runs per routine and case).
+  if (!o.misclassified() && !o.figures) return {};
   // The common reasons' ranks, looked up once (this runs per routine and case).
   static const int error_rank = reason_rank(kErrorReason), false_hit_rank = reason_rank("false_hit"),
                    false_miss_rank = reason_rank("false_miss"), wrong_root_rank = reason_rank("wrong_root");

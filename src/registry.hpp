@@ -95,6 +95,8 @@ struct Routine {
   // runner calls it directly there (one call and one answer's move fewer
   // per routine and case). Empty where there is no such shortcut.
   std::function<Answer(const Case&)> run_untransformed;
+  // The routine's answer on c: by run_untransformed where it applies.
+  Answer answer(const Case& c) const { return !c.transform && run_untransformed ? run_untransformed(c) : run(c); }
   // Plugins: a batch of cases at once (out of process, one round trip); the
   // runner uses it when set.
   std::function<std::vector<Answer>(const std::vector<const Case*>&)> run_batch;

@@ -128,7 +128,7 @@ void evaluate_each(const Case& c, const std::vector<const Routine*>& routines, e
     } else if (given && (*given)[k]) {
       judged(*(*given)[k]);
     } else {
-      judged(!c.transform && r->run_untransformed ? r->run_untransformed(c) : r->run(c));
+      judged(r->answer(c));
     }
   }
 }
@@ -275,7 +275,7 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
       const auto t0 = std::chrono::steady_clock::now();
       for (const Case& c : sample)
         if (c.family == r->family) {
-          sink = sink + static_cast<int>((!c.transform && r->run_untransformed ? r->run_untransformed(c) : r->run(c)).hit);
+          sink = sink + static_cast<int>(r->answer(c).hit);
           ++n;
         }
       const double ps = std::chrono::duration<double, std::pico>(std::chrono::steady_clock::now() - t0).count();

@@ -134,7 +134,7 @@ void Hist::add_ulps(double ulps, double bits) {
     if (++small_[static_cast<std::size_t>(k)] == kSmallMax) fold();
   } else {
     pending_.push_back(k);
-    if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
+    fold_if_full();
   }
   ++n_;
   sum_ += static_cast<__int128>(round_half_away(bits * kFixed));
@@ -157,7 +157,7 @@ void Hist::merge(const Hist& h) {
     small_used_ = true;
   }
   pending_.insert(pending_.end(), h.pending_.begin(), h.pending_.end());
-  if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
+  fold_if_full();
   merge_into(bins_, h.bins_);
   n_ += h.n_;
   sum_ += h.sum_;
@@ -380,10 +380,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   };
   // The case's JSON is built only when it will be kept (a third of the cases
   // can be misclassified; the cap keeps five of each reason).
-  // No reason without a fault, an environment change, a misclassification
-  // or a figure (failure_reason's own conditions; most outcomes have none).
-  const bool may_fail = o.cls == Outcome::faulted || o.fpenv || o.misclassified() || o.figures;
-  const std::string reason = may_fail ? failure_reason(*r.family, o) : std::string();
+  const std::string reason = failure_reason(*r.family, o);
   if (!reason.empty()) {
     if (would_keep_first(worst_misclassified, reason, index)) keep_first_per_reason(worst_misclassified, item(reason));
   }

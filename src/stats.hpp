@@ -66,6 +66,9 @@ class Hist {
   static constexpr std::size_t kPending = 256;
   mutable std::vector<std::int64_t> pending_;
   void fold() const;
+  void fold_if_full() const {
+    if (pending_.size() >= std::max(kPending, bins_.size() / 4)) fold();
+  }
   Mode mode_;
   // 32-bit counts (a histogram is touched once per case and routine: the
   // half-size array keeps more of a chunk's figures in cache), folded before
