@@ -310,31 +310,76 @@ inline BV distilled_sum(double* p, int n) {
 // x / y. Where y's sign is not decided (|hi_y| (1 − 2^-50) ≤ err_y) the
 // quotient is unbounded: err = +∞, and every sign and rounding of it, or of
 // anything computed from it, is undecided.
+//
+// One correction of the double quotient, with its bound (the proof; the
+// header's opening comment has the model): q1 = fl(hi_x / hi_y); the
+// remainder t = hi_x − q1 hi_y is a double and is computed exactly (by FMA,
+// or as (hi_x − p) − e from the exact 2Prod p + e = q1 hi_y, hi_x − p
+// exact by Sterbenz: the remainder of a correctly rounded quotient is
+// representable without underflow, Boldo–Daumas). With R = v_x − q1 v_y =
+// t + lo_x − q1 lo_y (exact real) and s = fl(fl(t + lo_x) − fl(q1 lo_y)),
+// |s − R| ≤ u (2 + u)(|t| + |lo_x| + |q1 lo_y|) ≤ 2^-51 m, m = |t| + |lo_x| +
+// |fl(q1 lo_y)| (generous: 2^-51 ≥ u (2 + u)/(1 − u)). For the exact x, y
+// within err of v_x, v_y: x − q1 y = N with |N − s| ≤ E = 2^-51 m + err_x
+// + |q1| err_y; y = hi_y (1 + β), |β| ≤ β̄ = (|lo_y| + err_y)/|hi_y|, taken
+// ≤ 1/2 (else unbounded; 1/(1 − β̄) ≤ 1 + 2β̄). With δ = fl(s / hi_y):
+//   |x/y − q1 − δ| = |N/(hi_y (1 + β)) − δ|
+//     ≤ |N − s (1 + β)| / (|hi_y| (1 − β̄)) + |s/hi_y − δ|
+//     ≤ (E/|hi_y| + |δ| (1 + u) β̄)(1 + 2β̄) + 2^-52 |δ|,
+// the factor 1 + u (|s/hi_y| ≤ |δ|(1 + u)) inside up()'s margin. The value
+// z = q1 + δ is held exactly by Fast2Sum (|δ| ≤ |q1|, or both 0), so
+// |x/y − z| is that bound. (The previous form computed a second residual
+// of z as a bounded value: twice the operations for the same bits.)
 [[gnu::always_inline]] inline BV div(const BV& x, const BV& y) {
-  if (!(std::fabs(y.hi) * (1 - 0x1p-50) > y.err)) return {0, 0, std::numeric_limits<double>::infinity()};
+  const double ay = std::fabs(y.hi);
+  const double beta = up((std::fabs(y.lo) + y.err) / ay);  // NaN or ∞ for hi_y = 0: fails below
+  if (!(std::fabs(y.hi) * (1 - 0x1p-50) > y.err) || !(beta <= 0.5))
+    return {0, 0, std::numeric_limits<double>::infinity()};
   const double q1 = x.hi / y.hi;
-  // One correction step: z = q1 + (v_x − q1 v_y) / hi_y, a double-word.
-  const DW p = dw_mul({q1, 0}, {y.hi, y.lo});
-  const DW r1 = dw_add({x.hi, x.lo}, {-p.hi, -p.lo});
-  const DW z = fast_two_sum(q1, r1.hi / y.hi);
-  // The residual r = v_x − z v_y as a BV, and the bound of the comment.
-  const BV r = sub(BV{x.hi, x.lo, 0}, mul(BV{z.hi, z.lo, 0}, BV{y.hi, y.lo, 0}));
-  const double den = (std::fabs(y.hi) * (1 - 0x1p-50) - y.err) * (1 - 0x1p-50);  // ≤ |v_y| − err_y
-  const double num = up(mag(r) + r.err + x.err + (std::fabs(z.hi) + std::fabs(z.lo)) * y.err);
-  return {z.hi, z.lo, up(num / den)};
+#ifdef __FMA__
+  const double t = __builtin_fma(-q1, y.hi, x.hi);
+#else
+  const DW p = two_prod(q1, y.hi);
+  const double t = (x.hi - p.hi) - p.lo;
+#endif
+  const double b = q1 * y.lo;
+  const double s = (t + x.lo) - b;
+  const double delta = s / y.hi;
+  const double E = up(up(std::fabs(t) + std::fabs(x.lo) + std::fabs(b)) * 0x1p-51 + x.err + std::fabs(q1) * y.err);
+  const double ad = std::fabs(delta);
+  const DW z = fast_two_sum(q1, delta);
+  return {z.hi, z.lo, up(up(up(E / ay + ad * beta) * (1 + 2 * beta)) + ad * 0x1p-52)};
 }
 
 // √x; unbounded (err = +∞) unless x > 0 is decided.
+//
+// As div: s1 = fl(√hi_x), the remainder t = hi_x − s1² a double computed
+// exactly (FMA, or (hi_x − p) − e from the 2Prod of s1; the remainder of a
+// correctly rounded square root is representable), s = fl(t + lo_x) with
+// |s − (t + lo_x)| ≤ 2^-52 |s|; for the exact x within err_x of v_x,
+// N = x − s1² has |N − s| ≤ E = 2^-52 |s| + err_x. √x − s1 = N/(√x + s1),
+// √x + s1 = 2 s1 (1 + γ), |γ| = |√x − s1|/(2 s1) ≤ |N|/(2 s1²) ≤ γ̄ =
+// (|s| + E)/(2 s1²), taken ≤ 1/2. With δ = fl(s / (2 s1)):
+//   |√x − s1 − δ| ≤ (E/(2 s1) + |δ| (1 + u) γ̄)(1 + 2γ̄) + 2^-52 |δ|,
+// and z = s1 + δ exactly by Fast2Sum.
 [[gnu::always_inline]] inline BV sqrt(const BV& x) {
   if (!(x.hi > 0 && x.hi * (1 - 0x1p-50) > x.err)) return {0, 0, std::numeric_limits<double>::infinity()};
   const double s1 = std::sqrt(x.hi);
+#ifdef __FMA__
+  const double t = __builtin_fma(-s1, s1, x.hi);
+#else
   const DW p = two_prod(s1, s1);
-  const DW r1 = dw_add({x.hi, x.lo}, {-p.hi, -p.lo});
-  const DW z = fast_two_sum(s1, r1.hi / (2 * s1));
-  const BV zz{z.hi, z.lo, 0};
-  const BV r = sub(BV{x.hi, x.lo, 0}, mul(zz, zz));
-  const double den = z.hi * (1 - 0x1p-50);  // ≤ z (z > 0: s1 > 0 and |z.lo| tiny)
-  return {z.hi, z.lo, up(up(mag(r) + r.err + x.err) / den)};
+  const double t = (x.hi - p.hi) - p.lo;
+#endif
+  const double s = t + x.lo;
+  const double E = up(std::fabs(s) * 0x1p-52 + x.err);
+  const double twice = 2 * s1;
+  const double gamma = up((std::fabs(s) + E) / (twice * s1));
+  if (!(gamma <= 0.5)) return {0, 0, std::numeric_limits<double>::infinity()};
+  const double delta = s / twice;
+  const double ad = std::fabs(delta);
+  const DW z = fast_two_sum(s1, delta);
+  return {z.hi, z.lo, up(up(up(E / twice + ad * gamma) * (1 + 2 * gamma)) + ad * 0x1p-52)};
 }
 
 // ---------------------------------------------------------------- rounding
@@ -474,8 +519,41 @@ inline bool round<float>(const BV& x, float& out) {
   out = sx < 0 ? -0.0f : 0.0f;
   return true;
 }
+// RN_64(x), the 64-bit (x87) rounding, as the exact sum c = hi + l of two
+// doubles, without the x87 unit (its loads and stores of 10-byte values
+// were most of an f80 rounding's cost): hi's binade [2^E, 2^(E+1)) has the
+// 64-bit grid g = 2^(E−63), so the candidate is hi + RN_g(lo), lo rounded
+// to a multiple of g by the classic shift (lo + C) − C, C = 1.5·2^52 g
+// (|lo| ≤ ulp(hi)/2 = 2^10 g ≪ 2^51 g: the sum's ulp is g, and both
+// operations are exact but the one rounding to the grid). The residual
+// r = lo − l is exact (Sterbenz, or l = 0), and c, within ulp(hi)/2 of hi
+// with hi not a power of two, stays in hi's binade, where both half-gaps
+// are g/2: RN_64(x) = c when |r| + err < g/2 (proven_nearest's test with
+// exact r). A power-of-two hi (the binade below is twice as fine) and the
+// range's ends: false, undecided here (round<long double> then takes the
+// x87 path).
+inline bool round64_dw(const BV& x, double& hi, double& l) {
+  std::uint64_t b;
+  std::memcpy(&b, &x.hi, sizeof b);
+  const std::uint64_t field = b & 0x7ff0000000000000ULL;
+  if ((b & 0x000fffffffffffffULL) == 0 || field < 0x0170000000000000ULL || field >= 0x7fb0000000000000ULL)
+    return false;  // a power of two, |hi| < 2^-1000 or ≥ 2^1020
+  double pw;
+  std::memcpy(&pw, &field, sizeof pw);  // 2^E
+  if (!(std::fabs(x.lo) <= pw * 0x1p-53)) return false;  // not a normalised pair (|lo| ≤ ulp(hi)/2)
+  const double g = pw * 0x1p-63, C = pw * 0x1.8p-11;
+  const double lo = (x.lo + C) - C;
+  if (!(up(std::fabs(x.lo - lo) + x.err) < g / 2)) return false;
+  hi = x.hi, l = lo;
+  return true;
+}
 template <>
 inline bool round<long double>(const BV& x, long double& out) {
+  double h, l;
+  if (round64_dw(x, h, l)) {
+    out = static_cast<long double>(h) + static_cast<long double>(l);  // exact: c has 64 bits
+    return true;
+  }
   const long double c = static_cast<long double>(x.hi) + static_cast<long double>(x.lo);
   const long double a = std::fabs(c);
   if (!(a >= 0x1p-1000L) || a >= 0x1p+1020L) return false;
@@ -512,8 +590,24 @@ inline bool round_all(const BV& x, unsigned formats, Rounded& out) {
 // rounded to 64 bits, its significand then to 53, e + log2(m)), from the
 // quotient's enclosure; false if its 64-bit rounding is not proven.
 inline bool log2_ratio(const BV& x, const BV& y, double& out) {
+  const BV quotient = div(x, y);
+  // The quotient's 64-bit rounding as hi + l (round64_dw), then to 53 bits
+  // as detail::log2_ratio's conversion of m rounds it: fl(hi + l), ties to
+  // even as there; m and e by the bits (m = d 2^-(E+1) for d's binade 2^E).
+  double h, l;
+  if (round64_dw(quotient, h, l)) {
+    const double d = h + l;
+    std::uint64_t b;
+    std::memcpy(&b, &d, sizeof b);
+    const int e = static_cast<int>((b >> 52) & 0x7ff) - 1022;
+    b = (b & 0x800fffffffffffffULL) | (1022ULL << 52);
+    double m;
+    std::memcpy(&m, &b, sizeof m);
+    out = static_cast<double>(e) + std::log2(m);
+    return true;
+  }
   long double q;
-  if (!round<long double>(div(x, y), q)) return false;
+  if (!round<long double>(quotient, q)) return false;
   // frexp by the bits (q normal: round<> proved it): q = m 2^e, m in [0.5, 1),
   // e the exponent field − 16382, m the significand under the field 16382.
   unsigned char raw[sizeof(long double)] = {};

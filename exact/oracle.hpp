@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -81,7 +82,18 @@ enum Format : unsigned {
 struct Rounded {
   float f32 = std::numeric_limits<float>::quiet_NaN();
   double f64 = std::numeric_limits<double>::quiet_NaN();
-  long double f80 = std::numeric_limits<long double>::quiet_NaN();
+  long double f80;
+  // f80's quiet NaN stored by its bytes: GCC stores a long double constant
+  // through the x87 unit (a load and a store of 10 bytes each), which with
+  // the six Rounded of a ray's result was a tenth of the filtered sphere's
+  // time (perf); two integer stores give the same value.
+  Rounded() noexcept {
+    static_assert(std::numeric_limits<long double>::digits == 64, "x87 extended precision");
+    const std::uint64_t significand = 0xc000000000000000ULL;  // the integer bit and the quiet bit
+    const std::uint16_t exponent = 0x7fff;
+    std::memcpy(&f80, &significand, 8);
+    std::memcpy(reinterpret_cast<unsigned char*>(&f80) + 8, &exponent, 2);
+  }
   template <class T> T get() const;
 };
 template <> inline float Rounded::get<float>() const { return f32; }

@@ -464,6 +464,7 @@ struct FilteredSolve {
   int root_count = 0;
   Rounded roots[2];
   double cancellation_bits = 0, grazing = 0;
+  BV big;  // max(h², |ac|), for the figures' second try (filtered_sphere)
 };
 
 // One simple root: v rounded to the formats, or the error-free zero.
@@ -475,6 +476,33 @@ bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
   return flt::round_all(v, formats, out);
 }
 
+// The figures from Δ' (disc, of sign sd ≠ 0), max(h², |ac|) (big) and, for
+// a sphere, a and r² (r2) and |f × d|² (cross2, where given): the
+// cancellation log2(big / |Δ'|) ≥ 0 and the grazing, each as the exact
+// stage rounds it; false where a rounding is unproven (the outputs then
+// unspecified).
+bool filtered_figures(const BV& big, const BV& disc, int sd, const BV& a, const BV* r2, const BV* cross2,
+                      double& cancellation, double& grazing) {
+  const BV adisc = sd > 0 ? disc : flt::neg(disc);
+  double bits = 0;
+  bool ok = flt::log2_ratio(big, adisc, bits);
+  cancellation = std::max(0.0, bits);
+  if (ok && r2) {
+    // e = −Δ'/(a r²), and (a r² − Δ')/(a r²) = 1 + e (from e's enclosure:
+    // one more bounded sum, no second division), each rounded to double.
+    const BV ar2 = flt::mul(a, *r2);
+    const BV e = flt::div(flt::neg(disc), ar2);
+    ok = flt::round<double>(e, grazing);
+    double one_plus_e = 0;
+    // (round_d: a line through the centre gives an error-free 0.)
+    ok = ok && flt::round_d(cross2 ? flt::div(*cross2, ar2) : flt::add(flt::exact(1), e), one_plus_e);
+    grazing = grazing / (std::sqrt(one_plus_e) + 1.0);
+  } else if (ok) {
+    ok = flt::round<double>(flt::div(flt::neg(disc), big), grazing);
+  }
+  return ok;
+}
+
 // `r2` (the sphere's r², with its a) asks for the sphere's grazing figure
 // (h − r)/r; without it, −Δ / max(b², |4ac|).
 // The figures, when the filter cannot prove them, from the exact integers
@@ -484,7 +512,7 @@ bool filtered_root(const BV& v, unsigned formats, Rounded& out) {
 // used) and the grazing's 1 + e = |f × d|²/(a r²) without the cancellation
 // of 1 − Δ'/(a r²) on a line near the centre.
 bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out,
-                    bool& figures_exact, const BV* cross2 = nullptr) {
+                    bool& figures_exact, const BV* cross2 = nullptr, bool count_figures = true) {
   figures_exact = false;
   if (flt::sign(a) == 0) {
     // a = 0 exactly (every operation forming it exact): the linear root
@@ -537,24 +565,10 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
     out.root_count = 2;
   }
   // Figures: cancellation log2(max(h², |ac|) / |Δ'|) ≥ 0, and the grazing.
-  const BV big = sbig >= 0 ? h2 : (sac >= 0 ? ac : flt::neg(ac));
-  const BV adisc = sd > 0 ? disc : flt::neg(disc);
-  double bits = 0;
-  bool ok = flt::log2_ratio(big, adisc, bits);
-  out.cancellation_bits = std::max(0.0, bits);
-  if (ok && r2) {
-    // e = −Δ'/(a r²), and (a r² − Δ')/(a r²) = 1 + e (from e's enclosure:
-    // one more bounded sum, no second division), each rounded to double.
-    const BV e = flt::div(flt::neg(disc), flt::mul(a, *r2));
-    ok = flt::round<double>(e, out.grazing);
-    double one_plus_e = 0;
-    // (round_d: a line through the centre gives an error-free 0.)
-    ok = ok && flt::round_d(cross2 ? flt::div(*cross2, flt::mul(a, *r2)) : flt::add(flt::exact(1), e), one_plus_e);
-    out.grazing = out.grazing / (std::sqrt(one_plus_e) + 1.0);
-  } else if (ok) {
-    ok = flt::round<double>(flt::div(flt::neg(disc), big), out.grazing);
-  }
-  figures_exact = !flt::decided(Decision::quadric_figures, ok);
+  out.big = sbig >= 0 ? h2 : (sac >= 0 ? ac : flt::neg(ac));
+  const bool ok = filtered_figures(out.big, disc, sd, a, r2, cross2, out.cancellation_bits, out.grazing);
+  figures_exact = !ok;
+  if (count_figures) flt::count(Decision::quadric_figures, ok);
   return true;
 }
 
@@ -566,9 +580,11 @@ void exact_figures(const IntQuadratic& k, double& cancellation, double& grazing)
 }
 
 bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r,
-                  bool& figures_exact, const BV* cross2 = nullptr) {
+                  bool& figures_exact, const BV* cross2 = nullptr, BV* big = nullptr) {
   FilteredSolve s;
-  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, cross2)) return false;
+  // (With `big` asked for, the caller tries the figures again and counts them.)
+  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, cross2, big == nullptr)) return false;
+  if (big) *big = s.big;
   if (s.linear) {
     if (s.root_count == 0) {
       if (s.first) {  // the ray lies on the surface
@@ -666,7 +682,41 @@ bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& 
     lagrange = true;
   }
   bool figures_exact = false;
-  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, lagrange ? &cross2 : nullptr)) return false;
+  BV big;
+  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, lagrange ? &cross2 : nullptr, &big)) return false;
+  // Where the figures' bounds fail (Δ' cancels beyond double-word: a line
+  // within some 2^-40 r of tangency), Δ' = a r² − |f × d|² exactly, as an
+  // expansion (exact/filter.hpp): each component of f × d the exact sum of
+  // four 2Prods (f = fh + fl exactly), its square by the products of its
+  // components, a r² = Σ d_i² r² by 2Prods of 2Prods; then Δ' and |f × d|²
+  // bounded to their own ~2^-104 and the figures as before. The integers
+  // only where even these leave a rounding on a midpoint.
+  if (figures_exact && r.discriminant_sign != 0) {
+    flt::Expansion cross2x, ar2x;
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      flt::Expansion ci;
+      ci.add_product(f[j].hi, in.d[k]), ci.add_product(f[j].lo, in.d[k]);
+      ci.add_product(-f[k].hi, in.d[j]), ci.add_product(-f[k].lo, in.d[j]);
+      for (int p = 0; p < ci.n; ++p) {  // ci² = Σ c_p² + 2 Σ_{p<q} c_p c_q
+        cross2x.add_product(ci.e[p], ci.e[p]);
+        for (int q = p + 1; q < ci.n; ++q) cross2x.add_product(2 * ci.e[p], ci.e[q]);
+      }
+      const flt::DW di2 = flt::two_prod(in.d[i], in.d[i]);
+      ar2x.add_product(di2.lo, r2.lo), ar2x.add_product(di2.lo, r2.hi);
+      ar2x.add_product(di2.hi, r2.lo), ar2x.add_product(di2.hi, r2.hi);
+    }
+    const flt::Expansion discx = flt::combined(ar2x, 1, cross2x, -1);
+    if (!discx.overflow && discx.sign() == r.discriminant_sign) {
+      const BV disc = flt::bounded(discx), cross = flt::bounded(cross2x);
+      double bits = 0, grazing = 0;
+      if (filtered_figures(big, disc, r.discriminant_sign, a, &r2, &cross, bits, grazing)) {
+        r.cancellation_bits = bits, r.grazing = grazing;
+        figures_exact = false;
+      }
+    }
+  }
+  flt::count(Decision::quadric_figures, !figures_exact);
   if (figures_exact) {
     mpz_class den;
     const IntQuadratic k = sphere_int(in, den);

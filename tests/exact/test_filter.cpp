@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <gmpxx.h>
+#include <mpfr.h>
 
 #include <cmath>
 #include <limits>
@@ -149,6 +150,102 @@ TEST(Filter, AValueOnADoubleMidpointIsLeftToTheExactStage) {
   ASSERT_TRUE(flt::round<double>(BV{-1.0, -0x1p-54, 0}, d));
   EXPECT_EQ(d, -1.0);
   EXPECT_FALSE(flt::round<double>(BV{-1.0, 0x1p-54, 0}, d));
+}
+
+// A double-word pair (hi, lo) with |lo| ≤ ulp(hi)/2, of either sign, hi
+// within 2^±100, and an error radius that is 0 or up to 2^-70 |hi|.
+BV random_bv(std::mt19937_64& rng, bool with_error) {
+  std::uniform_real_distribution<double> sig(1, 2), frac(-0.5, 0.5);
+  std::uniform_int_distribution<int> ex(-100, 100), rel(70, 110);
+  const double hi = std::ldexp(sig(rng), ex(rng)) * (rng() & 1 ? -1 : 1);
+  const double ulp = std::ldexp(1.0, std::ilogb(hi) - 52);
+  const double lo = rng() % 4 == 0 ? 0.0 : frac(rng) * ulp;  // |lo| < ulp/2, so fl(hi + lo) = hi
+  const double err = with_error && rng() % 2 ? std::ldexp(std::fabs(hi), -rel(rng)) : 0.0;
+  return {hi, lo, err};
+}
+mpq_class value(const BV& x) { return mpq_class(x.hi) + mpq_class(x.lo); }
+
+// div and sqrt enclose every quotient and root their operands' enclosures
+// allow: the corners of [v_x ± err_x] / [v_y ± err_y] (the quotient is
+// monotone in each operand there) and the ends of √[v ± err], checked in
+// rationals (a root z ± err encloses √x when (z − err)² ≤ x ≤ (z + err)²);
+// and the bound stays within 2^-100 of the value for exact operands (a
+// looser one would leave the rounding to the exact stage more often).
+TEST(Filter, DivisionAndSquareRootEncloseEveryValueTheirOperandsAllow) {
+  std::mt19937_64 rng(1414);
+  for (int i = 0; i < 20000; ++i) {
+    const bool with_error = i % 2 == 1;
+    const BV x = random_bv(rng, with_error), y = random_bv(rng, with_error);
+    const BV q = flt::div(x, y);
+    ASSERT_TRUE(std::isfinite(q.err)) << std::hexfloat << x.hi << " / " << y.hi;
+    const mpq_class vq = value(q);
+    for (int sx : {-1, 1})
+      for (int sy : {-1, 1}) {
+        const mpq_class corner = (value(x) + sx * mpq_class(x.err)) / (value(y) + sy * mpq_class(y.err));
+        EXPECT_LE(abs(mpq_class(corner - vq)), mpq_class(q.err))
+            << std::hexfloat << "(" << x.hi << " + " << x.lo << " ± " << x.err << ") / (" << y.hi << " + " << y.lo
+            << " ± " << y.err << ")";
+      }
+    const BV ax = flt::abs(x), r = flt::sqrt(ax);
+    ASSERT_TRUE(std::isfinite(r.err)) << std::hexfloat << ax.hi;
+    const mpq_class vr = value(r), low = vr - mpq_class(r.err), high = vr + mpq_class(r.err);
+    EXPECT_GE(low, 0);
+    EXPECT_LE(low * low, value(ax) - mpq_class(ax.err)) << std::hexfloat << "sqrt(" << ax.hi << " + " << ax.lo << ")";
+    EXPECT_GE(high * high, value(ax) + mpq_class(ax.err)) << std::hexfloat << "sqrt(" << ax.hi << " + " << ax.lo << ")";
+    if (!with_error) {
+      EXPECT_LE(q.err, 0x1p-100 * std::fabs(q.hi));
+      EXPECT_LE(r.err, 0x1p-100 * r.hi);
+    }
+  }
+}
+
+// The f80 rounding by two doubles (round64_dw, no x87 arithmetic) and the
+// cancellation's log2 built on it agree with MPFR's rounding of the exact
+// value to 64 bits wherever they answer: on random pairs, and on pairs
+// placed on a 64-bit midpoint of hi's binade, on the doubles next to it
+// (lo's own ulp either side), and next to a power of two (where the grid below is
+// twice as fine).
+TEST(Filter, RoundsToF80AsMpfrDoesWithoutTheX87Unit) {
+  std::mt19937_64 rng(8064);
+  std::uniform_int_distribution<int> grid(-1024, 1023);
+  mpfr_t exact, rounded;
+  mpfr_inits2(256, exact, nullptr);
+  mpfr_init2(rounded, 64);
+  int decided = 0, cases = 0;
+  for (int i = 0; i < 20000; ++i) {
+    BV x = random_bv(rng, false);
+    x.hi = std::fabs(x.hi);
+    const double g = std::ldexp(1.0, std::ilogb(x.hi) - 63);  // the 64-bit grid of hi's binade
+    switch (i % 5) {
+      case 1: x.lo = (grid(rng) + 0.5) * g; break;                                  // a midpoint: a tie
+      case 2: x.lo = std::nextafter((grid(rng) + 0.5) * g, 1.0); break;   // the next double above one
+      case 3: x.lo = std::nextafter((grid(rng) + 0.5) * g, -1.0); break;  // and below one
+      case 4: x.hi = std::ldexp(1.0, std::ilogb(x.hi)), x.lo = -(grid(rng) & 511) * g / 2; break;  // 2^E − k g/2
+      default: break;
+    }
+    if (std::fabs(x.lo) > 1024 * g) continue;  // keep |lo| ≤ ulp(hi)/2
+    ++cases;
+    mpfr_set_d(exact, x.hi, MPFR_RNDN);
+    mpfr_add_d(exact, exact, x.lo, MPFR_RNDN);  // exact in 256 bits
+    mpfr_set(rounded, exact, MPFR_RNDN);         // RN_64, ties to even
+    long double f80 = 0;
+    if (flt::round<long double>(x, f80)) {
+      ++decided;
+      EXPECT_EQ(f80, mpfr_get_ld(rounded, MPFR_RNDN)) << std::hexfloat << x.hi << " + " << x.lo;
+    }
+    if (i % 5 == 1) {
+      EXPECT_FALSE(flt::round<long double>(x, f80)) << "a tie is the exact stage's";
+    }
+    // log2(x / 1): e + log2(m), m the 64-bit quotient's significand rounded to double.
+    double bits = 0;
+    if (flt::log2_ratio(x, flt::exact(1.0), bits)) {
+      long e = 0;
+      const double m = mpfr_get_d_2exp(&e, rounded, MPFR_RNDN);
+      EXPECT_EQ(bits, static_cast<double>(e) + std::log2(m)) << std::hexfloat << x.hi << " + " << x.lo;
+    }
+  }
+  EXPECT_GT(decided, cases / 2);  // the random fifth and the near-midpoint ones decide
+  mpfr_clears(exact, rounded, nullptr);
 }
 
 TEST(Filter, F80AndF32RoundingHonourTheirOwnMidpoints) {
