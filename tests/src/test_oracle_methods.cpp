@@ -127,6 +127,42 @@ TEST(ThreeWayHerbie, EverySignOnEveryQuadraticGeneratorAgreesToTheBit) {
   }
 }
 
+// The expression routines are judged from the family's own exact answer
+// where it holds two simple roots (src/families/quadratic.cpp): the outcome
+// must be the one against Herbie's value asked of the reference method, for
+// every expression routine (both signs, every type, f32 on the inputs
+// rounded to f32 as a run judges it) on every quadratic generator.
+TEST(ThreeWayHerbie, JudgedFromTheFamilysRootsAsFromTheReferenceValue) {
+  int from_roots = 0;
+  for (const char* name : {"quadratic/uniform", "quadratic/bitpattern", "quadratic/bitpattern32"}) {
+    const auto* g = gen::find_generator(name);
+    ASSERT_NE(g, nullptr) << name;
+    for (int i = 0; i < count_per_generator(); ++i) {
+      const Case c = gen::generate(*g, 14, static_cast<std::uint64_t>(i));
+      if (!validate(c).empty()) continue;
+      const CaseResult cr = evaluate_case(c, select_routines("quadratic/*"), exact::Method::filtered);
+      for (const auto& pr : cr.per_routine) {
+        if (pr.routine->shape != Shape::expression) continue;
+        const bool f32 = pr.routine->type == Scalar::f32;
+        if (f32 && !cr.f32_valid) continue;
+        const Case seen = f32 ? rounded_to_float(c) : c;
+        const auto& k = seen.as<QuadraticCase>().coef;
+        const Outcome want = judge_value(
+            pr.routine->type, pr.answer.value,
+            exact::herbie_quadratic(k[0], k[1], k[2], pr.routine->param, exact::kAllFormats, exact::Method::reference));
+        from_roots += (f32 ? cr.exact32 : cr.exact64).verdict == "two";
+        ASSERT_EQ(pr.outcome.cls, want.cls) << pr.routine->name << " on " << to_json_line(c);
+        ASSERT_EQ(pr.outcome.has_error, want.has_error) << pr.routine->name << " on " << to_json_line(c);
+        ASSERT_EQ(pr.outcome.err.ulps, want.err.ulps) << pr.routine->name << " on " << to_json_line(c);
+        if (want.has_error) {
+          ASSERT_EQ(pr.outcome.exact_t, want.exact_t) << pr.routine->name << " on " << to_json_line(c);
+        }
+      }
+    }
+  }
+  EXPECT_GT(from_roots, 0);
+}
+
 class ThreeWay : public ::testing::TestWithParam<std::string> {};
 
 // What a run asks of the oracle: every format (a transformed case also its
