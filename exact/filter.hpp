@@ -297,6 +297,26 @@ inline BV distilled_sum(double* p, int n) {
   for (int i = 1; i < n; ++i) acc = add(acc, exact(p[i]));
   return acc;
 }
+// The same for many terms of heavy cancellation (up to 64), cheaper and
+// tighter: `passes` passes of VecSum, then the distilled rest p_0..p_(n−2)
+// (tiny beside the sum once the passes have converged) summed in plain
+// double, whose error is at most γ_(n−2) Σ|p_i| ≤ 2^-47 Σ|p_i| for n ≤ 64
+// (Higham, Accuracy and Stability, (4.4)), the computed Σ|p_i| within a
+// factor 1 + 2γ of the exact one: err = up(2^-46 Σ|p_i|); the last term and
+// the rest's sum then one 2Sum (exact). Unbounded for n > 64.
+inline BV distilled_sum_many(double* p, int n, int passes) {
+  if (n > 64) return {0, 0, std::numeric_limits<double>::infinity()};
+  if (n == 0) return exact(0);
+  for (int pass = 0; pass < passes; ++pass)
+    for (int i = 1; i < n; ++i) {
+      const DW s = two_sum(p[i], p[i - 1]);
+      p[i] = s.hi, p[i - 1] = s.lo;
+    }
+  double rest = 0, mag = 0;
+  for (int i = 0; i + 1 < n; ++i) rest += p[i], mag += std::fabs(p[i]);
+  const DW v = two_sum(p[n - 1], rest);
+  return {v.hi, v.lo, up(mag * 0x1p-46)};
+}
 [[gnu::always_inline]] inline BV dot3(const BV a[3], const BV b[3]) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
 
 // +1, −1, 0 (an error-free zero) or 2 (undecided; also for an unbounded
@@ -687,6 +707,35 @@ struct Expansion {
     if (overflow) return 2;
     return n == 0 ? 0 : e[n - 1] > 0 ? 1 : -1;
   }
+  // Shewchuk's COMPRESS (the paper's section 2.8), in place: the same value
+  // in as few components as his two sweeps of Fast2Sum leave — nonoverlapping,
+  // increasing, the largest within an ulp of the sum, so that a value of b
+  // bits' span takes about b/53 components (GROW-EXPANSION may leave many
+  // sparse ones).
+  void compress() {
+    if (n < 2) return;
+    double g[kCapacity];
+    int bottom = n - 1;
+    double Q = e[n - 1];
+    for (int i = n - 2; i >= 0; --i) {
+      const DW s = fast_two_sum(Q, e[i]);
+      if (s.lo != 0) {
+        g[bottom--] = s.hi;
+        Q = s.lo;
+      } else {
+        Q = s.hi;
+      }
+    }
+    g[bottom] = Q;
+    int top = 0;
+    for (int i = bottom + 1; i < n; ++i) {
+      const DW s = fast_two_sum(g[i], Q);
+      Q = s.hi;
+      if (s.lo != 0) e[top++] = s.lo;
+    }
+    e[top++] = Q;
+    n = top;
+  }
 };
 
 // ---------------------------------------------------------------- rounding by exact comparison
@@ -849,6 +898,60 @@ inline bool exact_cancellation(const Expansion* const* terms, const int* n, cons
   }
   out = std::max(0.0, best);
   return true;
+}
+
+// ---------------------------------------------------------------- a sphere near tangency
+
+// Δ' = a r² − |f × d|² and |f × d|² of a sphere, bounded to some 2^-100
+// of Δ' plus 2^-130 of a r², where double-word leaves 2^-104 a r² (near
+// tangency Δ' is a small fraction g of a r², and its figures need Δ' to
+// ~2^-70 of itself). Each component C = f_j d_k − f_k d_j is the exact sum
+// of eight doubles (four 2Prods, f = fh + fl exactly), grown into a
+// nonoverlapping expansion and compressed (Expansion, above); its three largest
+// components H, L, M (|L| < 2^-52 |H|, |M| < 2^-52 |L|) and the rest R,
+// |R| ≤ ρ = the others' absolute sum (rounded up), give
+//   C² = H² + 2HL + L² + 2HM + [2LM + M² + (2(H + L + M) + R) R],
+// the first four exactly (2Prods, eight doubles) and the bracket at most
+// 2|L||M| + M² + (2(|H| + |L| + |M|) + ρ) ρ, added to the bound. a r² =
+// Σ d_i² r² exactly (each d_i² a 2Prod, times r²'s two parts: eight
+// doubles). Δ' is then the distilled sum of those 48 doubles (a r²'s 24,
+// the squares' 24 negated; distilled_sum_many, three passes) plus the
+// brackets' bound; |f × d|² likewise from the 24, where asked for (the
+// figures need it only on a line near the centre). False if a bound is not
+// finite. Where the result still cannot prove a figure, the caller's exact
+// expansion does.
+inline bool sphere_lagrange(const BV f[3], const double d[3], const BV& r2, BV& disc, BV* cross2 = nullptr) {
+  double t[48], u[24];
+  int n = 0, m = 0;
+  double rest = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    Expansion c;
+    c.add_product(f[j].hi, d[k]), c.add_product(f[j].lo, d[k]);
+    c.add_product(-f[k].hi, d[j]), c.add_product(-f[k].lo, d[j]);
+    c.compress();
+    const double H = c.n > 0 ? c.e[c.n - 1] : 0, L = c.n > 1 ? c.e[c.n - 2] : 0, M = c.n > 2 ? c.e[c.n - 3] : 0;
+    double rho = 0;
+    for (int q = 0; q + 3 < c.n; ++q) rho += std::fabs(c.e[q]);
+    rho = up(rho);
+    const double aH = std::fabs(H), aL = std::fabs(L), aM = std::fabs(M);
+    rest += up(up(2 * aL * aM + aM * aM) + up((2 * (aH + aL + aM) + rho) * rho));
+    const DW hh = two_prod(H, H), hl = two_prod(2 * H, L), ll = two_prod(L, L), hm = two_prod(2 * H, M);
+    for (double x : {hh.hi, hh.lo, hl.hi, hl.lo, ll.hi, ll.lo, hm.hi, hm.lo}) u[m++] = x, t[n++] = -x;
+    const DW di2 = two_prod(d[i], d[i]);
+    for (double x : {di2.hi, di2.lo})
+      for (double y : {r2.hi, r2.lo}) {
+        const DW q = two_prod(x, y);
+        t[n++] = q.hi, t[n++] = q.lo;
+      }
+  }
+  rest = up(rest);
+  disc = distilled_sum_many(t, n, 3);
+  disc.err = up(disc.err + rest);
+  if (!cross2) return std::isfinite(disc.err);
+  *cross2 = distilled_sum_many(u, m, 2);
+  cross2->err = up(cross2->err + rest);
+  return std::isfinite(disc.err) && std::isfinite(cross2->err);
 }
 
 // ---------------------------------------------------------------- quick quotients

@@ -512,7 +512,8 @@ bool filtered_figures(const BV& big, const BV& disc, int sd, const BV& a, const 
 // used) and the grazing's 1 + e = |f × d|²/(a r²) without the cancellation
 // of 1 − Δ'/(a r²) on a line near the centre.
 bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, FilteredSolve& out,
-                    bool& figures_exact, const BV* cross2 = nullptr, bool count_figures = true) {
+                    bool& figures_exact, const BV* cross2 = nullptr, bool count_figures = true,
+                    const BV* disc_given = nullptr) {
   figures_exact = false;
   if (flt::sign(a) == 0) {
     // a = 0 exactly (every operation forming it exact): the linear root
@@ -533,7 +534,9 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
   const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
   // Δ' as h² − ac, or as a r² − |f × d|² where that is tighter.
   BV disc = flt::sub(h2, ac);
-  if (cross2 && r2) {
+  if (disc_given) {
+    if (disc_given->err < disc.err) disc = *disc_given;
+  } else if (cross2 && r2) {
     const BV lagrange = flt::sub(flt::mul(a, *r2), *cross2);
     if (lagrange.err < disc.err) disc = lagrange;
   }
@@ -580,10 +583,11 @@ void exact_figures(const IntQuadratic& k, double& cancellation, double& grazing)
 }
 
 bool filtered_ray(const BV& a, const BV& h, const BV& c, const BV* r2, unsigned formats, RayQuadricResult& r,
-                  bool& figures_exact, const BV* cross2 = nullptr, BV* big = nullptr) {
+                  bool& figures_exact, const BV* cross2 = nullptr, BV* big = nullptr,
+                  const BV* disc_given = nullptr) {
   FilteredSolve s;
   // (With `big` asked for, the caller tries the figures again and counts them.)
-  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, cross2, big == nullptr)) return false;
+  if (!filtered_solve(a, h, c, r2, formats, s, figures_exact, cross2, big == nullptr, disc_given)) return false;
   if (big) *big = s.big;
   if (s.linear) {
     if (s.root_count == 0) {
@@ -665,11 +669,18 @@ bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& 
   // form's bound is rigorous): h² − ac losing more than 26 of double-word's
   // ~106 bits, or Δ' within 2^-30 of a r².
   const double hh = h.hi * h.hi, acd = a.hi * c.hi, de = hh - acd;
-  BV cross2;
-  bool lagrange = false;
+  BV cross2, disc_accurate;
+  bool lagrange = false, accurate = false;
   const bool disc_cancels = !(std::fabs(de) >= 0x1p-26 * std::max(std::fabs(hh), std::fabs(acd)));
   const bool through_centre = de >= (1 - 0x1p-30) * (a.hi * r2.hi);
-  if (disc_cancels || through_centre) {
+  // Near tangency (Δ' below 2^-40 a r², by plain doubles: only the choice
+  // rests on them), where the double-word Lagrange form would leave Δ' too
+  // few bits for the figures: the accurate form (filter::sphere_lagrange) for the
+  // signs, the roots and the figures at once.
+  if (!through_centre && !(std::fabs(de) >= 0x1p-40 * (a.hi * r2.hi)) &&
+      flt::sphere_lagrange(f, in.d, r2, disc_accurate)) {
+    accurate = true;  // (1 + e from e: no |f × d|², which only a line near the centre needs)
+  } else if (disc_cancels || through_centre) {
     BV cross[3];
     for (int i = 0; i < 3; ++i) {
       const int j = (i + 1) % 3, k = (i + 2) % 3;
@@ -683,7 +694,9 @@ bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& 
   }
   bool figures_exact = false;
   BV big;
-  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, lagrange ? &cross2 : nullptr, &big)) return false;
+  if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, lagrange ? &cross2 : nullptr, &big,
+                    accurate ? &disc_accurate : nullptr))
+    return false;
   // Where the figures' bounds fail (Δ' cancels beyond double-word: a line
   // within some 2^-40 r of tangency), Δ' = a r² − |f × d|² exactly, as an
   // expansion (exact/filter.hpp): each component of f × d the exact sum of

@@ -248,6 +248,51 @@ TEST(Filter, RoundsToF80AsMpfrDoesWithoutTheX87Unit) {
   mpfr_clears(exact, rounded, nullptr);
 }
 
+// A sphere's Δ' = a r² − |f × d|² and |f × d|² near tangency
+// (filter::sphere_lagrange) enclose the exact values, computed here in
+// rationals from the same doubles, and keep the bound within 2^-95 of Δ'
+// plus 2^-130 of a r² (the figures need Δ' to ~2^-70 of itself, and Δ'
+// reaches 2^-60 a r² here; double-word left 2^-104 a r²):
+// lines at relative distances 2^-k (k = 1..60) from spheres of awkward
+// centres and radii, some far from the origin, in random directions.
+TEST(Filter, SphereNearTangencyEnclosesTheExactDiscriminant) {
+  std::mt19937_64 rng(2040);
+  std::uniform_real_distribution<double> unit(-1, 1), sig(1, 2);
+  std::uniform_int_distribution<int> kk(1, 60), far(0, 30);
+  for (int i = 0; i < 3000; ++i) {
+    const double c[3] = {unit(rng) * 7, unit(rng) * 7, unit(rng) * 7};
+    const double r = sig(rng) * std::ldexp(1.0, far(rng) - 15);
+    // a unit-ish direction d, a unit vector u ⟂ d (roughly), the origin at
+    // c + r (1 ± 2^-k) u − L d: the line passes (1 ± 2^-k) r from c.
+    double d[3] = {unit(rng), unit(rng), unit(rng)};
+    const double nd = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (double& x : d) x /= nd;
+    double u[3] = {d[1], -d[0], 0};
+    const double nu = std::hypot(u[0], u[1]);
+    for (double& x : u) x /= nu;
+    const double s = 1 + (i % 2 ? 1 : -1) * std::ldexp(1.0, -kk(rng)), L = std::ldexp(r, far(rng));
+    const double o[3] = {c[0] + r * s * u[0] - L * d[0], c[1] + r * s * u[1] - L * d[1], c[2] + r * s * u[2] - L * d[2]};
+    BV f[3];
+    for (int k = 0; k < 3; ++k) f[k] = flt::sum_exact(o[k], -c[k]);
+    const BV r2 = flt::prod_exact(r, r);
+    BV disc, cross2;
+    ASSERT_TRUE(flt::sphere_lagrange(f, d, r2, disc, &cross2));
+    mpq_class F[3], D[3];
+    for (int k = 0; k < 3; ++k) F[k] = mpq_class(o[k]) - mpq_class(c[k]), D[k] = d[k];
+    mpq_class X2 = 0, A = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int j = (k + 1) % 3, l = (k + 2) % 3;
+      const mpq_class x = F[j] * D[l] - F[l] * D[j];
+      X2 += x * x;
+      A += D[k] * D[k];
+    }
+    const mpq_class ar2 = A * mpq_class(r) * mpq_class(r), exact_disc = ar2 - X2;
+    EXPECT_LE(abs(mpq_class(value(disc) - exact_disc)), mpq_class(disc.err)) << i;
+    EXPECT_LE(abs(mpq_class(value(cross2) - X2)), mpq_class(cross2.err)) << i;
+    EXPECT_LE(mpq_class(disc.err), abs(exact_disc) * mpq_class(0x1p-95) + ar2 * mpq_class(0x1p-130)) << i;
+  }
+}
+
 TEST(Filter, F80AndF32RoundingHonourTheirOwnMidpoints) {
   long double e = 0;
   EXPECT_FALSE(flt::round<long double>(BV{1.5, 0x1p-64, 0}, e));  // the f80 tie after 1.5
