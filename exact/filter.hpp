@@ -342,17 +342,21 @@ inline BV distilled_sum_many(double* p, int n, int passes) {
 // |fl(q1 lo_y)| (generous: 2^-51 ≥ u (2 + u)/(1 − u)). For the exact x, y
 // within err of v_x, v_y: x − q1 y = N with |N − s| ≤ E = 2^-51 m + err_x
 // + |q1| err_y; y = hi_y (1 + β), |β| ≤ β̄ = (|lo_y| + err_y)/|hi_y|, taken
-// ≤ 1/2 (else unbounded; 1/(1 − β̄) ≤ 1 + 2β̄). With δ = fl(s / hi_y):
+// ≤ 1/2 (else unbounded; 1/(1 − β̄) ≤ 1 + 2β̄). With w = fl(1/hi_y) and
+// δ = fl(s w) (two roundings: |s/hi_y − δ| ≤ (2u + u²)|s/hi_y| ≤ 2^-51 |δ|;
+// one division where three were, the quotient's own q1 staying a true
+// division for its remainder's sake):
 //   |x/y − q1 − δ| = |N/(hi_y (1 + β)) − δ|
 //     ≤ |N − s (1 + β)| / (|hi_y| (1 − β̄)) + |s/hi_y − δ|
-//     ≤ (E/|hi_y| + |δ| (1 + u) β̄)(1 + 2β̄) + 2^-52 |δ|,
-// the factor 1 + u (|s/hi_y| ≤ |δ|(1 + u)) inside up()'s margin. The value
+//     ≤ (E/|hi_y| + |δ| (1 + 2u) β̄)(1 + 2β̄) + 2^-51 |δ|,
+// the factor 1 + 2u (|s/hi_y| ≤ |δ|(1 + 2u)) and w's rounding in E/|hi_y|
+// and β̄ (formed as products with |w|) inside up()'s margin. The value
 // z = q1 + δ is held exactly by Fast2Sum (|δ| ≤ |q1|, or both 0), so
 // |x/y − z| is that bound. (The previous form computed a second residual
 // of z as a bounded value: twice the operations for the same bits.)
 [[gnu::always_inline]] inline BV div(const BV& x, const BV& y) {
-  const double ay = std::fabs(y.hi);
-  const double beta = up((std::fabs(y.lo) + y.err) / ay);  // NaN or ∞ for hi_y = 0: fails below
+  const double w = 1 / y.hi, aw = std::fabs(w);
+  const double beta = up((std::fabs(y.lo) + y.err) * aw);  // NaN or ∞ for hi_y = 0: fails below
   if (!(std::fabs(y.hi) * (1 - 0x1p-50) > y.err) || !(beta <= 0.5))
     return {0, 0, std::numeric_limits<double>::infinity()};
   const double q1 = x.hi / y.hi;
@@ -364,11 +368,11 @@ inline BV distilled_sum_many(double* p, int n, int passes) {
 #endif
   const double b = q1 * y.lo;
   const double s = (t + x.lo) - b;
-  const double delta = s / y.hi;
+  const double delta = s * w;
   const double E = up(up(std::fabs(t) + std::fabs(x.lo) + std::fabs(b)) * 0x1p-51 + x.err + std::fabs(q1) * y.err);
   const double ad = std::fabs(delta);
   const DW z = fast_two_sum(q1, delta);
-  return {z.hi, z.lo, up(up(up(E / ay + ad * beta) * (1 + 2 * beta)) + ad * 0x1p-52)};
+  return {z.hi, z.lo, up(up(up(E * aw + ad * beta) * (1 + 2 * beta)) + ad * 0x1p-51)};
 }
 
 // √x; unbounded (err = +∞) unless x > 0 is decided.
@@ -379,9 +383,11 @@ inline BV distilled_sum_many(double* p, int n, int passes) {
 // |s − (t + lo_x)| ≤ 2^-52 |s|; for the exact x within err_x of v_x,
 // N = x − s1² has |N − s| ≤ E = 2^-52 |s| + err_x. √x − s1 = N/(√x + s1),
 // √x + s1 = 2 s1 (1 + γ), |γ| = |√x − s1|/(2 s1) ≤ |N|/(2 s1²) ≤ γ̄ =
-// (|s| + E)/(2 s1²), taken ≤ 1/2. With δ = fl(s / (2 s1)):
-//   |√x − s1 − δ| ≤ (E/(2 s1) + |δ| (1 + u) γ̄)(1 + 2γ̄) + 2^-52 |δ|,
-// and z = s1 + δ exactly by Fast2Sum.
+// (|s| + E)/(2 s1²) = 2 (|s| + E) w², w = fl(1/(2 s1)), taken ≤ 1/2. With
+// δ = fl(s w) (two roundings, as in div):
+//   |√x − s1 − δ| ≤ (E/(2 s1) + |δ| (1 + 2u) γ̄)(1 + 2γ̄) + 2^-51 |δ|,
+// E/(2 s1) as E w (w's rounding inside up()), and z = s1 + δ exactly by
+// Fast2Sum.
 [[gnu::always_inline]] inline BV sqrt(const BV& x) {
   if (!(x.hi > 0 && x.hi * (1 - 0x1p-50) > x.err)) return {0, 0, std::numeric_limits<double>::infinity()};
   const double s1 = std::sqrt(x.hi);
@@ -393,13 +399,13 @@ inline BV distilled_sum_many(double* p, int n, int passes) {
 #endif
   const double s = t + x.lo;
   const double E = up(std::fabs(s) * 0x1p-52 + x.err);
-  const double twice = 2 * s1;
-  const double gamma = up((std::fabs(s) + E) / (twice * s1));
+  const double w = 1 / (2 * s1);
+  const double gamma = up(2 * (std::fabs(s) + E) * w * w);
   if (!(gamma <= 0.5)) return {0, 0, std::numeric_limits<double>::infinity()};
-  const double delta = s / twice;
+  const double delta = s * w;
   const double ad = std::fabs(delta);
   const DW z = fast_two_sum(s1, delta);
-  return {z.hi, z.lo, up(up(up(E / twice + ad * gamma) * (1 + 2 * gamma)) + ad * 0x1p-52)};
+  return {z.hi, z.lo, up(up(up(E * w + ad * gamma) * (1 + 2 * gamma)) + ad * 0x1p-51)};
 }
 
 // ---------------------------------------------------------------- rounding
