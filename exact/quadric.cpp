@@ -697,9 +697,10 @@ bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& 
   if (!filtered_ray(a, h, c, &r2, formats, r, figures_exact, lagrange ? &cross2 : nullptr, &big,
                     accurate ? &disc_accurate : nullptr))
     return false;
-  // Where the figures' bounds fail (Δ' cancels beyond double-word: a line
-  // within some 2^-40 r of tangency), Δ' = a r² − |f × d|² exactly, as an
-  // expansion (exact/filter.hpp): each component of f × d the exact sum of
+  // Where the figures' bounds still fail (near tangency, where neither
+  // double-word nor the accurate form above leaves Δ' the bits a figure's
+  // rounding needs; rare since the accurate form), Δ' = a r² − |f × d|²
+  // exactly, as an expansion (exact/filter.hpp): each component of f × d the exact sum of
   // four 2Prods (f = fh + fl exactly), its square by the products of its
   // components, a r² = Σ d_i² r² by 2Prods of 2Prods; then Δ' and |f × d|²
   // bounded to their own ~2^-104 and the figures as before. The integers
