@@ -926,15 +926,21 @@ inline bool exact_cancellation(const Expansion* const* terms, const int* n, cons
 // figures need it only on a line near the centre). False if a bound is not
 // finite. Where the result still cannot prove a figure, the caller's exact
 // expansion does.
+// Component i of f × d exactly, for f held exactly as hi + lo (a 2Sum of
+// o − centre): f_j d_k − f_k d_j, the expansion of its four 2Prods.
+inline Expansion cross_component(const BV f[3], const double d[3], int i) {
+  const int j = (i + 1) % 3, k = (i + 2) % 3;
+  Expansion c;
+  c.add_product(f[j].hi, d[k]), c.add_product(f[j].lo, d[k]);
+  c.add_product(-f[k].hi, d[j]), c.add_product(-f[k].lo, d[j]);
+  return c;
+}
 inline bool sphere_lagrange(const BV f[3], const double d[3], const BV& r2, BV& disc, BV* cross2 = nullptr) {
   double t[48], u[24];
   int n = 0, m = 0;
   double rest = 0;
   for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3, k = (i + 2) % 3;
-    Expansion c;
-    c.add_product(f[j].hi, d[k]), c.add_product(f[j].lo, d[k]);
-    c.add_product(-f[k].hi, d[j]), c.add_product(-f[k].lo, d[j]);
+    Expansion c = cross_component(f, d, i);
     c.compress();
     const double H = c.n > 0 ? c.e[c.n - 1] : 0, L = c.n > 1 ? c.e[c.n - 2] : 0, M = c.n > 2 ? c.e[c.n - 3] : 0;
     double rho = 0;

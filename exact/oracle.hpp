@@ -216,6 +216,11 @@ QuadraticResult quadratic(double a, double b, double c, unsigned formats = kAllF
 // b² − 4ac < 0).
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign,
                                         unsigned formats = kAllFormats, Method m = Method::fast);
+// Where b² − 4ac > 0 and a ≠ 0, that value is one of the quadratic's two
+// roots: the larger when sign and a agree (sign/(2a) > 0), else the smaller —
+// the one rule of every method and of the expression routines' judge, which
+// takes it from the family's own roots.
+inline bool herbie_is_larger_root(double a, int sign) { return (sign > 0) == (a > 0); }
 
 // ------------------------------------------------------------ polyhedron
 

@@ -214,8 +214,7 @@ std::optional<Rounded> reference_herbie(double a, double b, double c, int sign, 
   ExactQuadratic k{Q(a), Q(b), Q(c)};
   if (sgn(k.a) == 0 || sgn(k.disc) < 0) return std::nullopt;
   if (sgn(k.disc) == 0) return detail::round_all(Q(-k.b / (2 * k.a)), formats);
-  // (−b + s√Δ)/(2a) is the larger root when s/(2a) > 0, else the smaller.
-  const bool larger = (sign > 0) == (sgn(k.a) > 0);
+  const bool larger = herbie_is_larger_root(a, sign);
   const Root value(Q(-k.b / (2 * k.a)), Q(Q(sign) / (2 * k.a)), k.disc);
   Mpfr g;
   guess_root(g.v, k, !larger);
@@ -430,7 +429,7 @@ std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsig
   const IntQuadratic k = int_quadratic_of(a, b, c);
   if (sgn(k.A) == 0 || sgn(k.D) < 0) return std::nullopt;
   if (sgn(k.D) == 0) return round_ratio(mpz_class(-k.B), mpz_class(2 * k.A), formats);
-  const bool larger = (sign > 0) == (sgn(k.A) > 0);
+  const bool larger = herbie_is_larger_root(a, sign);
   Approx ap(k.A, k.B, k.C, k.D);
   return round_simple_root(k, ap, !larger, formats);
 }
@@ -708,10 +707,7 @@ bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& 
   if (figures_exact && r.discriminant_sign != 0) {
     flt::Expansion cross2x, ar2x;
     for (int i = 0; i < 3; ++i) {
-      const int j = (i + 1) % 3, k = (i + 2) % 3;
-      flt::Expansion ci;
-      ci.add_product(f[j].hi, in.d[k]), ci.add_product(f[j].lo, in.d[k]);
-      ci.add_product(-f[k].hi, in.d[j]), ci.add_product(-f[k].lo, in.d[j]);
+      const flt::Expansion ci = flt::cross_component(f, in.d, i);
       for (int p = 0; p < ci.n; ++p) {  // ci² = Σ c_p² + 2 Σ_{p<q} c_p c_q
         cross2x.add_product(ci.e[p], ci.e[p]);
         for (int q = p + 1; q < ci.n; ++q) cross2x.add_product(2 * ci.e[p], ci.e[q]);
@@ -1086,15 +1082,12 @@ QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats, Method m) {
   for (double x : {a, b, c}) pre::finite(x, "coef");
   // Filtered: the quadratic's two proven roots (smaller first), of which
-  // (−b + sign √Δ)/2a is the larger when sign and a agree — as fast_herbie
-  // picks it. The filter never proves Δ = 0, a = 0 or Δ < 0 gives no root.
-  // (The expression judge called the integers on every case: a tenth of a
-  // quadratic campaign.)
+  // (−b + sign √Δ)/2a is the one herbie_is_larger_root picks. The filter
+  // never proves Δ = 0, a = 0 or Δ < 0 gives no root.
   if (m == Method::filtered)
     if (auto r = filtered_quadratic(a, b, c, formats)) {
       if (r->verdict != QuadraticVerdict::two) return std::nullopt;
-      const bool larger = (sign > 0) == (a > 0);
-      return r->roots[larger ? 1 : 0];
+      return r->roots[herbie_is_larger_root(a, sign) ? 1 : 0];
     }
   return m == Method::reference ? reference_herbie(a, b, c, sign, formats) : fast_herbie(a, b, c, sign, formats);
 }

@@ -112,14 +112,14 @@ class QuadraticFamily final : public Family {
     if (r.shape == Shape::expression) {
       const auto& k = seen.as<QuadraticCase>().coef;
       // Where the quadratic has two simple roots, Herbie's (−b ± √Δ)/2a is
-      // one of them — the larger where the expression's sign and a's agree —
-      // and the family's exact answer holds it already, rounded: the oracle
-      // is not asked again (each expression routine asked it once more,
-      // which on bit-pattern coefficients the filter leaves to the integers
-      // cost a sixth of the campaign). A root not rounded to this type (NaN:
-      // a real root never rounds to it) is asked for.
+      // one of them (exact::herbie_is_larger_root) and the family's exact
+      // answer holds it already, rounded: the oracle is not asked again
+      // (each expression routine asked it once more, which on bit-pattern
+      // coefficients the filter leaves to the integers cost a quarter of
+      // the campaign). A root not rounded to this type (NaN: a real root
+      // never rounds to it) is asked for.
       if (ex.verdict == "two" && k[0] != 0) {
-        const exact::Rounded& root = ex.roots[(r.param > 0) == (k[0] > 0) ? 1 : 0];
+        const exact::Rounded& root = ex.roots[exact::herbie_is_larger_root(k[0], r.param) ? 1 : 0];
         if (!std::isnan(rounded_in(root, r.type))) return judge_value(r.type, a.value, root);
       }
       return judge_value(r.type, a.value, exact::herbie_quadratic(k[0], k[1], k[2], r.param, format_of(r.type), m));
