@@ -20,6 +20,16 @@ struct MeshFile {
 // The file's faces as triangles: a face of n > 3 vertices becomes the fan
 // (0, i, i + 1); a face of fewer than three vertices, an index out of range
 // or a non-finite coordinate is an error naming the face or vertex.
+// Every count the file states (OFF's vertices, faces and face sizes, PLY's
+// element counts and list lengths, a binary STL's triangles) is first held
+// against what the rest of the file can hold, so that no reader allocates
+// for a claim the file cannot back; a file that is not .off, .ply, .obj or
+// .stl is refused.
 MeshFile read_mesh_file(const std::string& path);
+
+// The first count of a mesh file's text (named by its path's extension)
+// that the file cannot hold, as an error naming the file and line; empty
+// when every count fits.
+std::string mesh_file_counts_error(const std::string& path, const std::string& text);
 
 }  // namespace graze::exact

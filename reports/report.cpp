@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -723,7 +724,36 @@ std::string report_markdown(const json& report) {
   return md.str();
 }
 
+namespace {
+
+// A file of the render folder read whole, if it is a regular file (not a
+// FIFO, which would block, nor a device such as /dev/zero, which never
+// ends) of at most `cap` bytes; else the problem.
+std::string read_bounded(const std::filesystem::path& p, std::uintmax_t cap, std::string& problem) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(p, ec);
+  if (ec || !std::filesystem::is_regular_file(st)) {
+    problem = "not a regular file";
+    return {};
+  }
+  const auto size = std::filesystem::file_size(p, ec);
+  if (ec || size > cap) {
+    problem = "larger than " + std::to_string(cap >> 20) + " MiB";
+    return {};
+  }
+  std::ifstream in(p, std::ios::binary);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return bytes;
+}
+
+}  // namespace
+
 json load_renders(const std::string& dir, bool with_images, std::vector<std::string>& problems) {
+  // Budgets: a summary of 16 MiB at most, an image of 16 MiB, and 256 MiB of
+  // images in all, each image inlined once.
+  constexpr std::uintmax_t kSummaryCap = 16u << 20, kImageCap = 16u << 20, kImagesCap = 256u << 20;
   json out = json::array();
   std::vector<std::filesystem::path> files;
   std::error_code ec;
@@ -740,13 +770,15 @@ json load_renders(const std::string& dir, bool with_images, std::vector<std::str
       if (!std::isalnum(c) && c != '_' && c != '-' && c != '.') return false;
     return true;
   };
+  std::map<std::string, std::string> shown;  // image -> where it is shown
+  std::uintmax_t inlined = 0;
   for (const auto& f : files) {
     const std::string where = valid_utf8(f.string());
     try {
-      std::ifstream in(f, std::ios::binary);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      const json j = json::parse(ss.str());
+      std::string problem;
+      const std::string text = read_bounded(f, kSummaryCap, problem);
+      if (!problem.empty()) throw std::runtime_error(problem);
+      const json j = json::parse(text);
       if (!j.is_object() || j.value("schema", std::string()) != "graze.render/1") continue;  // not a render summary
       json r = {{"scene", valid_utf8(j.at("scene").get<std::string>())},
                 {"summary", valid_utf8(j.value("summary", std::string()))},
@@ -763,16 +795,19 @@ json load_renders(const std::string& dir, bool with_images, std::vector<std::str
                      {"max", b["max"].is_number() ? b["max"] : json(nullptr)}};
         const std::string png = x.at("png").get<std::string>();
         if (!plain_name(png)) throw std::runtime_error("image name '" + valid_utf8(png) + "' is not a plain file name");
+        const std::string here = r["scene"].get<std::string>() + ", " + y["routine"].get<std::string>();
+        if (const auto it = shown.find(png); it != shown.end())
+          throw std::runtime_error("image '" + png + "' is already shown (" + it->second + ")");
+        shown[png] = here;
         y["png"] = png;
         if (with_images) {
-          const auto path = std::filesystem::path(dir) / png;
-          if (std::filesystem::file_size(path, ec) > (16u << 20) || ec)
-            throw std::runtime_error("image '" + png + "' is missing or larger than 16 MiB");
-          std::ifstream pin(path, std::ios::binary);
-          std::stringstream ps;
-          ps << pin.rdbuf();
-          const std::string bytes = ps.str();
+          std::string why;
+          const std::string bytes = read_bounded(std::filesystem::path(dir) / png, kImageCap, why);
+          if (!why.empty()) throw std::runtime_error("image '" + png + "': " + why);
           if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) throw std::runtime_error("'" + png + "' is not a PNG image");
+          if (inlined + bytes.size() > kImagesCap)
+            throw std::runtime_error("image '" + png + "' would take the report's images past 256 MiB");
+          inlined += bytes.size();
           y["png_base64"] = base64(bytes);
         }
         r["routines"].push_back(std::move(y));

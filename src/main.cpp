@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <sstream>
 #include <thread>
 
@@ -25,6 +26,7 @@
 #include "src/store.hpp"
 #include "reports/report.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include "fuzz/search.hpp"
 #include "src/plugin.hpp"
@@ -93,12 +95,33 @@ bool each_case_line(const std::string& file, OnCase on_case, OnError on_error) {
 
 // An output file, opened before the work (a path that cannot be written
 // fails at once, not after an hour's campaign) and checked when closed (a
-// full disk is an error, not a quietly short file).
+// full disk is an error, not a quietly short file). A regular file (or a new
+// one) is written beside itself and renamed into place when whole, so that a
+// command that fails midway leaves the earlier file as it was; anything else
+// (/dev/stdout, a pipe) is written in place.
 class OutputFile {
  public:
   explicit OutputFile(std::string path) : path_(std::move(path)) {
-    if (!path_.empty()) out_.open(path_, std::ios::binary | std::ios::trunc);
+    if (path_.empty()) return;
+    std::error_code ec;
+    const auto st = std::filesystem::status(path_, ec);
+    const bool in_place = !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st);
+    if (in_place) {
+      out_.open(path_, std::ios::binary | std::ios::trunc);
+      return;
+    }
+    std::string t = path_ + ".tmp-XXXXXX";
+    const int fd = mkstemp(t.data());
+    if (fd < 0) return;
+    ::close(fd);
+    temp_ = t;
+    out_.open(temp_, std::ios::binary | std::ios::trunc);
   }
+  ~OutputFile() {
+    if (!temp_.empty()) std::remove(temp_.c_str());
+  }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
   bool wanted() const { return !path_.empty(); }
   bool opened() const { return path_.empty() || out_.is_open(); }
   // Empty on success, else the message.
@@ -108,12 +131,22 @@ class OutputFile {
     out_.flush();
     out_.close();
     if (out_.fail()) return "cannot write '" + path_ + "' (" + std::strerror(errno) + ")";
+    if (!temp_.empty()) {
+      // mkstemp's file is the user's only (0600): the output gets the mode a
+      // new file would have.
+      const mode_t mask = ::umask(0);
+      ::umask(mask);
+      ::chmod(temp_.c_str(), 0666 & ~mask);
+      if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+        return "cannot write '" + path_ + "' (" + std::strerror(errno) + ")";
+      temp_.clear();
+    }
     return {};
   }
   const std::string& path() const { return path_; }
 
  private:
-  std::string path_;
+  std::string path_, temp_;
   std::ofstream out_;
 };
 
@@ -450,8 +483,20 @@ struct PluginArgs {
         ->type_name("LIB");
     app->add_flag("--in-process", in_process, "run plugin routines inside graze (trusted code: faster, but a crash "
                                               "ends graze) instead of in worker processes");
-    app->add_option("--case-timeout", case_timeout, "seconds a plugin routine may take on one case (default 1)")
-        ->check(CLI::PositiveNumber);
+    app->add_option("--case-timeout", case_timeout,
+                    "seconds a plugin routine may take on one case (default 1; more than 0, at most 86400)")
+        ->check([](const std::string& v) -> std::string {
+          double x = 0;
+          std::size_t used = 0;
+          try {
+            x = std::stod(v, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used == 0 || used != v.size()) return "not a number of seconds: '" + v + "'";
+          if (!(x > 0) || !(x <= 86400)) return "must be more than 0 and at most 86400 seconds (a day), not " + v;
+          return {};
+        });
   }
   // Loads the plugins; false (with the message on stderr) when one is refused.
   bool load(const char* command) const {
@@ -644,9 +689,13 @@ CLI::Validator unsigned_64() {
 
 int main(int argc, char** argv) {
   // A worker for out-of-process plugin routines (src/plugin.hpp), started by
-  // graze itself: graze __worker PLUGIN TIMEOUT_MS.
-  if (argc == 4 && std::string(argv[1]) == "__worker")
-    return graze::plugins::worker_main(argv[2], std::atof(argv[3]) / 1000.0);
+  // graze itself: graze __worker PLUGIN TIMEOUT_MS PARENT_PID.
+  if (argc == 5 && std::string(argv[1]) == "__worker")
+    return graze::plugins::worker_main(argv[2], std::atof(argv[3]) / 1000.0, std::atol(argv[4]));
+  // A failed allocation is std::bad_alloc, an error graze can name, never an
+  // abort: mimalloc, the campaigns' allocator, aborts on a failed `new`
+  // unless a new-handler is installed.
+  std::set_new_handler([] { throw std::bad_alloc(); });
   CLI::App app{"graze: an exact-arithmetic robustness testbed for ray-intersection code"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "graze 0.1.0");
@@ -827,6 +876,9 @@ int main(int argc, char** argv) {
   int status = kUsage;
   try {
     status = dispatch();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "graze: out of memory (a limit, or an input asking for more than the machine has)\n";
+    return kUsage;
   } catch (const std::exception& e) {  // a bug: said, not std::terminate
     std::cerr << "graze: internal error (a bug): " << e.what() << '\n';
     return kUsage;

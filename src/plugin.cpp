@@ -7,9 +7,14 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <pthread.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -158,7 +163,13 @@ inline void copy_bytes(void* to, const void* from, std::size_t n) {
   if (n) std::memcpy(to, from, n);
 }
 
-constexpr std::uint32_t kTableMagic = 0x4752'5a54, kRequestMagic = 0x4752'5a51, kAnswerMagic = 0x4752'5a41;
+// The protocol. Requests go parent -> worker; answers come back as records,
+// each opening with its magic. Every record names its request (a sequence
+// number) and its case (an index within the batch), so that a lost, extra or
+// forged record is seen for what it is and can never shift the blame to
+// another case.
+constexpr std::uint32_t kTableMagic = 0x4752'5a54, kRequestMagic = 0x4752'5a51, kAnswerMagic = 0x4752'5a41,
+                        kNoteMagic = 0x4752'5a4e, kEndMagic = 0x4752'5a45;
 constexpr int kTimeoutExit = 124;
 // The worker's protocol runs on fds of its own: audited code that prints
 // (ODE warns on stdout) writes to /dev/null, never into the answers.
@@ -170,6 +181,16 @@ constexpr int kRequestFd = 3, kAnswerFd = 4;
 constexpr std::uint32_t kSameTail = 0x8000'0000u;
 constexpr std::uint32_t kRayReals = 6;
 constexpr std::size_t kSameTailAbove = 64;  // reals: smaller cases are sent whole
+// Request flags. Careful: one case, checked for everything the fast path
+// checks only once a request (a timer left armed); its death is its own.
+constexpr std::uint32_t kCareful = 1;
+// End-of-request status bits.
+constexpr std::uint32_t kTimerLeft = 1;  // a timer with graze's handler fired or was left armed
+// Note kinds: what ended the worker on the note's case.
+constexpr std::uint32_t kNoteSignal = 1, kNoteTimeout = 2;
+// The longest --case-timeout (a day): past it the watchdog's nanoseconds
+// would overflow, and a day is "never" for one ray.
+constexpr double kMaxCaseTimeout = 86400;
 
 bool write_all(int fd, const void* p, std::size_t n) {
   const char* c = static_cast<const char*>(p);
@@ -195,25 +216,47 @@ struct Out {
   }
 };
 
+std::int64_t now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Waits until fd is ready for `events`, the peer process has ended (pidfd
+// readable; −1: not watched) or the deadline passes. 1: ready, 0: deadline,
+// −1: error, −2: the peer ended with fd not ready.
+int wait_fd(int fd, short events, int pidfd, std::int64_t deadline_ms) {
+  for (;;) {
+    const std::int64_t left = deadline_ms < 0 ? -1 : std::max<std::int64_t>(0, deadline_ms - now_ms());
+    pollfd p[2] = {{fd, events, 0}, {pidfd, POLLIN, 0}};
+    const int r = poll(p, pidfd >= 0 ? 2 : 1, static_cast<int>(std::min<std::int64_t>(left, 1 << 30)));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) return -1;
+    if (p[0].revents) return 1;
+    if (r > 0 && p[1].revents) {
+      // The worker has ended: whatever it wrote is in the pipe now (a helper
+      // process of the audited code may still hold the pipe open).
+      pollfd q{fd, events, 0};
+      return poll(&q, 1, 0) > 0 ? 1 : -2;
+    }
+    if (r == 0) return 0;
+  }
+}
+
 // Reads from a file descriptor through a buffer, with an optional deadline
-// for each refill (a silent peer is a timeout, not a hang).
+// for each refill (a silent peer is a timeout, not a hang) and an optional
+// pidfd (a peer that ended is an end of file, whoever holds the pipe).
 struct In {
   int fd;
   int timeout_ms = -1;  // −1: wait for ever
+  int pidfd = -1;
   bool timed_out = false;
   std::vector<char> buf = std::vector<char>(1 << 16);
   std::size_t pos = 0, len = 0;
   bool refill() {
-    if (timeout_ms >= 0) {
-      pollfd pfd{fd, POLLIN, 0};
-      int r;
-      do r = poll(&pfd, 1, timeout_ms);
-      while (r < 0 && errno == EINTR);
-      if (r == 0) {
-        timed_out = true;
-        return false;
-      }
-      if (r < 0) return false;
+    if (timeout_ms >= 0 || pidfd >= 0) {
+      const int r = wait_fd(fd, POLLIN, pidfd, timeout_ms < 0 ? -1 : now_ms() + timeout_ms);
+      if (r == 0) timed_out = true;
+      if (r <= 0) return false;
     }
     ssize_t k;
     do k = ::read(fd, buf.data(), buf.size());
@@ -244,17 +287,49 @@ struct In {
   }
 };
 
+// Writes all of p to a non-blocking fd by the deadline, unless the peer ends.
+bool write_by(int fd, const void* p, std::size_t n, int pidfd, std::int64_t deadline_ms) {
+  const char* c = static_cast<const char*>(p);
+  while (n > 0) {
+    const ssize_t k = ::write(fd, c, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+      if (wait_fd(fd, POLLOUT, pidfd, deadline_ms) != 1) return false;
+      continue;
+    }
+    if (k <= 0) return false;
+    c += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
 struct AnswerRecord {
   std::uint32_t magic = kAnswerMagic;
+  std::uint32_t seq = 0, index = 0;
   std::uint32_t fpenv = 0;
   std::uint8_t hit = 0, inside = 0, applicable = 1, pad = 0;
   std::int32_t root_count = 0, triangle = -1;
   long double t = 0, t1 = 0, value = 0, r0 = 0, r1 = 0;
   std::uint32_t hits = 0, fault_len = 0;
 };
+// What ended the worker on a case: written by its own signal handler or
+// watchdog, after the answers before the case.
+struct NoteRecord {
+  std::uint32_t magic = kNoteMagic;
+  std::uint32_t seq = 0, index = 0, kind = 0;
+  std::int32_t sig = 0;
+};
+// The end of a request: every case answered, and what the worker saw after.
+struct EndRecord {
+  std::uint32_t magic = kEndMagic;
+  std::uint32_t seq = 0, count = 0, status = 0;
+};
 
-void encode_answer(Out& o, const Answer& a) {
+void encode_answer(Out& o, const Answer& a, std::uint32_t seq, std::uint32_t index) {
   AnswerRecord r;
+  r.seq = seq;
+  r.index = index;
   r.fpenv = a.fpenv;
   r.hit = a.hit;
   r.inside = a.inside;
@@ -269,9 +344,11 @@ void encode_answer(Out& o, const Answer& a) {
   o.b.insert(o.b.end(), a.fault.begin(), a.fault.end());
 }
 
-bool decode_answer(In& in, Answer& a) {
-  AnswerRecord r;
-  if (!in.get(r) || r.magic != kAnswerMagic || r.hits > (1u << 24) || r.fault_len > 4096) return false;
+// The rest of an answer record whose magic has been read.
+bool decode_answer(In& in, Answer& a, AnswerRecord& r) {
+  if (!in.raw(reinterpret_cast<char*>(&r) + sizeof r.magic, sizeof r - sizeof r.magic) || r.hits > (1u << 24) ||
+      r.fault_len > 4096)
+    return false;
   a = Answer{};
   a.fpenv = r.fpenv;
   a.hit = r.hit, a.inside = r.inside, a.applicable = r.applicable;
@@ -295,6 +372,12 @@ char* g_answers = nullptr;
 std::atomic<std::size_t> g_answers_len{0};
 std::size_t g_answers_cap = 0;
 std::mutex g_answers_mu;
+// Who the worker is, and where it is: a process forked by the audited code
+// is not the worker (its copy of these says so), and a note names the case.
+pid_t g_worker_pid = 0;
+volatile sig_atomic_t g_forked = 0, g_timer_fired = 0;
+std::atomic<std::uint32_t> g_seq{0}, g_index{0};
+std::atomic<bool> g_in_call{false};
 
 void flush_answers_raw() {
   const std::size_t n = g_answers_len.load();
@@ -302,18 +385,66 @@ void flush_answers_raw() {
   g_answers_len = 0;
 }
 
+void write_note(std::uint32_t kind, int sig) {
+  NoteRecord r;
+  r.seq = g_seq, r.index = g_index, r.kind = kind, r.sig = sig;
+  write_all(kAnswerFd, &r, sizeof r);
+}
+
+// A child of the audited code (a helper whose exec failed, a fork that falls
+// through into graze's loop) must not hold or speak on the worker's channel.
+void on_fork_child() {
+  g_forked = 1;
+  ::close(kRequestFd);
+  ::close(kAnswerFd);
+}
+
 void on_fatal_signal(int sig) {
-  // The answers before the crashing case, then death by the same signal:
-  // the parent reads them and names the signal.
-  flush_answers_raw();
+  // The answers before the crashing case and a note naming it, then death by
+  // the same signal. Only the worker itself, and only inside a call: a
+  // death elsewhere names no case, and the parent finds the culprit alone.
+  if (!g_forked && getpid() == g_worker_pid && g_in_call) {
+    flush_answers_raw();
+    write_note(kNoteSignal, sig);
+  }
   signal(sig, SIG_DFL);
   raise(sig);
 }
 
-void append_answer(const Answer& a) {
+// A timer signal with graze's handler still in place: the audited code armed
+// a timer and handles no signal of it, which would end a real process. It is
+// remembered, and the request's end says so.
+void on_timer_signal(int) { g_timer_fired = 1; }
+
+constexpr int kTimerSignals[] = {SIGALRM, SIGVTALRM, SIGPROF};
+constexpr int kTimerWhich[] = {ITIMER_REAL, ITIMER_VIRTUAL, ITIMER_PROF};
+
+// The timer signal whose timer the audited code left armed, or that fired,
+// with graze's handler still its disposition (0: none); disarms them.
+int timer_left() {
+  int found = 0;
+  for (int i = 0; i < 3; ++i) {
+    struct sigaction sa {};
+    sigaction(kTimerSignals[i], nullptr, &sa);
+    if (sa.sa_handler != on_timer_signal) continue;  // the code's own handler: its business
+    itimerval v{};
+    getitimer(kTimerWhich[i], &v);
+    const bool armed = v.it_value.tv_sec || v.it_value.tv_usec;
+    if (armed) {
+      const itimerval zero{};
+      setitimer(kTimerWhich[i], &zero, nullptr);
+    }
+    if ((armed || g_timer_fired) && !found) found = kTimerSignals[i];
+  }
+  if (g_timer_fired && !found) found = SIGALRM;
+  g_timer_fired = 0;
+  return found;
+}
+
+void append_answer(const Answer& a, std::uint32_t seq, std::uint32_t index) {
   static Out o;
   o.b.clear();
-  encode_answer(o, a);
+  encode_answer(o, a, seq, index);
   std::lock_guard<std::mutex> lock(g_answers_mu);
   if (g_answers_len + o.b.size() > g_answers_cap) {
     flush_answers_raw();
@@ -345,10 +476,52 @@ Answer call_checked(const Family& f, const graze_routine& r, const PluginCase& c
   return a;
 }
 
+std::string signal_name(int sig) {
+  switch (sig) {
+    case SIGSEGV: return "SIGSEGV";
+    case SIGBUS: return "SIGBUS";
+    case SIGFPE: return "SIGFPE";
+    case SIGILL: return "SIGILL";
+    case SIGABRT: return "SIGABRT";
+    case SIGTRAP: return "SIGTRAP";
+    case SIGSYS: return "SIGSYS";
+    case SIGKILL: return "SIGKILL";
+    case SIGTERM: return "SIGTERM";
+    case SIGALRM: return "SIGALRM";
+    case SIGVTALRM: return "SIGVTALRM";
+    case SIGPROF: return "SIGPROF";
+    case SIGXCPU: return "SIGXCPU";
+    case SIGHUP: return "SIGHUP";
+    case SIGINT: return "SIGINT";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGUSR2: return "SIGUSR2";
+    case SIGPIPE: return "SIGPIPE";
+    default: return "SIG" + std::to_string(sig);
+  }
+}
+
 }  // namespace
 
-int worker_main(const std::string& path, double case_timeout) {
+double checked_case_timeout(double seconds) {
+  if (!(seconds > 0) || !(seconds <= kMaxCaseTimeout))
+    throw PluginError("--case-timeout " + std::to_string(seconds) + ": must be more than 0 and at most " +
+                      std::to_string(static_cast<int>(kMaxCaseTimeout)) + " seconds (a day)");
+  return seconds;
+}
+
+int worker_main(const std::string& path, double case_timeout, long parent) {
+  // The worker dies with the thread that started it (graze killed with -9
+  // leaves no worker spinning); if that thread is gone already, so is it.
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (parent > 0 && getppid() != parent) return 1;
+  g_worker_pid = getpid();
+  // The channel is the worker's alone: a program the audited code execs does
+  // not inherit it, and a child it forks closes it.
+  fcntl(kRequestFd, F_SETFD, FD_CLOEXEC);
+  fcntl(kAnswerFd, F_SETFD, FD_CLOEXEC);
+  pthread_atfork(nullptr, nullptr, on_fork_child);
   signal(SIGPIPE, SIG_DFL);
+  if (!(case_timeout > 0) || case_timeout > kMaxCaseTimeout) case_timeout = kMaxCaseTimeout;
   keep_buffers_mapped();
   Out hello;
   hello.put(kTableMagic);
@@ -361,6 +534,7 @@ int worker_main(const std::string& path, double case_timeout) {
     write_all(kAnswerFd, hello.b.data(), hello.b.size());
     return 0;
   }
+  if (g_forked) _exit(0);  // a constructor of the library forked, and this is the child
   hello.put(std::uint32_t{0});
   hello.str(lib.info.name);
   hello.put(static_cast<std::uint32_t>(lib.info.routines.size()));
@@ -387,9 +561,14 @@ int worker_main(const std::string& path, double case_timeout) {
     sa.sa_flags = SA_ONSTACK;
     sigaction(sig, &sa, nullptr);
   }
+  for (int sig : kTimerSignals) {
+    struct sigaction sa {};
+    sa.sa_handler = on_timer_signal;
+    sa.sa_flags = SA_ONSTACK | SA_RESTART;
+    sigaction(sig, &sa, nullptr);
+  }
   // The watchdog: a case past the timeout ends the worker (exit 124) after
-  // the answers before it are written.
-  std::atomic<bool> in_call{false};
+  // the answers before it and a note naming it are written.
   std::atomic<long long> call_start{0};
   const long long limit_ns = static_cast<long long>(case_timeout * 1e9);
   auto now_ns = [] {
@@ -399,9 +578,10 @@ int worker_main(const std::string& path, double case_timeout) {
   std::thread([&] {
     for (;;) {
       std::this_thread::sleep_for(std::chrono::milliseconds(std::clamp<long long>(limit_ns / 4'000'000, 1, 50)));
-      if (in_call && now_ns() - call_start > limit_ns) {
+      if (g_in_call && now_ns() - call_start > limit_ns) {
         std::lock_guard<std::mutex> lock(g_answers_mu);
         flush_answers_raw();
+        write_note(kNoteTimeout, 0);
         _exit(kTimeoutExit);
       }
     }
@@ -410,10 +590,15 @@ int worker_main(const std::string& path, double case_timeout) {
   const FpEnv clean = fpenv_now();
   std::vector<PluginScratch> scratch(lib.info.routines.size());
   In in{kRequestFd};
+  // Answers are written at least this often, so that a batch of slow cases
+  // never looks like a silent worker to the parent.
+  constexpr long long kFlushEveryNs = 250'000'000;
   for (;;) {
-    std::uint32_t magic = 0, routine = 0, n = 0;
+    std::uint32_t magic = 0, seq = 0, routine = 0, n = 0, flags = 0;
     if (!in.get(magic)) return 0;  // the parent closed the pipe
-    if (magic != kRequestMagic || !in.get(routine) || !in.get(n) || routine >= lib.info.routines.size()) return 2;
+    if (magic != kRequestMagic || !in.get(seq) || !in.get(routine) || !in.get(n) || !in.get(flags) ||
+        routine >= lib.info.routines.size())
+      return 2;
     // The whole batch is read before any answer is written (so that neither
     // side blocks on a full pipe), into one buffer.
     static std::vector<char> batch;
@@ -431,9 +616,11 @@ int worker_main(const std::string& path, double case_timeout) {
       copy_bytes(batch.data() + at[i] + 4, &ni, 4);
       if (!in.raw(batch.data() + at[i] + 8, bytes - 8)) return 2;
     }
+    g_seq = seq;
     const graze_routine& r = lib.table.routines[routine];
     const Family* fam = find_family(r.family);
     PluginCase c;
+    long long last_flush = now_ns();
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t nr = 0, ni = 0;
       const char* p = batch.data() + at[i];
@@ -447,14 +634,34 @@ int worker_main(const std::string& path, double case_timeout) {
         copy_bytes(c.reals.data(), p + 8, nr * sizeof(double));
         copy_bytes(c.ints.data(), p + 8 + nr * sizeof(double), ni * sizeof(long long));
       }
-      call_start = now_ns();
-      in_call = true;
-      const Answer a = call_checked(*fam, r, c, scratch[routine], clean);
-      in_call = false;
-      append_answer(a);
+      g_index = i;
+      const long long start = now_ns();
+      call_start = start;
+      g_in_call = true;
+      Answer a = call_checked(*fam, r, c, scratch[routine], clean);
+      g_in_call = false;
+      if (g_forked) _exit(0);  // the audited code forked, and this is the child
+      if (flags & kCareful) {
+        if (const int sig = timer_left()) {
+          a = Answer{};
+          a.fault = "crash:" + signal_name(sig) + " (a timer left armed with no handler)";
+        }
+      }
+      append_answer(a, seq, i);
+      if (start - last_flush > kFlushEveryNs) {
+        std::lock_guard<std::mutex> lock(g_answers_mu);
+        flush_answers_raw();
+        last_flush = start;
+      }
     }
+    if (getpid() != g_worker_pid) _exit(0);  // forked past pthread_atfork (a raw clone)
+    EndRecord end;
+    end.seq = seq;
+    end.count = n;
+    end.status = timer_left() ? kTimerLeft : 0;
     std::lock_guard<std::mutex> lock(g_answers_mu);
     flush_answers_raw();
+    write_all(kAnswerFd, &end, sizeof end);
   }
 }
 
@@ -465,21 +672,6 @@ namespace {
 std::vector<std::string>& worker_prefix() {
   static std::vector<std::string> p = {"/proc/self/exe", "__worker"};
   return p;
-}
-
-std::string signal_name(int sig) {
-  switch (sig) {
-    case SIGSEGV: return "SIGSEGV";
-    case SIGBUS: return "SIGBUS";
-    case SIGFPE: return "SIGFPE";
-    case SIGILL: return "SIGILL";
-    case SIGABRT: return "SIGABRT";
-    case SIGTRAP: return "SIGTRAP";
-    case SIGSYS: return "SIGSYS";
-    case SIGKILL: return "SIGKILL";
-    case SIGTERM: return "SIGTERM";
-    default: return "SIG" + std::to_string(sig);
-  }
 }
 
 // Cases encoded for the wire, one after the other, and where each starts.
@@ -498,15 +690,47 @@ struct Encoded {
   }
 };
 
-// Whether process pid ends within ms milliseconds (its status in st): a
-// worker that failed on a case is flushing its answers and re-raising.
-bool exited_within(pid_t pid, int& st, int ms) {
-  for (int waited = 0;; waited += 5) {
-    const pid_t r = waitpid(pid, &st, WNOHANG);
-    if (r == pid || r < 0) return true;
-    if (waited >= ms) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+// Text from a plugin shown to a person (a description on a terminal, in a
+// report): control characters, which could move a terminal's cursor or
+// forge a line (C0, DEL, C1 as UTF-8), and bytes that are not UTF-8 are
+// written as \xNN.
+std::string printable(const std::string& s) {
+  static const char hex[] = "0123456789abcdef";
+  std::string out;
+  auto escape = [&](unsigned char v) {
+    out += "\\x";
+    out += hex[v >> 4];
+    out += hex[v & 15];
+  };
+  const auto* u = reinterpret_cast<const unsigned char*>(s.data());
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned char ch = u[i];
+    if (ch < 0x80) {
+      if (ch < 0x20 || ch == 0x7F) escape(ch);
+      else out += static_cast<char>(ch);
+      ++i;
+      continue;
+    }
+    // A well-formed UTF-8 sequence (no overlong form, no surrogate, at most U+10FFFF).
+    const std::size_t len = ch >= 0xC2 && ch <= 0xDF ? 2 : ch >= 0xE0 && ch <= 0xEF ? 3 : ch >= 0xF0 && ch <= 0xF4 ? 4 : 0;
+    bool ok = len > 0 && i + len <= s.size();
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (u[i + k] & 0xC0) == 0x80;
+    if (ok && len == 3) ok = !(ch == 0xE0 && u[i + 1] < 0xA0) && !(ch == 0xED && u[i + 1] >= 0xA0);
+    if (ok && len == 4) ok = !(ch == 0xF0 && u[i + 1] < 0x90) && !(ch == 0xF4 && u[i + 1] >= 0x90);
+    if (ok && len == 2 && ch == 0xC2 && u[i + 1] <= 0x9F) {  // a C1 control
+      escape(u[i + 1]);
+      i += 2;
+      continue;
+    }
+    if (!ok) {
+      escape(ch);
+      ++i;
+      continue;
+    }
+    out.append(s, i, len);
+    i += len;
   }
+  return out;
 }
 
 // A worker process and its two pipes.
@@ -521,30 +745,48 @@ class Worker {
   const TableInfo& start() {
     stop();
     int to[2], from[2];
-    if (pipe2(to, O_CLOEXEC) != 0 || pipe2(from, O_CLOEXEC) != 0) throw PluginError("cannot create a pipe");
+    if (pipe2(to, O_CLOEXEC) != 0) throw PluginError("cannot create a pipe");
+    if (pipe2(from, O_CLOEXEC) != 0) {
+      ::close(to[0]);
+      ::close(to[1]);
+      throw PluginError("cannot create a pipe");
+    }
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, to[0], kRequestFd);
     posix_spawn_file_actions_adddup2(&fa, from[1], kAnswerFd);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    // A process group of its own: helpers the audited code starts end with
+    // the worker (kill of the group), not as orphans holding its pipes.
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
     std::vector<std::string> args = worker_prefix();
     args.push_back(path_);
     args.push_back(std::to_string(static_cast<long long>(timeout_ * 1000)));
+    args.push_back(std::to_string(static_cast<long>(getpid())));
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid_, argv[0], &fa, &attr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
     ::close(to[0]);
     ::close(from[1]);
     to_ = to[1];
     from_ = from[0];
     if (rc != 0) {
+      pid_ = -1;
       stop();
       throw PluginError(std::string("cannot start a worker (") + args[0] + "): " + std::strerror(rc));
     }
-    In in{from_, 30000};
+    fcntl(to_, F_SETFL, fcntl(to_, F_GETFL) | O_NONBLOCK);
+#ifdef SYS_pidfd_open
+    pidfd_ = static_cast<int>(syscall(SYS_pidfd_open, pid_, 0));
+#endif
+    In in{from_, 30000, pidfd_};
     std::uint32_t magic = 0, status = 0, count = 0;
     if (!in.get(magic) || magic != kTableMagic || !in.get(status)) {
       stop();
@@ -554,15 +796,21 @@ class Worker {
       std::string msg;
       in.str(msg);
       stop();
-      throw PluginError(msg);
+      throw PluginError(printable(msg));
     }
     TableInfo t;
-    if (!in.str(t.name) || !in.get(count)) throw PluginError(path_ + ": the worker sent a malformed table");
+    if (!in.str(t.name) || !in.get(count) || !valid_name(t.name.c_str()) || count > (1u << 16)) {
+      stop();
+      throw PluginError(path_ + ": the worker sent a malformed table");
+    }
     for (std::uint32_t i = 0; i < count; ++i) {
       RoutineInfo r;
       std::uint32_t type = 0;
-      if (!in.str(r.name) || !in.str(r.family) || !in.get(type) || !in.str(r.description) || !in.get(r.flags))
+      if (!in.str(r.name) || !in.str(r.family) || !in.get(type) || !in.str(r.description) || !in.get(r.flags) ||
+          !valid_name(r.name.c_str()) || !find_family(r.family) || (type != GRAZE_F32 && type != GRAZE_F64 && type != GRAZE_F80)) {
+        stop();
         throw PluginError(path_ + ": the worker sent a malformed table");
+      }
       r.type = static_cast<graze_scalar>(type);
       t.routines.push_back(r);
     }
@@ -576,78 +824,144 @@ class Worker {
     const std::size_t n = cases.offsets.size();
     std::vector<Answer> out(n);
     std::size_t next = 0;
-    // A worker that dies by a signal or its watchdog has written the answers
-    // before the case that killed it, so `next` is the culprit. One that
-    // exits (audited code calling exit(), _exit()) or garbles its answers
-    // may have lost answers it held: the rest of the batch then goes one
-    // case a request, so that the case that ends a worker is the one blamed.
-    bool one_at_a_time = false;
+    // A worker that dies in a call of the audited code by a signal graze's
+    // handler caught, or by its watchdog, writes a note naming the case, so
+    // that case is blamed at once. A death without a note (audited code
+    // that installs its own handler, resets it, calls exit(), garbles the
+    // answers, is killed from outside) names no case: the batch then goes
+    // one case a request from the first unanswered case, checked for
+    // everything, so that the case that ends a worker is the one blamed.
+    bool careful = false;
     while (next < n) {
       if (pid_ <= 0) start();
-      const std::size_t end = one_at_a_time ? next + 1 : n;
-      // The request: a header and the cases [next, end), as encoded.
+      const std::size_t begin = next, end = careful ? next + 1 : n;
+      const std::uint32_t seq = ++seq_;
+      // The request: a header and the cases [begin, end), as encoded.
       Out head;
       head.put(kRequestMagic);
+      head.put(seq);
       head.put(routine);
-      head.put(static_cast<std::uint32_t>(end - next));
+      head.put(static_cast<std::uint32_t>(end - begin));
+      head.put(careful ? kCareful : 0u);
       // The first record whole (a restarted worker has no previous mesh).
-      const std::vector<char> first = cases.whole_record(next);
-      const std::size_t from = next + 1 < n ? cases.offsets[next + 1] : cases.bytes.size();
+      const std::vector<char> first = cases.whole_record(begin);
+      const std::size_t from = begin + 1 < n ? cases.offsets[begin + 1] : cases.bytes.size();
       const std::size_t to = end < n ? cases.offsets[end] : cases.bytes.size();
-      bool ok = write_all(to_, head.b.data(), head.b.size()) && write_all(to_, first.data(), first.size()) &&
-                (to <= from || write_all(to_, cases.bytes.data() + from, to - from));
-      // The worker's own watchdog ends a case at the timeout; this deadline
-      // only catches a worker that stopped answering altogether.
-      In in{from_, static_cast<int>(timeout_ * 2000) + 5000};
-      while (ok && next < end) {
-        if (!decode_answer(in, out[next])) break;
-        ++next;
+      // The worker's own watchdog ends a case at the timeout, and it writes
+      // its answers at least every quarter second; these deadlines only
+      // catch a worker that stopped reading or answering altogether.
+      const int patience_ms = static_cast<int>(std::min(timeout_, kMaxCaseTimeout) * 2000) + 5000;
+      const std::int64_t write_deadline = now_ms() + patience_ms;
+      bool ok = write_by(to_, head.b.data(), head.b.size(), pidfd_, write_deadline) &&
+                write_by(to_, first.data(), first.size(), pidfd_, write_deadline) &&
+                (to <= from || write_by(to_, cases.bytes.data() + from, to - from, pidfd_, write_deadline));
+      bool write_timed_out = !ok && now_ms() >= write_deadline;
+      In in{from_, patience_ms, pidfd_};
+      bool garbled = false, noted = false;
+      NoteRecord note;
+      std::uint32_t status = 0;
+      bool ended = false;
+      while (ok) {
+        std::uint32_t magic = 0;
+        if (!in.get(magic)) break;
+        if (magic == kAnswerMagic && next < end) {
+          AnswerRecord r;
+          if (!decode_answer(in, out[next], r) || r.seq != seq || r.index != next - begin) {
+            garbled = true;
+            break;
+          }
+          ++next;
+        } else if (magic == kEndMagic && next == end) {
+          EndRecord e;
+          if (!in.raw(reinterpret_cast<char*>(&e) + sizeof e.magic, sizeof e - sizeof e.magic) || e.seq != seq ||
+              e.count != end - begin) {
+            garbled = true;
+            break;
+          }
+          status = e.status;
+          ended = true;
+          break;
+        } else if (magic == kNoteMagic && next < end) {
+          if (!in.raw(reinterpret_cast<char*>(&note) + sizeof note.magic, sizeof note - sizeof note.magic) ||
+              note.seq != seq || note.index != next - begin) {
+            garbled = true;
+            break;
+          }
+          noted = true;
+          break;
+        } else {
+          garbled = true;
+          break;
+        }
       }
-      if (next == end) continue;
-      // The worker died or hung on case `next`, or garbled its answers (it
-      // wrote to the protocol's fd): it is never waited for alive.
+      if (ended) {
+        if ((status & kTimerLeft) && !careful) {
+          // A timer armed somewhere in this request, its signal unhandled:
+          // the request again, a case at a time, finds the case that armed it.
+          careful = true;
+          next = begin;
+        }
+        continue;
+      }
+      // The worker died or hung on case `next`, or garbled its answers: it
+      // is never waited for alive.
+      const bool timed_out = in.timed_out || write_timed_out;
       int st = 0;
-      ::close(to_);
-      to_ = -1;
-      bool garbled = false;
-      if (in.timed_out) {
-        ::kill(pid_, SIGKILL);
-        waitpid(pid_, &st, 0);
-      } else if (!exited_within(pid_, st, 1000)) {
-        garbled = true;
-        ::kill(pid_, SIGKILL);
+      const bool dead = !timed_out && !garbled && exited_within(pid_, st, 1000);
+      if (!dead) garbled = garbled || !timed_out;
+      if (dead) {
+        ::kill(-pid_, SIGKILL);  // its helpers; the worker itself is reaped
+      } else {
+        kill_group();
         waitpid(pid_, &st, 0);
       }
       pid_ = -1;
-      ::close(from_);
-      from_ = -1;
+      stop();
       std::string fault;
-      if (in.timed_out) fault = "timeout";
+      if (noted && note.kind == kNoteTimeout) fault = "timeout";
+      else if (noted && note.kind == kNoteSignal) fault = "crash:" + signal_name(note.sig);
+      else if (timed_out) fault = "timeout";
       else if (garbled) fault = "crash:garbled answer";
       else if (WIFSIGNALED(st)) fault = "crash:" + signal_name(WTERMSIG(st));
-      else if (WIFEXITED(st) && WEXITSTATUS(st) == kTimeoutExit) fault = "timeout";
       else if (WIFEXITED(st)) fault = "crash:exit " + std::to_string(WEXITSTATUS(st));
       else fault = "crash";
-      const bool knows_its_case = in.timed_out || (WIFSIGNALED(st) && !garbled) ||
-                                  (WIFEXITED(st) && WEXITSTATUS(st) == kTimeoutExit);
-      if (!knows_its_case && !one_at_a_time && end - next > 1) {
-        one_at_a_time = true;  // nothing blamed yet: case `next` runs alone next
+      if (next == end) continue;  // every case answered; the worker died after (its end record lost)
+      if (!noted && !careful) {
+        careful = true;  // nothing blamed yet: case `next` runs alone next
         continue;
       }
       out[next] = Answer{};
       out[next].fault = fault;
       ++next;
+      careful = false;  // the culprit found; the rest as fast as before
     }
     return out;
   }
 
  private:
+  // Whether process pid ends within ms milliseconds (its status in st): a
+  // worker that failed on a case is flushing its answers and re-raising.
+  static bool exited_within(pid_t pid, int& st, int ms) {
+    for (int waited = 0;; waited += 5) {
+      const pid_t r = waitpid(pid, &st, WNOHANG);
+      if (r == pid || r < 0) return true;
+      if (waited >= ms) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  // The worker and every process of its group (helpers of the audited code).
+  void kill_group() {
+    if (pid_ <= 0) return;
+    ::kill(-pid_, SIGKILL);
+    ::kill(pid_, SIGKILL);
+  }
   void stop() {
     if (to_ >= 0) ::close(to_);
     if (from_ >= 0) ::close(from_);
-    to_ = from_ = -1;
+    if (pidfd_ >= 0) ::close(pidfd_);
+    to_ = from_ = pidfd_ = -1;
     if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
+      kill_group();
       waitpid(pid_, nullptr, 0);
     }
     pid_ = -1;
@@ -655,7 +969,8 @@ class Worker {
   std::string path_;
   double timeout_;
   pid_t pid_ = -1;
-  int to_ = -1, from_ = -1;
+  int to_ = -1, from_ = -1, pidfd_ = -1;
+  std::uint32_t seq_ = 0;
   TableInfo table_;
 };
 
@@ -711,7 +1026,7 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   r.variant = (prefix.empty() ? t.name : prefix) + "." + ri.name;
   r.type = plugin_abi::scalar_of(ri.type);
   r.shape = static_cast<Shape>(f->plugin_shape());
-  r.summary = ri.description.empty() ? "(plugin " + path + ")" : ri.description + " (plugin " + path + ")";
+  r.summary = ri.description.empty() ? "(plugin " + path + ")" : printable(ri.description) + " (plugin " + path + ")";
   r.name = std::string(f->name()) + "/" + r.variant + "/" + std::string(to_string(r.type));
   r.reports_hits = (ri.flags & GRAZE_REPORTS_HITS) != 0;
   r.first_surface = (ri.flags & GRAZE_FIRST_SURFACE) != 0;
@@ -748,6 +1063,7 @@ std::vector<std::string> load(const std::string& path, const Options& opt) {
       rs.push_back(std::move(r));
     }
   } else {
+    checked_case_timeout(opt.case_timeout);
     const TableInfo& t = thread_worker(path, opt.case_timeout).start();
     for (std::size_t i = 0; i < t.routines.size(); ++i) {
       Routine r = routine_of(t, i, path, opt.prefix);

@@ -2,7 +2,7 @@
 // validation, and running them out of process.
 //
 // By default a plugin's routines run in worker processes (`graze __worker
-// PLUGIN TIMEOUT_MS`), one per thread of the runner, fed whole chunks of
+// PLUGIN TIMEOUT_MS PARENT_PID`), one per thread of the runner, fed whole chunks of
 // cases over a pipe in one round trip. A crash (any signal), an exit, a case
 // that runs past the timeout, or a floating-point environment left changed
 // (rounding mode, FTZ, DAZ; restored before the next case) becomes the
@@ -43,8 +43,13 @@ std::vector<std::string> load(const std::string& path, const Options& opt);
 void set_worker_command(std::vector<std::string> prefix);
 
 // The worker's main: loads the plugin, sends its table, then answers
-// batches of cases on stdin/stdout until stdin closes.
-int worker_main(const std::string& path, double case_timeout);
+// batches of cases on its channel until the parent closes it. `parent` is
+// the pid of the graze that started it (the worker ends with it).
+int worker_main(const std::string& path, double case_timeout, long parent);
+
+// A --case-timeout value, checked: more than 0 and at most a day (86400 s).
+// Throws PluginError naming the value otherwise (NaN, infinity, 1e10).
+double checked_case_timeout(double seconds);
 
 // The floating-point environment: rounding modes, FTZ, DAZ, exception masks
 // and x87 precision (not the sticky exception flags).

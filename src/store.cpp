@@ -7,10 +7,12 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <cstdio>
 #include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <cstdlib>
 #include <ctime>
 #include <thread>
@@ -162,6 +164,14 @@ Store::Store(const std::string& path, bool create) : path_(path) {
 
 void Store::open(bool create) {
   const std::string& path = path_;
+  // Only a regular file is a store: a FIFO would block SQLite's open for
+  // ever, a device (/dev/zero) is no database.
+  {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+      throw StoreError(path + ": not a regular file, so not a graze campaign database");
+  }
   // A store opened to be read is opened read-only: a report of a store on
   // read-only media, or one the user may not write, works.
   const int flags = create ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;

@@ -4,9 +4,21 @@
  * that sets FTZ and DAZ (as Embree asks for) on one case in ten, and one
  * that prints 100 KB to stdout (more than a pipe holds, as a library's
  * warnings do) on one case in a hundred, and one that calls exit(3) on
- * crashy's cases (a death that flushes nothing). Which cases
+ * crashy's cases (a death that flushes nothing). And the ways real
+ * libraries and runtimes treat a process as their own, each on crashy's
+ * cases unless said: one that forks a helper whose exec fails and falls
+ * through (on one case in 100), one that installs its own SIGSEGV handler
+ * (a crash reporter that re-raises) and one that resets it to the default
+ * before crashing, one that handles its own SIGSEGV and recovers (on one
+ * case in 100: no fault), one that arms alarm(1) and handles no SIGALRM,
+ * one that starts a sleeping helper process and then segfaults, one that
+ * writes into graze's answer channel (fd 4), and one whose description
+ * holds terminal escapes and a forged line. Which cases
  * is a hash of the inputs' bits, so a replay reproduces it. */
+#define _GNU_SOURCE
 #include <math.h>
+#include <setjmp.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -83,12 +95,113 @@ static int exits(const double *o, const double *d, const double *c, double r, do
   return textbook(o, d, c, r, t);
 }
 
+static int picked(const double *o, const double *d) { return hash(o, d) % 1000 == 7; }
+
+static void crash(void) {
+  volatile int *null = 0;
+  *null = 1; /* SIGSEGV */
+}
+
+static int forks(const double *o, const double *d, const double *c, double r, double *t) {
+  if (hash(o, d) % 100 == 11 && fork() == 0) {
+    char *const argv[] = {"graze-no-such-helper", 0};
+    execv("/nonexistent/graze-no-such-helper", argv);
+    /* the exec failed: the child falls through into its caller, as a
+       library that spawns helpers carelessly does */
+  }
+  return textbook(o, d, c, r, t);
+}
+
+static void reporter(int sig) {
+  static const char msg[] = "faulty: crash reporter\n";
+  (void)!write(2, msg, sizeof msg - 1);
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static int own_handler(const double *o, const double *d, const double *c, double r, double *t) {
+  static int installed;
+  if (!installed) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = reporter;
+    sigaction(SIGSEGV, &sa, 0);
+    installed = 1;
+  }
+  if (picked(o, d)) crash();
+  return textbook(o, d, c, r, t);
+}
+
+static int resets_handler(const double *o, const double *d, const double *c, double r, double *t) {
+  signal(SIGSEGV, SIG_DFL);
+  if (picked(o, d)) crash();
+  return textbook(o, d, c, r, t);
+}
+
+static sigjmp_buf recover_at;
+static void recover(int sig) {
+  (void)sig;
+  siglongjmp(recover_at, 1);
+}
+
+static int recovers(const double *o, const double *d, const double *c, double r, double *t) {
+  if (hash(o, d) % 100 == 5) {
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = recover;
+    sigaction(SIGSEGV, &sa, &old);
+    if (sigsetjmp(recover_at, 1) == 0) crash(); /* a probe that faults, handled */
+    sigaction(SIGSEGV, &old, 0);
+  }
+  return textbook(o, d, c, r, t);
+}
+
+static int alarms(const double *o, const double *d, const double *c, double r, double *t) {
+  if (picked(o, d)) alarm(1);
+  return textbook(o, d, c, r, t);
+}
+
+static int helper(const double *o, const double *d, const double *c, double r, double *t) {
+  if (picked(o, d)) {
+    if (fork() == 0) {
+      sleep(30);
+      _exit(0);
+    }
+    crash();
+  }
+  return textbook(o, d, c, r, t);
+}
+
+static int writes_pipe(const double *o, const double *d, const double *c, double r, double *t) {
+  if (picked(o, d)) {
+    static const char junk[] = "faulty: hello, answer channel\n";
+    (void)!write(4, junk, sizeof junk - 1);
+  }
+  return textbook(o, d, c, r, t);
+}
+
 static const graze_routine routines[] = {
     {"crashy", "sphere", GRAZE_F64, "textbook; SIGSEGV on one case in 1000", 0, (graze_function)crashy, 0, 0, 0},
     {"hangs", "sphere", GRAZE_F64, "textbook; never returns on one case in 500", 0, (graze_function)hangs, 0, 0, 0},
     {"ftz", "sphere", GRAZE_F64, "textbook; sets FTZ and DAZ on one case in 10", 0, (graze_function)sets_ftz, 0, 0, 0},
     {"chatty", "sphere", GRAZE_F64, "textbook; prints 100 KB to stdout on one case in 100", 0, (graze_function)chatty, 0, 0, 0},
     {"exits", "sphere", GRAZE_F64, "textbook; exit(3) on crashy's cases", 0, (graze_function)exits, 0, 0, 0},
+    {"forks", "sphere", GRAZE_F64, "textbook; forks a child that falls through on one case in 100", 0,
+     (graze_function)forks, 0, 0, 0},
+    {"own-handler", "sphere", GRAZE_F64, "crashy under its own SIGSEGV handler (re-raises)", 0,
+     (graze_function)own_handler, 0, 0, 0},
+    {"resets-handler", "sphere", GRAZE_F64, "crashy with SIGSEGV reset to the default", 0,
+     (graze_function)resets_handler, 0, 0, 0},
+    {"recovers", "sphere", GRAZE_F64, "textbook; handles its own SIGSEGV on one case in 100", 0,
+     (graze_function)recovers, 0, 0, 0},
+    {"alarms", "sphere", GRAZE_F64, "textbook; alarm(1) with no handler on crashy's cases", 0,
+     (graze_function)alarms, 0, 0, 0},
+    {"helper", "sphere", GRAZE_F64, "crashy after starting a sleeping helper process", 0,
+     (graze_function)helper, 0, 0, 0},
+    {"writes-pipe", "sphere", GRAZE_F64, "textbook; writes into graze's answer channel on crashy's cases", 0,
+     (graze_function)writes_pipe, 0, 0, 0},
+    {"escapes", "sphere", GRAZE_F64, "textbook \x1b[31mred\x1b[0m\nsphere/forged.line/f64  a forged line\r\x9b" "2J \xc2\x9b" "2J caf\xc3\xa9", 0,
+     (graze_function)textbook, 0, 0, 0},
 };
 
 __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi, graze_plugin *out) {
@@ -96,6 +209,6 @@ __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi,
   out->abi = GRAZE_PLUGIN_ABI;
   out->name = "faulty";
   out->routines = routines;
-  out->count = 5;
+  out->count = (int)(sizeof routines / sizeof routines[0]);
   return 0;
 }

@@ -5,10 +5,14 @@
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -437,6 +441,178 @@ TEST(Hostile, TwoProcessesResumingOneCampaignCountEachChunkOnce) {
   EXPECT_EQ(routines_of(a), fresh) << text;
   EXPECT_EQ(routines_of(b), fresh) << text;
   EXPECT_EQ(graze::test::sql_count(db, "SELECT count(*) FROM done"), 100);
+}
+
+// ---------------------------------------------------------------- counts a file cannot hold
+
+// A 4 GB address-space limit for the command that follows, in the plain
+// build (mimalloc's abort on a failed `new` is what it catches); ASan maps
+// terabytes of shadow memory and cannot run under one.
+std::string memory_limit() {
+#ifdef __SANITIZE_ADDRESS__
+  return "";
+#else
+  return "ulimit -v 4000000; ";
+#endif
+}
+
+// Little-endian bytes of a value, for binary files written by hand.
+template <class T> std::string bytes_of(T v) {
+  std::string s(sizeof v, '\0');
+  std::memcpy(s.data(), &v, sizeof v);
+  return s;
+}
+
+const std::string ply_head =
+    "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face FACES\nproperty list uint int vertex_indices\nend_header\n";
+std::string ply_body(std::uint32_t list_length) {
+  std::string b;
+  for (float x : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) b += bytes_of(x);
+  b += bytes_of(list_length);
+  for (std::int32_t i : {0, 1, 2}) b += bytes_of(i);
+  return b;
+}
+std::string with_faces(std::string head, const std::string& n) { return head.replace(head.find("FACES"), 5, n); }
+
+struct BadMesh {
+  const char* name;  // the test's name and the file's
+  std::string text;
+  const char* expect;  // in the message
+};
+void PrintTo(const BadMesh& b, std::ostream* os) { *os << b.name; }
+
+// Regression: a 48-byte OFF whose face claims 2^40 vertices, or a binary
+// PLY list of 0xffffffff items, aborted graze with no message under a
+// memory limit (mimalloc aborts on a failed `new`) and took the machine's
+// memory without one. Now every count is held against the bytes left and
+// the file is named, in the plain build too (under a 4 GB limit here).
+class CountsBeyondTheFile : public ::testing::TestWithParam<BadMesh> {};
+TEST_P(CountsBeyondTheFile, AreAnErrorNamingTheFileUnderAMemoryLimit) {
+  const BadMesh& b = GetParam();
+  const std::string f = write(b.name, b.text);
+  int status = 0;
+  const std::string out = shell(memory_limit() + std::string(GRAZE_BINARY) + " run --generator mesh/file:" + f +
+                                    " --routines 'mesh/watertight/f64' --count 10 --quiet",
+                                status);
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find(f), std::string::npos) << out;
+  EXPECT_NE(out.find(b.expect), std::string::npos) << out;
+}
+INSTANTIATE_TEST_SUITE_P(
+    Hostile, CountsBeyondTheFile,
+    ::testing::Values(
+        BadMesh{"face_of_2e40.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1099511627776 0 1 2\n", "a face of 1099511627776"},
+        BadMesh{"vertices_2e40.off", "OFF\n1099511627776 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "line 2: claims 1099511627776 vertices"},
+        BadMesh{"list_ffffffff.ply", with_faces(ply_head, "1") + ply_body(0xffffffffu), "a list of 4294967295 items"},
+        BadMesh{"faces_2e40.ply", with_faces(ply_head, "1099511627776") + ply_body(3), "claims 1099511627776 face records"},
+        BadMesh{"triangles_ffffffff.stl", std::string(80, 'x') + bytes_of(std::uint32_t{0xffffffffu}) + std::string(50, '\0'),
+                "claims 4294967295 triangles"},
+        BadMesh{"mesh.vtp", "<VTKFile/>", "a mesh file is .off, .ply, .obj or .stl"}),
+    [](const auto& info) {
+      std::string n = info.param.name;
+      for (auto& c : n)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      return n;
+    });
+
+// The same files, well formed, are read (the checks refuse no honest file).
+TEST(Hostile, HonestMeshFilesOfEachFormatAreRead) {
+  const std::string files[] = {write("ok.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                               write("ok.ply", with_faces(ply_head, "1") + ply_body(3)),
+                               write("ok.stl", std::string(80, 'x') + bytes_of(std::uint32_t{1}) + [] {
+                                 std::string t;
+                                 for (float x : {0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) t += bytes_of(x);
+                                 return t + std::string(2, '\0');
+                               }()),
+                               write("ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")};
+  for (const auto& f : files) {
+    const Result r = sh("run --generator mesh/file:" + f + " --routines 'mesh/watertight/f64' --count 10 --quiet");
+    EXPECT_EQ(r.status, 0) << f << ": " << r.err;
+  }
+}
+
+// ---------------------------------------------------------------- report inputs that never end
+
+// A campaign store for the report tests, and a report of it already written.
+struct ReportFolder {
+  std::filesystem::path dir = temp("report-" + std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+  ReportFolder() {
+    std::filesystem::create_directories(dir / "images");
+    const Result r = sh("run --generator sphere/uniform --routines 'sphere/textbook/f64' --count 200 --quiet --db " +
+                        (dir / "c.db").string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    const Result h = sh("report " + (dir / "c.db").string() + " --html " + (dir / "report.html").string());
+    EXPECT_EQ(h.status, 0) << h.err;
+  }
+  ~ReportFolder() { std::filesystem::remove_all(dir); }
+  std::uintmax_t html_size() const { return std::filesystem::file_size(dir / "report.html"); }
+};
+
+// Regression: a render folder holding x.json -> /dev/zero was read until
+// memory ran out (exit 134), and a FIFO named *.json blocked for ever. Now
+// only regular files are read; the others are named and left out.
+TEST(Hostile, ARenderFolderWithADeviceAndAFifoIsReadAndTheyAreLeftOut) {
+  ReportFolder f;
+  std::filesystem::create_symlink("/dev/zero", f.dir / "images" / "zero.json");
+  ASSERT_EQ(mkfifo((f.dir / "images" / "fifo.json").c_str(), 0600), 0);
+  int status = 0;
+  const std::string out = shell(memory_limit() + "timeout 60 " + std::string(GRAZE_BINARY) + " report " +
+                                    (f.dir / "c.db").string() + " --html " + (f.dir / "report.html").string() +
+                                    " --render " + (f.dir / "images").string(),
+                                status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("zero.json: not a render summary graze can read (not a regular file)"), std::string::npos) << out;
+  EXPECT_NE(out.find("fifo.json: not a render summary graze can read (not a regular file)"), std::string::npos) << out;
+  EXPECT_GT(f.html_size(), 1000u);
+}
+
+// Regression: a FIFO passed as --baseline blocked for ever.
+TEST(Hostile, AFifoAsABaselineIsRefused) {
+  ReportFolder f;
+  ASSERT_EQ(mkfifo((f.dir / "old.db").c_str(), 0600), 0);
+  int status = 0;
+  const std::string out = shell("timeout 60 " + std::string(GRAZE_BINARY) + " report " + (f.dir / "c.db").string() +
+                                    " --md " + (f.dir / "r.md").string() + " --baseline " + (f.dir / "old.db").string(),
+                                status);
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find("old.db: not a regular file"), std::string::npos) << out;
+}
+
+// Regression: a report that failed after its outputs were opened left an
+// earlier report.html at 0 bytes. Now outputs are written beside and renamed.
+TEST(Hostile, AReportThatFailsLeavesTheEarlierOutputWhole) {
+  ReportFolder f;
+  const auto before = f.html_size();
+  const Result r = sh("report " + (f.dir / "c.db").string() + " --html " + (f.dir / "report.html").string() +
+                      " --baseline " + (f.dir / "missing.db").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(f.html_size(), before);
+  for (const auto& e : std::filesystem::directory_iterator(f.dir))  // no temporary file left beside it
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// Regression: one 56 KB summary naming one 16 MiB PNG 200 times took 3.5 GB
+// and aborted. Now an image is inlined once, and the others are named.
+TEST(Hostile, AnImageNamedTwiceIsInlinedOnce) {
+  ReportFolder f;
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png.resize(8u << 20, '\0');
+  std::ofstream(f.dir / "images" / "big.png", std::ios::binary) << png;
+  nlohmann::json j = {{"schema", "graze.render/1"}, {"scene", "x"}, {"width", 1}, {"height", 1}, {"routines", nlohmann::json::array()}};
+  for (int i = 0; i < 200; ++i)
+    j["routines"].push_back({{"routine", "scene/naive/f" + std::to_string(i)},
+                             {"pixels", nlohmann::json::object()},
+                             {"bits", {{"measured", 0}, {"mean", nullptr}, {"max", nullptr}}},
+                             {"png", "big.png"}});
+  std::ofstream(f.dir / "images" / "x.json") << j.dump();
+  int status = 0;
+  const std::string out = shell(memory_limit() + std::string(GRAZE_BINARY) + " report " + (f.dir / "c.db").string() +
+                                    " --html " + (f.dir / "report.html").string() + " --render " +
+                                    (f.dir / "images").string(),
+                                status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("image 'big.png' is already shown (x, scene/naive/f0)"), std::string::npos) << out.substr(0, 2000);
 }
 
 }  // namespace

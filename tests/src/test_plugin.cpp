@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,9 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
 
 #include "fuzz/generators.hpp"
 #include "src/families/sphere.hpp"
@@ -102,6 +106,10 @@ TEST(Plugins, APluginsNameSelectsItsRoutines) {
   for (const auto& r : s["routines"]) names.insert(r["routine"].get<std::string>());
   EXPECT_EQ(names, (std::set<std::string>{"sphere/faulty.crashy/f64", "sphere/faulty.hangs/f64", "sphere/faulty.ftz/f64",
                                           "sphere/faulty.chatty/f64", "sphere/faulty.exits/f64",
+                                          "sphere/faulty.forks/f64", "sphere/faulty.own-handler/f64",
+                                          "sphere/faulty.resets-handler/f64", "sphere/faulty.recovers/f64",
+                                          "sphere/faulty.alarms/f64", "sphere/faulty.helper/f64",
+                                          "sphere/faulty.writes-pipe/f64", "sphere/faulty.escapes/f64",
                                           "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
 }
 
@@ -186,7 +194,7 @@ TEST(PluginIsolation, ReplayReproducesACrashFinding) {
                       " " + id + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["routines"].size(), 5u);
+  ASSERT_EQ(j["routines"].size(), 13u);
   EXPECT_EQ(j["routines"][0]["routine"], "sphere/faulty.crashy/f64");
   EXPECT_EQ(j["routines"][0]["answer"], "crash:SIGSEGV");
   EXPECT_EQ(j["routines"][0]["outcome"], "CRASH:SIGSEGV");
@@ -296,6 +304,173 @@ TEST(PluginIsolation, ResumeKeepsPluginFigures) {
   std::ifstream in(d / "rep.json");
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["campaigns"][0]["summary"]["routines"][0]["routine"], "sphere/faulty.crashy/f64");
+}
+
+// ---------------------------------------------------------------- audited code that behaves like real code
+
+// The findings of a campaign's store with a reason that starts with `prefix`, by case.
+std::set<std::uint64_t> findings_of(const fs::path& db, const std::string& prefix) {
+  Store store(db, false);
+  std::set<std::uint64_t> found;
+  for (const auto& f : store.findings())
+    if (f.reason.rfind(prefix, 0) == 0) found.insert(f.case_index);
+  return found;
+}
+
+// A routine that kills its process in a way graze's worker did not arrange
+// (its own handler, the default one, a helper holding the pipes, an alarm,
+// bytes on the answer channel) is blamed for exactly the cases it dies on,
+// with one chunk (every case in one request) and with four.
+struct Culprit {
+  const char* routine;
+  const char* reason;  // the findings' reason (a prefix)
+};
+void PrintTo(const Culprit& c, std::ostream* os) { *os << c.routine; }
+class Culprits : public ::testing::TestWithParam<std::tuple<Culprit, int>> {};
+TEST_P(Culprits, AreExactlyTheCasesThatFail) {
+  const auto [c, chunk] = GetParam();
+  TempDir d;
+  const std::uint64_t n = 6000;
+  const auto expected = picked(n, 1000, 7);
+  ASSERT_GE(expected.size(), 2u);
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty." + c.routine +
+                              "/f64,sphere/textbook/f64' --generator sphere/uniform --count 6000 --seed 4 --chunk " +
+                              std::to_string(chunk) + " --db " + d / "c.db",
+                          d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  const bool first = s["routines"][0]["routine"] != "sphere/textbook/f64";
+  const auto& r = s["routines"][first ? 0 : 1];
+  const auto& textbook = s["routines"][first ? 1 : 0];
+  EXPECT_EQ(r["cases"], n);
+  EXPECT_EQ(r["crashes"].get<std::uint64_t>() + r["timeouts"].get<std::uint64_t>(), expected.size());
+  EXPECT_EQ(findings_of(d / "c.db", c.reason), expected);
+  // Every other case answered as the textbook routine answers it.
+  EXPECT_EQ(r["strict"].get<std::uint64_t>() + r["boundary"].get<std::uint64_t>(), n - expected.size());
+  EXPECT_LE(r["false_hit"].get<std::uint64_t>(), textbook["false_hit"].get<std::uint64_t>());
+}
+INSTANTIATE_TEST_SUITE_P(
+    PluginIsolation, Culprits,
+    ::testing::Combine(::testing::Values(Culprit{"own-handler", "crash:SIGSEGV"}, Culprit{"resets-handler", "crash:SIGSEGV"},
+                                         Culprit{"helper", "crash:SIGSEGV"}, Culprit{"alarms", "crash:SIGALRM"},
+                                         Culprit{"writes-pipe", "crash:garbled answer"}),
+                       ::testing::Values(6000, 1500)),
+    [](const auto& info) {
+      std::string name = std::get<0>(info.param).routine;
+      for (auto& ch : name)
+        if (ch == '-') ch = '_';
+      return name + "_chunk" + std::to_string(std::get<1>(info.param));
+    });
+
+// A routine that forks a child which falls through into graze's loop, or
+// that handles its own SIGSEGV, is a textbook routine: its figures are the
+// built-in textbook's, with no fault, with one chunk and with four.
+class Innocents : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+TEST_P(Innocents, GiveTheTextbookFigures) {
+  const auto [routine, chunk] = GetParam();
+  TempDir d;
+  const auto s = run_json("--plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty." + routine +
+                              "/f64,sphere/textbook/f64' --generator sphere/uniform --count 4000 --seed 4 --chunk " +
+                              std::to_string(chunk),
+                          d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  const bool first = s["routines"][0]["routine"] != "sphere/textbook/f64";
+  const auto& r = s["routines"][first ? 0 : 1];
+  const auto& textbook = s["routines"][first ? 1 : 0];
+  EXPECT_EQ(r["cases"], 4000);
+  EXPECT_EQ(r["crashes"], 0);
+  EXPECT_EQ(r["timeouts"], 0);
+  for (const char* k : {"misclassified", "false_hit", "false_miss", "wrong_root", "errors_measured", "strict", "boundary"})
+    EXPECT_EQ(r[k], textbook[k]) << k;
+}
+INSTANTIATE_TEST_SUITE_P(PluginIsolation, Innocents,
+                         ::testing::Combine(::testing::Values("forks", "recovers"), ::testing::Values(4000, 1000)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param)) + "_chunk" + std::to_string(std::get<1>(info.param));
+                         });
+
+// Regression: --case-timeout 1e10 (meant as "never") overflowed the
+// worker's nanoseconds, turning correct cases into timeouts; NaN did too.
+TEST(PluginIsolation, ACaseTimeoutOutsideItsRangeIsRefused) {
+  for (const char* v : {"1e10", "nan", "inf", "0", "-1", "86401", "1s"}) {
+    const Result r = sh("run --plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty.crashy/f64' "
+                        "--generator sphere/uniform --count 10 --case-timeout " + v);
+    EXPECT_NE(r.status, 0) << v;
+    EXPECT_NE(r.err.find("--case-timeout"), std::string::npos) << v << ": " << r.err;
+  }
+  const Result ok = sh("run --plugin " + plugin("plugin_faulty") + " --routines 'sphere/faulty.crashy/f64' "
+                       "--generator sphere/uniform --count 10 --quiet --case-timeout 86400");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
+// Regression: graze list printed a plugin's description raw, terminal
+// escapes and a forged line of its own included.
+TEST(PluginIsolation, ADescriptionIsPrintedWithItsControlsEscaped) {
+  const Result r = sh("list --plugin " + plugin("plugin_faulty"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos);
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);
+  EXPECT_EQ(r.out.find("\xc2\x9b"), std::string::npos);
+  EXPECT_EQ(r.out.find('\x9b'), std::string::npos);
+  EXPECT_EQ(r.out.find("\nsphere/forged"), std::string::npos);
+  EXPECT_NE(r.out.find("\\x1b[31mred\\x1b[0m\\x0asphere/forged.line/f64"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("caf\xc3\xa9"), std::string::npos);  // UTF-8 text kept as it is
+}
+
+// Regression: kill -9 of graze while a plugin's case spins left its worker
+// running at full speed until the case timeout (here an hour).
+TEST(PluginIsolation, AWorkerEndsWithTheGrazeThatStartedIt) {
+  TempDir d;
+  const pid_t graze = fork();
+  ASSERT_GE(graze, 0);
+  if (graze == 0) {
+    const std::string lib = plugin("plugin_faulty");
+    execl(GRAZE_BINARY, GRAZE_BINARY, "run", "--plugin", lib.c_str(), "--routines", "sphere/faulty.hangs/f64",
+          "--generator", "sphere/uniform", "--count", "1500", "--seed", "4", "--threads", "1", "--case-timeout",
+          "3600", "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // The worker: a process whose parent is this graze.
+  auto workers = [graze] {
+    std::vector<pid_t> out;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string name = e.path().filename();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::ifstream st(e.path() / "stat");
+      std::string line;
+      std::getline(st, line);
+      const auto close = line.rfind(')');
+      if (close == std::string::npos) continue;
+      std::istringstream rest(line.substr(close + 2));
+      char state = 0;
+      long ppid = 0;
+      rest >> state >> ppid;
+      if (ppid == graze && state != 'Z') out.push_back(std::stoi(name));
+    }
+    return out;
+  };
+  std::vector<pid_t> w;
+  for (int i = 0; i < 400 && w.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    w = workers();
+  }
+  ASSERT_FALSE(w.empty()) << "no worker started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the spinning case
+  kill(graze, SIGKILL);
+  waitpid(graze, nullptr, 0);
+  bool gone = false;
+  for (int i = 0; i < 400 && !gone; ++i) {
+    gone = true;
+    for (pid_t p : w) gone = gone && (kill(p, 0) != 0 || [&] {
+                                 std::ifstream st("/proc/" + std::to_string(p) + "/stat");
+                                 std::string line;
+                                 std::getline(st, line);
+                                 const auto close = line.rfind(')');
+                                 return close != std::string::npos && line.size() > close + 2 && line[close + 2] == 'Z';
+                               }());
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  EXPECT_TRUE(gone) << "a worker outlived graze by 10 s";
+  for (pid_t p : w) kill(p, SIGKILL);
 }
 
 }  // namespace
