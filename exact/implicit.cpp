@@ -383,11 +383,11 @@ int compare(const RootUnitComponent& v, const Q& m) {
 
 namespace {
 
-// p at x in MPFR (Horner, kGuessPrecision bits), and p' with it.
+// p at x in MPFR (Horner, at value's precision), and p' with it.
 void eval_mpfr(const ZPoly& p, const mpfr_t x, mpfr_t value, mpfr_t slope) {
   mpfr_set_zero(value, 1);
   mpfr_set_zero(slope, 1);
-  Mpfr c;
+  Mpfr c(std::max<mpfr_prec_t>(kGuessPrecision, mpfr_get_prec(value)));
   for (int i = degree(p); i >= 0; --i) {
     mpfr_mul(slope, slope, x, MPFR_RNDN);
     mpfr_add(slope, slope, value, MPFR_RNDN);
@@ -403,10 +403,13 @@ void guess(const AlgebraicRoot& r, mpfr_t out) {
     mpfr_set_q(out, r.lo.get_mpq_t(), MPFR_RNDN);
     return;
   }
-  Mpfr a(r.lo), b(r.hi), fx, dfx, step, xn;
+  // At out's precision (kGuessPrecision for every decision's guess).
+  const mpfr_prec_t p = mpfr_get_prec(out);
+  Mpfr a(r.lo, p), b(r.hi, p), fx(p), dfx(p), step(p), xn(p);
   mpfr_add(out, a.v, b.v, MPFR_RNDN);
   mpfr_div_2ui(out, out, 1, MPFR_RNDN);
-  for (int it = 0; it < 200; ++it) {
+  const int iterations = p <= kGuessPrecision ? 200 : 200 + static_cast<int>(p);
+  for (int it = 0; it < iterations; ++it) {
     eval_mpfr(*r.g, out, fx.v, dfx.v);
     if (mpfr_zero_p(fx.v)) return;
     if (mpfr_sgn(fx.v) == r.sign_lo) mpfr_set(a.v, out, MPFR_RNDN);
@@ -424,7 +427,7 @@ void guess(const AlgebraicRoot& r, mpfr_t out) {
     mpfr_sub(step.v, xn.v, out, MPFR_RNDN);
     mpfr_set(out, xn.v, MPFR_RNDN);
     if (mpfr_zero_p(step.v)) return;
-    if (mpfr_get_exp(step.v) < mpfr_get_exp(out) - (kGuessPrecision - 8)) return;
+    if (mpfr_get_exp(step.v) < mpfr_get_exp(out) - (p - 8)) return;
   }
 }
 
@@ -718,21 +721,58 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
 
   // Cancellation: the first positive simple root's condition number.
   const ZPoly dP = derivative(P);
-  Mpfr value, slope, scratch, absval;
+  // The figures' precision: p's integer coefficients held whole (rounded to
+  // 192 bits they can hide the gap between two roots, or the depth of a
+  // near tangency, altogether), 64 bits more, and at least kGuessPrecision.
+  constexpr mpfr_prec_t kMostPrecision = 65536, kMargin = 64;
+  mpfr_prec_t widest = 0;
+  for (const auto& c : P) widest = std::max<mpfr_prec_t>(widest, static_cast<mpfr_prec_t>(mpz_sizeinbase(c.get_mpz_t(), 2)));
+  const mpfr_prec_t figure_precision =
+      widest + kMargin <= kGuessPrecision ? kGuessPrecision : std::min(kMostPrecision, (widest + kMargin + 63) / 64 * 64);
   if (res.has_t && m0 == 0) {
     if (res.multiplicity > 1) {
       res.cancellation_bits = std::numeric_limits<double>::infinity();
     } else {
-      const mpfr_t& t = guesses[0].v;
       ZPoly absP = P;
       for (auto& c : absP) c = abs(c);
-      eval_mpfr(absP, t, absval.v, scratch.v);  // Σ |p_i| tⁱ (t > 0)
-      eval_mpfr(P, t, value.v, slope.v);
-      mpfr_mul(slope.v, slope.v, t, MPFR_RNDN);
-      mpfr_abs(slope.v, slope.v, MPFR_RNDN);
-      if (!mpfr_zero_p(slope.v)) res.cancellation_bits = std::max(0.0, log2_ratio(absval.v, slope.v));
+      // At precision p, with the root guessed to about p bits. Two simple
+      // roots closer than the guess's error make |t p'(t)| the guess's, not
+      // the root's, and cap the figure near p bits: so a figure within 64
+      // bits of p is taken again at twice the precision (roots 2^-3759
+      // apart read 98 bits at 192).
+      auto bits_at = [&](const mpfr_t t) {
+        const mpfr_prec_t p = mpfr_get_prec(t);
+        Mpfr value(p), slope(p), scratch(p), absval(p);
+        eval_mpfr(absP, t, absval.v, scratch.v);  // Σ |p_i| tⁱ (t > 0)
+        eval_mpfr(P, t, value.v, slope.v);
+        mpfr_mul(slope.v, slope.v, t, MPFR_RNDN);
+        mpfr_abs(slope.v, slope.v, MPFR_RNDN);
+        return mpfr_zero_p(slope.v) ? std::numeric_limits<double>::infinity() : std::max(0.0, log2_ratio(absval.v, slope.v));
+      };
+      // The precision starts where p's integer coefficients are held whole
+      // (a coefficient rounded to 192 bits can hide the gap between two
+      // roots altogether), 64 bits more, and at least kGuessPrecision.
+      mpfr_prec_t p = figure_precision;
+      double bits;
+      if (p == kGuessPrecision) {
+        bits = bits_at(guesses[0].v);
+      } else {
+        Mpfr t(p);
+        guess(roots[0], t.v);
+        bits = bits_at(t.v);
+      }
+      while (bits > static_cast<double>(p - kMargin) && p < kMostPrecision) {
+        p *= 2;
+        Mpfr t(p);
+        guess(roots[0], t.v);
+        bits = bits_at(t.v);
+      }
+      res.cancellation_capped = bits > static_cast<double>(p - kMargin);
+      if (std::isfinite(bits)) res.cancellation_bits = bits;
+      else res.cancellation_capped = true, res.cancellation_bits = static_cast<double>(p - kMargin);
     }
   }
+  Mpfr value(figure_precision), scratch(figure_precision);
 
   // Grazing: the critical points before the second root ≥ 0 (oracle.hpp).
   if (res.has_t && res.multiplicity > 1) {
@@ -751,7 +791,7 @@ ImplicitResult implicit(const ImplicitInput& in, unsigned formats) {
     }
     std::vector<AlgebraicRoot> crit = roots_of(dP, dfactors, dm0, upper);
     double best = std::numeric_limits<double>::quiet_NaN();
-    Mpfr tc, high, g;
+    Mpfr tc(figure_precision), high(figure_precision), g(figure_precision);
     for (auto& c : crit) {
       // t_c is a root of p' of multiplicity μ (exact): p^(k), k = μ + 1, is
       // its first nonzero derivative; an even k is an extremum, where a

@@ -424,8 +424,14 @@ struct ImplicitResult {
   int degree = 0;  // of p(t) (−1 for p ≡ 0)
   // log2 of the first root's condition number Σ|p_i| tⁱ / |t p'(t)|: the
   // bits a backward-stable evaluation of p loses there; +inf at a multiple
-  // root; NaN for a miss or a root at t = 0. A figure (MPFR, 192 bits).
+  // root; NaN for a miss or a root at t = 0. A figure, in MPFR at 192 bits
+  // or, where p's integer coefficients are wider, at their width and 64 bits
+  // more; at twice that and more while the figure comes within 64 bits of
+  // the precision (two roots closer than the guess's error would cap it), up
+  // to 65 536 bits; past that it is a lower bound and cancellation_capped
+  // says so. The grazing figure below is taken at the same starting precision.
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  bool cancellation_capped = false;
   // The grazing parameter, signed, 0 at tangency, > 0 on the miss side:
   // over the critical points t_c > 0 of p (p'(t_c) = 0) before the second
   // root ≥ 0 (every one for a miss), the smallest |g| of

@@ -237,6 +237,15 @@ json compare_reports(const json& now, const json& before) {
       for (const auto& r : c["summary"]["routines"]) m[{str(c, "generator"), str(r, "routine")}] = r;
     return m;
   };
+  // Routines either store names that this graze cannot describe: listed,
+  // not compared (their figures cannot be read as a routine's).
+  json unknown = json::array();
+  for (const auto* rep : {&now, &before})
+    for (const auto& c : (*rep)["campaigns"])
+      if (c["summary"].contains("unknown_routines"))
+        for (const auto& u : c["summary"]["unknown_routines"])
+          unknown.push_back({{"generator", str(c, "generator")}, {"routine", str(u, "routine")},
+                             {"in", rep == &now ? "this campaign" : "the baseline"}, {"why", str(u, "why")}});
   const auto a = index(now), b = index(before);
   json rows = json::array(), only_new = json::array(), only_old = json::array();
   for (const auto& [key, rn] : a) {
@@ -282,7 +291,7 @@ json compare_reports(const json& now, const json& before) {
   };
   std::vector<json> v(rows.begin(), rows.end());
   std::stable_sort(v.begin(), v.end(), [&](const json& x, const json& y) { return order(x) < order(y); });
-  return {{"rows", v}, {"only_new", only_new}, {"only_old", only_old}};
+  return {{"rows", v}, {"only_new", only_new}, {"only_old", only_old}, {"unknown", unknown}};
 }
 
 // A type's colour in every plot (Okabe and Ito's colour-blind-safe palette).

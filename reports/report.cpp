@@ -594,6 +594,23 @@ std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> stra
   return out;
 }
 
+// Routines a store names that this graze cannot describe (another graze's
+// family or type): each campaign's, as "routine (why, N cases) on generator".
+std::vector<std::string> unknown_routines(const json& report, bool html) {
+  std::vector<std::string> out;
+  for (const auto& c : report["campaigns"])
+    if (c["summary"].contains("unknown_routines"))
+      for (const auto& u : c["summary"]["unknown_routines"]) {
+        const std::string routine = u.value("routine", std::string()), why = u.value("why", std::string()),
+                          gen = c.value("generator", std::string());
+        const std::string cases = std::to_string(u.value("cases", std::uint64_t{0}));
+        out.push_back(html ? "<code>" + html_escape(routine) + "</code> on " + html_escape(gen) + " (" + html_escape(why) +
+                                 ", " + cases + " cases)"
+                           : "`" + md_cell(routine) + "` on " + md_cell(gen) + " (" + md_cell(why) + ", " + cases + " cases)");
+      }
+  return out;
+}
+
 std::string report_markdown(const json& report) {
   std::ostringstream md;
   md << "# graze report\n\n";
@@ -605,13 +622,27 @@ std::string report_markdown(const json& report) {
           "|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : cmp["rows"]) {
       const json& m = r["misclassified_rate"];
-      md << "| " << r["generator"].get<std::string>() << " | `" << r["routine"].get<std::string>() << "` | **"
+      md << "| " << md_cell(r["generator"].get<std::string>()) << " | `" << md_cell(r["routine"].get<std::string>()) << "` | **"
          << r["verdict"].get<std::string>() << "**" << (r["bits_verdict"] == "no change" ? "" : ", " + r["bits_verdict"].get<std::string>())
          << " | " << rate_cell(r["misclassified"]["new"], r["strict"]["new"]) << " | "
          << rate_cell(r["misclassified"]["old"], r["strict"]["old"]) << " | " << fmt("%+.3g", 100 * m["change"].get<double>())
          << " pp [" << fmt("%+.3g", 100 * m["lo"].get<double>()) << ", " << fmt("%+.3g", 100 * m["hi"].get<double>())
          << "] | " << fmt("%.2f", r["bits_max"]["new"]) << " | " << fmt("%.2f", r["bits_max"]["old"]) << " |\n";
     }
+    md << "\n";
+    for (const char* k : {"only_new", "only_old"})
+      if (!cmp[k].empty()) {
+        md << (std::string(k) == "only_new" ? "Only in this campaign" : "Only in the baseline") << ": ";
+        for (std::size_t i = 0; i < cmp[k].size(); ++i)
+          md << (i ? ", " : "") << "`" << md_cell(cmp[k][i]["routine"].get<std::string>()) << "` on "
+             << md_cell(cmp[k][i]["generator"].get<std::string>());
+        md << "\n\n";
+      }
+  }
+  if (const auto u = unknown_routines(report, false); !u.empty()) {
+    md << "## Routines this graze does not know\n\nThe store names them; their figures are kept in it, but this graze "
+          "cannot describe or rank them:\n\n";
+    for (const auto& line : u) md << "- " << line << "\n";
     md << "\n";
   }
   md << "## At a glance\n\nPer family, every routine over all its generators, ranked: no crash or timeout first, then "
@@ -889,6 +920,12 @@ std::string report_html(const json& report) {
           h << (i ? ", " : "") << html_escape(cmp[k][i]["routine"]) << " on " << html_escape(cmp[k][i]["generator"]);
         h << "</p>\n";
       }
+  }
+  if (const auto u = unknown_routines(report, true); !u.empty()) {
+    h << "<h2 id='unknown'>Routines this graze does not know</h2>\n<p class='note'>The store names them; their figures "
+         "are kept in it, but this graze cannot describe or rank them.</p>\n<ul>\n";
+    for (const auto& line : u) h << "<li>" << line << "</li>\n";
+    h << "</ul>\n";
   }
   h << "<h2 id='glance'>At a glance</h2>\n<p class='note'>Per family, every routine over all its generators, ranked: "
        "no crash or timeout first, then the lowest misclassification rate (with the 95% upper bound), then the fewest "

@@ -117,6 +117,9 @@ struct ExactAnswer {
   int root_count = 0;  // the real roots of the underlying quadratic, smaller first
   exact::Rounded roots[2];
   double cancellation_bits = std::numeric_limits<double>::quiet_NaN();
+  // cancellation_bits is a lower bound only: the figure reached the largest
+  // precision the oracle evaluates it at (`graze classify` says so).
+  bool cancellation_capped = false;
   double grazing = std::numeric_limits<double>::quiet_NaN();
   std::any detail;
   template <class T> const T& as() const {

@@ -68,6 +68,7 @@ json classify_json(const graze::Case& c, graze::exact::Method method) {
   j["cancellation_bits"] = std::isnan(e.cancellation_bits) ? json(nullptr)
                            : std::isinf(e.cancellation_bits) ? json("inf")
                                                              : json(e.cancellation_bits);
+  if (e.cancellation_capped) j["cancellation_capped"] = true;  // cancellation_bits is a lower bound
   j["grazing"] = std::isnan(e.grazing) ? json(nullptr) : json(e.grazing);
   return j;
 }
@@ -446,6 +447,21 @@ int cmd_report(const std::string& db, const std::string& html, const std::string
       graze::Store old(baseline, false);
       r["comparison"] = graze::compare_reports(r, graze::report_json(old));
       r["comparison"]["baseline"] = baseline;
+    }
+    // Routines the stores name that this graze cannot describe: said, and
+    // kept in the report by name.
+    auto warn_unknown = [](const json& rep, const std::string& which) {
+      for (const auto& c : rep["campaigns"])
+        if (c["summary"].contains("unknown_routines"))
+          for (const auto& u : c["summary"]["unknown_routines"])
+            std::cerr << "graze report: " << which << ": routine '" << u["routine"].get<std::string>() << "' on "
+                      << c["generator"].get<std::string>() << ": " << u["why"].get<std::string>()
+                      << "; kept by name, not ranked\n";
+    };
+    warn_unknown(r, db);
+    if (r.contains("comparison")) {
+      graze::Store old(baseline, false);
+      warn_unknown(graze::report_json(old), baseline);
     }
     std::vector<std::string> problems;
     if (!renders.empty()) r["renders"] = graze::load_renders(renders, false, problems);

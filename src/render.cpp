@@ -68,6 +68,22 @@ Camera read_camera(const json& j) {
   return c;
 }
 
+// The camera's ray through pixel (i, j), checked as a case's ray would be:
+// a pixel centre on the eye gives no direction, and right or up so large
+// that the direction overflows gives none either. A camera field error,
+// not a failure of the scene's oracle.
+Ray checked_pixel_ray(const Camera& cam, int i, int j) {
+  const Ray r = pixel_ray(cam, i, j);
+  if (!fields::finite3(r.d))
+    throw RenderError("camera: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                      "): its ray's direction overflows (corner - eye + (i + 1/2) right + (j + 1/2) up is beyond the "
+                      "doubles: \"right\", \"up\" or \"corner\" too large)");
+  if (r.d[0] == 0 && r.d[1] == 0 && r.d[2] == 0)
+    throw RenderError("camera: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                      "): its centre is the eye (\"corner\", \"right\" and \"up\" put it there): no direction");
+  return r;
+}
+
 // Sets the scene's ray and every object's (they are the scene's).
 void set_ray(Case& scene, const Ray& r) {
   auto& s = scene.as<SceneCase>();
@@ -109,7 +125,7 @@ Rgb grey(Rgb c, double s) {
 // (an inferno-like ramp: dark is good).
 Rgb heat(double x) {
   static const Rgb stops[] = {{0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
-  x = std::clamp(x, 0.0, 1.0) * 4;
+  x = (x >= 0 ? std::min(x, 1.0) : 0.0) * 4;  // NaN as 0: an index, never undefined
   const int i = std::min(3, static_cast<int>(x));
   const double f = x - i;
   auto mix = [f](unsigned char a, unsigned char b) { return static_cast<unsigned char>(a + (b - a) * f + 0.5); };
@@ -272,6 +288,10 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
   const Camera& cam = scene.camera;
   const int W = cam.width, H = cam.height;
   std::vector<Pixel> pixels(static_cast<std::size_t>(W) * H);
+  // Every pixel's ray checked before any is drawn: a field error is said at
+  // once, not after part of the image.
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) checked_pixel_ray(cam, i, j);
   const Case base = scene_of(scene.objects, pixel_ray(cam, 0, 0));
   const unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   std::atomic<int> next_row{0};
@@ -359,7 +379,7 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
     const int ly = H + 2 * gap;
     im.text(gap, ly, r.name + "  " + scene.name, kWhite);
     const int bx = 3 * gap + 2 * pw, bw = pw;
-    for (int x = 0; x < bw; ++x) im.rect(bx + x, ly, 1, 10, heat(static_cast<double>(x) / (bw - 1)));
+    for (int x = 0; x < bw; ++x) im.rect(bx + x, ly, 1, 10, heat(bw > 1 ? static_cast<double>(x) / (bw - 1) : 0.0));
     for (int q = 0; q <= 4; ++q) {
       const int tx = bx + (bw - 1) * q / 4;
       im.rect(tx, ly + 10, 1, 4, kWhite);

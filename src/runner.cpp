@@ -419,11 +419,20 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     }
   static std::mutex mu;
   static std::map<std::string, Routine> described;  // stable: the summary points to them
+  // A name this graze cannot describe (a family or type of another graze,
+  // f128 say) is kept by name, with why, never dropped in silence.
+  nlohmann::json unknown = nlohmann::json::array();
   for (auto& [name, st] : by_routine) {
     const auto a = name.find('/'), b = name.rfind('/');
     const Family* f = a == std::string::npos ? nullptr : find_family(name.substr(0, a));
     const auto type = b == a ? std::nullopt : scalar_from_string(std::string_view(name).substr(b + 1));
-    if (!f || !type) continue;  // not a routine's name: left out
+    if (!f || !type) {
+      const std::string why = a == std::string::npos || b == a ? "not a routine's name (family/variant/type)"
+                              : !f ? "a family this graze does not know ('" + valid_utf8(name.substr(0, a)) + "')"
+                                   : "a type this graze does not know ('" + valid_utf8(name.substr(b + 1)) + "')";
+      unknown.push_back({{"routine", valid_utf8(name)}, {"why", why}, {"cases", st.cases}});
+      continue;
+    }
     std::lock_guard<std::mutex> lock(mu);
     Routine& r = described[name];
     r.name = name;
@@ -433,7 +442,9 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     rs.push_back(&r);
     stats.push_back(std::move(st));
   }
-  return summary_json(opt, count, stats, rs, 0);
+  nlohmann::json j = summary_json(opt, count, stats, rs, 0);
+  if (!unknown.empty()) j["unknown_routines"] = unknown;
+  return j;
 }
 
 namespace {

@@ -25,6 +25,7 @@ template <class R> ExactAnswer first_hit_answer(R&& r, std::string verdict, bool
   e.has_t = r.has_t;
   e.t = r.t;
   e.cancellation_bits = r.cancellation_bits;
+  if constexpr (requires { r.cancellation_capped; }) e.cancellation_capped = r.cancellation_capped;
   e.grazing = r.grazing;
   e.normal = r.normal;
   if (r.has_t && r.t_exact) {

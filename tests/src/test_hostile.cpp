@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -613,6 +614,82 @@ TEST(Hostile, AnImageNamedTwiceIsInlinedOnce) {
                                 status);
   EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("image 'big.png' is already shown (x, scene/naive/f0)"), std::string::npos) << out.substr(0, 2000);
+}
+
+// ---------------------------------------------------------------- cameras
+
+std::string camera_scene(const std::string& right, int side) {
+  return R"({"camera":{"eye":[0,0,0],"corner":[-0.5,-0.5,0],"right":)" + right + R"(,"up":[0,1,0],"width":)" +
+         std::to_string(side) + R"(,"height":)" + std::to_string(side) +
+         R"(},"objects":[{"kind":"sphere","center":[0,0,5],"radius":1}]})";
+}
+
+// Regression: a pixel centre on the eye was "internal error (a bug)", and
+// right = 1e308 (a direction beyond the doubles) too: field errors now.
+TEST(Hostile, ACameraWhosePixelRayHasNoDirectionIsAFieldError) {
+  const auto png = temp("camera-png");
+  const Result eye = sh("render " + write("eye.json", camera_scene("[1,0,0]", 1)) + " --png " + png.string());
+  EXPECT_EQ(eye.status, 2) << eye.err;
+  EXPECT_NE(eye.err.find("camera: pixel (0, 0): its centre is the eye"), std::string::npos) << eye.err;
+  EXPECT_EQ(eye.err.find("internal error"), std::string::npos) << eye.err;
+  const Result huge = sh("render " + write("huge.json", camera_scene("[1e308,0,0]", 4)) + " --png " + png.string());
+  EXPECT_EQ(huge.status, 2) << huge.err;
+  EXPECT_NE(huge.err.find("camera: pixel (2, 0): its ray's direction overflows"), std::string::npos) << huge.err;
+  std::filesystem::remove_all(png);
+}
+
+// Regression: a camera one pixel wide crashed (SIGSEGV) drawing its heat
+// scale bar (0/0 as a palette index).
+TEST(Hostile, ACameraOnePixelWideIsDrawn) {
+  const auto png = temp("camera1-png");
+  const Result r = sh("render " + write("one.json", camera_scene("[1e200,0,0]", 1)) + " --png " + png.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  std::filesystem::remove_all(png);
+}
+
+// ---------------------------------------------------------------- baselines
+
+// A store whose routines are renamed by SQL (as a store from another graze,
+// or an edited one, would name them).
+void rename_routine(const std::filesystem::path& db, const std::string& from, const std::string& to) {
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  for (const char* table : {"totals", "chunks"}) {
+    const std::string sql = std::string("UPDATE ") + table + " SET routine='" + to + "' WHERE routine='" + from + "'";
+    EXPECT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  }
+  sqlite3_close(h);
+}
+
+// Regression: the Markdown comparison left out routines present in only one
+// campaign (JSON and HTML listed them), and a store naming a family or type
+// this graze does not know (f128) lost those routines in silence.
+TEST(Hostile, ABaselineComparisonKeepsEveryRoutineItCannotCompare) {
+  const auto dir = temp("baseline");
+  std::filesystem::create_directories(dir);
+  const std::string a = (dir / "a.db").string(), b = (dir / "b.db").string();
+  ASSERT_EQ(sh("run --generator sphere/uniform --routines 'sphere/textbook/*' --count 300 --quiet --db " + a).status, 0);
+  std::filesystem::copy_file(a, b);
+  rename_routine(b, "sphere/textbook/f80", "sphere/textbook/f128");
+  rename_routine(b, "sphere/textbook/f32", "torus/weird/f64");
+  const Result r = sh("report " + b + " --md " + (dir / "r.md").string() + " --json " + (dir / "r.json").string() +
+                      " --baseline " + a);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir / "r.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("Only in the baseline: `sphere/textbook/f32` on sphere/uniform, `sphere/textbook/f80` on sphere/uniform"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("`sphere/textbook/f128` on sphere/uniform (a type this graze does not know ('f128'), 300 cases)"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("`torus/weird/f64` on sphere/uniform (a family this graze does not know ('torus'), 300 cases)"),
+            std::string::npos) << md;
+  EXPECT_NE(r.err.find("routine 'sphere/textbook/f128' on sphere/uniform: a type this graze does not know"), std::string::npos)
+      << r.err;
+  std::ifstream jin(dir / "r.json");
+  const auto j = nlohmann::json::parse(jin);
+  EXPECT_EQ(j["campaigns"][0]["summary"]["unknown_routines"].size(), 2u);
+  EXPECT_EQ(j["comparison"]["unknown"].size(), 2u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

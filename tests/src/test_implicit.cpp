@@ -128,3 +128,21 @@ TEST(ImplicitRun, TheIntervalMethodNeverMissesARoot) {
     for (const auto& r : j["routines"]) EXPECT_EQ(r["false_miss"], 0) << g.name << " " << r["routine"];
   }
 }
+
+// Regression: the figures were taken in MPFR at 192 bits with p's integer
+// coefficients rounded there, so two roots closer than that read 98 bits of
+// cancellation (p(t) = (t - 1)^2 - 2^-1074, the constant 1 - 2^-1074 read as
+// 1) and a grazing of 0, as at a tangency. By hand: the roots are
+// 1 ± 2^-537; at t ≈ 1, Σ|p_i| tⁱ = 1 + 2 + (1 - 2^-1074) ≈ 4 and
+// |t p'(t)| = 2 · 2^-537, so 538 bits; the critical point t_c = 1 has
+// p(1) = -2^-1074 and p'' = 2, so g = 2 p / (p'' t_c²) = -2^-1074.
+TEST(ImplicitFigures, RootsCloserThan192BitsAreMeasuredNotCapped) {
+  const char* line =
+      R"({"kind":"implicit","ray":{"o":[-1,0,0],"d":[1,0,0]},"terms":[[1,2,0,0],["-0x1p-1074",0,0,0]],"bound":{"center":[0,0,0],"radius":4}})";
+  auto p = parse_case_line(line, 1);
+  ASSERT_TRUE(p.c) << p.error;
+  const ExactAnswer ex = oracle(*p.c, exact::kF64);
+  EXPECT_NEAR(ex.cancellation_bits, 538.0, 1e-9);
+  EXPECT_FALSE(ex.cancellation_capped);
+  EXPECT_EQ(ex.grazing, -0x1p-1074);
+}
