@@ -24,6 +24,7 @@
 
 #include "exact/real.hpp"
 #include "exact/affine.hpp"
+#include "exact/budget.hpp"
 #include "exact/integers.hpp"
 #include "exact/polynomial.hpp"
 #include "exact/oracle.hpp"
@@ -308,6 +309,7 @@ struct AlgebraicRoot {
   // Halve the interval once (exact bisection).
   void bisect() {
     if (exact) return;
+    budget_check();
     Q mid = (lo + hi) / 2;
     const int s = sign_at(*g, mid);
     if (s == 0) {
@@ -349,6 +351,7 @@ int sign_at_root(const QPoly& P, AlgebraicRoot& r) {
   if (P.empty()) return 0;
   bool zero_checked = false;
   for (int it = 0; it < 20000; ++it) {
+    budget_check();
     if (r.exact) return sgn(eval_q(P, r.lo));
     const Q mid = (r.lo + r.hi) / 2, v = eval_q(P, mid);
     const Q M = std::max(Q(abs(r.lo)), Q(abs(r.hi)));
@@ -410,6 +413,7 @@ void guess(const AlgebraicRoot& r, mpfr_t out) {
   mpfr_div_2ui(out, out, 1, MPFR_RNDN);
   const int iterations = p <= kGuessPrecision ? 200 : 200 + static_cast<int>(p);
   for (int it = 0; it < iterations; ++it) {
+    budget_check();
     eval_mpfr(*r.g, out, fx.v, dfx.v);
     if (mpfr_zero_p(fx.v)) return;
     if (mpfr_sgn(fx.v) == r.sign_lo) mpfr_set(a.v, out, MPFR_RNDN);
@@ -446,6 +450,7 @@ void positive_roots(const ZPoly& g, int multiplicity, std::vector<AlgebraicRoot>
   std::vector<Box> todo{{Q(0), B, st.variations(Q(0)), st.variations(B)}};
   std::vector<AlgebraicRoot> found;
   while (!todo.empty()) {
+    budget_check();
     Box b = todo.back();
     todo.pop_back();
     const int count = b.vlo - b.vhi;

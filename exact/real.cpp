@@ -16,6 +16,7 @@
 //    root in J and keeps its sign.
 // 4. Unequal values part under exact bisection of both intervals.
 #include "exact/real.hpp"
+#include "exact/budget.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -35,6 +36,7 @@ struct Work {
   explicit Work(const ExactReal& r) : rational(r.rational), lo(r.lo), hi(r.hi), p(&r.p), sign_lo(r.sign_lo) {}
   void bisect() {
     if (rational) return;
+    budget_check();
     const Q mid = (lo + hi) / 2;
     const int s = detail::sign_at(*p, mid);
     if (s == 0) {

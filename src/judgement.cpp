@@ -207,6 +207,7 @@ const Figure* family_reason(std::string_view reason) {
 
 std::string failure_reason(const Family& family, const Outcome& o) {
   if (o.cls == Outcome::faulted) return o.fault;
+  if (o.over_budget) return std::string(kOverBudgetReason);
   if (o.fpenv) return fpenv_reason(o.fpenv);
   // Neither misclassified nor with a figure: no reason (most outcomes; this
   // runs per routine and case).

@@ -52,6 +52,9 @@ struct Outcome {
   double normal_angle = 0, normal_ulps = 0;
   bool normal_flipped = false;
   unsigned fpenv = 0;         // the call left the floating-point environment changed (kFpenv* bits)
+  // invalid because the exact oracle did not decide the case within the
+  // campaign's --case-budget (exact/budget.hpp): no verdict, never a guess.
+  bool over_budget = false;
   bool misclassified() const { return false_hit || false_miss || wrong_root || wrong_other; }
   bool has(std::size_t figure) const { return (figures >> figure) & 1u; }
 };

@@ -545,6 +545,7 @@ struct RunArgs {
   unsigned shards = 0;  // --shards N, for --shard auto under a Kubernetes Indexed Job
   bool resume = false;
   double time_budget = 0, finding_bits = 20;
+  double case_budget = 120;
   std::uint64_t chunk = 5000;
   std::string fail_if;
 };
@@ -621,6 +622,7 @@ int cmd_run(const RunArgs& a) {
   opt.db = a.db;
   opt.resume = a.resume;
   opt.time_budget = a.time_budget;
+  graze::set_case_budget(a.case_budget);
   opt.finding_bits = a.finding_bits;
   opt.chunk = std::max<std::uint64_t>(1, a.chunk);
   opt.progress = isatty(2) != 0;
@@ -748,6 +750,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 1000000u));
   run->add_option("--time-budget", ra.time_budget, "seconds; stop taking new chunks after it (resumable)")
       ->check(finite_in(0, 1e9, false));
+  run->add_option("--case-budget", ra.case_budget,
+                  "seconds the exact oracle may take on one case before it is given up as undecided within the "
+                  "budget (counted as over_budget, a finding; never guessed); default 120")
+      ->check(finite_in(0.001, 1e6, false));
   run->add_option("--finding-bits", ra.finding_bits, "an error of at least this many bits is a finding (default 20)")
       ->check(finite_in(0, 128, true));
   run->add_option("--chunk", ra.chunk, "cases per committed chunk (default 5000; 1 to 10^7)")

@@ -18,6 +18,8 @@
 namespace graze {
 
 inline constexpr std::string_view kErrorReason = "error";
+// A case the exact oracle did not decide within the campaign's budget.
+inline constexpr std::string_view kOverBudgetReason = "over-budget";
 
 // The reason of an outcome for a routine of `family`; empty when it did not
 // fail (an error is not a failure here: callers decide what bits count).

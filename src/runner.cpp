@@ -1,6 +1,8 @@
 // src/runner.cpp
 #include "src/runner.hpp"
 
+#include "exact/budget.hpp"
+
 #include "src/shard.hpp"
 
 #include <algorithm>
@@ -85,6 +87,18 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
 
 namespace {
 
+std::atomic<double>& case_budget() {
+  static std::atomic<double> seconds{0};
+  return seconds;
+}
+double case_budget_seconds() { return case_budget().load(std::memory_order_relaxed); }
+
+}  // namespace
+
+void set_case_budget(double seconds) { case_budget() = seconds; }
+
+namespace {
+
 // The work of evaluate_case, each routine's answer and outcome handed to
 // `each(k, routine, answer, outcome)` (k its index in `routines`) as it is
 // judged, not kept: a campaign adds them to its figures at once (building a
@@ -99,14 +113,30 @@ void evaluate_each(const Case& c, const std::vector<const Routine*>& routines, e
   // A transformed case's routines answer normals: the exact one, in f80.
   const unsigned normal = c.transform ? exact::kNormal | exact::kF80 : 0u;
   formats |= normal | extra_formats;
-  cr.exact64 = oracle(c, formats, method);
   Case c32;
-  if (any_f32) {
-    cr.f32_computed = true;
-    c32 = rounded_to_float(c);
-    cr.f32_error = validate(c32);
-    cr.f32_valid = cr.f32_error.empty();
-    if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32 | normal, method);
+  try {
+    // The exact decisions within the campaign's budget (none outside `run`).
+    const exact::BudgetScope budget(case_budget_seconds());
+    cr.exact64 = oracle(c, formats, method);
+    if (any_f32) {
+      cr.f32_computed = true;
+      c32 = rounded_to_float(c);
+      cr.f32_error = validate(c32);
+      cr.f32_valid = cr.f32_error.empty();
+      if (cr.f32_valid) cr.exact32 = oracle(c32, exact::kF32 | normal, method);
+    }
+  } catch (const exact::OverBudget&) {
+    // Undecided within the budget: every routine of the family gets no
+    // verdict, counted as over_budget, and the campaign goes on.
+    cr = CaseResult{};
+    cr.over_budget = true;
+    for (std::size_t k = 0; k < routines.size(); ++k)
+      if (routines[k]->family == c.family) {
+        Outcome o;
+        o.over_budget = true;
+        each(k, *routines[k], Answer{}, o);
+      }
+    return;
   }
   for (std::size_t k = 0; k < routines.size(); ++k) {
     const Routine* r = routines[k];
@@ -699,6 +729,11 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
   // Audited code's faults, where there were any.
   for (const auto& r : s["routines"]) {
     const auto n = [&](const char* k) { return r.value(k, std::uint64_t{0}); };
+    if (n("over_budget") > 0) {
+      std::snprintf(line, sizeof line, "%s: %llu cases undecided by the exact oracle within --case-budget\n",
+                    r["routine"].get<std::string>().c_str(), static_cast<unsigned long long>(n("over_budget")));
+      out << line;
+    }
     if (n("crashes") + n("timeouts") + n("bad_returns") + n("fpenv") == 0) continue;
     std::snprintf(line, sizeof line, "%s: %llu crashes, %llu timeouts, %llu bad returns, %llu left the fp environment changed\n",
                   r["routine"].get<std::string>().c_str(), static_cast<unsigned long long>(n("crashes")),

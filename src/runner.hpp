@@ -38,6 +38,12 @@ struct RunOptions {
   bool measure_cost = true;        // time each built-in routine's own loop per chunk ("timing")
 };
 
+// The time the exact oracle may take on one case (both its calls, on the
+// inputs as given and rounded to f32) before the case is given up as
+// undecided within the budget (Outcome::over_budget; the oracle never
+// guesses); 0, the default, is none. `graze run --case-budget` sets it.
+void set_case_budget(double seconds);
+
 // The per-case work of a run, shared by `run` and `replay`: the oracle on the
 // inputs as given and on the inputs rounded to f32, each routine's answer and
 // its outcome.
@@ -47,6 +53,7 @@ struct CaseResult {
   bool f32_computed = false;  // some routine was f32
   bool f32_valid = true;
   std::string f32_error;
+  bool over_budget = false;  // the oracle did not decide within the case budget: no exact answer
   struct PerRoutine {
     const Routine* routine = nullptr;
     Answer answer;

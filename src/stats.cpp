@@ -334,7 +334,13 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
         case Fault::bad_return: ++bad_returns; break;
       }
       break;
-    case Outcome::invalid: ++invalid; return;
+    case Outcome::invalid:
+      if (!o.over_budget) {
+        ++invalid;
+        return;
+      }
+      ++over_budget;  // kept among the findings below (its reason), with nothing else counted
+      break;
     case Outcome::boundary:
       ++boundary;
       boundary_hits += o.boundary_hit;

@@ -186,6 +186,8 @@ struct RoutineStats {
   // Audited code: no answer (a signal or an exit, the timeout, a return value
   // outside the ABI), and the environment left changed.
   std::uint64_t crashes = 0, timeouts = 0, bad_returns = 0, fpenv = 0;
+  // Cases the exact oracle did not decide within --case-budget (no verdict).
+  std::uint64_t over_budget = 0;
   Hist errors{Hist::ulps};
   Hist cancellation{Hist::bits};
   Hist input_ulps{Hist::ulps};  // exact answer moved by rounding the inputs to the type
@@ -250,6 +252,7 @@ inline constexpr Counter kCounters[] = {
     {"timeouts", &RoutineStats::timeouts, true},
     {"bad_returns", &RoutineStats::bad_returns, true},
     {"fpenv", &RoutineStats::fpenv, true},
+    {"over_budget", &RoutineStats::over_budget, true},
     {"iteration_cases", &RoutineStats::iteration_cases, false},  // under iterations
     {"iteration_sum", &RoutineStats::iteration_sum, false},
     {"normal_cases", &RoutineStats::normal_cases, false},  // under normal

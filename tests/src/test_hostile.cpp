@@ -692,4 +692,31 @@ TEST(Hostile, ABaselineComparisonKeepsEveryRoutineItCannotCompare) {
   std::filesystem::remove_all(dir);
 }
 
+// ---------------------------------------------------------------- the oracle's time
+
+// Regression: one degree-6 implicit case (a superellipsoid of radii 2^-1000
+// and 2^1000) cost the exact oracle some 25 s, in the signs of its normal at
+// the root (thousands of exact bisections), and a campaign waited. Now a
+// case the oracle cannot decide within --case-budget is given up as
+// over-budget — counted, a finding, never guessed — and the run goes on.
+TEST(Hostile, ACaseTheOracleCannotDecideInBudgetIsGivenUpAndCounted) {
+  const std::string slow =
+      R"({"kind":"implicit","ray":{"o":[-10,"0x1p-1000",0.2],"d":[1,"0x1p-900","0x1p-1070"]},)"
+      R"("superellipsoid":{"center":[0,1,0],"radii":["0x1p-1000",2,"0x1p+1000"],"n":6}})";
+  const std::string f = write("slow.jsonl", slow + "\n" + R"({"kind":"implicit","ray":{"o":[-10,0,0],"d":[1,0,0]},"torus":{"center":[0,0,0],"axis":"z","R":2,"r":1}})" "\n");
+  const auto out = temp("slow.json");
+  const Result r = sh("run --cases " + f + " --routines 'implicit/newton/f64' --case-budget 0.5 --quiet --json " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  const auto& rt = j["routines"][0];
+  EXPECT_EQ(rt["cases"], 2);
+  EXPECT_EQ(rt["over_budget"], 1);
+  EXPECT_EQ(rt["strict"], 1);  // the torus, decided
+  bool named = false;
+  for (const auto& w : rt["worst"]) named = named || w["graze"]["reason"] == "over-budget";
+  EXPECT_TRUE(named);
+  EXPECT_EQ(sh("run --cases " + f + " --case-budget 0 --quiet").status, 2);  // a budget of nothing is refused
+}
+
 }  // namespace
