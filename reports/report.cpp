@@ -680,9 +680,9 @@ std::string report_markdown(const json& report) {
       md << "### " << lr.generator << "\n\n| routine | strict | misclassified (95% CI) | false hit | false miss |";
       const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
       for (const Figure& f : figs) md << " " << figure_heading(f) << " |";
-      md << " bits mean | max | crashes | timeouts | fpenv |\n|---|---|---|---|---|";
+      md << " bits mean | max | crashes | timeouts | fpenv | outside contract |\n|---|---|---|---|---|---|";
       for (std::size_t i = 0; i < figs.size(); ++i) md << "---|";
-      md << "---|---|---|---|---|\n";
+      md << "---|---|---|---|---|---|\n";
       for (const auto* rows : {&lr.plugin, &lr.builtin})
         for (const auto& r : *rows) {
           md << "| `" << r["routine"].get<std::string>() << "`" << (rows == &lr.builtin ? " (built-in)" : "") << " | "
@@ -690,7 +690,8 @@ std::string report_markdown(const json& report) {
              << r["false_miss"] << " |";
           for (const Figure& f : figs) md << " " << figure_cell(r, f) << " |";
           md << " " << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["max"]) << " | "
-             << count_of(r, "crashes") << " | " << count_of(r, "timeouts") << " | " << count_of(r, "fpenv") << " |\n";
+             << count_of(r, "crashes") << " | " << count_of(r, "timeouts") << " | " << count_of(r, "fpenv") << " | "
+             << count_of(r, "outside_contract") << " |\n";
         }
       md << "\n";
     }
@@ -983,13 +984,18 @@ std::string report_html(const json& report) {
   }
   if (const auto libs = library_rows(report); !libs.empty()) {
     h << "<h2 id='libraries'>Libraries</h2>\n<p class='note'>Plugin routines (the libraries people link) beside graze's "
-         "built-in routines of the same types, on the same cases.</p>\n";
+         "built-in routines of the same types, on the same cases. A library's stated contract (a plugin flag: "
+         "<code>GRAZE_NO_INSIDE</code>, no answer from inside a solid; <code>GRAZE_PARITY</code>, each crossing once) "
+         "is honoured: the cases outside it are counted in their own column, not judged, and both triangles of an "
+         "edge are a failure (double hits) only under parity, else counted as double reports.</p>\n";
     for (const auto& lr : libs) {
       const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
       h << "<h3>" << html_escape(lr.generator) << "</h3>\n<table><tr><th>routine</th><th>strict</th>"
            "<th>misclassified (95% CI)</th><th>false hit</th><th>false miss</th>";
       for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
-      h << "<th>bits mean</th><th>max</th><th>crashes</th><th>timeouts</th><th>fpenv</th></tr>\n";
+      h << "<th>bits mean</th><th>max</th><th>crashes</th><th>timeouts</th><th>fpenv</th><th title='cases outside "
+           "the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid), not judged'>outside contract</th>"
+           "</tr>\n";
       for (const auto* rows : {&lr.plugin, &lr.builtin})
         for (const auto& r : *rows) {
           const bool bad = r["misclassified"].get<double>() > 0;
@@ -1000,7 +1006,8 @@ std::string report_html(const json& report) {
           for (const Figure& f : figs) h << "<td>" << html_escape(figure_cell(r, f)) << "</td>";
           h << "<td>" << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["max"]) << "</td><td>"
             << html_escape(count_of(r, "crashes")) << "</td><td>" << html_escape(count_of(r, "timeouts")) << "</td><td>"
-            << html_escape(count_of(r, "fpenv")) << "</td></tr>\n";
+            << html_escape(count_of(r, "fpenv")) << "</td><td>" << html_escape(count_of(r, "outside_contract"))
+            << "</td></tr>\n";
         }
       h << "</table>\n";
     }

@@ -263,6 +263,20 @@ class Family {
   // Whether the family's ABI is prepare/intersect/release (an object built
   // once, then many rays: meshes) rather than one function.
   virtual bool plugin_prepares() const { return false; }
+  // Solids whose exact answer says whether the ray starts inside (a routine's
+  // GRAZE_NO_INSIDE contract is checked against it): sphere, quadric, polyhedron.
+  virtual bool has_inside() const { return false; }
+  virtual bool origin_inside(const ExactAnswer&) const { return false; }
+  // The sign of a correctly rounded value, from the first format it holds
+  // (0: none held, or it rounded to zero).
+  static int sign_of(const exact::Rounded& r) {
+    const long double v = !std::isnan(r.f64) ? r.f64 : !std::isnan(r.f32) ? r.f32 : r.f80;
+    return v > 0 ? 1 : v < 0 ? -1 : 0;
+  }
+  // A ray between the two crossings of its quadratic: roots of opposite sign.
+  static bool between_roots(const ExactAnswer& e) {
+    return e.root_count == 2 && sign_of(e.roots[0]) < 0 && sign_of(e.roots[1]) > 0;
+  }
 
   // ---- search and shrink
   // The numbers a mutation or a shrink step may change.

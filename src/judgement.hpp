@@ -55,6 +55,9 @@ struct Outcome {
   // invalid because the exact oracle did not decide the case within the
   // campaign's --case-budget (exact/budget.hpp): no verdict, never a guess.
   bool over_budget = false;
+  // invalid because the case is outside the routine's stated contract (a
+  // ray from inside a solid for GRAZE_NO_INSIDE): counted apart, not judged.
+  bool outside_contract = false;
   bool misclassified() const { return false_hit || false_miss || wrong_root || wrong_other; }
   bool has(std::size_t figure) const { return (figures >> figure) & 1u; }
 };

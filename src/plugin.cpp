@@ -138,8 +138,12 @@ Library open_library(const std::string& path) {
     } else if (!r.function) {
       throw PluginError(at + "no function");
     }
-    if (r.flags & ~(GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE))
-      throw PluginError(at + "unknown flags " + std::to_string(r.flags & ~(GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE)));
+    constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY;
+    if (r.flags & ~kKnown) throw PluginError(at + "unknown flags " + std::to_string(r.flags & ~kKnown));
+    if ((r.flags & GRAZE_PARITY) && !(r.flags & GRAZE_REPORTS_HITS))
+      throw PluginError(at + "GRAZE_PARITY is for mesh routines with GRAZE_REPORTS_HITS");
+    if ((r.flags & GRAZE_NO_INSIDE) && !f->has_inside())
+      throw PluginError(at + "GRAZE_NO_INSIDE is for sphere, quadric and polyhedron routines");
     if ((r.flags & GRAZE_REPORTS_HITS) && !f->plugin_prepares())
       throw PluginError(at + "GRAZE_REPORTS_HITS is for mesh routines only");
     if ((r.flags & GRAZE_FIRST_SURFACE) && std::string_view(r.family) != "polyhedron")
@@ -1030,6 +1034,8 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   r.name = std::string(f->name()) + "/" + r.variant + "/" + std::string(to_string(r.type));
   r.reports_hits = (ri.flags & GRAZE_REPORTS_HITS) != 0;
   r.first_surface = (ri.flags & GRAZE_FIRST_SURFACE) != 0;
+  r.no_inside = (ri.flags & GRAZE_NO_INSIDE) != 0;
+  r.parity = (ri.flags & GRAZE_PARITY) != 0;
   r.plugin = path;
   return r;
 }

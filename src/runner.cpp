@@ -74,6 +74,11 @@ void judge_normal(const Routine& r, const Case& seen, const Answer& a, const Exa
 }  // namespace
 
 Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m) {
+  if (r.no_inside && ex.valid && r.family->origin_inside(ex)) {
+    Outcome o;
+    o.outside_contract = true;
+    return o;
+  }
   Outcome o = a.fault.empty() ? r.family->judge(r, seen, a, ex, m) : Outcome{};  // built in place, not assigned
   if (!a.fault.empty()) {
     o.cls = Outcome::faulted;

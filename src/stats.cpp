@@ -335,6 +335,10 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
       }
       break;
     case Outcome::invalid:
+      if (o.outside_contract) {
+        ++outside_contract;
+        return;
+      }
       if (!o.over_budget) {
         ++invalid;
         return;

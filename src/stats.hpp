@@ -188,6 +188,8 @@ struct RoutineStats {
   std::uint64_t crashes = 0, timeouts = 0, bad_returns = 0, fpenv = 0;
   // Cases the exact oracle did not decide within --case-budget (no verdict).
   std::uint64_t over_budget = 0;
+  // Cases outside the routine's stated contract (GRAZE_NO_INSIDE): not judged.
+  std::uint64_t outside_contract = 0;
   Hist errors{Hist::ulps};
   Hist cancellation{Hist::bits};
   Hist input_ulps{Hist::ulps};  // exact answer moved by rounding the inputs to the type
@@ -253,6 +255,7 @@ inline constexpr Counter kCounters[] = {
     {"bad_returns", &RoutineStats::bad_returns, true},
     {"fpenv", &RoutineStats::fpenv, true},
     {"over_budget", &RoutineStats::over_budget, true},
+    {"outside_contract", &RoutineStats::outside_contract, true},
     {"iteration_cases", &RoutineStats::iteration_cases, false},  // under iterations
     {"iteration_sum", &RoutineStats::iteration_sum, false},
     {"normal_cases", &RoutineStats::normal_cases, false},  // under normal

@@ -46,6 +46,8 @@ foreach(k 1 2 3 4 5)
 endforeach()
 graze_test_plugin(plugin_bad_none plugins/bad_none.c)
 graze_test_plugin(plugin_torus plugins/torus.c)
+graze_test_plugin(plugin_contracts plugins/contracts.c)
+target_link_libraries(plugin_contracts PRIVATE m)
 target_link_libraries(plugin_torus PRIVATE m)
 graze_test_plugin(plugin_example_c ${PROJECT_SOURCE_DIR}/examples/c-plugin/plugin.c)
 target_link_libraries(plugin_example_c PRIVATE m)
@@ -55,7 +57,7 @@ target_link_libraries(plugin_example_c_fixed PRIVATE m)
 target_compile_definitions(plugin_example_c_fixed PRIVATE GRAZE_EXAMPLE_FIXED)
 graze_test(test_plugin src/test_plugin.cpp)
 add_dependencies(test_plugin graze plugin_faulty plugin_bad1 plugin_bad2 plugin_bad3 plugin_bad4 plugin_bad5
-                 plugin_bad_none plugin_torus)
+                 plugin_bad_none plugin_torus plugin_contracts)
 target_compile_definitions(test_plugin PRIVATE GRAZE_PLUGIN_DIR="$<TARGET_FILE_DIR:plugin_faulty>")
 
 # The library plugins (plugins/) on hand-stated cases.

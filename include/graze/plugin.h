@@ -91,6 +91,17 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
 #define GRAZE_THREAD_SAFE 1u  /* may be called from several threads at once */
 #define GRAZE_REPORTS_HITS 2u /* meshes: reports every triangle hit */
 #define GRAZE_FIRST_SURFACE 4u /* polyhedra: reports the first surface point only (see below) */
+/* Contracts a library states, so that its figures count only the cases it
+ * promises to answer:
+ *   GRAZE_NO_INSIDE: no answer from inside a solid (Bullet's rayTest):
+ *     sphere, quadric and polyhedron cases whose origin is exactly inside
+ *     are counted as outside_contract, not judged;
+ *   GRAZE_PARITY: meshes with GRAZE_REPORTS_HITS: every crossing is reported
+ *     once (a ray through a shared edge, one triangle), as a renderer's
+ *     parity needs; without it an enumeration's both triangles at an edge
+ *     are counted as double_reports, not as a failure. */
+#define GRAZE_NO_INSIDE 8u
+#define GRAZE_PARITY 16u
 
 /* Implicit surfaces: the shape argument. */
 #define GRAZE_IMPLICIT_TERMS 0

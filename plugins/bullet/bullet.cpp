@@ -176,7 +176,8 @@ void release(void* h) {
 
 GRAZE_PLUGIN("bullet") {
   table.sphere("raytest", "Bullet 3.24 btCollisionWorld::rayTest, btSphereShape (float btScalar; t = fraction * L)",
-               [](const float* o, const float* d, const float* c, float r, float* t) { return sphere(o, d, c, r, t); });
+               [](const float* o, const float* d, const float* c, float r, float* t) { return sphere(o, d, c, r, t); },
+               GRAZE_NO_INSIDE);
   table.mesh("raytest-bvh", "Bullet 3.24 btCollisionWorld::rayTest, btBvhTriangleMeshShape (t = fraction * L)",
              [](const float* v, int nv, const long long* tri, int nt) { return prepare(v, nv, tri, nt); },
              [](void* h, const float* o, const float* d, float* t, int* f, int* hs, int m, int* c) {
@@ -185,16 +186,16 @@ GRAZE_PLUGIN("bullet") {
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
   table.polyhedron("raytest-box", "Bullet 3.24 rayTest, btBoxShape (boxes only; first surface point; t = fraction * L)",
                    [](const float* o, const float* d, const float* h, int n, float* t0, float*) { return box(o, d, h, n, t0); },
-                   GRAZE_FIRST_SURFACE);
+                   GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE);
   table.polyhedron("raytest-hull",
                    "Bullet 3.24 rayTest, btConvexHullShape, default margin 0.04 (first surface point)",
                    [](const float* o, const float* d, const float* h, int n, float* t0, float*) {
                      return hull(o, d, h, n, false, t0);
                    },
-                   GRAZE_FIRST_SURFACE);
+                   GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE);
   table.polyhedron("raytest-hull-margin0", "Bullet 3.24 rayTest, btConvexHullShape with setMargin(0) (first surface point)",
                    [](const float* o, const float* d, const float* h, int n, float* t0, float*) {
                      return hull(o, d, h, n, true, t0);
                    },
-                   GRAZE_FIRST_SURFACE);
+                   GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE);
 }

@@ -95,7 +95,7 @@ namespace {
 using nlohmann::json;
 
 // Outcome::figures bits, in the order of figures().
-enum : std::size_t { kSeam, kCrack, kDoubleHit };
+enum : std::size_t { kSeam, kCrack, kDoubleHit, kDoubleReport };
 
 bool on_shared(const exact::MeshResult& r) {
   return r.hit && (r.on == exact::Contact::edge || r.on == exact::Contact::vertex);
@@ -256,7 +256,9 @@ class MeshFamily final : public RayFamily {
       int n = 0;
       for (int t : a.hit_triangles)
         for (int f : m.first_hits) n += t == f;
-      if (n >= 2) figures |= 1u << kDoubleHit;
+      // Both triangles at a shared edge: a failure only for a routine that
+      // promises parity (each crossing once); an enumeration is right to.
+      if (n >= 2) figures |= 1u << (r.parity ? kDoubleHit : kDoubleReport);
     }
     Outcome o = judge_first_hit(r.type, a, ex);
     o.figures = figures;
@@ -270,6 +272,10 @@ class MeshFamily final : public RayFamily {
         // A double hit is no misclassification (t is right) but a failure of
         // watertightness, reported after the misclassifications.
         {"double_hit", "double_hits", "double hits", 50, false, "seam", "double_hit_rate"},
+        // The same for a routine that states no parity contract: an
+        // enumeration of every triangle met (all hits) reports both rightly.
+        {"double_report", "double_reports", "both triangles reported (no parity contract)", -1, false, "seam",
+         "double_report_rate"},
     };
     return f;
   }

@@ -103,6 +103,10 @@ Outcome judge_first_surface(Scalar s, const Answer& a, const exact::PolyhedronRe
 class PolyhedronFamily final : public Family {
  public:
   std::string_view name() const override { return "polyhedron"; }
+  bool has_inside() const override { return true; }
+  bool origin_inside(const ExactAnswer& e) const override {
+    return e.verdict == "inside" || e.verdict == "inside-unbounded";
+  }
   std::string grazing_axis() const override { return "|grazing|: |T0 - T1| / max(|T0|, |T1|), the gap between entry and exit"; }
 
   Ray* ray(Case& c) const override { return &c.as<PolyhedronCase>().ray; }

@@ -43,6 +43,9 @@ template <class T> fp::Quadric<T> quadric(const QuadricCase& q) {
 class QuadricFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "quadric"; }
+  bool has_inside() const override { return true; }
+  // The origin inside: between the two crossings of the ray's quadratic.
+  bool origin_inside(const ExactAnswer& e) const override { return between_roots(e); }
   std::string grazing_axis() const override { return "|grazing|: |discriminant| / max(b^2, |4ac|) of the ray's quadratic"; }
 
   Ray* ray(Case& c) const override { return &c.as<QuadricCase>().ray; }

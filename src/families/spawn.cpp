@@ -22,6 +22,9 @@
 #include "src/case.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/sphere.hpp"
+#include "src/families/polygon.hpp"
+#include "src/families/mesh.hpp"
 #include "src/judgement.hpp"
 #include "src/registry.hpp"
 #include "src/runner.hpp"
@@ -42,24 +45,35 @@ const char* kind_name(SpawnKind k) {
 
 // ---- the offset strategies
 
-enum class Offset { none, t_min, normal_scaled, pbrt, rtg, skip_left };
+enum class Offset { none, t_min, normal_scaled, pbrt, offset_on_otd, rtg, skip_left };
 struct StrategyInfo {
   Offset o;
   const char* name;
   const char* summary;
 };
 constexpr StrategyInfo kStrategies[] = {
-    {Offset::none, "none", "origin at the hit point p, every t > 0 taken"},
-    {Offset::t_min, "t-min", "origin at p, hits nearer than 1e-4 (world units) ignored (pbrt's ShadowEpsilon style)"},
+    {Offset::none, "none", "origin at the hit point p = o + t d, every t > 0 taken"},
+    {Offset::t_min, "t-min",
+     "origin at p = o + t d, hits nearer than 1e-4 (world units) ignored: a fixed near epsilon (pbrt-v4 has none: its "
+     "ShadowEpsilon shortens a shadow segment's far end, tMax = 1 - 1e-4)"},
     {Offset::normal_scaled, "normal-scaled",
-     "origin p + n (1 + max|p_i|) 1500 eps towards the ray's side (Mitsuba 3's spawn_ray; eps = 2^-24, 2^-53)"},
+     "Mitsuba 3's spawn_ray (offset_p): the surface point as Mitsuba forms it (a sphere's hit reprojected onto it, a "
+     "triangle's from its barycentrics; o + t d for the other shapes, which Mitsuba has not), moved n (1 + max|p_i|) "
+     "1500 eps towards the ray's side (eps = 2^-24, 2^-53)"},
     {Offset::pbrt, "pbrt-offset",
-     "pbrt-v4's OffsetRayOrigin: p moved along n by |n|.e, e = gamma(7)(|o| + |t d|) bounding p's evaluation, then "
-     "each coordinate one float further out"},
+     "pbrt-v4's OffsetRayOrigin on pbrt's own hit point and error bound: a sphere's hit reprojected onto it "
+     "(gamma(5)|p| in object space, plus the translation's gamma(3) back to render space), a triangle's "
+     "interpolated from the watertight test's barycentrics (gamma(7) sum|b_i p_i|); shapes pbrt has not (planes, "
+     "polygons, quadrics, polyhedra, implicit surfaces) use o + t d and gamma(7)(|o| + |t d|); p moved along n "
+     "by |n|.e, then each coordinate one float further out"},
+    {Offset::offset_on_otd, "offset-on-o+td",
+     "pbrt-v4's OffsetRayOrigin applied to p = o + t d with e = gamma(7)(|o| + |t d|) for every shape (not what pbrt "
+     "does: its shapes form p from the surface), then each coordinate one float further out"},
     {Offset::rtg, "rtg-int-offset",
-     "Ray Tracing Gems ch. 6 (Waechter and Binder): 256 n ulps added to p's integer bits; p + n/65536 (f64: 2^-45) "
-     "within 1/32 of the origin"},
-    {Offset::skip_left, "skip-left", "origin at p, the object left skipped by the secondary query, t > 0"},
+     "Ray Tracing Gems ch. 6 (Waechter and Binder) on the surface point the chapter assumes (a sphere's hit "
+     "reprojected, a triangle's from its barycentrics; o + t d for other shapes): 256 n ulps added to p's integer "
+     "bits; p + n/65536 (f64: 2^-45) within 1/32 of the origin"},
+    {Offset::skip_left, "skip-left", "origin at p = o + t d, the object left skipped by the secondary query, t > 0"},
 };
 
 template <class T> constexpr int digits() { return std::numeric_limits<T>::digits; }
@@ -76,8 +90,28 @@ template <class T> T add_to_bits(T x, long long n) {
   return x;
 }
 
-template <class T> fp::Vec3<T> offset_origin(Offset st, fp::Vec3<T> p, fp::Vec3<T> n, fp::Vec3<T> o, T t,
-                                            fp::Vec3<T> d) {
+template <class T> T gamma(int n) {
+  const T eps = std::ldexp(T(1), -digits<T>());
+  return (n * eps) / (1 - n * eps);
+}
+template <class T> fp::Vec3<T> abs3(fp::Vec3<T> v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
+
+// pbrt-v4's OffsetRayOrigin(pi, n, w): p moved along n by |n| . e (e the
+// bound on p's error), then each coordinate one float further out.
+template <class T> fp::Vec3<T> pbrt_offset(fp::Vec3<T> p, fp::Vec3<T> e, fp::Vec3<T> n) {
+  using std::fabs;
+  const T dist = fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z;
+  const fp::Vec3<T> q = p + dist * n;
+  auto away = [](T v, T off) {
+    if (off > 0) return std::nextafter(v, std::numeric_limits<T>::infinity());
+    if (off < 0) return std::nextafter(v, -std::numeric_limits<T>::infinity());
+    return v;
+  };
+  return {away(q.x, n.x), away(q.y, n.y), away(q.z, n.z)};
+}
+
+template <class T> fp::Vec3<T> offset_origin(Offset st, fp::Vec3<T> p, fp::Vec3<T> perr, fp::Vec3<T> n, fp::Vec3<T> o,
+                                            T t, fp::Vec3<T> d) {
   using std::fabs;
   const T eps = std::ldexp(T(1), -digits<T>());
   switch (st) {
@@ -85,17 +119,11 @@ template <class T> fp::Vec3<T> offset_origin(Offset st, fp::Vec3<T> p, fp::Vec3<
       const T m = std::max({fabs(p.x), fabs(p.y), fabs(p.z)});
       return p + ((T(1) + m) * T(1500) * eps) * n;
     }
-    case Offset::pbrt: {
-      const T g7 = (7 * eps) / (1 - 7 * eps);
-      const fp::Vec3<T> e{g7 * (fabs(o.x) + fabs(t * d.x)), g7 * (fabs(o.y) + fabs(t * d.y)), g7 * (fabs(o.z) + fabs(t * d.z))};
-      const T dist = fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z;
-      fp::Vec3<T> q = p + dist * n;
-      auto away = [](T v, T off) {
-        if (off > 0) return std::nextafter(v, std::numeric_limits<T>::infinity());
-        if (off < 0) return std::nextafter(v, -std::numeric_limits<T>::infinity());
-        return v;
-      };
-      return {away(q.x, n.x), away(q.y, n.y), away(q.z, n.z)};
+    case Offset::pbrt: return pbrt_offset(p, perr, n);
+    case Offset::offset_on_otd: {
+      const T g7 = gamma<T>(7);
+      return pbrt_offset(p, {g7 * (fabs(o.x) + fabs(t * d.x)), g7 * (fabs(o.y) + fabs(t * d.y)), g7 * (fabs(o.z) + fabs(t * d.z))},
+                         n);
     }
     case Offset::rtg: {
       const T origin = T(1) / 32, float_scale = std::is_same_v<T, float> ? T(1) / 65536 : std::ldexp(T(1), -45);
@@ -111,11 +139,93 @@ template <class T> fp::Vec3<T> offset_origin(Offset st, fp::Vec3<T> p, fp::Vec3<
   }
 }
 
+// a b − c d with one rounding's worth of error (pbrt-v4's DifferenceOfProducts,
+// which asks for fma on purpose).
+template <class T> T difference_of_products(T a, T b, T c, T d) {
+  const T cd = c * d;
+  const T diff = std::fma(a, b, -cd);
+  const T err = std::fma(-c, d, cd);
+  return diff + err;
+}
+
+// The hit point as the shape's source forms it, and pbrt's bound on its
+// error: a sphere's reprojected onto it (pbrt-v4 Sphere::Intersect in
+// object space, pHit *= r / |pHit|, error gamma(5)|pHit|, then the
+// render-from-object translation's gamma(3)(|pHit| + |c|) and the error
+// carried), a triangle's from the barycentrics of the watertight test
+// (pbrt-v4 Triangle::Intersect: the vertices moved to the ray's origin,
+// permuted and sheared, the edge functions by DifferenceOfProducts,
+// p = sum b_i p_i, error gamma(7) sum |b_i p_i|). nullopt where the source
+// has no such shape (the caller uses o + t d).
+template <class T> struct SurfacePoint {
+  fp::Vec3<T> p, err;
+};
+template <class T> std::optional<SurfacePoint<T>> triangle_point(fp::Vec3<T> o, fp::Vec3<T> d, fp::Vec3<T> p0,
+                                                                 fp::Vec3<T> p1, fp::Vec3<T> p2) {
+  using std::fabs;
+  auto get = [](fp::Vec3<T> v, int i) { return i == 0 ? v.x : i == 1 ? v.y : v.z; };
+  auto permute = [&](fp::Vec3<T> v, int a, int b, int c) { return fp::Vec3<T>{get(v, a), get(v, b), get(v, c)}; };
+  fp::Vec3<T> q0 = p0 - o, q1 = p1 - o, q2 = p2 - o;
+  const fp::Vec3<T> ad = abs3(d);
+  const int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
+  const int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+  const fp::Vec3<T> dp = permute(d, kx, ky, kz);
+  q0 = permute(q0, kx, ky, kz), q1 = permute(q1, kx, ky, kz), q2 = permute(q2, kx, ky, kz);
+  const T sx = -dp.x / dp.z, sy = -dp.y / dp.z;
+  q0.x += sx * q0.z, q0.y += sy * q0.z;
+  q1.x += sx * q1.z, q1.y += sy * q1.z;
+  q2.x += sx * q2.z, q2.y += sy * q2.z;
+  T e0 = difference_of_products(q1.x, q2.y, q1.y, q2.x);
+  T e1 = difference_of_products(q2.x, q0.y, q2.y, q0.x);
+  T e2 = difference_of_products(q0.x, q1.y, q0.y, q1.x);
+  if (std::is_same_v<T, float> && (e0 == 0 || e1 == 0 || e2 == 0)) {  // pbrt's fall back to double
+    e0 = static_cast<T>(static_cast<double>(q1.x) * q2.y - static_cast<double>(q1.y) * q2.x);
+    e1 = static_cast<T>(static_cast<double>(q2.x) * q0.y - static_cast<double>(q2.y) * q0.x);
+    e2 = static_cast<T>(static_cast<double>(q0.x) * q1.y - static_cast<double>(q0.y) * q1.x);
+  }
+  const T det = e0 + e1 + e2;
+  if (det == 0 || !std::isfinite(det)) return std::nullopt;
+  const T inv = 1 / det;
+  const T b0 = e0 * inv, b1 = e1 * inv, b2 = e2 * inv;
+  const fp::Vec3<T> p = b0 * p0 + b1 * p1 + b2 * p2;
+  const fp::Vec3<T> sum = abs3(b0 * p0) + abs3(b1 * p1) + abs3(b2 * p2);
+  return SurfacePoint<T>{p, gamma<T>(7) * sum};
+}
 template <class T> fp::Vec3<T> typed(const std::array<long double, 3>& v) {
   return {static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])};
 }
 template <class T> fp::Vec3<T> typed(const Vec3d& v) {
   return {static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])};
+}
+
+template <class T> std::optional<SurfacePoint<T>> surface_point(const Case& obj, const Answer& a, fp::Vec3<T> o,
+                                                                fp::Vec3<T> d, T t) {
+  if (obj.transform) return std::nullopt;
+  const std::string_view f = obj.family->name();
+  if (f == "sphere") {
+    const auto& sp = obj.as<SphereCase>();
+    const fp::Vec3<T> c = typed<T>(sp.center);
+    const T r = static_cast<T>(sp.radius);
+    fp::Vec3<T> q = (o - c) + t * d;  // in object space (render-from-object: a translation by c)
+    const T len = fp::length(q);
+    if (!(len > 0) || !std::isfinite(len)) return std::nullopt;
+    q = (r / len) * q;
+    const fp::Vec3<T> eobj = gamma<T>(5) * abs3(q);
+    const T g3 = gamma<T>(3);
+    return SurfacePoint<T>{q + c, g3 * (abs3(q) + abs3(c)) + (T(1) + g3) * eobj};
+  }
+  if (f == "polygon") {
+    const auto& pg = obj.as<PolygonCase>();
+    if (pg.vertices.size() != 3) return std::nullopt;
+    return triangle_point(o, d, typed<T>(pg.vertices[0]), typed<T>(pg.vertices[1]), typed<T>(pg.vertices[2]));
+  }
+  if (f == "mesh") {
+    const auto& m = obj.as<MeshCase>();
+    if (a.triangle < 0 || a.triangle >= static_cast<int>(m.triangles.size())) return std::nullopt;
+    const auto& tri = m.triangles[static_cast<std::size_t>(a.triangle)];
+    return triangle_point(o, d, typed<T>(m.vertices[tri[0]]), typed<T>(m.vertices[tri[1]]), typed<T>(m.vertices[tri[2]]));
+  }
+  return std::nullopt;
 }
 
 // One spawn routine's work in T (float, double).
@@ -134,7 +244,13 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
   const Case& obj = object_with_ray(sc.objects[k], sc.ray, scratch);
   const fp::Vec3<T> o = typed<T>(sc.ray.o), d = typed<T>(sc.ray.d);
   const T t = static_cast<T>(a.t);
-  const fp::Vec3<T> p = o + t * d;
+  fp::Vec3<T> p = o + t * d;
+  // pbrt's error bound on o + t d where the shape has no point of its own.
+  const T g7 = gamma<T>(7);
+  fp::Vec3<T> perr{g7 * (std::fabs(o.x) + std::fabs(t * d.x)), g7 * (std::fabs(o.y) + std::fabs(t * d.y)),
+                   g7 * (std::fabs(o.z) + std::fabs(t * d.z))};
+  if (st == Offset::pbrt || st == Offset::rtg || st == Offset::normal_scaled)
+    if (const auto sp = surface_point<T>(obj, a, o, d, t)) p = sp->p, perr = sp->err;
   const auto nn = obj.family->float_normal(obj, scalar_of<T>(), {p.x, p.y, p.z}, a);
   if (!nn) return adapt::not_applicable();
   fp::Vec3<T> n = typed<T>(*nn);
@@ -158,7 +274,7 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
   }
   // Offsets go to the side the spawned ray leaves towards.
   const fp::Vec3<T> side = fp::dot(n, dir) >= 0 ? n : T(-1) * n;
-  const fp::Vec3<T> origin = offset_origin(st, p, side, o, t, d);
+  const fp::Vec3<T> origin = offset_origin(st, p, perr, side, o, t, d);
   const T dlen = fp::length(dir);
   const T tmin = st == Offset::t_min ? T(1e-4) / dlen : T(0);
   const T tmax = sp.kind == SpawnKind::shadow ? T(1) : std::numeric_limits<T>::infinity();
@@ -184,6 +300,28 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
     if (!out.hit || *s < out.t) out.hit = true, out.t = *s, out.object = static_cast<int>(j);
   }
   return out;
+}
+
+// Which side of an object's surface a ray's origin is on, from the exact
+// answer of the ray from it along d: +1 the positive side (outside a solid,
+// the gradient's side, a winding's front), −1 the negative side, 0 when the
+// ray does not tell (it meets no surface, or only tangentially). A
+// polyhedron says so itself (inside); every other family by the first
+// surface point met, where the surface's own normal n (exact, rounded to
+// f80) gives the crossing's sense: n · d > 0 leaves the negative side.
+int side_of(const ExactAnswer& e, const Vec3d& d) {
+  if (e.verdict == "inside" || e.verdict == "inside-unbounded") return -1;
+  if (!e.has_surface || exact::compare(*e.surface_exact, 0.0) <= 0 || !e.normal.has_normal) return 0;
+  long double nd = 0;
+  for (int i = 0; i < 3; ++i) nd += e.normal.n[i].f80 * static_cast<long double>(d[i]);
+  return nd > 0 ? -1 : nd < 0 ? 1 : 0;
+}
+
+// Objects every line either misses or crosses into and out of: a line that
+// misses one starts outside it.
+bool closed_solid(const Case& o) {
+  const std::string_view f = o.family->name();
+  return f == "sphere" || f == "polyhedron";
 }
 
 // Figures: bit i of Outcome::figures.
@@ -309,40 +447,73 @@ class SpawnFamily final : public Family {
       return o;
     }
     const Case sec = scene_of(sc.objects, r2);
-    const ExactAnswer e2 = sec.family->oracle(sec, exact::kAllFormats, m);
+    const ExactAnswer e2 = sec.family->oracle(sec, exact::kAllFormats | exact::kNormal, m);
     const auto& es = e2.as<SceneResult>();
     const bool shadow = sp.kind == SpawnKind::shadow;
-    // Near the start: within 2^(16−p) (1 + max |o_i|) of the origin, p the
-    // type's precision: 65536 units of rounding error at the origin's
-    // magnitude (every offset strategy's moves are below it), below the
-    // size of any object the type can still tell from a point.
+    // Near the start (for telling a self-hit, the routine's own query meeting
+    // the surface it left again, from a wrong object): within 2^(16−p)
+    // (1 + max |o_i|) of the origin, p the type's precision.
     const int prec = r.type == Scalar::f32 ? 24 : 53;
     const long double dl = std::sqrt(static_cast<long double>(r2.d[0]) * r2.d[0] + static_cast<long double>(r2.d[1]) * r2.d[1] +
                                      static_cast<long double>(r2.d[2]) * r2.d[2]);
     const long double big = 1 + std::max({std::fabs(r2.o[0]), std::fabs(r2.o[1]), std::fabs(r2.o[2])});
     auto near = [&](long double t) { return t * dl <= std::ldexp(big, 16 - prec); };
     const int k = a.spawn_left;
-    // The ray as made crosses the surface it left at its start. Its origin
-    // lies on the wrong side where the ray heads for the side the primary
-    // ray came from (a reflection; a shadow ray to a light above the
-    // surface), by the exact normal there, or it is a refraction (which
-    // must start inside); a shadow ray to a light below the surface rightly
-    // meets it at once (an attached shadow). Harmless to that surface where
-    // the routine skips it (then it is left out of the reference below).
-    const auto& ek = es.objects[k];
-    const bool crosses_at_start = ek.has_surface && exact::compare(*ek.surface_exact, 0.0) > 0 &&
-                                  near(exact::approximate(*ek.surface_exact));
-    bool heads_back = sp.kind != SpawnKind::shadow;
-    if (sp.kind == SpawnKind::shadow && prim.normal.has_normal) {
-      long double ns = 0, np = 0;
+    // A leak is judged by exact geometry, not distance: the spawned origin
+    // o' must lie on the side of the surface it left that the spawned ray
+    // heads for (a reflection, or a shadow ray to a light above it: the
+    // side the primary ray came from; a refraction: the other side), and
+    // the offset must not have carried o' past another surface. The side
+    // the ray heads for is sign(n · d') with n the exact normal at the hit
+    // (the surface's own orientation: a gradient, a winding, an outward
+    // halfspace). The side o' is on is read off the exact secondary ray and
+    // its reverse from o' (side_of), the first that crosses the surface.
+    // Every strategy is judged alike; only skip-left, which leaves the
+    // surface out of its query, is not charged for o's side of it.
+    const Ray back{r2.o, {-r2.d[0], -r2.d[1], -r2.d[2]}};
+    const Case rev = scene_of(sc.objects, back);
+    const ExactAnswer e3 = rev.family->oracle(rev, exact::kAllFormats | exact::kNormal, m);
+    const auto& eb = e3.as<SceneResult>();
+    int heads_for = 0, came_from = 0;  // +1: the surface's positive side, −1: its negative side, 0: not known
+    if (prim.normal.has_normal) {
+      long double nd = 0, np = 0;
       for (int i = 0; i < 3; ++i) {
-        ns += prim.normal.n[i].f80 * static_cast<long double>(r2.d[i]);
+        nd += prim.normal.n[i].f80 * static_cast<long double>(r2.d[i]);
         np += prim.normal.n[i].f80 * static_cast<long double>(sc.ray.d[i]);
       }
-      heads_back = ns * np < 0;
+      heads_for = nd > 0 ? 1 : nd < 0 ? -1 : 0;
+      came_from = np < 0 ? 1 : np > 0 ? -1 : 0;
     }
-    const bool wrong_side = crosses_at_start && heads_back;
+    int at = side_of(es.objects[k], r2.d);
+    if (at == 0) at = side_of(eb.objects[k], back.d);
+    if (at == 0 && closed_solid(sc.objects[k])) at = 1;  // the line misses a closed solid: o' is outside
+    const bool beyond = eb.objects[k].has_surface && exact::compare(*eb.objects[k].surface_exact, 0.0) > 0;
+    bool wrong_side = heads_for != 0 && at != 0 && at != heads_for;
+    // A shadow ray to a light below the surface is rightly shadowed by the
+    // surface itself from the side the primary ray came from (an attached
+    // shadow): there o' is wrong only where the offset carried it through
+    // the object and out beyond it — outside it, and past the tangent plane
+    // at the hit, n . (o' − p*) of the side the ray heads for (p* = o + t* d
+    // with t* the exact t, to f80; a tie charges nothing).
+    if (wrong_side && shadow && heads_for != came_from && came_from != 0) {
+      long double past = 0;
+      const long double ts = prim.t.f80;
+      for (int i = 0; i < 3; ++i)
+        past += prim.normal.n[i].f80 * (static_cast<long double>(r2.o[i]) -
+                                        (static_cast<long double>(sc.ray.o[i]) + ts * static_cast<long double>(sc.ray.d[i])));
+      wrong_side = (past > 0 ? 1 : past < 0 ? -1 : 0) == heads_for;
+    }
+    // Harmless to that surface where the routine skips it (which is then
+    // left out of the reference below too).
     if (wrong_side && a.spawn_skip != k) return fail(kLeak);
+    // Tunnelling: another surface met between o' and the surface it left,
+    // along the reverse ray (the offset jumped past an occluder).
+    if (beyond)
+      for (int j = 0; j < static_cast<int>(eb.objects.size()); ++j) {
+        const auto& x = eb.objects[j];
+        if (j == k || !x.has_surface || exact::compare(*x.surface_exact, 0.0) <= 0) continue;
+        if (exact::compare(*x.surface_exact, *eb.objects[k].surface_exact) < 0) return fail(kLeak);
+      }
     const int ignored = wrong_side ? k : -1;
     // The exact first hit of the ray as made (for a shadow, within the
     // segment, t < 1), every object tied with it, and the origin exactly on

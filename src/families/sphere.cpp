@@ -46,6 +46,9 @@ template <class T> fp::Quadric<T> as_quadric(const SphereCase& s) {
 class SphereFamily final : public RayFamily {
  public:
   std::string_view name() const override { return "sphere"; }
+  bool has_inside() const override { return true; }
+  // The origin inside: between the two crossings of the ray's quadratic.
+  bool origin_inside(const ExactAnswer& e) const override { return between_roots(e); }
   std::string grazing_axis() const override { return "|grazing|: |h - r| / r, the distance h of the line from the centre, against the radius"; }
 
   Ray* ray(Case& c) const override { return &c.as<SphereCase>().ray; }

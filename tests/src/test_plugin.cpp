@@ -473,4 +473,56 @@ TEST(PluginIsolation, AWorkerEndsWithTheGrazeThatStartedIt) {
   for (pid_t p : w) kill(p, SIGKILL);
 }
 
+// ---------------------------------------------------------------- stated contracts
+
+std::string cases_file(TempDir& d, const std::string& name, const std::string& text) {
+  const std::string f = d / name;
+  std::ofstream(f) << text;
+  return f;
+}
+
+// A library that by design answers nothing from inside a solid (Bullet's
+// rayTest) and says so (GRAZE_NO_INSIDE) has those cases counted apart, as
+// outside its contract, not as false misses; unstated, they are false misses.
+TEST(Contracts, AnInsideOriginIsOutsideANoInsideContract) {
+  TempDir d;
+  const std::string f = cases_file(
+      d, "inside.jsonl",
+      R"({"kind":"sphere","ray":{"o":[0,0,0.5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"
+      "\n"
+      R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"
+      "\n");
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'sphere/contracts.*' --cases " + f, d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  for (const auto& r : s["routines"]) {
+    const bool stated = r["routine"] == "sphere/contracts.outside-only/f64";
+    EXPECT_EQ(r["outside_contract"], stated ? 1 : 0) << r["routine"];
+    EXPECT_EQ(r["false_miss"], stated ? 0 : 1) << r["routine"];
+    EXPECT_EQ(r["strict"], stated ? 1 : 2) << r["routine"];
+  }
+}
+
+// A ray exactly through the shared edge of two triangles (the edge from
+// (1,0,0) to (0,1,0), met at (1/2, 1/2, 0)): an enumeration reports both,
+// rightly for an all-hits API (double_reports, no failure), and a routine
+// that promises parity (GRAZE_PARITY) is charged a double hit.
+TEST(Contracts, ADoubleHitIsAFailureOnlyUnderTheParityContract) {
+  TempDir d;
+  const std::string f = cases_file(
+      d, "edge.jsonl",
+      R"({"kind":"mesh","ray":{"o":[0.5,0.5,1],"d":[0,0,-1]},"vertices":[[0,0,0],[1,0,0],[0,1,0],[1,1,0]],)"
+      R"("triangles":[[0,1,2],[1,3,2]]})"
+      "\n");
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'mesh/contracts.*' --cases " + f, d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  for (const auto& r : s["routines"]) {
+    const bool parity = r["routine"] == "mesh/contracts.all-hits-parity/f64";
+    EXPECT_EQ(r["double_hits"], parity ? 1 : 0) << r["routine"];
+    EXPECT_EQ(r["double_reports"], parity ? 0 : 1) << r["routine"];
+    bool charged = false;
+    for (const auto& w : r["worst"]) charged = charged || w["graze"]["reason"] == "double_hit";
+    EXPECT_EQ(charged, parity) << r["routine"];
+  }
+}
+
 }  // namespace

@@ -183,3 +183,76 @@ TEST(Spawn, EveryGeneratorsCasesAreJudged) {
 }
 
 }  // namespace
+
+namespace {
+
+// The refraction into a unit sphere centred 2^e along x, the primary ray
+// from 4 before it along +x (slightly off the axis), in f32.
+Case far_refraction(int e) {
+  const double x = std::ldexp(1.0, e);
+  nlohmann::json j = {{"kind", "spawn"}, {"spawn", "refract"}, {"ior", 1.5},
+                      {"ray", {{"o", {x - 4, 0.25, 0.125}}, {"d", {1, 0, 0}}}},
+                      {"objects", {{{"kind", "sphere"}, {"center", {x, 0, 0}}, {"radius", 1}}}}};
+  return parse(j.dump());
+}
+
+}  // namespace
+
+// Regression: a leak was "crosses the surface it left within 2^(16−p)(1 +
+// max|o|) of its start while heading back", and a refraction always heads
+// back by that rule, so a correctly placed refraction ray (its origin inside
+// the sphere) was a leak once the sphere was smaller than the window: from
+// 2^10 in f32, where its exit at t ≈ 1.96 falls inside it. Now the origin's
+// exact side decides. Stated here independently: where the origin the
+// routine made is inside the sphere (|o' − c|² < 1, long double: the
+// differences are exact), a refraction is never a leak.
+TEST(Spawn, ARefractionWhoseOriginIsInsideTheSphereIsNeverALeak) {
+  const Routine* r = find_routine("spawn/pbrt-offset/f32");
+  ASSERT_NE(r, nullptr);
+  int inside = 0;
+  for (int e = 0; e <= 12; ++e) {
+    const Case c = far_refraction(e);
+    const Answer a = r->run(c);
+    ASSERT_TRUE(a.spawned) << e;
+    const double cx = std::ldexp(1.0, e);
+    const long double dx = a.spawn_o[0] - cx, dy = a.spawn_o[1], dz = a.spawn_o[2];
+    if (dx * dx + dy * dy + dz * dz >= 1) continue;
+    ++inside;
+    const Outcome o = judge_answer(*r, c, a, oracle(c, exact::kAllFormats), exact::Method::fast);
+    EXPECT_FALSE(has(o, "leak")) << "2^" << e;
+  }
+  EXPECT_EQ(inside, 13);  // pbrt's offset puts every one of them inside
+}
+
+// Regression: an offset that carried the origin through a thin wall
+// (a slab 2^-20 thick, f32) with the light behind it was judged on the ray
+// as made and passed (only t-min was charged for skipping an occluder).
+// Stated independently: a ray as made that cannot meet the wall's back face
+// (x = 2^-20) — its origin beyond it, or its t_min past it — and answers
+// "lit" is charged a leak; one that starts before the back face and looks
+// from there is not charged one.
+TEST(Spawn, AnOffsetThatTunnelsThroughAThinWallIsALeakForEveryStrategy) {
+  const Case c = parse(
+      R"({"kind":"spawn","spawn":"shadow","light":[8,0.25,0.125],"ray":{"o":[-4,0.25,0.125],"d":[1,0,0]},)"
+      R"("objects":[{"kind":"polyhedron","halfspaces":[[-1,0,0,0],[1,0,0,"-0x1p-20"],[0,1,0,-1],[0,-1,0,-1],)"
+      R"([0,0,1,-1],[0,0,-1,-1]]}]})");
+  const ExactAnswer e = oracle(c, exact::kAllFormats);
+  int escaped = 0;
+  for (const char* s : {"none", "t-min", "normal-scaled", "pbrt-offset", "rtg-int-offset"}) {
+    const Routine* r = find_routine(std::string("spawn/") + s + "/f32");
+    ASSERT_NE(r, nullptr) << s;
+    const Answer a = r->run(c);
+    ASSERT_TRUE(a.spawned) << s;
+    const long double back = 0x1p-20L, x0 = a.spawn_o[0], dx = a.spawn_d[0];
+    const bool past = x0 > back || x0 + a.spawn_tmin * dx >= back;
+    escaped += past;
+    const Outcome o = judge_answer(*r, c, a, e, exact::Method::fast);
+    if (past && !a.hit) {
+      EXPECT_TRUE(has(o, "leak")) << s;
+    }
+    if (!past) {
+      EXPECT_FALSE(has(o, "leak")) << s << " from x = " << a.spawn_o[0];
+    }
+  }
+  EXPECT_GE(escaped, 3);  // the test means something: t-min and offsets of 2^-24 (1 + max|p|) scale pass it
+}

@@ -245,8 +245,16 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
       if (j.contains("rate") && j.contains("hi") && j["rate"] == 1.0) j["hi"] = 1.0;
       // Counters graze 0.1 did not have (audited code's faults) read as 0.
       if (j.contains("routine") && j.contains("misclassified"))
-        for (const char* k : {"crashes", "timeouts", "bad_returns", "fpenv"})
+        for (const char* k : {"crashes", "timeouts", "bad_returns", "fpenv", "over_budget", "outside_contract"})
           if (!j.contains(k)) j[k] = 0;
+      // A mesh routine's double reports (both triangles at an edge without a
+      // parity contract), split from double hits since: none in graze 0.1,
+      // whose double hits were all under the rule that is now parity's.
+      if (j.contains("routine") && j.contains("seams") && !j.contains("double_reports")) {
+        j["double_reports"] = 0;
+        const Interval w = wilson(0, j["seams"].get<std::uint64_t>());
+        j["double_report_rate"] = {{"rate", w.rate}, {"lo", w.lo}, {"hi", w.hi}};
+      }
       for (auto& [k, v] : j.items()) fix_wilson(v);
     } else if (j.is_array()) {
       for (auto& v : j) fix_wilson(v);
