@@ -39,6 +39,36 @@ add_library(graze::fpmodel ALIAS graze_fpmodel)
 target_compile_features(graze_fpmodel INTERFACE cxx_std_20)
 target_compile_options(graze_fpmodel INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off -fno-fast-math -Wall -Wextra>)
+# GCC 12.2's SLP vectorizer at -O3 miscompiles (double)(float)x over an
+# array of three-double points: the last points' x and y are left unrounded
+# (66 points: points 64 and 65), so a mesh case's f32 inputs, and the exact
+# reference computed on them, were not what an f32 routine saw. Checked by
+# running the pattern at configure time with the build's flags; where it
+# fails, SLP vectorization is off for everything graze builds.
+include(CheckCXXSourceRuns)
+set(CMAKE_REQUIRED_FLAGS "-O3 -ffp-contract=off -fno-fast-math")
+check_cxx_source_runs([=[
+  #include <array>
+  #include <vector>
+  __attribute__((noinline)) void round_all(std::vector<std::array<double, 3>>& w) {
+    for (auto& v : w)
+      for (double& x : v) x = static_cast<double>(static_cast<float>(x));
+  }
+  int main() {
+    std::vector<std::array<double, 3>> w(66);
+    for (int i = 0; i < 66; ++i)
+      for (int k = 0; k < 3; ++k) w[i][k] = -0x1.d77d0a3fcf4fp+0 * (1 + i * 0.001 + k * 0.0001);
+    round_all(w);
+    for (const auto& v : w)
+      for (double x : v)
+        if (static_cast<double>(static_cast<float>(x)) != x) return 1;
+    return 0;
+  }]=] GRAZE_SLP_ROUNDS_RIGHT)
+unset(CMAKE_REQUIRED_FLAGS)
+if(NOT GRAZE_SLP_ROUNDS_RIGHT AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  message(STATUS "graze: this GCC's SLP vectorizer leaves values of (double)(float)x loops unrounded: -fno-tree-slp-vectorize")
+  target_compile_options(graze_fpmodel INTERFACE -fno-tree-slp-vectorize)
+endif()
 
 # float/: header-only templates on the scalar type.
 add_library(graze_float INTERFACE)
@@ -69,7 +99,6 @@ add_library(graze::exact ALIAS graze_exact)
 # explicit one (-ffp-contract=off stays). Measured: the filtered sphere and
 # quadric oracles some 20% faster (README, benchmarks). GRAZE_FMA=OFF
 # builds the portable form.
-include(CheckCXXSourceRuns)
 set(CMAKE_REQUIRED_FLAGS -mfma)
 check_cxx_source_runs([=[
   int main() {

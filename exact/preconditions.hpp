@@ -1,5 +1,5 @@
 // exact/preconditions.hpp — the oracle's entry points check the contract's
-// preconditions (README, "Contract: cases") the same way: a violation throws
+// preconditions (docs/reference.md, "Contract: cases") the same way: a violation throws
 // exact::BadInput naming the field. (The case reader checks them first, so
 // that a bad line is an error and never reaches the oracle.)
 #pragma once

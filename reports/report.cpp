@@ -122,10 +122,7 @@ std::string pct(const json& rate) {
 std::string case_for_shell(const json& c) {
   json x = c;
   x.erase("graze");
-  std::string s = dump_json(x);
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
+  return shell_quote(dump_json(x));
 }
 
 // The findings worth showing first: misclassifications and cracks, then the

@@ -218,4 +218,10 @@ Case rounded_to_float(const Case& c) {
   return r;
 }
 
+std::string shell_quote(std::string_view s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
 }  // namespace graze

@@ -1,4 +1,4 @@
-// src/case.hpp — cases and their JSON Lines format (README, "Contract:
+// src/case.hpp — cases and their JSON Lines format (docs/reference.md, "Contract:
 // cases"). The family's own fields are read and written by its Family
 // (src/family.hpp); this is the line format around them.
 //
@@ -43,6 +43,9 @@ Case rounded_to_float(const Case& c);
 // Text made valid UTF-8: each byte that does not start or continue a valid
 // sequence becomes U+FFFD (error messages quote untrusted input).
 std::string valid_utf8(std::string_view s);
+// s as one word of a POSIX shell command line: in single quotes, a quote
+// inside as '\'' (nothing in it is expanded).
+std::string shell_quote(std::string_view s);
 // JSON text for output: never throws on invalid UTF-8 in a string (replaced
 // by U+FFFD), whatever the input held.
 std::string dump_json(const nlohmann::json& j, int indent = -1);

@@ -1,6 +1,8 @@
 // src/diff.cpp
 #include "src/diff.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -76,6 +78,44 @@ bool holds(double x, const std::string& op, double v) {
 
 }  // namespace
 
+namespace {
+
+// The dotted paths of a routine's numbers in a summary ("bits.p99",
+// "crack_rate.rate"), for naming the nearest to a mistyped one.
+void number_paths(const nlohmann::json& j, const std::string& at, std::vector<std::string>& out) {
+  if (j.is_number()) out.push_back(at);
+  if (!j.is_object()) return;
+  for (const auto& [k, v] : j.items())
+    if (k != "worst" && k != "by_grazing" && k != "by_sweep") number_paths(v, at.empty() ? k : at + "." + k, out);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+std::string nearest_path(const nlohmann::json& routine, const std::string& path) {
+  std::vector<std::string> paths;
+  number_paths(routine, "", paths);
+  std::string best;
+  std::size_t best_d = path.size() / 2 + 2;  // farther than that is no suggestion
+  for (const auto& p : paths)
+    if (const std::size_t d = edit_distance(p, path); d < best_d) best = p, best_d = d;
+  return best;
+}
+
+}  // namespace
+
 DiffResult diff(const json& old_s, const json& new_s, const std::vector<Condition>& conditions, std::ostream& table) {
   DiffResult res;
   std::map<std::string, const json*> old_by_name;
@@ -116,11 +156,14 @@ DiffResult diff(const json& old_s, const json& new_s, const std::vector<Conditio
     }
   }
   // A gate on a figure no routine has (a typo: 'misclassifed') would pass
-  // silently: it is an error instead.
+  // silently: it is an error instead, naming the nearest path there is.
   for (std::size_t ci = 0; ci < conditions.size(); ++ci)
-    if (!seen[ci] && !new_s["routines"].empty())
+    if (!seen[ci] && !new_s["routines"].empty()) {
+      const std::string near = nearest_path(new_s["routines"][0], conditions[ci].path);
       res.errors.push_back("--fail-if '" + conditions[ci].text + "': no routine has a number at '" +
-                           conditions[ci].path + "' (see the README's metrics for the paths)");
+                           conditions[ci].path + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                           " (see the metrics in docs/reference.md for the paths)");
+    }
   return res;
 }
 

@@ -4,7 +4,7 @@
 //   misclassified>0      absolute, on the new summary
 //   bits.p99>+2          relative: new − old > 2 (a leading + or − on the value)
 //   cracks>=1, misclassified_rate.rate>0.01, false_miss!=0
-// Paths are dotted keys of a routine's object in the summary (README,
+// Paths are dotted keys of a routine's object in the summary (docs/reference.md,
 // "Contract: metrics"). A condition on a routine missing from OLD, with a
 // relative value, compares against 0.
 #pragma once

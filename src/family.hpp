@@ -7,7 +7,7 @@
 // struct and schema, its oracle adapter (exact/), its routines (float/), its
 // judgement and figures, its replay quantities, its generators (fuzz/) and
 // its search moves. src/families/registry.cpp holds the one list of them.
-// README, "Adding a family", is the checklist.
+// docs/adding-a-family.md, is the checklist.
 #pragma once
 
 #include <any>
@@ -207,7 +207,7 @@ class Family {
   // What the grazing parameter is for this family, as a plot's axis says it.
   virtual std::string grazing_axis() const { return "|grazing parameter|"; }
 
-  // ---- the case schema (README, "Contract: cases")
+  // ---- the case schema (docs/reference.md, "Contract: cases")
   // The family's struct from a JSON object (the kind already checked);
   // throws FieldError naming the field.
   virtual std::any read(const nlohmann::json& obj) const = 0;

@@ -1,5 +1,5 @@
 // src/judgement.hpp — one routine's answer on one case against the exact
-// one (README, "Contract: metrics"): errors in ulps and bits, the outcome
+// one (docs/reference.md, "Contract: metrics"): errors in ulps and bits, the outcome
 // classes, and the judging steps families share (a first hit t; the roots
 // of a quadratic). What is a boundary, a wrong root or a crack is each
 // family's (Family::judge); the failure reasons and their one ranking are in

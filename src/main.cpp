@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -9,7 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <new>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -18,6 +22,7 @@
 #include "src/render.hpp"
 #include "src/families/strategies.hpp"
 #include "src/case.hpp"
+#include "src/reasons.hpp"
 #include "src/registry.hpp"
 #include "src/replay.hpp"
 #include "src/diff.hpp"
@@ -241,7 +246,43 @@ int cmd_render(const std::string& scene, const graze::RenderOptions& o, int scal
 
 // A case from the command line: a JSON object, or a file whose line N
 // (default: the first case line) is taken.
+// A generated case's id, GENERATOR:SEED:INDEX (mesh/seams:1:1267; the
+// generator's name may hold colons of its own, mesh/file:model.off:1:5):
+// the case, made again, or nullopt (with the reason in error when the form
+// matched but the generator or numbers did not).
+std::optional<graze::Case> generated_case(const std::string& id, std::string& error) {
+  const auto b = id.rfind(':');
+  if (b == std::string::npos || b == 0) return std::nullopt;
+  const auto a = id.rfind(':', b - 1);
+  if (a == std::string::npos || a == 0) return std::nullopt;
+  const std::string name = id.substr(0, a), seed = id.substr(a + 1, b - a - 1), index = id.substr(b + 1);
+  auto number = [](const std::string& t, std::uint64_t& v) {
+    if (t.empty() || t.size() > 19 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    v = std::stoull(t);
+    return true;
+  };
+  std::uint64_t s = 0, i = 0;
+  if (!number(seed, s) || !number(index, i)) return std::nullopt;
+  const auto* g = graze::gen::find_generator(name);
+  if (!g) {
+    error = "'" + graze::valid_utf8(id) + "': " + graze::gen::generator_error();
+    return std::nullopt;
+  }
+  return graze::gen::generate(*g, s, i);
+}
+
 bool read_case_arg(const std::string& arg, long line_no, graze::Case& out, std::string& error) {
+  if (!arg.empty() && arg.front() != '{' && !std::filesystem::exists(arg)) {
+    std::string why;
+    if (auto c = generated_case(arg, why)) {
+      out = std::move(*c);
+      return true;
+    }
+    if (!why.empty()) {
+      error = why;
+      return false;
+    }
+  }
   if (!arg.empty() && arg.front() == '{') {
     auto p = graze::parse_case_line(arg, 1);
     if (!p.c) {
@@ -272,6 +313,22 @@ bool read_case_arg(const std::string& arg, long line_no, graze::Case& out, std::
   if (found) return true;
   if (error.empty()) error = arg + ": no case" + (line_no > 0 ? " at line " + std::to_string(line_no) : std::string(""));
   return false;
+}
+
+// graze cases: a generator's cases as JSON Lines (what `classify`, `run
+// --cases` and `replay` read), the same as a campaign makes them.
+int cmd_cases(const std::string& name, std::uint64_t count, std::uint64_t start, std::uint64_t seed) {
+  const auto* g = graze::gen::find_generator(name);
+  if (!g) {
+    std::cerr << "graze cases: " << graze::gen::generator_error() << '\n';
+    return kUsage;
+  }
+  for (std::uint64_t i = 0; i < count; ++i) {
+    if (start > std::numeric_limits<std::uint64_t>::max() - i) break;
+    std::cout << graze::dump_json(graze::to_json(graze::gen::generate(*g, seed, start + i))) << '\n';
+    if (!std::cout) break;
+  }
+  return kOk;
 }
 
 int cmd_replay(const std::string& arg, long line_no, const std::string& routines, bool as_json,
@@ -705,6 +762,126 @@ CLI::Validator unsigned_64() {
       "UINT");
 }
 
+// graze audit: a user's routines (their plugins) on every generator of their
+// families, beside the built-in routines, into one campaign, one report and
+// a gate (the per-generator summaries, the baseline `graze diff --fail-if`
+// reads, and the conditions to give it).
+struct AuditArgs {
+  std::string routines;  // default: every plugin routine (every routine without plugins)
+  std::string out = "graze-audit";
+  std::uint64_t count = 2000, seed = 1;
+  std::vector<std::string> meshes;
+  bool quiet = false;
+};
+
+int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
+  namespace fs = std::filesystem;
+  std::vector<const graze::Routine*> mine;
+  try {
+    if (!a.routines.empty()) {
+      mine = graze::select_routines(a.routines);
+    } else {
+      for (const auto& r : graze::routines())
+        if (!r.plugin.empty() || plugins.empty()) mine.push_back(&r);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "graze audit: --routines: " << e.what() << '\n';
+    return kUsage;
+  }
+  if (mine.empty()) {
+    std::cerr << "graze audit: no routine to audit (give --plugin LIB, or --routines)\n";
+    return kUsage;
+  }
+  // The families audited and, per family, the routines: the user's and the
+  // family's built-in ones beside them (variants under a strategy aside).
+  std::vector<const graze::Family*> families;
+  for (const auto* r : mine)
+    if (std::find(families.begin(), families.end(), r->family) == families.end()) families.push_back(r->family);
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec) {
+    std::cerr << "graze audit: cannot make '" << a.out << "': " << ec.message() << '\n';
+    return kUsage;
+  }
+  const std::string db = (fs::path(a.out) / "campaign.db").string();
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(db + suffix, ec);
+  std::vector<std::string> gens;
+  for (const auto* f : families) {
+    for (const auto& g : graze::gen::generators())
+      if (g.family == f) gens.push_back(g.name);
+    if (f->name() == std::string_view("mesh"))
+      for (const auto& m : a.meshes) gens.push_back("mesh/file:" + m);
+  }
+  std::string patterns;
+  for (const auto* r : mine) patterns += (patterns.empty() ? "" : ",") + r->name;
+  int status = kOk;
+  std::size_t k = 0;
+  for (const auto& g : gens) {
+    ++k;
+    const graze::gen::Generator* gen = graze::gen::find_generator(g);
+    if (!gen) {
+      std::cerr << "graze audit: " << graze::gen::generator_error() << '\n';
+      status = kUsage;
+      continue;
+    }
+    const std::string fam(gen->family->name());
+    // Implicit surfaces, scenes and spawned rays cost the oracle more a case.
+    const bool heavy = fam == "implicit" || fam == "scene" || fam == "spawn";
+    RunArgs r;
+    r.routines = patterns + "," + fam + "/*";
+    r.generator = g;
+    r.count = std::to_string(heavy ? std::max<std::uint64_t>(1, a.count / 4) : a.count);
+    r.seed = a.seed;
+    r.db = db;
+    r.chunk = 1000;
+    r.quiet = true;
+    std::string file = g;
+    for (auto& c : file)
+      if (c == '/' || c == ':' || c == '@') c = '-';
+    r.json_out = (fs::path(a.out) / (file + ".json")).string();
+    if (!a.quiet) std::cerr << "graze audit: [" << k << "/" << gens.size() << "] " << g << ", " << r.count << " cases\n";
+    if (const int rc = cmd_run(r); rc == kUsage) status = kUsage;
+  }
+  const std::string html = (fs::path(a.out) / "report.html").string(), md = (fs::path(a.out) / "report.md").string(),
+                    js = (fs::path(a.out) / "report.json").string();
+  if (cmd_report(db, html, md, js, "", "", "") != kOk) return kUsage;
+  // The gate: these summaries are the baseline; the conditions fail a later
+  // audit that misclassifies more, crashes or hangs.
+  {
+    std::ofstream gate(fs::path(a.out) / "gate.txt");
+    gate << "misclassified>+0,crashes>0,timeouts>0,bits.max>+1\n";
+  }
+  // The worst findings of the user's routines, each with the command that
+  // replays it as pasted.
+  try {
+    graze::Store store(db, false);
+    auto fs_ = store.findings();
+    std::set<std::string> names;
+    for (const auto* r : mine) names.insert(r->name);
+    std::vector<graze::Finding> own;
+    for (auto& f : fs_)
+      if (names.count(f.routine)) own.push_back(std::move(f));
+    std::stable_sort(own.begin(), own.end(), [](const graze::Finding& x, const graze::Finding& y) {
+      const int rx = graze::reason_rank(x.reason), ry = graze::reason_rank(y.reason);
+      return rx != ry ? rx < ry : x.bits > y.bits;
+    });
+    std::string plugin_args;
+    for (const auto& p : plugins) plugin_args += " --plugin " + graze::shell_quote(p);
+    std::cout << "graze audit: " << gens.size() << " generators, " << own.size() << " findings of the audited routines; "
+              << "report " << html << "\n";
+    for (std::size_t i = 0; i < own.size() && i < 3; ++i)
+      std::cout << "  " << own[i].routine << ": " << graze::reason_label(own[i].reason) << " on " << own[i].generator
+                << "\n    graze replay" << plugin_args << " --db " << graze::shell_quote(db) << " "
+                << graze::finding_signature(own[i]) << "\n";
+    std::cout << "gate: graze diff " << graze::shell_quote(a.out) << "/GENERATOR.json NEW/GENERATOR.json --fail-if \"$(cat "
+              << graze::shell_quote((fs::path(a.out) / "gate.txt").string()) << ")\"\n";
+  } catch (const graze::StoreError& e) {
+    std::cerr << "graze audit: " << e.what() << '\n';
+    return kUsage;
+  }
+  return status;
+}
+
 int main(int argc, char** argv) {
   // A worker for out-of-process plugin routines (src/plugin.hpp), started by
   // graze itself: graze __worker PLUGIN TIMEOUT_MS PARENT_PID.
@@ -760,8 +937,37 @@ int main(int argc, char** argv) {
       ->check(unsigned_64())
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}));
   run->add_option("--fail-if", ra.fail_if, "exit 1 when a condition holds for a routine of this run, e.g. "
-                                           "'crashes>0,misclassified>0' (graze diff's language)");
+                                           "'crashes>0,misclassified>0' (graze diff's language). Names: a routine's "
+                                           "numbers in the summary, dotted: misclassified, false_hit, false_miss, "
+                                           "wrong_root, strict, crashes, timeouts, bad_returns, fpenv, over_budget, "
+                                           "outside_contract, bits.mean, bits.p99, bits.max, misclassified_rate.rate, "
+                                           "and a family's figures (meshes: cracks, crack_rate.rate, double_hits, "
+                                           "double_reports; spawned rays: leaks, leak_rate.rate, self_hits); "
+                                           "docs/reference.md lists every one");
   run_plugins.add_to(run);
+
+  AuditArgs audit_args;
+  PluginArgs audit_plugins;
+  auto* auditc = app.add_subcommand("audit", "your routines (--plugin) on every generator of their families, beside "
+                                             "the built-in routines: one campaign, one report, a gate");
+  audit_plugins.add_to(auditc);
+  auditc->add_option("--routines", audit_args.routines, "the routines audited (default: every routine of the plugins)");
+  auditc->add_option("--out", audit_args.out, "the folder written: campaign.db, report.html/.md/.json, one summary "
+                                              "per generator, gate.txt (default graze-audit)");
+  auditc->add_option("--count", audit_args.count, "cases a generator (default 2000; a quarter for implicit surfaces, "
+                                                  "scenes and spawned rays)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}));
+  auditc->add_option("--seed", audit_args.seed, "the seed (default 1)");
+  auditc->add_option("--mesh", audit_args.meshes, "a mesh file of yours (OFF, PLY, OBJ, STL) as a generator too; repeatable");
+  auditc->add_flag("--quiet", audit_args.quiet, "no progress lines");
+
+  std::string cases_generator;
+  std::uint64_t cases_count = 10, cases_start = 0, cases_seed = 1;
+  auto* casesc = app.add_subcommand("cases", "a generator's cases as JSON Lines (for classify, run --cases, replay)");
+  casesc->add_option("generator", cases_generator, "a generator name (see 'graze list')")->required();
+  casesc->add_option("--count", cases_count, "how many (default 10)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{100'000'000}));
+  casesc->add_option("--start", cases_start, "the first case's index (default 0)");
+  casesc->add_option("--seed", cases_seed, "the seed (default 1)");
 
   std::string replay_case, replay_routines = "*";
   long replay_line = 0;
@@ -769,7 +975,8 @@ int main(int argc, char** argv) {
   auto* replay = app.add_subcommand("replay", "one case: every routine's answer beside the exact one, and the "
                                               "intermediate quantities in each type");
   std::string replay_db;
-  replay->add_option("case", replay_case, "a case as JSON, a JSON Lines file (its first case, or --line), or with "
+  replay->add_option("case", replay_case, "a case as JSON, a JSON Lines file (its first case, or --line), a generated "
+                                         "case's id (GENERATOR:SEED:INDEX, as campaigns name them), or with "
                                           "--db a finding's id")
       ->required();
   replay->add_option("--db", replay_db, "the campaign file whose finding `case` names");
@@ -832,7 +1039,8 @@ int main(int argc, char** argv) {
   diffc->add_option("old", diff_old, "the earlier summary (graze run --json)")->required();
   diffc->add_option("new", diff_new, "the later summary")->required();
   diffc->add_option("--fail-if", diff_fail_if,
-                    "comma-separated conditions, e.g. 'misclassified>0,bits.p99>+2' (+/- values: new − old)");
+                    "comma-separated conditions, e.g. 'misclassified>0,bits.p99>+2' (+/- values: new − old); the "
+                    "names are a routine's numbers in the summary, as graze run --fail-if lists them");
 
   std::vector<std::string> merge_inputs;
   std::string merge_into;
@@ -892,6 +1100,8 @@ int main(int argc, char** argv) {
       return cmd_render(render_scene, render_opts, render_scale, render_json);
     }
     if (*diffc) return cmd_diff(diff_old, diff_new, diff_fail_if);
+    if (*auditc) return audit_plugins.load("audit") ? cmd_audit(audit_args, audit_plugins.paths) : kUsage;
+    if (*casesc) return cmd_cases(cases_generator, cases_count, cases_start, cases_seed);
     if (*replay) return !replay_plugins.load("replay") ? kUsage : cmd_replay(replay_case, replay_line, replay_routines, replay_json, replay_db);
     return kUsage;
   };

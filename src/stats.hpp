@@ -1,4 +1,4 @@
-// src/stats.hpp — the figures aggregated over a run (README, "Contract:
+// src/stats.hpp — the figures aggregated over a run (docs/reference.md, "Contract:
 // metrics"): bounded mergeable histograms, per-routine statistics, their
 // JSON summary and their saved state.
 #pragma once

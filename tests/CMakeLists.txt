@@ -108,3 +108,7 @@ if(GRAZE_CHROMIUM)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/check_html.sh $<TARGET_FILE:graze> ${GRAZE_CHROMIUM})
   set_tests_properties(report.html.chromium PROPERTIES TIMEOUT 300)
 endif()
+
+# The commands the README shows as runnable, run (tests/docs/run_docs.sh).
+add_test(NAME docs.readme_commands
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/run_docs.sh $<TARGET_FILE:graze> ${PROJECT_SOURCE_DIR}/README.md)

@@ -1,5 +1,5 @@
 // src/families/registry.cpp — the one list of families. Adding a family is
-// one line here (README, "Adding a family").
+// one line here (docs/adding-a-family.md).
 #include "src/families/implicit.hpp"
 #include "src/families/mesh.hpp"
 #include "src/families/plane.hpp"

@@ -7,7 +7,10 @@
 #include <limits>
 
 #include "src/case.hpp"
+#include "fuzz/generators.hpp"
+#include "src/families/mesh.hpp"
 #include "src/families/quadratic.hpp"
+#include "src/runner.hpp"
 #include "src/families/sphere.hpp"
 
 namespace {
@@ -125,3 +128,29 @@ TEST(CaseIo, HexOfLongDoubleRoundTrips) {
 }
 
 }  // namespace
+
+// Regression: GCC 12.2's SLP vectorizer (-O3) left the x and y of a mesh's
+// last two points unrounded when rounding its inputs to f32 (66 points:
+// 64 and 65), so mesh/seams:1:1267's f32 reference was computed on inputs no
+// f32 routine saw, and its exact edge hit was filed as a face hit (Embree's
+// default scenes' misses there were false misses, not cracks). Each
+// coordinate is checked against its own rounding through a volatile float.
+TEST(CaseIO, AMeshsF32InputsAreEveryCoordinateRounded) {
+  const auto* g = graze::gen::find_generator("mesh/seams");
+  ASSERT_NE(g, nullptr);
+  const graze::Case c = graze::gen::generate(*g, 1, 1267);
+  const graze::Case r = graze::rounded_to_float(c);
+  const auto& a = c.as<graze::MeshCase>().vertices;
+  const auto& b = r.as<graze::MeshCase>().vertices;
+  ASSERT_EQ(a.size(), 66u);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      volatile float f = static_cast<float>(a[i][k]);
+      EXPECT_EQ(b[i][k], static_cast<double>(f)) << "point " << i << ", coordinate " << k;
+    }
+  // The f32 inputs' exact first hit is on the shared edge of triangles 117 and 119.
+  const graze::ExactAnswer e = graze::oracle(r, graze::exact::kF32);
+  const auto& m = e.as<graze::exact::MeshResult>();
+  EXPECT_EQ(m.on, graze::exact::Contact::edge);
+  EXPECT_TRUE(m.crossing);
+}

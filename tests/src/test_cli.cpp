@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <algorithm>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -217,4 +218,37 @@ TEST(Cli, ReplayAFindingByItsId) {
   EXPECT_EQ(sh("merge " + dir + "/c.db --into " + dir + "/m.db").status, 0);
   std::system(("rm -rf " + dir).c_str());
 }
+// graze cases writes a generator's cases as JSON Lines that classify reads,
+// the same cases a campaign makes (ids GENERATOR:SEED:INDEX).
+TEST(Cli, CasesWritesLinesThatClassifyAccepts) {
+  const auto r = graze::test::graze_command("cases sphere/grazing --count 3 --start 5 --seed 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["id"], "sphere/grazing:2:" + std::to_string(5 + n));
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+  const auto c = graze::test::graze_command("cases sphere/grazing --count 3 | " + std::string(GRAZE_BINARY) + " classify -");
+  EXPECT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(std::count(c.out.begin(), c.out.end(), '\n'), 3);
+  EXPECT_EQ(c.out.find("error"), std::string::npos) << c.out;
+  EXPECT_EQ(graze::test::graze_command("cases no/such --count 1").status, 2);
+}
+
+// graze replay takes a generated case's id without a store.
+TEST(Cli, ReplayTakesAGeneratedCasesId) {
+  const auto r = graze::test::graze_command("replay mesh/seams:1:1267 --routines 'mesh/watertight/f64' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["case"]["id"], "mesh/seams:1:1267");
+  EXPECT_EQ(j["exact"]["verdict"], "hit");
+  const auto bad = graze::test::graze_command("replay no/such:1:2");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.err.find("no/such"), std::string::npos) << bad.err;
+}
+
 }  // namespace

@@ -525,4 +525,32 @@ TEST(Contracts, ADoubleHitIsAFailureOnlyUnderTheParityContract) {
   }
 }
 
+// ---------------------------------------------------------------- graze audit
+
+// graze audit on the example C plugin (sphere and mesh routines): every
+// generator of those families, the plugin's routines beside the built-ins,
+// one campaign, one report, the summaries and a gate, and the worst findings
+// with a replay command that works as printed.
+TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
+  TempDir d;
+  const std::string out = d / "audit";
+  const Result r = sh("audit --plugin " + plugin("plugin_example_c") + " --out " + out + " --count 200 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"campaign.db", "report.html", "report.md", "report.json", "gate.txt", "sphere-grazing.json",
+                        "sphere-far.json", "mesh-seams.json"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  std::ifstream in(fs::path(out) / "sphere-grazing.json");
+  const auto s = nlohmann::json::parse(in);
+  std::set<std::string> names;
+  for (const auto& x : s["routines"]) names.insert(x["routine"].get<std::string>());
+  EXPECT_TRUE(names.count("sphere/example_c.textbook/f64")) << r.out;
+  EXPECT_TRUE(names.count("sphere/textbook/f64"));  // the built-in beside it
+  // The worst finding's replay command, as printed, replays it.
+  const auto at = r.out.find("graze replay ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string cmd = r.out.substr(at + std::string("graze replay ").size(), r.out.find('\n', at) - at - 13);
+  const Result again = sh("replay " + cmd);
+  EXPECT_EQ(again.status, 0) << cmd << ": " << again.err;
+}
+
 }  // namespace
