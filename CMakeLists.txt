@@ -159,6 +159,9 @@ add_library(graze_core STATIC
   fuzz/transforms.cpp
   fuzz/search.cpp)
 add_library(graze::core ALIAS graze_core)
+# Workers in other languages (workers/python, workers/js: docs/protocol.md)
+# find the reference modules here.
+set_source_files_properties(src/plugin.cpp PROPERTIES COMPILE_DEFINITIONS "GRAZE_WORKERS_DIR=\"${PROJECT_SOURCE_DIR}/workers\"")
 target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json SQLite::SQLite3
                                         ${CMAKE_DL_LIBS} Threads::Threads)

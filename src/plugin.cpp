@@ -737,6 +737,18 @@ std::string printable(const std::string& s) {
   return out;
 }
 
+// The command that runs a worker written in another language, by its file's
+// extension (empty: a shared library, run by graze's own worker).
+std::vector<std::string> external_command(const std::string& path) {
+  auto ends = [&](const char* e) {
+    const std::size_t n = std::strlen(e);
+    return path.size() > n && path.compare(path.size() - n, n, e) == 0;
+  };
+  if (ends(".py")) return {"python3"};
+  if (ends(".mjs") || ends(".js")) return {"node"};
+  return {};
+}
+
 // A worker process and its two pipes.
 class Worker {
  public:
@@ -767,14 +779,32 @@ class Worker {
     posix_spawnattr_init(&attr);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
     posix_spawnattr_setpgroup(&attr, 0);
-    std::vector<std::string> args = worker_prefix();
+    // A worker in another language (docs/protocol.md) by its file's
+    // extension: Python 3 or Node; graze's own worker for a shared library.
+    std::vector<std::string> args = external_command(path_);
+    external_ = !args.empty();
+    if (!external_) args = worker_prefix();
     args.push_back(path_);
     args.push_back(std::to_string(static_cast<long long>(timeout_ * 1000)));
     args.push_back(std::to_string(static_cast<long>(getpid())));
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    const int rc = posix_spawn(&pid_, argv[0], &fa, &attr, argv.data(), environ);
+    // The reference workers' modules on the path of an external worker.
+    std::vector<std::string> env_strings;
+    for (char** e = environ; *e; ++e)
+      if (std::strncmp(*e, "PYTHONPATH=", 11) != 0 && std::strncmp(*e, "NODE_PATH=", 10) != 0) env_strings.push_back(*e);
+    auto with_path = [](const char* var, const std::string& dir) {
+      const char* old = std::getenv(var);
+      return std::string(var) + "=" + dir + (old && *old ? ":" + std::string(old) : "");
+    };
+    env_strings.push_back(with_path("PYTHONPATH", std::string(GRAZE_WORKERS_DIR) + "/python"));
+    env_strings.push_back(with_path("NODE_PATH", std::string(GRAZE_WORKERS_DIR) + "/js"));
+    std::vector<char*> envp;
+    for (auto& e : env_strings) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    const int rc = external_ ? posix_spawnp(&pid_, argv[0], &fa, &attr, argv.data(), envp.data())
+                             : posix_spawn(&pid_, argv[0], &fa, &attr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     posix_spawnattr_destroy(&attr);
     ::close(to[0]);
@@ -816,6 +846,11 @@ class Worker {
         throw PluginError(path_ + ": the worker sent a malformed table");
       }
       r.type = static_cast<graze_scalar>(type);
+      constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY;
+      if (r.flags & ~kKnown) {
+        stop();
+        throw PluginError(path_ + ": the worker sent routine " + printable(r.name) + " with unknown flags");
+      }
       t.routines.push_back(r);
     }
     table_ = t;
@@ -854,7 +889,10 @@ class Worker {
       // The worker's own watchdog ends a case at the timeout, and it writes
       // its answers at least every quarter second; these deadlines only
       // catch a worker that stopped reading or answering altogether.
-      const int patience_ms = static_cast<int>(std::min(timeout_, kMaxCaseTimeout) * 2000) + 5000;
+      // An external worker writes each answer as it has it, so a silent one
+      // past the case timeout is hung on its next case.
+      const int patience_ms = external_ ? static_cast<int>(std::min(timeout_, kMaxCaseTimeout) * 1000) + 500
+                                        : static_cast<int>(std::min(timeout_, kMaxCaseTimeout) * 2000) + 5000;
       const std::int64_t write_deadline = now_ms() + patience_ms;
       bool ok = write_by(to_, head.b.data(), head.b.size(), pidfd_, write_deadline) &&
                 write_by(to_, first.data(), first.size(), pidfd_, write_deadline) &&
@@ -974,6 +1012,7 @@ class Worker {
   double timeout_;
   pid_t pid_ = -1;
   int to_ = -1, from_ = -1, pidfd_ = -1;
+  bool external_ = false;
   std::uint32_t seq_ = 0;
   TableInfo table_;
 };
@@ -1048,6 +1087,8 @@ std::vector<std::string> load(const std::string& path, const Options& opt) {
   signal(SIGPIPE, SIG_IGN);  // a worker that dies makes writes fail, not graze
   if (!opt.in_process) keep_buffers_mapped();
   std::vector<Routine> rs;
+  if (opt.in_process && !external_command(path).empty())
+    throw PluginError(path + ": a worker in another language runs out of process only (no --in-process)");
   if (opt.in_process) {
     static std::deque<Library> loaded;  // never unloaded: routines point into them
     loaded.push_back(open_library(path));

@@ -58,7 +58,8 @@ target_compile_definitions(plugin_example_c_fixed PRIVATE GRAZE_EXAMPLE_FIXED)
 graze_test(test_plugin src/test_plugin.cpp)
 add_dependencies(test_plugin graze plugin_faulty plugin_bad1 plugin_bad2 plugin_bad3 plugin_bad4 plugin_bad5
                  plugin_bad_none plugin_torus plugin_contracts)
-target_compile_definitions(test_plugin PRIVATE GRAZE_PLUGIN_DIR="$<TARGET_FILE_DIR:plugin_faulty>")
+target_compile_definitions(test_plugin PRIVATE GRAZE_PLUGIN_DIR="$<TARGET_FILE_DIR:plugin_faulty>"
+                           GRAZE_WORKER_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/workers")
 
 # The library plugins (plugins/) on hand-stated cases.
 graze_test(test_library_plugins src/test_library_plugins.cpp)

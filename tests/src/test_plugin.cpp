@@ -553,4 +553,47 @@ TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
   EXPECT_EQ(again.status, 0) << cmd << ": " << again.err;
 }
 
+// ---------------------------------------------------------------- workers in other languages
+
+const std::string worker_dir = GRAZE_WORKER_TEST_DIR;
+
+// A Python worker (workers/python/graze_worker.py, docs/protocol.md) whose
+// textbook routine gives the built-in textbook's figures, and whose faulty
+// routines are blamed for exactly the cases they fail on: a signal, an exit,
+// a hang past the case timeout, garbage on the answer channel, an exception.
+TEST(PythonWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
+  TempDir d;
+  const auto s = run_json("--plugin " + worker_dir + "/faulty.py --routines 'sphere/faultypy.textbook/f64,"
+                          "sphere/textbook/f64' --generator sphere/uniform --count 3000 --seed 4",
+                          d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  const auto& a = s["routines"][0];
+  const auto& b = s["routines"][1];
+  for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "wrong_root", "crashes"})
+    EXPECT_EQ(a[k], b[k]) << k;
+  EXPECT_EQ(a["bits"], b["bits"]);
+}
+
+class PythonCulprits : public ::testing::TestWithParam<Culprit> {};
+TEST_P(PythonCulprits, AreExactlyTheCasesThatFail) {
+  const Culprit c = GetParam();
+  TempDir d;
+  const std::uint64_t n = 3000;
+  const auto expected = picked(n, 1000, 7);
+  ASSERT_GE(expected.size(), 2u);
+  const auto s = run_json("--plugin " + worker_dir + "/faulty.py --case-timeout 0.5 --routines 'sphere/faultypy." +
+                              c.routine + "/f64' --generator sphere/uniform --count 3000 --seed 4 --chunk 1500 --db " +
+                              d / "c.db",
+                          d);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["cases"], n);
+  EXPECT_EQ(findings_of(d / "c.db", c.reason), expected);
+  EXPECT_EQ(r["strict"].get<std::uint64_t>() + r["boundary"].get<std::uint64_t>(), n - expected.size());
+}
+INSTANTIATE_TEST_SUITE_P(PluginIsolation, PythonCulprits,
+                         ::testing::Values(Culprit{"segfaults", "crash:SIGSEGV"}, Culprit{"exits", "crash:exit 3"},
+                                           Culprit{"hangs", "timeout"}, Culprit{"garbles", "crash:garbled answer"},
+                                           Culprit{"raises", "crash:exception ValueError"}),
+                         [](const auto& info) { return std::string(info.param.routine); });
+
 }  // namespace

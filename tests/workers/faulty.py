@@ -1,0 +1,86 @@
+"""tests/workers/faulty.py — a Python worker (workers/python/graze_worker.py)
+whose sphere routines are the textbook test, but misbehave on purpose on
+the cases faulty.c's crashy picks (the same hash of the inputs' bits): one
+dies by SIGSEGV, one exits, one hangs, one writes garbage into the answer
+channel, one raises; and one is the textbook test throughout. The isolation
+tests check that the findings are exactly those cases."""
+
+import math
+import os
+import signal
+import struct
+
+import graze_worker as gw
+
+
+def fnv(o, d):
+    h = 1469598103934665603
+    for i in range(3):
+        for x in (o[i], d[i]):
+            u = struct.unpack("<Q", struct.pack("<d", x))[0]
+            h = ((h ^ u) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h ^ (h >> 29)
+
+
+def picked(o, d):
+    return fnv(o, d) % 1000 == 7
+
+
+def textbook(o, d, c, r):
+    f = [o[i] - c[i] for i in range(3)]
+    a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+    b = 2 * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2])
+    cc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - r * r
+    disc = b * b - 4 * a * cc
+    if disc < 0:
+        return None
+    s = math.sqrt(disc)
+    t0, t1 = (-b - s) / (2 * a), (-b + s) / (2 * a)
+    if t0 >= 0:
+        return t0
+    if t1 >= 0:
+        return t1
+    return None
+
+
+@gw.sphere("textbook", "f64", "the textbook sphere test, in Python")
+def plain(o, d, c, r):
+    return textbook(o, d, c, r)
+
+
+@gw.sphere("segfaults", "f64", "textbook; SIGSEGV on crashy's cases")
+def segfaults(o, d, c, r):
+    if picked(o, d):
+        os.kill(os.getpid(), signal.SIGSEGV)
+    return textbook(o, d, c, r)
+
+
+@gw.sphere("exits", "f64", "textbook; os._exit(3) on crashy's cases")
+def exits(o, d, c, r):
+    if picked(o, d):
+        os._exit(3)
+    return textbook(o, d, c, r)
+
+
+@gw.sphere("hangs", "f64", "textbook; never returns on crashy's cases")
+def hangs(o, d, c, r):
+    while picked(o, d):
+        pass
+    return textbook(o, d, c, r)
+
+
+@gw.sphere("garbles", "f64", "textbook; writes into the answer channel on crashy's cases")
+def garbles(o, d, c, r):
+    if picked(o, d):
+        os.write(4, b"faulty.py: hello, answer channel\n")
+    return textbook(o, d, c, r)
+
+
+@gw.sphere("raises", "f64", "textbook; raises ValueError on crashy's cases")
+def raises(o, d, c, r):
+    if picked(o, d):
+        raise ValueError("no")
+    return textbook(o, d, c, r)
+
+
+gw.run("faultypy")
