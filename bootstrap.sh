@@ -49,6 +49,19 @@ install_missing() {
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# The JavaScript libraries audited through the worker protocol (plugins/js:
+# three.js, two versions pinned in package-lock.json), with Node: the
+# machine's, or Debian's.
+install_js() {
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    local SUDO=""
+    [ "$(id -u)" -ne 0 ] && SUDO=sudo
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+  fi
+  [ -d "$ROOT/plugins/js/node_modules/three-r185" ] ||
+    (cd "$ROOT/plugins/js" && npm ci --no-audit --no-fund --loglevel=error)
+}
+
 build() {
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
   cmake --build "$BUILD" -j"$JOBS"
@@ -65,6 +78,8 @@ audit() {
   # Every library plugin that was built (plugins/), beside the built-in routines.
   local plugins=()
   for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
+  # JavaScript libraries (plugins/js, run by Node through the worker protocol).
+  [ -d "$ROOT/plugins/js/node_modules/three" ] && command -v node >/dev/null && plugins+=(--plugin "$ROOT/plugins/js/three.mjs")
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} /^scenes/{g=0} g && NF && $1 !~ /@/ {print $1}')
   for g in $gens; do
@@ -141,9 +156,10 @@ sanitized() {
 }
 
 case "${1:-}" in
-  audit) install_missing; build; audit ;;
+  audit) install_missing; install_js; build; audit ;;
   test)
     install_missing
+    install_js
     build
     ctest --test-dir "$BUILD" --output-on-failure --no-tests=error -j"$JOBS"
     sanitized

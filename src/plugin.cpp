@@ -793,13 +793,18 @@ class Worker {
     // The reference workers' modules on the path of an external worker.
     std::vector<std::string> env_strings;
     for (char** e = environ; *e; ++e)
-      if (std::strncmp(*e, "PYTHONPATH=", 11) != 0 && std::strncmp(*e, "NODE_PATH=", 10) != 0) env_strings.push_back(*e);
+      if (std::strncmp(*e, "PYTHONPATH=", 11) != 0 && std::strncmp(*e, "NODE_PATH=", 10) != 0 &&
+          std::strncmp(*e, "GRAZE_WORKER_JS=", 16) != 0)
+        env_strings.push_back(*e);
     auto with_path = [](const char* var, const std::string& dir) {
       const char* old = std::getenv(var);
       return std::string(var) + "=" + dir + (old && *old ? ":" + std::string(old) : "");
     };
     env_strings.push_back(with_path("PYTHONPATH", std::string(GRAZE_WORKERS_DIR) + "/python"));
     env_strings.push_back(with_path("NODE_PATH", std::string(GRAZE_WORKERS_DIR) + "/js"));
+    // ES modules do not read NODE_PATH: a JavaScript worker imports the
+    // reference module by this path (await import(process.env.GRAZE_WORKER_JS)).
+    env_strings.push_back(std::string("GRAZE_WORKER_JS=") + GRAZE_WORKERS_DIR + "/js/graze-worker.mjs");
     std::vector<char*> envp;
     for (auto& e : env_strings) envp.push_back(e.data());
     envp.push_back(nullptr);

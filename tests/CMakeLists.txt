@@ -67,7 +67,8 @@ add_dependencies(test_library_plugins graze)
 foreach(p IN LISTS GRAZE_LIBRARY_PLUGINS)
   add_dependencies(test_library_plugins graze_${p})
 endforeach()
-target_compile_definitions(test_library_plugins PRIVATE GRAZE_LIBRARY_PLUGIN_DIR="${PROJECT_BINARY_DIR}/plugins")
+target_compile_definitions(test_library_plugins PRIVATE GRAZE_LIBRARY_PLUGIN_DIR="${PROJECT_BINARY_DIR}/plugins"
+                           GRAZE_JS_PLUGIN_DIR="${PROJECT_SOURCE_DIR}/plugins/js")
 
 # The installed package and the examples built against it, out of tree.
 graze_test(test_package src/test_package.cpp)

@@ -292,4 +292,54 @@ TEST(OsgPlugin, MeshHeadOnMissSharedEdgeAndDirection) {
     EXPECT_EQ(a.answer, "miss");
 }
 
+// ---------------------------------------------------------------- three.js (a JavaScript worker)
+
+const std::string js_dir = GRAZE_JS_PLUGIN_DIR;
+bool have_three() { return std::filesystem::exists(js_dir + "/node_modules/three") && std::system("node --version >/dev/null 2>&1") == 0; }
+
+nlohmann::json replay_js(const std::string& routines, const std::string& c) {
+  const std::string cmd = std::string(GRAZE_BINARY) + " replay --json --plugin " + js_dir + "/three.mjs --routines '" +
+                          routines + "' '" + c + "' 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  pclose(p);
+  return nlohmann::json::parse(out);
+}
+
+// three.js r185 and r188: head on, beside, through the shared edge, a
+// direction that is not unit. JavaScript numbers are doubles and these
+// cases are exact in double: t is exact.
+TEST(ThreePlugin, MeshHeadOnMissSharedEdgeAndDirection) {
+  if (!have_three()) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  const auto both = answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"));
+  ASSERT_EQ(both.size(), 2u);
+  for (const auto& s : both) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_EQ(s.t, 1.0);
+  }
+  for (const auto& s : answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(s.answer, "miss");
+  for (const auto& s : answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_EQ(s.t, 1.0);
+  }
+  for (const auto& s : answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
+    EXPECT_EQ(s.t, 0.25);
+}
+
+// The sphere test asks for a unit direction: the adapter normalises d and
+// gives t along d; from inside, three answers the exit.
+TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
+  if (!have_three()) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  for (const auto& s : answers(replay_js("sphere/three.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,2]},"center":[0,0,0],"radius":1})")))
+    EXPECT_EQ(s.t, 2.0);
+  for (const auto& s : answers(replay_js("sphere/three.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})")))
+    EXPECT_EQ(s.t, 1.0);
+  for (const auto& s : answers(replay_js("sphere/three.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})")))
+    EXPECT_EQ(s.answer, "miss");
+}
+
 }  // namespace

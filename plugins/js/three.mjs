@@ -1,0 +1,73 @@
+// plugins/js/three.mjs — three.js, audited through graze's worker protocol
+// (docs/protocol.md), two versions side by side: r185 (three@0.185.1, its
+// Ray.intersectTriangle from Geometric Tools, before three.js PR #33661) and
+// r188 (three@0.188.0, Woop et al.'s watertight test since 0.186.0).
+//
+// Calls and mapping (JavaScript numbers: f64):
+//   mesh/three.intersect-triangle-rNNN   Ray(o, d).intersectTriangle(a, b, c, false, target)
+//       over every triangle (no culling), the nearest kept; every triangle hit
+//       reported (GRAZE_REPORTS_HITS). t is three's own: Ray.at(t, target) is
+//       wrapped to record the t it is given, so no t is re-derived from the
+//       point. The direction is passed as given (the triangle test does not
+//       need it unit).
+//   sphere/three.intersect-sphere-rNNN   Ray(o, d / |d|).intersectSphere(sphere, target):
+//       three.js asks for a unit direction (Raycaster.set), so the adapter
+//       normalises d, as a user does; t along d is three's t / |d| (one more
+//       rounding, the user's too).
+//   polygon/three.intersect-triangle-rNNN  the triangle test on a polygon of
+//       three vertices (others: not applicable).
+// Contracts: a first-hit API for the sphere (from inside, three returns the
+// exit); the triangle loop is an enumeration (no parity contract stated).
+const gw = await import(process.env.GRAZE_WORKER_JS);
+import * as r188 from 'three';
+import * as r185 from 'three-r185';
+
+function kit(THREE, tag) {
+  const ray = new THREE.Ray(), target = new THREE.Vector3();
+  const a = new THREE.Vector3(), b = new THREE.Vector3(), c = new THREE.Vector3();
+  const sph = new THREE.Sphere();
+  let lastT = null;
+  const at = THREE.Ray.prototype.at;
+  ray.at = function (t, out) {
+    lastT = t;
+    return at.call(this, t, out);
+  };
+  const triangle = (o, d, p, q, r) => {
+    ray.origin.set(o[0], o[1], o[2]);
+    ray.direction.set(d[0], d[1], d[2]);
+    a.set(p[0], p[1], p[2]), b.set(q[0], q[1], q[2]), c.set(r[0], r[1], r[2]);
+    lastT = null;
+    return ray.intersectTriangle(a, b, c, false, target) === null ? null : lastT;
+  };
+  gw.mesh(`intersect-triangle-${tag}`, 'f64',
+          `three@${THREE.REVISION} Ray.intersectTriangle over every triangle, no culling, nearest kept`,
+          (vertices, triangles) => ({ vertices, triangles }),
+          (m, o, d) => {
+            let best = null;
+            const hits = [];
+            m.triangles.forEach((t, i) => {
+              const s = triangle(o, d, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+              if (s === null) return;
+              hits.push(i);
+              if (best === null || s < best.t) best = { t: s, triangle: i };
+            });
+            return best && { ...best, hits };
+          });
+  gw.polygon(`intersect-triangle-${tag}`, 'f64', `three@${THREE.REVISION} Ray.intersectTriangle, no culling`,
+             (o, d, v) => (v.length === 3 ? triangle(o, d, v[0], v[1], v[2]) : gw.NOT_APPLICABLE));
+  gw.sphere(`intersect-sphere-${tag}`, 'f64',
+            `three@${THREE.REVISION} Ray.intersectSphere on the normalised direction, t / |d|`,
+            (o, d, cen, r) => {
+              const len = Math.hypot(d[0], d[1], d[2]);
+              ray.origin.set(o[0], o[1], o[2]);
+              ray.direction.set(d[0] / len, d[1] / len, d[2] / len);
+              sph.center.set(cen[0], cen[1], cen[2]);
+              sph.radius = r;
+              lastT = null;
+              return ray.intersectSphere(sph, target) === null ? null : lastT / len;
+            });
+}
+
+kit(r185, 'r185');
+kit(r188, 'r188');
+gw.run('three');
