@@ -869,7 +869,15 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     for (const auto& p : plugins) plugin_args += " --plugin " + graze::shell_quote(p);
     std::cout << "graze audit: " << gens.size() << " generators, " << own.size() << " findings of the audited routines; "
               << "report " << html << "\n";
-    for (std::size_t i = 0; i < own.size() && i < 3; ++i)
+    // The worst of each routine and reason first (three of one kind say less
+    // than three kinds), in rank order, then the next worst.
+    std::set<std::pair<std::string, std::string>> kinds;
+    std::vector<std::size_t> picks;
+    for (std::size_t i = 0; i < own.size() && picks.size() < 3; ++i)
+      if (kinds.insert({own[i].routine, own[i].reason}).second) picks.push_back(i);
+    for (std::size_t i = 0; i < own.size() && picks.size() < 3; ++i)
+      if (std::find(picks.begin(), picks.end(), i) == picks.end()) picks.push_back(i);
+    for (std::size_t i : picks)
       std::cout << "  " << own[i].routine << ": " << graze::reason_label(own[i].reason) << " on " << own[i].generator
                 << "\n    graze replay" << plugin_args << " --db " << graze::shell_quote(db) << " "
                 << graze::finding_signature(own[i]) << "\n";
