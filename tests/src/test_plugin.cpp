@@ -596,4 +596,43 @@ INSTANTIATE_TEST_SUITE_P(PluginIsolation, PythonCulprits,
                                            Culprit{"raises", "crash:exception ValueError"}),
                          [](const auto& info) { return std::string(info.param.routine); });
 
+// The same for a JavaScript worker (workers/js/graze-worker.mjs, Node).
+bool have_node() { return std::system("node --version >/dev/null 2>&1") == 0; }
+
+TEST(JsWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
+  if (!have_node()) GTEST_SKIP() << "no node";
+  TempDir d;
+  const auto s = run_json("--plugin " + worker_dir + "/faulty.mjs --routines 'sphere/faultyjs.textbook/f64,"
+                          "sphere/textbook/f64' --generator sphere/uniform --count 3000 --seed 4",
+                          d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  const auto& a = s["routines"][0];
+  const auto& b = s["routines"][1];
+  for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "wrong_root", "crashes"})
+    EXPECT_EQ(a[k], b[k]) << k;
+  EXPECT_EQ(a["bits"], b["bits"]);
+}
+
+class JsCulprits : public ::testing::TestWithParam<Culprit> {};
+TEST_P(JsCulprits, AreExactlyTheCasesThatFail) {
+  if (!have_node()) GTEST_SKIP() << "no node";
+  const Culprit c = GetParam();
+  TempDir d;
+  const std::uint64_t n = 3000;
+  const auto expected = picked(n, 1000, 7);
+  const auto s = run_json("--plugin " + worker_dir + "/faulty.mjs --case-timeout 0.5 --routines 'sphere/faultyjs." +
+                              c.routine + "/f64' --generator sphere/uniform --count 3000 --seed 4 --chunk 1500 --db " +
+                              d / "c.db",
+                          d);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["cases"], n);
+  EXPECT_EQ(findings_of(d / "c.db", c.reason), expected);
+  EXPECT_EQ(r["strict"].get<std::uint64_t>() + r["boundary"].get<std::uint64_t>(), n - expected.size());
+}
+INSTANTIATE_TEST_SUITE_P(PluginIsolation, JsCulprits,
+                         ::testing::Values(Culprit{"segfaults", "crash:SIGSEGV"}, Culprit{"exits", "crash:exit 3"},
+                                           Culprit{"hangs", "timeout"}, Culprit{"garbles", "crash:garbled answer"},
+                                           Culprit{"throws", "crash:exception RangeError"}),
+                         [](const auto& info) { return std::string(info.param.routine); });
+
 }  // namespace

@@ -146,6 +146,10 @@ function call(r, reals, ints) {
   return { hit: true, t: round(res) };
 }
 
+function writeAll(b) {
+  for (let off = 0; off < b.length;) off += fs.writeSync(4, b, off, b.length - off);
+}
+
 // Lists the registered routines to graze and answers its requests until it closes the pipe.
 export function run(name) {
   const parts = [Buffer.alloc(8)];
@@ -174,6 +178,9 @@ export function run(name) {
     const count = head.readUInt32LE(12);
     if (magic !== REQUEST || routine >= routines.length) process.exit(2);
     const r = routines[routine];
+    // The whole request is read before any answer is written, so that
+    // neither side blocks on a full pipe (graze writes it all first).
+    const cases = [];
     for (let i = 0; i < count; ++i) {
       const rec = input.read(8);
       const nr = rec.readUInt32LE(0), ni = rec.readUInt32LE(4);
@@ -187,20 +194,33 @@ export function run(name) {
         ints = new Array(ni);
         for (let k = 0; k < ni; ++k) ints[k] = Number(c.readBigInt64LE(8 * k));
       }
+      cases.push([reals.slice(), ints]);
+    }
+    let pending = [], last = Date.now();
+    for (let i = 0; i < count; ++i) {
+      const [reals, ints] = cases[i];
       let a;
       try {
         a = call(r, reals, ints);
       } catch (e) {
         a = { fault: 'crash:exception ' + (e && e.constructor ? e.constructor.name : 'Error') };
       }
-      // One answer at a time: graze's deadline is then the case timeout.
-      fs.writeSync(4, answer(seq, i, a));
+      // Answers go out at least every tenth of a second (graze's deadline
+      // for the next answer is the case timeout and half a second).
+      pending.push(answer(seq, i, a));
+      const now = Date.now();
+      if (now - last >= 100 || pending.length >= 512) {
+        writeAll(Buffer.concat(pending));
+        pending = [];
+        last = now;
+      }
     }
     const end = Buffer.alloc(16);
     end.writeUInt32LE(END, 0);
     end.writeUInt32LE(seq, 4);
     end.writeUInt32LE(count, 8);
     end.writeUInt32LE(0, 12);
-    fs.writeSync(4, end);
+    pending.push(end);
+    writeAll(Buffer.concat(pending));
   }
 }

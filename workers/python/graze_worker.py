@@ -29,6 +29,7 @@ import math
 import os
 import struct
 import sys
+import time
 
 PROTOCOL_VERSION = 1
 NOT_APPLICABLE = object()
@@ -158,6 +159,9 @@ def run(name):
         if magic != _REQUEST or routine >= len(_routines):
             sys.exit(2)
         r = _routines[routine]
+        # The whole request is read before any answer is written, so that
+        # neither side blocks on a full pipe (graze writes it all first).
+        cases = []
         reals, ints = [], []
         for i in range(n):
             nr, ni = struct.unpack("<II", inp.read(8))
@@ -166,10 +170,21 @@ def run(name):
             else:
                 reals = list(struct.unpack("<%dd" % nr, inp.read(8 * nr)))
                 ints = list(struct.unpack("<%dq" % ni, inp.read(8 * ni)))
+            cases.append((reals, ints))
+        pending, last = [], time.monotonic()
+        for i, (reals, ints) in enumerate(cases):
             try:
                 a = _call(r, reals, ints)
             except Exception as e:  # the routine's own failure: a finding on this case
                 a = {"fault": "crash:exception " + type(e).__name__}
-            # One answer at a time: graze's deadline is then the case timeout.
-            out.write(_answer(seq, i, **a))
-        out.write(struct.pack("<IIII", _END, seq, n, 0))
+            # Answers go out at least every tenth of a second (graze's deadline
+            # for the next answer is the case timeout and half a second).
+            pending.append(_answer(seq, i, **a))
+            now = time.monotonic()
+            if now - last >= 0.1 or len(pending) >= 512:
+                out.write(b"".join(pending))
+                pending.clear()
+                last = now
+        pending.append(struct.pack("<IIII", _END, seq, n, 0))
+        out.write(b"".join(pending))
+        pending.clear()
