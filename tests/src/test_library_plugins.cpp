@@ -18,9 +18,10 @@ namespace {
 
 const std::string dir = GRAZE_LIBRARY_PLUGIN_DIR;
 
-nlohmann::json replay(const std::string& plugin, const std::string& routines, const std::string& c) {
-  const std::string cmd = std::string(GRAZE_BINARY) + " replay --json --plugin " + dir + "/" + plugin +
-                          ".so --routines '" + routines + "' '" + c + "' 2>/dev/null";
+// graze replay of case c with the plugin at `path` (a shared library or a worker file).
+nlohmann::json replay_with(const std::string& path, const std::string& routines, const std::string& c) {
+  const std::string cmd = std::string(GRAZE_BINARY) + " replay --json --plugin " + path + " --routines '" + routines +
+                          "' '" + c + "' 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -28,6 +29,10 @@ nlohmann::json replay(const std::string& plugin, const std::string& routines, co
   while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
   pclose(p);
   return nlohmann::json::parse(out);
+}
+
+nlohmann::json replay(const std::string& plugin, const std::string& routines, const std::string& c) {
+  return replay_with(dir + "/" + plugin + ".so", routines, c);
 }
 
 // Each routine's answer: "hit"/"miss" and t as a number.
@@ -298,15 +303,7 @@ const std::string js_dir = GRAZE_JS_PLUGIN_DIR;
 bool have_three() { return std::filesystem::exists(js_dir + "/node_modules/three") && std::system("node --version >/dev/null 2>&1") == 0; }
 
 nlohmann::json replay_js(const std::string& routines, const std::string& c) {
-  const std::string cmd = std::string(GRAZE_BINARY) + " replay --json --plugin " + js_dir + "/three.mjs --routines '" +
-                          routines + "' '" + c + "' 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  pclose(p);
-  return nlohmann::json::parse(out);
+  return replay_with(js_dir + "/three.mjs", routines, c);
 }
 
 // three.js r185 and r188: head on, beside, through the shared edge, a

@@ -557,14 +557,15 @@ TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
 
 const std::string worker_dir = GRAZE_WORKER_TEST_DIR;
 
-// A Python worker (workers/python/graze_worker.py, docs/protocol.md) whose
-// textbook routine gives the built-in textbook's figures, and whose faulty
-// routines are blamed for exactly the cases they fail on: a signal, an exit,
-// a hang past the case timeout, garbage on the answer channel, an exception.
-TEST(PythonWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
+// A worker in another language (docs/protocol.md) whose textbook routine
+// gives the built-in textbook's figures, and whose faulty routines are
+// blamed for exactly the cases they fail on: a signal, an exit, a hang past
+// the case timeout, garbage on the answer channel, an exception. `file` is
+// the worker (tests/workers/), `name` the name it gives itself.
+void expect_textbook_figures(const std::string& file, const std::string& name) {
   TempDir d;
-  const auto s = run_json("--plugin " + worker_dir + "/faulty.py --routines 'sphere/faultypy.textbook/f64,"
-                          "sphere/textbook/f64' --generator sphere/uniform --count 3000 --seed 4",
+  const auto s = run_json("--plugin " + worker_dir + "/" + file + " --routines 'sphere/" + name +
+                              ".textbook/f64,sphere/textbook/f64' --generator sphere/uniform --count 3000 --seed 4",
                           d);
   ASSERT_EQ(s["routines"].size(), 2u);
   const auto& a = s["routines"][0];
@@ -573,16 +574,13 @@ TEST(PythonWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
     EXPECT_EQ(a[k], b[k]) << k;
   EXPECT_EQ(a["bits"], b["bits"]);
 }
-
-class PythonCulprits : public ::testing::TestWithParam<Culprit> {};
-TEST_P(PythonCulprits, AreExactlyTheCasesThatFail) {
-  const Culprit c = GetParam();
+void expect_culprits(const std::string& file, const std::string& name, const Culprit& c) {
   TempDir d;
   const std::uint64_t n = 3000;
   const auto expected = picked(n, 1000, 7);
   ASSERT_GE(expected.size(), 2u);
-  const auto s = run_json("--plugin " + worker_dir + "/faulty.py --case-timeout 0.5 --routines 'sphere/faultypy." +
-                              c.routine + "/f64' --generator sphere/uniform --count 3000 --seed 4 --chunk 1500 --db " +
+  const auto s = run_json("--plugin " + worker_dir + "/" + file + " --case-timeout 0.5 --routines 'sphere/" + name +
+                              "." + c.routine + "/f64' --generator sphere/uniform --count 3000 --seed 4 --chunk 1500 --db " +
                               d / "c.db",
                           d);
   const auto& r = s["routines"][0];
@@ -590,44 +588,27 @@ TEST_P(PythonCulprits, AreExactlyTheCasesThatFail) {
   EXPECT_EQ(findings_of(d / "c.db", c.reason), expected);
   EXPECT_EQ(r["strict"].get<std::uint64_t>() + r["boundary"].get<std::uint64_t>(), n - expected.size());
 }
+bool have_node() { return std::system("node --version >/dev/null 2>&1") == 0; }
+
+// Python (workers/python/graze_worker.py).
+TEST(PythonWorker, ATextbookRoutineGivesTheBuiltInsFigures) { expect_textbook_figures("faulty.py", "faultypy"); }
+class PythonCulprits : public ::testing::TestWithParam<Culprit> {};
+TEST_P(PythonCulprits, AreExactlyTheCasesThatFail) { expect_culprits("faulty.py", "faultypy", GetParam()); }
 INSTANTIATE_TEST_SUITE_P(PluginIsolation, PythonCulprits,
                          ::testing::Values(Culprit{"segfaults", "crash:SIGSEGV"}, Culprit{"exits", "crash:exit 3"},
                                            Culprit{"hangs", "timeout"}, Culprit{"garbles", "crash:garbled answer"},
                                            Culprit{"raises", "crash:exception ValueError"}),
                          [](const auto& info) { return std::string(info.param.routine); });
 
-// The same for a JavaScript worker (workers/js/graze-worker.mjs, Node).
-bool have_node() { return std::system("node --version >/dev/null 2>&1") == 0; }
-
+// JavaScript (workers/js/graze-worker.mjs, Node).
 TEST(JsWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
   if (!have_node()) GTEST_SKIP() << "no node";
-  TempDir d;
-  const auto s = run_json("--plugin " + worker_dir + "/faulty.mjs --routines 'sphere/faultyjs.textbook/f64,"
-                          "sphere/textbook/f64' --generator sphere/uniform --count 3000 --seed 4",
-                          d);
-  ASSERT_EQ(s["routines"].size(), 2u);
-  const auto& a = s["routines"][0];
-  const auto& b = s["routines"][1];
-  for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "wrong_root", "crashes"})
-    EXPECT_EQ(a[k], b[k]) << k;
-  EXPECT_EQ(a["bits"], b["bits"]);
+  expect_textbook_figures("faulty.mjs", "faultyjs");
 }
-
 class JsCulprits : public ::testing::TestWithParam<Culprit> {};
 TEST_P(JsCulprits, AreExactlyTheCasesThatFail) {
   if (!have_node()) GTEST_SKIP() << "no node";
-  const Culprit c = GetParam();
-  TempDir d;
-  const std::uint64_t n = 3000;
-  const auto expected = picked(n, 1000, 7);
-  const auto s = run_json("--plugin " + worker_dir + "/faulty.mjs --case-timeout 0.5 --routines 'sphere/faultyjs." +
-                              c.routine + "/f64' --generator sphere/uniform --count 3000 --seed 4 --chunk 1500 --db " +
-                              d / "c.db",
-                          d);
-  const auto& r = s["routines"][0];
-  EXPECT_EQ(r["cases"], n);
-  EXPECT_EQ(findings_of(d / "c.db", c.reason), expected);
-  EXPECT_EQ(r["strict"].get<std::uint64_t>() + r["boundary"].get<std::uint64_t>(), n - expected.size());
+  expect_culprits("faulty.mjs", "faultyjs", GetParam());
 }
 INSTANTIATE_TEST_SUITE_P(PluginIsolation, JsCulprits,
                          ::testing::Values(Culprit{"segfaults", "crash:SIGSEGV"}, Culprit{"exits", "crash:exit 3"},
