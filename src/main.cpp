@@ -567,7 +567,11 @@ struct PluginArgs {
             used = 0;
           }
           if (used == 0 || used != v.size()) return "not a number of seconds: '" + v + "'";
-          if (!(x > 0) || !(x <= 86400)) return "must be more than 0 and at most 86400 seconds (a day), not " + v;
+          try {
+            graze::plugins::checked_case_timeout(x);  // the one range, the loader's
+          } catch (const graze::plugins::PluginError& e) {
+            return e.what();
+          }
           return {};
         });
   }

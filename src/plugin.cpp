@@ -508,8 +508,8 @@ std::string signal_name(int sig) {
 
 double checked_case_timeout(double seconds) {
   if (!(seconds > 0) || !(seconds <= kMaxCaseTimeout))
-    throw PluginError("--case-timeout " + std::to_string(seconds) + ": must be more than 0 and at most " +
-                      std::to_string(static_cast<int>(kMaxCaseTimeout)) + " seconds (a day)");
+    throw PluginError("must be more than 0 and at most " + std::to_string(static_cast<int>(kMaxCaseTimeout)) +
+                      " seconds (a day), not " + std::to_string(seconds));
   return seconds;
 }
 

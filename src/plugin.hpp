@@ -48,7 +48,7 @@ void set_worker_command(std::vector<std::string> prefix);
 int worker_main(const std::string& path, double case_timeout, long parent);
 
 // A --case-timeout value, checked: more than 0 and at most a day (86400 s).
-// Throws PluginError naming the value otherwise (NaN, infinity, 1e10).
+// Throws PluginError saying the range and the value otherwise (NaN, infinity, 1e10).
 double checked_case_timeout(double seconds);
 
 // The floating-point environment: rounding modes, FTZ, DAZ, exception masks

@@ -1,6 +1,8 @@
 // src/runner.cpp
 #include "src/runner.hpp"
 
+#include "fuzz/generators.hpp"  // the runner generates the cases (the generation layer above it)
+
 #include "exact/budget.hpp"
 
 #include "src/shard.hpp"

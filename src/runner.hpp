@@ -9,7 +9,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fuzz/generators.hpp"
 #include "src/case.hpp"
 #include "src/judgement.hpp"
 #include "src/stats.hpp"

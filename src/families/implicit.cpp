@@ -12,6 +12,7 @@
 //   judgement a first hit; a t nearer to another root ≥ 0 is a wrong root;
 //             an even (tangent) root and p ≡ 0 are boundary
 //   generators fuzz/generators_implicit.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/implicit.hpp"
 
 #include "float/implicit.hpp"

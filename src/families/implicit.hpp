@@ -6,7 +6,6 @@
 #include <array>
 #include <vector>
 
-#include "fuzz/generators.hpp"
 #include "src/family.hpp"
 
 namespace graze {

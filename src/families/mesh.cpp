@@ -13,6 +13,7 @@
 //             two or more there a double hit.
 //   figures   seams, cracks (rate per seam), double hits (rate per seam)
 //   generators fuzz/generators_polygon.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/mesh.hpp"
 
 #include <map>

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "fuzz/generators.hpp"
 #include "src/family.hpp"
 
 namespace graze {

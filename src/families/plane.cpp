@@ -8,6 +8,7 @@
 //   judgement a first hit; an origin on the plane and a ray in the plane are
 //             boundary
 //   generators fuzz/generators_plane.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/plane.hpp"
 
 #include "float/plane.hpp"

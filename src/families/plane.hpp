@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "exact/plane.hpp"
-#include "fuzz/generators.hpp"
 #include "src/family.hpp"
 
 namespace graze {

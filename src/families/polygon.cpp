@@ -9,6 +9,7 @@
 //   judgement a first hit; edge, vertex and in-plane are boundary; a routine
 //             for convex polygons only has no verdict on others
 //   generators fuzz/generators_polygon.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/polygon.hpp"
 
 #include "float/polygon.hpp"

@@ -5,7 +5,6 @@
 #include <array>
 #include <vector>
 
-#include "fuzz/generators.hpp"
 #include "src/family.hpp"
 
 namespace graze {

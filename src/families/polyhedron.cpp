@@ -11,6 +11,7 @@
 //             a touch, a ray in a face plane or an origin-only meeting is
 //             boundary
 //   generators fuzz/generators_polyhedron.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/polyhedron.hpp"
 
 #include "float/polyhedron.hpp"

@@ -9,6 +9,7 @@
 //             double root is boundary, as is a = b = c = 0); expressions: the
 //             value against the exact one, left out where it is not real
 //   generators fuzz/generators_quadric.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/quadratic.hpp"
 
 #include "float/quadratic.hpp"

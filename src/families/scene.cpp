@@ -13,6 +13,7 @@
 //   judgement a first hit, and wrong_object: a hit on another object than
 //             the exact first one
 //   generators fuzz/generators_scene.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/scene.hpp"
 
 #include <mutex>

@@ -9,7 +9,6 @@
 #include <utility>
 #include <vector>
 
-#include "fuzz/generators.hpp"
 #include "src/family.hpp"
 
 namespace graze {

@@ -14,6 +14,7 @@
 //   judgement self_hit, leak, false_shadow, missed_shadow, wrong_object,
 //             primary (below)
 //   generators fuzz/generators_scene.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/spawn.hpp"
 
 #include <cmath>

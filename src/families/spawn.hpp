@@ -4,7 +4,6 @@
 // is in src/families/spawn.cpp.
 #pragma once
 
-#include "fuzz/generators.hpp"
 #include "src/families/scene.hpp"
 
 namespace graze {

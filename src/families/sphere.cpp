@@ -7,6 +7,7 @@
 //   judgement a first hit; the other real root nearer is a wrong root;
 //             tangent and on-surface are boundary
 //   generators fuzz/generators_quadric.cpp
+#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
 #include "src/families/sphere.hpp"
 
 #include "float/glm_adapters.hpp"
