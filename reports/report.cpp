@@ -672,7 +672,9 @@ std::string report_markdown(const json& report) {
   }
   if (const auto libs = library_rows(report); !libs.empty()) {
     md << "## Libraries\n\nPlugin routines (the libraries people link) beside graze's built-in routines of the same "
-          "types, on the same cases.\n\n";
+          "types, on the same cases. A library's stated contract is honoured: cases outside it (`GRAZE_NO_INSIDE`, "
+          "rays from inside a solid; `GRAZE_OUTSIDE_RANGE`, inputs beyond its working range) are counted in their "
+          "own column, not judged; both triangles of an edge are double hits only under `GRAZE_PARITY`.\n\n";
     for (const auto& lr : libs) {
       md << "### " << lr.generator << "\n\n| routine | strict | misclassified (95% CI) | false hit | false miss |";
       const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
@@ -982,7 +984,8 @@ std::string report_html(const json& report) {
   if (const auto libs = library_rows(report); !libs.empty()) {
     h << "<h2 id='libraries'>Libraries</h2>\n<p class='note'>Plugin routines (the libraries people link) beside graze's "
          "built-in routines of the same types, on the same cases. A library's stated contract (a plugin flag: "
-         "<code>GRAZE_NO_INSIDE</code>, no answer from inside a solid; <code>GRAZE_PARITY</code>, each crossing once) "
+         "<code>GRAZE_NO_INSIDE</code>, no answer from inside a solid; <code>GRAZE_PARITY</code>, each crossing once; "
+         "or a routine's <code>GRAZE_OUTSIDE_RANGE</code> answer, an input beyond the working range its library states) "
          "is honoured: the cases outside it are counted in their own column, not judged, and both triangles of an "
          "edge are a failure (double hits) only under parity, else counted as double reports.</p>\n";
     for (const auto& lr : libs) {
@@ -991,7 +994,8 @@ std::string report_html(const json& report) {
            "<th>misclassified (95% CI)</th><th>false hit</th><th>false miss</th>";
       for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
       h << "<th>bits mean</th><th>max</th><th>crashes</th><th>timeouts</th><th>fpenv</th><th title='cases outside "
-           "the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid), not judged'>outside contract</th>"
+           "the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid; GRAZE_OUTSIDE_RANGE: beyond its "
+           "working range), not judged'>outside contract</th>"
            "</tr>\n";
       for (const auto* rows : {&lr.plugin, &lr.builtin})
         for (const auto& r : *rows) {

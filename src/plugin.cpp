@@ -312,7 +312,7 @@ struct AnswerRecord {
   std::uint32_t magic = kAnswerMagic;
   std::uint32_t seq = 0, index = 0;
   std::uint32_t fpenv = 0;
-  std::uint8_t hit = 0, inside = 0, applicable = 1, pad = 0;
+  std::uint8_t hit = 0, inside = 0, applicable = 1, outside_range = 0;
   std::int32_t root_count = 0, triangle = -1;
   long double t = 0, t1 = 0, value = 0, r0 = 0, r1 = 0;
   std::uint32_t hits = 0, fault_len = 0;
@@ -338,6 +338,7 @@ void encode_answer(Out& o, const Answer& a, std::uint32_t seq, std::uint32_t ind
   r.hit = a.hit;
   r.inside = a.inside;
   r.applicable = a.applicable;
+  r.outside_range = a.outside_range;
   r.root_count = a.root_count;
   r.triangle = a.triangle;
   r.t = a.t, r.t1 = a.t1, r.value = a.value, r.r0 = a.roots[0], r.r1 = a.roots[1];
@@ -355,7 +356,7 @@ bool decode_answer(In& in, Answer& a, AnswerRecord& r) {
     return false;
   a = Answer{};
   a.fpenv = r.fpenv;
-  a.hit = r.hit, a.inside = r.inside, a.applicable = r.applicable;
+  a.hit = r.hit, a.inside = r.inside, a.applicable = r.applicable, a.outside_range = r.outside_range != 0;
   a.root_count = r.root_count;
   a.triangle = r.triangle;
   a.t = r.t, a.t1 = r.t1, a.value = r.value, a.roots[0] = r.r0, a.roots[1] = r.r1;

@@ -45,6 +45,7 @@ struct Answer {
   bool inside = false;  // interval: the origin is inside (then t is unused)
   long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
+  bool outside_range = false;  // the input is outside the routine's stated working range (GRAZE_OUTSIDE_RANGE)
   std::vector<int> hit_triangles;  // meshes: every triangle the routine reported a hit on
   int triangle = -1;               // meshes: the triangle of the first hit, where the routine says
   int object = -1;                 // scenes: the object of the first hit

@@ -20,7 +20,7 @@ using nlohmann::json;
 
 
 std::string class_name(const Routine& r, const Outcome& o) {
-  if (o.cls == Outcome::invalid) return "invalid";
+  if (o.cls == Outcome::invalid) return o.outside_contract ? "outside contract" : o.over_budget ? "over budget" : "invalid";
   if (const auto reason = failure_reason(*r.family, o); !reason.empty()) return reason_label(reason);
   if (o.cls == Outcome::boundary) return "boundary";
   return "ok";
@@ -103,6 +103,8 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
       a["answer"] = an.fault;  // audited code that gave no answer
     } else if (!an.applicable) {
       a["answer"] = "not applicable";
+    } else if (an.outside_range) {
+      a["answer"] = "outside its range";  // the routine did not ask the library
     } else if (r.shape == Shape::expression) {
       a["answer"] = hex_in(r.type, an.value);
     } else if (r.shape == Shape::roots) {
@@ -177,9 +179,11 @@ void print_replay(const json& r, std::ostream& out) {
   int width = 34;  // the routine column fits the longest name (plugin names run long)
   for (const auto& a : r["routines"]) width = std::max(width, static_cast<int>(a["routine"].get<std::string>().size()));
   width = std::min(width, 200);
+  int owidth = 11;  // the outcome column fits the longest ("outside contract")
+  for (const auto& a : r["routines"]) owidth = std::max(owidth, static_cast<int>(a["outcome"].get<std::string>().size()));
   bool normals = false;
   for (const auto& a : r["routines"]) normals = normals || a.contains("normal_angle");
-  std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s%s\n", width, "routine", "outcome", "answer", "exact t", "bits",
+  std::snprintf(line, sizeof line, "%-*s %-*s %-26s %-26s %8s%s\n", width, "routine", owidth, "outcome", "answer", "exact t", "bits",
                 normals ? "  normal error (rad)" : "");
   out << line;
   for (const auto& a : r["routines"]) {
@@ -193,8 +197,8 @@ void print_replay(const json& r, std::ostream& out) {
       normal = (std::ostringstream() << "  " << std::setprecision(3) << a["normal_angle"].get<double>()).str();
       if (a["normal_flipped"].get<bool>()) normal.append(" flipped");
     }
-    std::snprintf(line, sizeof line, "%-*s %-11s %-26s %-26s %8s%s\n", width, a["routine"].get<std::string>().c_str(),
-                  a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str(),
+    std::snprintf(line, sizeof line, "%-*s %-*s %-26s %-26s %8s%s\n", width, a["routine"].get<std::string>().c_str(),
+                  owidth, a["outcome"].get<std::string>().c_str(), ans.c_str(), a.value("exact_t", "").c_str(), bits.c_str(),
                   normal.c_str());
     out << line;
   }

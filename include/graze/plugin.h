@@ -114,6 +114,12 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
 #define GRAZE_HIT 1
 #define GRAZE_INSIDE 2
 #define GRAZE_NOT_APPLICABLE (-1)
+/* Any routine but the expression family's may also return
+ * GRAZE_OUTSIDE_RANGE: the input is outside the working range the library
+ * states or asserts (Embree's ray.valid(): every |o_k|, |d_k| <= 1.844e18),
+ * so the library is not asked. The case is counted as outside_contract,
+ * not judged; the routine's description should state the bound. */
+#define GRAZE_OUTSIDE_RANGE (-2)
 
 typedef void (*graze_function)(void); /* cast to the family's signature above */
 

@@ -17,6 +17,13 @@
 // hit and rejects it, so traversal goes on (the first call, whose answer is
 // reported, runs without a filter).
 //
+// Working range: Debian's build asserts ray.valid() in every traversal
+// (|o_k| and |d_k| at most FLT_LARGE = 1.844e18, no NaN) and aborts the
+// process when it fails. A renderer must keep its rays inside that range, so
+// the adapter checks it first and answers GRAZE_OUTSIDE_RANGE: such cases
+// are counted outside Embree's contract, not as crashes (without the check
+// they are SIGABRT findings; docs/libraries.md says how many).
+//
 // Environment: Embree asks for FTZ and DAZ; the adapter sets them around
 // each call, as a render thread runs with them, and restores the caller's.
 // Left out: build qualities (they change the BVH, not the triangle test),
@@ -114,8 +121,19 @@ void collect(const RTCFilterFunctionNArguments* a) {
     }
 }
 
+// Embree's ray.valid() (common/ray.h): every component of o and d within
+// ±FLT_LARGE; a NaN fails it too.
+constexpr float kFltLarge = 1.844E18f;
+bool in_range(const float* o, const float* d) {
+  for (int k = 0; k < 3; ++k)
+    if (!(std::fabs(o[k]) <= kFltLarge && std::fabs(d[k]) <= kFltLarge)) return false;
+  return true;
+}
+
 int intersect_mesh(RTCScene scene, const float* o, const float* d, float* t, int* first, int* hits, int max_hits,
                    int* count) {
+  *count = 0;
+  if (!in_range(o, d)) return GRAZE_OUTSIDE_RANGE;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = ray_of(o, d);
@@ -125,7 +143,6 @@ int intersect_mesh(RTCScene scene, const float* o, const float* d, float* t, int
   all.context.filter = collect;
   RTCRayHit every = ray_of(o, d);
   rtcIntersect1(scene, &all.context, &every);
-  *count = 0;
   for (int h : all.hits)
     if (*count < max_hits) hits[(*count)++] = h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return GRAZE_MISS;
@@ -158,6 +175,7 @@ void release(void* h) {
 template <bool Robust, const char* Isa>
 int triangle(const float* o, const float* d, const float* v, int count, float* t) {
   if (count != 3) return GRAZE_NOT_APPLICABLE;
+  if (!in_range(o, d)) return GRAZE_OUTSIDE_RANGE;
   RTCDevice dev = device(Isa);
   if (!dev) return GRAZE_NOT_APPLICABLE;
   FlushToZero ftz;
@@ -173,6 +191,7 @@ int triangle(const float* o, const float* d, const float* v, int count, float* t
 // Embree's own sphere: one RTC_GEOMETRY_TYPE_SPHERE_POINT.
 template <const char* Isa>
 int sphere(const float* o, const float* d, const float* c, float r, float* t) {
+  if (!in_range(o, d)) return GRAZE_OUTSIDE_RANGE;
   RTCDevice dev = device(Isa);
   if (!dev) return GRAZE_NOT_APPLICABLE;
   FlushToZero ftz;
@@ -199,9 +218,10 @@ constexpr char kSse2[] = "sse2", kAvx2[] = "avx2";
 template <const char* Isa>
 void add_isa(graze::plugin::Table& table, const char* default_name, const char* robust_name, const char* sphere_name,
              const char* isa_text) {
-  static const std::string d = std::string("Embree 3 rtcIntersect1, default scene, ") + isa_text,
-                           r = std::string("Embree 3 rtcIntersect1, RTC_SCENE_FLAG_ROBUST, ") + isa_text,
-                           s = std::string("Embree 3 RTC_GEOMETRY_TYPE_SPHERE_POINT, ") + isa_text;
+  static const std::string range = "; rays with a |component| > 1.844e18 are outside its range (ray.valid())",
+                           d = std::string("Embree 3 rtcIntersect1, default scene, ") + isa_text + range,
+                           r = std::string("Embree 3 rtcIntersect1, RTC_SCENE_FLAG_ROBUST, ") + isa_text + range,
+                           s = std::string("Embree 3 RTC_GEOMETRY_TYPE_SPHERE_POINT, ") + isa_text + range;
   const unsigned flags = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS;
   table.mesh(default_name, d.c_str(), [](const float* v, int nv, const long long* t, int nt) { return prepare<false, Isa>(v, nv, t, nt); },
              [](void* h, const float* o, const float* dd, float* t, int* f, int* hs, int m, int* c) { return intersect<false, Isa>(h, o, dd, t, f, hs, m, c); },

@@ -13,7 +13,11 @@
 // farthest the object can be, in units of |d|); the contact's position p
 // gives t = (p_k − o_k) / d_k along the axis k where |d| is largest (its
 // depth is a distance along the normalised direction: dividing by |d| would
-// add a rounding of the adapter's own). Routines are f64.
+// add a rounding of the adapter's own). The convex collider is the
+// exception: it can leave pos from a plane it went on to reject (the
+// octahedron from (2,2,2) along (−1,−1,−1): pos says t = 1/3, depth the
+// right 5/3), so there t = depth / |d|, the quotient in long double (one
+// rounding of the adapter's). Routines are f64.
 //
 // Polyhedra (GRAZE_FIRST_SURFACE: a ray contact is one point, the first
 // surface point, not graze's interval): ray-box is dCreateBox(lx, ly, lz)
@@ -54,8 +58,11 @@ int axis_of(const double* d) {
 }
 
 
+// Where graze's t is read from a ray contact (see the mapping).
+enum class TFrom { position, depth };
+
 // The first contact of a ray geom with g, as graze's t (see the mapping).
-int cast(dGeomID g, const double* o, const double* d, double reach, double* t);
+int cast(dGeomID g, const double* o, const double* d, double reach, double* t, TFrom from = TFrom::position);
 
 int sphere(const double* o, const double* d, const double* c, double r, double* t) {
   init_thread();
@@ -68,7 +75,7 @@ int sphere(const double* o, const double* d, const double* c, double r, double* 
   return k;
 }
 
-int cast(dGeomID g, const double* o, const double* d, double reach, double* t) {
+int cast(dGeomID g, const double* o, const double* d, double reach, double* t, TFrom from) {
   const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   dGeomID ray = dCreateRay(nullptr, 2 * reach + len);
   dGeomRaySet(ray, o[0], o[1], o[2], d[0], d[1], d[2]);
@@ -77,6 +84,13 @@ int cast(dGeomID g, const double* o, const double* d, double reach, double* t) {
   const int n = dCollide(ray, g, 1, &contact, sizeof contact);
   dGeomDestroy(ray);
   if (n == 0) return GRAZE_MISS;
+  if (from == TFrom::depth) {
+    // depth / |d| in long double: one rounding to double is the adapter's.
+    const long double dl = std::sqrt(static_cast<long double>(d[0]) * d[0] + static_cast<long double>(d[1]) * d[1] +
+                                     static_cast<long double>(d[2]) * d[2]);
+    *t = static_cast<double>(contact.depth / dl);
+    return GRAZE_HIT;
+  }
   const int k = axis_of(d);
   *t = (contact.pos[k] - o[k]) / d[k];
   return GRAZE_HIT;
@@ -128,7 +142,7 @@ int convex(const double* o, const double* d, const double* h, int count, double*
   dGeomID g = dCreateConvex(nullptr, planes.data(), faces, points.data(), static_cast<unsigned>(hull.points.size()),
                             polygons.data());
   dGeomSetPosition(g, static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2]));
-  const int k = cast(g, o, d, reach_of(o, hull.points.data(), hull.points.size()), t);
+  const int k = cast(g, o, d, reach_of(o, hull.points.data(), hull.points.size()), t, TFrom::depth);
   dGeomDestroy(g);
   return k;
 }

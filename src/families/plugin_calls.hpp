@@ -30,13 +30,19 @@ std::vector<T> as(const std::vector<double>& v) {
   return out;
 }
 
+inline Answer outside_range() {
+  Answer a;
+  a.outside_range = true;
+  return a;
+}
+
 inline Answer bad_return(int k) {
   Answer a;
   a.fault = "return:" + std::to_string(k);
   return a;
 }
 
-// 1: a hit at t; 0: a miss; GRAZE_NOT_APPLICABLE.
+// 1: a hit at t; 0: a miss; GRAZE_NOT_APPLICABLE; GRAZE_OUTSIDE_RANGE.
 template <class T>
 Answer ray_result(int k, T t) {
   Answer a;
@@ -45,6 +51,8 @@ Answer ray_result(int k, T t) {
     a.t = t;
   } else if (k == GRAZE_NOT_APPLICABLE) {
     a.applicable = false;
+  } else if (k == GRAZE_OUTSIDE_RANGE) {
+    a.outside_range = true;
   } else if (k != GRAZE_MISS) {
     return bad_return(k);
   }

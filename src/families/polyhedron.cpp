@@ -318,6 +318,7 @@ class PolyhedronFamily final : public Family {
       const int k = f(v.data(), v.data() + 3, v.data() + 6, static_cast<int>((v.size() - 6) / 4), &t0, &t1);
       Answer a;
       if (k == GRAZE_NOT_APPLICABLE) return adapt::not_applicable();
+      if (k == GRAZE_OUTSIDE_RANGE) return plugin_abi::outside_range();
       if (k != GRAZE_MISS && k != GRAZE_HIT && k != GRAZE_INSIDE) return plugin_abi::bad_return(k);
       a.hit = k != GRAZE_MISS;
       a.inside = k == GRAZE_INSIDE;

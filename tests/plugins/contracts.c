@@ -2,7 +2,9 @@
  * GRAZE_PARITY) and the same routines without them, for the judgement's
  * tests: a textbook sphere test that answers nothing from inside the sphere
  * (as Bullet's rayTest does), and a Möller–Trumbore enumeration of every
- * triangle a ray meets, edges included (as an all-hits API does). */
+ * triangle a ray meets, edges included (as an all-hits API does); and a
+ * sphere test with a working range (|o_k|, |d_k| <= 2^20, as Embree's
+ * ray.valid() has one) that answers GRAZE_OUTSIDE_RANGE beyond it. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +23,12 @@ static int outside_only(const double *o, const double *d, const double *c, doubl
   if (t0 < 0) return GRAZE_MISS;
   *t = t0;
   return GRAZE_HIT;
+}
+
+static int bounded(const double *o, const double *d, const double *c, double r, double *t) {
+  for (int k = 0; k < 3; ++k)
+    if (!(fabs(o[k]) <= 0x1p20 && fabs(d[k]) <= 0x1p20)) return GRAZE_OUTSIDE_RANGE;
+  return outside_only(o, d, c, r, t);
 }
 
 typedef struct {
@@ -87,6 +95,8 @@ static const graze_routine routines[] = {
      (graze_function)outside_only, 0, 0, 0},
     {"outside-only-unstated", "sphere", GRAZE_F64, "textbook; nothing from inside, unstated", 0,
      (graze_function)outside_only, 0, 0, 0},
+    {"bounded", "sphere", GRAZE_F64, "textbook; rays with a |component| > 2^20 outside its range", 0,
+     (graze_function)bounded, 0, 0, 0},
     {"all-hits", "mesh", GRAZE_F64, "Moller-Trumbore over every triangle, edges included: an enumeration",
      GRAZE_REPORTS_HITS, 0, (graze_function)prepare, (graze_function)all_hits, (graze_function)release},
     {"all-hits-parity", "mesh", GRAZE_F64, "the same, claiming parity (GRAZE_PARITY)", GRAZE_REPORTS_HITS | GRAZE_PARITY,

@@ -76,6 +76,34 @@ TEST(EmbreePlugin, MeshHeadOnHitMissAndSharedEdge) {
   }
 }
 
+// Debian's Embree asserts ray.valid() (|o_k|, |d_k| <= 1.844e18) and aborts
+// the process on a ray beyond it (polygon/scale:1:1273, an origin near 2^61:
+// a SIGABRT finding per routine before the adapter checked the range). The
+// adapter answers GRAZE_OUTSIDE_RANGE there: outside Embree's contract, for
+// every routine kind, and just inside the bound Embree is asked.
+TEST(EmbreePlugin, ARayBeyondRayValidsBoundIsOutsideItsRangeNotACrash) {
+  if (!have("embree")) GTEST_SKIP() << "libembree-dev not installed";
+  const std::string far_ray =
+      R"("ray":{"o":["0x1.46159662f5319p+61","-0x1.bdbc064ec9e41p+60","-0x1.5cb65070e8676p+61"],)"
+      R"("d":["-0x1.b69bee28219aep+61","-0x1.33bb02eb8fff4p+58","0x1.fc1416eae47ep+58"]})";
+  const auto polygon = answers(replay("embree", "polygon/embree.*",
+                                      R"({"kind":"polygon",)" + far_ray +
+                                          R"(,"vertices":[["0x1.58p+58","0x1.23p+59","0x1.4p+56"],)"
+                                          R"(["-0x1.8p+57","0x1.6p+57","-0x1.8p+57"],["-0x1.26p+60","0x1.188p+60","0x1.f4p+59"]]})"));
+  const auto mesh = answers(replay("embree", "mesh/embree.*", R"({"kind":"mesh",)" + far_ray + "," + quad + "}"));
+  const auto sphere = answers(replay("embree", "sphere/embree.*",
+                                     R"({"kind":"sphere",)" + far_ray + R"(,"center":[0,0,0],"radius":1})"));
+  for (const auto* v : {&polygon, &mesh, &sphere})
+    for (const auto& s : *v) {
+      EXPECT_EQ(s.outcome, "outside contract");
+      EXPECT_EQ(s.answer, "outside its range");
+    }
+  // 2^60 (< 1.844e18 ≈ 2^60.68) is inside the range: asked, and a plain miss.
+  for (const auto& s : answers(replay("embree", "sphere/embree.*",
+                                      R"({"kind":"sphere","ray":{"o":["0x1p+60",0,0],"d":[0,1,0]},"center":[0,0,0],"radius":1})")))
+    EXPECT_EQ(s.answer, "miss");
+}
+
 TEST(EmbreePlugin, TIsAlongTheGivenDirectionNotAUnitOne) {
   if (!have("embree")) GTEST_SKIP() << "libembree-dev not installed";
   // d = (0, 0, 4): the plane z = 0 is at t = 1/4 from z = −1.
@@ -234,6 +262,12 @@ TEST(OdePlugin, ConvexHeadOnAndTheOffNormalFindingsOf0_16) {
   EXPECT_EQ(s.answer, "hit");
   EXPECT_NEAR(s.t, 0.5, 1e-15);
   EXPECT_EQ(only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[5,5,-1],"d":[0,0,1]})", box))).answer, "miss");
+  // Along a face's normal from outside the octahedron: (2,2,2) − t(1,1,1) meets
+  // x + y + z = 1 at t = 5/3. The contact's depth says so (5/3·√3, over |d| = √3);
+  // its position is left from a plane ODE rejected (t = 1/3), so t is read from depth.
+  s = only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[2,2,2],"d":[-1,-1,-1]})", octahedron)));
+  EXPECT_EQ(s.answer, "hit");
+  EXPECT_NEAR(s.t, 5.0 / 3, 1e-12);
   // Off the normal: the octahedron's face x + y − z ≤ 1 is met at z = −3/4, t = 5/16 from
   // (1/8, 1/8, −2) along (0, 0, 4); ODE 0.16.2 misses it.
   s = only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[0.125,0.125,-2],"d":[0,0,4]})", octahedron)));

@@ -492,7 +492,7 @@ TEST(Contracts, AnInsideOriginIsOutsideANoInsideContract) {
       "\n"
       R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"
       "\n");
-  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'sphere/contracts.*' --cases " + f, d);
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'sphere/contracts.outside-*' --cases " + f, d);
   ASSERT_EQ(s["routines"].size(), 2u);
   for (const auto& r : s["routines"]) {
     const bool stated = r["routine"] == "sphere/contracts.outside-only/f64";
@@ -500,6 +500,27 @@ TEST(Contracts, AnInsideOriginIsOutsideANoInsideContract) {
     EXPECT_EQ(r["false_miss"], stated ? 0 : 1) << r["routine"];
     EXPECT_EQ(r["strict"], stated ? 1 : 2) << r["routine"];
   }
+}
+
+// A routine that answers GRAZE_OUTSIDE_RANGE (the input is beyond the
+// working range its library states or asserts, as Embree's ray.valid())
+// has that case counted outside its contract, not judged and not a crash;
+// its cases inside the range are judged as usual.
+TEST(Contracts, AnInputBeyondAStatedRangeIsOutsideTheContract) {
+  TempDir d;
+  const std::string f = cases_file(
+      d, "far.jsonl",
+      R"({"kind":"sphere","ray":{"o":["0x1.8p+20",0,0],"d":[-1,0,0]},"center":[0,0,0],"radius":1})"
+      "\n"
+      R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"
+      "\n");
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'sphere/contracts.bounded/*' --cases " + f, d);
+  ASSERT_EQ(s["routines"].size(), 1u);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["outside_contract"], 1);
+  EXPECT_EQ(r["strict"], 1);
+  EXPECT_EQ(r["false_miss"], 0);
+  EXPECT_EQ(r["crashes"], 0);
 }
 
 // A ray exactly through the shared edge of two triangles (the edge from

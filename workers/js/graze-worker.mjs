@@ -13,12 +13,14 @@
 //   polygon(o, d, vertices)        -> t | null     (vertices: [[x, y, z], ...])
 //   mesh(prepare, intersect)       prepare(vertices, triangles) -> handle;
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
-// A routine may return NOT_APPLICABLE. "f32" routines see every input
+// A routine may return NOT_APPLICABLE, or OUTSIDE_RANGE (the input is
+// outside the library's stated working range: counted outside its contract). "f32" routines see every input
 // rounded by Math.fround and their t is rounded too. An exception in a
 // routine is that case's finding (crash:exception NAME); the worker goes on.
 import fs from 'node:fs';
 
 export const NOT_APPLICABLE = Symbol('not applicable');
+export const OUTSIDE_RANGE = Symbol('outside range');
 const TABLE = 0x47525a54, REQUEST = 0x47525a51, ANSWER = 0x47525a41, END = 0x47525a45;
 const SAME_TAIL = 0x80000000, RAY_REALS = 6;
 const TYPES = { f32: 1, f64: 2 };
@@ -126,6 +128,7 @@ function answer(seq, index, a) {
   v.setUint32(12, 0, true);
   v.setUint8(16, a.hit ? 1 : 0);
   v.setUint8(18, a.applicable === false ? 0 : 1);
+  v.setUint8(19, a.outsideRange ? 1 : 0);
   v.setInt32(24, a.triangle ?? -1, true);
   x87(v, 32, a.t ?? 0);
   for (const at of [48, 64, 80, 96]) x87(v, at, 0);
@@ -140,6 +143,7 @@ function call(r, reals, ints) {
   const x = r.type === 'f32' ? reals.map(Math.fround) : reals;
   const res = r.mesh ? r.call(x, ints) : r.call(x);
   if (res === NOT_APPLICABLE) return { applicable: false };
+  if (res === OUTSIDE_RANGE) return { outsideRange: true };
   if (res === null || res === undefined) return {};
   const round = r.type === 'f32' ? Math.fround : (t) => t;
   if (r.mesh) return { hit: true, t: round(res.t), triangle: res.triangle, hits: res.hits || [] };

@@ -19,7 +19,8 @@ The families and their arguments (the same arrays as include/graze/plugin.h):
   polygon(o, d, vertices)             -> t | None        (vertices: a list of [x, y, z])
   mesh(prepare, intersect)            prepare(vertices, triangles) -> handle;
                                       intersect(handle, o, d) -> (t, triangle) | None
-A routine may return gw.NOT_APPLICABLE. "f32" routines see every input
+A routine may return gw.NOT_APPLICABLE, or gw.OUTSIDE_RANGE (the input is
+outside the library's stated working range: counted outside its contract). "f32" routines see every input
 rounded to float32 (to nearest) and their t is taken as a float32. An
 exception in a routine is that case's finding (crash:exception NAME); the
 worker goes on. Nothing here is numpy-specific: a routine may use numpy.
@@ -33,6 +34,7 @@ import time
 
 PROTOCOL_VERSION = 1
 NOT_APPLICABLE = object()
+OUTSIDE_RANGE = object()
 
 _TABLE, _REQUEST, _ANSWER, _END = 0x47525A54, 0x47525A51, 0x47525A41, 0x47525A45
 _SAME_TAIL, _RAY_REALS = 0x80000000, 6
@@ -118,9 +120,10 @@ class _In:
         return b
 
 
-def _answer(seq, index, hit=False, t=0.0, applicable=True, triangle=-1, hits=(), fault=""):
+def _answer(seq, index, hit=False, t=0.0, applicable=True, triangle=-1, hits=(), fault="", outside_range=False):
     f = fault.encode("utf-8")[:4096]
-    head = struct.pack("<IIIIBBBBii4x", _ANSWER, seq, index, 0, 1 if hit else 0, 0, 1 if applicable else 0, 0, 0,
+    head = struct.pack("<IIIIBBBBii4x", _ANSWER, seq, index, 0, 1 if hit else 0, 0, 1 if applicable else 0,
+                       1 if outside_range else 0, 0,
                        triangle)
     body = _x87(t) + _x87(0.0) * 4 + struct.pack("<II8x", len(hits), len(f))
     return head + body + b"".join(struct.pack("<i", h) for h in hits) + f
@@ -132,6 +135,8 @@ def _call(r, reals, ints):
     result = r["call"](reals, ints) if r.get("mesh") else r["call"](reals)
     if result is NOT_APPLICABLE:
         return {"applicable": False}
+    if result is OUTSIDE_RANGE:
+        return {"outside_range": True}
     if result is None:
         return {}
     if r.get("mesh"):
