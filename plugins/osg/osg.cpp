@@ -16,7 +16,12 @@
 // Mapping: OSG intersects segments: start = o, end = o + L d (in double)
 // with L twice the farthest vertex's distance (in units of |d|) plus one,
 // so every hit t >= 0 is inside; graze's t = ratio · L, rounded to float
-// (the routine's type: the vertices are float). Left out: osg::Vec3dArray
+// (the routine's type: the vertices are float). Which seams crack depends
+// on L (the segment's end point is rounded, and OSG intersects in ratios of
+// the segment), the crack rate does not: docs/measure/osg-segment-length.sh
+// scales L by GRAZE_OSG_SEGMENT_SCALE (a measurement knob, 1 when unset;
+// the descriptions name a scale that is not 1) and docs/libraries.md shows
+// the rate from L/2 to 64 L. Left out: osg::Vec3dArray
 // geometry (the KdTree builder takes float vertices only), transforms
 // (MatrixTransform nodes: graze has no instances yet).
 #include <osg/Geode>
@@ -27,10 +32,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include <graze/plugin.hpp>
 
 namespace {
+
+// GRAZE_OSG_SEGMENT_SCALE: L's factor, for the segment-length measurement.
+double segment_scale() {
+  static const double s = [] {
+    const char* e = std::getenv("GRAZE_OSG_SEGMENT_SCALE");
+    if (!e || !*e) return 1.0;
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    return (*end == 0 && v >= 0x1p-4 && v <= 0x1p10) ? v : 1.0;
+  }();
+  return s;
+}
 
 struct Mesh {
   osg::ref_ptr<osg::Geode> geode;
@@ -65,7 +84,7 @@ int intersect(void* h, const float* o, const float* d, float* t, int* first, int
               bool kdtree, bool float_calculations) {
   auto* m = static_cast<Mesh*>(h);
   const osg::Vec3d start(o[0], o[1], o[2]), dir(d[0], d[1], d[2]);
-  const double L = 2 * (start.length() + std::sqrt(m->far_sq)) / dir.length() + 1;
+  const double L = segment_scale() * (2 * (start.length() + std::sqrt(m->far_sq)) / dir.length() + 1);
   osg::ref_ptr<osgUtil::LineSegmentIntersector> picker = new osgUtil::LineSegmentIntersector(start, start + dir * L);
   if (float_calculations) picker->setPrecisionHint(osgUtil::Intersector::USE_FLOAT_CALCULATIONS);
   osgUtil::IntersectionVisitor visitor(picker.get());
@@ -87,22 +106,30 @@ int intersect(void* h, const float* o, const float* d, float* t, int* first, int
 
 void release(void* h) { delete static_cast<Mesh*>(h); }
 
+// A description, with the segment scale when it is not 1 (the measurement's runs).
+const char* described(std::string* keep, const char* text) {
+  *keep = text;
+  if (segment_scale() != 1) keep->append("; segment scaled by ").append(std::to_string(segment_scale()));
+  return keep->c_str();
+}
+
 }  // namespace
 
 GRAZE_PLUGIN("osg") {
-  table.mesh("linesegment", "OpenSceneGraph 3.6 osgUtil::LineSegmentIntersector on an osg::Geometry (float vertices; t = ratio * L)",
+  static std::string text[3];
+  table.mesh("linesegment", described(&text[0], "OpenSceneGraph 3.6 osgUtil::LineSegmentIntersector on an osg::Geometry (float vertices; t = ratio * L)"),
              [](const float* v, int nv, const long long* tri, int nt) { return prepare(v, nv, tri, nt, false); },
              [](void* h, const float* o, const float* d, float* t, int* f, int* hs, int m, int* c) {
                return intersect(h, o, d, t, f, hs, m, c, false, false);
              },
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
-  table.mesh("linesegment-kdtree", "OpenSceneGraph 3.6 LineSegmentIntersector through an osg::KdTree (KdTreeBuilder)",
+  table.mesh("linesegment-kdtree", described(&text[1], "OpenSceneGraph 3.6 LineSegmentIntersector through an osg::KdTree (KdTreeBuilder)"),
              [](const float* v, int nv, const long long* tri, int nt) { return prepare(v, nv, tri, nt, true); },
              [](void* h, const float* o, const float* d, float* t, int* f, int* hs, int m, int* c) {
                return intersect(h, o, d, t, f, hs, m, c, true, false);
              },
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
-  table.mesh("linesegment-float", "OpenSceneGraph 3.6 LineSegmentIntersector, precision hint USE_FLOAT_CALCULATIONS",
+  table.mesh("linesegment-float", described(&text[2], "OpenSceneGraph 3.6 LineSegmentIntersector, precision hint USE_FLOAT_CALCULATIONS"),
              [](const float* v, int nv, const long long* tri, int nt) { return prepare(v, nv, tri, nt, false); },
              [](void* h, const float* o, const float* d, float* t, int* f, int* hs, int m, int* c) {
                return intersect(h, o, d, t, f, hs, m, c, false, true);

@@ -412,7 +412,10 @@ class SpawnFamily final : public Family {
         r.variant = info.name;
         r.type = scalar_of<T>();
         r.shape = Shape::ray;
-        r.summary = std::string(info.summary) + "; the primary and the secondary query by the robust kit";
+        r.summary = std::string(info.summary) +
+                    "; the primary and the secondary query by the robust kit (pbrt-v4's own tests for spheres and "
+                    "triangles: geometric-stable, watertight; a quadric's t, the expanded ellipsoid's, is the kit's "
+                    "fma quadric, up to thousands of ulps off, and leaks on it come from that t, not the offset)";
         r.name = std::string(name()) + "/" + info.name + "/" + std::string(to_string(r.type));
         const Offset st = info.o;
         r.run = [st](const Case& c) { return spawn_run<T>(st, c); };
