@@ -19,10 +19,6 @@
 
 namespace graze::fp {
 
-template <class T> inline Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 template <class T>
 using Polygon = std::vector<Vec3<T>>;
 

@@ -16,6 +16,9 @@ template <class T> inline Vec3<T> operator*(T s, Vec3<T> a) { return {s * a.x, s
 // Evaluated left to right, no FMA: (a.x b.x + a.y b.y) + a.z b.z.
 template <class T> inline T dot(Vec3<T> a, Vec3<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 template <class T> inline T length(Vec3<T> a) { using std::sqrt; return sqrt(dot(a, a)); }
+template <class T> inline Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 
 template <class T>
 struct Ray {

@@ -75,6 +75,7 @@ struct Kit {
   const char* name;
   const char* summary;
   std::vector<std::pair<std::string_view, std::string_view>> variants;  // family, variant
+  bool scene_routines = true;  // false: a source's own tests, for the spawn family's primary hits only
 };
 const std::vector<Kit>& kits() {
   static const std::vector<Kit> k = {
@@ -90,6 +91,13 @@ const std::vector<Kit>& kits() {
                  "watertight, polyhedron division-free, implicit interval; nearest t wins",
        {{"sphere", "geometric-stable"}, {"quadric", "fma"}, {"plane", "compensated"}, {"polygon", "winding"},
         {"mesh", "watertight"}, {"polyhedron", "division-free"}, {"implicit", "interval"}}},
+      // Mitsuba 3's own shapes (sphere.cpp: math::solve_quadratic, the stable
+      // roots; mesh.h: Moller-Trumbore), in the routine's type as its LLVM
+      // and CUDA variants compute them; the rest as the robust kit.
+      {"mitsuba", "Mitsuba 3's tests: sphere stable, triangles Moller-Trumbore; the rest as robust",
+       {{"sphere", "stable"}, {"quadric", "fma"}, {"plane", "compensated"}, {"polygon", "moller-trumbore"},
+        {"mesh", "moller-trumbore"}, {"polyhedron", "division-free"}, {"implicit", "interval"}},
+       false},
   };
   return k;
 }
@@ -157,6 +165,44 @@ const Routine* kit_routine(const std::string& kit, const Family& f, Scalar s) {
   for (std::size_t i = 0; i < kits().size(); ++i)
     if (kit == kits()[i].name) return kit_tables()[i]->get(f, s);
   return nullptr;
+}
+
+namespace {
+
+// Every object by the kit's routine of its family in type s, the nearest
+// surface point kept (its object's index in Answer::object).
+Answer nearest_by(const KitRoutines& table, Scalar s, const Case& c) {
+  const auto& sc = c.as<SceneCase>();
+  Answer best;
+  long iterations = -1;
+  Case scratch;
+  for (std::size_t i = 0; i < sc.objects.size(); ++i) {
+    const Case& o = object_with_ray(sc.objects[i], sc.ray, scratch);
+    const Routine* r = table.get(*o.family, s);
+    if (!r) return adapt::not_applicable();
+    Answer a = r->run(o);
+    if (!a.fault.empty() || !a.applicable) return a;
+    if (a.iterations >= 0) iterations = std::max(0L, iterations) + a.iterations;
+    const auto t = surface_t(*r, a);
+    if (t && (best.object < 0 || *t < best.t)) {
+      best = std::move(a);
+      best.hit = true;
+      best.t = *t;
+      best.inside = false;
+      best.t1 = std::numeric_limits<long double>::quiet_NaN();
+      best.object = static_cast<int>(i);
+    }
+  }
+  best.iterations = iterations;
+  return best;
+}
+
+}  // namespace
+
+Answer kit_nearest(const std::string& kit, Scalar s, const Case& scene) {
+  for (std::size_t i = 0; i < kits().size(); ++i)
+    if (kit == kits()[i].name) return nearest_by(*kit_tables()[i], s, scene);
+  return adapt::not_applicable();
 }
 
 namespace {
@@ -318,6 +364,7 @@ class SceneFamily final : public Family {
   void add_routines(std::vector<Routine>& out) const override {
     for (std::size_t ki = 0; ki < kits().size(); ++ki) {
       const Kit& k = kits()[ki];
+      if (!k.scene_routines) continue;
       auto table = kit_tables()[ki];
       for (Scalar s : {Scalar::f32, Scalar::f64, Scalar::f80}) {
         Routine r;
@@ -327,31 +374,7 @@ class SceneFamily final : public Family {
         r.shape = Shape::ray;
         r.summary = k.summary;
         r.name = std::string(name()) + "/" + k.name + "/" + std::string(to_string(s));
-        r.run = [table, s](const Case& c) {
-          const auto& sc = c.as<SceneCase>();
-          Answer best;
-          long iterations = -1;
-          Case scratch;
-          for (std::size_t i = 0; i < sc.objects.size(); ++i) {
-            const Case& o = object_with_ray(sc.objects[i], sc.ray, scratch);
-            const Routine* r = table->get(*o.family, s);
-            if (!r) return adapt::not_applicable();
-            Answer a = r->run(o);
-            if (!a.fault.empty() || !a.applicable) return a;
-            if (a.iterations >= 0) iterations = std::max(0L, iterations) + a.iterations;
-            const auto t = surface_t(*r, a);
-            if (t && (best.object < 0 || *t < best.t)) {
-              best = std::move(a);
-              best.hit = true;
-              best.t = *t;
-              best.inside = false;
-              best.t1 = std::numeric_limits<long double>::quiet_NaN();
-              best.object = static_cast<int>(i);
-            }
-          }
-          best.iterations = iterations;
-          return best;
-        };
+        r.run = [table, s](const Case& c) { return nearest_by(*table, s, c); };
         out.push_back(std::move(r));
       }
     }

@@ -43,6 +43,12 @@ Case scene_of(std::vector<Case> objects, const Ray& r);
 // routine's answer gives (t; a solid's exit t1 where it says the origin is
 // inside).
 const Routine* kit_routine(const std::string& kit, const Family& f, Scalar s);
+
+// A scene case's nearest hit by a kit's routines in type s (its object in
+// Answer::object; not applicable for a kit that does not exist). The kits
+// are the scene routines' and "mitsuba" (Mitsuba 3's own tests, which no
+// scene routine runs).
+Answer kit_nearest(const std::string& kit, Scalar s, const Case& scene);
 std::optional<long double> surface_t(const Routine& r, const Answer& a);
 
 // A camera: the eye E and a screen of width × height pixels, the pixel

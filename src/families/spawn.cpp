@@ -59,7 +59,7 @@ constexpr StrategyInfo kStrategies[] = {
      "ShadowEpsilon shortens a shadow segment's far end, tMax = 1 - 1e-4)"},
     {Offset::normal_scaled, "normal-scaled",
      "Mitsuba 3's spawn_ray (offset_p): the surface point as Mitsuba forms it (a sphere's hit reprojected onto it, a "
-     "triangle's from its barycentrics; o + t d for the other shapes, which Mitsuba has not), moved n (1 + max|p_i|) "
+     "triangle's from its Moller-Trumbore barycentrics, fmadd-ed; o + t d for the other shapes, which Mitsuba has not), moved n (1 + max|p_i|) "
      "1500 eps towards the ray's side (eps = 2^-24, 2^-53)"},
     {Offset::pbrt, "pbrt-offset",
      "pbrt-v4's OffsetRayOrigin on pbrt's own hit point and error bound: a sphere's hit reprojected onto it "
@@ -76,6 +76,13 @@ constexpr StrategyInfo kStrategies[] = {
      "bits; p + n/65536 (f64: 2^-45) within 1/32 of the origin"},
     {Offset::skip_left, "skip-left", "origin at p = o + t d, the object left skipped by the secondary query, t > 0"},
 };
+
+// The kit whose tests a strategy's source intersects with (the primary hit
+// and the secondary query): Mitsuba 3's own for its spawn_ray; pbrt-v4's
+// (the robust kit's sphere and triangle tests are pbrt's) for the rest —
+// Ray Tracing Gems ch. 6 names no intersector, and the plain strategies
+// are judged on the same one.
+std::string source_kit(Offset st) { return st == Offset::normal_scaled ? "mitsuba" : "robust"; }
 
 template <class T> constexpr int digits() { return std::numeric_limits<T>::digits; }
 
@@ -192,6 +199,31 @@ template <class T> std::optional<SurfacePoint<T>> triangle_point(fp::Vec3<T> o, 
   const fp::Vec3<T> sum = abs3(b0 * p0) + abs3(b1 * p1) + abs3(b2 * p2);
   return SurfacePoint<T>{p, gamma<T>(7) * sum};
 }
+// Mitsuba 3's triangle point: Moller-Trumbore's barycentrics (its mesh.h
+// ray_intersect_triangle) and p = fmadd(p0, b0, fmadd(p1, b1, p2 b2)) (its
+// compute_surface_interaction; dr::fmadd is a fused multiply-add on
+// purpose). Mitsuba keeps no error bound: err is unused by normal-scaled.
+template <class T> std::optional<SurfacePoint<T>> mitsuba_triangle_point(fp::Vec3<T> o, fp::Vec3<T> d,
+                                                                         fp::Vec3<T> p0, fp::Vec3<T> p1,
+                                                                         fp::Vec3<T> p2) {
+  const fp::Vec3<T> e1 = p1 - p0, e2 = p2 - p0;
+  const fp::Vec3<T> pv = fp::cross(d, e2);
+  const T det = fp::dot(e1, pv);
+  if (det == 0 || !std::isfinite(det)) return std::nullopt;
+  const T inv = 1 / det;
+  const fp::Vec3<T> tv = o - p0;
+  const T u = fp::dot(tv, pv) * inv;
+  const fp::Vec3<T> qv = fp::cross(tv, e1);
+  const T v = fp::dot(d, qv) * inv;
+  const T b0 = 1 - u - v;
+  auto one = [&](T x0, T x1, T x2) { return std::fma(x0, b0, std::fma(x1, u, x2 * v)); };
+  return SurfacePoint<T>{{one(p0.x, p1.x, p2.x), one(p0.y, p1.y, p2.y), one(p0.z, p1.z, p2.z)}, {0, 0, 0}};
+}
+template <class T> std::optional<SurfacePoint<T>> source_triangle_point(Offset st, fp::Vec3<T> o, fp::Vec3<T> d,
+                                                                        fp::Vec3<T> p0, fp::Vec3<T> p1,
+                                                                        fp::Vec3<T> p2) {
+  return st == Offset::normal_scaled ? mitsuba_triangle_point(o, d, p0, p1, p2) : triangle_point(o, d, p0, p1, p2);
+}
 template <class T> fp::Vec3<T> typed(const std::array<long double, 3>& v) {
   return {static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])};
 }
@@ -199,7 +231,7 @@ template <class T> fp::Vec3<T> typed(const Vec3d& v) {
   return {static_cast<T>(v[0]), static_cast<T>(v[1]), static_cast<T>(v[2])};
 }
 
-template <class T> std::optional<SurfacePoint<T>> surface_point(const Case& obj, const Answer& a, fp::Vec3<T> o,
+template <class T> std::optional<SurfacePoint<T>> surface_point(Offset st, const Case& obj, const Answer& a, fp::Vec3<T> o,
                                                                 fp::Vec3<T> d, T t) {
   if (obj.transform) return std::nullopt;
   const std::string_view f = obj.family->name();
@@ -218,13 +250,14 @@ template <class T> std::optional<SurfacePoint<T>> surface_point(const Case& obj,
   if (f == "polygon") {
     const auto& pg = obj.as<PolygonCase>();
     if (pg.vertices.size() != 3) return std::nullopt;
-    return triangle_point(o, d, typed<T>(pg.vertices[0]), typed<T>(pg.vertices[1]), typed<T>(pg.vertices[2]));
+    return source_triangle_point(st, o, d, typed<T>(pg.vertices[0]), typed<T>(pg.vertices[1]), typed<T>(pg.vertices[2]));
   }
   if (f == "mesh") {
     const auto& m = obj.as<MeshCase>();
     if (a.triangle < 0 || a.triangle >= static_cast<int>(m.triangles.size())) return std::nullopt;
     const auto& tri = m.triangles[static_cast<std::size_t>(a.triangle)];
-    return triangle_point(o, d, typed<T>(m.vertices[tri[0]]), typed<T>(m.vertices[tri[1]]), typed<T>(m.vertices[tri[2]]));
+    return source_triangle_point(st, o, d, typed<T>(m.vertices[tri[0]]), typed<T>(m.vertices[tri[1]]),
+                                 typed<T>(m.vertices[tri[2]]));
   }
   return std::nullopt;
 }
@@ -234,10 +267,8 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
   const auto& sp = c.as<SpawnCase>();
   const auto& sc = sp.scene.as<SceneCase>();
   Answer out;
-  // Looked up once (it was a name built and searched for on every case).
-  static const Routine* const primary = find_routine(std::string("scene/robust/") + std::string(to_string(scalar_of<T>())));
-  if (!primary) return adapt::not_applicable();
-  Answer a = primary->run(sp.scene);
+  const std::string kit = source_kit(st);
+  Answer a = kit_nearest(kit, scalar_of<T>(), sp.scene);
   if (!a.fault.empty()) return a;
   if (!a.hit || a.object < 0) return out;  // no primary hit: nothing spawned
   const int k = a.object;
@@ -251,7 +282,7 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
   fp::Vec3<T> perr{g7 * (std::fabs(o.x) + std::fabs(t * d.x)), g7 * (std::fabs(o.y) + std::fabs(t * d.y)),
                    g7 * (std::fabs(o.z) + std::fabs(t * d.z))};
   if (st == Offset::pbrt || st == Offset::rtg || st == Offset::normal_scaled)
-    if (const auto sp = surface_point<T>(obj, a, o, d, t)) p = sp->p, perr = sp->err;
+    if (const auto sp = surface_point<T>(st, obj, a, o, d, t)) p = sp->p, perr = sp->err;
   const auto nn = obj.family->float_normal(obj, scalar_of<T>(), {p.x, p.y, p.z}, a);
   if (!nn) return adapt::not_applicable();
   fp::Vec3<T> n = typed<T>(*nn);
@@ -286,13 +317,13 @@ template <class T> Answer spawn_run(Offset st, const Case& c) {
   out.spawn_left = k;
   out.spawn_skip = st == Offset::skip_left ? k : -1;
   if (!(dlen > 0) || !std::isfinite(dlen)) return out;  // a zero direction: nothing to trace
-  // The secondary query, each object by the robust kit's routine.
+  // The secondary query, each object by the source kit's routine.
   const Ray r2{{static_cast<double>(origin.x), static_cast<double>(origin.y), static_cast<double>(origin.z)},
                {static_cast<double>(dir.x), static_cast<double>(dir.y), static_cast<double>(dir.z)}};
   for (std::size_t j = 0; j < sc.objects.size(); ++j) {
     if (static_cast<int>(j) == out.spawn_skip) continue;
     const Case& oj = object_with_ray(sc.objects[j], r2, scratch);
-    const Routine* rj = kit_routine("robust", *oj.family, scalar_of<T>());
+    const Routine* rj = kit_routine(kit, *oj.family, scalar_of<T>());
     if (!rj) return adapt::not_applicable();
     const Answer aj = rj->run(oj);
     if (!aj.fault.empty()) return aj;
@@ -413,9 +444,13 @@ class SpawnFamily final : public Family {
         r.type = scalar_of<T>();
         r.shape = Shape::ray;
         r.summary = std::string(info.summary) +
-                    "; the primary and the secondary query by the robust kit (pbrt-v4's own tests for spheres and "
-                    "triangles: geometric-stable, watertight; a quadric's t, the expanded ellipsoid's, is the kit's "
-                    "fma quadric, up to thousands of ulps off, and leaks on it come from that t, not the offset)";
+                    (info.o == Offset::normal_scaled
+                         ? "; the primary and the secondary query by Mitsuba 3's own tests (sphere stable, triangles "
+                           "Moller-Trumbore; the other shapes as the robust kit)"
+                         : "; the primary and the secondary query by the robust kit (pbrt-v4's own tests for spheres "
+                           "and triangles: geometric-stable, watertight)") +
+                    "; a quadric's t (the expanded ellipsoid's) is the fma quadric's, up to thousands of ulps off, "
+                    "and leaks on it come from that t, not the offset";
         r.name = std::string(name()) + "/" + info.name + "/" + std::string(to_string(r.type));
         const Offset st = info.o;
         r.run = [st](const Case& c) { return spawn_run<T>(st, c); };

@@ -224,6 +224,38 @@ TEST(Spawn, ARefractionWhoseOriginIsInsideTheSphereIsNeverALeak) {
   EXPECT_EQ(inside, 13);  // pbrt's offset puts every one of them inside
 }
 
+// Each strategy's primary hit comes from the intersector of its source:
+// normal-scaled (Mitsuba 3) from Moller-Trumbore, pbrt-offset from the
+// watertight test. mesh/seams:1:33's ray passes exactly through the shared
+// edge of two triangles (the exact oracle: a hit); Moller-Trumbore in f32
+// misses both triangles there (a crack), so Mitsuba's primary ray finds
+// nothing to spawn from, and pbrt's finds the edge.
+TEST(Spawn, EachStrategysPrimaryHitComesFromItsSourcesIntersector) {
+  const std::string mesh =
+      R"("objects":[{"kind":"mesh","vertices":[["-0x1.9279p+0","-0x1.9c9a8p+0","0x1.4254p-3"],)"
+      R"(["0x1.fbc4p+0","-0x1.662f8p+0","-0x1.2a22p-1"],["0x1.ce918p+0","0x1.d9f28p+0","-0x1.414fp-1"],)"
+      R"(["-0x1.671p+0","0x1.b91cp+0","-0x1.d629p-1"]],"triangles":[[0,1,2],[0,2,3]]}],)"
+      R"("ray":{"d":["-0x1.8p+1","0x1p+0","-0x1.8p+1"],"o":["0x1.189c0cp+2","0x1.ac8380000001p-2","0x1.3c3b6p+1"]})";
+  const Case c = parse(R"({"kind":"spawn","spawn":"reflect",)" + mesh + "}");
+  const Case alone = parse(
+      R"({"kind":"mesh","vertices":[["-0x1.9279p+0","-0x1.9c9a8p+0","0x1.4254p-3"],["0x1.fbc4p+0","-0x1.662f8p+0","-0x1.2a22p-1"],)"
+      R"(["0x1.ce918p+0","0x1.d9f28p+0","-0x1.414fp-1"],["-0x1.671p+0","0x1.b91cp+0","-0x1.d629p-1"]],)"
+      R"("triangles":[[0,1,2],[0,2,3]],"ray":{"d":["-0x1.8p+1","0x1p+0","-0x1.8p+1"],)"
+      R"("o":["0x1.189c0cp+2","0x1.ac8380000001p-2","0x1.3c3b6p+1"]}})");
+  const Routine* mt = find_routine("mesh/moller-trumbore/f32");
+  ASSERT_NE(mt, nullptr);
+  EXPECT_FALSE(mt->run(rounded_to_float(alone)).hit);  // the crack Mitsuba's primary meets
+  const Routine* mitsuba = find_routine("spawn/normal-scaled/f32");
+  const Routine* pbrt = find_routine("spawn/pbrt-offset/f32");
+  ASSERT_NE(mitsuba, nullptr);
+  ASSERT_NE(pbrt, nullptr);
+  const Case seen = rounded_to_float(c);
+  EXPECT_FALSE(mitsuba->run(seen).spawned);
+  EXPECT_TRUE(pbrt->run(seen).spawned);
+  const ExactAnswer e = oracle(seen, exact::kAllFormats);
+  EXPECT_TRUE(has(judge_answer(*mitsuba, seen, mitsuba->run(seen), e, exact::Method::fast), "primary"));
+}
+
 // Regression: an offset that carried the origin through a thin wall
 // (a slab 2^-20 thick, f32) with the light behind it was judged on the ray
 // as made and passed (only t-min was charged for skipping an occluder).
