@@ -116,9 +116,19 @@ target_link_libraries(graze_exact
   PUBLIC graze::fpmodel
   PRIVATE CGAL::CGAL PkgConfig::GRAZE_GMPXX PkgConfig::GRAZE_MPFR)
 
-# src/ + fuzz/ generators: the model, case I/O, registry, metrics, runner.
-# The families (src/families/): each one's file, and the one registry line.
-set(GRAZE_FAMILY_SOURCES
+# The layers, each a library that links only the ones below it, so that a
+# call from a layer into one above it is a link error (and
+# tests/layers/check_includes.sh makes an include upwards a test failure):
+#   graze_model     src/      cases, the families, the routine registry,
+#                             one case evaluated (oracle, routines, judgement)
+#   graze_gen       gen/      generators (registered under their family's
+#                             name), transforms, the RNG, search and shrink
+#   graze_campaign  campaign/ runs, figures, the store, shards, diff, replay
+#   graze_host      host/     the plugin host and worker protocol (beside the
+#                             campaign: it links the model only)
+#   graze_report    reports/  reports from summaries and the store
+#   graze::core     all of them, for the executable, the harnesses and tests
+add_library(graze_model STATIC
   src/families/quadratic.cpp
   src/families/sphere.cpp
   src/families/quadric.cpp
@@ -130,41 +140,52 @@ set(GRAZE_FAMILY_SOURCES
   src/families/spawn.cpp
   src/families/implicit.cpp
   src/families/strategies.cpp
-  fuzz/generators_quadric.cpp
-  fuzz/generators_polygon.cpp
-  fuzz/generators_polyhedron.cpp
-  fuzz/generators_plane.cpp
-  fuzz/generators_scene.cpp
-  fuzz/generators_implicit.cpp)
-
-add_library(graze_core STATIC
-  ${GRAZE_FAMILY_SOURCES}
   src/families/registry.cpp
   src/case.cpp
   src/hexfloat.cpp
   src/registry.cpp
   src/judgement.cpp
-  src/stats.cpp
-  src/stats_state.cpp
-  src/runner.cpp
-  src/plugin.cpp
-  src/replay.cpp
-  src/diff.cpp
-  src/shard.cpp
-  src/store.cpp
-  reports/report.cpp
-  reports/overview.cpp
-  fuzz/rng.cpp
-  fuzz/generators.cpp
-  fuzz/transforms.cpp
-  fuzz/search.cpp)
-add_library(graze::core ALIAS graze_core)
+  src/evaluate.cpp)
+target_include_directories(graze_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(graze_model PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json Threads::Threads)
+
+add_library(graze_gen STATIC
+  gen/rng.cpp
+  gen/generators.cpp
+  gen/generators_quadric.cpp
+  gen/generators_polygon.cpp
+  gen/generators_polyhedron.cpp
+  gen/generators_plane.cpp
+  gen/generators_scene.cpp
+  gen/generators_implicit.cpp
+  gen/transforms.cpp
+  gen/search.cpp)
+target_link_libraries(graze_gen PUBLIC graze_model)
+
+add_library(graze_campaign STATIC
+  campaign/stats.cpp
+  campaign/stats_state.cpp
+  campaign/runner.cpp
+  campaign/replay.cpp
+  campaign/diff.cpp
+  campaign/shard.cpp
+  campaign/store.cpp)
+target_link_libraries(graze_campaign PUBLIC graze_gen SQLite::SQLite3)
+
+add_library(graze_host STATIC host/plugin.cpp)
 # Workers in other languages (workers/python, workers/js: docs/protocol.md)
 # find the reference modules here.
-set_source_files_properties(src/plugin.cpp PROPERTIES COMPILE_DEFINITIONS "GRAZE_WORKERS_DIR=\"${PROJECT_SOURCE_DIR}/workers\"")
-target_include_directories(graze_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(graze_core PUBLIC graze::float graze::exact nlohmann_json::nlohmann_json SQLite::SQLite3
-                                        ${CMAKE_DL_LIBS} Threads::Threads)
+set_source_files_properties(host/plugin.cpp PROPERTIES COMPILE_DEFINITIONS "GRAZE_WORKERS_DIR=\"${PROJECT_SOURCE_DIR}/workers\"")
+target_link_libraries(graze_host PUBLIC graze_model ${CMAKE_DL_LIBS})
+
+add_library(graze_report STATIC
+  reports/report.cpp
+  reports/overview.cpp)
+target_link_libraries(graze_report PUBLIC graze_campaign)
+
+add_library(graze_core INTERFACE)
+add_library(graze::core ALIAS graze_core)
+target_link_libraries(graze_core INTERFACE graze_report graze_campaign graze_host graze_gen graze_model)
 
 # The plugin headers, as the installed package names them.
 add_library(graze_plugin_headers INTERFACE)
@@ -174,7 +195,7 @@ target_include_directories(graze_plugin_headers INTERFACE ${PROJECT_SOURCE_DIR}/
 # `graze render` writes PNG images (libpng): in the executable only, so that
 # the installed library asks nothing more of the projects that link it.
 find_package(PNG REQUIRED)
-add_executable(graze src/main.cpp src/render.cpp)
+add_executable(graze cli/main.cpp cli/render.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11 PNG::PNG)
 
 # The allocator of the executables that run campaigns: the exact stages'

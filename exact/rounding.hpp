@@ -22,7 +22,7 @@
 #include <type_traits>
 
 #include "exact/oracle.hpp"
-#include "float/format.hpp"
+#include "num/format.hpp"
 
 namespace graze::exact::detail {
 

@@ -20,7 +20,7 @@
 #include "src/families/polyhedron.hpp"
 #include "src/families/quadric.hpp"
 #include "src/families/sphere.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "src/family.hpp"
 #include "src/reasons.hpp"
-#include "src/stats.hpp"
+#include "campaign/stats.hpp"
 
 namespace graze {
 

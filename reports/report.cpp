@@ -2,7 +2,7 @@
 #include "reports/report.hpp"
 
 #include "reports/overview.hpp"
-#include "fuzz/search.hpp"
+#include "gen/search.hpp"
 
 #include <unistd.h>
 
@@ -22,10 +22,10 @@
 #include "src/case.hpp"
 #include "src/reasons.hpp"
 #include "src/registry.hpp"
-#include "src/replay.hpp"
-#include "src/runner.hpp"
-#include "src/shard.hpp"
-#include "src/store.hpp"
+#include "campaign/replay.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/shard.hpp"
+#include "campaign/store.hpp"
 
 namespace graze {
 

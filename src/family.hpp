@@ -5,7 +5,8 @@
 // (sphere, polygon, mesh, ...) implements this interface once, in
 // src/families/<name>.cpp, which is where a reader sees it whole: its case
 // struct and schema, its oracle adapter (exact/), its routines (float/), its
-// judgement and figures, its replay quantities, its generators (fuzz/) and
+// judgement and figures, its replay quantities (its generators register
+// under its name from the generation layer, gen/) and
 // its search moves. src/families/registry.cpp holds the one list of them.
 // docs/adding-a-family.md, is the checklist.
 #pragma once
@@ -34,9 +35,6 @@ class Family;
 struct Routine;
 struct Answer;
 struct Outcome;
-namespace gen {
-struct Generator;
-}
 
 using Vec3d = std::array<double, 3>;
 
@@ -242,12 +240,6 @@ class Family {
   virtual std::vector<exact::Quantity> exact_intermediates(const Case&) const { return {}; }
   virtual std::vector<FloatQuantity> float_intermediates(const Case&, Scalar) const { return {}; }
 
-  // ---- generators (fuzz/), in the order `graze list` shows them
-  virtual std::vector<gen::Generator> generators() const = 0;
-  // A generator with an argument in its name ("mesh/file:PATH"), made on
-  // demand: nullopt when the name is not one of the family's; a problem
-  // (a file that does not read) in `error`.
-  virtual std::optional<gen::Generator> generator_with_argument(const std::string& name, std::string& error) const;
 
   // ---- plugins (include/graze/plugin.h): families with a C ABI
   // The case's numbers as the family's ABI function reads them; false: the

@@ -5,7 +5,7 @@
 #include <array>
 #include <cmath>
 
-#include "float/format.hpp"
+#include "num/format.hpp"
 #include "src/reasons.hpp"
 
 namespace graze {

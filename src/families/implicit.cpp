@@ -11,8 +11,7 @@
 //   routines  float/implicit.hpp
 //   judgement a first hit; a t nearer to another root ≥ 0 is a wrong root;
 //             an even (tangent) root and p ≡ 0 are boundary
-//   generators fuzz/generators_implicit.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_implicit.cpp
 #include "src/families/implicit.hpp"
 
 #include "float/implicit.hpp"
@@ -370,7 +369,6 @@ class ImplicitFamily final : public RayFamily {
     });
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::implicit_generators(); }
 
   std::vector<double*> numbers(Case& cs) const override {
     auto& c = cs.as<ImplicitCase>();

@@ -28,8 +28,4 @@ struct ImplicitCase {
 // The oracle's plain-struct input (pointing into c.terms).
 exact::ImplicitInput implicit_input(const ImplicitCase& c);
 
-namespace gen {
-std::vector<Generator> implicit_generators();  // fuzz/generators_implicit.cpp
-}
-
 }  // namespace graze

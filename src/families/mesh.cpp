@@ -12,8 +12,7 @@
 //             the ray crosses), missing every triangle is a crack and hitting
 //             two or more there a double hit.
 //   figures   seams, cracks (rate per seam), double hits (rate per seam)
-//   generators fuzz/generators_polygon.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_polygon.cpp
 #include "src/families/mesh.hpp"
 
 #include <map>
@@ -327,12 +326,6 @@ class MeshFamily final : public RayFamily {
     });
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::mesh_generators(); }
-  std::optional<gen::Generator> generator_with_argument(const std::string& name, std::string& error) const override {
-    const std::string prefix = "mesh/file:";
-    if (name.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
-    return gen::mesh_file_generator(name.substr(prefix.size()), error);
-  }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& m = c.as<MeshCase>();

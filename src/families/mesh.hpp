@@ -89,11 +89,4 @@ const FileMesh* unchanged_file(const MeshCase& c);
 // The oracle's plain-struct input (pointing into c).
 exact::MeshInput mesh_input(const MeshCase& c);
 
-namespace gen {
-std::vector<Generator> mesh_generators();  // fuzz/generators_polygon.cpp
-// mesh/file:PATH — the user's mesh (OFF, PLY, OBJ); nullopt and `error`
-// when it does not read.
-std::optional<Generator> mesh_file_generator(const std::string& path, std::string& error);
-}
-
 }  // namespace graze

@@ -7,8 +7,7 @@
 //   routines  float/plane.hpp
 //   judgement a first hit; an origin on the plane and a ray in the plane are
 //             boundary
-//   generators fuzz/generators_plane.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_plane.cpp
 #include "src/families/plane.hpp"
 
 #include "float/plane.hpp"
@@ -138,7 +137,6 @@ class PlaneFamily final : public RayFamily {
     return plugin_abi::call_ray_object(r, in);
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::plane_generators(); }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& p = c.as<PlaneCase>();

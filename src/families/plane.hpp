@@ -20,8 +20,4 @@ struct PlaneCase {
 // The oracle's plain-struct input.
 exact::PlaneInput plane_input(const PlaneCase& c);
 
-namespace gen {
-std::vector<Generator> plane_generators();  // fuzz/generators_plane.cpp
-}
-
 }  // namespace graze

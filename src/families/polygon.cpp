@@ -8,8 +8,7 @@
 //             routines (src/families/triangles.hpp) on 3-vertex polygons
 //   judgement a first hit; edge, vertex and in-plane are boundary; a routine
 //             for convex polygons only has no verdict on others
-//   generators fuzz/generators_polygon.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_polygon.cpp
 #include "src/families/polygon.hpp"
 
 #include "float/polygon.hpp"
@@ -190,7 +189,6 @@ class PolygonFamily final : public RayFamily {
     });
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::polygon_generators(); }
 
   // The ray only: moving one vertex breaks planarity.
   std::vector<double*> numbers(Case& c) const override {

@@ -18,8 +18,4 @@ struct PolygonCase {
 // The oracle's plain-struct input (pointing into c).
 exact::PolygonInput polygon_input(const PolygonCase& c);
 
-namespace gen {
-std::vector<Generator> polygon_generators();  // fuzz/generators_polygon.cpp
-}
-
 }  // namespace graze

@@ -10,8 +10,7 @@
 //             entering taken for inside (or the reverse) is a wrong root;
 //             a touch, a ray in a face plane or an origin-only meeting is
 //             boundary
-//   generators fuzz/generators_polyhedron.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_polyhedron.cpp
 #include "src/families/polyhedron.hpp"
 
 #include "float/polyhedron.hpp"
@@ -331,7 +330,6 @@ class PolyhedronFamily final : public Family {
   }
   int plugin_shape() const override { return static_cast<int>(Shape::interval); }
 
-  std::vector<gen::Generator> generators() const override { return gen::polyhedron_generators(); }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& p = c.as<PolyhedronCase>();

@@ -18,8 +18,4 @@ struct PolyhedronCase {
 // The oracle's plain-struct input (pointing into c).
 exact::PolyhedronInput polyhedron_input(const PolyhedronCase& c);
 
-namespace gen {
-std::vector<Generator> polyhedron_generators();  // fuzz/generators_polyhedron.cpp
-}
-
 }  // namespace graze

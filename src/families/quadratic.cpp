@@ -8,8 +8,7 @@
 //   judgement roots: none / one or linear / two against the exact ones (a
 //             double root is boundary, as is a = b = c = 0); expressions: the
 //             value against the exact one, left out where it is not real
-//   generators fuzz/generators_quadric.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_quadric.cpp
 #include "src/families/quadratic.hpp"
 
 #include "float/quadratic.hpp"
@@ -164,7 +163,6 @@ class QuadraticFamily final : public Family {
   }
   int plugin_shape() const override { return static_cast<int>(Shape::roots); }
 
-  std::vector<gen::Generator> generators() const override { return gen::quadratic_generators(); }
 
   std::vector<double*> numbers(Case& c) const override {
     std::vector<double*> v;

@@ -14,8 +14,4 @@ struct QuadraticCase {
   static const Family& family();
 };
 
-namespace gen {
-std::vector<Generator> quadratic_generators();  // fuzz/generators_quadric.cpp
-}
-
 }  // namespace graze

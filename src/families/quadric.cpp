@@ -7,8 +7,7 @@
 //   routines  float/quadric.hpp
 //   judgement a first hit; the other real root nearer is a wrong root;
 //             tangent and on-surface are boundary
-//   generators fuzz/generators_quadric.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_quadric.cpp
 #include "src/families/quadric.hpp"
 
 #include "float/quadric.hpp"
@@ -138,7 +137,6 @@ class QuadricFamily final : public RayFamily {
     return plugin_abi::call_ray_object(r, in);
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::quadric_generators(); }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& q = c.as<QuadricCase>();

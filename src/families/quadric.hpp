@@ -18,8 +18,4 @@ struct QuadricCase {
 // The oracle's plain-struct input.
 exact::QuadricInput quadric_input(const QuadricCase& c);
 
-namespace gen {
-std::vector<Generator> quadric_generators();  // fuzz/generators_quadric.cpp
-}
-
 }  // namespace graze

@@ -12,8 +12,7 @@
 //             a renderer's closest-hit loop does
 //   judgement a first hit, and wrong_object: a hit on another object than
 //             the exact first one
-//   generators fuzz/generators_scene.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_scene.cpp
 #include "src/families/scene.hpp"
 
 #include <mutex>
@@ -398,7 +397,6 @@ class SceneFamily final : public Family {
     return f;
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::scene_generators(); }
 
   // The scene's ray, then each object's numbers but its own ray (which is
   // the scene's).

@@ -63,7 +63,7 @@ struct Camera {
 };
 Ray pixel_ray(const Camera& cam, int i, int j);
 
-// The built-in scenes `graze render` draws (fuzz/generators_scene.cpp):
+// The built-in scenes `graze render` draws (gen/generators_scene.cpp):
 // objects and a camera, the whole scene 2^k from the origin (k ≥ 0) or at
 // it (no offset), its coordinates rounded there as a renderer's world
 // space holds them.
@@ -74,9 +74,5 @@ struct BuiltinScene {
 };
 std::vector<std::pair<std::string, std::string>> builtin_scene_names();  // name, summary
 std::optional<BuiltinScene> builtin_scene(const std::string& name, std::optional<int> k);
-
-namespace gen {
-std::vector<Generator> scene_generators();  // fuzz/generators_scene.cpp
-}
 
 }  // namespace graze

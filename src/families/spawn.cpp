@@ -13,8 +13,7 @@
 //             secondary query by the robust kit
 //   judgement self_hit, leak, false_shadow, missed_shadow, wrong_object,
 //             primary (below)
-//   generators fuzz/generators_scene.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_scene.cpp
 #include "src/families/spawn.hpp"
 
 #include <cmath>
@@ -28,7 +27,7 @@
 #include "src/families/mesh.hpp"
 #include "src/judgement.hpp"
 #include "src/registry.hpp"
-#include "src/runner.hpp"
+#include "src/evaluate.hpp"
 
 namespace graze {
 
@@ -607,7 +606,6 @@ class SpawnFamily final : public Family {
     return f;
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::spawn_generators(); }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& s = c.as<SpawnCase>();

@@ -25,8 +25,4 @@ struct SpawnResult {
 
 Case spawn_of(Case scene, SpawnKind kind, Vec3d light, double ior = 1.5);
 
-namespace gen {
-std::vector<Generator> spawn_generators();  // fuzz/generators_scene.cpp
-}
-
 }  // namespace graze

@@ -6,8 +6,7 @@
 //   routines  float/quadric.hpp, float/glm_adapters.hpp
 //   judgement a first hit; the other real root nearer is a wrong root;
 //             tangent and on-surface are boundary
-//   generators fuzz/generators_quadric.cpp
-#include "fuzz/generators.hpp"  // the family's generators (gen::Generator whole)
+//   generators gen/generators_quadric.cpp
 #include "src/families/sphere.hpp"
 
 #include "float/glm_adapters.hpp"
@@ -169,7 +168,6 @@ class SphereFamily final : public RayFamily {
     });
   }
 
-  std::vector<gen::Generator> generators() const override { return gen::sphere_generators(); }
 
   std::vector<double*> numbers(Case& c) const override {
     auto& s = c.as<SphereCase>();

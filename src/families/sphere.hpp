@@ -19,8 +19,4 @@ struct SphereCase {
 // The oracle's plain-struct input.
 exact::SphereInput sphere_input(const SphereCase& c);
 
-namespace gen {
-std::vector<Generator> sphere_generators();  // fuzz/generators_quadric.cpp
-}
-
 }  // namespace graze

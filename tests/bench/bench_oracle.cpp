@@ -24,11 +24,11 @@
 #include "float/quadric.hpp"
 #include "src/families/implicit.hpp"
 #include "src/families/sphere.hpp"
-#include "src/plugin.hpp"
-#include "fuzz/generators.hpp"
+#include "host/plugin.hpp"
+#include "gen/generators.hpp"
 #include "src/judgement.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/registry.hpp"
 
 namespace {

@@ -8,10 +8,10 @@
 #include <CGAL/intersections.h>
 
 #include "exact/oracle.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/judgement.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/families/sphere.hpp"
 
 #include <cmath>

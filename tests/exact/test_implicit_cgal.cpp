@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "exact/oracle.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/families/implicit.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

@@ -8,11 +8,11 @@
 #include <limits>
 
 #include "exact/oracle.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/judgement.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/families/quadratic.hpp"
 #include "src/families/quadric.hpp"
 #include "src/families/sphere.hpp"

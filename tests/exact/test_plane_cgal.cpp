@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "exact/plane.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/families/plane.hpp"
 

@@ -402,10 +402,10 @@ TEST(MeshOracle, TheMollerTrumboreCrackIsASeamHit) {
 
 }  // namespace
 
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/judgement.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/families/mesh.hpp"
 
 namespace {

@@ -14,10 +14,10 @@
 
 #include "exact/oracle.hpp"
 #include "cgal_test_util.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/judgement.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/families/polyhedron.hpp"
 
 namespace {

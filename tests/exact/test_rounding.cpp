@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "exact/oracle.hpp"
-#include "fuzz/rng.hpp"
+#include "gen/rng.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "float/format.hpp"
+#include "num/format.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "exact/oracle.hpp"
-#include "float/format.hpp"
+#include "num/format.hpp"
 #include "float/quadratic.hpp"
 
 namespace {

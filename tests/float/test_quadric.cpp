@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "exact/oracle.hpp"
-#include "float/format.hpp"
+#include "num/format.hpp"
 #include "float/glm_adapters.hpp"
 #include "float/quadric.hpp"
 

@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "exact/oracle.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/judgement.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/families/quadratic.hpp"
 
 namespace {

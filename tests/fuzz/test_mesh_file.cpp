@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "exact/oracle.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/families/mesh.hpp"
 

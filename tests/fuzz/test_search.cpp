@@ -7,8 +7,8 @@
 #include <cmath>
 #include <set>
 
-#include "fuzz/search.hpp"
-#include "src/runner.hpp"
+#include "gen/search.hpp"
+#include "campaign/runner.hpp"
 #include "src/families/quadratic.hpp"
 #include "src/families/sphere.hpp"
 

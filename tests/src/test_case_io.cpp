@@ -7,10 +7,10 @@
 #include <limits>
 
 #include "src/case.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/families/mesh.hpp"
 #include "src/families/quadratic.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 #include "src/families/sphere.hpp"
 
 namespace {

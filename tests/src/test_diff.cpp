@@ -3,7 +3,7 @@
 
 #include <sstream>
 
-#include "src/diff.hpp"
+#include "campaign/diff.hpp"
 
 namespace {
 

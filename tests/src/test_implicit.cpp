@@ -5,10 +5,10 @@
 
 #include <sstream>
 
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/families/implicit.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "src/judgement.hpp"
-#include "src/json_out.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
+#include "campaign/json_out.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
 #include "src/families/quadratic.hpp"
 #include "src/families/sphere.hpp"
 

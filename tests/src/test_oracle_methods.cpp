@@ -15,13 +15,13 @@
 #include <cstring>
 #include <string>
 
-#include "fuzz/generators.hpp"
-#include "fuzz/transforms.hpp"
+#include "gen/generators.hpp"
+#include "gen/transforms.hpp"
 #include "src/case.hpp"
 #include "src/families/quadratic.hpp"
 #include "src/families/scene.hpp"
 #include "src/families/spawn.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "reports/overview.hpp"
 #include "reports/report.hpp"
 #include "src/registry.hpp"
-#include "src/runner.hpp"
-#include "src/store.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/store.hpp"
 #include "tests/src/test_util.hpp"
 
 namespace {

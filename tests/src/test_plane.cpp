@@ -6,10 +6,10 @@
 #include <sstream>
 
 #include "exact/plane.hpp"
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/families/plane.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

@@ -21,11 +21,11 @@
 #include <tuple>
 #include <vector>
 
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/families/sphere.hpp"
-#include "src/plugin.hpp"
-#include "src/runner.hpp"
-#include "src/store.hpp"
+#include "host/plugin.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/store.hpp"
 #include "tests/src/test_util.hpp"
 
 namespace {

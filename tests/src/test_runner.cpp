@@ -4,8 +4,8 @@
 
 #include <sstream>
 
-#include "fuzz/generators.hpp"
-#include "src/runner.hpp"
+#include "gen/generators.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

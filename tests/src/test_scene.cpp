@@ -5,12 +5,12 @@
 
 #include <cmath>
 
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/families/scene.hpp"
 #include "src/judgement.hpp"
 #include "src/registry.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

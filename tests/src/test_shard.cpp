@@ -1,4 +1,4 @@
-// --shard auto: the shard from a scheduler's environment (src/shard.hpp),
+// --shard auto: the shard from a scheduler's environment (campaign/shard.hpp),
 // and a run under each scheduler's variables equals the explicit --shard.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "src/shard.hpp"
+#include "campaign/shard.hpp"
 #include "tests/src/test_util.hpp"
 
 namespace {

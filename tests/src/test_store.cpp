@@ -15,11 +15,11 @@
 #include <sstream>
 #include <thread>
 
-#include "fuzz/generators.hpp"
+#include "gen/generators.hpp"
 #include "reports/report.hpp"
-#include "src/runner.hpp"
-#include "src/stats.hpp"
-#include "src/store.hpp"
+#include "campaign/runner.hpp"
+#include "campaign/stats.hpp"
+#include "campaign/store.hpp"
 #include "tests/src/test_util.hpp"
 
 

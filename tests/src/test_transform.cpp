@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstring>
 
-#include "fuzz/generators.hpp"
-#include "fuzz/transforms.hpp"
+#include "gen/generators.hpp"
+#include "gen/transforms.hpp"
 #include "src/case.hpp"
-#include "src/runner.hpp"
+#include "campaign/runner.hpp"
 
 namespace {
 

@@ -1,0 +1,416 @@
+// cli/render.cpp — `graze render` (cli/render.hpp).
+//
+// Each pixel (i, j) is the scene case with the camera's pixel ray
+// (src/families/scene.hpp: d = P − E rounded once from the exact sum),
+// evaluated as a campaign evaluates a case (campaign/runner.hpp): the exact
+// oracle (with the world normal, for shading) and each routine judged. One
+// image per routine, three panels: the exact view (each object its colour,
+// shaded by |n·d|, ties and boundaries white), the routine's error map (its
+// misclassifications in colour over the exact view in grey) and its bits of
+// error on the hits it got right (a heat map over 0..p bits, p the type's
+// precision, with its scale bar). PNG by libpng's simplified API.
+#include "cli/render.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "src/case.hpp"
+#include "src/case_fields.hpp"
+#include "src/reasons.hpp"
+#include "src/registry.hpp"
+#include "campaign/runner.hpp"
+
+namespace graze {
+
+using nlohmann::json;
+
+const char* to_string(PixelClass c) {
+  switch (c) {
+    case PixelClass::correct: return "correct";
+    case PixelClass::boundary: return "boundary";
+    case PixelClass::false_hit: return "false_hit";
+    case PixelClass::false_miss: return "false_miss";
+    case PixelClass::wrong_object: return "wrong_object";
+    case PixelClass::wrong_root: return "wrong_root";
+    case PixelClass::fault: return "fault";
+    case PixelClass::invalid: return "invalid";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kMaxSide = 2048;
+
+Camera read_camera(const json& j) {
+  if (!j.is_object()) throw FieldError("camera", "expected {\"eye\",\"corner\",\"right\",\"up\",\"width\",\"height\"}");
+  Camera c;
+  c.eye = fields::numbers<3>(fields::member(j, "eye", "camera"), "camera.eye");
+  c.corner = fields::numbers<3>(fields::member(j, "corner", "camera"), "camera.corner");
+  c.right = fields::numbers<3>(fields::member(j, "right", "camera"), "camera.right");
+  c.up = fields::numbers<3>(fields::member(j, "up", "camera"), "camera.up");
+  for (const char* k : {"width", "height"}) {
+    const json& v = fields::member(j, k, "camera");
+    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > kMaxSide)
+      throw FieldError(std::string("camera.") + k, "expected an integer from 1 to " + std::to_string(kMaxSide));
+    (std::string(k) == "width" ? c.width : c.height) = static_cast<int>(v.get<long long>());
+  }
+  for (const Vec3d* v : {&c.eye, &c.corner, &c.right, &c.up})
+    if (!fields::finite3(*v)) throw FieldError("camera", "not finite (NaN or infinity)");
+  return c;
+}
+
+// The camera's ray through pixel (i, j), checked as a case's ray would be:
+// a pixel centre on the eye gives no direction, and right or up so large
+// that the direction overflows gives none either. A camera field error,
+// not a failure of the scene's oracle.
+Ray checked_pixel_ray(const Camera& cam, int i, int j) {
+  const Ray r = pixel_ray(cam, i, j);
+  if (!fields::finite3(r.d))
+    throw RenderError("camera: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                      "): its ray's direction overflows (corner - eye + (i + 1/2) right + (j + 1/2) up is beyond the "
+                      "doubles: \"right\", \"up\" or \"corner\" too large)");
+  if (r.d[0] == 0 && r.d[1] == 0 && r.d[2] == 0)
+    throw RenderError("camera: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                      "): its centre is the eye (\"corner\", \"right\" and \"up\" put it there): no direction");
+  return r;
+}
+
+// Sets the scene's ray and every object's (they are the scene's).
+void set_ray(Case& scene, const Ray& r) {
+  auto& s = scene.as<SceneCase>();
+  s.ray = r;
+  for (Case& o : s.objects) *o.family->ray(o) = r;
+}
+
+// ---- pixels and colours
+
+struct Rgb {
+  unsigned char r = 0, g = 0, b = 0;
+};
+constexpr Rgb kBackground{24, 24, 32}, kWhite{255, 255, 255};
+constexpr Rgb kPalette[] = {{230, 159, 0}, {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
+                            {0, 114, 178}, {213, 94, 0},   {204, 121, 167}};
+Rgb class_colour(PixelClass c) {
+  switch (c) {
+    case PixelClass::boundary: return {110, 110, 110};
+    case PixelClass::false_hit: return {255, 40, 40};
+    case PixelClass::false_miss: return {40, 120, 255};
+    case PixelClass::wrong_object: return {255, 0, 255};
+    case PixelClass::wrong_root: return {255, 210, 0};
+    case PixelClass::fault: return kWhite;
+    case PixelClass::invalid: return {70, 0, 70};
+    case PixelClass::correct: break;
+  }
+  return {};
+}
+Rgb scaled(Rgb c, double s) {
+  auto f = [s](unsigned char v) { return static_cast<unsigned char>(std::clamp(v * s, 0.0, 255.0)); };
+  return {f(c.r), f(c.g), f(c.b)};
+}
+Rgb grey(Rgb c, double s) {
+  const double y = (0.3 * c.r + 0.59 * c.g + 0.11 * c.b) * s;
+  const auto v = static_cast<unsigned char>(std::clamp(y, 0.0, 255.0));
+  return {v, v, v};
+}
+// A heat colour for x in [0, 1]: black, purple, red, orange, pale yellow
+// (an inferno-like ramp: dark is good).
+Rgb heat(double x) {
+  static const Rgb stops[] = {{0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
+  x = (x >= 0 ? std::min(x, 1.0) : 0.0) * 4;  // NaN as 0: an index, never undefined
+  const int i = std::min(3, static_cast<int>(x));
+  const double f = x - i;
+  auto mix = [f](unsigned char a, unsigned char b) { return static_cast<unsigned char>(a + (b - a) * f + 0.5); };
+  return {mix(stops[i].r, stops[i + 1].r), mix(stops[i].g, stops[i + 1].g), mix(stops[i].b, stops[i + 1].b)};
+}
+
+// ---- a 3×5 font for the legends (uppercase, digits and a few signs)
+
+const unsigned short* glyph(char ch) {
+  // Each glyph: 5 rows of 3 bits, the top row first, the left pixel the high bit.
+  static const struct {
+    char c;
+    unsigned short rows[5];
+  } font[] = {
+      {'A', {2, 5, 7, 5, 5}}, {'B', {6, 5, 6, 5, 6}}, {'C', {3, 4, 4, 4, 3}}, {'D', {6, 5, 5, 5, 6}},
+      {'E', {7, 4, 6, 4, 7}}, {'F', {7, 4, 6, 4, 4}}, {'G', {3, 4, 5, 5, 3}}, {'H', {5, 5, 7, 5, 5}},
+      {'I', {7, 2, 2, 2, 7}}, {'J', {1, 1, 1, 5, 2}}, {'K', {5, 5, 6, 5, 5}}, {'L', {4, 4, 4, 4, 7}},
+      {'M', {5, 7, 7, 5, 5}}, {'N', {6, 5, 5, 5, 5}}, {'O', {2, 5, 5, 5, 2}}, {'P', {6, 5, 6, 4, 4}},
+      {'Q', {2, 5, 5, 6, 3}}, {'R', {6, 5, 6, 5, 5}}, {'S', {3, 4, 2, 1, 6}}, {'T', {7, 2, 2, 2, 2}},
+      {'U', {5, 5, 5, 5, 7}}, {'V', {5, 5, 5, 5, 2}}, {'W', {5, 5, 7, 7, 5}}, {'X', {5, 5, 2, 5, 5}},
+      {'Y', {5, 5, 2, 2, 2}}, {'Z', {7, 1, 2, 4, 7}}, {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}},
+      {'2', {6, 1, 2, 4, 7}}, {'3', {6, 1, 2, 1, 6}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 6, 1, 6}},
+      {'6', {3, 4, 7, 5, 7}}, {'7', {7, 1, 2, 2, 2}}, {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 6}},
+      {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}}, {'/', {1, 1, 2, 4, 4}}, {':', {0, 2, 0, 2, 0}},
+      {'^', {2, 5, 0, 0, 0}}, {'=', {0, 7, 0, 7, 0}}, {'(', {1, 2, 2, 2, 1}}, {')', {4, 2, 2, 2, 4}},
+      {'@', {7, 5, 7, 4, 7}},
+  };
+  for (const auto& f : font)
+    if (f.c == ch) return f.rows;
+  return nullptr;
+}
+
+struct Image {
+  int w, h;
+  std::vector<unsigned char> px;
+  Image(int w_, int h_, Rgb fill = {12, 12, 16}) : w(w_), h(h_), px(static_cast<std::size_t>(w_) * h_ * 3) {
+    for (int i = 0; i < w * h; ++i) px[3 * i] = fill.r, px[3 * i + 1] = fill.g, px[3 * i + 2] = fill.b;
+  }
+  void set(int x, int y, Rgb c) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return;
+    unsigned char* p = &px[3 * (static_cast<std::size_t>(y) * w + x)];
+    p[0] = c.r, p[1] = c.g, p[2] = c.b;
+  }
+  void rect(int x, int y, int rw, int rh, Rgb c) {
+    for (int j = 0; j < rh; ++j)
+      for (int i = 0; i < rw; ++i) set(x + i, y + j, c);
+  }
+  // Text at (x, y), each font pixel s × s; returns the x after it.
+  int text(int x, int y, const std::string& s, Rgb c, int scale = 2) {
+    for (char ch : s) {
+      const char u = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      if (const unsigned short* g = glyph(u))
+        for (int r = 0; r < 5; ++r)
+          for (int b = 0; b < 3; ++b)
+            if (g[r] & (4 >> b)) rect(x + b * scale, y + r * scale, scale, scale, c);
+      x += 4 * scale;
+    }
+    return x;
+  }
+};
+
+std::string write_png(const Image& im, const std::string& path) {
+  png_image p{};
+  p.version = PNG_IMAGE_VERSION;
+  p.width = static_cast<png_uint_32>(im.w);
+  p.height = static_cast<png_uint_32>(im.h);
+  p.format = PNG_FORMAT_RGB;
+  if (!png_image_write_to_file(&p, path.c_str(), 0, im.px.data(), 0, nullptr)) {
+    std::string e = "cannot write '" + path + "': " + p.message;
+    png_image_free(&p);
+    return e;
+  }
+  return {};
+}
+
+// What one pixel holds: the exact view and, per routine, its class and bits.
+struct Pixel {
+  Rgb exact = kBackground;
+  std::vector<PixelClass> cls;
+  std::vector<float> bits;  // NaN: not measured
+};
+
+PixelClass classify_pixel(const Outcome& o) {
+  if (o.cls == Outcome::faulted) return PixelClass::fault;
+  if (o.cls == Outcome::invalid) return PixelClass::invalid;
+  if (o.cls == Outcome::boundary) return PixelClass::boundary;
+  if (o.false_hit) return PixelClass::false_hit;
+  if (o.false_miss) return PixelClass::false_miss;
+  if (o.wrong_other) return PixelClass::wrong_object;
+  if (o.wrong_root) return PixelClass::wrong_root;
+  return PixelClass::correct;
+}
+
+int precision_of(Scalar s) { return s == Scalar::f32 ? 24 : s == Scalar::f64 ? 53 : 64; }
+
+std::string file_part(const std::string& name) {
+  std::string s;
+  for (char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  return s;
+}
+
+}  // namespace
+
+BuiltinScene load_render_scene(const std::string& arg, std::optional<int> k) {
+  if (arg.rfind("builtin:", 0) == 0) {
+    const std::string name = arg.substr(8);
+    auto b = builtin_scene(name, k);
+    if (!b) {
+      std::string names;
+      for (const auto& [n, s] : builtin_scene_names()) names += (names.empty() ? "" : ", ") + n;
+      throw RenderError("no built-in scene '" + valid_utf8(name) + "' (the built-in scenes: " + names + ")");
+    }
+    if (k) b->name += "@2^" + std::to_string(*k);
+    return *b;
+  }
+  if (k) throw RenderError("--scale applies to built-in scenes only (a scene file is drawn where it is)");
+  std::ifstream in(arg, std::ios::binary);
+  if (!in) throw RenderError("cannot read '" + valid_utf8(arg) + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::exception& e) {
+    std::string m = e.what();
+    if (auto p = m.find("line "); p != std::string::npos) m = m.substr(p);
+    throw RenderError(valid_utf8(arg) + ": invalid JSON: " + valid_utf8(m));
+  }
+  if (!j.is_object()) throw RenderError(valid_utf8(arg) + ": expected {\"objects\":[...],\"camera\":{...}}");
+  BuiltinScene b;
+  b.name = std::filesystem::path(arg).stem().string();
+  try {
+    b.camera = read_camera(fields::member(j, "camera"));
+  } catch (const FieldError& e) {
+    throw RenderError(valid_utf8(arg) + ": " + valid_utf8(e.what()));
+  }
+  json sc = {{"kind", "scene"},
+             {"ray", {{"o", j["camera"]["eye"]}, {"d", json::array({0, 0, 1})}}},
+             {"objects", j.contains("objects") ? j["objects"] : json(nullptr)}};
+  ParsedLine p = parse_case_json(sc);
+  if (!p.c) throw RenderError(valid_utf8(arg) + ": " + p.error);
+  b.objects = p.c->as<SceneCase>().objects;
+  return b;
+}
+
+json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& log) {
+  std::vector<const Routine*> rs;
+  try {
+    rs = select_routines(opt.routines);
+  } catch (const std::invalid_argument& e) {
+    throw RenderError(std::string("--routines: ") + e.what());
+  }
+  rs.erase(std::remove_if(rs.begin(), rs.end(), [](const Routine* r) { return r->family != &SceneCase::family(); }),
+           rs.end());
+  if (rs.empty()) throw RenderError("--routines: no scene routine (scene/naive/f64, scene/robust/f32, ...) among them");
+  std::error_code ec;
+  std::filesystem::create_directories(opt.png_dir, ec);
+  if (ec) throw RenderError("cannot make '" + opt.png_dir + "': " + ec.message());
+
+  const Camera& cam = scene.camera;
+  const int W = cam.width, H = cam.height;
+  std::vector<Pixel> pixels(static_cast<std::size_t>(W) * H);
+  // Every pixel's ray checked before any is drawn: a field error is said at
+  // once, not after part of the image.
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) checked_pixel_ray(cam, i, j);
+  const Case base = scene_of(scene.objects, pixel_ray(cam, 0, 0));
+  const unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<int> next_row{0};
+  std::atomic<bool> failed{false};
+  std::string failure;
+  std::mutex failure_lock;
+  auto work = [&] {
+    Case c = base;
+    for (int j; (j = next_row++) < H && !failed;) {
+      try {
+        for (int i = 0; i < W; ++i) {
+          set_ray(c, pixel_ray(cam, i, j));
+          Pixel& px = pixels[static_cast<std::size_t>(H - 1 - j) * W + i];  // row 0 of the image is the top
+          const CaseResult cr = evaluate_case(c, rs, opt.method, nullptr, exact::kNormal);
+          const ExactAnswer& e = cr.exact64;
+          const auto& sr = e.as<SceneResult>();
+          if (e.boundary) {
+            px.exact = kWhite;
+          } else if (sr.nearest >= 0) {
+            const Ray& r = c.as<SceneCase>().ray;
+            double shade = 0.6;
+            if (e.normal.has_normal) {
+              // f80 is always rounded for a scene (its oracle asks for it).
+              const double n[3] = {static_cast<double>(e.normal.n[0].f80), static_cast<double>(e.normal.n[1].f80),
+                                   static_cast<double>(e.normal.n[2].f80)};
+              const double len = std::sqrt(r.d[0] * r.d[0] + r.d[1] * r.d[1] + r.d[2] * r.d[2]);
+              shade = 0.2 + 0.8 * std::fabs((n[0] * r.d[0] + n[1] * r.d[1] + n[2] * r.d[2]) / len);
+              if (!std::isfinite(shade)) shade = 0.6;  // a direction too long for its square in double
+            }
+            px.exact = scaled(kPalette[sr.nearest % 7], shade);
+          }
+          for (const auto& pr : cr.per_routine) {
+            px.cls.push_back(classify_pixel(pr.outcome));
+            const bool measured = pr.outcome.cls == Outcome::strict && !pr.outcome.misclassified() && pr.outcome.has_error;
+            px.bits.push_back(measured ? static_cast<float>(pr.outcome.err.bits) : NAN);
+          }
+        }
+      } catch (const std::exception& ex) {
+        std::lock_guard<std::mutex> l(failure_lock);
+        failure = ex.what();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  if (failed) throw std::logic_error("graze render: " + failure);
+
+  // The summary and the images.
+  json out = {{"schema", "graze.render/1"}, {"scene", scene.name}, {"summary", scene.summary},
+              {"width", W}, {"height", H}, {"routines", json::array()}};
+  const int gap = 8, band = 52, pw = W;
+  Image exact_only(W, H);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) exact_only.set(x, y, pixels[static_cast<std::size_t>(y) * W + x].exact);
+  const std::string exact_file = file_part(scene.name) + "__exact.png";
+  if (auto e = write_png(exact_only, (std::filesystem::path(opt.png_dir) / exact_file).string()); !e.empty())
+    throw RenderError(e);
+  out["exact_png"] = exact_file;
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    const Routine& r = *rs[k];
+    const int p = precision_of(r.type);
+    Image im(3 * pw + 4 * gap, H + 2 * gap + band);
+    long counts[8] = {0};
+    double bits_sum = 0, bits_max = 0;
+    long measured = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const Pixel& px = pixels[static_cast<std::size_t>(y) * W + x];
+        const PixelClass c = px.cls[k];
+        ++counts[static_cast<int>(c)];
+        im.set(gap + x, gap + y, px.exact);
+        im.set(2 * gap + pw + x, gap + y, c == PixelClass::correct ? grey(px.exact, 0.45) : class_colour(c));
+        const float b = px.bits[k];
+        if (!std::isnan(b)) {
+          bits_sum += b, bits_max = std::max<double>(bits_max, b), ++measured;
+          im.set(3 * gap + 2 * pw + x, gap + y, heat(b / p));
+        } else {
+          im.set(3 * gap + 2 * pw + x, gap + y, kBackground);
+        }
+      }
+    // The legend: the routine and the heat map's scale bar on the first
+    // line, the classes' colours on the second.
+    const int ly = H + 2 * gap;
+    im.text(gap, ly, r.name + "  " + scene.name, kWhite);
+    const int bx = 3 * gap + 2 * pw, bw = pw;
+    for (int x = 0; x < bw; ++x) im.rect(bx + x, ly, 1, 10, heat(bw > 1 ? static_cast<double>(x) / (bw - 1) : 0.0));
+    for (int q = 0; q <= 4; ++q) {
+      const int tx = bx + (bw - 1) * q / 4;
+      im.rect(tx, ly + 10, 1, 4, kWhite);
+      const std::string lab = std::to_string(p * q / 4);
+      const int lw = 8 * static_cast<int>(lab.size()) - 2;
+      im.text(std::clamp(tx - lw / 2, bx, bx + bw - lw), ly + 16, lab, {200, 200, 200});
+    }
+    im.text(bx - 8 * 14, ly + 16, "BITS OF ERROR", {200, 200, 200});
+    int lx = gap;
+    for (PixelClass c : {PixelClass::false_hit, PixelClass::false_miss, PixelClass::wrong_object, PixelClass::wrong_root,
+                         PixelClass::boundary, PixelClass::fault, PixelClass::invalid}) {
+      im.rect(lx, ly + 36, 10, 10, class_colour(c));
+      std::string label = to_string(c);
+      std::replace(label.begin(), label.end(), '_', ' ');
+      lx = im.text(lx + 14, ly + 36, label, {200, 200, 200}) + 10;
+    }
+    const std::string file = file_part(scene.name) + "__" + file_part(r.name) + ".png";
+    if (auto e = write_png(im, (std::filesystem::path(opt.png_dir) / file).string()); !e.empty()) throw RenderError(e);
+    json jr = {{"routine", r.name}, {"png", file}};
+    for (int c = 0; c < 8; ++c) jr["pixels"][to_string(static_cast<PixelClass>(c))] = counts[c];
+    jr["bits"] = {{"measured", measured},
+                  {"mean", measured ? json(bits_sum / measured) : json(nullptr)},
+                  {"max", measured ? json(bits_max) : json(nullptr)}};
+    out["routines"].push_back(jr);
+    log << "  " << r.name << ": " << counts[static_cast<int>(PixelClass::false_hit)] << " false hits, "
+        << counts[static_cast<int>(PixelClass::false_miss)] << " false misses, "
+        << counts[static_cast<int>(PixelClass::wrong_object)] << " wrong objects, "
+        << counts[static_cast<int>(PixelClass::wrong_root)] << " wrong roots, "
+        << counts[static_cast<int>(PixelClass::boundary)] << " boundary of " << W * H << " pixels -> " << file << "\n";
+  }
+  return out;
+}
+
+}  // namespace graze
