@@ -169,7 +169,8 @@ add_library(graze_campaign STATIC
   campaign/replay.cpp
   campaign/diff.cpp
   campaign/shard.cpp
-  campaign/store.cpp)
+  campaign/store.cpp
+  campaign/reproducers.cpp)
 target_link_libraries(graze_campaign PUBLIC graze_gen SQLite::SQLite3)
 
 add_library(graze_host STATIC host/plugin.cpp)

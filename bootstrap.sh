@@ -132,6 +132,10 @@ audit() {
         --json "$out/images/$s${scale:+-2^$scale}.json"
     done
   done
+  # Each failure mode's reproducer, shrunk into the store (the report only reads them).
+  echo
+  # (Built-in routines only, as before: a plugin's modes are shown as found.)
+  (cd "$BUILD/meshes" && "$BUILD/bin/graze" shrink --db "$out/campaign.db")
   (cd "$BUILD/meshes" && "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
     --json "$out/report.json" --render "$out/images")
   echo

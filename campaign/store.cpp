@@ -493,6 +493,39 @@ std::vector<Finding> Store::findings(const std::string& generator) {
   return v;
 }
 
+std::map<std::string, StoredReproducer> Store::reproducers() {
+  std::map<std::string, StoredReproducer> out;
+  Stmt t(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='reproducers'");
+  t.step();
+  if (t.i64(0) == 0) return out;
+  Stmt s(db_, "SELECT signature, case_json, shrunk, rowid FROM reproducers ORDER BY signature");
+  while (s.step()) {
+    StoredReproducer r;
+    try {
+      r.case_json = nlohmann::json::parse(s.text(1));
+    } catch (const nlohmann::json::exception&) {
+      throw StoreError(path_ + ": table reproducers, row " + std::to_string(s.i64(3)) + ": case_json is not JSON");
+    }
+    r.shrunk = s.i64(2) != 0;
+    out[s.text(0)] = std::move(r);
+  }
+  return out;
+}
+
+void Store::put_reproducer(const std::string& signature, const StoredReproducer& r) {
+  exec("BEGIN IMMEDIATE;");
+  try {
+    exec("CREATE TABLE IF NOT EXISTS reproducers(signature TEXT PRIMARY KEY, case_json TEXT, shrunk INTEGER);");
+    Stmt s(db_, "INSERT OR REPLACE INTO reproducers VALUES (?,?,?)");
+    s.bind(1, signature).bind(2, dump_json(r.case_json)).bind(3, static_cast<std::int64_t>(r.shrunk ? 1 : 0));
+    s.step();
+    exec("COMMIT;");
+  } catch (...) {
+    exec("ROLLBACK;");
+    throw;
+  }
+}
+
 std::optional<Finding> Store::finding(const std::string& signature) {
   if (signature.empty() || signature.find_first_not_of("0123456789abcdef") != std::string::npos)
     throw StoreError("'" + valid_utf8(signature) + "' is not a finding id (hex digits, as the report prints them)");

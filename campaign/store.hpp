@@ -15,6 +15,8 @@
 //   chunks(run, chunk, routine, state)    graze.db/2 and /1 only (empty in /3)
 //   done(run, chunk)
 //   findings(signature, run, routine, generator, reason, bits, case_json, case_index)
+//   reproducers(signature, case_json, shrunk)   a failure mode's example, shrunk
+//                                         (graze shrink --db; absent until then)
 #pragma once
 
 #include <cstdint>
@@ -51,6 +53,14 @@ struct Finding {
   double bits = 0;
   std::uint64_t case_index = 0;
   nlohmann::json case_json;
+};
+
+// A failure mode's reproducer, made when the store is written (graze shrink
+// --db; campaign/reproducers.hpp): the example finding's case, shrunk by
+// graze's shrinker, or as found where it could not be (shrunk false).
+struct StoredReproducer {
+  nlohmann::json case_json;
+  bool shrunk = false;
 };
 
 class Store {
@@ -95,6 +105,10 @@ class Store {
   std::uint64_t finding_count();
   // The finding with this signature (or a unique prefix of it).
   std::optional<Finding> finding(const std::string& signature);
+  // The reproducers by their finding's signature (none in a store that has
+  // never been shrunk), and one added or replaced.
+  std::map<std::string, StoredReproducer> reproducers();
+  void put_reproducer(const std::string& signature, const StoredReproducer& r);
 
   // Adds every run's figures and findings of `other` into this store
   // (findings already present are kept once; a run whose chunks are all

@@ -28,6 +28,7 @@
 #include "campaign/diff.hpp"
 #include "reports/overview.hpp"
 #include "campaign/shard.hpp"
+#include "campaign/reproducers.hpp"
 #include "campaign/store.hpp"
 #include "reports/report.hpp"
 
@@ -413,6 +414,25 @@ int cmd_search(const std::string& routine, const std::string& generator, std::ui
     }
   }
   return kOk;
+}
+
+// graze shrink --db: every failure mode's reproducer the store lacks
+// (campaign/reproducers.hpp), written into it for the reports.
+int cmd_shrink_db(const std::string& db) {
+  try {
+    std::error_code ec;
+    if (!std::filesystem::exists(db, ec)) throw graze::StoreError(db + ": no such store");
+    graze::Store store(db, true);  // written: its reproducers
+    const auto t = graze::shrink_reproducers(store, std::cerr);
+    std::fprintf(stderr,
+                 "graze shrink: %zu failure modes in %s: %zu shrunk, %zu kept as found, %zu made before, %zu not "
+                 "loaded here (a plugin's routine: give --plugin)\n",
+                 t.modes, db.c_str(), t.shrunk, t.as_found, t.kept, t.skipped);
+    return kOk;
+  } catch (const graze::StoreError& e) {
+    std::cerr << "graze shrink: " << e.what() << '\n';
+    return kSomeErrors;
+  }
 }
 
 int cmd_shrink(const std::string& routine, const std::string& arg, long line_no, double min_bits) {
@@ -846,6 +866,9 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     if (!a.quiet) std::cerr << "graze audit: [" << k << "/" << gens.size() << "] " << g << ", " << r.count << " cases\n";
     if (const int rc = cmd_run(r); rc == kUsage) status = kUsage;
   }
+  // The failure modes' reproducers, shrunk into the store for the report.
+  if (!a.quiet) std::cerr << "graze audit: shrinking each failure mode's example\n";
+  if (cmd_shrink_db(db) != kOk) return kUsage;
   const std::string html = (fs::path(a.out) / "report.html").string(), md = (fs::path(a.out) / "report.md").string(),
                     js = (fs::path(a.out) / "report.json").string();
   if (cmd_report(db, html, md, js, "", "", "") != kOk) return kUsage;
@@ -1035,10 +1058,12 @@ int main(int argc, char** argv) {
   std::string shrink_routine, shrink_case;
   long shrink_line = 0;
   double shrink_min_bits = -1;
-  auto* shrinkc = app.add_subcommand("shrink", "reduce a failing case to a simpler one that fails the same way");
-  shrinkc->add_option("--routine", shrink_routine, "the routine it fails for")->required();
-  shrinkc->add_option("case", shrink_case, "a case as JSON, or a JSON Lines file (its first case, or --line)")
-      ->required();
+  std::string shrink_db;
+  auto* shrinkc = app.add_subcommand("shrink", "reduce a failing case to a simpler one that fails the same way; with "
+                                               "--db, every failure mode's example in a store (for its report)");
+  shrinkc->add_option("--routine", shrink_routine, "the routine it fails for");
+  shrinkc->add_option("--db", shrink_db, "a campaign store: shrink each failure mode's example into it");
+  shrinkc->add_option("case", shrink_case, "a case as JSON, or a JSON Lines file (its first case, or --line)");
   shrinkc->add_option("--line", shrink_line, "the line of the file");
   shrinkc->add_option("--min-bits", shrink_min_bits, "for an error (not a misclassification): keep at least this "
                                                      "many bits of error (default: half of the case's)")
@@ -1104,7 +1129,21 @@ int main(int argc, char** argv) {
     if (*search)
       return !search_plugins.load("search") ? kUsage : cmd_search(search_routine, search_generator, search_budget, search_seed, search_objective, search_compare,
                         search_json);
-    if (*shrinkc) return !shrink_plugins.load("shrink") ? kUsage : cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
+    if (*shrinkc) {
+      if (!shrink_plugins.load("shrink")) return kUsage;
+      if (!shrink_db.empty()) {
+        if (!shrink_routine.empty() || !shrink_case.empty()) {
+          std::cerr << "graze shrink: --db shrinks a store's findings; it takes no --routine or case\n";
+          return kUsage;
+        }
+        return cmd_shrink_db(shrink_db);
+      }
+      if (shrink_routine.empty() || shrink_case.empty()) {
+        std::cerr << "graze shrink: give --routine and a case, or --db STORE\n";
+        return kUsage;
+      }
+      return cmd_shrink(shrink_routine, shrink_case, shrink_line, shrink_min_bits);
+    }
     if (*report) return cmd_report(report_db, report_html, report_md, report_js, report_csv, report_baseline, report_render);
     if (*merge) return cmd_merge(merge_inputs, merge_into);
     if (*renderc) {

@@ -11,6 +11,7 @@
 
 #include "src/family.hpp"
 #include "src/reasons.hpp"
+#include "campaign/reproducers.hpp"
 #include "campaign/stats.hpp"
 
 namespace graze {
@@ -144,20 +145,18 @@ std::vector<FailureMode> failure_modes(const json& report) {
   std::map<std::tuple<std::string, std::string, std::string>, FailureMode> modes;
   for (const auto& f : report["findings"]) {
     const std::string routine = str(f, "routine"), reason = str(f, "reason");
-    if (reason == kErrorReason) continue;  // bits lost, the verdict right: not a failure mode
-    const auto a = routine.find('/'), b = routine.rfind('/');
-    if (a == std::string::npos || b == a) continue;
-    if (routine.substr(a + 1, b - a - 1).find('@') != std::string::npos) continue;  // a strategy: its campaign's table
-    FailureMode& m = modes[{routine.substr(0, a), routine.substr(a + 1, b - a - 1), reason}];
-    m.family = routine.substr(0, a);
-    m.variant = routine.substr(a + 1, b - a - 1);
-    m.reason = reason;
+    const auto key = failure_mode_of(routine, reason);
+    if (!key) continue;
+    FailureMode& m = modes[{key->family, key->variant, key->reason}];
+    m.family = key->family;
+    m.variant = key->variant;
+    m.reason = key->reason;
     if (std::find(m.routines.begin(), m.routines.end(), routine) == m.routines.end()) m.routines.push_back(routine);
     const std::string gen = str(f, "generator");
     if (std::find(m.generators.begin(), m.generators.end(), gen) == m.generators.end()) m.generators.push_back(gen);
     ++m.findings;
-    // The example: the case with the fewest characters (the simplest to read).
-    if (m.example.is_null() || dump_json(f["case"]).size() < dump_json(m.example["case"]).size()) m.example = f;
+    // The example: the simplest case (the one campaign/reproducers.cpp shrank).
+    if (m.example.is_null() || simpler_example(f["case"], m.example["case"])) m.example = f;
   }
   std::vector<FailureMode> out;
   for (auto& [k, m] : modes) {

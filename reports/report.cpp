@@ -2,7 +2,6 @@
 #include "reports/report.hpp"
 
 #include "reports/overview.hpp"
-#include "gen/search.hpp"
 
 #include <unistd.h>
 
@@ -73,9 +72,14 @@ json report_json(Store& store) {
     campaigns.push_back(c);
   }
   json findings = json::array();
-  for (const auto& f : store.findings())
-    findings.push_back({{"id", finding_signature(f)}, {"routine", f.routine}, {"generator", f.generator},
-                        {"reason", f.reason}, {"bits", f.bits}, {"case_index", f.case_index}, {"case", f.case_json}});
+  const auto reproducers = store.reproducers();
+  for (const auto& f : store.findings()) {
+    const std::string id = finding_signature(f);
+    findings.push_back({{"id", id}, {"routine", f.routine}, {"generator", f.generator}, {"reason", f.reason},
+                        {"bits", f.bits}, {"case_index", f.case_index}, {"case", f.case_json}});
+    if (auto it = reproducers.find(id); it != reproducers.end())
+      findings.back()["reproducer"] = {{"case", it->second.case_json}, {"shrunk", it->second.shrunk}};
+  }
   return {{"schema", "graze.report/1"}, {"campaigns", campaigns}, {"findings", findings}};
 }
 
@@ -437,31 +441,21 @@ std::string rate_cell(std::uint64_t k, std::uint64_t n) {
          fmt("%.3g%%", 100 * w.hi) + ")";
 }
 
-// One failure mode's reproducer: its finding's case, shrunk by graze's
-// shrinker for the failing routine when this process has that routine (a
-// plugin's is not loaded by `report`): the smallest case that still fails.
+// One failure mode's reproducer: the one the store keeps for its example
+// (campaign/reproducers.hpp, made by `graze shrink --db`), or the example's
+// case as found. A report computes nothing: a reproducer that does not read
+// as a case (the store is untrusted input) is not shown.
 struct Reproducer {
   json case_json;
   bool shrunk = false;
 };
 Reproducer reproducer(const FailureMode& m) {
   Reproducer out{m.example["case"], false};
-  const Routine* r = find_routine(m.example.value("routine", ""));
-  auto p = parse_case_json(m.example["case"]);
-  if (!r || !p.c || m.reason.rfind("crash", 0) == 0 || m.reason == "timeout") return out;
-  // A case of thousands of numbers (a modelled mesh) is shown as found:
-  // each shrink step would judge it whole (the elephant's 5 558 triangles
-  // took the report past 7 minutes once its scaling move had made the mesh
-  // no longer the file's own).
-  if (Case big = *p.c; big.family->geometry(big).size() > 3000) return out;
-  try {
-    const auto s = gen::shrink(*p.c, *r);
-    if (s.failed_initially && s.after < s.before) {
-      out.case_json = to_json(s.shrunk);
-      out.shrunk = true;
-    }
-  } catch (const std::exception&) {
-  }
+  const auto it = m.example.find("reproducer");
+  if (it == m.example.end() || !it->is_object() || !it->contains("case")) return out;
+  if (!parse_case_json((*it)["case"]).c) return out;
+  out.case_json = (*it)["case"];
+  out.shrunk = it->value("shrunk", false) == true;
   return out;
 }
 
@@ -663,7 +657,8 @@ std::string report_markdown(const json& report) {
   }
   if (const auto modes = headline_modes(report, kHeadlineModes); !modes.empty()) {
     md << "## Failure modes\n\nEach variant of a family failing one way, over its types and generators, with one "
-          "reproducer (shrunk by `graze shrink` where the routine is built in).\n\n";
+          "reproducer (shrunk by `graze shrink --db`, which the audits run, where the routine was loaded; a mode without "
+          "one shows its case as found).\n\n";
     for (const auto& [m, rep] : modes)
       md << "- **" << m.family << "/" << m.variant << ": " << m.reason << "** — " << m.findings << " findings; "
          << joined(m.routines) << "; on " << joined(m.generators) << (rep.shrunk ? "; shrunk:" : ":")
@@ -972,8 +967,9 @@ std::string report_html(const json& report) {
   if (report.contains("renders") && !report["renders"].empty()) renders_html(h, report["renders"]);
   if (!modes.empty()) {
     h << "<h2 id='modes'>Failure modes</h2>\n<p class='note'>Each variant of a family failing one way, over its types "
-         "and generators, with one reproducer, shrunk by graze's shrinker where the routine is built in (fewer "
-         "significant bits, the same failure).</p>\n";
+         "and generators, with one reproducer, shrunk by graze's shrinker (<code>graze shrink --db</code>, which the "
+         "audits run) where the routine was loaded: fewer significant bits, the same failure; a mode without one "
+         "shows its case as found.</p>\n";
     for (const auto& [m, rep] : modes) {
       h << "<p><b>" << html_escape(m.family + "/" + m.variant) << ": " << html_escape(m.reason) << "</b> — "
         << m.findings << " findings; " << html_escape(joined(m.routines)) << "; on " << html_escape(joined(m.generators))

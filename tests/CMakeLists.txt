@@ -111,6 +111,9 @@ if(GRAZE_CHROMIUM)
   set_tests_properties(report.html.chromium PROPERTIES TIMEOUT 300)
 endif()
 
+# The layering (CMakeLists.txt): every include goes down.
+add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/tests/layers/check_includes.sh ${PROJECT_SOURCE_DIR})
+
 # The commands the README shows as runnable, run (tests/docs/run_docs.sh).
 add_test(NAME docs.readme_commands
          COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/run_docs.sh $<TARGET_FILE:graze> ${PROJECT_SOURCE_DIR}/README.md)

@@ -1,6 +1,7 @@
 // The campaign store: merged shards equal one run, resume loses nothing,
 // foreign files get clear errors, the report validates.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "reports/overview.hpp"
 
@@ -17,9 +18,11 @@
 
 #include "gen/generators.hpp"
 #include "reports/report.hpp"
+#include "campaign/reproducers.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/stats.hpp"
 #include "campaign/store.hpp"
+#include "src/reasons.hpp"
 #include "tests/src/test_util.hpp"
 
 
@@ -538,6 +541,98 @@ TEST(ReportSafety, ACraftedGeneratorNameRunsNothing) {
   EXPECT_EQ(html.find("<b>`touch"), std::string::npos);  // escaped in HTML
   EXPECT_NE(html.find("&lt;b&gt;"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);  // the plots were still drawn
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- reproducers
+
+namespace {
+
+using graze::test::TempDir;
+
+// A store of real failures: the textbook sphere in f32 on grazing rays.
+std::string failing_store(TempDir& d) {
+  std::ostringstream log;
+  auto o = options("sphere/grazing", "sphere/textbook/f32", 400);
+  o.db = d / "r.db";
+  run(o, log);
+  return o.db;
+}
+
+// Each failure mode's example is shrunk once, into the store; a second pass
+// finds it there and shrinks nothing; every reproducer kept is a case that
+// still fails its routine the same way.
+TEST(Reproducers, EachFailureModeIsShrunkOnceIntoTheStore) {
+  TempDir d;
+  Store s(failing_store(d), true);
+  std::ostringstream log;
+  const ShrinkTally first = shrink_reproducers(s, log);
+  EXPECT_GT(first.modes, 0u) << log.str();
+  EXPECT_GT(first.shrunk, 0u) << log.str();
+  EXPECT_EQ(first.shrunk + first.as_found, first.modes);
+  const ShrinkTally again = shrink_reproducers(s, log);
+  EXPECT_EQ(again.kept, first.modes);
+  EXPECT_EQ(again.shrunk + again.as_found, 0u);
+  const Routine* r = find_routine("sphere/textbook/f32");
+  ASSERT_NE(r, nullptr);
+  std::map<std::string, std::string> reason_of;
+  for (const auto& f : s.findings()) reason_of[finding_signature(f)] = f.reason;
+  for (const auto& [id, rep] : s.reproducers()) {
+    auto p = parse_case_json(rep.case_json);
+    ASSERT_TRUE(p.c) << p.error;
+    const CaseResult cr = evaluate_case(*p.c, {r});
+    ASSERT_EQ(cr.per_routine.size(), 1u);
+    EXPECT_EQ(failure_reason(*r->family, cr.per_routine[0].outcome), reason_of[id]) << rep.case_json.dump();
+  }
+}
+
+// The report reads the reproducers and computes none: a store that was
+// never shrunk shows each example as found; once shrunk, the report shows
+// the stored case, marked shrunk.
+TEST(Reproducers, TheReportShowsTheStoredReproducerOrTheCaseAsFound) {
+  TempDir d;
+  Store s(failing_store(d), true);
+  const std::string before = report_markdown(report_json(s));
+  EXPECT_EQ(before.find("shrunk:"), std::string::npos);
+  std::ostringstream log;
+  shrink_reproducers(s, log);
+  const nlohmann::json report = report_json(s);
+  const std::string after = report_markdown(report);
+  EXPECT_NE(after.find("shrunk:"), std::string::npos);
+  bool shown = false;
+  for (const auto& [id, rep] : s.reproducers())
+    if (rep.shrunk) shown = shown || after.find(shell_quote(dump_json(rep.case_json))) != std::string::npos;
+  EXPECT_TRUE(shown);
+}
+
+// Stores are untrusted input: a reproducer row that is not JSON is a
+// StoreError naming the table and the row; one that is JSON but no case is
+// not shown (the finding's own case is).
+TEST(Reproducers, ARowThatIsNotJsonIsAStoreErrorAndOneThatIsNoCaseIsNotShown) {
+  TempDir d;
+  const std::string db = failing_store(d);
+  std::string id;
+  {
+    Store s(db, true);
+    id = finding_signature(s.findings().at(0));
+    s.put_reproducer(id, {nlohmann::json{{"kind", "sphere"}, {"radius", "not a number"}}, true});
+    const std::string md = report_markdown(report_json(s));
+    EXPECT_EQ(md.find("not a number"), std::string::npos);
+  }
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "UPDATE reproducers SET case_json='{oops'", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  Store s(db, false);
+  try {
+    s.reproducers();
+    ADD_FAILURE() << "a corrupt row was read";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("table reproducers, row 1"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
