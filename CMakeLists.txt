@@ -173,7 +173,7 @@ add_library(graze_campaign STATIC
   campaign/reproducers.cpp)
 target_link_libraries(graze_campaign PUBLIC graze_gen SQLite::SQLite3)
 
-add_library(graze_host STATIC host/plugin.cpp)
+add_library(graze_host STATIC host/fpenv.cpp host/library.cpp host/wire.cpp host/worker.cpp host/plugin.cpp)
 # Workers in other languages (workers/python, workers/js: docs/protocol.md)
 # find the reference modules here.
 set_source_files_properties(host/plugin.cpp PROPERTIES COMPILE_DEFINITIONS "GRAZE_WORKERS_DIR=\"${PROJECT_SOURCE_DIR}/workers\"")

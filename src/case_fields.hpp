@@ -60,3 +60,161 @@ inline void add3(std::vector<double*>& v, Vec3d& x) {
 }
 
 }  // namespace graze::fields
+
+// ---------------------------------------------------------------- a family's fields, declared once
+//
+// A family lists its case's fields once, as a visit:
+//
+//   struct SphereFields {
+//     template <class V, class C> static void visit(V& v, C& s) {  // C: SphereCase or const SphereCase
+//       v.ray(s.ray);
+//       v.point("center", s.center);
+//       v.number("radius", s.radius, fields::Rule::positive);
+//     }
+//   };
+//   class SphereFamily final : public FieldFamily<SphereCase, SphereFields, RayFamily> { ... };
+//
+// and FieldFamily (below) derives from it read (each field named in its
+// error), write (every number a hex float), validate (the ray's check,
+// finiteness, each field's rule), rounded_to_float, numbers (what a search
+// mutation may change) and geometry (what a 2^k scaling multiplies). A rule
+// across fields goes in the fields struct's `static std::string checks(const
+// C&)`, run when every field is valid.
+namespace graze::fields {
+
+enum class Rule { any, positive };
+// Search: whether a search mutation may move a field (a polygon's vertices
+// may not: moved one at a time they leave the plane); scaling moves it.
+enum class Search { mutable_, fixed };
+
+struct Reader {
+  const nlohmann::json& obj;
+  void ray(Ray& r) { r = read_ray(obj); }
+  void point(const char* k, Vec3d& x, Search = Search::mutable_) { x = fields::numbers<3>(member(obj, k), k); }
+  void number(const char* k, double& x, Rule = Rule::any) { x = fields::number(member(obj, k), k); }
+  template <std::size_t N> void numbers(const char* k, std::array<double, N>& a) {
+    a = fields::numbers<N>(member(obj, k), k);
+  }
+  template <std::size_t N> void rows(const char* k, std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+    v = number_rows<N>(member(obj, k), k);
+  }
+};
+
+struct Writer {
+  nlohmann::json& j;
+  void ray(const Ray& r) { j["ray"] = write_ray(r); }
+  void point(const char* k, const Vec3d& x, Search = Search::mutable_) { j[k] = hex3(x); }
+  void number(const char* k, double x, Rule = Rule::any) { j[k] = hex(x); }
+  template <std::size_t N> void numbers(const char* k, const std::array<double, N>& a) { j[k] = hex_array(a); }
+  template <std::size_t N> void rows(const char* k, const std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& x : v) a.push_back(hex_array(x));
+    j[k] = a;
+  }
+};
+
+// The first problem, as "field \"radius\": must be > 0", or empty.
+struct Checker {
+  std::string error;
+  static std::string not_finite(const char* k) { return std::string("field \"") + k + "\": not finite (NaN or infinity)"; }
+  void fail(std::string e) {
+    if (error.empty()) error = std::move(e);
+  }
+  void ray(const Ray& r) {
+    if (auto e = check_ray(r); !e.empty()) fail(e);
+  }
+  void point(const char* k, const Vec3d& x, Search = Search::mutable_) {
+    if (!finite3(x)) fail(not_finite(k));
+  }
+  void number(const char* k, double x, Rule rule = Rule::any) {
+    if (!std::isfinite(x)) fail(not_finite(k));
+    else if (rule == Rule::positive && !(x > 0)) fail(std::string("field \"") + k + "\": must be > 0");
+  }
+  template <std::size_t N> void numbers(const char* k, const std::array<double, N>& a) {
+    for (double x : a)
+      if (!std::isfinite(x)) return fail(not_finite(k));
+  }
+  template <std::size_t N> void rows(const char* k, const std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+    for (const auto& row : v) numbers(k, row);
+  }
+};
+
+// Every number rounded to float (to nearest) and back.
+struct Rounder {
+  void ray(Ray& r) { rf_ray(r); }
+  void point(const char*, Vec3d& x, Search = Search::mutable_) { rf3(x); }
+  void number(const char*, double& x, Rule = Rule::any) { x = rf(x); }
+  template <std::size_t N> void numbers(const char*, std::array<double, N>& a) {
+    for (double& x : a) x = rf(x);
+  }
+  template <std::size_t N> void rows(const char*, std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+    for (auto& row : v)
+      for (double& x : row) x = rf(x);
+  }
+};
+
+// The numbers a search may mutate (all_fields false) or a scaling move
+// multiplies (all_fields true: the fixed ones too).
+struct Pointers {
+  bool all_fields = false;
+  std::vector<double*> v;
+  void ray(Ray& r) { add3(v, r.o), add3(v, r.d); }
+  void point(const char*, Vec3d& x, Search s = Search::mutable_) {
+    if (all_fields || s == Search::mutable_) add3(v, x);
+  }
+  void number(const char*, double& x, Rule = Rule::any) { v.push_back(&x); }
+  template <std::size_t N> void numbers(const char*, std::array<double, N>& a) {
+    for (double& x : a) v.push_back(&x);
+  }
+  template <std::size_t N> void rows(const char*, std::vector<std::array<double, N>>& rs, Search s = Search::mutable_) {
+    if (all_fields || s == Search::mutable_)
+      for (auto& row : rs)
+        for (double& x : row) v.push_back(&x);
+  }
+};
+
+}  // namespace graze::fields
+
+namespace graze {
+
+// The schema half of a Family (Base: Family or RayFamily), derived from
+// F::visit (above); F::checks, if F has it, adds the rules across fields.
+template <class C, class F, class Base = Family>
+class FieldFamily : public Base {
+ public:
+  std::any read(const nlohmann::json& obj) const override {
+    C c{};
+    fields::Reader r{obj};
+    F::visit(r, c);
+    return c;
+  }
+  void write(const Case& c, nlohmann::json& j) const override {
+    fields::Writer w{j};
+    F::visit(w, c.as<C>());
+  }
+  std::string validate(const Case& c) const override {
+    fields::Checker k;
+    F::visit(k, c.as<C>());
+    if constexpr (requires(const C& x) { F::checks(x); })
+      if (k.error.empty()) return F::checks(c.as<C>());
+    return k.error;
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = c;
+    fields::Rounder w;
+    F::visit(w, r.as<C>());
+    return r;
+  }
+  std::vector<double*> numbers(Case& c) const override {
+    fields::Pointers p;
+    F::visit(p, c.as<C>());
+    return std::move(p.v);
+  }
+  std::vector<double*> geometry(Case& c) const override {
+    fields::Pointers p{true, {}};
+    F::visit(p, c.as<C>());
+    return std::move(p.v);
+  }
+};
+
+}  // namespace graze

@@ -38,38 +38,24 @@ template <class T> fp::Plane<T> plane_of(const PlaneCase& p) {
           static_cast<T>(p.plane[3])};
 }
 
-class PlaneFamily final : public RayFamily {
+// The case's fields, once (src/case_fields.hpp).
+struct PlaneFields {
+  template <class V, class C> static void visit(V& v, C& p) {
+    v.ray(p.ray);
+    v.numbers("plane", p.plane);
+  }
+  static std::string checks(const PlaneCase& p) {
+    if (p.plane[0] == 0 && p.plane[1] == 0 && p.plane[2] == 0) return "field \"plane\": the normal (a, b, c) is zero";
+    return {};
+  }
+};
+
+class PlaneFamily final : public FieldFamily<PlaneCase, PlaneFields, RayFamily> {
  public:
   std::string_view name() const override { return "plane"; }
   std::string grazing_axis() const override { return "|grazing|: |sin| of the angle between the ray and the plane"; }
 
   Ray* ray(Case& c) const override { return &c.as<PlaneCase>().ray; }
-  std::any read(const json& obj) const override {
-    PlaneCase p;
-    p.ray = fields::read_ray(obj);
-    p.plane = fields::numbers<4>(fields::member(obj, "plane"), "plane");
-    return p;
-  }
-  std::string validate(const Case& c) const override {
-    const auto& p = c.as<PlaneCase>();
-    if (auto e = fields::check_ray(p.ray); !e.empty()) return e;
-    for (double v : p.plane)
-      if (!std::isfinite(v)) return "field \"plane\": not finite (NaN or infinity)";
-    if (p.plane[0] == 0 && p.plane[1] == 0 && p.plane[2] == 0) return "field \"plane\": the normal (a, b, c) is zero";
-    return {};
-  }
-  void write(const Case& c, json& j) const override {
-    const auto& p = c.as<PlaneCase>();
-    j["ray"] = fields::write_ray(p.ray);
-    j["plane"] = fields::hex_array(p.plane);
-  }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    auto& p = r.as<PlaneCase>();
-    fields::rf_ray(p.ray);
-    for (double& x : p.plane) x = fields::rf(x);
-    return r;
-  }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = plane_input(c.as<PlaneCase>());
@@ -138,13 +124,6 @@ class PlaneFamily final : public RayFamily {
   }
 
 
-  std::vector<double*> numbers(Case& c) const override {
-    auto& p = c.as<PlaneCase>();
-    std::vector<double*> v;
-    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
-    for (double& x : p.plane) v.push_back(&x);
-    return v;
-  }
   // Scaling the geometry by 2^k: o, u and d move, the normal stays (it is a
   // direction; d scales as a distance).
   std::vector<double*> geometry(Case& c) const override {

@@ -38,40 +38,25 @@ using nlohmann::json;
 
 constexpr int kConvexOnly = 1;  // Routine::param: correct for convex polygons only
 
-class PolygonFamily final : public RayFamily {
+// The case's fields, once (src/case_fields.hpp). The vertices are fixed
+// under search: moved one at a time they leave their plane.
+struct PolygonFields {
+  template <class V, class C> static void visit(V& v, C& p) {
+    v.ray(p.ray);
+    v.rows("vertices", p.vertices, fields::Search::fixed);
+  }
+  static std::string checks(const PolygonCase& p) {
+    if (p.vertices.size() < 3) return "field \"vertices\": a polygon needs at least 3 vertices";
+    return {};
+  }
+};
+
+class PolygonFamily final : public FieldFamily<PolygonCase, PolygonFields, RayFamily> {
  public:
   std::string_view name() const override { return "polygon"; }
   std::string grazing_axis() const override { return "|grazing|: the distance of the plane point from the boundary / the longest edge"; }
 
   Ray* ray(Case& c) const override { return &c.as<PolygonCase>().ray; }
-  std::any read(const json& obj) const override {
-    PolygonCase p;
-    p.ray = fields::read_ray(obj);
-    p.vertices = fields::number_rows<3>(fields::member(obj, "vertices"), "vertices");
-    return p;
-  }
-  std::string validate(const Case& c) const override {
-    const auto& p = c.as<PolygonCase>();
-    if (auto e = fields::check_ray(p.ray); !e.empty()) return e;
-    if (p.vertices.size() < 3) return "field \"vertices\": a polygon needs at least 3 vertices";
-    for (const auto& v : p.vertices)
-      if (!fields::finite3(v)) return "field \"vertices\": not finite (NaN or infinity)";
-    return {};
-  }
-  void write(const Case& c, json& j) const override {
-    const auto& p = c.as<PolygonCase>();
-    j["ray"] = fields::write_ray(p.ray);
-    json vs = json::array();
-    for (const auto& v : p.vertices) vs.push_back(fields::hex3(v));
-    j["vertices"] = vs;
-  }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    auto& p = r.as<PolygonCase>();
-    fields::rf_ray(p.ray);
-    for (auto& v : p.vertices) fields::rf3(v);
-    return r;
-  }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = polygon_input(c.as<PolygonCase>());
@@ -191,18 +176,6 @@ class PolygonFamily final : public RayFamily {
 
 
   // The ray only: moving one vertex breaks planarity.
-  std::vector<double*> numbers(Case& c) const override {
-    auto& p = c.as<PolygonCase>();
-    std::vector<double*> v;
-    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
-    return v;
-  }
-  std::vector<double*> geometry(Case& c) const override {
-    auto& p = c.as<PolygonCase>();
-    std::vector<double*> v = numbers(c);
-    for (auto& x : p.vertices) fields::add3(v, x);
-    return v;
-  }
 };
 
 }  // namespace

@@ -100,7 +100,21 @@ Outcome judge_first_surface(Scalar s, const Answer& a, const exact::PolyhedronRe
   return o;
 }
 
-class PolyhedronFamily final : public Family {
+// The case's fields, once (src/case_fields.hpp).
+struct PolyhedronFields {
+  template <class V, class C> static void visit(V& v, C& p) {
+    v.ray(p.ray);
+    v.rows("halfspaces", p.halfspaces);
+  }
+  static std::string checks(const PolyhedronCase& p) {
+    if (p.halfspaces.empty()) return "field \"halfspaces\": a polyhedron needs at least one halfspace";
+    for (const auto& h : p.halfspaces)
+      if (h[0] == 0 && h[1] == 0 && h[2] == 0) return "field \"halfspaces\": a halfspace has a zero normal";
+    return {};
+  }
+};
+
+class PolyhedronFamily final : public FieldFamily<PolyhedronCase, PolyhedronFields, Family> {
  public:
   std::string_view name() const override { return "polyhedron"; }
   bool has_inside() const override { return true; }
@@ -110,38 +124,6 @@ class PolyhedronFamily final : public Family {
   std::string grazing_axis() const override { return "|grazing|: |T0 - T1| / max(|T0|, |T1|), the gap between entry and exit"; }
 
   Ray* ray(Case& c) const override { return &c.as<PolyhedronCase>().ray; }
-  std::any read(const json& obj) const override {
-    PolyhedronCase p;
-    p.ray = fields::read_ray(obj);
-    p.halfspaces = fields::number_rows<4>(fields::member(obj, "halfspaces"), "halfspaces");
-    return p;
-  }
-  std::string validate(const Case& c) const override {
-    const auto& p = c.as<PolyhedronCase>();
-    if (auto e = fields::check_ray(p.ray); !e.empty()) return e;
-    if (p.halfspaces.empty()) return "field \"halfspaces\": a polyhedron needs at least one halfspace";
-    for (const auto& h : p.halfspaces) {
-      for (double v : h)
-        if (!std::isfinite(v)) return "field \"halfspaces\": not finite (NaN or infinity)";
-      if (h[0] == 0 && h[1] == 0 && h[2] == 0) return "field \"halfspaces\": a halfspace has a zero normal";
-    }
-    return {};
-  }
-  void write(const Case& c, json& j) const override {
-    const auto& p = c.as<PolyhedronCase>();
-    j["ray"] = fields::write_ray(p.ray);
-    json hs = json::array();
-    for (const auto& h : p.halfspaces) hs.push_back(fields::hex_array(h));
-    j["halfspaces"] = hs;
-  }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    auto& p = r.as<PolyhedronCase>();
-    fields::rf_ray(p.ray);
-    for (auto& h : p.halfspaces)
-      for (double& x : h) x = fields::rf(x);
-    return r;
-  }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = polyhedron_input(c.as<PolyhedronCase>());
@@ -331,14 +313,6 @@ class PolyhedronFamily final : public Family {
   int plugin_shape() const override { return static_cast<int>(Shape::interval); }
 
 
-  std::vector<double*> numbers(Case& c) const override {
-    auto& p = c.as<PolyhedronCase>();
-    std::vector<double*> v;
-    fields::add3(v, p.ray.o), fields::add3(v, p.ray.d);
-    for (auto& h : p.halfspaces)
-      for (double& x : h) v.push_back(&x);
-    return v;
-  }
 };
 
 }  // namespace

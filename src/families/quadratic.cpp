@@ -33,25 +33,16 @@ Answer roots_answer(const fp::Roots<T>& r) {
   return a;
 }
 
-class QuadraticFamily final : public Family {
+// The case's fields, once (src/case_fields.hpp).
+struct QuadraticFields {
+  template <class V, class C> static void visit(V& v, C& q) { v.numbers("coef", q.coef); }
+};
+
+class QuadraticFamily final : public FieldFamily<QuadraticCase, QuadraticFields, Family> {
  public:
   std::string_view name() const override { return "quadratic"; }
   std::string grazing_axis() const override { return "|grazing|: |discriminant| / max(b^2, |4ac|)"; }
 
-  std::any read(const json& obj) const override {
-    return QuadraticCase{fields::numbers<3>(fields::member(obj, "coef"), "coef")};
-  }
-  std::string validate(const Case& c) const override {
-    for (double v : c.as<QuadraticCase>().coef)
-      if (!std::isfinite(v)) return "field \"coef\": not finite (NaN or infinity)";
-    return {};
-  }
-  void write(const Case& c, json& j) const override { j["coef"] = fields::hex_array(c.as<QuadraticCase>().coef); }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    for (double& x : r.as<QuadraticCase>().coef) x = fields::rf(x);
-    return r;
-  }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     const auto& k = c.as<QuadraticCase>().coef;
@@ -164,11 +155,6 @@ class QuadraticFamily final : public Family {
   int plugin_shape() const override { return static_cast<int>(Shape::roots); }
 
 
-  std::vector<double*> numbers(Case& c) const override {
-    std::vector<double*> v;
-    for (double& x : c.as<QuadraticCase>().coef) v.push_back(&x);
-    return v;
-  }
 };
 
 }  // namespace

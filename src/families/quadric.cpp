@@ -40,7 +40,20 @@ template <class T> fp::Quadric<T> quadric(const QuadricCase& q) {
   return out;
 }
 
-class QuadricFamily final : public RayFamily {
+// The case's fields, once (src/case_fields.hpp).
+struct QuadricFields {
+  template <class V, class C> static void visit(V& v, C& q) {
+    v.ray(q.ray);
+    v.numbers("coef", q.coef);
+  }
+  static std::string checks(const QuadricCase& q) {
+    for (double x : q.coef)
+      if (x != 0) return {};
+    return "field \"coef\": every coefficient is zero (not a surface)";
+  }
+};
+
+class QuadricFamily final : public FieldFamily<QuadricCase, QuadricFields, RayFamily> {
  public:
   std::string_view name() const override { return "quadric"; }
   bool has_inside() const override { return true; }
@@ -49,35 +62,6 @@ class QuadricFamily final : public RayFamily {
   std::string grazing_axis() const override { return "|grazing|: |discriminant| / max(b^2, |4ac|) of the ray's quadratic"; }
 
   Ray* ray(Case& c) const override { return &c.as<QuadricCase>().ray; }
-  std::any read(const json& obj) const override {
-    QuadricCase q;
-    q.ray = fields::read_ray(obj);
-    q.coef = fields::numbers<10>(fields::member(obj, "coef"), "coef");
-    return q;
-  }
-  std::string validate(const Case& c) const override {
-    const auto& q = c.as<QuadricCase>();
-    if (auto e = fields::check_ray(q.ray); !e.empty()) return e;
-    bool all_zero = true;
-    for (double v : q.coef) {
-      if (!std::isfinite(v)) return "field \"coef\": not finite (NaN or infinity)";
-      all_zero = all_zero && v == 0;
-    }
-    if (all_zero) return "field \"coef\": every coefficient is zero (not a surface)";
-    return {};
-  }
-  void write(const Case& c, json& j) const override {
-    const auto& q = c.as<QuadricCase>();
-    j["ray"] = fields::write_ray(q.ray);
-    j["coef"] = fields::hex_array(q.coef);
-  }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    auto& q = r.as<QuadricCase>();
-    fields::rf_ray(q.ray);
-    for (double& x : q.coef) x = fields::rf(x);
-    return r;
-  }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = quadric_input(c.as<QuadricCase>());
@@ -138,13 +122,6 @@ class QuadricFamily final : public RayFamily {
   }
 
 
-  std::vector<double*> numbers(Case& c) const override {
-    auto& q = c.as<QuadricCase>();
-    std::vector<double*> v;
-    fields::add3(v, q.ray.o), fields::add3(v, q.ray.d);
-    for (double& x : q.coef) v.push_back(&x);
-    return v;
-  }
 };
 
 }  // namespace

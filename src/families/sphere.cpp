@@ -43,7 +43,16 @@ template <class T> fp::Quadric<T> as_quadric(const SphereCase& s) {
   return {{T(1), T(0), T(0), T(1), T(0), T(1), T(-2) * c.x, T(-2) * c.y, T(-2) * c.z, fp::dot(c, c) - r * r}};
 }
 
-class SphereFamily final : public RayFamily {
+// The case's fields, once (src/case_fields.hpp).
+struct SphereFields {
+  template <class V, class C> static void visit(V& v, C& s) {
+    v.ray(s.ray);
+    v.point("center", s.center);
+    v.number("radius", s.radius, fields::Rule::positive);
+  }
+};
+
+class SphereFamily final : public FieldFamily<SphereCase, SphereFields, RayFamily> {
  public:
   std::string_view name() const override { return "sphere"; }
   bool has_inside() const override { return true; }
@@ -52,35 +61,6 @@ class SphereFamily final : public RayFamily {
   std::string grazing_axis() const override { return "|grazing|: |h - r| / r, the distance h of the line from the centre, against the radius"; }
 
   Ray* ray(Case& c) const override { return &c.as<SphereCase>().ray; }
-  std::any read(const json& obj) const override {
-    SphereCase s;
-    s.ray = fields::read_ray(obj);
-    s.center = fields::numbers<3>(fields::member(obj, "center"), "center");
-    s.radius = fields::number(fields::member(obj, "radius"), "radius");
-    return s;
-  }
-  std::string validate(const Case& c) const override {
-    const auto& s = c.as<SphereCase>();
-    if (auto e = fields::check_ray(s.ray); !e.empty()) return e;
-    if (!fields::finite3(s.center)) return "field \"center\": not finite (NaN or infinity)";
-    if (!std::isfinite(s.radius)) return "field \"radius\": not finite (NaN or infinity)";
-    if (!(s.radius > 0)) return "field \"radius\": must be > 0";
-    return {};
-  }
-  void write(const Case& c, json& j) const override {
-    const auto& s = c.as<SphereCase>();
-    j["ray"] = fields::write_ray(s.ray);
-    j["center"] = fields::hex3(s.center);
-    j["radius"] = hex(s.radius);
-  }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    auto& s = r.as<SphereCase>();
-    fields::rf_ray(s.ray);
-    fields::rf3(s.center);
-    s.radius = fields::rf(s.radius);
-    return r;
-  }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = sphere_input(c.as<SphereCase>());
@@ -169,13 +149,6 @@ class SphereFamily final : public RayFamily {
   }
 
 
-  std::vector<double*> numbers(Case& c) const override {
-    auto& s = c.as<SphereCase>();
-    std::vector<double*> v;
-    fields::add3(v, s.ray.o), fields::add3(v, s.ray.d), fields::add3(v, s.center);
-    v.push_back(&s.radius);
-    return v;
-  }
   // The sphere re-centred at the origin (o − centre rounded once).
   std::vector<Case> shrink_moves(const Case& c) const override {
     Case t = c;

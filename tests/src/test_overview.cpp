@@ -16,6 +16,7 @@
 #include "reports/overview.hpp"
 #include "reports/report.hpp"
 #include "src/registry.hpp"
+#include "campaign/reproducers.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/store.hpp"
 #include "tests/src/test_util.hpp"
@@ -266,7 +267,16 @@ TEST(Glance, AFailureModeIsOneVariantFailingOneWayWithAShrunkReproducer) {
   EXPECT_TRUE(both);
   const std::string md = report_markdown(rep);
   EXPECT_NE(md.find("## Failure modes"), std::string::npos);
-  EXPECT_NE(md.find("; shrunk:"), std::string::npos) << md.substr(md.find("## Failure modes"), 2000);
+  // The reproducers are made when the store is written, not by the report.
+  EXPECT_EQ(md.find("; shrunk:"), std::string::npos);
+  {
+    Store s(d / "m.db", true);
+    std::ostringstream log;
+    shrink_reproducers(s, log);
+  }
+  Store s(d / "m.db", false);
+  const std::string shrunk = report_markdown(report_json(s));
+  EXPECT_NE(shrunk.find("; shrunk:"), std::string::npos) << shrunk.substr(shrunk.find("## Failure modes"), 2000);
 }
 
 TEST(Timing, BuiltInRoutinesAreTimedOutsideTheFigures) {
