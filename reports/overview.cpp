@@ -65,9 +65,30 @@ std::pair<double, double> hardness(const json& campaign) {
   return {worst, bits};
 }
 
+std::pair<std::uint64_t, std::uint64_t> hardness_counts(const json& campaign) {
+  double worst = -1;
+  std::pair<std::uint64_t, std::uint64_t> out{0, 0};
+  for (const auto& r : campaign["summary"]["routines"])
+    if (u64(r, "strict") > 0 && rate(r) > worst) {
+      worst = rate(r);
+      out = {u64(r, "misclassified"), u64(r, "strict")};
+    }
+  return out;
+}
+
+std::string counted_rate(std::uint64_t k, std::uint64_t n) {
+  if (n == 0) return "no case judged";
+  char b[96];
+  std::snprintf(b, sizeof b, "%.3g%% (%llu of %llu%s)", 100.0 * static_cast<double>(k) / static_cast<double>(n),
+                static_cast<unsigned long long>(k), static_cast<unsigned long long>(n), n < 30 ? ", few cases" : "");
+  return b;
+}
+
 std::vector<FamilyOverview> overview(const json& report) {
   std::map<std::string, FamilyOverview> by_family;
   std::map<std::string, std::map<std::string, RoutineOverview>> rows;
+  // Per campaign, the routines that judged a case.
+  std::vector<std::set<std::string>> judged(report["campaigns"].size());
   const json& cs = report["campaigns"];
   for (std::size_t i = 0; i < cs.size(); ++i) {
     const json& c = cs[i];
@@ -83,6 +104,7 @@ std::vector<FamilyOverview> overview(const json& report) {
       o.family = fam;
       o.cases += u64(r, "cases");
       o.strict += u64(r, "strict");
+      if (u64(r, "strict") > 0) judged[i].insert(o.routine);
       const std::uint64_t mis = u64(r, "misclassified");
       o.misclassified += mis;
       o.crashes += u64(r, "crashes");
@@ -121,9 +143,14 @@ std::vector<FamilyOverview> overview(const json& report) {
   for (auto& [fam, fo] : by_family) {
     for (auto& [name, o] : rows[fam]) {
       if (auto it = best.find(name); it != best.end()) o.finding = str(*it->second, "id");
+      for (std::size_t i : fo.campaigns)
+        if (!judged[i].empty() && !judged[i].count(name)) o.not_run.push_back(str(cs[i], "generator"));
       fo.routines.push_back(std::move(o));
     }
+    // Routines that ran every generator first: a rate over fewer cases is
+    // not compared with one over all of them.
     std::stable_sort(fo.routines.begin(), fo.routines.end(), [](const RoutineOverview& a, const RoutineOverview& b) {
+      if (a.not_run.empty() != b.not_run.empty()) return a.not_run.empty();
       const double ra = a.strict ? double(a.misclassified) / a.strict : 0, rb = b.strict ? double(b.misclassified) / b.strict : 0;
       if (a.crashes + a.timeouts != b.crashes + b.timeouts) return a.crashes + a.timeouts < b.crashes + b.timeouts;
       if (ra != rb) return ra < rb;

@@ -25,6 +25,10 @@ struct RoutineOverview {
   std::string max_bits_generator;
   double ns_per_case = std::numeric_limits<double>::quiet_NaN();  // median over chunks, when measured
   std::string finding;  // the id of its most telling finding ("" when none)
+  // The family's generators on which it judged no case while another of the
+  // family's routines judged some (a slab test on non-boxes, a plugin routine
+  // on a transformed generator): its rate is not over the same cases.
+  std::vector<std::string> not_run;
 };
 
 struct FamilyOverview {
@@ -42,6 +46,10 @@ std::vector<FamilyOverview> overview(const nlohmann::json& report);
 // How hard a campaign was: the highest misclassification rate of its
 // routines, then the largest mean bits of error.
 std::pair<double, double> hardness(const nlohmann::json& campaign);
+// That rate as counts: the hardest routine's misclassified and strict cases.
+std::pair<std::uint64_t, std::uint64_t> hardness_counts(const nlohmann::json& campaign);
+// "12.5% (1 of 8, few cases)": a rate with its counts, marked under 30 cases.
+std::string counted_rate(std::uint64_t k, std::uint64_t n);
 
 // A distinct failure mode: one variant of one family failing one way, over
 // its types and generators, with the finding chosen to reproduce it.

@@ -637,21 +637,24 @@ std::string report_markdown(const json& report) {
     md << "\n";
   }
   md << "## At a glance\n\nPer family, every routine over all its generators, ranked: no crash or timeout first, then "
-        "the lowest misclassification rate, then the fewest bits lost. Sections below follow the families, the hardest "
-        "generator first.\n\n";
+        "the lowest misclassification rate, then the fewest bits lost; a routine that did not run some of the family's "
+        "generators (\"not run\") is ranked after those that ran them all. Sections below follow the families, the "
+        "hardest generator first.\n\n";
   for (const auto& f : ov) {
     md << "### " << f.family << "\n\n| routine | misclassified (all generators) | worst generator | bits max | cost per "
           "case | finding |\n|---|---|---|---|---|---|\n";
     for (const auto& r : f.routines)
       md << "| `" << r.routine << "` | " << rate_cell(r.misclassified, r.strict)
          << (r.crashes + r.timeouts ? ", " + std::to_string(r.crashes) + " crashes, " + std::to_string(r.timeouts) + " timeouts" : "")
+         << (r.not_run.empty() ? "" : "; not run on " + joined(r.not_run))
          << " | " << (r.worst_generator.empty() ? "—" : r.worst_generator + " (" + fmt("%.3g%%", 100 * r.worst_rate) + ")")
          << " | " << fmt("%.2f", r.max_bits) << " (" << r.max_bits_generator << ") | " << ns_cell(r.ns_per_case) << " | "
          << (r.finding.empty() ? "—" : "`" + r.finding + "`") << " |\n";
     md << "\nGenerators, hardest first: ";
     for (std::size_t k = 0; k < f.campaigns.size(); ++k) {
       const auto& c = report["campaigns"][f.campaigns[k]];
-      md << (k ? ", " : "") << c["generator"].get<std::string>() << " (" << fmt("%.3g%%", 100 * hardness(c).first) << ")";
+      const auto [hk, hn] = hardness_counts(c);
+      md << (k ? ", " : "") << c["generator"].get<std::string>() << " (" << counted_rate(hk, hn) << ")";
     }
     md << "\n\n";
   }
@@ -882,7 +885,8 @@ std::string report_html(const json& report) {
       const auto& c = report["campaigns"][f.campaigns[k]];
       const std::string gen = c["generator"];
       h << (k ? ", " : "") << "<a href='#" << html_escape(gen) << "'>" << html_escape(gen.substr(gen.find('/') + 1))
-        << "</a> <span class='note'>" << fmt("%.3g%%", 100 * hardness(c).first) << "</span>";
+        << "</a> <span class='note'>" << html_escape(counted_rate(hardness_counts(c).first, hardness_counts(c).second))
+        << "</span>";
     }
     h << "</li>";
   }
@@ -924,7 +928,8 @@ std::string report_html(const json& report) {
   }
   h << "<h2 id='glance'>At a glance</h2>\n<p class='note'>Per family, every routine over all its generators, ranked: "
        "no crash or timeout first, then the lowest misclassification rate (with the 95% upper bound), then the fewest "
-       "bits lost. The worst generator links to its section; the finding replays with <code>graze replay ID --db "
+       "bits lost; a routine that did not run some of the family's generators (not run) after those that ran them all. "
+       "The worst generator links to its section; the finding replays with <code>graze replay ID --db "
        "CAMPAIGN.db</code>.</p>\n";
   for (const auto& f : ov) {
     h << "<h3 id='glance-" << html_escape(f.family) << "'>" << html_escape(f.family) << "</h3>\n<table><tr><th>#</th>"
@@ -938,7 +943,8 @@ std::string report_html(const json& report) {
         << (r.crashes + r.timeouts ? html_escape(", " + std::to_string(r.crashes) + " crashes, " +
                                                  std::to_string(r.timeouts) + " timeouts")
                                    : "")
-        << "</td><td>" << r.failing_generators.size() << " of " << f.campaigns.size() << "</td><td class='l'>";
+        << "</td><td>" << r.failing_generators.size() << " of " << f.campaigns.size() - r.not_run.size()
+        << (r.not_run.empty() ? std::string() : html_escape("; not run on " + joined(r.not_run))) << "</td><td class='l'>";
       if (r.worst_generator.empty()) h << "—";
       else
         h << "<a href='#" << html_escape(r.worst_generator) << "'>" << html_escape(r.worst_generator) << "</a> ("

@@ -279,6 +279,32 @@ TEST(Glance, AFailureModeIsOneVariantFailingOneWayWithAShrunkReproducer) {
   EXPECT_NE(shrunk.find("; shrunk:"), std::string::npos) << shrunk.substr(shrunk.find("## Failure modes"), 2000);
 }
 
+// A routine that judged no case of a generator its family ran (the slab
+// test on polyhedra that are not boxes) is "not run" there, not 0%, and is
+// ranked after the routines that ran every generator.
+TEST(Glance, ARoutineThatSkippedAGeneratorIsNotRunThereAndRankedAfter) {
+  test::TempDir d;
+  const json rep = report_of(d / "n.db", {{"polyhedron/boxes", "polyhedron/slabs/f64,polyhedron/lecture/f64", 500},
+                                         {"polyhedron/uniform", "polyhedron/slabs/f64,polyhedron/lecture/f64", 500}});
+  const auto ov = overview(rep);
+  ASSERT_EQ(ov.size(), 1u);
+  ASSERT_EQ(ov[0].routines.size(), 2u);
+  EXPECT_EQ(ov[0].routines[0].routine, "polyhedron/lecture/f64");
+  EXPECT_TRUE(ov[0].routines[0].not_run.empty());
+  EXPECT_EQ(ov[0].routines[1].routine, "polyhedron/slabs/f64");
+  EXPECT_EQ(ov[0].routines[1].not_run, std::vector<std::string>{"polyhedron/uniform"});
+  const std::string md = report_markdown(rep);
+  EXPECT_NE(md.find("not run on polyhedron/uniform"), std::string::npos);
+}
+
+// The contents line gives the hardest routine's counts with its rate, and
+// marks a sample of fewer than 30 cases.
+TEST(Glance, ARateIsGivenWithItsCountsAndSmallSamplesAreMarked) {
+  EXPECT_EQ(counted_rate(1, 2), "50% (1 of 2, few cases)");
+  EXPECT_EQ(counted_rate(3, 1000), "0.3% (3 of 1000)");
+  EXPECT_EQ(counted_rate(0, 0), "no case judged");
+}
+
 TEST(Timing, BuiltInRoutinesAreTimedOutsideTheFigures) {
   RunOptions o;
   o.routines = select_routines("plane/*");
