@@ -108,4 +108,38 @@ TEST(Package, TheCppExampleBuildsAgainstTheInstalledPackageAndMatchesTheBuiltIns
   expect_same_figures(read(d.path / "p.json"), read(build / "example_cpp_plane.json"));  // f32, f64 and f80
 }
 
+// The README's third section, end to end, as a newcomer walks it: install
+// the package, build the C++ example against it, `graze audit --plugin` it,
+// and read the report and the worst findings, whose replay commands work as
+// printed.
+TEST(Package, TheNewcomersPathInstallBuildAuditAndReplay) {
+  TempDir d;
+  const fs::path build = build_example(d, "cpp-plugin");
+  const fs::path log = d.path / "audit.txt", graze = d.path / "prefix/bin/graze", out = d.path / "audit-mine";
+  const fs::path plugin = build / "example_cpp.so";
+  ASSERT_TRUE(fs::exists(plugin));
+  ASSERT_EQ(run(command({graze.string(), "audit", "--plugin", plugin.string(), "--out", out.string(), "--count", "300",
+                         "--quiet"}),
+                log),
+            0)
+      << tail(log);
+  for (const char* f : {"report.html", "report.md", "report.json", "campaign.db", "gate.txt", "plane-near-parallel.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream md(out / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("plane/example_cpp.textbook/f64"), std::string::npos);
+  // Each "graze replay ..." line the audit printed runs as pasted.
+  std::ifstream printed(log);
+  std::string line;
+  int replays = 0;
+  while (std::getline(printed, line)) {
+    const auto at = line.find("graze replay");
+    if (at == std::string::npos) continue;
+    ++replays;
+    const std::string cmd = graze.string() + line.substr(at + 5) + " > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  EXPECT_GE(replays, 1) << tail(log);
+}
+
 }  // namespace
