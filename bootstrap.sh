@@ -81,7 +81,7 @@ audit() {
   # JavaScript libraries (plugins/js, run by Node through the worker protocol).
   [ -d "$ROOT/plugins/js/node_modules/three" ] && command -v node >/dev/null && plugins+=(--plugin "$ROOT/plugins/js/three.mjs")
   local gens
-  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} /^scenes/{g=0} g && NF && $1 !~ /@/ {print $1}')
+  gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} /^transformed/{g=0} g && NF && $1 !~ /@/ {print $1}')
   for g in $gens; do
     local f=${g//\//-} n=$count chunk=20000
     # Implicit surfaces: 36 root-finder routines, some of thousands of steps, and an
@@ -100,8 +100,9 @@ audit() {
   # kind (each sweeps it: scale, translation, condition number, ...), every
   # routine of the family under every strategy (src/families/strategies.hpp),
   # so that the report sets model space beside world space.
-  for g in sphere/far@translate quadric/uniform@condition plane/near-parallel@scale polygon/edges@rotation \
-           mesh/seams@chain polyhedron/uniform@shear implicit/torus-uniform@scale; do
+  local transformed
+  transformed=$("$BUILD/bin/graze" list | awk '/^transformed generators/{g=1; next} /^scenes/{g=0} g && NF {print $1}')
+  for g in $transformed; do
     local fam=${g%%/*} f=${g//\//-}
     echo
     "$BUILD/bin/graze" run --routines "$fam/*,$fam/*@*" --generator "$g" --count "${GRAZE_AUDIT_TRANSFORM_COUNT:-10000}" \

@@ -221,6 +221,8 @@ int cmd_list() {
   std::printf("  %-28s %s\n", "NAME@KIND",
               ("any ray family's generator NAME under a transform; KIND is " + graze::gen::transform_kind_names() +
                " (gen/transforms.hpp)").c_str());
+  std::cout << "transformed generators the audits run:\n";
+  for (const auto& g : graze::gen::audited_transforms()) std::printf("  %s\n", g.c_str());
   std::cout << "scenes (graze render builtin:NAME):\n";
   for (const auto& [name, summary] : graze::builtin_scene_names())
     std::printf("  %-28s %s\n", name.c_str(), summary.c_str());
@@ -806,7 +808,7 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
       mine = graze::select_routines(a.routines);
     } else {
       for (const auto& r : graze::routines())
-        if (!r.plugin.empty() || plugins.empty()) mine.push_back(&r);
+        if ((!r.plugin.empty() || plugins.empty()) && r.variant.find('@') == std::string::npos) mine.push_back(&r);
     }
   } catch (const std::exception& e) {
     std::cerr << "graze audit: --routines: " << e.what() << '\n';
@@ -835,6 +837,10 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
       if (g.family == f) gens.push_back(g.name);
     if (f->name() == std::string_view("mesh"))
       for (const auto& m : a.meshes) gens.push_back("mesh/file:" + m);
+    // Under a transform too: the routines beside the built-ins, each under
+    // every strategy (src/families/strategies.hpp).
+    for (const auto& t : graze::gen::audited_transforms())
+      if (t.compare(0, f->name().size() + 1, std::string(f->name()) + "/") == 0) gens.push_back(t);
   }
   std::string patterns;
   for (const auto* r : mine) patterns += (patterns.empty() ? "" : ",") + r->name;
@@ -853,6 +859,13 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     const bool heavy = fam == "implicit" || fam == "scene" || fam == "spawn";
     RunArgs r;
     r.routines = patterns + "," + fam + "/*";
+    if (g.find('@') != std::string::npos) {
+      // Each routine under every strategy: "family/variant@*/type" beside the name.
+      for (const auto* m : mine)
+        if (m->family == gen->family)
+          r.routines += "," + std::string(m->family->name()) + "/" + m->variant + "@*/" + std::string(graze::to_string(m->type));
+      r.routines += "," + fam + "/*@*";
+    }
     r.generator = g;
     r.count = std::to_string(heavy ? std::max<std::uint64_t>(1, a.count / 4) : a.count);
     r.seed = a.seed;

@@ -190,6 +190,14 @@ Case transformed(const Case& base, const exact::Affine& M) {
   return c;
 }
 
+const std::vector<std::string>& audited_transforms() {
+  static const std::vector<std::string> v = {"sphere/far@translate",  "quadric/uniform@condition",
+                                             "plane/near-parallel@scale", "polygon/edges@rotation",
+                                             "mesh/seams@chain",      "polyhedron/uniform@shear",
+                                             "implicit/torus-uniform@scale"};
+  return v;
+}
+
 std::optional<Generator> transformed_generator(const std::string& name, std::string& error) {
   const auto at = name.rfind('@');
   if (at == std::string::npos) return std::nullopt;

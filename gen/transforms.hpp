@@ -61,4 +61,9 @@ Case transformed(const Case& base, const exact::Affine& M);
 // unknown kind, a base that is not a ray family's generator).
 std::optional<Generator> transformed_generator(const std::string& name, std::string& error);
 
+// The transformed generators the audits run: one a ray family, each
+// sweeping its transform kind (scale, translation, condition number, ...)
+// over a generator that stresses the family. `graze list` prints them.
+const std::vector<std::string>& audited_transforms();
+
 }  // namespace graze::gen

@@ -33,6 +33,7 @@
 #include "host/library.hpp"
 #include "host/wire.hpp"
 #include "src/families/plugin_calls.hpp"
+#include "src/families/strategies.hpp"
 #include "src/family.hpp"
 
 extern char** environ;
@@ -400,7 +401,10 @@ Worker& thread_worker(const std::string& path, double timeout) {
   return *w;
 }
 
-Encoded encode_all(const Family& f, const std::vector<const Case*>& cs) {
+// Every case as the routine of type `type` sees it (encode_seen: a strategy's
+// view in place of the case's numbers); the caller has left out the cases it
+// cannot be given.
+Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>& cs) {
   Encoded e;
   thread_local PluginCase pc;
   e.offsets.reserve(cs.size());
@@ -409,7 +413,7 @@ Encoded encode_all(const Family& f, const std::vector<const Case*>& cs) {
   for (const Case* c : cs) {
     const std::size_t index = e.offsets.size();
     e.offsets.push_back(e.bytes.size());
-    f.plugin_encode(*c, pc);
+    plugin_abi::encode_seen(f, type, *c, pc);
     if (index > 0 && pc.reals.size() > kSameTailAbove && pc.reals.size() == last.reals.size() && pc.ints == last.ints &&
         std::equal(pc.reals.begin() + kRayReals, pc.reals.end(), last.reals.begin() + kRayReals)) {
       e.whole.push_back(e.whole.back());
@@ -436,6 +440,32 @@ Encoded encode_all(const Family& f, const std::vector<const Case*>& cs) {
   return e;
 }
 
+// Whether a case can be given to a routine of type `type` (a strategy's view
+// cannot be given to an f80 routine, nor a world object of another shape).
+bool encodable(const Family& f, Scalar type, const Case& c) {
+  if (!c.view) return true;
+  thread_local PluginCase probe;
+  return plugin_abi::encode_seen(f, type, c, probe);
+}
+
+// A batch with the cases that cannot be given answered "not applicable" and
+// the others sent in one request.
+std::vector<Answer> run_given(const Family& f, Scalar type, const std::vector<const Case*>& cs,
+                              const std::function<std::vector<Answer>(const Encoded&)>& send) {
+  std::vector<const Case*> sent;
+  std::vector<char> ok(cs.size());
+  for (std::size_t i = 0; i < cs.size(); ++i)
+    if ((ok[i] = encodable(f, type, *cs[i]))) sent.push_back(cs[i]);
+  if (sent.size() == cs.size()) return send(encode_all(f, type, cs));
+  const std::vector<Answer> got = sent.empty() ? std::vector<Answer>{} : send(encode_all(f, type, sent));
+  std::vector<Answer> out(cs.size());
+  for (std::size_t i = 0, k = 0; i < cs.size(); ++i) {
+    if (ok[i]) out[i] = got.at(k++);
+    else out[i].applicable = false;
+  }
+  return out;
+}
+
 Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, const std::string& prefix) {
   const RoutineInfo& ri = t.routines[i];
   const Family* f = find_family(ri.family);
@@ -451,6 +481,9 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   r.no_inside = (ri.flags & GRAZE_NO_INSIDE) != 0;
   r.parity = (ri.flags & GRAZE_PARITY) != 0;
   r.plugin = path;
+  // A sphere routine takes a centre and a radius, not the world quadric of
+  // a transformed sphere.
+  r.takes_world_object = std::string_view(f->name()) != "sphere";
   return r;
 }
 
@@ -474,9 +507,14 @@ std::vector<std::string> load(const std::string& path, const Options& opt) {
       const Family* f = r.family;
       auto mu = std::make_shared<std::mutex>();
       const bool thread_safe = (gr->flags & GRAZE_THREAD_SAFE) != 0;
-      r.run = [f, gr, mu, thread_safe](const Case& c) {
+      const Scalar type = r.type;
+      r.run = [f, gr, mu, thread_safe, type](const Case& c) {
         thread_local PluginCase pc;
-        f->plugin_encode(c, pc);
+        if (!plugin_abi::encode_seen(*f, type, c, pc)) {
+          Answer none;
+          none.applicable = false;
+          return none;
+        }
         thread_local std::map<const graze_routine*, PluginScratch> scratch;
         std::unique_lock<std::mutex> lock(*mu, std::defer_lock);
         if (!thread_safe) lock.lock();
@@ -492,15 +530,26 @@ std::vector<std::string> load(const std::string& path, const Options& opt) {
       const Family* f = r.family;
       const auto index = static_cast<std::uint32_t>(i);
       const double timeout = opt.case_timeout;
-      r.run = [f, path, index, timeout](const Case& c) {
-        return thread_worker(path, timeout).run(index, encode_all(*f, {&c}))[0];
-      };
-      r.run_batch = [f, path, index, timeout](const std::vector<const Case*>& cs) {
-        return thread_worker(path, timeout).run(index, encode_all(*f, cs));
-      };
+      const Scalar type = r.type;
+      auto send = [path, index, timeout](const Encoded& e) { return thread_worker(path, timeout).run(index, e); };
+      r.run = [f, type, send](const Case& c) { return run_given(*f, type, {&c}, send)[0]; };
+      r.run_batch = [f, type, send](const std::vector<const Case*>& cs) { return run_given(*f, type, cs, send); };
       rs.push_back(std::move(r));
     }
   }
+  // Under the transform strategies too, as the built-in routines of a
+  // family with a ray are: the routine is given the model-space ray or the
+  // world-space object (src/families/strategies.cpp), family by family.
+  std::vector<Routine> all;
+  for (const Family* f : families()) {
+    std::vector<Routine> mine;
+    for (auto& r : rs)
+      if (r.family == f) mine.push_back(std::move(r));
+    if (mine.empty()) continue;
+    if (f->transformable()) add_strategies(*f, mine, 0);
+    for (auto& r : mine) all.push_back(std::move(r));
+  }
+  rs = std::move(all);
   std::vector<std::string> names;
   for (const auto& r : rs) names.push_back(r.name);
   try {

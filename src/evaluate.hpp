@@ -104,16 +104,13 @@ void evaluate_each(const Case& c, const std::vector<const Routine*>& routines, e
       each(k, *r, Answer{}, Outcome{});
       continue;
     }
-    // The plugin ABI has no transform: a plugin routine does not apply to a
-    // transformed case (the strategies run graze's own routines).
+    // A plugin routine on a transformed case runs under its strategy, which
+    // gives it the model-space ray or the world-space object (the plugin
+    // ABI has no transform of its own).
     auto judged = [&](const Answer& a) {
       each(k, *r, a, judge_answer(*r, f32 ? c32 : c, a, f32 ? cr.exact32 : cr.exact64, method));
     };
-    if (c.transform && !r->plugin.empty()) {
-      Answer none;
-      none.applicable = false;
-      judged(none);
-    } else if (given && (*given)[k]) {
+    if (given && (*given)[k]) {
       judged(*(*given)[k]);
     } else {
       judged(r->answer(c));

@@ -59,6 +59,32 @@ Answer ray_result(int k, T t) {
   return a;
 }
 
+// The case as a plugin routine of type `type` sees it: the family's own
+// numbers (Family::plugin_encode), then, under a transform strategy, the
+// strategy's view in their place — the model-space ray, or the object
+// carried into world space (src/families/strategies.cpp). The ABI's reals
+// are doubles, which hold f32 and f64 values exactly: an f80 routine has
+// no view to be given (false), nor one whose object has another shape than
+// the view's (a sphere's centre and radius cannot take a world quadric).
+inline bool encode_seen(const Family& f, Scalar type, const Case& c, PluginCase& p) {
+  if (!f.plugin_encode(c, p)) return false;
+  if (!c.view) return true;
+  if (type == Scalar::f80) return false;
+  const TypedView& v = *c.view;
+  constexpr std::size_t kRay = 6;
+  if (v.has_ray)
+    for (int k = 0; k < 3; ++k) p.reals[k] = static_cast<double>(v.o[k]), p.reals[3 + k] = static_cast<double>(v.d[k]);
+  auto place = [&](std::size_t n, auto&& at) {
+    if (p.reals.size() != kRay + n) return false;
+    for (std::size_t i = 0; i < n; ++i) p.reals[kRay + i] = static_cast<double>(at(i));
+    return true;
+  };
+  if (!v.points.empty()) return place(3 * v.points.size(), [&](std::size_t i) { return v.points[i / 3][i % 3]; });
+  if (!v.planes.empty()) return place(4 * v.planes.size(), [&](std::size_t i) { return v.planes[i / 4][i % 4]; });
+  if (v.has_quadric) return place(v.quadric.size(), [&](std::size_t i) { return v.quadric[i]; });
+  return true;
+}
+
 // The function of a routine, as the family's signature.
 template <class Fn>
 Fn function_of(const graze_routine& r) {

@@ -546,6 +546,44 @@ TEST(Contracts, ADoubleHitIsAFailureOnlyUnderTheParityContract) {
   }
 }
 
+// ---------------------------------------------------------------- transforms
+
+// A plugin routine on a transformed case runs under each strategy, given
+// the model-space ray or the world-space object as a built-in routine is:
+// the example plugin's textbook sphere and Moller-Trumbore mesh (the same
+// formulas as the built-ins) give the built-ins' figures under every
+// strategy, f32 and f64. The normal matrix changes only a normal, which a
+// plugin routine does not answer: no such variant.
+TEST(PluginStrategies, APluginRoutineUnderEachStrategyMatchesTheBuiltInOne) {
+  TempDir d;
+  const std::pair<const char*, const char*> runs[] = {{"sphere/far@translate", "sphere"}, {"mesh/seams@chain", "mesh"}};
+  for (const auto& [gen, fam] : runs) {
+    const std::string mine = std::string(fam) == "sphere" ? "example_c.textbook" : "example_c.mt";
+    const std::string builtin = std::string(fam) == "sphere" ? "textbook" : "moller-trumbore";
+    const auto s = run_json("--plugin " + plugin("plugin_example_c") + " --routines '" + fam + "/" + mine + "/*," + fam +
+                                "/" + mine + "@*," + fam + "/" + builtin + "/*," + fam + "/" + builtin + "@*' --generator " +
+                                gen + " --count 1500 --seed 1",
+                            d);
+    std::map<std::string, nlohmann::json> by;
+    for (const auto& r : s["routines"]) by[r["routine"].get<std::string>()] = r;
+    int compared = 0;
+    for (const char* st : {"", "@model-inverse", "@model-normalized", "@model-normalized-bug", "@world"})
+      for (const char* t : {"f32", "f64"}) {
+        const std::string p = std::string(fam) + "/" + mine + st + "/" + t, b = std::string(fam) + "/" + builtin + st + "/" + t;
+        if (!by.count(b)) continue;  // no @world for spheres
+        ASSERT_TRUE(by.count(p)) << p;
+        for (const char* k : {"strict", "false_hit", "false_miss", "misclassified", "cracks"})
+          if (by[b].contains(k)) {
+            EXPECT_EQ(by[p][k], by[b][k]) << p << " " << k;
+          }
+        EXPECT_EQ(by[p]["bits"]["max"], by[b]["bits"]["max"]) << p;
+        ++compared;
+      }
+    EXPECT_GE(compared, 8) << gen;
+    EXPECT_EQ(by.count(std::string(fam) + "/" + mine + "@normal-matrix/f64"), 0u);
+  }
+}
+
 // ---------------------------------------------------------------- graze audit
 
 // graze audit on the example C plugin (sphere and mesh routines): every
@@ -572,6 +610,28 @@ TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
   const std::string cmd = r.out.substr(at + std::string("graze replay ").size(), r.out.find('\n', at) - at - 13);
   const Result again = sh("replay " + cmd);
   EXPECT_EQ(again.status, 0) << cmd << ": " << again.err;
+}
+
+// The transformed generators of the plugin's ray families run its routines
+// under every strategy, beside the built-ins': none is left with "no valid
+// case", and the report ranks them.
+TEST(Audit, RunsThePluginsRoutinesOnTheTransformedGeneratorsToo) {
+  TempDir d;
+  const std::string out = d / "audit";
+  const Result r = sh("audit --plugin " + plugin("plugin_example_c") + " --out " + out + " --count 200");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("no valid case"), std::string::npos) << r.err;
+  for (const char* f : {"sphere-far-translate.json", "mesh-seams-chain.json"}) {
+    std::ifstream in(fs::path(out) / f);
+    ASSERT_TRUE(in) << f;
+    const auto s = nlohmann::json::parse(in);
+    std::set<std::string> judged;
+    for (const auto& x : s["routines"])
+      if (x["strict"].get<int>() > 0) judged.insert(x["routine"].get<std::string>());
+    const std::string mine = std::string(f).rfind("sphere", 0) == 0 ? "sphere/example_c.textbook" : "mesh/example_c.mt";
+    for (const char* st : {"", "@model-inverse", "@model-normalized", "@model-normalized-bug"})
+      EXPECT_TRUE(judged.count(mine + st + "/f64")) << f << " " << st;
+  }
 }
 
 // ---------------------------------------------------------------- workers in other languages
