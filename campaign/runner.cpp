@@ -541,12 +541,23 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
   // Iterative routines (implicit surfaces) add their mean evaluations.
   // Transformed cases add the normals' p99 error (in ε of the type) and
   // how many faced the wrong way.
-  bool iters = false, normals = false;
-  for (const auto& r : s["routines"]) iters = iters || r.contains("iterations"), normals = normals || r.contains("normal");
-  std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s%s%s\n", "routine", "strict", "bndry",
-                "f.hit", "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max", iters ? "   iters" : "",
-                normals ? "  n.p99eps  n.flip" : "");
+  bool iters = false, normals = false, outside = false;
+  for (const auto& r : s["routines"]) {
+    iters = iters || r.contains("iterations"), normals = normals || r.contains("normal");
+    outside = outside || r.value("outside_contract", std::uint64_t{0}) > 0;
+  }
+  // The family's own figures (meshes: seams, cracks, double hits), by their
+  // summary keys, and the cases outside a routine's contract where any is.
+  std::vector<std::string> extra;
+  if (!s["routines"].empty() && s["routines"][0].contains("family") && s["routines"][0]["family"].is_string())
+    if (const Family* f = find_family(s["routines"][0]["family"].get<std::string>()))
+      for (const Figure& fig : f->figures()) extra.push_back(fig.count_key);
+  if (outside) extra.push_back("outside_contract");
+  std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s", "routine", "strict", "bndry", "f.hit",
+                "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max");
   out << line;
+  for (const auto& k : extra) out << ' ' << std::setw(static_cast<int>(std::max<std::size_t>(7, k.size()))) << k;
+  out << (iters ? "   iters" : "") << (normals ? "  n.p99eps  n.flip" : "") << '\n';
   std::string not_applicable;
   for (const auto& r : s["routines"]) {
     if (r["invalid"] == r["cases"]) {
@@ -560,6 +571,9 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
                   r["misclassified_rate"]["rate"].get<double>(), r["bits"]["mean"].get<double>(),
                   r["bits"]["p99"].get<double>(), r["bits"]["max"].get<double>());
     out << line;
+    for (const auto& k : extra)
+      out << ' ' << std::setw(static_cast<int>(std::max<std::size_t>(7, k.size())))
+          << (r.contains(k) && r[k].is_number_unsigned() ? std::to_string(r[k].get<std::uint64_t>()) : std::string("—"));
     if (r.contains("iterations")) {
       std::snprintf(line, sizeof line, " %7.1f", r["iterations"]["mean"].get<double>());
       out << line;
