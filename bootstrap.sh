@@ -79,7 +79,10 @@ audit() {
   local plugins=()
   for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
   # JavaScript libraries (plugins/js, run by Node through the worker protocol).
-  [ -d "$ROOT/plugins/js/node_modules/three" ] && command -v node >/dev/null && plugins+=(--plugin "$ROOT/plugins/js/three.mjs")
+  # (every adapter in plugins/js, once `npm ci` has installed their packages).
+  if [ -d "$ROOT/plugins/js/node_modules" ] && command -v node >/dev/null; then
+    for p in "$ROOT"/plugins/js/*.mjs; do plugins+=(--plugin "$p"); done
+  fi
   local gens
   gens=$("$BUILD/bin/graze" list | awk '/^generators:/{g=1; next} /^transformed/{g=0} g && NF && $1 !~ /@/ {print $1}')
   for g in $gens; do

@@ -373,4 +373,80 @@ TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
     EXPECT_EQ(s.answer, "miss");
 }
 
+// ---------------------------------------------------------------- Babylon.js, three-mesh-bvh, Rapier (JavaScript workers)
+
+bool have_js(const std::string& package) {
+  return std::filesystem::exists(js_dir + "/node_modules/" + package) && std::system("node --version >/dev/null 2>&1") == 0;
+}
+nlohmann::json replay_worker(const std::string& file, const std::string& routines, const std::string& c) {
+  return replay_with(js_dir + "/" + file, routines, c);
+}
+
+// Babylon's triangle test: head on, a direction that is not unit (t along
+// d), beside the quad; through the shared edge a hit; and its epsilon
+// stated: a ray 0.0005 beyond an edge (within 0.001 of the barycentric
+// range) is a hit, 0.01 beyond is a miss.
+TEST(BabylonPlugin, TriangleHeadOnDirectionEdgeAndItsEpsilon) {
+  if (!have_js("@babylonjs/core")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto s = answers(replay_worker("babylon.mjs", "mesh/babylon.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_EQ(s[0].t, 0.25);
+  EXPECT_EQ(answers(replay_worker("babylon.mjs", "mesh/babylon.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "miss");
+  EXPECT_EQ(answers(replay_worker("babylon.mjs", "mesh/babylon.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "hit");
+  const std::string tri = R"("vertices":[[0,0,0],[1,0,0],[0,1,0]])";
+  EXPECT_EQ(answers(replay_worker("babylon.mjs", "polygon/babylon.*", R"({"kind":"polygon","ray":{"o":[-0.0005,0.5,-1],"d":[0,0,1]},)" + tri + "}"))[0].outcome,
+            "FALSE HIT");
+  EXPECT_EQ(answers(replay_worker("babylon.mjs", "polygon/babylon.*", R"({"kind":"polygon","ray":{"o":[-0.01,0.5,-1],"d":[0,0,1]},)" + tri + "}"))[0].answer,
+            "miss");
+}
+
+// Babylon's plane: t along d for a plane not of unit normal; and its
+// parallel threshold stated: |n.d| = 1e-7 (a plane crossed at t = 1e7) is
+// a miss.
+TEST(BabylonPlugin, PlaneDirectionAndItsParallelThreshold) {
+  if (!have_js("@babylonjs/core")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto s = answers(replay_worker("babylon.mjs", "plane/babylon.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[0,0,4]},"plane":[0,0,2,0]})"));
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_EQ(s[0].t, 0.25);
+  s = answers(replay_worker("babylon.mjs", "plane/babylon.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[1,0,"0x1.ad7f29abcaf48p-24"]},"plane":[0,0,1,0]})"));
+  EXPECT_EQ(s[0].outcome, "FALSE MISS");
+}
+
+// three-mesh-bvh: head on with a direction that is not unit (its distance
+// over |d|), beside, through the shared edge; both calls.
+TEST(ThreeMeshBvhPlugin, HeadOnDirectionMissAndSharedEdge) {
+  if (!have_js("three-mesh-bvh")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto s = answers(replay_worker("three-mesh-bvh.mjs", "mesh/three-mesh-bvh.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  ASSERT_EQ(s.size(), 2u);
+  for (const auto& a : s) {
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_EQ(a.t, 0.25);
+  }
+  for (const auto& a : answers(replay_worker("three-mesh-bvh.mjs", "mesh/three-mesh-bvh.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "miss");
+  for (const auto& a : answers(replay_worker("three-mesh-bvh.mjs", "mesh/three-mesh-bvh.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "hit");
+}
+
+// Rapier (f32): the ball head on with d = 8 (t = 1/2), from inside the exit
+// (hollow), a miss; the trimesh head on; and a seam it cracks on, stated as
+// measured on 0.21.0 (mesh/seams:1:8331, both triangles missed; the
+// watertight test in f32 hits at t = 1/2), so that a fixed Rapier shows here.
+TEST(RapierPlugin, BallTrimeshAndACrackOf0_21) {
+  if (!have_js("@dimforge/rapier3d-compat")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto s = answers(replay_worker("rapier.mjs", "sphere/rapier.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,8]},"center":[0,0,0],"radius":1})"));
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_EQ(s[0].t, 0.5);
+  s = answers(replay_worker("rapier.mjs", "sphere/rapier.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})"));
+  EXPECT_EQ(s[0].t, 1.0);
+  EXPECT_EQ(answers(replay_worker("rapier.mjs", "sphere/rapier.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})"))[0].answer,
+            "miss");
+  s = answers(replay_worker("rapier.mjs", "mesh/rapier.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_EQ(s[0].t, 0.25);
+  const auto crack = replay_with(js_dir + "/rapier.mjs", "mesh/rapier.*", "mesh/seams:1:8331");
+  EXPECT_EQ(crack["routines"][0]["outcome"], "CRACK");
+}
+
 }  // namespace

@@ -1,0 +1,52 @@
+#!/bin/sh
+# docs/measure/library-js.sh — the JavaScript libraries' tables of
+# docs/libraries.md (plugins/js, run by Node through the worker protocol):
+# cracks on mesh/seams, Rapier's ball and Babylon's plane on their families'
+# generators, each beside a built-in routine of the same type.
+# Usage: docs/measure/library-js.sh [BUILD] [COUNT]
+set -eu
+build=${1:-build}
+count=${2:-20000}
+graze="$build/bin/graze"
+js=plugins/js
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+run() {  # generator, routines, plugins...
+  g=$1 r=$2
+  shift 2
+  f=$(printf '%s' "$g" | tr '/' '-')
+  "$graze" run "$@" --routines "$r" --generator "$g" --count "$count" --seed 1 --json "$out/$f.json" --quiet
+}
+all="--plugin $js/three.mjs --plugin $js/three-mesh-bvh.mjs --plugin $js/babylon.mjs --plugin $js/rapier.mjs"
+# shellcheck disable=SC2086  # $all is a list of options
+run mesh/seams 'mesh/three.*,mesh/three-mesh-bvh.*,mesh/babylon.*,mesh/rapier.*,mesh/watertight/f32,mesh/watertight/f64' $all
+for g in uniform grazing far near-surface; do
+  run "sphere/$g" 'sphere/rapier.*,sphere/three.*,sphere/geometric-stable/f32,sphere/geometric-stable/f64' \
+    --plugin "$js/rapier.mjs" --plugin "$js/three.mjs"
+done
+for g in uniform near-parallel far; do
+  run "plane/$g" 'plane/babylon.*,plane/textbook/f64,plane/compensated/f64' --plugin "$js/babylon.mjs"
+done
+python3 - "$out" <<'PY'
+import json, sys, glob, os
+d = sys.argv[1]
+def load(name):
+    return {r["routine"]: r for r in json.load(open(os.path.join(d, name)))["routines"]}
+m = load("mesh-seams.json")
+print("| routine | seams | cracks | false hits | false misses | both triangles reported | bits max |")
+print("|---|---|---|---|---|---|---|")
+for n, r in m.items():
+    print(f"| `{n}` | {r['seams']} | {r['cracks']} | {r['false_hit']} | {r['false_miss']} | {r['double_reports']} | {r['bits']['max']:.1f} |")
+print()
+for fam, gens in (("sphere", ["uniform", "grazing", "far", "near-surface"]), ("plane", ["uniform", "near-parallel", "far"])):
+    runs = {g: load(f"{fam}-{g}.json") for g in gens}
+    print("| routine | " + " | ".join(f"`{fam}/{g}`" for g in gens) + " |")
+    print("|---|" + "---|" * len(gens))
+    for n in runs[gens[0]]:
+        cells = []
+        for g in gens:
+            r = runs[g][n]
+            cells.append("0" if r["misclassified"] == 0 else f"{100 * r['misclassified'] / r['strict']:.3g}%")
+        print(f"| `{n}` | " + " | ".join(cells) + " |")
+    print()
+PY
