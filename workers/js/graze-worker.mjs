@@ -14,9 +14,12 @@
 //   mesh(prepare, intersect)       prepare(vertices, triangles) -> handle;
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
 // A routine may return NOT_APPLICABLE, or OUTSIDE_RANGE (the input is
-// outside the library's stated working range: counted outside its contract). "f32" routines see every input
-// rounded by Math.fround and their t is rounded too. An exception in a
-// routine is that case's finding (crash:exception NAME); the worker goes on.
+// outside the library's stated working range: counted outside its
+// contract). "f32" routines see every input rounded by Math.fround and
+// their t is rounded too. The arrays a routine is given are reused from
+// case to case (a batch is decoded once into typed arrays): copy what you
+// keep. An exception in a routine is that case's finding (crash:exception
+// NAME); the worker goes on.
 import fs from 'node:fs';
 
 export const NOT_APPLICABLE = Symbol('not applicable');
@@ -26,63 +29,116 @@ const SAME_TAIL = 0x80000000, RAY_REALS = 6;
 const TYPES = { f32: 1, f64: 2 };
 const routines = [];
 
+// A routine's call sees one case: its ray (rays[6 i .. 6 i + 6]) and its
+// whole record (w: w.reals[w.at .. w.at + w.n], w.ints[w.iat .. w.iat + w.ni];
+// the cases of one mesh share one, named by w.record). The arrays handed to
+// a user's routine are reused from case to case: a routine must not keep them.
 function register(family, name, type, description, call, mesh = false) {
   if (!(type in TYPES)) throw new Error(`graze-worker: type must be 'f32' or 'f64', not ${type}`);
   routines.push({ family, name, type, description, call, mesh });
 }
-const triples = (r, from) => {
+const id = (x) => x;
+const rounding = (type) => (type === 'f32' ? Math.fround : id);
+// The record's numbers after the ray, as [x, y, z] rows.
+const triples = (w, round) => {
   const out = [];
-  for (let i = from; i + 2 < r.length; i += 3) out.push([r[i], r[i + 1], r[i + 2]]);
+  for (let i = w.at + 6; i + 2 < w.at + w.n; i += 3) out.push([round(w.reals[i]), round(w.reals[i + 1]), round(w.reals[i + 2])]);
   return out;
 };
-export const sphere = (name, type, description, f) =>
-  register('sphere', name, type, description, (r) => f(r.slice(0, 3), r.slice(3, 6), r.slice(6, 9), r[9]));
-export const plane = (name, type, description, f) =>
-  register('plane', name, type, description, (r) => f(r.slice(0, 3), r.slice(3, 6), r.slice(6, 10)));
-export const polygon = (name, type, description, f) =>
-  register('polygon', name, type, description, (r) => f(r.slice(0, 3), r.slice(3, 6), triples(r, 6)));
+// o and d of case i, rounded to the routine's type, into reused arrays.
+function rayInto(o, d, rays, i, round) {
+  const k = 6 * i;
+  o[0] = round(rays[k]), o[1] = round(rays[k + 1]), o[2] = round(rays[k + 2]);
+  d[0] = round(rays[k + 3]), d[1] = round(rays[k + 4]), d[2] = round(rays[k + 5]);
+}
+export function sphere(name, type, description, f) {
+  const o = [0, 0, 0], d = [0, 0, 0], c = [0, 0, 0], round = rounding(type);
+  register('sphere', name, type, description, (rays, i, w) => {
+    rayInto(o, d, rays, i, round);
+    const r = w.reals, k = w.at;
+    c[0] = round(r[k + 6]), c[1] = round(r[k + 7]), c[2] = round(r[k + 8]);
+    return f(o, d, c, round(r[k + 9]));
+  });
+}
+export function plane(name, type, description, f) {
+  const o = [0, 0, 0], d = [0, 0, 0], q = [0, 0, 0, 0], round = rounding(type);
+  register('plane', name, type, description, (rays, i, w) => {
+    rayInto(o, d, rays, i, round);
+    const r = w.reals, k = w.at;
+    q[0] = round(r[k + 6]), q[1] = round(r[k + 7]), q[2] = round(r[k + 8]), q[3] = round(r[k + 9]);
+    return f(o, d, q);
+  });
+}
+export function polygon(name, type, description, f) {
+  const o = [0, 0, 0], d = [0, 0, 0], round = rounding(type);
+  let from = -1, vertices = null;
+  register('polygon', name, type, description, (rays, i, w) => {
+    rayInto(o, d, rays, i, round);
+    if (w.record !== from) vertices = triples(w, round), from = w.record;
+    return f(o, d, vertices);
+  });
+}
 export function mesh(name, type, description, prepare, intersect) {
-  let key = null, handle = null;
-  register('mesh', name, type, description, (r, ints) => {
-    const k = r.length + ':' + ints.length + ':' + r.slice(6).join(',') + ':' + ints.join(',');
-    if (k !== key) {
-      const tris = [];
-      for (let i = 0; i + 2 < ints.length; i += 3) tris.push([ints[i], ints[i + 1], ints[i + 2]]);
-      handle = prepare(triples(r, 6), tris);
-      key = k;
+  const o = [0, 0, 0], d = [0, 0, 0], round = rounding(type);
+  let from = -1, key = null, handle = null;
+  register('mesh', name, type, description, (rays, i, w) => {
+    // A new whole record may still hold the mesh already prepared (every
+    // request's first record is whole): compared once per record, not per ray.
+    if (w.record !== from) {
+      const reals = w.reals.subarray(w.at + 6, w.at + w.n), ints = w.ints.subarray(w.iat, w.iat + w.ni);
+      const k = w.n + ':' + reals.join(',') + ':' + ints.join(',');
+      if (k !== key) {
+        const tris = [];
+        for (let j = 0; j + 2 < ints.length; j += 3) tris.push([ints[j], ints[j + 1], ints[j + 2]]);
+        handle = prepare(triples(w, round), tris);
+        key = k;
+      }
+      from = w.record;
     }
-    return intersect(handle, r.slice(0, 3), r.slice(3, 6));
+    rayInto(o, d, rays, i, round);
+    return intersect(handle, o, d);
   }, true);
 }
 
 // ---------------------------------------------------------------- the wire
 
-const f64 = new Float64Array(1), u64 = new BigUint64Array(f64.buffer);
+const f64 = new Float64Array(1);
 
-// x as the 16 bytes of an x87 80-bit extended value (exact: every double is one).
+// x as the 16 bytes of an x87 80-bit extended value (exact: every double is
+// one): sign and exponent rebiased, the 52-bit fraction below an explicit
+// integer bit, in two 32-bit words (no BigInt: each operation allocates).
+const w32 = new Uint32Array(f64.buffer);  // little-endian: w32[0] low, w32[1] high
 function x87(view, at, x) {
   f64[0] = x;
-  const bits = u64[0];
-  const sign = bits >> 63n ? 0x8000 : 0;
-  let e = Number((bits >> 52n) & 0x7ffn), m = bits & ((1n << 52n) - 1n);
-  let sig, exp;
+  const lo = w32[0], hi = w32[1];
+  const sign = hi >>> 31 ? 0x8000 : 0;
+  let e = (hi >>> 20) & 0x7ff, fhi = hi & 0xfffff, flo = lo;
+  let mhi, mlo, exp;
   if (e === 0x7ff) {
-    sig = m ? 0xc000000000000000n : 0x8000000000000000n;
+    mhi = fhi || flo ? 0xc0000000 : 0x80000000;
+    mlo = 0;
     exp = 0x7fff;
-  } else if (e === 0 && m === 0n) {
-    sig = 0n;
-    exp = 0;
+  } else if (e === 0 && fhi === 0 && flo === 0) {
+    mhi = 0, mlo = 0, exp = 0;
   } else {
-    if (e === 0) {  // subnormal: normalise
+    if (e === 0) {  // subnormal: normalise, the integer bit at 2^52
       e = 1;
-      while (!(m & (1n << 52n))) m <<= 1n, --e;
-      m &= (1n << 52n) - 1n;
+      while (!(fhi & 0x100000)) {
+        fhi = ((fhi << 1) | (flo >>> 31)) >>> 0;
+        flo = (flo << 1) >>> 0;
+        --e;
+      }
+      fhi &= 0xfffff;
     }
-    sig = (1n << 63n) | (m << 11n);
+    mhi = (0x80000000 | (fhi << 11) | (flo >>> 21)) >>> 0;
+    mlo = (flo << 11) >>> 0;
     exp = e - 1023 + 16383;
   }
-  view.setBigUint64(at, sig, true);
+  view.setUint32(at, mlo, true);
+  view.setUint32(at + 4, mhi, true);
   view.setUint16(at + 8, sign | exp, true);
+  view.setUint16(at + 10, 0, true);
+  view.setUint32(at + 12, 0, true);
 }
 
 function str(s) {
@@ -92,66 +148,92 @@ function str(s) {
   return Buffer.concat([h, b]);
 }
 
+// The request channel, read through one buffer: ensure(n) makes n bytes
+// from pos readable in place (no allocation per record).
 class Input {
   constructor(fd) {
     this.fd = fd;
-    this.buf = Buffer.alloc(1 << 16);
+    this.buf = Buffer.alloc(1 << 20);
     this.pos = 0;
     this.len = 0;
   }
-  read(n) {
-    const out = Buffer.alloc(n);
-    let got = 0;
-    while (got < n) {
-      if (this.pos === this.len) {
-        this.len = fs.readSync(this.fd, this.buf, 0, this.buf.length, null);
-        this.pos = 0;
-        if (this.len === 0) return null;
-      }
-      const k = Math.min(n - got, this.len - this.pos);
-      this.buf.copy(out, got, this.pos, this.pos + k);
-      this.pos += k;
-      got += k;
+  ensure(n) {
+    if (this.len - this.pos >= n) return true;
+    if (n > this.buf.length) {
+      const bigger = Buffer.alloc(Math.max(n, 2 * this.buf.length));
+      this.buf.copy(bigger, 0, this.pos, this.len);
+      this.buf = bigger;
+    } else {
+      this.buf.copy(this.buf, 0, this.pos, this.len);
     }
-    return out;
+    this.len -= this.pos;
+    this.pos = 0;
+    while (this.len < n) {
+      const k = fs.readSync(this.fd, this.buf, this.len, this.buf.length - this.len, null);
+      if (k === 0) return false;
+      this.len += k;
+    }
+    return true;
   }
 }
 
-function answer(seq, index, a) {
-  const fault = Buffer.from(a.fault || '', 'utf8').subarray(0, 4096);
-  const hits = a.hits || [];
-  const b = Buffer.alloc(128 + 4 * hits.length + fault.length);
-  const v = new DataView(b.buffer, b.byteOffset, b.length);
-  v.setUint32(0, ANSWER, true);
-  v.setUint32(4, seq, true);
-  v.setUint32(8, index, true);
-  v.setUint32(12, 0, true);
-  v.setUint8(16, a.hit ? 1 : 0);
-  v.setUint8(18, a.applicable === false ? 0 : 1);
-  v.setUint8(19, a.outsideRange ? 1 : 0);
-  v.setInt32(24, a.triangle ?? -1, true);
-  x87(v, 32, a.t ?? 0);
-  for (const at of [48, 64, 80, 96]) x87(v, at, 0);
-  v.setUint32(112, hits.length, true);
-  v.setUint32(116, fault.length, true);
-  hits.forEach((h, i) => v.setInt32(128 + 4 * i, h, true));
-  fault.copy(b, 128 + 4 * hits.length);
-  return b;
+// The answer channel: records encoded into one buffer, written at the end
+// of a request, every tenth of a second, or every kFlushBytes.
+const kFlushBytes = 1 << 19;
+class Output {
+  constructor() {
+    this.buf = Buffer.alloc(1 << 20);
+    this.view = new DataView(this.buf.buffer, this.buf.byteOffset, this.buf.length);
+    this.len = 0;
+  }
+  room(n) {
+    if (this.len + n <= this.buf.length) return;
+    const bigger = Buffer.alloc(Math.max(this.len + n, 2 * this.buf.length));  // zeroed
+    this.buf.copy(bigger, 0, 0, this.len);
+    this.buf = bigger;
+    this.view = new DataView(bigger.buffer, bigger.byteOffset, bigger.length);
+  }
+  // Written, then zeroed again: a record's unused fields and padding are
+  // the zeros already there.
+  flush() {
+    for (let off = 0; off < this.len;) off += fs.writeSync(4, this.buf, off, this.len - off);
+    this.buf.fill(0, 0, this.len);
+    this.len = 0;
+  }
 }
 
-function call(r, reals, ints) {
-  const x = r.type === 'f32' ? reals.map(Math.fround) : reals;
-  const res = r.mesh ? r.call(x, ints) : r.call(x);
+const kNoHits = [];
+function answer(out, seq, index, a) {
+  const fault = a.fault ? Buffer.from(a.fault, 'utf8').subarray(0, 4096) : null;
+  const hits = a.hits || kNoHits;
+  const n = 128 + 4 * hits.length + (fault ? fault.length : 0);
+  out.room(n);
+  const v = out.view, at = out.len;
+  v.setUint32(at, ANSWER, true);
+  v.setUint32(at + 4, seq, true);
+  v.setUint32(at + 8, index, true);
+  v.setUint8(at + 16, a.hit ? 1 : 0);
+  v.setUint8(at + 18, a.applicable === false ? 0 : 1);
+  v.setUint8(at + 19, a.outsideRange ? 1 : 0);
+  v.setInt32(at + 24, a.triangle ?? -1, true);
+  if (a.t) x87(v, at + 32, a.t);  // 0: the zero bytes already there
+  v.setUint32(at + 112, hits.length, true);
+  v.setUint32(at + 116, fault ? fault.length : 0, true);
+  for (let i = 0; i < hits.length; ++i) v.setInt32(at + 128 + 4 * i, hits[i], true);
+  if (fault) fault.copy(out.buf, at + 128 + 4 * hits.length);
+  out.len += n;
+}
+
+// The routine on case i, as an answer's fields.
+const kMiss = {};
+function call(r, rays, i, w) {
+  const res = r.call(rays, i, w);
   if (res === NOT_APPLICABLE) return { applicable: false };
   if (res === OUTSIDE_RANGE) return { outsideRange: true };
-  if (res === null || res === undefined) return {};
-  const round = r.type === 'f32' ? Math.fround : (t) => t;
+  if (res === null || res === undefined) return kMiss;
+  const round = r.type === 'f32' ? Math.fround : id;
   if (r.mesh) return { hit: true, t: round(res.t), triangle: res.triangle, hits: res.hits || [] };
   return { hit: true, t: round(res) };
-}
-
-function writeAll(b) {
-  for (let off = 0; off < b.length;) off += fs.writeSync(4, b, off, b.length - off);
 }
 
 // Lists the registered routines to graze and answers its requests until it closes the pipe.
@@ -160,9 +242,9 @@ export function run(name) {
   parts[0].writeUInt32LE(TABLE, 0);
   parts[0].writeUInt32LE(0, 4);
   parts.push(str(name));
-  const n = Buffer.alloc(4);
-  n.writeUInt32LE(routines.length);
-  parts.push(n);
+  const howMany = Buffer.alloc(4);
+  howMany.writeUInt32LE(routines.length);
+  parts.push(howMany);
   for (const r of routines) {
     parts.push(str(r.name), str(r.family));
     const t = Buffer.alloc(4);
@@ -173,58 +255,79 @@ export function run(name) {
     parts.push(f);
   }
   fs.writeSync(4, Buffer.concat(parts));
-  const input = new Input(3);
-  let reals = [], ints = [];
+  const input = new Input(3), out = new Output();
+  let rays = new Float64Array(6 * 1024), reals = new Float64Array(1 << 16), ints = new Float64Array(1 << 10);
+  let at = new Int32Array(1024), n = new Int32Array(1024), iat = new Int32Array(1024), ni = new Int32Array(1024);
+  let requests = 0;
+  const grown = (a, need) => {
+    if (a.length >= need) return a;
+    const b = new a.constructor(Math.max(need, 2 * a.length));
+    b.set(a);
+    return b;
+  };
   for (;;) {
-    const head = input.read(20);
-    if (!head) return;
-    const magic = head.readUInt32LE(0), seq = head.readUInt32LE(4), routine = head.readUInt32LE(8);
-    const count = head.readUInt32LE(12);
+    if (!input.ensure(20)) return;
+    const buf = input.buf;
+    let p = input.pos;
+    const magic = buf.readUInt32LE(p), seq = buf.readUInt32LE(p + 4), routine = buf.readUInt32LE(p + 8);
+    const count = buf.readUInt32LE(p + 12);
+    input.pos += 20;
     if (magic !== REQUEST || routine >= routines.length) process.exit(2);
     const r = routines[routine];
+    ++requests;
     // The whole request is read before any answer is written, so that
-    // neither side blocks on a full pipe (graze writes it all first).
-    const cases = [];
+    // neither side blocks on a full pipe (graze writes it all first): into
+    // typed arrays, every ray, and each whole record once (no object a case).
+    rays = grown(rays, 6 * count);
+    at = grown(at, count), n = grown(n, count), iat = grown(iat, count), ni = grown(ni, count);
+    let realsLen = 0, intsLen = 0, wat = -1, wn = 0, wiat = 0, wni = 0;
     for (let i = 0; i < count; ++i) {
-      const rec = input.read(8);
-      const nr = rec.readUInt32LE(0), ni = rec.readUInt32LE(4);
-      if (nr & SAME_TAIL) {
-        const b = input.read(8 * RAY_REALS);
-        for (let k = 0; k < RAY_REALS; ++k) reals[k] = b.readDoubleLE(8 * k);
-      } else {
-        const b = input.read(8 * nr), c = input.read(8 * ni);
-        reals = new Array(nr);
-        for (let k = 0; k < nr; ++k) reals[k] = b.readDoubleLE(8 * k);
-        ints = new Array(ni);
-        for (let k = 0; k < ni; ++k) ints[k] = Number(c.readBigInt64LE(8 * k));
+      if (!input.ensure(8)) process.exit(2);
+      const nr = input.buf.readUInt32LE(input.pos), nin = input.buf.readUInt32LE(input.pos + 4);
+      input.pos += 8;
+      const len = nr & SAME_TAIL ? RAY_REALS : nr;
+      if (len < RAY_REALS || !input.ensure(8 * len + 8 * nin) || ((nr & SAME_TAIL) && wat < 0)) process.exit(2);
+      p = input.pos;
+      const b = input.buf;
+      for (let k = 0; k < RAY_REALS; ++k) rays[6 * i + k] = b.readDoubleLE(p + 8 * k);
+      if (!(nr & SAME_TAIL)) {
+        reals = grown(reals, realsLen + nr);
+        for (let k = 0; k < nr; ++k) reals[realsLen + k] = b.readDoubleLE(p + 8 * k);
+        ints = grown(ints, intsLen + nin);
+        for (let k = 0; k < nin; ++k) ints[intsLen + k] = Number(b.readBigInt64LE(p + 8 * nr + 8 * k));
+        wat = realsLen, wn = nr, wiat = intsLen, wni = nin;
+        realsLen += nr, intsLen += nin;
       }
-      cases.push([reals.slice(), ints]);
+      at[i] = wat, n[i] = wn, iat[i] = wiat, ni[i] = wni;
+      input.pos = p + 8 * len + 8 * nin;
     }
-    let pending = [], last = Date.now();
+    // One view of a case's record, reused (record: unique per whole record).
+    const w = { reals, ints, at: 0, n: 0, iat: 0, ni: 0, record: 0 };
+    let last = Date.now();
     for (let i = 0; i < count; ++i) {
-      const [reals, ints] = cases[i];
+      w.at = at[i], w.n = n[i], w.iat = iat[i], w.ni = ni[i];
+      w.record = requests * 4294967296 + at[i];
       let a;
       try {
-        a = call(r, reals, ints);
+        a = call(r, rays, i, w);
       } catch (e) {
         a = { fault: 'crash:exception ' + (e && e.constructor ? e.constructor.name : 'Error') };
       }
       // Answers go out at least every tenth of a second (graze's deadline
       // for the next answer is the case timeout and half a second).
-      pending.push(answer(seq, i, a));
+      answer(out, seq, i, a);
       const now = Date.now();
-      if (now - last >= 100 || pending.length >= 512) {
-        writeAll(Buffer.concat(pending));
-        pending = [];
+      if (now - last >= 100 || out.len >= kFlushBytes) {
+        out.flush();
         last = now;
       }
     }
-    const end = Buffer.alloc(16);
-    end.writeUInt32LE(END, 0);
-    end.writeUInt32LE(seq, 4);
-    end.writeUInt32LE(count, 8);
-    end.writeUInt32LE(0, 12);
-    pending.push(end);
-    writeAll(Buffer.concat(pending));
+    out.room(16);
+    out.view.setUint32(out.len, END, true);
+    out.view.setUint32(out.len + 4, seq, true);
+    out.view.setUint32(out.len + 8, count, true);
+    out.view.setUint32(out.len + 12, 0, true);
+    out.len += 16;
+    out.flush();
   }
 }

@@ -1,0 +1,34 @@
+#!/bin/sh
+# docs/measure/worker-cost.sh — what a worker costs a case (docs/protocol.md):
+# the same textbook sphere test built in, in a C plugin (graze's worker), in
+# JavaScript and in Python, on sphere/uniform at two counts, wall time, the
+# median of 3 each. The difference between the counts is the cost of the
+# cases alone (the workers' start, Node's and Python's, is paid once).
+# Usage: docs/measure/worker-cost.sh [BUILD]
+set -eu
+build=${1:-build}
+graze="$build/bin/graze"
+median() { sort -n | sed -n 2p; }
+wall() {  # plugin (or ""), routine, count
+  for i in 1 2 3; do
+    /usr/bin/time -f %e "$graze" run ${1:+--plugin "$1"} --routines "$2" --generator sphere/uniform --count "$3" \
+      --seed 4 --quiet --json /dev/null 2>&1 >/dev/null | tail -1
+  done | median
+}
+echo "| routine | 200 000 cases | 1 000 000 cases | per case beyond the built-in (the 800 000 between) |"
+echo "|---|---|---|---|"
+b2=$(wall "" sphere/textbook/f64 200000)
+b10=$(wall "" sphere/textbook/f64 1000000)
+echo "| \`sphere/textbook/f64\` (built in) | $b2 s | $b10 s | — |"
+for spec in "$build/tests/plugin_faulty.so|sphere/faulty.ftz/f64|C plugin, graze's worker" \
+            "tests/workers/faulty.mjs|sphere/faultyjs.textbook/f64|JavaScript" \
+            "tests/workers/faulty.py|sphere/faultypy.textbook/f64|Python"; do
+  p=${spec%%|*}
+  rest=${spec#*|}
+  r=${rest%%|*}
+  what=${rest#*|}
+  t2=$(wall "$p" "$r" 200000)
+  t10=$(wall "$p" "$r" 1000000)
+  per=$(python3 -c "print(f'{(($t10 - $t2) - ($b10 - $b2)) / 800000 * 1e6:.2f} µs')")
+  echo "| \`$r\` ($what) | $t2 s | $t10 s | $per |"
+done
