@@ -135,6 +135,7 @@ add_library(graze_model STATIC
   src/families/polygon.cpp
   src/families/mesh.cpp
   src/families/polyhedron.cpp
+  src/families/box.cpp
   src/families/plane.cpp
   src/families/scene.cpp
   src/families/spawn.cpp
@@ -155,6 +156,7 @@ add_library(graze_gen STATIC
   gen/generators_quadric.cpp
   gen/generators_polygon.cpp
   gen/generators_polyhedron.cpp
+  gen/generators_box.cpp
   gen/generators_plane.cpp
   gen/generators_scene.cpp
   gen/generators_implicit.cpp

@@ -24,7 +24,8 @@ const std::vector<FamilyGenerators>& family_generators() {
       {"quadratic", quadratic_generators, nullptr}, {"sphere", sphere_generators, nullptr},
       {"quadric", quadric_generators, nullptr},     {"plane", plane_generators, nullptr},
       {"polygon", polygon_generators, nullptr},     {"mesh", mesh_generators, mesh_with_argument},
-      {"polyhedron", polyhedron_generators, nullptr}, {"implicit", implicit_generators, nullptr},
+      {"polyhedron", polyhedron_generators, nullptr}, {"box", box_generators, nullptr},
+      {"implicit", implicit_generators, nullptr},
       {"scene", scene_generators, nullptr},         {"spawn", spawn_generators, nullptr},
   };
   return table;

@@ -100,6 +100,67 @@ Outcome judge_first_surface(Scalar s, const Answer& a, const exact::PolyhedronRe
   return o;
 }
 
+}  // namespace
+
+Outcome judge_interval(const Routine& r, const Answer& a, const ExactAnswer& ex) {
+  if (auto o = settled_before_comparing(a, ex)) return *o;
+  const auto& p = ex.as<exact::PolyhedronResult>();
+  const Scalar s = r.type;
+  const bool in = inside(p);
+  // An origin on the boundary going in: inside and hit at 0 are both right.
+  const bool either = in && p.origin_on_boundary;
+  if (r.first_surface) return judge_first_surface(s, a, p, in, either);
+  Outcome o;
+  o.cls = Outcome::strict;
+  if (!ex.has_t && !in) {
+    o.false_hit = a.hit;
+    return o;
+  }
+  if (!a.hit) {
+    o.false_miss = true;
+    return o;
+  }
+  if (a.inside != in && !either) {
+    o.wrong_root = true;  // entering taken for inside, or the reverse
+    return o;
+  }
+  // The worse of t0 (hits) and t1.
+  o.has_error = true;
+  o.exact_t = rounded_in(p.t1, s);
+  o.routine_t = a.t1;
+  o.err = error_of(s, a.t1, o.exact_t);
+  if (!in && !a.inside) {
+    const long double e0 = rounded_in(ex.t, s);
+    const Error err0 = error_of(s, a.t, e0);
+    if (err0.ulps >= o.err.ulps) {
+      o.err = err0;
+      o.exact_t = e0;
+      o.routine_t = a.t;
+    }
+  }
+  return o;
+}
+
+void classify_interval(const ExactAnswer& e, nlohmann::json& j) {
+  classify_normal(e, j);
+  const auto& p = e.as<exact::PolyhedronResult>();
+  // The contract's t: t0 for hit and touch, t1 for inside.
+  j["t"] = p.has_t0 ? json(hex(p.t0.f64)) : p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);
+  j["t1"] = p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);
+  if (!p.enter.empty()) {
+    j["enter"] = p.enter;
+    j["enter_on"] = std::string(exact::to_string(p.enter_on));
+  }
+  if (!p.leave.empty()) {
+    j["leave"] = p.leave;
+    j["leave_on"] = std::string(exact::to_string(p.leave_on));
+  }
+  if (p.in_face_plane) j["in_face_plane"] = true;
+  if (p.origin_on_boundary) j["origin_on_boundary"] = true;
+}
+
+namespace {
+
 // The case's fields, once (src/case_fields.hpp).
 struct PolyhedronFields {
   template <class V, class C> static void visit(V& v, C& p) {
@@ -146,23 +207,7 @@ class PolyhedronFamily final : public FieldFamily<PolyhedronCase, PolyhedronFiel
     return e;
   }
   bool transformable() const override { return true; }
-  void classify(const ExactAnswer& e, json& j) const override {
-    classify_normal(e, j);
-    const auto& p = e.as<exact::PolyhedronResult>();
-    // The contract's t: t0 for hit and touch, t1 for inside.
-    j["t"] = p.has_t0 ? json(hex(p.t0.f64)) : p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);
-    j["t1"] = p.has_t1 ? json(hex(p.t1.f64)) : json(nullptr);
-    if (!p.enter.empty()) {
-      j["enter"] = p.enter;
-      j["enter_on"] = std::string(exact::to_string(p.enter_on));
-    }
-    if (!p.leave.empty()) {
-      j["leave"] = p.leave;
-      j["leave_on"] = std::string(exact::to_string(p.leave_on));
-    }
-    if (p.in_face_plane) j["in_face_plane"] = true;
-    if (p.origin_on_boundary) j["origin_on_boundary"] = true;
-  }
+  void classify(const ExactAnswer& e, json& j) const override { classify_interval(e, j); }
   void describe_exact(const ExactAnswer& e, json& j) const override {
     const auto& p = e.as<exact::PolyhedronResult>();
     if (p.has_t1) j["t1"] = hex(p.t1.f64);
@@ -223,42 +268,7 @@ class PolyhedronFamily final : public FieldFamily<PolyhedronCase, PolyhedronFiel
         [](const auto& r, const auto& h) { return fp::polyhedron_slabs_robust(r, h); });
   }
   Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
-    if (auto o = settled_before_comparing(a, ex)) return *o;
-    const auto& p = ex.as<exact::PolyhedronResult>();
-    const Scalar s = r.type;
-    const bool in = inside(p);
-    // An origin on the boundary going in: inside and hit at 0 are both right.
-    const bool either = in && p.origin_on_boundary;
-    if (r.first_surface) return judge_first_surface(s, a, p, in, either);
-    Outcome o;
-    o.cls = Outcome::strict;
-    if (!ex.has_t && !in) {
-      o.false_hit = a.hit;
-      return o;
-    }
-    if (!a.hit) {
-      o.false_miss = true;
-      return o;
-    }
-    if (a.inside != in && !either) {
-      o.wrong_root = true;  // entering taken for inside, or the reverse
-      return o;
-    }
-    // The worse of t0 (hits) and t1.
-    o.has_error = true;
-    o.exact_t = rounded_in(p.t1, s);
-    o.routine_t = a.t1;
-    o.err = error_of(s, a.t1, o.exact_t);
-    if (!in && !a.inside) {
-      const long double e0 = rounded_in(ex.t, s);
-      const Error err0 = error_of(s, a.t, e0);
-      if (err0.ulps >= o.err.ulps) {
-        o.err = err0;
-        o.exact_t = e0;
-        o.routine_t = a.t;
-      }
-    }
-    return o;
+    return judge_interval(r, a, ex);
   }
 
   std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {

@@ -5,6 +5,8 @@
 #include <array>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "src/family.hpp"
 
 namespace graze {
@@ -17,5 +19,13 @@ struct PolyhedronCase {
 
 // The oracle's plain-struct input (pointing into c).
 exact::PolyhedronInput polyhedron_input(const PolyhedronCase& c);
+
+// The interval contract's judgement (the polyhedron family's and the box
+// family's): hit or inside, then the worse of t0 and t1; entering taken for
+// inside, or the reverse, a wrong root; boundary cases settled first.
+Outcome judge_interval(const Routine& r, const Answer& a, const ExactAnswer& ex);
+// The exact interval's fields for `graze classify` (t, t1, where it enters
+// and leaves: a face, an edge or a vertex).
+void classify_interval(const ExactAnswer& e, nlohmann::json& j);
 
 }  // namespace graze

@@ -1,5 +1,6 @@
 // src/families/registry.cpp — the one list of families. Adding a family is
 // one line here (docs/adding-a-family.md).
+#include "src/families/box.hpp"
 #include "src/families/implicit.hpp"
 #include "src/families/mesh.hpp"
 #include "src/families/plane.hpp"
@@ -17,7 +18,7 @@ namespace graze {
 const std::vector<const Family*>& families() {
   static const std::vector<const Family*> all = {
       &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
-      &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(),
+      &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(), &BoxCase::family(),
       &PlaneCase::family(),     &ImplicitCase::family(), &SceneCase::family(), &SpawnCase::family(),
   };
   return all;
