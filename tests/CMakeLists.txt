@@ -79,7 +79,8 @@ target_compile_definitions(test_package PRIVATE GRAZE_BUILD_DIR="${PROJECT_BINAR
 # The one test unit that includes CGAL's kernels: an independent cross-check
 # of the oracle against CGAL::do_intersect in the exact kernel.
 graze_test(test_exact_cgal exact/test_cgal_crosscheck.cpp exact/test_polyhedron_cgal.cpp
-           exact/test_polygon_cgal.cpp exact/test_plane_cgal.cpp exact/test_implicit_cgal.cpp exact/test_real.cpp)
+           exact/test_polygon_cgal.cpp exact/test_plane_cgal.cpp exact/test_implicit_cgal.cpp exact/test_real.cpp
+           exact/test_box_rational.cpp)
 target_link_libraries(test_exact_cgal PRIVATE CGAL::CGAL)
 # CGAL's Sphere_3 (a boost::tuple) trips GCC 12's -Wmaybe-uninitialized in
 # CGAL's own headers; silenced in the two units that build one.
