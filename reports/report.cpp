@@ -394,7 +394,13 @@ struct LibraryRows {
   const Family* family = nullptr;
   std::vector<json> plugin, builtin;
 };
-std::vector<LibraryRows> library_rows(const json& report) {
+// The shipped libraries' routines (libraries = true) or the user's plugins'.
+bool of_group(const json& r, bool libraries) {
+  if (!is_plugin_routine(r)) return false;
+  const std::string v = r["variant"].get<std::string>();
+  return is_shipped_library(v.substr(0, v.find('.'))) == libraries;
+}
+std::vector<LibraryRows> library_rows(const json& report, bool libraries = true) {
   std::vector<LibraryRows> out;
   for (const auto& c : report["campaigns"]) {
     LibraryRows lr;
@@ -402,7 +408,7 @@ std::vector<LibraryRows> library_rows(const json& report) {
     lr.family = campaign_family(c);
     std::set<std::string> types;
     for (const auto& r : c["summary"]["routines"])
-      if (is_plugin_routine(r)) {
+      if (of_group(r, libraries)) {
         lr.plugin.push_back(r);
         types.insert(r.value("type", std::string()));
       }
@@ -668,9 +674,13 @@ std::string report_markdown(const json& report) {
          << "\n\n  ```\n  graze replay " << case_for_shell(rep.case_json) << "\n  ```\n";
     md << "\n";
   }
-  if (const auto libs = library_rows(report); !libs.empty()) {
-    md << "## Libraries\n\nPlugin routines (the libraries people link) beside graze's built-in routines of the same "
-          "types, on the same cases. A library's stated contract is honoured: cases outside it (`GRAZE_NO_INSIDE`, "
+  for (const bool libraries : {false, true}) {
+    const auto libs = library_rows(report, libraries);
+    if (libs.empty()) continue;
+    md << (libraries ? "## Libraries\n\nThe routines of the library adapters graze ships (the libraries people link)"
+                     : "## Your routines\n\nThe routines of your plugins")
+       << " beside graze's built-in routines of the same "
+          "types, on the same cases. A stated contract is honoured: cases outside it (`GRAZE_NO_INSIDE`, "
           "rays from inside a solid; `GRAZE_OUTSIDE_RANGE`, inputs beyond its working range) are counted in their "
           "own column, not judged; both triangles of an edge are double hits only under `GRAZE_PARITY`.\n\n";
     for (const auto& lr : libs) {
@@ -878,6 +888,7 @@ std::string report_html(const json& report) {
   if (report.contains("renders") && !report["renders"].empty())
     h << "<li><a href='#images'>Error images</a> (" << report["renders"].size() << " scenes)</li>";
   if (!modes.empty()) h << "<li><a href='#modes'>Failure modes</a> (" << modes.size() << ")</li>";
+  if (!library_rows(report, false).empty()) h << "<li><a href='#yours'>Your routines</a></li>";
   if (!library_rows(report).empty()) h << "<li><a href='#libraries'>Libraries</a></li>";
   for (const auto& f : ov) {
     h << "<li>" << html_escape(f.family) << ": ";
@@ -983,9 +994,13 @@ std::string report_html(const json& report) {
         << "</pre>\n";
     }
   }
-  if (const auto libs = library_rows(report); !libs.empty()) {
-    h << "<h2 id='libraries'>Libraries</h2>\n<p class='note'>Plugin routines (the libraries people link) beside graze's "
-         "built-in routines of the same types, on the same cases. A library's stated contract (a plugin flag: "
+  for (const bool libraries : {false, true}) {
+    const auto libs = library_rows(report, libraries);
+    if (libs.empty()) continue;
+    h << (libraries ? "<h2 id='libraries'>Libraries</h2>\n<p class='note'>The routines of the library adapters graze "
+                      "ships (the libraries people link)"
+                    : "<h2 id='yours'>Your routines</h2>\n<p class='note'>The routines of your plugins")
+      << " beside graze's built-in routines of the same types, on the same cases. A stated contract (a plugin flag: "
          "<code>GRAZE_NO_INSIDE</code>, no answer from inside a solid; <code>GRAZE_PARITY</code>, each crossing once; "
          "or a routine's <code>GRAZE_OUTSIDE_RANGE</code> answer, an input beyond the working range its library states) "
          "is honoured: the cases outside it are counted in their own column, not judged, and both triangles of an "

@@ -147,4 +147,12 @@ std::vector<const Routine*> select_routines(std::string_view patterns) {
   return out;
 }
 
+bool is_shipped_library(std::string_view plugin_name) {
+  static constexpr std::string_view kShipped[] = {"embree", "bullet", "ode",           "cgal",    "osg",
+                                                  "three",  "three-mesh-bvh", "babylon", "rapier"};
+  for (auto n : kShipped)
+    if (n == plugin_name) return true;
+  return false;
+}
+
 }  // namespace graze

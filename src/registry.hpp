@@ -125,6 +125,11 @@ const Routine* find_routine(std::string_view name);
 
 bool glob_match(std::string_view pattern, std::string_view text);
 
+// Whether a plugin's name is one of the library adapters graze ships
+// (plugins/, plugins/js): the report lists their routines as the libraries
+// people link, and every other plugin's as "your routines".
+bool is_shipped_library(std::string_view plugin_name);
+
 // Registering routines (for the families): one function template, three
 // types. `make<T>()` returns the Routine's run function for T.
 template <class F>

@@ -612,6 +612,20 @@ TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
   EXPECT_EQ(again.status, 0) << cmd << ": " << again.err;
 }
 
+// The report sets a user's plugin apart from the library adapters graze
+// ships: the example plugin's routines are "Your routines", not "Libraries".
+TEST(Audit, TheReportListsTheUsersPluginAsYourRoutines) {
+  TempDir d;
+  const std::string out = d / "audit";
+  ASSERT_EQ(sh("audit --plugin " + plugin("plugin_example_c") + " --out " + out + " --count 100 --quiet").status, 0);
+  std::ifstream in(fs::path(out) / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto yours = md.find("## Your routines");
+  ASSERT_NE(yours, std::string::npos);
+  EXPECT_EQ(md.find("## Libraries"), std::string::npos);
+  EXPECT_NE(md.find("sphere/example_c.textbook/f64", yours), std::string::npos);
+}
+
 // The transformed generators of the plugin's ray families run its routines
 // under every strategy, beside the built-ins': none is left with "no valid
 // case", and the report ranks them.
