@@ -120,13 +120,32 @@ class _In:
         return b
 
 
+_HEAD = struct.Struct("<IIIIBBBBii4x")
+_TAIL = struct.Struct("<II8x")
+_PAIR = struct.Struct("<II")
+_ZERO_X87 = b"\0" * 16
+
+
 def _answer(seq, index, hit=False, t=0.0, applicable=True, triangle=-1, hits=(), fault="", outside_range=False):
-    f = fault.encode("utf-8")[:4096]
-    head = struct.pack("<IIIIBBBBii4x", _ANSWER, seq, index, 0, 1 if hit else 0, 0, 1 if applicable else 0,
-                       1 if outside_range else 0, 0,
-                       triangle)
-    body = _x87(t) + _x87(0.0) * 4 + struct.pack("<II8x", len(hits), len(f))
-    return head + body + b"".join(struct.pack("<i", h) for h in hits) + f
+    f = fault.encode("utf-8")[:4096] if fault else b""
+    head = _HEAD.pack(_ANSWER, seq, index, 0, 1 if hit else 0, 0, 1 if applicable else 0, 1 if outside_range else 0,
+                      0, triangle)
+    body = (_x87(t) if t else _ZERO_X87) + _ZERO_X87 * 4 + _TAIL.pack(len(hits), len(f))
+    if hits:
+        body += struct.pack("<%di" % len(hits), *hits)
+    return head + body + f
+
+
+# The answer of a ray routine that missed or hit at t (no triangles, no
+# fault): the common case, built from two packed halves.
+_MISS_TAIL = _ZERO_X87 * 5 + _TAIL.pack(0, 0)
+_HIT_TAIL = _ZERO_X87 * 4 + _TAIL.pack(0, 0)
+
+
+def _ray_answer(seq, index, t):
+    if t is None:
+        return _HEAD.pack(_ANSWER, seq, index, 0, 0, 0, 1, 0, 0, -1) + _MISS_TAIL
+    return _HEAD.pack(_ANSWER, seq, index, 0, 1, 0, 1, 0, 0, -1) + _x87(t) + _HIT_TAIL
 
 
 def _call(r, reals, ints):
@@ -169,7 +188,7 @@ def run(name):
         cases = []
         reals, ints = [], []
         for i in range(n):
-            nr, ni = struct.unpack("<II", inp.read(8))
+            nr, ni = _PAIR.unpack(inp.read(8))
             if nr & _SAME_TAIL:
                 reals = list(struct.unpack("<%dd" % _RAY_REALS, inp.read(8 * _RAY_REALS))) + reals[_RAY_REALS:]
             else:
@@ -177,14 +196,27 @@ def run(name):
                 ints = list(struct.unpack("<%dq" % ni, inp.read(8 * ni)))
             cases.append((reals, ints))
         pending, last = [], time.monotonic()
+        f32 = r["type"] == "f32"
+        fast = not r.get("mesh")
+        call = r["call"]
         for i, (reals, ints) in enumerate(cases):
             try:
-                a = _call(r, reals, ints)
+                if fast:  # a ray routine: t, None, or one of the markers
+                    res = call([_f32(x) for x in reals] if f32 else reals)
+                    if res is None or (res is not NOT_APPLICABLE and res is not OUTSIDE_RANGE):
+                        t = None if res is None else float(res)
+                        pending.append(_ray_answer(seq, i, _f32(t) if f32 and t is not None else t))
+                        a = None
+                    else:
+                        a = _call(r, reals, ints)
+                else:
+                    a = _call(r, reals, ints)
             except Exception as e:  # the routine's own failure: a finding on this case
                 a = {"fault": "crash:exception " + type(e).__name__}
+            if a is not None:
+                pending.append(_answer(seq, i, **a))
             # Answers go out at least every tenth of a second (graze's deadline
             # for the next answer is the case timeout and half a second).
-            pending.append(_answer(seq, i, **a))
             now = time.monotonic()
             if now - last >= 0.1 or len(pending) >= 512:
                 out.write(b"".join(pending))
