@@ -145,12 +145,20 @@ DiffResult diff(const json& old_s, const json& new_s, const std::vector<Conditio
       double n = 0, b = 0;
       if (!lookup(r, c.path, n)) continue;
       seen[ci] = true;
-      if (o) lookup(*o, c.path, b);
+      const bool has_baseline = o && lookup(*o, c.path, b);
+      // A change is measured against a baseline: a routine new to this run
+      // has none, so a relative condition does not apply to it (an absolute
+      // one does).
+      if (c.relative && !has_baseline) continue;
       const double x = c.relative ? n - b : n;
       if (holds(x, c.op, c.value)) {
         char v[256];
-        std::snprintf(v, sizeof v, "%s: %s = %.6g (was %.6g) meets %s", name.c_str(), c.path.c_str(), n, b,
-                      c.text.c_str());
+        if (has_baseline)
+          std::snprintf(v, sizeof v, "%s: %s = %.6g (was %.6g) meets %s", name.c_str(), c.path.c_str(), n, b,
+                        c.text.c_str());
+        else
+          std::snprintf(v, sizeof v, "%s: %s = %.6g (new: no baseline) meets %s", name.c_str(), c.path.c_str(), n,
+                        c.text.c_str());
         res.violations.push_back(v);
       }
     }

@@ -39,6 +39,18 @@ TEST(Diff, RelativeConditionComparesWithTheOldSummary) {
   EXPECT_EQ(graze::diff(summary(0, 10), summary(0, 12.5), parse_conditions("bits.p99>+2"), t).violations.size(), 1u);
 }
 
+// A routine the baseline does not have: a relative condition has nothing to
+// compare with and does not apply; an absolute one does, and says "new".
+TEST(Diff, ARoutineWithoutABaselineIsNewNotComparedWithZero) {
+  std::ostringstream t;
+  const json none = {{"schema", "graze.run/1"}, {"routines", json::array()}};
+  EXPECT_TRUE(graze::diff(none, summary(3, 10), parse_conditions("misclassified>+0"), t).violations.empty());
+  const auto v = graze::diff(none, summary(3, 10), parse_conditions("misclassified>0"), t).violations;
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NE(v[0].find("(new: no baseline)"), std::string::npos) << v[0];
+  EXPECT_NE(t.str().find("new"), std::string::npos);
+}
+
 TEST(Diff, AbsoluteConditionLooksAtTheNewSummary) {
   std::ostringstream t;
   EXPECT_EQ(graze::diff(summary(5, 1), summary(5, 1), parse_conditions("misclassified>0"), t).violations.size(), 1u);
