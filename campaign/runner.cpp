@@ -71,7 +71,8 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   // Given cases are put back by with_given_cases; a store keeps a worst
   // case by its index and annotation only (regenerated when it is read), so
   // its inputs' JSON is not built while the chunk runs.
-  if (!opt.generator || !opt.db.empty())
+  // (Given cases in a store keep theirs: no generator can make them again.)
+  if (opt.generator ? !opt.db.empty() : opt.db.empty())
     for (auto& st : cr_out.stats) st.keep_case_json = false;
   const std::uint64_t chunk_first = chunk * opt.chunk, chunk_last = std::min(positions, chunk_first + opt.chunk);
   const std::uint64_t len = chunk_last - chunk_first;
@@ -177,10 +178,14 @@ nlohmann::json with_generated_case(const gen::Generator& g, std::uint64_t seed, 
 
 // A store campaign's findings (its chunks keep worst cases without their
 // inputs, compute_chunk): each finding's case generated again, once per case.
-std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr) {
+// A chunk's findings, under the campaign's generator name (a given cases
+// file's "file:NAME#HASH"); a given case's inputs are kept in its worst-case
+// item (compute_chunk), a generated one's made again from its index.
+std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr, const std::string& generator) {
   std::vector<Finding> out;
   std::map<std::uint64_t, nlohmann::json> made;
   auto with_case = [&](const WorstCase& w) {
+    if (!opt.generator) return w.item;
     auto it = made.find(w.index);
     if (it == made.end()) it = made.emplace(w.index, with_generated_case(*opt.generator, opt.seed, w)).first;
     return it->second;
@@ -188,8 +193,7 @@ std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr) {
   for (std::size_t k = 0; k < opt.routines.size(); ++k) {
     const RoutineStats& st = cr.stats[k];
     auto add = [&](const WorstCase& w) {
-      out.push_back({opt.routines[k]->name, opt.generator ? opt.generator->name : "file", w.reason, w.bits, w.index,
-                     with_case(w)});
+      out.push_back({opt.routines[k]->name, generator, w.reason, w.bits, w.index, with_case(w)});
     };
     for (const auto& w : st.worst_misclassified) add(w);
     for (const auto& w : st.worst_errors)
@@ -344,6 +348,18 @@ nlohmann::json decisions_since(const std::vector<exact::DecisionCount>& before) 
 
 }  // namespace
 
+// Given cases in a store: the campaign is named by the file and its
+// content ("file:NAME#HASH", FNV-1a of the cases as graze writes them), so
+// that --resume continues only the same cases, and the report names it.
+static std::string given_cases_name(const RunOptions& opt) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const Case& c : opt.cases)
+    for (unsigned char ch : to_json_line(c) + "\n") h = (h ^ ch) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return "file:" + opt.cases_source + "#" + hex;
+}
+
 nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto decisions_before = exact::decision_counts();
@@ -358,10 +374,11 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   // (computed, not listed: --count 1e12 --chunk 1 costs no memory).
   std::vector<std::uint64_t> done;
   std::uint64_t done_before = 0;
+  const std::string campaign_name = opt.generator ? opt.generator->name : given_cases_name(opt);
   if (!opt.db.empty()) {
-    if (!opt.generator) throw StoreError("--db needs a generator (given cases have no campaign to resume)");
     store = std::make_unique<Store>(opt.db, true);
-    RunKey key{opt.generator->name, opt.seed, opt.count, opt.shard, opt.shards, opt.routine_patterns,
+    RunKey key{campaign_name, opt.generator ? opt.seed : 0,
+               opt.generator ? opt.count : opt.cases.size(), opt.shard, opt.shards, opt.routine_patterns,
                std::string(exact::to_string(opt.method)), opt.chunk};
     run_id = store->find_run(key);
     if (run_id >= 0 && !opt.resume)
@@ -468,7 +485,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
       ChunkResult cr = std::move(mine);
       const std::uint64_t in_chunk = std::min(positions, (chunk + 1) * opt.chunk) - chunk * opt.chunk;
       if (store) {
-        const auto fs = findings_of(opt, cr);
+        const auto fs = findings_of(opt, cr, campaign_name);
         // The worst cases are kept by index and annotation only (no case
         // JSON was built, compute_chunk): regenerated when the store is read.
         std::vector<std::pair<std::string, RoutineStats>> states;

@@ -725,8 +725,12 @@ int cmd_run(const RunArgs& a) {
     std::cerr << "graze run: --shards needs --shard auto (or give --shard i/N)\n";
     return kUsage;
   }
-  if ((opt.resume || opt.shards > 1) && !opt.generator) {
-    std::cerr << "graze run: --resume and --shard need --generator\n";
+  if (opt.shards > 1 && !opt.generator) {
+    std::cerr << "graze run: --shard needs --generator\n";
+    return kUsage;
+  }
+  if (opt.resume && !opt.generator && opt.db.empty()) {
+    std::cerr << "graze run: --resume needs --db\n";
     return kUsage;
   }
   opt.threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());

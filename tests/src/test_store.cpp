@@ -366,6 +366,42 @@ TEST(StoreVersions, Format2SavesByName) {
   EXPECT_EQ(RoutineStats::from_state(k).wrong_root, 0u);
 }
 
+// Given cases go into a campaign too: the store's figures are those of the
+// same cases generated; the campaign is named by the file and its content,
+// so that --resume continues it and a changed file is another campaign;
+// its findings keep their inputs (no generator can make them again).
+TEST(Store, GivenCasesAreACampaignNamedByTheirFile) {
+  TempDir d;
+  std::ostringstream log;
+  RunOptions g = options("sphere/grazing", "sphere/textbook/*", 500);
+  const auto generated = run(g, log);
+  RunOptions c = g;
+  c.generator = nullptr;
+  for (std::uint64_t i = 0; i < 500; ++i) c.cases.push_back(gen::generate(*g.generator, g.seed, i));
+  c.cases_source = "mine.jsonl";
+  c.db = d / "c.db";
+  const auto stored = run(c, log);
+  ASSERT_EQ(stored["routines"].size(), generated["routines"].size());
+  for (std::size_t i = 0; i < stored["routines"].size(); ++i) {
+    auto a = stored["routines"][i], b = generated["routines"][i];
+    for (auto* j : {&a, &b}) j->erase("worst");
+    EXPECT_EQ(a, b) << a["routine"];
+  }
+  Store s(c.db, false);
+  ASSERT_EQ(s.runs().size(), 1u);
+  EXPECT_EQ(s.runs()[0].key.generator.rfind("file:mine.jsonl#", 0), 0u) << s.runs()[0].key.generator;
+  ASSERT_GT(s.finding_count(), 0u);
+  for (const auto& f : s.findings()) EXPECT_TRUE(f.case_json.contains("kind")) << f.routine;
+  // The same cases again: this campaign, which --resume continues.
+  EXPECT_THROW(run(c, log), StoreError);
+  c.resume = true;
+  EXPECT_NO_THROW(run(c, log));
+  // Other cases: another campaign.
+  c.resume = false;
+  c.cases.pop_back();
+  EXPECT_NO_THROW(run(c, log));
+}
+
 TEST(Store, FindingsAreDeduplicated) {
   TempDir d;
   Store s(d / "f.db", true);
