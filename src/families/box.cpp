@@ -32,21 +32,20 @@ namespace {
 
 using nlohmann::json;
 
+// The oracle's input: the ray and the six halfspaces (hs must outlive it).
+exact::PolyhedronInput box_input(const BoxCase& b, const std::array<std::array<double, 4>, 6>& hs) {
+  exact::PolyhedronInput in{};
+  for (int i = 0; i < 3; ++i) in.o[i] = b.ray.o[i], in.d[i] = b.ray.d[i];
+  in.halfspaces = hs.data();
+  in.count = 6;
+  return in;
+}
+
 template <class T> fp::Box<T> box_of(const BoxCase& b) {
   return {{static_cast<T>(b.lo[0]), static_cast<T>(b.lo[1]), static_cast<T>(b.lo[2])},
           {static_cast<T>(b.hi[0]), static_cast<T>(b.hi[1]), static_cast<T>(b.hi[2])}};
 }
 
-template <class T> Answer interval_answer(const fp::PolyAnswer<T>& p) {
-  Answer a;
-  a.hit = p.kind != fp::PolyAnswer<T>::miss;
-  a.inside = p.kind == fp::PolyAnswer<T>::inside;
-  if (a.hit) {
-    a.t = p.t0;
-    a.t1 = p.t1;
-  }
-  return a;
-}
 
 // The case's fields, once (src/case_fields.hpp).
 struct BoxFields {
@@ -72,28 +71,8 @@ class BoxFamily final : public FieldFamily<BoxCase, BoxFields, Family> {
   Ray* ray(Case& c) const override { return &c.as<BoxCase>().ray; }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
-    const auto& b = c.as<BoxCase>();
-    const auto hs = box_halfspaces(b);
-    exact::PolyhedronInput in{};
-    for (int i = 0; i < 3; ++i) in.o[i] = b.ray.o[i], in.d[i] = b.ray.d[i];
-    in.halfspaces = hs.data();
-    in.count = 6;
-    exact::PolyhedronResult r = exact::polyhedron(in, formats, m);
-    ExactAnswer e;
-    e.verdict = std::string(exact::to_string(r.verdict));
-    e.boundary = r.boundary;
-    e.has_t = r.has_t0;
-    e.t = r.t0;
-    e.cancellation_bits = r.cancellation_bits;
-    e.grazing = r.grazing;
-    e.normal = r.normal;
-    if (r.has_t0 && r.t0_exact) {
-      e.has_surface = true, e.surface_t = r.t0, e.surface_exact = r.t0_exact;
-    } else if (r.verdict == exact::PolyVerdict::inside && r.t1_exact) {
-      e.has_surface = true, e.surface_t = r.t1, e.surface_exact = r.t1_exact;
-    }
-    e.detail = std::move(r);
-    return e;
+    const auto hs = box_halfspaces(c.as<BoxCase>());
+    return interval_exact_answer(exact::polyhedron(box_input(c.as<BoxCase>(), hs), formats, m));
   }
   void classify(const ExactAnswer& e, json& j) const override { classify_interval(e, j); }
   void describe_exact(const ExactAnswer& e, json& j) const override {
@@ -155,13 +134,8 @@ class BoxFamily final : public FieldFamily<BoxCase, BoxFields, Family> {
   }
 
   std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
-    const auto& b = c.as<BoxCase>();
-    const auto hs = box_halfspaces(b);
-    exact::PolyhedronInput in{};
-    for (int i = 0; i < 3; ++i) in.o[i] = b.ray.o[i], in.d[i] = b.ray.d[i];
-    in.halfspaces = hs.data();
-    in.count = 6;
-    return exact::polyhedron_intermediates(in);
+    const auto hs = box_halfspaces(c.as<BoxCase>());
+    return exact::polyhedron_intermediates(box_input(c.as<BoxCase>(), hs));
   }
 };
 

@@ -54,19 +54,8 @@ template <class T> std::vector<fp::Halfspace<T>> halfspaces(const Case& c, const
 }
 
 template <class T>
-Answer interval_answer(const fp::PolyAnswer<T>& p) {
-  Answer a;
-  a.hit = p.kind != fp::PolyAnswer<T>::miss;
-  a.inside = p.kind == fp::PolyAnswer<T>::inside;
-  if (a.hit) {
-    a.t = p.t0;
-    a.t1 = p.t1;
-  }
-  return a;
-}
-template <class T>
 Answer interval_answer(const std::optional<fp::PolyAnswer<T>>& p) {
-  return p ? interval_answer(*p) : adapt::not_applicable();
+  return p ? graze::interval_answer(*p) : adapt::not_applicable();
 }
 
 bool inside(const exact::PolyhedronResult& r) {
@@ -101,6 +90,24 @@ Outcome judge_first_surface(Scalar s, const Answer& a, const exact::PolyhedronRe
 }
 
 }  // namespace
+
+ExactAnswer interval_exact_answer(exact::PolyhedronResult r) {
+  ExactAnswer e;
+  e.verdict = std::string(exact::to_string(r.verdict));
+  e.boundary = r.boundary;
+  e.has_t = r.has_t0;
+  e.t = r.t0;
+  e.cancellation_bits = r.cancellation_bits;
+  e.grazing = r.grazing;
+  e.normal = r.normal;
+  if (r.has_t0 && r.t0_exact) {
+    e.has_surface = true, e.surface_t = r.t0, e.surface_exact = r.t0_exact;
+  } else if (r.verdict == exact::PolyVerdict::inside && r.t1_exact) {  // leaving through t1
+    e.has_surface = true, e.surface_t = r.t1, e.surface_exact = r.t1_exact;
+  }
+  e.detail = std::move(r);
+  return e;
+}
 
 Outcome judge_interval(const Routine& r, const Answer& a, const ExactAnswer& ex) {
   if (auto o = settled_before_comparing(a, ex)) return *o;
@@ -189,22 +196,7 @@ class PolyhedronFamily final : public FieldFamily<PolyhedronCase, PolyhedronFiel
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = polyhedron_input(c.as<PolyhedronCase>());
     set_transform(in, c, formats);
-    exact::PolyhedronResult r = exact::polyhedron(in, formats, m);
-    ExactAnswer e;
-    e.verdict = std::string(exact::to_string(r.verdict));
-    e.boundary = r.boundary;
-    e.has_t = r.has_t0;
-    e.t = r.t0;
-    e.cancellation_bits = r.cancellation_bits;
-    e.grazing = r.grazing;
-    e.normal = r.normal;
-    if (r.has_t0 && r.t0_exact) {
-      e.has_surface = true, e.surface_t = r.t0, e.surface_exact = r.t0_exact;
-    } else if (r.verdict == exact::PolyVerdict::inside && r.t1_exact) {  // leaving through t1
-      e.has_surface = true, e.surface_t = r.t1, e.surface_exact = r.t1_exact;
-    }
-    e.detail = std::move(r);
-    return e;
+    return interval_exact_answer(exact::polyhedron(in, formats, m));
   }
   bool transformable() const override { return true; }
   void classify(const ExactAnswer& e, json& j) const override { classify_interval(e, j); }

@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "float/polyhedron.hpp"
 #include "src/family.hpp"
+#include "src/registry.hpp"
 
 namespace graze {
 
@@ -20,6 +22,22 @@ struct PolyhedronCase {
 // The oracle's plain-struct input (pointing into c).
 exact::PolyhedronInput polyhedron_input(const PolyhedronCase& c);
 
+// A routine's interval (float/polyhedron.hpp) as an Answer: hit (or inside)
+// with t = t0 and t1.
+template <class T> Answer interval_answer(const fp::PolyAnswer<T>& p) {
+  Answer a;
+  a.hit = p.kind != fp::PolyAnswer<T>::miss;
+  a.inside = p.kind == fp::PolyAnswer<T>::inside;
+  if (a.hit) {
+    a.t = p.t0;
+    a.t1 = p.t1;
+  }
+  return a;
+}
+
+// The oracle's interval result in ExactAnswer's common terms (the verdict,
+// t0 as t, the surface point: t0, or t1 from inside), the whole in detail.
+ExactAnswer interval_exact_answer(exact::PolyhedronResult r);
 // The interval contract's judgement (the polyhedron family's and the box
 // family's): hit or inside, then the worse of t0 and t1; entering taken for
 // inside, or the reverse, a wrong root; boundary cases settled first.
