@@ -4,11 +4,8 @@
 # BVH node test leaves) on each box generator, f32 and f64.
 # Usage: docs/measure/box-table.sh [BUILD] [COUNT]
 set -eu
-build=${1:-build}
-count=${2:-100000}
-graze="$build/bin/graze"
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+default_count=100000
+. "$(dirname "$0")/common.sh"
 gens="uniform edges axis-parallel origin-on flat grazing far"
 for g in $gens; do
   "$graze" run --generator "box/$g" --count "$count" --seed 1 --routines 'box/*/f32,box/*/f64' --json "$out/$g.json" --quiet

@@ -4,11 +4,8 @@
 # elephant (build/meshes/elephant.off, which ./bootstrap.sh puts there).
 # Usage: docs/measure/library-elephant.sh [BUILD] [COUNT]
 set -eu
-build=$(cd "${1:-build}" && pwd)
-count=${2:-10000}
-graze="$build/bin/graze"
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+default_count=10000
+. "$(dirname "$0")/common.sh"
 plugins=""
 for p in embree bullet ode cgal osg; do
   [ -f "$build/plugins/$p.so" ] && plugins="$plugins --plugin $build/plugins/$p.so"

@@ -5,12 +5,9 @@
 # generators, each beside a built-in routine of the same type.
 # Usage: docs/measure/library-js.sh [BUILD] [COUNT]
 set -eu
-build=${1:-build}
-count=${2:-20000}
-graze="$build/bin/graze"
+default_count=20000
+. "$(dirname "$0")/common.sh"
 js=plugins/js
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
 run() {  # generator, routines, plugins...
   g=$1 r=$2
   shift 2

@@ -5,11 +5,8 @@
 # cases inside each routine's contract), per generator.
 # Usage: docs/measure/library-polyhedra.sh [BUILD] [COUNT]
 set -eu
-build=${1:-build}
-count=${2:-100000}
-graze="$build/bin/graze"
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+default_count=100000
+. "$(dirname "$0")/common.sh"
 gens="boxes uniform edges near-parallel far origin-on"
 for g in $gens; do
   "$graze" run --plugin "$build/plugins/bullet.so" --plugin "$build/plugins/ode.so" \

@@ -4,12 +4,9 @@
 # (plugins/osg/osg.cpp: L, scaled by GRAZE_OSG_SEGMENT_SCALE), for
 # docs/libraries.md. Usage: docs/measure/osg-segment-length.sh [BUILD] [COUNT]
 set -eu
-build=${1:-build}
-count=${2:-100000}
-graze="$build/bin/graze"
+default_count=100000
+. "$(dirname "$0")/common.sh"
 plugin="$build/plugins/osg.so"
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
 printf '| segment | %s | %s | %s |\n|---|---|---|---|\n' linesegment linesegment-kdtree linesegment-float
 for scale in 0.5 1 2 4 16 64; do
   GRAZE_OSG_SEGMENT_SCALE=$scale "$graze" run --plugin "$plugin" --routines 'mesh/osg.*' --generator mesh/seams \

@@ -5,11 +5,8 @@
 # and wrong objects of 1% or more (f64).
 # Usage: docs/measure/spawn-table.sh [BUILD] [COUNT]
 set -eu
-build=${1:-build}
-count=${2:-10000}
-graze="$build/bin/graze"
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+default_count=10000
+. "$(dirname "$0")/common.sh"
 gens="terminator thin-wall nested plane-far scale"
 for g in $gens; do
   "$graze" run --generator "spawn/$g" --count "$count" --seed 1 --routines 'spawn/*' --json "$out/$g.json" --quiet

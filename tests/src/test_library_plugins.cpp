@@ -334,17 +334,20 @@ TEST(OsgPlugin, MeshHeadOnMissSharedEdgeAndDirection) {
 // ---------------------------------------------------------------- three.js (a JavaScript worker)
 
 const std::string js_dir = GRAZE_JS_PLUGIN_DIR;
-bool have_three() { return std::filesystem::exists(js_dir + "/node_modules/three") && std::system("node --version >/dev/null 2>&1") == 0; }
-
-nlohmann::json replay_js(const std::string& routines, const std::string& c) {
-  return replay_with(js_dir + "/three.mjs", routines, c);
+// A JavaScript adapter's package installed (npm ci --prefix plugins/js), and Node.
+bool have_js(const std::string& package) {
+  return std::filesystem::exists(js_dir + "/node_modules/" + package) && std::system("node --version >/dev/null 2>&1") == 0;
 }
+nlohmann::json replay_worker(const std::string& file, const std::string& routines, const std::string& c) {
+  return replay_with(js_dir + "/" + file, routines, c);
+}
+nlohmann::json replay_js(const std::string& routines, const std::string& c) { return replay_worker("three.mjs", routines, c); }
 
 // three.js r185 and r188: head on, beside, through the shared edge, a
 // direction that is not unit. JavaScript numbers are doubles and these
 // cases are exact in double: t is exact.
 TEST(ThreePlugin, MeshHeadOnMissSharedEdgeAndDirection) {
-  if (!have_three()) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
   const auto both = answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"));
   ASSERT_EQ(both.size(), 2u);
   for (const auto& s : both) {
@@ -364,7 +367,7 @@ TEST(ThreePlugin, MeshHeadOnMissSharedEdgeAndDirection) {
 // The sphere test asks for a unit direction: the adapter normalises d and
 // gives t along d; from inside, three answers the exit.
 TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
-  if (!have_three()) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
   for (const auto& s : answers(replay_js("sphere/three.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,2]},"center":[0,0,0],"radius":1})")))
     EXPECT_EQ(s.t, 2.0);
   for (const auto& s : answers(replay_js("sphere/three.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,1]},"center":[0,0,0],"radius":1})")))
@@ -374,13 +377,6 @@ TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
 }
 
 // ---------------------------------------------------------------- Babylon.js, three-mesh-bvh, Rapier (JavaScript workers)
-
-bool have_js(const std::string& package) {
-  return std::filesystem::exists(js_dir + "/node_modules/" + package) && std::system("node --version >/dev/null 2>&1") == 0;
-}
-nlohmann::json replay_worker(const std::string& file, const std::string& routines, const std::string& c) {
-  return replay_with(js_dir + "/" + file, routines, c);
-}
 
 // Babylon's triangle test: head on, a direction that is not unit (t along
 // d), beside the quad; through the shared edge a hit; and its epsilon

@@ -203,12 +203,14 @@ def run(name):
             try:
                 if fast:  # a ray routine: t, None, or one of the markers
                     res = call([_f32(x) for x in reals] if f32 else reals)
-                    if res is None or (res is not NOT_APPLICABLE and res is not OUTSIDE_RANGE):
+                    if res is NOT_APPLICABLE:
+                        a = {"applicable": False}
+                    elif res is OUTSIDE_RANGE:
+                        a = {"outside_range": True}
+                    else:
                         t = None if res is None else float(res)
                         pending.append(_ray_answer(seq, i, _f32(t) if f32 and t is not None else t))
                         a = None
-                    else:
-                        a = _call(r, reals, ints)
                 else:
                     a = _call(r, reals, ints)
             except Exception as e:  # the routine's own failure: a finding on this case
