@@ -402,18 +402,23 @@ Worker& thread_worker(const std::string& path, double timeout) {
 }
 
 // Every case as the routine of type `type` sees it (encode_seen: a strategy's
-// view in place of the case's numbers); the caller has left out the cases it
-// cannot be given.
-Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>& cs) {
+// view in place of the case's numbers); a case it cannot be given is left
+// out, and ok[i] says which were sent.
+Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>& cs, std::vector<char>& ok) {
   Encoded e;
   thread_local PluginCase pc;
   e.offsets.reserve(cs.size());
   thread_local PluginCase last;
   e.whole.reserve(cs.size());
-  for (const Case* c : cs) {
+  ok.assign(cs.size(), 1);
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const Case* c = cs[i];
+    if (!plugin_abi::encode_seen(f, type, *c, pc)) {
+      ok[i] = 0;
+      continue;
+    }
     const std::size_t index = e.offsets.size();
     e.offsets.push_back(e.bytes.size());
-    plugin_abi::encode_seen(f, type, *c, pc);
     if (index > 0 && pc.reals.size() > kSameTailAbove && pc.reals.size() == last.reals.size() && pc.ints == last.ints &&
         std::equal(pc.reals.begin() + kRayReals, pc.reals.end(), last.reals.begin() + kRayReals)) {
       e.whole.push_back(e.whole.back());
@@ -442,22 +447,14 @@ Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>&
 
 // Whether a case can be given to a routine of type `type` (a strategy's view
 // cannot be given to an f80 routine, nor a world object of another shape).
-bool encodable(const Family& f, Scalar type, const Case& c) {
-  if (!c.view) return true;
-  thread_local PluginCase probe;
-  return plugin_abi::encode_seen(f, type, c, probe);
-}
-
 // A batch with the cases that cannot be given answered "not applicable" and
-// the others sent in one request.
+// the others sent in one request (each case encoded once).
 std::vector<Answer> run_given(const Family& f, Scalar type, const std::vector<const Case*>& cs,
                               const std::function<std::vector<Answer>(const Encoded&)>& send) {
-  std::vector<const Case*> sent;
-  std::vector<char> ok(cs.size());
-  for (std::size_t i = 0; i < cs.size(); ++i)
-    if ((ok[i] = encodable(f, type, *cs[i]))) sent.push_back(cs[i]);
-  if (sent.size() == cs.size()) return send(encode_all(f, type, cs));
-  const std::vector<Answer> got = sent.empty() ? std::vector<Answer>{} : send(encode_all(f, type, sent));
+  std::vector<char> ok;
+  const Encoded e = encode_all(f, type, cs, ok);
+  if (e.offsets.size() == cs.size()) return send(e);
+  const std::vector<Answer> got = e.offsets.empty() ? std::vector<Answer>{} : send(e);
   std::vector<Answer> out(cs.size());
   for (std::size_t i = 0, k = 0; i < cs.size(); ++i) {
     if (ok[i]) out[i] = got.at(k++);
