@@ -270,7 +270,7 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
     opt.generator = gen::find_generator(row.key.generator);
     opt.seed = row.key.seed;
     opt.method = row.key.oracle == "reference" ? exact::Method::reference
-                 : row.key.oracle == "fast"    ? exact::Method::fast
+                 : row.key.oracle == "integer" ? exact::Method::integer
                                                : exact::Method::filtered;
     count = std::max(count, row.key.count);
     // A run's totals at a time (an older store's chunk states merged as

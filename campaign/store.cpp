@@ -280,10 +280,10 @@ Store::~Store() {
 
 std::int64_t Store::find_run(const RunKey& k) {
   Stmt s(db_, "SELECT id FROM runs WHERE generator=? AND seed=? AND count=? AND shard=? AND shards=? AND routines=? AND"
-              " oracle=? AND chunk=?");
+              " (oracle=? OR (oracle='fast' AND ?='integer')) AND chunk=?");
   s.bind(1, k.generator).bind(2, static_cast<std::int64_t>(k.seed)).bind(3, static_cast<std::int64_t>(k.count));
   s.bind(4, static_cast<std::int64_t>(k.shard)).bind(5, static_cast<std::int64_t>(k.shards)).bind(6, k.routines);
-  s.bind(7, k.oracle).bind(8, static_cast<std::int64_t>(k.chunk));
+  s.bind(7, k.oracle).bind(8, k.oracle).bind(9, static_cast<std::int64_t>(k.chunk));
   return s.step() ? s.i64(0) : -1;
 }
 
@@ -291,10 +291,10 @@ std::int64_t Store::add_run(const RunKey& k) {
   // One campaign (generator, seed, count, routines, oracle) in one layout:
   // its shards i/N beside an unsharded run, or shards of another N, would be
   // summed into a campaign counted twice.
-  Stmt c(db_, "SELECT shard, shards FROM runs WHERE generator=? AND seed=? AND count=? AND routines=? AND oracle=? AND "
-              "shards<>?");
+  Stmt c(db_, "SELECT shard, shards FROM runs WHERE generator=? AND seed=? AND count=? AND routines=? AND "
+              "(oracle=? OR (oracle='fast' AND ?='integer')) AND shards<>?");
   c.bind(1, k.generator).bind(2, static_cast<std::int64_t>(k.seed)).bind(3, static_cast<std::int64_t>(k.count));
-  c.bind(4, k.routines).bind(5, k.oracle).bind(6, static_cast<std::int64_t>(k.shards));
+  c.bind(4, k.routines).bind(5, k.oracle).bind(6, k.oracle).bind(7, static_cast<std::int64_t>(k.shards));
   if (c.step()) {
     auto layout = [](std::int64_t i, std::int64_t n) { return n > 1 ? "shard " + std::to_string(i) + "/" + std::to_string(n) : std::string("unsharded"); };
     throw StoreError(path_ + ": holds this campaign " + layout(c.i64(0), c.i64(1)) + "; a " +
@@ -443,6 +443,7 @@ std::vector<Store::RunRow> Store::runs() {
     r.key = {s.text(1), static_cast<std::uint64_t>(s.i64(2)), static_cast<std::uint64_t>(s.i64(3)),
              static_cast<unsigned>(s.i64(4)), static_cast<unsigned>(s.i64(5)), s.text(6), s.text(7),
              static_cast<std::uint64_t>(s.i64(8))};
+    if (r.key.oracle == "fast") r.key.oracle = "integer";  // the integer method's name in stores before 2026-12-24
     v.push_back(r);
   }
   return v;

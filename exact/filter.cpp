@@ -50,7 +50,7 @@ void count(Decision d, bool filtered, unsigned long long n) {
 
 std::string_view to_string(Method m) {
   switch (m) {
-    case Method::fast: return "fast";
+    case Method::integer: return "integer";
     case Method::reference: return "reference";
     case Method::filtered: return "filtered";
   }

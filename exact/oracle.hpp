@@ -35,7 +35,7 @@ struct BadInput : std::invalid_argument {
 
 // Which exact method answers. Both are exact and must agree on every case
 // (tests/exact/test_methods.cpp checks it):
-//  - fast: integers on doubles scaled to a common power of two (GMP mpz, no
+//  - integer: integers on doubles scaled to a common power of two (GMP mpz, no
 //    gcds), verdicts from exact signs (Vieta: the signs of a, b, c give the
 //    roots' signs), and rounding settled by a proven MPFR enclosure, falling
 //    back to exact comparison where the enclosure straddles a midpoint;
@@ -44,10 +44,11 @@ struct BadInput : std::invalid_argument {
 //  - filtered: a floating-point stage first (exact/filter.hpp: double-word
 //    arithmetic with a proven error bound on every value), answering each
 //    decision and rounding only where its bound proves the answer, and the
-//    fast method wherever it cannot (tests/exact/test_methods.cpp checks all
-//    three agree). Families without a filter yet answer by the fast method.
-enum class Method { fast, reference, filtered };
-std::string_view to_string(Method m);  // "fast", "reference", "filtered"
+//    integer method wherever it cannot (tests/exact/test_methods.cpp checks
+//    all three agree). Families without a filter yet answer by the integer
+//    method; reference differs from integer for the quadric families alone.
+enum class Method { integer, reference, filtered };
+std::string_view to_string(Method m);  // "integer", "reference", "filtered"
 
 // Per decision of the filtered method (a name such as "quadric.signs"), how
 // often its filter answered and how often it fell to the exact stage, over
@@ -59,7 +60,7 @@ struct DecisionCount {
 };
 std::vector<DecisionCount> decision_counts();
 
-// How often the fast method's rounding filter decided alone, and how often
+// How often the integer method's rounding filter decided alone, and how often
 // it fell back to exact comparison (process-wide counters).
 struct FilterStats {
   unsigned long long filtered = 0, exact = 0;
@@ -193,8 +194,8 @@ struct RayQuadricResult {
 
 // Preconditions (BadInput otherwise): finite inputs, d ≠ 0, radius > 0; a
 // quadric's coefficients not all zero.
-RayQuadricResult sphere(const SphereInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
-RayQuadricResult quadric(const QuadricInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+RayQuadricResult sphere(const SphereInput& in, unsigned formats = kAllFormats, Method m = Method::integer);
+RayQuadricResult quadric(const QuadricInput& in, unsigned formats = kAllFormats, Method m = Method::integer);
 
 // ------------------------------------------------------------ quadratic
 
@@ -209,13 +210,13 @@ struct QuadraticResult {
   double grazing = std::numeric_limits<double>::quiet_NaN();  // −Δ / max(b², |4ac|)
 };
 QuadraticResult quadratic(double a, double b, double c, unsigned formats = kAllFormats,
-                          Method m = Method::fast);
+                          Method m = Method::integer);
 
 // The exact value of (−b + sign·√(b² − 4ac)) / (2a) (Herbie's quadp for
 // sign = +1, quadm for −1); nullopt where it is not a real number (a = 0 or
 // b² − 4ac < 0).
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign,
-                                        unsigned formats = kAllFormats, Method m = Method::fast);
+                                        unsigned formats = kAllFormats, Method m = Method::integer);
 // Where b² − 4ac > 0 and a ≠ 0, that value is one of the quadratic's two
 // roots: the larger when sign and a agree (sign/(2a) > 0), else the smaller —
 // the one rule of every method and of the expression routines' judge, which
@@ -278,7 +279,7 @@ struct PolyhedronResult {
   Normal normal;  // with kNormal: the halfspace through which the ray enters at t0, when it is one
 };
 
-PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats = kAllFormats, Method m = Method::integer);
 
 // ------------------------------------------------------------ polygon, mesh
 
@@ -317,7 +318,7 @@ struct PolygonResult {
   double grazing = std::numeric_limits<double>::quiet_NaN();
   Normal normal;  // with kNormal: Newell's normal of the polygon (hit, edge, vertex)
 };
-PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats, Method m = Method::integer);
 // A polygon's validity alone (PolygonResult::valid and error, for any ray),
 // decided by exact predicates on the doubles where they can, else by the
 // integers; no decision is counted (generators call it, not the oracle).
@@ -370,7 +371,7 @@ struct MeshResult {
   double grazing = std::numeric_limits<double>::quiet_NaN();
   Normal normal;  // with kNormal: the normal of `triangle` (v1 − v0) × (v2 − v0)
 };
-MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+MeshResult mesh(const MeshInput& in, unsigned formats = kAllFormats, Method m = Method::integer);
 
 // ------------------------------------------------------------ implicit
 

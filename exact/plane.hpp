@@ -42,6 +42,6 @@ struct PlaneResult {
 };
 
 // Preconditions (BadInput otherwise): finite inputs, u ≠ 0, (a, b, c) ≠ 0.
-PlaneResult plane(const PlaneInput& in, unsigned formats = kAllFormats, Method m = Method::fast);
+PlaneResult plane(const PlaneInput& in, unsigned formats = kAllFormats, Method m = Method::integer);
 
 }  // namespace graze::exact

@@ -281,7 +281,7 @@ double int_grazing(const IntQuadratic& k) {
   return detail::ratio_rn(mpz_class(-k.D), big);
 }
 
-RayQuadricResult fast_solve_ray(const IntQuadratic& k, unsigned formats) {
+RayQuadricResult integer_solve_ray(const IntQuadratic& k, unsigned formats) {
   RayQuadricResult r;
   if (sgn(k.A) == 0) {
     if (sgn(k.B) == 0) {
@@ -360,10 +360,10 @@ double sphere_grazing(const IntQuadratic& k, const mpz_class& den) {
   return ed / (h_over_r + 1.0);
 }
 
-RayQuadricResult fast_sphere(const SphereInput& in, unsigned formats) {
+RayQuadricResult integer_sphere(const SphereInput& in, unsigned formats) {
   mpz_class den;
   const IntQuadratic k = sphere_int(in, den);
-  RayQuadricResult res = fast_solve_ray(k, formats);
+  RayQuadricResult res = integer_solve_ray(k, formats);
   res.grazing = sphere_grazing(k, den);
   return res;
 }
@@ -386,14 +386,14 @@ IntQuadratic quadric_int(const QuadricInput& in) {
                 s * (G * ox + H * oy + J * oz) + s * s * KK;
   return int_quadratic(std::move(a), std::move(b), std::move(c));
 }
-RayQuadricResult fast_quadric(const QuadricInput& in, unsigned formats) { return fast_solve_ray(quadric_int(in), formats); }
+RayQuadricResult integer_quadric(const QuadricInput& in, unsigned formats) { return integer_solve_ray(quadric_int(in), formats); }
 
 IntQuadratic int_quadratic_of(double a, double b, double c) {
   const long E = common_exponent({a, b, c});
   return int_quadratic(scaled(a, E), scaled(b, E), scaled(c, E));
 }
 
-QuadraticResult fast_quadratic(double a, double b, double c, unsigned formats) {
+QuadraticResult integer_quadratic(double a, double b, double c, unsigned formats) {
   const IntQuadratic k = int_quadratic_of(a, b, c);
   QuadraticResult r;
   if (sgn(k.A) == 0) {
@@ -425,7 +425,7 @@ QuadraticResult fast_quadratic(double a, double b, double c, unsigned formats) {
   return r;
 }
 
-std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsigned formats) {
+std::optional<Rounded> integer_herbie(double a, double b, double c, int sign, unsigned formats) {
   const IntQuadratic k = int_quadratic_of(a, b, c);
   if (sgn(k.A) == 0 || sgn(k.D) < 0) return std::nullopt;
   if (sgn(k.D) == 0) return round_ratio(mpz_class(-k.B), mpz_class(2 * k.A), formats);
@@ -438,17 +438,17 @@ std::optional<Rounded> fast_herbie(double a, double b, double c, int sign, unsig
 //
 // The filtered stage (exact/filter.hpp has the arithmetic and its bounds):
 // the quadratic a t² + 2h t + c (h = b/2, exact) in double-word values with
-// proven error bounds. Signs decide the verdict as the fast method does
+// proven error bounds. Signs decide the verdict as the integer method does
 // (Vieta), Δ' = h² − a c = Δ/4 decides how many roots; the roots by the
 // stable form q = −(h + sign(h)√Δ'), roots q/a and c/q (no cancellation in
 // q: h and sign(h)√Δ' share a sign), each rounded where its enclosure
 // proves it; the cancellation and the grazing parameter are the same
 // ratios as the exact stage's (the factor 4 cancels) rounded the same way.
 // Any step it cannot prove returns false, and the caller answers by the
-// fast method — but for the figures alone: where their bounds cannot prove
+// integer method — but for the figures alone: where their bounds cannot prove
 // them (near tangency, where Δ cancels beyond double-word precision), they
 // come from the exact integers, the verdict and roots staying filtered.
-// Not filtered (the fast method answers): a = 0 or Δ = 0
+// Not filtered (the integer method answers): a = 0 or Δ = 0
 // exactly, and the exact-t, normal and transformed paths.
 
 namespace flt = filter;
@@ -505,7 +505,7 @@ bool filtered_figures(const BV& big, const BV& disc, int sd, const BV& a, const 
 // `r2` (the sphere's r², with its a) asks for the sphere's grazing figure
 // (h − r)/r; without it, −Δ / max(b², |4ac|).
 // The figures, when the filter cannot prove them, from the exact integers
-// (the fast method's own computation); `figures_exact` says so.
+// (the integer method's own computation); `figures_exact` says so.
 // `cross2`, given with r2 (a sphere's |f × d|², Lagrange's identity:
 // Δ' = a r² − |f × d|²), gives another enclosure of Δ' (the tighter is
 // used) and the grazing's 1 + e = |f × d|²/(a r²) without the cancellation
@@ -574,7 +574,7 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
   return true;
 }
 
-// The exact figures of an integer quadratic (A ≠ 0), as fast_solve_ray
+// The exact figures of an integer quadratic (A ≠ 0), as integer_solve_ray
 // computes them.
 void exact_figures(const IntQuadratic& k, double& cancellation, double& grazing) {
   cancellation = detail::cancellation_bits(mpz_class(k.B * k.B), mpz_class(4 * k.A * k.C));
@@ -1013,7 +1013,7 @@ RayQuadricResult solve_quadric(const DQuadric& model, const double o[3], const d
   }
   const DRay k = along(q, O, U);
   RayQuadricResult r;
-  if (m != Method::reference) r = fast_solve_ray(int_of(k), formats);
+  if (m != Method::reference) r = integer_solve_ray(int_of(k), formats);
   else r = solve_ray(ExactQuadratic(to_q(k.a), to_q(k.b), to_q(k.c)), formats);
   if (sphere_r && (!X || space == Space::model)) {
     // e = h²/r² − 1 = −Δ / (4 a r²) for the (scaled) model sphere.
@@ -1051,7 +1051,7 @@ RayQuadricResult sphere(const SphereInput& in, unsigned formats, Method m) {
     r = solve_quadric(dquadric_of_sphere(in.center, in.radius), in.o, in.d, X ? &*X : nullptr, in.space, formats, m,
                       &radius);
   } else if (!(m == Method::filtered && !(formats & kExactT) && filtered_sphere(in, formats, r))) {
-    r = m == Method::reference ? reference_sphere(in, formats) : fast_sphere(in, formats);
+    r = m == Method::reference ? reference_sphere(in, formats) : integer_sphere(in, formats);
   }
   return r;
 }
@@ -1069,7 +1069,7 @@ RayQuadricResult quadric(const QuadricInput& in, unsigned formats, Method m) {
     if (in.transform) X = detail::checked_affine(*in.transform);
     r = solve_quadric(dquadric_of(in.coef), in.o, in.d, X ? &*X : nullptr, in.space, formats, m, nullptr);
   } else if (!(m == Method::filtered && !(formats & kExactT) && filtered_quadric(in, formats, r))) {
-    r = m == Method::reference ? reference_quadric(in, formats) : fast_quadric(in, formats);
+    r = m == Method::reference ? reference_quadric(in, formats) : integer_quadric(in, formats);
   }
   return r;
 }
@@ -1077,7 +1077,7 @@ QuadraticResult quadratic(double a, double b, double c, unsigned formats, Method
   for (double x : {a, b, c}) pre::finite(x, "coef");
   if (m == Method::filtered)
     if (auto r = filtered_quadratic(a, b, c, formats)) return *r;
-  return m == Method::reference ? reference_quadratic(a, b, c, formats) : fast_quadratic(a, b, c, formats);
+  return m == Method::reference ? reference_quadratic(a, b, c, formats) : integer_quadratic(a, b, c, formats);
 }
 std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, unsigned formats, Method m) {
   for (double x : {a, b, c}) pre::finite(x, "coef");
@@ -1089,7 +1089,7 @@ std::optional<Rounded> herbie_quadratic(double a, double b, double c, int sign, 
       if (r->verdict != QuadraticVerdict::two) return std::nullopt;
       return r->roots[herbie_is_larger_root(a, sign) ? 1 : 0];
     }
-  return m == Method::reference ? reference_herbie(a, b, c, sign, formats) : fast_herbie(a, b, c, sign, formats);
+  return m == Method::reference ? reference_herbie(a, b, c, sign, formats) : integer_herbie(a, b, c, sign, formats);
 }
 
 }  // namespace graze::exact

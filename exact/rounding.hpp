@@ -212,7 +212,7 @@ Rounded round_all(const V& v, const mpfr_t guess, unsigned formats) {
 
 // ---------------------------------------------------------------- filter
 //
-// The fast method's first stage: given an approximation v~ with a proven
+// The integer method's first stage: given an approximation v~ with a proven
 // bound |v − v~| ≤ 2^rel_exp |v~|, the candidate x = round(v~) is the correctly
 // rounded value of v if the enclosure [v~ − δ, v~ + δ] lies strictly between
 // x's two rounding midpoints (no tie is then possible). The midpoints of f32,

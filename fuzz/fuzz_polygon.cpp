@@ -2,7 +2,7 @@
 // triangles (always planar). Properties, each exact: the verdict does not
 // depend on where the vertex list starts or on its orientation; a triangle
 // as a one-triangle mesh gives the same hit and t; doubling the direction
-// halves t; the filtered method gives the fast method's answer to the bit.
+// halves t; the filtered method gives the integer method's answer to the bit.
 // Then, from the bytes left, a polygon of 4-7 vertices in a coordinate plane
 // (exactly planar, or made non-planar by one byte), filtered against fast.
 #include <algorithm>
@@ -44,7 +44,7 @@ void polygon_properties(graze::fuzz::Bytes& in) {
   const std::string what = to_json_line(c);
   try {
     const auto in_ = polygon_input(p);
-    const auto f = ex::polygon(in_, ex::kAllFormats, ex::Method::fast);
+    const auto f = ex::polygon(in_, ex::kAllFormats, ex::Method::integer);
     const auto g = ex::polygon(in_, ex::kAllFormats, ex::Method::filtered);
     graze::fuzz::check(f.valid == g.valid && f.error == g.error && f.verdict == g.verdict && f.where == g.where &&
                            f.convex == g.convex && f.has_t == g.has_t &&

@@ -63,7 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!validate(c).empty()) return 0;
   const std::string what = to_json_line(c);
   try {
-    for (ex::Method m : {ex::Method::fast, ex::Method::filtered}) {
+    for (ex::Method m : {ex::Method::integer, ex::Method::filtered}) {
       const std::string how = std::string(ex::to_string(m)) + " and reference ";
       if (c.is<QuadraticCase>()) {
         const auto& q = c.as<QuadraticCase>().coef;

@@ -64,7 +64,7 @@ void check_quadratic(const graze::QuadraticCase& qc, ex::Method m, const std::st
 // Each of fast and filtered against reference, in the formats given.
 void check_case(const graze::Case& c, unsigned formats = ex::kAllFormats) {
   const std::string what = graze::to_json_line(c);
-  for (ex::Method m : {ex::Method::fast, ex::Method::filtered}) {
+  for (ex::Method m : {ex::Method::integer, ex::Method::filtered}) {
     const std::string w = std::string(ex::to_string(m)) + " " + what;
     if (c.is<graze::SphereCase>()) {
       const ex::SphereInput in = graze::sphere_input(c.as<graze::SphereCase>());

@@ -25,7 +25,7 @@ const std::vector<V> kTri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
 // Every polygon test runs under each oracle method (the filtered one
 // answers most of these cases itself: PolygonFilter below checks that it
 // does), against the answers stated here.
-ex::Method g_method = ex::Method::fast;
+ex::Method g_method = ex::Method::integer;
 ex::PolygonResult shoot(V o, V d, const std::vector<V>& vs = kTri) {
   ex::PolygonInput in{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, vs.data(), static_cast<int>(vs.size())};
   return ex::polygon(in, ex::kAllFormats, g_method);
@@ -36,7 +36,7 @@ class PolygonOracle : public ::testing::TestWithParam<ex::Method> {
 };
 std::string method_name(const ::testing::TestParamInfo<ex::Method>& i) { return std::string(ex::to_string(i.param)); }
 INSTANTIATE_TEST_SUITE_P(Methods, PolygonOracle,
-                         ::testing::Values(ex::Method::fast, ex::Method::filtered, ex::Method::reference), method_name);
+                         ::testing::Values(ex::Method::integer, ex::Method::filtered, ex::Method::reference), method_name);
 
 TEST_P(PolygonOracle, Interior) {
   auto r = shoot({0.25, 0.25, -1}, {0, 0, 2});
@@ -137,7 +137,7 @@ void PrintTo(const BadPolygon& p, std::ostream* os) { *os << p.name; }
 
 class InvalidPolygons : public ::testing::TestWithParam<BadPolygon> {};
 TEST_P(InvalidPolygons, AreRejectedWithAReasonByEveryMethod) {
-  for (ex::Method m : {ex::Method::fast, ex::Method::filtered, ex::Method::reference}) {
+  for (ex::Method m : {ex::Method::integer, ex::Method::filtered, ex::Method::reference}) {
     g_method = m;
     auto r = shoot({0, 0, -1}, {0, 0, 1}, GetParam().v);
     EXPECT_FALSE(r.valid) << ex::to_string(m);
@@ -306,7 +306,7 @@ TEST(Regression, ASubnormalDirectionKeepsTheGrazingLabel) {
   EXPECT_TRUE(m.hit);
   EXPECT_EQ(m.t.f64, 1.0);
   EXPECT_EQ(m.grazing, expected);
-  for (ex::Method method : {ex::Method::fast, ex::Method::filtered}) {
+  for (ex::Method method : {ex::Method::integer, ex::Method::filtered}) {
     g_method = method;
     const auto p = shoot(o, d, tri);
     EXPECT_EQ(p.verdict, PV::hit) << ex::to_string(method);
@@ -588,7 +588,7 @@ TEST(MeshOracle, ASubnormalDirectionComponentStillCulls) {
   const std::vector<std::array<long long, 3>> ts = {{0, 1, 2}, {3, 4, 5}};
   const V o = {1, 1, 0}, d = {0x0.0000000000001p-1022, 0, 1};
   const auto cull0 = decisions("mesh.cull");
-  const auto r = mesh_by(ex::Method::fast, o, d, vs, ts);
+  const auto r = mesh_by(ex::Method::integer, o, d, vs, ts);
   EXPECT_EQ(decisions("mesh.cull").first - cull0.first, 1u);  // the far triangle
   EXPECT_TRUE(r.hit);
   EXPECT_EQ(r.t.f64, 1.0);

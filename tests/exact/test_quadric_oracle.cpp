@@ -259,7 +259,7 @@ TEST(Regression, GrazingRoundsOnceNotTwice) {
   const double x = 0x1.a6fcd9a599ad3p+1;
   const double expected = (x - 1) / (std::sqrt(x) + 1);
   EXPECT_EQ(ex::sphere(in, ex::kF64, ex::Method::reference).grazing, expected);
-  EXPECT_EQ(ex::sphere(in, ex::kF64, ex::Method::fast).grazing, expected);
+  EXPECT_EQ(ex::sphere(in, ex::kF64, ex::Method::integer).grazing, expected);
 }
 
 // The filtered method answers, itself, an origin a few ulps off a sphere
@@ -267,7 +267,7 @@ TEST(Regression, GrazingRoundsOnceNotTwice) {
 // in its terms: the small root needs c to its own precision) and a sphere
 // 2^40 away (h² − ac cancels by ~80 bits: Δ' by Lagrange's identity): its
 // counters for the roots and the figures move, not the exact stage's, and
-// every answer equals the fast method's (the exact integers).
+// every answer equals the integer method's (the exact integers).
 std::pair<unsigned long long, unsigned long long> decisions(const char* name) {
   for (const auto& d : ex::decision_counts())
     if (d.name == std::string(name)) return {d.filtered, d.exact};
@@ -282,7 +282,7 @@ void expect_filtered_alone(const ex::SphereInput& in) {
   EXPECT_EQ(roots1.second, roots0.second);
   EXPECT_EQ(figures1.first - figures0.first, 1u);
   EXPECT_EQ(figures1.second, figures0.second);
-  const ex::RayQuadricResult e = ex::sphere(in, ex::kAllFormats, ex::Method::fast);
+  const ex::RayQuadricResult e = ex::sphere(in, ex::kAllFormats, ex::Method::integer);
   EXPECT_EQ(f.verdict, e.verdict);
   ASSERT_EQ(f.root_count, 2);
   ASSERT_EQ(e.root_count, 2);
@@ -302,7 +302,7 @@ TEST(SphereFilter, AnswersAnOriginNearTheSurfaceItself) {
   const double px = cx + 0.6 * r, pz = cz + 0.8 * r;
   ex::SphereInput in{{std::nextafter(std::nextafter(std::nextafter(px, 1.0), 1.0), 1.0), cy, pz}, {-0.6, 0, -0.8},
                      {cx, cy, cz}, r};
-  const auto e = ex::sphere(in, ex::kF64, ex::Method::fast);
+  const auto e = ex::sphere(in, ex::kF64, ex::Method::integer);
   ASSERT_EQ(e.verdict, V::hit);
   EXPECT_LT(std::fabs(e.roots[0].f64), 0x1p-40);  // the near root, a few ulps of x away
   expect_filtered_alone(in);
@@ -355,7 +355,7 @@ TEST(Regression, AQuadraticWithATinyLeadingCoefficientRoundsAsTheReference) {
   const double a = 0x1.69e6c00000041p-1017, b = -0x1.03da600696bc3p-661, c = 0;
   const auto r = ex::quadratic(a, b, c, ex::kAllFormats, ex::Method::reference);
   ASSERT_EQ(r.root_count, 2);
-  for (ex::Method m : {ex::Method::fast, ex::Method::filtered}) {
+  for (ex::Method m : {ex::Method::integer, ex::Method::filtered}) {
     const auto f = ex::quadratic(a, b, c, ex::kAllFormats, m);
     ASSERT_EQ(f.root_count, 2) << ex::to_string(m);
     for (int i = 0; i < 2; ++i) {
@@ -367,7 +367,7 @@ TEST(Regression, AQuadraticWithATinyLeadingCoefficientRoundsAsTheReference) {
 }
 TEST(SphereFilter, AnswersASphereFarAwayItself) {
   ex::SphereInput in{{0, 0, 0}, {1, 0x1.5p-41, -0x1.3p-42}, {0x1p40 + 0.1, 0.3, -0.7}, 3.0};
-  const auto e = ex::sphere(in, ex::kF64, ex::Method::fast);
+  const auto e = ex::sphere(in, ex::kF64, ex::Method::integer);
   ASSERT_EQ(e.verdict, V::hit);
   expect_filtered_alone(in);
 }

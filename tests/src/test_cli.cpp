@@ -127,11 +127,19 @@ TEST(Cli, ListNamesRoutinesAndGenerators) {
 
 namespace {
 TEST(Cli, BothOraclesClassifyAlike) {
-  auto f = sh("classify --oracle fast " + data + "/mixed.jsonl");
+  auto f = sh("classify --oracle integer " + data + "/mixed.jsonl");
   auto r = sh("classify --oracle reference " + data + "/mixed.jsonl");
   EXPECT_EQ(f.status, 0);
   EXPECT_EQ(f.out, r.out);
   EXPECT_EQ(sh("classify --oracle guess " + data + "/mixed.jsonl").status, 2);
+}
+
+// The integer method's old name stays accepted: users' scripts say it.
+TEST(Cli, TheIntegerOracleIsStillAcceptedAsFast) {
+  auto f = sh("classify --oracle fast " + data + "/mixed.jsonl");
+  auto i = sh("classify --oracle integer " + data + "/mixed.jsonl");
+  EXPECT_EQ(f.status, 0);
+  EXPECT_EQ(f.out, i.out);
 }
 }  // namespace
 

@@ -84,11 +84,11 @@ TEST(ImplicitJudgement, ALaterRootIsAWrongRoot) {
   Answer later;
   later.hit = true;
   later.t = 9;  // the second root (x = −1)
-  Outcome o = judge_answer(*r, *p.c, later, ex, exact::Method::fast);
+  Outcome o = judge_answer(*r, *p.c, later, ex, exact::Method::integer);
   EXPECT_TRUE(o.wrong_root);
   Answer first = later;
   first.t = std::nextafter(7.0, 8.0);  // one ulp off the first root
-  o = judge_answer(*r, *p.c, first, ex, exact::Method::fast);
+  o = judge_answer(*r, *p.c, first, ex, exact::Method::integer);
   EXPECT_FALSE(o.wrong_root);
   EXPECT_EQ(o.err.ulps, 1);
 }

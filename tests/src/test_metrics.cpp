@@ -63,7 +63,7 @@ const Routine& routine(const std::string& name) {
 Case sphere_case() { return Case::of(SphereCase{{{0, 0, -5}, {0, 0, 1}}, {0, 0, 0}, 1}); }
 
 Outcome evaluate(const Routine& r, const Answer& a, const ExactAnswer& ex) {
-  return r.family->judge(r, sphere_case(), a, ex, exact::Method::fast);
+  return r.family->judge(r, sphere_case(), a, ex, exact::Method::integer);
 }
 
 // Case i of a run of sphere/textbook/f64 added to its figures: the routine
@@ -151,7 +151,7 @@ TEST(Metrics, ExpressionInvalidWhereNotReal) {
   a.value = 1;
   // x² + 1: b² − 4ac < 0, quadp is not a real number, Herbie leaves it out.
   const Case c = Case::of(QuadraticCase{{1, 0, 1}});
-  EXPECT_EQ(r.family->judge(r, c, a, r.family->oracle(c, exact::kF64, exact::Method::fast), exact::Method::fast).cls,
+  EXPECT_EQ(r.family->judge(r, c, a, r.family->oracle(c, exact::kF64, exact::Method::integer), exact::Method::integer).cls,
             Outcome::invalid);
 }
 

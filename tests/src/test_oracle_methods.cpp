@@ -115,7 +115,7 @@ TEST(ThreeWayHerbie, EverySignOnEveryQuadraticGeneratorAgreesToTheBit) {
       if (!std::isfinite(k[0]) || !std::isfinite(k[1]) || !std::isfinite(k[2])) continue;
       for (int sign : {+1, -1}) {
         const auto ref = exact::herbie_quadratic(k[0], k[1], k[2], sign, exact::kAllFormats, exact::Method::reference);
-        for (exact::Method m : {exact::Method::fast, exact::Method::filtered}) {
+        for (exact::Method m : {exact::Method::integer, exact::Method::filtered}) {
           const auto got = exact::herbie_quadratic(k[0], k[1], k[2], sign, exact::kAllFormats, m);
           ASSERT_EQ(got.has_value(), ref.has_value()) << exact::to_string(m) << " sign " << sign << " on " << to_json_line(c);
           if (ref) {
@@ -179,7 +179,7 @@ TEST_P(ThreeWay, ReferenceFastAndFilteredAgreeToTheBit) {
     if (!validate(c).empty()) continue;
     const unsigned formats = exact::kAllFormats | (c.transform ? exact::kNormal : 0u);
     const ExactAnswer ref = oracle(c, formats, exact::Method::reference);
-    for (exact::Method m : {exact::Method::fast, exact::Method::filtered}) {
+    for (exact::Method m : {exact::Method::integer, exact::Method::filtered}) {
       const std::string d = differs(oracle(c, formats, m), ref);
       ASSERT_EQ(d, "") << exact::to_string(m) << " vs reference on " << to_json_line(c);
     }

@@ -145,11 +145,11 @@ TEST(Scene, AHitOnTheOtherObjectIsAWrongObject) {
   const ExactAnswer e = oracle(c, exact::kAllFormats);
   Answer right = r->run(c);
   EXPECT_EQ(right.object, 1);
-  EXPECT_FALSE(judge_answer(*r, c, right, e, exact::Method::fast).misclassified());
+  EXPECT_FALSE(judge_answer(*r, c, right, e, exact::Method::integer).misclassified());
   Answer wrong = right;
   wrong.object = 0;
   wrong.t = 4;
-  const Outcome o = judge_answer(*r, c, wrong, e, exact::Method::fast);
+  const Outcome o = judge_answer(*r, c, wrong, e, exact::Method::integer);
   EXPECT_TRUE(o.misclassified());
   EXPECT_TRUE(o.has(0));
 }

@@ -56,7 +56,7 @@ Answer spawned(double oz, double dz, bool hit = false, long double t = 0, int sk
 Outcome judged(const Case& c, const Answer& a, const char* routine = "spawn/none/f64") {
   const Routine* r = find_routine(routine);
   EXPECT_NE(r, nullptr);
-  return judge_answer(*r, c, a, oracle(c, exact::kAllFormats), exact::Method::fast);
+  return judge_answer(*r, c, a, oracle(c, exact::kAllFormats), exact::Method::integer);
 }
 
 TEST(Spawn, ACaseWritesAndReadsBackTheSame) {
@@ -141,9 +141,9 @@ TEST(Spawn, AReflectionOffAPlaneAt2To30ReHitsItWhenSpawnedNaively) {
   EXPECT_TRUE(a.hit);
   EXPECT_LT(a.t, 0x1p-40L);
   const ExactAnswer e = oracle(c, exact::kAllFormats);
-  EXPECT_TRUE(has(judge_answer(*naive, c, a, e, exact::Method::fast), "leak"));
+  EXPECT_TRUE(has(judge_answer(*naive, c, a, e, exact::Method::integer), "leak"));
   const Routine* pbrt = find_routine("spawn/pbrt-offset/f64");
-  EXPECT_FALSE(judge_answer(*pbrt, c, pbrt->run(c), e, exact::Method::fast).misclassified());
+  EXPECT_FALSE(judge_answer(*pbrt, c, pbrt->run(c), e, exact::Method::integer).misclassified());
 }
 
 // The regression of a transcription bug: RTG's integer offset added the
@@ -160,10 +160,10 @@ TEST(Spawn, TheIntegerOffsetFollowsTheNormalAtNegativeCoordinates) {
     const Routine* r = find_routine(name);
     const Answer a = r->run(c);
     ASSERT_TRUE(a.spawned) << name;
-    EXPECT_FALSE(judge_answer(*r, c, a, e, exact::Method::fast).misclassified()) << name;
+    EXPECT_FALSE(judge_answer(*r, c, a, e, exact::Method::integer).misclassified()) << name;
   }
   EXPECT_TRUE(has(judge_answer(*find_routine("spawn/none/f64"), c, find_routine("spawn/none/f64")->run(c), e,
-                               exact::Method::fast),
+                               exact::Method::integer),
                   "leak"));
 }
 
@@ -218,7 +218,7 @@ TEST(Spawn, ARefractionWhoseOriginIsInsideTheSphereIsNeverALeak) {
     const long double dx = a.spawn_o[0] - cx, dy = a.spawn_o[1], dz = a.spawn_o[2];
     if (dx * dx + dy * dy + dz * dz >= 1) continue;
     ++inside;
-    const Outcome o = judge_answer(*r, c, a, oracle(c, exact::kAllFormats), exact::Method::fast);
+    const Outcome o = judge_answer(*r, c, a, oracle(c, exact::kAllFormats), exact::Method::integer);
     EXPECT_FALSE(has(o, "leak")) << "2^" << e;
   }
   EXPECT_EQ(inside, 13);  // pbrt's offset puts every one of them inside
@@ -253,7 +253,7 @@ TEST(Spawn, EachStrategysPrimaryHitComesFromItsSourcesIntersector) {
   EXPECT_FALSE(mitsuba->run(seen).spawned);
   EXPECT_TRUE(pbrt->run(seen).spawned);
   const ExactAnswer e = oracle(seen, exact::kAllFormats);
-  EXPECT_TRUE(has(judge_answer(*mitsuba, seen, mitsuba->run(seen), e, exact::Method::fast), "primary"));
+  EXPECT_TRUE(has(judge_answer(*mitsuba, seen, mitsuba->run(seen), e, exact::Method::integer), "primary"));
 }
 
 // Regression: an offset that carried the origin through a thin wall
@@ -278,7 +278,7 @@ TEST(Spawn, AnOffsetThatTunnelsThroughAThinWallIsALeakForEveryStrategy) {
     const long double back = 0x1p-20L, x0 = a.spawn_o[0], dx = a.spawn_d[0];
     const bool past = x0 > back || x0 + a.spawn_tmin * dx >= back;
     escaped += past;
-    const Outcome o = judge_answer(*r, c, a, e, exact::Method::fast);
+    const Outcome o = judge_answer(*r, c, a, e, exact::Method::integer);
     if (past && !a.hit) {
       EXPECT_TRUE(has(o, "leak")) << s;
     }

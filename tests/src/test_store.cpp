@@ -265,11 +265,15 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
   };
   fix_wilson(expected);
   // Fields added to a campaign since: which shards are missing or incomplete;
-  // and a summary's oracle, a method name then, an object now.
+  // a summary's oracle, a method name then, an object now; and the integer
+  // method, named "fast" then.
+  auto renamed = [](const nlohmann::json& m) { return m == "fast" ? nlohmann::json("integer") : m; };
   for (auto& c : expected["campaigns"]) {
     c["shards_missing"] = nlohmann::json::array();
     c["shards_incomplete"] = nlohmann::json::array();
+    c["oracle"] = renamed(c["oracle"]);
     if (c["summary"]["oracle"].is_string()) c["summary"]["oracle"] = {{"method", c["summary"]["oracle"]}};
+    c["summary"]["oracle"]["method"] = renamed(c["summary"]["oracle"]["method"]);
   }
   Store s(d / "v1.db", false);
   EXPECT_EQ(report_json(s), expected);
@@ -285,7 +289,7 @@ TEST(StoreVersions, AFormat1StoreOpenedForWritingIsFoldedIntoTotals) {
   o.chunk = 100;
   o.db = d / "v1.db";
   o.resume = true;
-  o.method = exact::Method::fast;  // the fixture's campaign was run with the fast oracle
+  o.method = exact::Method::integer;  // the fixture's campaign was run with the integer oracle
   std::ostringstream log;
   const auto before = figures(run(o, log));
   EXPECT_EQ(before["routines"][0]["cases"], 200);
@@ -400,6 +404,20 @@ TEST(Store, GivenCasesAreACampaignNamedByTheirFile) {
   c.resume = false;
   c.cases.pop_back();
   EXPECT_NO_THROW(run(c, log));
+}
+
+// A store made before the integer method was renamed names it "fast": the
+// same campaign, resumed with --oracle integer.
+TEST(Store, AStoresFastOracleIsTheIntegerMethod) {
+  TempDir d;
+  Store s(d / "f.db", true);
+  RunKey old{"sphere/far", 1, 10, 0, 1, "*", "fast", 5};
+  const auto id = s.add_run(old);
+  RunKey now = old;
+  now.oracle = "integer";
+  EXPECT_EQ(s.find_run(now), id);
+  ASSERT_EQ(s.runs().size(), 1u);
+  EXPECT_EQ(s.runs()[0].key.oracle, "integer");
 }
 
 TEST(Store, FindingsAreDeduplicated) {

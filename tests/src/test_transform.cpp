@@ -238,7 +238,7 @@ TEST(TransformStrategies, TheModelNormalMatchesTheExactOneUnderRotations) {
     int judged = 0, off = 0;
     for (int i = 0; i < 200; ++i) {
       const Case c = gen::generate(*g, 8, i);
-      const CaseResult cr = evaluate_case(c, {r}, exact::Method::fast);
+      const CaseResult cr = evaluate_case(c, {r}, exact::Method::integer);
       const Outcome& o = cr.per_routine[0].outcome;
       if (!o.has_normal) continue;
       if (fam == "mesh" && cr.per_routine[0].answer.triangle != cr.exact64.as<exact::MeshResult>().triangle) continue;
@@ -273,7 +273,7 @@ TEST(TransformStrategies, UnderDiag211TheMatrixNormalMissesBy36Point87Degrees) {
   const Case c = parse(R"({"kind":"plane","ray":{"o":[0,0,0],"d":[1,1,0]},"plane":[1,1,0,-2],"transform":[2,0,0,0, 0,1,0,0, 0,0,1,0]})");
   const Routine& right = routine("plane/textbook/f64");
   const Routine& wrong = routine("plane/textbook@normal-matrix/f64");
-  const CaseResult cr = evaluate_case(c, {&right, &wrong}, exact::Method::fast);
+  const CaseResult cr = evaluate_case(c, {&right, &wrong}, exact::Method::integer);
   const Outcome& a = cr.per_routine[0].outcome;
   const Outcome& b = cr.per_routine[1].outcome;
   ASSERT_TRUE(a.has_normal);
