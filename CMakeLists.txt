@@ -82,6 +82,8 @@ add_library(graze_exact STATIC
   exact/quadric.cpp
   exact/polyhedron.cpp
   exact/polygon.cpp
+  exact/polygon_filtered.cpp
+  exact/mesh.cpp
   exact/plane.cpp
   exact/implicit.cpp
   exact/mesh_file.cpp

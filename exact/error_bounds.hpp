@@ -12,7 +12,7 @@ inline constexpr double kUnitRoundoff = 0x1p-53;
 // Numerical Algorithms, lemma 3.1).
 constexpr double gamma(int n) { return n * kUnitRoundoff / (1 - n * kUnitRoundoff); }
 
-// ---- The mesh cull's Plücker side product (exact/polygon.cpp)
+// ---- The mesh cull's Plücker side product (exact/mesh_sides.hpp)
 //
 // The side of the line (d, m = o × d) against the edge v → w is
 //   s = d·(v × w) + m·(w − v),
@@ -37,7 +37,7 @@ constexpr double plucker_side_bound(double monomial_sum) {
   return kPluckerSideRelative * monomial_sum + kPluckerSideAbsolute;
 }
 
-// ---- The mesh's degeneracy filter (exact/polygon.cpp)
+// ---- The mesh's degeneracy filter (exact/mesh_sides.hpp)
 //
 // A triangle is degenerate iff c = (v1 − v0) × (v2 − v0) = 0 exactly. In
 // double, each component a_y b_z − a_z b_y (a = v1 − v0, b = v2 − v0) goes

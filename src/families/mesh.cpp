@@ -4,7 +4,7 @@
 //
 //   case      {"kind":"mesh","ray":{..},"vertices":[[x,y,z],...],"triangles":[[i,j,k],...]}
 //             or {"kind":"mesh","ray":{..},"mesh_file":"model.off"} (OFF, PLY, OBJ)
-//   oracle    exact::mesh (exact/polygon.cpp)
+//   oracle    exact::mesh (exact/mesh.cpp)
 //   routines  the triangle routines (src/families/triangles.hpp) over every
 //             triangle, the closest hit kept, every hit recorded
 //   judgement a first hit; a hit on the border, in a triangle's plane or
