@@ -129,7 +129,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     std::optional<Prepared> pr;  // prepared where needed: the first hit's
   };
   std::vector<Hit> hits;
-  filter::Tally culled(filter::Decision::triangle_cull), area(filter::Decision::triangle_degenerate);
+  filter::Tally culled(decision::triangle_cull), area(decision::triangle_degenerate);
   const LineSides line_sides(in.o, in.d);
   std::optional<SideFilter> dw_sides;
   if (m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]))

@@ -18,6 +18,12 @@
 
 namespace graze::exact {
 
+// The filters' decisions made here, counted by name (exact/filter/decisions.hpp).
+namespace decision {
+const filter::Decision plane_signs{"plane.signs"};  // a plane: the signs of N and D
+const filter::Decision plane_round{"plane.round"};  // a plane: t rounded, the cancellation and the grazing
+}  // namespace decision
+
 std::string_view to_string(PlaneVerdict v) {
   switch (v) {
     case PlaneVerdict::miss: return "miss";
@@ -46,14 +52,14 @@ bool filtered_plane(const PlaneInput& in, unsigned formats, PlaneResult& out) {
   if (formats & (kExactT | kNormal)) return false;
   if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) ||
       !all_in_range(in.plane[0], in.plane[1], in.plane[2], in.plane[3]))
-    return decided(Decision::plane_signs, false);  // beyond the filter's range
+    return decided(decision::plane_signs, false);  // beyond the filter's range
   BV terms[7];
   for (int k = 0; k < 3; ++k) terms[k] = prod_exact(in.plane[k], in.o[k]), terms[4 + k] = prod_exact(in.plane[k], in.d[k]);
   terms[3] = exact(in.plane[3]);
   const BV N = add(add(add(terms[0], terms[1]), terms[2]), terms[3]);
   const BV D = add(add(terms[4], terms[5]), terms[6]);
   const int sN = sign(N), sD = sign(D);
-  if (!decided(Decision::plane_signs, sN != 2 && sD != 2)) return false;
+  if (!decided(decision::plane_signs, sN != 2 && sD != 2)) return false;
   PlaneResult r;
   if (sD == 0) {
     r.verdict = sN == 0 ? PlaneVerdict::in_plane : PlaneVerdict::miss;
@@ -85,7 +91,7 @@ bool filtered_plane(const PlaneInput& in, unsigned formats, PlaneResult& out) {
     s = std::fabs(s);
     r.grazing = r.verdict == PlaneVerdict::hit ? -s : s;
   }
-  if (!decided(Decision::plane_round, ok)) return false;
+  if (!decided(decision::plane_round, ok)) return false;
   out = std::move(r);
   return true;
 }

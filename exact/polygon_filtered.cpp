@@ -370,9 +370,9 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
   const auto &v0 = in.vertices[0], &v1 = in.vertices[1], &v2 = in.vertices[2];
   // Beyond the filter's range (after polygon()'s scaling, where it could
   // not scale): counted as fallen to the exact stage.
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::polygon_triangle, false);
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(decision::polygon_triangle, false);
   for (const auto* v : {&v0, &v1, &v2})
-    if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(Decision::polygon_triangle, false);
+    if (!all_in_range((*v)[0], (*v)[1], (*v)[2])) return decided(decision::polygon_triangle, false);
   const SideFilter side_filter(in.o, in.d);
   int sg[3];
   side_filter.triangle(v0, v1, v2, sg);
@@ -392,17 +392,17 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
   PolygonVerdict located = PolygonVerdict::miss;
   int index = -1;
   if (!outside) {
-    if (zeros > 2 || sg[0] == 2 || sg[1] == 2 || sg[2] == 2) return decided(Decision::polygon_triangle, false);
+    if (zeros > 2 || sg[0] == 2 || sg[1] == 2 || sg[2] == 2) return decided(decision::polygon_triangle, false);
     located = zeros == 0 ? PolygonVerdict::hit : zeros == 1 ? PolygonVerdict::edge : PolygonVerdict::vertex;
     if (zeros == 1) index = sg[0] == 0 ? 0 : sg[1] == 0 ? 1 : 2;
     if (zeros == 2) index = sg[0] != 0 ? 2 : sg[1] != 0 ? 0 : 1;
   }
-  if (outside && !proven_nondegenerate(v0, v1, v2)) return decided(Decision::polygon_triangle, false);
+  if (outside && !proven_nondegenerate(v0, v1, v2)) return decided(decision::polygon_triangle, false);
   Crossing c;
   triangle_plane(in.o, in.d, v0, v1, v2, c);
   const int sn = sign(c.num), sd = sign(c.den);
   // A parallel ray (D = 0) or an origin on the plane goes to the exact stage.
-  if (!decided(Decision::polygon_triangle, (sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return false;
+  if (!decided(decision::polygon_triangle, (sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return false;
   std::optional<ExactPlane> X;
   int axis = dominant_axis_of(c.N);
   if (axis < 0) {
@@ -411,7 +411,7 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
   }
   PolygonResult r;
   r.convex = true;
-  if (!decided(Decision::polygon_round, axis >= 0 && plane_answer(in, axis, c.nw, c.nd, c.num, c.den, sn, sd, located,
+  if (!decided(decision::polygon_round, axis >= 0 && plane_answer(in, axis, c.nw, c.nd, c.num, c.den, sn, sd, located,
                                                                    index, formats, X, r)))
     return false;
   out = std::move(r);
@@ -493,13 +493,13 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   using namespace filter;
   using filter::sign;
   if (formats & (kExactT | kNormal)) return false;
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::polygon_valid, false);
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(decision::polygon_valid, false);
   const int n = in.count;
   for (int i = 0; i < n; ++i)
-    if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2])) return decided(Decision::polygon_valid, false);
+    if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2])) return decided(decision::polygon_valid, false);
   DoubleVertices k{in.vertices, n};
   const auto pr = prepare_with(k);
-  if (!decided(Decision::polygon_valid, !pr.undecided)) return false;
+  if (!decided(decision::polygon_valid, !pr.undecided)) return false;
   PolygonResult r;
   if (!pr.error.empty()) {
     r.valid = false;
@@ -517,7 +517,7 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   const BV num = add(add(nw[0], nw[1]), nw[2]), den = add(add(nd[0], nd[1]), nd[2]);
   const int sn = sign(num), sd = sign(den);
   const int axis = pr.axis, yk = (axis + 2) % 3;
-  if (!((sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return decided(Decision::polygon_locate, false);
+  if (!((sd == 1 || sd == -1) && (sn == 1 || sn == -1))) return decided(decision::polygon_locate, false);
   const int s_axis = sign(N[axis]);  // nonzero: the dominant component of a nonzero N
   const int xk = (axis + 1) % 3;
   // The exact plane, formed at the first sign the bounds cannot tell.
@@ -534,7 +534,7 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
   Scratch<int> above(n);  // sign(P_y − v_y)
   for (int i = 0; i < n; ++i) {
     above[i] = point_side(yk, in.vertices[i]);
-    if (above[i] == 2) return decided(Decision::polygon_locate, false);
+    if (above[i] == 2) return decided(decision::polygon_locate, false);
   }
   const SideFilter sides(in.o, in.d);
   int winding = 0, index = -1;
@@ -544,11 +544,11 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
     const auto &a = in.vertices[i], &b = in.vertices[j];
     int side = sides.side(a, b);
     if (side == 2) side = sides.exact_side(in.o, a, b);
-    if (side == 2) return decided(Decision::polygon_locate, false);
+    if (side == 2) return decided(decision::polygon_locate, false);
     const int o = side * sd * s_axis;
     if (o == 0) {  // P on the edge's line: on the closed edge when between a and b in both coordinates
       const int ax = point_side(xk, a), bx = point_side(xk, b);
-      if (ax == 2 || bx == 2) return decided(Decision::polygon_locate, false);
+      if (ax == 2 || bx == 2) return decided(decision::polygon_locate, false);
       if (ax * bx <= 0 && above[i] * above[j] <= 0) {
         if (ax == 0 && above[i] == 0) {
           located = PolygonVerdict::vertex, index = i;
@@ -568,9 +568,9 @@ bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& o
     }
   }
   if (index < 0) located = winding != 0 ? PolygonVerdict::hit : PolygonVerdict::miss;
-  count(Decision::polygon_locate, true);
+  count(decision::polygon_locate, true);
   r.convex = pr.convex;
-  if (!decided(Decision::polygon_round,
+  if (!decided(decision::polygon_round,
                plane_answer(in, axis, nw, nd, num, den, sn, sd, located, index, formats, X, r)))
     return false;
   out = std::move(r);
@@ -613,11 +613,11 @@ bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::str
 bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::vector<std::array<int, 3>>& sides) {
   using namespace filter;
   if (formats & (kExactT | kNormal)) return false;
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::mesh_first, false);
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(decision::mesh_first, false);
   sides.reserve(static_cast<std::size_t>(in.triangle_count));
   for (int i = 0; i < in.vertex_count; ++i)  // once per vertex, not at each of its triangles
     if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2]))
-      return decided(Decision::triangle_crossing, false);
+      return decided(decision::triangle_crossing, false);
   std::vector<Crossing> hits;
   unsigned long long culled = 0, proven_area = 0;
   const SideFilter side_filter(in.o, in.d);
@@ -640,13 +640,13 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
     if (opposite()) {
       ++culled;
       if (!in.checked_nondegenerate) {
-        if (!proven_nondegenerate(*v[0], *v[1], *v[2])) return decided(Decision::triangle_degenerate, false);
+        if (!proven_nondegenerate(*v[0], *v[1], *v[2])) return decided(decision::triangle_degenerate, false);
         ++proven_area;
       }
       continue;
     }
     const int zeros = (sg[0] == 0) + (sg[1] == 0) + (sg[2] == 0);
-    if (zeros > 2 || sg[0] == 2 || sg[1] == 2 || sg[2] == 2) return decided(Decision::triangle_crossing, false);
+    if (zeros > 2 || sg[0] == 2 || sg[1] == 2 || sg[2] == 2) return decided(decision::triangle_crossing, false);
     // Crossed: t = N·w / N·d, w = v0 − o. One zero side: on that edge;
     // two: at the vertex where their edges meet (edges e and e + 1 at
     // vertex e + 1), as quick_triangle names them.
@@ -656,16 +656,16 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
     if (zeros == 2) c.vertex = sg[0] != 0 ? 2 : sg[1] != 0 ? 0 : 1;
     triangle_plane(in.o, in.d, *v[0], *v[1], *v[2], c);
     const int sn = sign(c.num), sd = sign(c.den);
-    if (sd != 1 && sd != -1) return decided(Decision::triangle_crossing, false);
-    if (sn != 1 && sn != -1) return decided(Decision::triangle_crossing, false);  // t = 0 or unsigned
-    count(Decision::triangle_crossing, true);
+    if (sd != 1 && sd != -1) return decided(decision::triangle_crossing, false);
+    if (sn != 1 && sn != -1) return decided(decision::triangle_crossing, false);  // t = 0 or unsigned
+    count(decision::triangle_crossing, true);
     if (sn != sd) continue;  // behind the origin
     c.t = div(c.num, c.den);
     hits.push_back(c);
   }
   // Counted only now: on a failure the exact stage culls them again, and counts them there.
-  count(Decision::triangle_cull, true, culled);
-  count(Decision::triangle_degenerate, true, proven_area);
+  count(decision::triangle_cull, true, culled);
+  count(decision::triangle_degenerate, true, proven_area);
   if (hits.empty()) return true;  // a miss (r as constructed)
   // The mesh edge of an edge crossing, as the pair of its vertex indices.
   auto edge_of = [&](const Crossing& c) {
@@ -683,7 +683,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
   for (std::size_t i = 1; i < hits.size(); ++i) {
     if (same_point(hits[i], hits[best])) continue;
     const int c = sign(sub(hits[i].t, hits[best].t));
-    if (c == 2 || c == 0) return decided(Decision::mesh_first, false);
+    if (c == 2 || c == 0) return decided(decision::mesh_first, false);
     if (c < 0) best = i;
   }
   const Crossing& h = hits[best];
@@ -699,7 +699,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
   if (!(round_all(h.t, formats, out.t) && max_cancellation(h.nw, 3, h.num, h.nd, 3, h.den, out.cancellation_bits) &&
         triangle_grazing(in.o, in.d, vs, h, h.t, at, out.grazing)) &&
       !exact_plane_figures(in.o, in.d, vs, at, formats, out))
-    return decided(Decision::mesh_first, false);
+    return decided(decision::mesh_first, false);
   out.hit = true;
   out.triangle = h.tri;
   for (const auto& x : hits)
@@ -714,7 +714,7 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
     int fold[2] = {0, 0};
     if (uses == 2)
       for (int k = 0; k < 2; ++k) fold[k] = fold_side(in.vertices[e.first], in.vertices[e.second], in.vertices[third[k]], in.d);
-    if (fold[0] == 2 || fold[1] == 2) return decided(Decision::mesh_first, false);
+    if (fold[0] == 2 || fold[1] == 2) return decided(decision::mesh_first, false);
     out.border = uses == 1;
     out.crossing = uses == 2 && fold[0] * fold[1] < 0;
   } else if (h.vertex >= 0) {
@@ -724,12 +724,12 @@ bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::ve
     const long long vtx = in.triangles[h.tri][h.vertex];
     out.border = vertex_on_border(in, vtx);
     const int crossing = out.border ? 0 : filtered_vertex_crossing(in, vtx);
-    if (crossing == 2) return decided(Decision::mesh_first, false);
+    if (crossing == 2) return decided(decision::mesh_first, false);
     out.crossing = crossing == 1;
   } else {
     out.on = Contact::face;
   }
-  count(Decision::mesh_first, true);
+  count(decision::mesh_first, true);
   r = std::move(out);
   return true;
 }

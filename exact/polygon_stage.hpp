@@ -21,6 +21,22 @@
 #include "exact/oracle.hpp"
 #include "exact/predicates.hpp"
 #include "exact/rounding.hpp"
+#include "exact/filter/decisions.hpp"
+
+namespace graze::exact {
+// The filters' decisions of the polygon and mesh stages, counted by name
+// (exact/filter/decisions.hpp).
+namespace decision {
+inline const filter::Decision triangle_cull{"mesh.cull"};  // a mesh triangle the line provably misses (Plücker sides)
+inline const filter::Decision triangle_degenerate{"mesh.degenerate"};  // a culled mesh triangle's area provably nonzero
+inline const filter::Decision triangle_crossing{"mesh.crossing"};  // a mesh triangle not culled: crossed strictly inside, t signed
+inline const filter::Decision mesh_first{"mesh.first"};  // the first of the crossed triangles, its t rounded, its figures
+inline const filter::Decision polygon_triangle{"polygon.triangle"};  // a triangle polygon: crossed inside or missed, t signed
+inline const filter::Decision polygon_round{"polygon.round"};  // a polygon: t rounded, the cancellation and the grazing
+inline const filter::Decision polygon_valid{"polygon.valid"};  // a polygon of 4+ vertices: validity, its normal's dominant axes
+inline const filter::Decision polygon_locate{"polygon.locate"};  // a polygon of 4+ vertices: t signed, the plane point inside or outside
+}  // namespace decision
+}  // namespace graze::exact
 
 namespace graze::exact::polygon_stage {
 

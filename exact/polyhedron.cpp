@@ -21,6 +21,13 @@
 
 namespace graze::exact {
 
+// The filters' decisions made here, counted by name (exact/filter/decisions.hpp).
+namespace decision {
+const filter::Decision polyhedron_signs{"polyhedron.signs"};  // the signs of each halfspace's N and D
+const filter::Decision polyhedron_order{"polyhedron.order"};  // which halfspaces bound t0 and t1, and t0, t1 against 0
+const filter::Decision polyhedron_round{"polyhedron.round"};  // t0, t1 rounded, the cancellation and the grazing
+}  // namespace decision
+
 std::string_view to_string(PolyVerdict v) {
   switch (v) {
     case PolyVerdict::miss: return "miss";
@@ -155,7 +162,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
   using namespace filter;
   using filter::sign;
   if (formats & (kExactT | kNormal)) return false;
-  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(Decision::polyhedron_signs, false);
+  if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(decision::polyhedron_signs, false);
   std::vector<FPlane> pl(in.count);
   // Each halfspace's N and D exactly (expansions), formed where a bounded
   // value cannot tell: a sign that may be 0, a tie between two t*.
@@ -185,7 +192,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
   bool in_face_plane = false;
   for (int i = 0; i < in.count; ++i) {
     const auto& h = in.halfspaces[i];
-    if (!all_in_range(h[0], h[1], h[2], h[3])) return decided(Decision::polyhedron_signs, false);
+    if (!all_in_range(h[0], h[1], h[2], h[3])) return decided(decision::polyhedron_signs, false);
     FPlane& p = pl[i];
     for (int k = 0; k < 3; ++k) p.terms[k] = prod_exact(h[k], in.o[k]), p.terms[4 + k] = prod_exact(h[k], in.d[k]);
     p.terms[3] = exact(h[3]);
@@ -198,7 +205,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
       if (p.sd == 2) p.sd = xD[i].sign();
       if (p.sn == 2) p.sn = xN[i].sign();
     }
-    if (p.sd == 2 || p.sn == 2) return decided(Decision::polyhedron_signs, false);
+    if (p.sd == 2 || p.sn == 2) return decided(decision::polyhedron_signs, false);
     if (p.sd == 0) {
       if (p.sn > 0) cutting.push_back(i);
       else if (p.sn == 0) in_face_plane = true;
@@ -212,7 +219,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
     if (!p.has_t) p.t = div(neg(p.N), p.D), p.has_t = true;
     return p.t;
   };
-  count(Decision::polyhedron_signs, true);
+  count(decision::polyhedron_signs, true);
   PolyhedronResult r;
   // A halfspace's cancellation (its N's four terms, its D's three): bounded,
   // else from its exact terms and sums.
@@ -242,7 +249,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
   };
   if (!cutting.empty()) {
     // A parallel halfspace excludes the whole line: a miss.
-    if (!decided(Decision::polyhedron_round, max_cancellation_of(cutting, {}, r.cancellation_bits))) return false;
+    if (!decided(decision::polyhedron_round, max_cancellation_of(cutting, {}, r.cancellation_bits))) return false;
     out = std::move(r);
     return true;
   }
@@ -262,7 +269,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
     int c = quick_compare(p.quick, pl[best].quick);
     if (c == 2) c = sign(sub(t_of(pl[i]), t_of(pl[best])));
     if (c == 2) c = exact_compare(i, best);
-    if (c == 2) return decided(Decision::polyhedron_order, false);
+    if (c == 2) return decided(decision::polyhedron_order, false);
     if ((p.sd < 0 && c > 0) || (p.sd > 0 && c < 0)) {
       best = i;
       set.assign(1, i);
@@ -276,8 +283,8 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
   const int s0 = T0 ? -pl[lo].sn * pl[lo].sd : -1, s1 = T1 ? -pl[up].sn * pl[up].sd : 1;
   int s01 = T0 && T1 ? sign(sub(*T0, *T1)) : -1;
   if (s01 == 2) s01 = exact_compare(lo, up);
-  if (s01 == 2) return decided(Decision::polyhedron_order, false);
-  count(Decision::polyhedron_order, true);
+  if (s01 == 2) return decided(decision::polyhedron_order, false);
+  count(decision::polyhedron_order, true);
   // t* rounded: bounded, else by the exact ratio −N/D.
   auto round_t = [&](int i, Rounded& t) {
     if (pl[i].sn == 0) return round_all(exact(0), formats, t);
@@ -314,7 +321,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
     }
   }
   ok = ok && max_cancellation_of(lower, upper, r.cancellation_bits);
-  if (s01 > 0 || s1 < 0) return decided(Decision::polyhedron_round, ok) && (out = std::move(r), true);  // empty, behind
+  if (s01 > 0 || s1 < 0) return decided(decision::polyhedron_round, ok) && (out = std::move(r), true);  // empty, behind
   // The contact: the rank of the deciding halfspaces' normals.
   auto contact = [&](const std::vector<int>& set, Contact& c) {
     const int rank = set.size() == 1 ? 1 : filtered_rank(in, set);
@@ -350,7 +357,7 @@ bool filtered_polyhedron(const PolyhedronInput& in, unsigned formats, Polyhedron
   }
   r.in_face_plane = in_face_plane;
   r.boundary = r.verdict == PolyVerdict::touch || in_face_plane || (r.verdict == PolyVerdict::inside && T1 && s1 == 0);
-  if (!decided(Decision::polyhedron_round, ok)) return false;
+  if (!decided(decision::polyhedron_round, ok)) return false;
   out = std::move(r);
   return true;
 }

@@ -17,9 +17,17 @@
 #include "exact/preconditions.hpp"
 #include "exact/integers.hpp"
 #include "exact/filter.hpp"
+#include "exact/sphere_filter.hpp"
 #include "exact/rounding.hpp"
 
 namespace graze::exact {
+
+// The filters' decisions made here, counted by name (exact/filter/decisions.hpp).
+namespace decision {
+const filter::Decision quadric_signs{"quadric.signs"};  // the signs of a, b, c and Δ (verdict, which root is first)
+const filter::Decision quadric_roots{"quadric.roots"};  // each root correctly rounded to each requested format
+const filter::Decision quadric_figures{"quadric.figures"};  // the cancellation and the grazing parameter
+}  // namespace decision
 
 using detail::Mpfr;
 using detail::Q;
@@ -453,7 +461,7 @@ std::optional<Rounded> integer_herbie(double a, double b, double c, int sign, un
 
 namespace flt = filter;
 using flt::BV;
-using flt::Decision;
+
 
 // What the filtered solve proves, in the terms of both result structs.
 struct FilteredSolve {
@@ -518,7 +526,7 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
     // a = 0 exactly (every operation forming it exact): the linear root
     // −c/b = −c/(2h), hit when it is ≥ 0; no discriminant, no figures (NaN).
     const int sh = flt::sign(h), sc = flt::sign(c);
-    if (!flt::decided(Decision::quadric_signs, sh != 2 && sc != 2)) return false;
+    if (!flt::decided(decision::quadric_signs, sh != 2 && sc != 2)) return false;
     out.linear = true;
     out.cancellation_bits = out.grazing = std::numeric_limits<double>::quiet_NaN();
     if (sh == 0) {  // b = 0: every t a root (c = 0) or none
@@ -528,7 +536,7 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
     out.root_count = 1;
     out.first = sc * sh <= 0;
     const BV root = flt::div(flt::neg(c), flt::add(h, h));
-    return flt::decided(Decision::quadric_roots, filtered_root(root, formats, out.roots[0]));
+    return flt::decided(decision::quadric_roots, filtered_root(root, formats, out.roots[0]));
   }
   const BV h2 = flt::mul(h, h), ac = flt::mul(a, c);
   // Δ' as h² − ac, or as a r² − |f × d|² where that is tighter.
@@ -542,7 +550,7 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
   const int sa = flt::sign(a), sh = flt::sign(h), sc = flt::sign(c), sd = flt::sign(disc), sac = flt::sign(ac);
   // max(h², |ac|): h² − |ac| is Δ' itself when ac ≥ 0.
   const int sbig = sac >= 0 ? sd : flt::sign(flt::add(h2, ac));
-  if (!flt::decided(Decision::quadric_signs, sa != 0 && sa != 2 && sh != 2 && sc != 2 && sd != 0 && sd != 2 &&
+  if (!flt::decided(decision::quadric_signs, sa != 0 && sa != 2 && sh != 2 && sc != 2 && sd != 0 && sd != 2 &&
                                                   sac != 2 && sbig != 2))
     return false;
   out.disc_sign = sd;
@@ -563,14 +571,14 @@ bool filtered_solve(const BV& a, const BV& h, const BV& c, const BV* r2, unsigne
       ok = filtered_root(x1_smaller ? x1 : x2, formats, out.roots[0]) &&
            filtered_root(x1_smaller ? x2 : x1, formats, out.roots[1]);
     }
-    if (!flt::decided(Decision::quadric_roots, ok)) return false;
+    if (!flt::decided(decision::quadric_roots, ok)) return false;
     out.root_count = 2;
   }
   // Figures: cancellation log2(max(h², |ac|) / |Δ'|) ≥ 0, and the grazing.
   out.big = sbig >= 0 ? h2 : (sac >= 0 ? ac : flt::neg(ac));
   const bool ok = filtered_figures(out.big, disc, sd, a, r2, cross2, out.cancellation_bits, out.grazing);
   figures_exact = !ok;
-  if (count_figures) flt::count(Decision::quadric_figures, ok);
+  if (count_figures) flt::count(decision::quadric_figures, ok);
   return true;
 }
 
@@ -631,7 +639,7 @@ constexpr double kNearRel = 0x1p-80;
 bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& r) {
   if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2], in.center[0], in.center[1],
                          in.center[2], in.radius))
-    return flt::decided(Decision::quadric_signs, false);  // beyond the filter's range
+    return flt::decided(decision::quadric_signs, false);  // beyond the filter's range
   BV f[3], d[3];
   for (int i = 0; i < 3; ++i) f[i] = flt::sum_exact(in.o[i], -in.center[i]), d[i] = flt::exact(in.d[i]);
   const BV a = flt::add(flt::add(flt::prod_exact(in.d[0], in.d[0]), flt::prod_exact(in.d[1], in.d[1])),
@@ -726,7 +734,7 @@ bool filtered_sphere(const SphereInput& in, unsigned formats, RayQuadricResult& 
       }
     }
   }
-  flt::count(Decision::quadric_figures, !figures_exact);
+  flt::count(decision::quadric_figures, !figures_exact);
   if (figures_exact) {
     mpz_class den;
     const IntQuadratic k = sphere_int(in, den);
@@ -741,7 +749,7 @@ bool filtered_quadric(const QuadricInput& in, unsigned formats, RayQuadricResult
   const double* q = in.coef;
   if (!flt::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]) ||
       !flt::all_in_range(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9]))
-    return flt::decided(Decision::quadric_signs, false);  // beyond the filter's range
+    return flt::decided(decision::quadric_signs, false);  // beyond the filter's range
   using flt::exact;
   using flt::mul;
   using flt::add;
@@ -839,7 +847,7 @@ bool unscaled(F& x, int k, bool exact_zero) {
 std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, unsigned formats) {
   if (flt::all_in_range(a, b, c)) return filtered_quadratic_in_range(a, b, c, formats);
   const auto sh = quadratic_shift(a, b, c);
-  if (!sh) return flt::decided(Decision::quadric_signs, false), std::nullopt;  // beyond the range, unscalable
+  if (!sh) return flt::decided(decision::quadric_signs, false), std::nullopt;  // beyond the range, unscalable
   auto r = filtered_quadratic_in_range(std::ldexp(a, 2 * sh->k + sh->s), std::ldexp(b, sh->k + sh->s),
                                        std::ldexp(c, sh->s), formats);
   if (!r) return r;
@@ -850,7 +858,7 @@ std::optional<QuadraticResult> filtered_quadratic(double a, double b, double c, 
     const bool z = i == zero_root;
     if (!unscaled(r->roots[i].f32, sh->k, z) || !unscaled(r->roots[i].f64, sh->k, z) ||
         !unscaled(r->roots[i].f80, sh->k, z))
-      return flt::decided(Decision::quadric_roots, false), std::nullopt;
+      return flt::decided(decision::quadric_roots, false), std::nullopt;
   }
   return r;
 }

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "exact/filter.hpp"
+#include "exact/sphere_filter.hpp"
 
 namespace {
 
