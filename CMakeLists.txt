@@ -143,10 +143,10 @@ add_library(graze_model STATIC
   src/families/spawn.cpp
   src/families/implicit.cpp
   src/families/strategies.cpp
-  src/families/registry.cpp
+  src/families/family_list.cpp
   src/case.cpp
   src/hexfloat.cpp
-  src/registry.cpp
+  src/routines.cpp
   src/judgement.cpp
   src/evaluate.cpp)
 target_include_directories(graze_model PUBLIC ${PROJECT_SOURCE_DIR})
@@ -168,7 +168,7 @@ target_link_libraries(graze_gen PUBLIC graze_model)
 
 add_library(graze_campaign STATIC
   campaign/stats.cpp
-  campaign/stats_state.cpp
+  campaign/stats_serialise.cpp
   campaign/runner.cpp
   campaign/replay.cpp
   campaign/diff.cpp

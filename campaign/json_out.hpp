@@ -1,5 +1,5 @@
 // campaign/json_out.hpp — JSON text written directly, for the saved states a
-// campaign store rewrites at every chunk (campaign/stats_state.cpp): building
+// campaign store rewrites at every chunk (campaign/stats_serialise.cpp): building
 // them as nlohmann::json values and dumping them cost as much as computing
 // the chunk (a sphere campaign's commits, by perf, were 0.14 s for 20 000
 // cases of 21 routines, mostly node allocations). What is written is read

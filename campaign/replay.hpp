@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/case.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

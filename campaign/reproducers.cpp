@@ -9,7 +9,7 @@
 #include "gen/search.hpp"
 #include "src/case.hpp"
 #include "src/reasons.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

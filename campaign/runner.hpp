@@ -13,7 +13,7 @@
 #include "src/case.hpp"
 #include "src/evaluate.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

@@ -24,7 +24,7 @@ namespace graze {
 namespace {
 
 // The schema: graze.db/3 keeps one running total per run and routine
-// (table totals; states by name, format 2, campaign/stats_state.cpp), so that a
+// (table totals; states by name, format 2, campaign/stats_serialise.cpp), so that a
 // store grows with its findings, not its chunks. graze.db/2 and graze.db/1
 // kept a state per chunk and routine (table chunks; format 1 in /1): they
 // are read as they are, and folded into totals and marked graze.db/3 when

@@ -13,7 +13,7 @@
 #include "gen/generators.hpp"
 #include "gen/transforms.hpp"
 #include "src/reasons.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 #include "cli/common.hpp"
 

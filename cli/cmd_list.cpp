@@ -10,7 +10,7 @@
 #include "gen/generators.hpp"
 #include "gen/transforms.hpp"
 #include "src/families/strategies.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 #include "cli/common.hpp"
 

@@ -8,7 +8,7 @@
 #include "campaign/replay.hpp"
 #include "campaign/store.hpp"
 #include "src/case.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 #include "cli/common.hpp"
 

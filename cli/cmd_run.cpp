@@ -21,7 +21,7 @@
 #include "campaign/store.hpp"
 #include "gen/generators.hpp"
 #include "src/evaluate.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 #include "cli/common.hpp"
 

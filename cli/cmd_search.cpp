@@ -9,7 +9,7 @@
 #include "gen/generators.hpp"
 #include "gen/search.hpp"
 #include "src/case.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 #include "cli/common.hpp"
 

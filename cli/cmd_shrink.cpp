@@ -11,7 +11,7 @@
 #include "campaign/store.hpp"
 #include "gen/search.hpp"
 #include "src/case.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 #include "cli/common.hpp"
 

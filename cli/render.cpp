@@ -25,7 +25,7 @@
 #include "src/case.hpp"
 #include "src/case_fields.hpp"
 #include "src/reasons.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 #include "campaign/runner.hpp"
 
 namespace graze {

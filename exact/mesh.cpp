@@ -57,7 +57,7 @@ bool vertex_on_border(const MeshInput& in, long long vtx) {
 }
 
 
-bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
+bool vertex_crossing(const MeshInput& in, const ScaledGeometry& s, long long vtx) {
   const Z3& V = s.vertex(vtx);
   std::vector<std::pair<long long, long long>> link;
   int sign = 0;
@@ -72,12 +72,12 @@ bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx) {
   const Z3 e1 = cross3(s.u, axis), e2 = cross3(s.u, e1);
   auto flat = [&](long long i) {
     const Z3 w = sub3(s.vertex(i), V);
-    return Z2{dot3(w, e1), dot3(w, e2)};
+    return ZPoint2{dot3(w, e1), dot3(w, e2)};
   };
   int winding = 0;
-  const Z2 origin{0, 0};
+  const ZPoint2 origin{0, 0};
   for (const auto& e : link) {
-    const Z2 a = flat(e.first), b = flat(e.second);
+    const ZPoint2 a = flat(e.first), b = flat(e.second);
     const int o = sgn(orient(a, b, origin));
     if (o == 0 && on_segment(a, b, origin)) return false;
     if (sgn(a.y) <= 0) {
@@ -96,7 +96,7 @@ using namespace polygon_stage;
 std::vector<int> degenerate_triangles(const std::array<double, 3>* vertices, int vertex_count,
                                       const std::array<long long, 3>* triangles, int triangle_count) {
   const double zero[3] = {0, 0, 0};
-  const Scaled s = scale_all(zero, zero, vertices, vertex_count);  // exact: zero area is scale-free
+  const ScaledGeometry s = scale_all(zero, zero, vertices, vertex_count);  // exact: zero area is scale-free
   std::vector<int> out;
   for (int i = 0; i < triangle_count; ++i) {
     const auto& t = triangles[i];
@@ -119,12 +119,12 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   if (m == Method::filtered && !in.transform && in.cull && filtered_mesh(in, formats, r, filter_sides)) return r;
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
-  const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
+  const ScaledGeometry s = X ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
                      : scale_all(in.o, in.d, in.vertices, in.vertex_count);
   const bool cull = in.cull && !X;
   struct Hit {
     int tri;
-    Shot shot;
+    PlaneHit shot;
     std::vector<Z3> v;
     std::optional<Prepared> pr;  // prepared where needed: the first hit's
   };
@@ -162,7 +162,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       continue;
     }
     const Z3* tv[3] = {&s.vertex(t[0]), &s.vertex(t[1]), &s.vertex(t[2])};  // the cache does not move
-    Shot quick;
+    PlaneHit quick;
     if (quick_triangle(s, tv, sg, quick)) {
       if (quick.has_t) hits.push_back({i, std::move(quick), {*tv[0], *tv[1], *tv[2]}, std::nullopt});
       continue;
@@ -174,7 +174,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
       r.error = "triangle " + std::to_string(i) + ": " + pr.error;
       return r;
     }
-    Shot sh = shoot(s, v, pr);
+    PlaneHit sh = shoot(s, v, pr);
     if (sh.verdict == PolygonVerdict::in_plane) {
       r.in_plane = r.in_plane || in_plane_ray_meets(s, pr);
       continue;
@@ -188,7 +188,7 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
     if (sgn(Z(hits[i].shot.p * hits[best].shot.q - hits[best].shot.p * hits[i].shot.q)) < 0) best = i;
   if (!hits[best].pr) hits[best].pr = prepare(hits[best].v);  // a nonzero normal: no error
   annotate(s, hits[best].v, *hits[best].pr, hits[best].shot);
-  const Shot& b = hits[best].shot;
+  const PlaneHit& b = hits[best].shot;
   r.hit = true;
   round_t(s, b.p, b.q, formats, r.t, r.t_exact);
   r.cancellation_bits = b.cancellation;

@@ -46,10 +46,10 @@ namespace polygon_stage {
 
 
 
-Scaled scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n) {
+ScaledGeometry scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n) {
   std::vector<double> points = {o[0], o[1], o[2]};
   for (int i = 0; i < n; ++i) points.insert(points.end(), vs[i].begin(), vs[i].end());
-  Scaled s;
+  ScaledGeometry s;
   s.E = detail::common_exponent(points.begin(), points.end());
   s.Eu = detail::common_exponent({d[0], d[1], d[2]});
   for (int k = 0; k < 3; ++k) {
@@ -64,7 +64,7 @@ Scaled scale_all(const double o[3], const double d[3], const std::array<double, 
 // adj d against the vertices det·v, or the world path's ray against A v + b,
 // every vertex made integers at once, over the points' power of two (the
 // direction over its own, as in scale_all).
-Scaled scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
+ScaledGeometry scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
                          const detail::ExactAffine& X, Space space) {
   detail::D3 O, U;
   std::vector<detail::D3> V(static_cast<std::size_t>(n));
@@ -77,7 +77,7 @@ Scaled scale_transformed(const double o[3], const double d[3], const std::array<
   }
   std::vector<detail::Dyadic> points(O.begin(), O.end());
   for (const auto& v : V) points.insert(points.end(), v.begin(), v.end());
-  Scaled s;
+  ScaledGeometry s;
   s.E = detail::common_exponent(points.begin(), points.end());
   s.Eu = detail::common_exponent(U.begin(), U.end());
   auto z3 = [](const detail::D3& v, long E) {
@@ -109,7 +109,7 @@ Normal face_normal(const Z3& N, const detail::ExactAffine* X, Space space, unsig
 
 // The plane parameter t = (p/q) 2^(E − Eu) of a shot's p/q, rounded to
 // the formats (and exact, with kExactT).
-void round_t(const Scaled& s, const Z& p, const Z& q, unsigned formats, Rounded& t, ExactRealPtr& t_exact) {
+void round_t(const ScaledGeometry& s, const Z& p, const Z& q, unsigned formats, Rounded& t, ExactRealPtr& t_exact) {
   Z tp = p, tq = q;
   if (s.E > s.Eu) mpz_mul_2exp(tp.get_mpz_t(), tp.get_mpz_t(), static_cast<mp_bitcnt_t>(s.E - s.Eu));
   if (s.Eu > s.E) mpz_mul_2exp(tq.get_mpz_t(), tq.get_mpz_t(), static_cast<mp_bitcnt_t>(s.Eu - s.E));
@@ -117,18 +117,18 @@ void round_t(const Scaled& s, const Z& p, const Z& q, unsigned formats, Rounded&
   if (formats & kExactT) t_exact = detail::rational_real(tp, tq, t);
 }
 
-std::vector<Z3> all_vertices(const Scaled& s) {
+std::vector<Z3> all_vertices(const ScaledGeometry& s) {
   std::vector<Z3> v;
   for (std::size_t i = 0; i < s.cache.size(); ++i) v.push_back(s.vertex(static_cast<long long>(i)));
   return v;
 }
 
 
-Where locate(const std::vector<Z2>& poly, const Z2& pq, const Z& q) {
+Location locate(const std::vector<ZPoint2>& poly, const ZPoint2& pq, const Z& q) {
   const int n = static_cast<int>(poly.size());
   int winding = 0;
   for (int i = 0; i < n; ++i) {
-    const Z2 a{poly[i].x * q, poly[i].y * q}, b{poly[(i + 1) % n].x * q, poly[(i + 1) % n].y * q};
+    const ZPoint2 a{poly[i].x * q, poly[i].y * q}, b{poly[(i + 1) % n].x * q, poly[(i + 1) % n].y * q};
     const Z o = orient(a, b, pq);
     if (sgn(o) == 0 && on_segment(a, b, pq)) {
       if (a.x == pq.x && a.y == pq.y) return {PolygonVerdict::vertex, i};
@@ -167,7 +167,7 @@ double grazing_of(const std::array<double, 2>* poly, int n, double px, double py
   if (!(longest > 0) || !std::isfinite(longest)) return std::numeric_limits<double>::quiet_NaN();
   return (inside ? -best : best) / longest;
 }
-double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool inside) {
+double grazing_of(const std::vector<ZPoint2>& poly, const ZPoint2& pq, const Z& q, bool inside) {
   std::vector<std::array<double, 2>> p(poly.size());
   for (std::size_t i = 0; i < poly.size(); ++i) p[i] = {poly[i].x.get_d(), poly[i].y.get_d()};
   return grazing_of(p.data(), static_cast<int>(p.size()), to_d(pq.x, q),
@@ -197,8 +197,8 @@ Prepared prepare_valid(const std::vector<Z3>& v, bool convex) {
 }
 
 // A polygon's: the plane point located by its projection (locate()).
-Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
-  Shot sh;
+PlaneHit shoot(const ScaledGeometry& s, const std::vector<Z3>& v, const Prepared& pr) {
+  PlaneHit sh;
   const Z3 w = sub3(v[0], s.o);
   const Z3& n = pr.normal;
   const Z num = dot3(n, w), den = dot3(n, s.u);
@@ -210,7 +210,7 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
   sh.q = abs(den);
   if (sgn(sh.p) < 0) return sh;  // behind the origin
   const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
-  const Where w2 = locate(pr.proj, project(pq, pr.axis), sh.q);
+  const Location w2 = locate(pr.proj, project(pq, pr.axis), sh.q);
   sh.verdict = w2.verdict;
   sh.where = w2.index;
   sh.has_t = w2.verdict != PolygonVerdict::miss;
@@ -235,7 +235,7 @@ Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr) {
 // 170 M instructions over 1 000 cases). False where N = 0 (prepare() names
 // the degeneracy) or the ray lies in the plane (the in-plane test needs the
 // prepared triangle): the caller takes prepare() and shoot() there.
-bool quick_triangle(const Scaled& s, const Z3* v[3], const int known[3], Shot& sh) {
+bool quick_triangle(const ScaledGeometry& s, const Z3* v[3], const int known[3], PlaneHit& sh) {
   struct Ints {
     mpz_class a[3], b[3], n[3], r[3][3], num, den, c, side;
   };
@@ -302,14 +302,14 @@ bool quick_triangle(const Scaled& s, const Z3* v[3], const int known[3], Shot& s
 // The reported figures of a shot (MPFR work: only for the answer given):
 // the cancellation of the plane numerator and denominator, the grazing
 // parameter of the plane point.
-void annotate(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, Shot& sh) {
+void annotate(const ScaledGeometry& s, const std::vector<Z3>& v, const Prepared& pr, PlaneHit& sh) {
   const Z3 w = sub3(v[0], s.o);
   const Z3& n = pr.normal;
   sh.cancellation = std::max(detail::sum_cancellation({n[0] * w[0], n[1] * w[1], n[2] * w[2]}),
                              detail::sum_cancellation({n[0] * s.u[0], n[1] * s.u[1], n[2] * s.u[2]}));
   if (sgn(sh.q) == 0) return;  // parallel: no plane point
   const Z3 pq = {s.o[0] * sh.q + s.u[0] * sh.p, s.o[1] * sh.q + s.u[1] * sh.p, s.o[2] * sh.q + s.u[2] * sh.p};
-  const Z2 p2 = project(pq, pr.axis);
+  const ZPoint2 p2 = project(pq, pr.axis);
   const bool inside = locate(pr.proj, p2, sh.q).verdict != PolygonVerdict::miss;
   sh.grazing = grazing_of(pr.proj, p2, sh.q, inside);
 }
@@ -320,12 +320,12 @@ void annotate(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, Sho
 // Its projected segment [o, o + K u], K beyond every vertex (a bound from
 // sizes; the projected u is a nonzero integer vector), against each edge,
 // or its origin inside.
-bool polygon_stage::in_plane_ray_meets(const Scaled& s, const Prepared& pr) {
-  const Z2 o2 = project(s.o, pr.axis), u2 = project(s.u, pr.axis);
+bool polygon_stage::in_plane_ray_meets(const ScaledGeometry& s, const Prepared& pr) {
+  const ZPoint2 o2 = project(s.o, pr.axis), u2 = project(s.u, pr.axis);
   if (locate(pr.proj, o2, Z(1)).verdict != PolygonVerdict::miss) return true;
   Z K = 1;
   for (const auto& x : pr.proj) K += abs(x.x) + abs(x.y) + abs(o2.x) + abs(o2.y);
-  const Z2 far{o2.x + K * u2.x, o2.y + K * u2.y};
+  const ZPoint2 far{o2.x + K * u2.x, o2.y + K * u2.y};
   const std::size_t n = pr.proj.size();
   for (std::size_t e = 0; e < n; ++e)
     if (segments_meet(o2, far, pr.proj[e], pr.proj[(e + 1) % n])) return true;
@@ -363,7 +363,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
   }
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
-  const Scaled s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)
+  const ScaledGeometry s = X ? scale_transformed(in.o, in.d, in.vertices, in.count, *X, in.space)
                      : scale_all(in.o, in.d, in.vertices, in.count);
   const std::vector<Z3> verts = all_vertices(s);
   const Prepared pr = valid_convex ? prepare_valid(verts, *valid_convex) : prepare(verts);
@@ -373,7 +373,7 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats, Method m) {
     return r;
   }
   r.convex = pr.convex;
-  Shot sh = shoot(s, verts, pr);
+  PlaneHit sh = shoot(s, verts, pr);
   // A ray in the polygon's plane that does not meet it is a miss (as for a
   // mesh's triangle); one that does is the boundary verdict in-plane.
   if (sh.verdict == PolygonVerdict::in_plane && !in_plane_ray_meets(s, pr)) sh.verdict = PolygonVerdict::miss;
@@ -400,7 +400,7 @@ bool polygon_valid(const std::array<double, 3>* vertices, int count, std::string
   const bool valid = valid_by_doubles(vertices, count, error, decided);
   if (decided) return valid;
   const double o[3] = {0, 0, 0}, d[3] = {0, 0, 1};
-  const Scaled s = scale_all(o, d, vertices, count);
+  const ScaledGeometry s = scale_all(o, d, vertices, count);
   const Prepared pr = prepare(all_vertices(s));
   if (error) *error = pr.error;
   return pr.error.empty();

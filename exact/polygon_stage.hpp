@@ -57,7 +57,7 @@ struct Scratch {
 using Z = mpz_class;
 using Z3 = std::array<Z, 3>;
 
-struct Z2 {
+struct ZPoint2 {
   Z x, y;
 };
 
@@ -71,16 +71,16 @@ inline Z3 cross3(const Z3& a, const Z3& b) {
 
 inline bool is_zero(const Z3& a) { return sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0; }
 
-inline Z orient(const Z2& a, const Z2& b, const Z2& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+inline Z orient(const ZPoint2& a, const ZPoint2& b, const ZPoint2& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
 // The orientation's sign, on integers or (exactly, by CGAL's filtered
 // predicates) on doubles: the checks below are written once for both.
-inline int orient_sign(const Z2& a, const Z2& b, const Z2& c) { return sgn(orient(a, b, c)); }
+inline int orient_sign(const ZPoint2& a, const ZPoint2& b, const ZPoint2& c) { return sgn(orient(a, b, c)); }
 
 inline int orient_sign(const pred::P2& a, const pred::P2& b, const pred::P2& c) { return pred::orientation(a, b, c); }
 
 // The sign of (b − a)·(c − b): negative where the path a → b → c turns back.
-inline int turn_dot_sign(const Z2& a, const Z2& b, const Z2& c) {
+inline int turn_dot_sign(const ZPoint2& a, const ZPoint2& b, const ZPoint2& c) {
   return sgn(Z((b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y)));
 }
 
@@ -116,7 +116,7 @@ bool segments_meet(const P& a, const P& b, const P& c, const P& d) {
 // the points' units, and t = (p/q) 2^(E − Eu) (round_t). A vertex becomes
 // integers only when it is first used (a mesh's culled triangles never pay
 // for it).
-struct Scaled {
+struct ScaledGeometry {
   Z3 o, u;
   long E = 0, Eu = 0;
   const std::array<double, 3>* src = nullptr;
@@ -128,10 +128,10 @@ struct Scaled {
   }
 };
 
-Scaled scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n);
+ScaledGeometry scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n);
 // Under a transform (exact/affine.hpp): the model path's ray adj(o − b),
 // adj d against the vertices det·v, or the world path's ray against A v + b.
-Scaled scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
+ScaledGeometry scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
                          const detail::ExactAffine& X, Space space);
 
 inline int dominant_axis(const Z3& n) {
@@ -141,11 +141,11 @@ inline int dominant_axis(const Z3& n) {
   return k;
 }
 
-inline Z2 project(const Z3& p, int k) { return k == 0 ? Z2{p[1], p[2]} : k == 1 ? Z2{p[2], p[0]} : Z2{p[0], p[1]}; }
+inline ZPoint2 project(const Z3& p, int k) { return k == 0 ? ZPoint2{p[1], p[2]} : k == 1 ? ZPoint2{p[2], p[0]} : ZPoint2{p[0], p[1]}; }
 
 // Where the plane point lies, for a polygon given by its projected vertices
 // and the projected point P q (all over the common factor q).
-struct Where {
+struct Location {
   PolygonVerdict verdict = PolygonVerdict::miss;
   int index = -1;
 };
@@ -176,11 +176,11 @@ struct PreparedOf {
   bool undecided = false;
 };
 
-using Prepared = PreparedOf<Z2, Z3>;
+using Prepared = PreparedOf<ZPoint2, Z3>;
 
 // The ray against a prepared polygon: the plane parameter p / q (q > 0) and
 // where the point lies.
-struct Shot {
+struct PlaneHit {
   PolygonVerdict verdict = PolygonVerdict::miss;
   int where = -1;
   bool has_t = false;
@@ -221,22 +221,22 @@ int vertex_link(const MeshInput& in, long long vtx, Face face, std::vector<std::
 
 // The polygon's integer stage (exact/polygon.cpp).
 Normal face_normal(const Z3& N, const detail::ExactAffine* X, Space space, unsigned formats);
-void round_t(const Scaled& s, const Z& p, const Z& q, unsigned formats, Rounded& t, ExactRealPtr& t_exact);
-std::vector<Z3> all_vertices(const Scaled& s);
-Where locate(const std::vector<Z2>& poly, const Z2& pq, const Z& q);
+void round_t(const ScaledGeometry& s, const Z& p, const Z& q, unsigned formats, Rounded& t, ExactRealPtr& t_exact);
+std::vector<Z3> all_vertices(const ScaledGeometry& s);
+Location locate(const std::vector<ZPoint2>& poly, const ZPoint2& pq, const Z& q);
 double grazing_of(const std::array<double, 2>* poly, int n, double px, double py, bool inside);
-double grazing_of(const std::vector<Z2>& poly, const Z2& pq, const Z& q, bool inside);
+double grazing_of(const std::vector<ZPoint2>& poly, const ZPoint2& pq, const Z& q, bool inside);
 Prepared prepare(const std::vector<Z3>& v);
 Prepared prepare_valid(const std::vector<Z3>& v, bool convex);
-Shot shoot(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr);
-bool quick_triangle(const Scaled& s, const Z3* v[3], const int known[3], Shot& sh);
-void annotate(const Scaled& s, const std::vector<Z3>& v, const Prepared& pr, Shot& sh);
-bool in_plane_ray_meets(const Scaled& s, const Prepared& pr);
+PlaneHit shoot(const ScaledGeometry& s, const std::vector<Z3>& v, const Prepared& pr);
+bool quick_triangle(const ScaledGeometry& s, const Z3* v[3], const int known[3], PlaneHit& sh);
+void annotate(const ScaledGeometry& s, const std::vector<Z3>& v, const Prepared& pr, PlaneHit& sh);
+bool in_plane_ray_meets(const ScaledGeometry& s, const Prepared& pr);
 
 // The mesh's integer stage (exact/mesh.cpp).
 int edge_thirds(const MeshInput& in, std::pair<long long, long long> e, long long third[2]);
 bool vertex_on_border(const MeshInput& in, long long vtx);
-bool vertex_crossing(const MeshInput& in, const Scaled& s, long long vtx);
+bool vertex_crossing(const MeshInput& in, const ScaledGeometry& s, long long vtx);
 
 // The filtered stages (exact/polygon_filtered.cpp): each answers a case
 // whole, or returns false and the exact stage answers.

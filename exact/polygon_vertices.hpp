@@ -142,7 +142,7 @@ PreparedOf<typename K::P2, typename K::N3> prepare_with(K& k) {
 
 // The integer representation (scaled vertices): every answer decided.
 struct IntegerVertices {
-  using P2 = Z2;
+  using P2 = ZPoint2;
   using N3 = Z3;
   const std::vector<Z3>& v;
   int n = static_cast<int>(v.size());
@@ -169,7 +169,7 @@ struct IntegerVertices {
     }
     return is_zero(N) ? -1 : dominant_axis(N);
   }
-  Z2 proj(int i, int axis) const { return project(v[i], axis); }
+  ZPoint2 proj(int i, int axis) const { return project(v[i], axis); }
 };
 
 }  // namespace graze::exact::polygon_stage

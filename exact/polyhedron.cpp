@@ -123,7 +123,7 @@ using filter::BV;
 struct FPlane {
   BV N, D, t, terms[7];  // terms: n·o's three, d, n·u's three
   int sd = 0, sn = 0;
-  filter::Quick quick;  // t* in plain double, for the order (filter::quick_div)
+  filter::QuickQuotient quick;  // t* in plain double, for the order (filter::quick_div)
   bool has_t = false;   // t computed (only for the halfspaces compared closely, and T0, T1)
 };
 

@@ -16,7 +16,7 @@
 #include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze::gen {
 

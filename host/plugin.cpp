@@ -419,10 +419,10 @@ Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>&
     }
     const std::size_t index = e.offsets.size();
     e.offsets.push_back(e.bytes.size());
-    if (index > 0 && pc.reals.size() > kSameTailAbove && pc.reals.size() == last.reals.size() && pc.ints == last.ints &&
+    if (index > 0 && pc.reals.size() > kRayOnlyAbove && pc.reals.size() == last.reals.size() && pc.ints == last.ints &&
         std::equal(pc.reals.begin() + kRayReals, pc.reals.end(), last.reals.begin() + kRayReals)) {
       e.whole.push_back(e.whole.back());
-      const std::uint32_t nr = kRayReals | kSameTail, ni = 0;
+      const std::uint32_t nr = kRayReals | kRayOnly, ni = 0;
       const std::size_t at = e.bytes.size();
       e.bytes.resize(at + 8 + kRayReals * sizeof(double));
       copy_bytes(e.bytes.data() + at, &nr, 4);

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze::plugins {
 
@@ -32,7 +32,7 @@ struct Options {
   std::string prefix;
 };
 
-// Loads the plugin and registers its routines (src/registry.hpp); returns
+// Loads the plugin and registers its routines (src/routines.hpp); returns
 // their names. Throws PluginError saying what is wrong: not loadable, no
 // entry point, another ABI version, a malformed table, a duplicate name.
 std::vector<std::string> load(const std::string& path, const Options& opt);

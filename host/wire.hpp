@@ -11,7 +11,7 @@
 
 #include <poll.h>
 
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze::plugins {
 
@@ -36,9 +36,9 @@ inline constexpr int kRequestFd = 3, kAnswerFd = 4;
 // kRayReals reals); the rest, and the integers, are the previous record's:
 // the cases of one mesh file travel as rays, not as 200 KB each. The first
 // record of a request is always whole.
-inline constexpr std::uint32_t kSameTail = 0x8000'0000u;
+inline constexpr std::uint32_t kRayOnly = 0x8000'0000u;
 inline constexpr std::uint32_t kRayReals = 6;
-inline constexpr std::size_t kSameTailAbove = 64;  // reals: smaller cases are sent whole
+inline constexpr std::size_t kRayOnlyAbove = 64;  // reals: smaller cases are sent whole
 // Request flags. Careful: one case, checked for everything the fast path
 // checks only once a request (a timer left armed); its death is its own.
 inline constexpr std::uint32_t kCareful = 1;

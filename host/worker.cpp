@@ -229,9 +229,9 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t nr = 0, ni = 0;
       if (!in.get(nr) || !in.get(ni)) return 2;
-      if ((nr & kSameTail) && (i == 0 || (nr & ~kSameTail) != kRayReals || ni != 0)) return 2;  // a tail from nowhere
+      if ((nr & kRayOnly) && (i == 0 || (nr & ~kRayOnly) != kRayReals || ni != 0)) return 2;  // a tail from nowhere
       at[i] = batch.size();
-      const std::size_t bytes = 8 + (nr & ~kSameTail) * sizeof(double) + ni * sizeof(long long);
+      const std::size_t bytes = 8 + (nr & ~kRayOnly) * sizeof(double) + ni * sizeof(long long);
       batch.resize(at[i] + bytes);
       copy_bytes(batch.data() + at[i], &nr, 4);
       copy_bytes(batch.data() + at[i] + 4, &ni, 4);
@@ -247,7 +247,7 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
       const char* p = batch.data() + at[i];
       copy_bytes(&nr, p, 4);
       copy_bytes(&ni, p + 4, 4);
-      if (nr & kSameTail) {  // the previous case's mesh, this case's ray
+      if (nr & kRayOnly) {  // the previous case's mesh, this case's ray
         copy_bytes(c.reals.data(), p + 8, kRayReals * sizeof(double));
       } else {
         c.reals.resize(nr);

@@ -20,7 +20,7 @@
 
 #include "src/case.hpp"
 #include "src/reasons.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 #include "campaign/replay.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/shard.hpp"

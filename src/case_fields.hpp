@@ -50,11 +50,11 @@ inline bool finite3(const Vec3d& v) { return std::isfinite(v[0]) && std::isfinit
 std::string check_ray(const Ray& r);
 
 // Rounding to float and back.
-inline double rf(double x) { return static_cast<double>(static_cast<float>(x)); }
-inline void rf3(Vec3d& v) {
-  for (double& x : v) x = rf(x);
+inline double rounded_to_f32(double x) { return static_cast<double>(static_cast<float>(x)); }
+inline void round_to_f32(Vec3d& v) {
+  for (double& x : v) x = rounded_to_f32(x);
 }
-inline void rf_ray(Ray& r) { rf3(r.o), rf3(r.d); }
+inline void round_ray_to_f32(Ray& r) { round_to_f32(r.o), round_to_f32(r.d); }
 inline void add3(std::vector<double*>& v, Vec3d& x) {
   for (double& y : x) v.push_back(&y);
 }
@@ -141,15 +141,15 @@ struct Checker {
 
 // Every number rounded to float (to nearest) and back.
 struct Rounder {
-  void ray(Ray& r) { rf_ray(r); }
-  void point(const char*, Vec3d& x, Search = Search::mutable_) { rf3(x); }
-  void number(const char*, double& x, Rule = Rule::any) { x = rf(x); }
+  void ray(Ray& r) { round_ray_to_f32(r); }
+  void point(const char*, Vec3d& x, Search = Search::mutable_) { round_to_f32(x); }
+  void number(const char*, double& x, Rule = Rule::any) { x = rounded_to_f32(x); }
   template <std::size_t N> void numbers(const char*, std::array<double, N>& a) {
-    for (double& x : a) x = rf(x);
+    for (double& x : a) x = rounded_to_f32(x);
   }
   template <std::size_t N> void rows(const char*, std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
     for (auto& row : v)
-      for (double& x : row) x = rf(x);
+      for (double& x : row) x = rounded_to_f32(x);
   }
 };
 

@@ -11,7 +11,7 @@
 #include "exact/budget.hpp"
 #include "src/case.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

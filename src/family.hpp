@@ -7,7 +7,7 @@
 // struct and schema, its oracle adapter (exact/), its routines (float/), its
 // judgement and figures, its replay quantities (its generators register
 // under its name from the generation layer, gen/) and
-// its search moves. src/families/registry.cpp holds the one list of them.
+// its search moves. src/families/family_list.cpp holds the one list of them.
 // docs/adding-a-family.md, is the checklist.
 #pragma once
 
@@ -249,7 +249,7 @@ class Family {
   // it: the numbers rounded to the routine's type, its function called, its
   // answer (a return value outside the ABI's is the fault "return:N").
   virtual Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch& scratch) const;
-  // The answer's shape of the family's plugin routines, a Shape (src/registry.hpp);
+  // The answer's shape of the family's plugin routines, a Shape (src/routines.hpp);
   // −1: the family has no plugin ABI.
   virtual int plugin_shape() const { return -1; }
   // Whether the family's ABI is prepare/intersect/release (an object built

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "src/family.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

@@ -223,12 +223,12 @@ inline BV distilled_sum_many(double* p, int n, int passes) {
 // rad = |q| times that, each rounding covered by up(). An error-free zero x
 // gives q = 0, rad = 0; an x or y that may be zero (X = 0 with an error, or
 // b > 2^-10) is not approximated (ok = false).
-struct Quick {
+struct QuickQuotient {
   double q = 0, rad = std::numeric_limits<double>::infinity();
   bool ok = false;
 };
-inline Quick quick_div(const BV& x, const BV& y) {
-  Quick r;
+inline QuickQuotient quick_div(const BV& x, const BV& y) {
+  QuickQuotient r;
   if (y.hi == 0) return r;
   const double b = up((std::fabs(y.lo) + y.err) / std::fabs(y.hi));
   if (!(b <= 0x1p-10)) return r;
@@ -246,7 +246,7 @@ inline Quick quick_div(const BV& x, const BV& y) {
 // The sign of x − y for two quick quotients when their enclosures are
 // disjoint: d = fl(q_x − q_y) is within u of the difference of the q's, so
 // |q_x − q_y| ≥ |d| (1 − 2^-50); 2 when they overlap (or either failed).
-inline int quick_compare(const Quick& x, const Quick& y) {
+inline int quick_compare(const QuickQuotient& x, const QuickQuotient& y) {
   if (!x.ok || !y.ok) return 2;
   const double d = x.q - y.q;
   if (std::fabs(d) * (1 - kSignMargin) > up(x.rad + y.rad)) return d > 0 ? 1 : -1;

@@ -440,7 +440,7 @@ inline bool max_cancellation(const BV* const* terms, const int* n, const BV* con
   constexpr int kMax = 4;
   if (groups > kMax) return false;
   BV big[kMax], den[kMax];
-  Quick ratio[kMax];
+  QuickQuotient ratio[kMax];
   bool live[kMax] = {};
   out = 0;
   for (int g = 0; g < groups; ++g) {

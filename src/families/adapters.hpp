@@ -7,7 +7,7 @@
 
 #include "float/vec.hpp"
 #include "src/family.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze::adapt {
 

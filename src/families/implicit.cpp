@@ -226,7 +226,7 @@ class ImplicitFamily final : public RayFamily {
 
   Case rounded_to_float(const Case& cs) const override {
     Case r = cs;
-    for (double* x : numbers(r)) *x = fields::rf(*x);
+    for (double* x : numbers(r)) *x = fields::rounded_to_f32(*x);
     return r;
   }
 

@@ -167,8 +167,8 @@ class MeshFamily final : public RayFamily {
   Case rounded_to_float(const Case& c) const override {
     Case r = c;
     auto& m = r.as<MeshCase>();
-    fields::rf_ray(m.ray);
-    for (auto& v : m.vertices) fields::rf3(v);
+    fields::round_ray_to_f32(m.ray);
+    for (auto& v : m.vertices) fields::round_to_f32(v);
     return r;
   }
 

@@ -8,7 +8,7 @@
 
 #include "graze/plugin.h"
 #include "src/families/adapters.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze::plugin_abi {
 

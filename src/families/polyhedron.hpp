@@ -9,7 +9,7 @@
 
 #include "float/polyhedron.hpp"
 #include "src/family.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

@@ -21,7 +21,7 @@
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 
@@ -264,7 +264,7 @@ class SceneFamily final : public Family {
   Case rounded_to_float(const Case& c) const override {
     Case r = c;
     auto& s = r.as<SceneCase>();
-    fields::rf_ray(s.ray);
+    fields::round_ray_to_f32(s.ray);
     for (Case& o : s.objects) {
       o = graze::rounded_to_float(o);
       *o.family->ray(o) = s.ray;

@@ -26,7 +26,7 @@
 #include "src/families/polygon.hpp"
 #include "src/families/mesh.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 #include "src/evaluate.hpp"
 
 namespace graze {
@@ -404,8 +404,8 @@ class SpawnFamily final : public Family {
     Case r = c;
     auto& s = r.as<SpawnCase>();
     s.scene = graze::rounded_to_float(s.scene);
-    fields::rf3(s.light);
-    s.ior = fields::rf(s.ior);
+    fields::round_to_f32(s.light);
+    s.ior = fields::rounded_to_f32(s.ior);
     return r;
   }
 

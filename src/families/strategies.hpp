@@ -20,14 +20,14 @@
 //                                 (Family::world_view), then the routine and
 //                                 the object's own normal there
 // Every normal is normalised in T. A pattern selects strategy variants only
-// when it names one with '@' (src/registry.cpp): "sphere" is the plain
+// when it names one with '@' (src/routines.cpp): "sphere" is the plain
 // routines, "sphere/*@*" every strategy.
 #pragma once
 
 #include <cstddef>
 #include <vector>
 
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

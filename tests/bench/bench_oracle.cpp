@@ -29,7 +29,7 @@
 #include "src/judgement.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/stats.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace {
 

@@ -419,7 +419,7 @@ TEST(Filter, QuickQuotientEnclosesEveryQuotientItsOperandsAllow) {
   };
   for (int n = 0; n < 20000; ++n) {
     const BV x = bv(static_cast<int>(g() % 200) - 100), y = bv(static_cast<int>(g() % 200) - 100);
-    const flt::Quick r = flt::quick_div(x, y);
+    const flt::QuickQuotient r = flt::quick_div(x, y);
     ASSERT_TRUE(r.ok);
     for (int sx : {-1, 1})
       for (int sy : {-1, 1}) {
@@ -433,14 +433,14 @@ TEST(Filter, QuickQuotientEnclosesEveryQuotientItsOperandsAllow) {
   // A divisor that may be zero, or a dividend that may be, is not approximated.
   EXPECT_FALSE(flt::quick_div(flt::exact(1), BV{0x1p-20, 0, 0x1p-12}).ok);
   EXPECT_FALSE(flt::quick_div(BV{0, 0, 0x1p-60}, flt::exact(1)).ok);
-  const flt::Quick z = flt::quick_div(flt::exact(0), flt::exact(3));
+  const flt::QuickQuotient z = flt::quick_div(flt::exact(0), flt::exact(3));
   EXPECT_TRUE(z.ok && z.q == 0 && z.rad == 0);
 }
 
 // Two quick quotients compare only when their enclosures are disjoint.
 TEST(Filter, QuickComparisonDecidesOnlyDisjointEnclosures) {
-  const flt::Quick third = flt::quick_div(flt::exact(1), flt::exact(3));
-  const flt::Quick half = flt::quick_div(flt::exact(1), flt::exact(2));
+  const flt::QuickQuotient third = flt::quick_div(flt::exact(1), flt::exact(3));
+  const flt::QuickQuotient half = flt::quick_div(flt::exact(1), flt::exact(2));
   EXPECT_EQ(flt::quick_compare(third, half), -1);
   EXPECT_EQ(flt::quick_compare(half, third), 1);
   EXPECT_EQ(flt::quick_compare(third, third), 2);  // equal: left to the double-word comparison

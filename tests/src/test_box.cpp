@@ -11,7 +11,7 @@
 #include "campaign/runner.hpp"
 #include "src/case.hpp"
 #include "src/families/box.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include "gen/generators.hpp"
 #include "reports/overview.hpp"
 #include "reports/report.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 #include "campaign/reproducers.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/store.hpp"

@@ -9,7 +9,7 @@
 #include "src/case.hpp"
 #include "src/families/scene.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 #include "campaign/runner.hpp"
 
 namespace {

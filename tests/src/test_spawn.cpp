@@ -10,7 +10,7 @@
 #include "src/case.hpp"
 #include "src/families/spawn.hpp"
 #include "src/judgement.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 #include "campaign/runner.hpp"
 
 namespace {

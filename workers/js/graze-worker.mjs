@@ -25,7 +25,7 @@ import fs from 'node:fs';
 export const NOT_APPLICABLE = Symbol('not applicable');
 export const OUTSIDE_RANGE = Symbol('outside range');
 const TABLE = 0x47525a54, REQUEST = 0x47525a51, ANSWER = 0x47525a41, END = 0x47525a45;
-const SAME_TAIL = 0x80000000, RAY_REALS = 6;
+const RAY_ONLY = 0x80000000, RAY_REALS = 6;
 const TYPES = { f32: 1, f64: 2 };
 const routines = [];
 
@@ -285,12 +285,12 @@ export function run(name) {
       if (!input.ensure(8)) process.exit(2);
       const nr = input.buf.readUInt32LE(input.pos), nin = input.buf.readUInt32LE(input.pos + 4);
       input.pos += 8;
-      const len = nr & SAME_TAIL ? RAY_REALS : nr;
-      if (len < RAY_REALS || !input.ensure(8 * len + 8 * nin) || ((nr & SAME_TAIL) && wat < 0)) process.exit(2);
+      const len = nr & RAY_ONLY ? RAY_REALS : nr;
+      if (len < RAY_REALS || !input.ensure(8 * len + 8 * nin) || ((nr & RAY_ONLY) && wat < 0)) process.exit(2);
       p = input.pos;
       const b = input.buf;
       for (let k = 0; k < RAY_REALS; ++k) rays[6 * i + k] = b.readDoubleLE(p + 8 * k);
-      if (!(nr & SAME_TAIL)) {
+      if (!(nr & RAY_ONLY)) {
         reals = grown(reals, realsLen + nr);
         for (let k = 0; k < nr; ++k) reals[realsLen + k] = b.readDoubleLE(p + 8 * k);
         ints = grown(ints, intsLen + nin);

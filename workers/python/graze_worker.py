@@ -37,7 +37,7 @@ NOT_APPLICABLE = object()
 OUTSIDE_RANGE = object()
 
 _TABLE, _REQUEST, _ANSWER, _END = 0x47525A54, 0x47525A51, 0x47525A41, 0x47525A45
-_SAME_TAIL, _RAY_REALS = 0x80000000, 6
+_RAY_ONLY, _RAY_REALS = 0x80000000, 6
 _TYPES = {"f32": 1, "f64": 2}
 _routines = []
 
@@ -189,7 +189,7 @@ def run(name):
         reals, ints = [], []
         for i in range(n):
             nr, ni = _PAIR.unpack(inp.read(8))
-            if nr & _SAME_TAIL:
+            if nr & _RAY_ONLY:
                 reals = list(struct.unpack("<%dd" % _RAY_REALS, inp.read(8 * _RAY_REALS))) + reals[_RAY_REALS:]
             else:
                 reals = list(struct.unpack("<%dd" % nr, inp.read(8 * nr)))

@@ -1,5 +1,5 @@
-// src/registry.cpp — the routines of every family, by name.
-#include "src/registry.hpp"
+// src/routines.cpp — the routines of every family, by name.
+#include "src/routines.hpp"
 
 #include <stdexcept>
 

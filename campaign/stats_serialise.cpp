@@ -1,4 +1,4 @@
-// campaign/stats_state.cpp — RoutineStats saved by name (format 2), and read back
+// campaign/stats_serialise.cpp — RoutineStats saved by name (format 2), and read back
 // from format 2 or from format 1 (graze 0.1: positional counters).
 #include <string>
 

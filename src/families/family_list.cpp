@@ -1,4 +1,4 @@
-// src/families/registry.cpp — the one list of families. Adding a family is
+// src/families/family_list.cpp — the one list of families. Adding a family is
 // one line here (docs/adding-a-family.md).
 #include "src/families/box.hpp"
 #include "src/families/implicit.hpp"
@@ -11,7 +11,7 @@
 #include "src/families/scene.hpp"
 #include "src/families/spawn.hpp"
 #include "src/families/sphere.hpp"
-#include "src/registry.hpp"
+#include "src/routines.hpp"
 
 namespace graze {
 

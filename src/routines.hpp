@@ -1,4 +1,4 @@
-// src/registry.hpp — the routines graze measures, by name.
+// src/routines.hpp — the routines graze measures, by name.
 //
 // Names read family/variant/type, e.g. sphere/geometric/f32; the variant is
 // the function's name in float/ (sphere_geometric in float/quadric.hpp). A
