@@ -433,8 +433,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   // Each chunk (the unit a store commits) is computed in `parts` parts,
   // one per thread, taken in turn by whichever thread is free, and
   // committed by the thread that finishes its last part: with chunks whole,
-  // 5 chunks on 2 threads left one idle for the last chunk (a sixth of a
-  // flagship campaign's time). Parts in flight wait in `pending` (at most a
+  // 5 chunks on 2 threads would leave one idle for the last chunk. Parts in flight wait in `pending` (at most a
   // chunk per thread).
   const unsigned parts = threads;
   struct Pending {
@@ -460,8 +459,8 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
       // The parts already in are merged into this one outside the lock
       // (another may come in meanwhile: taken in turn), and the chunk is
       // committed under the store's own lock by the thread that merges its
-      // last part — with both under one lock, a commit (a sixth of a
-      // grazing-sphere campaign's time) held up the other thread's parts.
+      // last part — with both under one lock, a commit would hold up the
+      // other thread's parts.
       unsigned merged = 1;
       std::unique_lock<std::mutex> lock(mu);
       while (pending[chunk].parts_done > 0) {

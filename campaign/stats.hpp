@@ -56,11 +56,11 @@ class Hist {
   double bits_of(std::int64_t key) const;
   std::int64_t quantile_key(double q) const;
   // Keys 0..kSmall−1 (0 to 63 ulps, the common case) are counted in an
-  // array and folded into bins_ before any read: a map insertion per case
-  // and histogram was most of a campaign's time.
+  // array and folded into bins_ before any read: no map insertion per case
+  // and histogram.
   static constexpr int kSmall = 64;
-  // Larger keys wait in a buffer, folded in sorted runs (a map insertion
-  // per case was a sixth of a near-parallel polygon campaign by perf); the
+  // Larger keys wait in a buffer, folded in sorted runs (no map insertion
+  // per case either); the
   // buffer holds at least 256 keys and a quarter of the bins, so that each
   // fold's linear merge costs O(1) per key added.
   static constexpr std::size_t kPending = 256;
@@ -100,8 +100,8 @@ struct Bucket {
 // parameter's binades) to buckets: the keys in a sorted vector, found by
 // binary search over them alone (a few cache lines), each with the index of
 // its value in a vector the values are only appended to, so that a new key
-// moves 16-byte entries, not ~600-byte buckets. A std::map's walk over its
-// nodes was a sixth of a polygon/scale campaign by perf. Iterates in key
+// moves 16-byte entries, not ~600-byte buckets, and no node is walked.
+// Iterates in key
 // order, as std::map did (the summaries and states depend on it), giving
 // (key, value) pairs of references. K's operator< must be a strict weak
 // order on the keys used (the callers exclude NaN).

@@ -10,6 +10,7 @@
 
 #include "exact/error_bounds.hpp"
 #include "exact/filter.hpp"
+#include "num/vec3.hpp"
 
 namespace graze::exact::polygon_stage {
 
@@ -42,9 +43,7 @@ struct LineSides {
     return {std::fabs(a[1] * b[2]) + std::fabs(a[2] * b[1]), std::fabs(a[2] * b[0]) + std::fabs(a[0] * b[2]),
             std::fabs(a[0] * b[1]) + std::fabs(a[1] * b[0])};
   }
-  static double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  }
+  static double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) { return num::dot3(a, b); }
   // A direction with components below 2^-300 (a ray one subnormal ulp off
   // an axis, say) is split, d = D + T: the sides are taken with D, T's
   // share bounded apart. s(d) − s(D) = T·((v − o) × (w − o)) (the side's
@@ -52,8 +51,7 @@ struct LineSides {
   // magnitude, A = max_i |v_i| + |o_i|, B likewise for w: so
   // |s(d) − s(D)| ≤ 2 A B Σ|T_k|, computed with up() for each rounding of a
   // normal result and 2^-1070 for the absolute error of a subnormal one.
-  // Without it every such ray's triangles went uncut to the integers
-  // (mesh/seams: 4.6% of the cases, 56 µs each).
+  // Without it every such ray's triangles would go uncut to the integers.
   double tiny = 0;  // Σ|T_k|, rounded up
   std::array<double, 3> ox;  // |o_k|
   LineSides(const double o[3], const double d[3]) {

@@ -185,8 +185,7 @@ Prepared prepare(const std::vector<Z3>& v) {
 // (filtered_polygon; CGAL's exact predicates decide what the integer ones
 // do): only what the exact stage uses — Newell's normal in integers, the
 // projections on its dominant axis, and the convexity found there (the
-// validity checks, pairs of edges among them, ran again here: polygon/edges
-// 2.63 → 2.18 s of CPU).
+// validity checks, pairs of edges among them, are not run twice).
 Prepared prepare_valid(const std::vector<Z3>& v, bool convex) {
   IntegerVertices k{v};
   Prepared p;
@@ -230,9 +229,7 @@ PlaneHit shoot(const ScaledGeometry& s, const std::vector<Z3>& v, const Prepared
 // test compares the mesh oracle with its triangles as polygons). Without
 // prepare()'s projections and copies, in integers of the thread's kept
 // between calls: the temporaries of prepare() and shoot(), one heap
-// allocation each, were a third of the mesh oracle's instructions
-// (callgrind; this and the sides took mesh/seams' oracle from 239 M to
-// 170 M instructions over 1 000 cases). False where N = 0 (prepare() names
+// allocation each, dominate a mesh's cost (docs/performance.md). False where N = 0 (prepare() names
 // the degeneracy) or the ray lies in the plane (the in-plane test needs the
 // prepared triangle): the caller takes prepare() and shoot() there.
 bool quick_triangle(const ScaledGeometry& s, const Z3* v[3], const int known[3], PlaneHit& sh) {

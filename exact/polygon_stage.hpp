@@ -21,6 +21,7 @@
 #include "exact/oracle.hpp"
 #include "exact/predicates.hpp"
 #include "exact/rounding.hpp"
+#include "num/vec3.hpp"
 #include "exact/filter/decisions.hpp"
 
 namespace graze::exact {
@@ -61,13 +62,11 @@ struct ZPoint2 {
   Z x, y;
 };
 
-inline Z3 sub3(const Z3& a, const Z3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+using num::cross3;
+using num::dot3;
+using num::sub3;
 
-inline Z dot3(const Z3& a, const Z3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-inline Z3 cross3(const Z3& a, const Z3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 
 inline bool is_zero(const Z3& a) { return sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0; }
 
@@ -111,7 +110,7 @@ bool segments_meet(const P& a, const P& b, const P& c, const P& d) {
 // each exponent common to its own inputs — the direction's scale does not
 // touch the points' integers (a direction 1 ulp off an axis has a
 // subnormal component: over one exponent every coordinate would be 1 100
-// bits, callgrind's Karatsuba products on mesh/seams). Every sign the
+// bits). Every sign the
 // exact stages take is homogeneous in u, the plane point o q + u p is in
 // the points' units, and t = (p/q) 2^(E − Eu) (round_t). A vertex becomes
 // integers only when it is first used (a mesh's culled triangles never pay

@@ -68,7 +68,7 @@ PreparedOf<typename K::P2, typename K::N3> prepare_with(K& k) {
   // The first fold, and the first meeting pair (i, j) in (i, j) order — the
   // error the plain O(n²) loop would give — for more than 16 edges found by
   // a sweep in x: only edges whose x ranges overlap are compared (n log n +
-  // the overlaps, not n²: 10^4 vertices in milliseconds, not 35 s).
+  // the overlaps, not n²: a polygon of 10^4 vertices is a user's input).
   int fold = -1;
   for (int i = 0; i < n && fold < 0; ++i) {
     const auto &a = p.proj[i], &b = p.proj[(i + 1) % n], &c = p.proj[(i + 2) % n];

@@ -381,9 +381,8 @@ PolyhedronResult polyhedron(const PolyhedronInput& in, unsigned formats, Method 
   // its own power of two (each t* = −N/D is a ratio of one halfspace's
   // integers, and the rank of the normals does not see a row's scale).
   // The thread's planes, kept between calls: each integer keeps its limbs,
-  // so that the products below are formed in place (malloc, free and GMP's
-  // reallocation were a sixth of a polyhedron/edges campaign by perf;
-  // 0.95 → 0.84 s with this).
+  // so that the products below are formed in place, not allocated per case
+  // (docs/performance.md, "Why the code is shaped so").
   thread_local std::vector<Plane> planes;
   if (planes.size() < static_cast<std::size_t>(in.count)) planes.resize(static_cast<std::size_t>(in.count));
   std::vector<Plane>& pl = planes;

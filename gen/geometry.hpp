@@ -7,16 +7,17 @@
 #include <vector>
 
 #include "gen/rng.hpp"
+#include "num/vec3.hpp"
 #include "src/family.hpp"
 
 namespace graze::gen::geom {
 
 using V = Vec3d;
-inline V add(V a, V b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-inline V sub(V a, V b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline V scale(double s, V a) { return {s * a[0], s * a[1], s * a[2]}; }
-inline double dot(V a, V b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline V cross(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+inline V add(V a, V b) { return num::add3(a, b); }
+inline V sub(V a, V b) { return num::sub3(a, b); }
+inline V scale(double s, V a) { return num::scale3(s, a); }
+inline double dot(V a, V b) { return num::dot3(a, b); }
+inline V cross(V a, V b) { return num::cross3(a, b); }
 inline V normalize(V a) { return scale(1.0 / std::sqrt(dot(a, a)), a); }
 inline V box(Rng& g, double h) { return {g.uniform(-h, h), g.uniform(-h, h), g.uniform(-h, h)}; }
 

@@ -3,8 +3,11 @@
 #include "src/evaluate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
+
+#include "num/vec3.hpp"
 
 namespace graze {
 
@@ -36,9 +39,10 @@ void judge_normal(const Routine& r, const Case& seen, const Answer& a, const Exa
     const auto& x = ex.normal.n[k];
     n[k] = !std::isnan(x.f80) ? x.f80 : !std::isnan(x.f64) ? static_cast<long double>(x.f64) : x.f32;
   }
-  const long double* m = a.normal;
-  const long double dot = m[0] * n[0] + m[1] * n[1] + m[2] * n[2];
-  const long double cx = m[1] * n[2] - m[2] * n[1], cy = m[2] * n[0] - m[0] * n[2], cz = m[0] * n[1] - m[1] * n[0];
+  const std::array<long double, 3> m{a.normal[0], a.normal[1], a.normal[2]}, nn{n[0], n[1], n[2]};
+  const long double dot = num::dot3(m, nn);
+  const auto c = num::cross3(m, nn);
+  const long double cx = c[0], cy = c[1], cz = c[2];
   const long double eps = r.type == Scalar::f32 ? 0x1p-23L : r.type == Scalar::f64 ? 0x1p-52L : 0x1p-63L;
   long double worst = 0;
   for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(m[k] - n[k]));

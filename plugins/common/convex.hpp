@@ -15,14 +15,14 @@
 #include <limits>
 #include <vector>
 
+#include "num/vec3.hpp"
+
 namespace graze_plugins {
 
 using V3 = std::array<long double, 3>;
 
-inline V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline long double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline V3 cross(const V3& a, const V3& b) { return graze::num::cross3(a, b); }
+inline long double dot(const V3& a, const V3& b) { return graze::num::dot3(a, b); }
 
 // How far (in L1, a bound on the distance) the farthest of n points is from
 // o: a ray cast's segment of length 2·reach/|d| + 1 holds every hit.
