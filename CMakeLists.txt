@@ -187,6 +187,15 @@ add_library(graze_report STATIC
   reports/report.cpp
   reports/overview.cpp)
 target_link_libraries(graze_report PUBLIC graze_campaign)
+# The report's CSS, a file of its own, compiled in (one self-contained HTML).
+set(GRAZE_REPORT_CSS_HPP ${PROJECT_BINARY_DIR}/generated/reports/report_css.hpp)
+add_custom_command(OUTPUT ${GRAZE_REPORT_CSS_HPP}
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/reports/resources/report.css -DOUT=${GRAZE_REPORT_CSS_HPP}
+          -DNAME=kReportCss -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/reports/resources/report.css ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding reports/resources/report.css")
+target_sources(graze_report PRIVATE ${GRAZE_REPORT_CSS_HPP})
+target_include_directories(graze_report PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 add_library(graze_core INTERFACE)
 add_library(graze::core ALIAS graze_core)

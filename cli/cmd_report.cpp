@@ -78,7 +78,7 @@ int write_report(const ReportArgs& a) {
     for (const auto& p : problems) std::cerr << "graze report: --render: " << p << '\n';
     std::string e;
     if (e.empty() && out_csv.wanted()) e = out_csv.write_and_close(report_csv(r));
-    if (e.empty() && out_js.wanted()) e = out_js.write_and_close(dump_json(r, 1) + "\n");
+    if (e.empty() && out_js.wanted()) e = out_js.write_and_close(dump_json(r) + "\n");  // compact: a record, not a page
     if (e.empty() && out_md.wanted()) e = out_md.write_and_close(report_markdown(r));
     if (e.empty() && out_html.wanted()) {
       if (!renders.empty()) {  // the images too, for the HTML alone
@@ -89,7 +89,8 @@ int write_report(const ReportArgs& a) {
     }
     if (!e.empty()) throw StoreError(e);
     if (js.empty() && md.empty() && html.empty() && csv.empty()) std::cout << report_markdown(r);
-    std::cerr << "graze report: " << r["campaigns"].size() << " campaigns, " << r["findings"].size() << " findings\n";
+    std::cerr << "graze report: " << r["campaigns"].size() << " campaigns, " << r["findings_total"] << " findings (" << r["findings"].size()
+              << " shown)\n";
   } catch (const StoreError& e) {
     std::cerr << "graze report: " << e.what() << '\n';
     return kUsage;

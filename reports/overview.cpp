@@ -169,6 +169,23 @@ std::vector<FamilyOverview> overview(const json& report) {
 }
 
 std::vector<FailureMode> failure_modes(const json& report) {
+  // A report made by report_json counted them over every finding, before it
+  // kept only the findings it shows.
+  if (report.contains("failure_modes") && report["failure_modes"].is_array()) {
+    std::vector<FailureMode> out;
+    for (const auto& m : report["failure_modes"]) {
+      FailureMode f;
+      f.family = str(m, "family"), f.variant = str(m, "variant"), f.reason = str(m, "reason");
+      for (const char* k : {"routines", "generators"})
+        if (m.contains(k) && m[k].is_array())
+          for (const auto& x : m[k])
+            if (x.is_string()) (std::string(k) == "routines" ? f.routines : f.generators).push_back(x.get<std::string>());
+      f.findings = u64(m, "findings");
+      f.example = m.contains("example") && m["example"].is_object() ? m["example"] : json::object();
+      out.push_back(std::move(f));
+    }
+    return out;
+  }
   std::map<std::tuple<std::string, std::string, std::string>, FailureMode> modes;
   for (const auto& f : report["findings"]) {
     const std::string routine = str(f, "routine"), reason = str(f, "reason");

@@ -2,6 +2,7 @@
 #include "reports/report.hpp"
 
 #include "reports/overview.hpp"
+#include "reports/report_css.hpp"  // generated from reports/resources/report.css
 
 #include <unistd.h>
 
@@ -29,6 +30,33 @@
 namespace graze {
 
 using nlohmann::json;
+
+namespace {
+
+// The findings worth showing first: misclassifications and cracks, then the
+// largest errors; a few per routine.
+std::vector<json> top_findings(const json& report, const std::string& generator, std::size_t limit) {
+  std::vector<json> v;
+  for (const auto& f : report["findings"])
+    if (f["generator"] == generator) v.push_back(f);
+  auto rank = [](const json& f) { return reason_rank(f["reason"].get<std::string>()); };
+  std::stable_sort(v.begin(), v.end(), [&](const json& a, const json& b) {
+    if (rank(a) != rank(b)) return rank(a) < rank(b);
+    return a["bits"].get<double>() > b["bits"].get<double>();
+  });
+  std::vector<json> out;
+  std::map<std::string, int> per_routine;
+  for (const auto& f : v) {
+    if (out.size() >= limit) break;
+    if (per_routine[f["routine"].get<std::string>()]++ >= 2) continue;
+    out.push_back(f);
+  }
+  return out;
+}
+
+constexpr std::size_t kTopFindings = 8;  // per generator, as the report shows them
+
+}  // namespace
 
 json report_json(Store& store) {
   // Group the runs of a campaign: everything but the shard.
@@ -80,7 +108,34 @@ json report_json(Store& store) {
     if (auto it = reproducers.find(id); it != reproducers.end())
       findings.back()["reproducer"] = {{"case", it->second.case_json}, {"shrunk", it->second.shrunk}};
   }
-  return {{"schema", "graze.report/1"}, {"campaigns", campaigns}, {"findings", findings}};
+  // The report is the record of what it shows; the store keeps everything.
+  // So each summary without its worst cases (every run summary and the
+  // store keep them), the failure modes counted over every finding, and of
+  // the findings those the report shows: each routine's most telling one,
+  // each generator's worst, each failure mode's example.
+  for (auto& c : campaigns)
+    for (auto& r : c["summary"]["routines"]) r.erase("worst");
+  json rep = {{"schema", "graze.report/1"}, {"campaigns", campaigns}, {"findings", findings}};
+  std::set<std::string> shown;
+  json modes = json::array();
+  for (const auto& m : failure_modes(rep)) {
+    modes.push_back({{"family", m.family}, {"variant", m.variant}, {"reason", m.reason}, {"routines", m.routines},
+                     {"generators", m.generators}, {"findings", m.findings}, {"example", m.example}});
+    shown.insert(m.example["id"].get<std::string>());
+  }
+  for (const auto& f : overview(rep))
+    for (const auto& r : f.routines)
+      if (!r.finding.empty()) shown.insert(r.finding);
+  for (const auto& c : campaigns)
+    for (const auto& f : top_findings(rep, c["generator"].get<std::string>(), kTopFindings))
+      shown.insert(f["id"].get<std::string>());
+  json kept = json::array();
+  for (auto& f : rep["findings"])
+    if (shown.count(f["id"].get<std::string>())) kept.push_back(std::move(f));
+  rep["findings_total"] = findings.size();
+  rep["findings"] = std::move(kept);
+  rep["failure_modes"] = std::move(modes);
+  return rep;
 }
 
 namespace {
@@ -127,27 +182,6 @@ std::string case_for_shell(const json& c) {
   json x = c;
   x.erase("graze");
   return shell_quote(dump_json(x));
-}
-
-// The findings worth showing first: misclassifications and cracks, then the
-// largest errors; a few per routine.
-std::vector<json> top_findings(const json& report, const std::string& generator, std::size_t limit) {
-  std::vector<json> v;
-  for (const auto& f : report["findings"])
-    if (f["generator"] == generator) v.push_back(f);
-  auto rank = [](const json& f) { return reason_rank(f["reason"].get<std::string>()); };
-  std::stable_sort(v.begin(), v.end(), [&](const json& a, const json& b) {
-    if (rank(a) != rank(b)) return rank(a) < rank(b);
-    return a["bits"].get<double>() > b["bits"].get<double>();
-  });
-  std::vector<json> out;
-  std::map<std::string, int> per_routine;
-  for (const auto& f : v) {
-    if (out.size() >= limit) break;
-    if (per_routine[f["routine"].get<std::string>()]++ >= 2) continue;
-    out.push_back(f);
-  }
-  return out;
 }
 
 // The family of a campaign's routines (nullptr when unknown: the report
@@ -749,7 +783,7 @@ std::string report_markdown(const json& report) {
         md << "\n";
       }
     }
-    const auto top = top_findings(report, c["generator"], 8);
+    const auto top = top_findings(report, c["generator"], kTopFindings);
     if (!top.empty()) {
       md << "\nWorst findings:\n\n";
       for (const auto& f : top)
@@ -866,12 +900,7 @@ json load_renders(const std::string& dir, bool with_images, std::vector<std::str
 std::string report_html(const json& report) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>graze report</title><style>\n"
-       "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;font-size:13px}"
-       "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}th{background:#eee}td.l{text-align:left}"
-       "tr.bad td{background:#fdecea}pre{background:#f6f6f6;padding:6px;overflow-x:auto;font-size:12px}"
-       "h2{border-bottom:2px solid #446;margin-top:2em}.plot{margin:1em 0}.note{color:#666}tr.good td{background:#eef7ee}"
-       "nav{background:#f6f6fa;padding:6px 12px;font-size:14px}nav ul{margin:4px 0}.warn{color:#a00}td.l{white-space:nowrap}\n"
-       "</style></head><body>\n<h1>graze report</h1>\n";
+    << kReportCss << "</style></head><body>\n<h1>graze report</h1>\n";
   h << "<p class='note'>Exact verdicts and correctly rounded t by graze's exact oracle; misclassification rates over "
        "the non-boundary cases with 95% Wilson intervals; bits of error = log2(1 + ulps) in the routine's own type."
        "</p>\n";

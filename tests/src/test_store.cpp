@@ -71,7 +71,9 @@ TEST(Store, MergedShardsEqualOneRun) {
   const auto rep = report_json(merged);
   ASSERT_EQ(rep["campaigns"].size(), 1u);
   EXPECT_TRUE(rep["campaigns"][0]["complete"].get<bool>());
-  auto s = figures(rep["campaigns"][0]["summary"]);
+  std::vector<std::int64_t> ids;
+  for (const auto& r : merged.runs()) ids.push_back(r.id);
+  auto s = figures(summarize(merged, ids));  // the whole summary, its worst cases too
   s["seed"] = whole["seed"];
   s["count"] = whole["count"];
   EXPECT_EQ(s.dump(), whole.dump());
@@ -151,7 +153,9 @@ TEST(Store, MergeAddsARunOnceAndRefusesAPartialOverlap) {
     Store into(d / "into.db", true);
     into.merge_from(o.db);
     into.merge_from(o.db);  // again: nothing added
-    auto s = figures(report_json(into)["campaigns"][0]["summary"]);
+    std::vector<std::int64_t> ids;
+    for (const auto& r : into.runs()) ids.push_back(r.id);
+    auto s = figures(summarize(into, ids));  // the whole summary, its worst cases too
     s["seed"] = whole["seed"];
     s["count"] = whole["count"];
     EXPECT_EQ(s.dump(), whole.dump());
@@ -275,8 +279,21 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
     if (c["summary"]["oracle"].is_string()) c["summary"]["oracle"] = {{"method", c["summary"]["oracle"]}};
     c["summary"]["oracle"]["method"] = renamed(c["summary"]["oracle"]["method"]);
   }
+  // A report keeps no worst cases since 2026-12-24 (the store and each run
+  // summary do), and of the findings those it shows, with the count of all.
+  for (auto& c : expected["campaigns"])
+    for (auto& r : c["summary"]["routines"]) r.erase("worst");
   Store s(d / "v1.db", false);
-  EXPECT_EQ(report_json(s), expected);
+  const auto got = report_json(s);
+  EXPECT_EQ(got["campaigns"], expected["campaigns"]);
+  EXPECT_EQ(got["findings_total"], expected["findings"].size());
+  std::map<std::string, nlohmann::json> by_id;
+  for (const auto& f : expected["findings"]) by_id[f["id"].get<std::string>()] = f;
+  ASSERT_FALSE(got["findings"].empty());
+  for (const auto& f : got["findings"]) {
+    ASSERT_TRUE(by_id.count(f["id"].get<std::string>())) << f["id"];
+    EXPECT_EQ(f, by_id[f["id"].get<std::string>()]);
+  }
 }
 
 TEST(StoreVersions, AFormat1StoreOpenedForWritingIsFoldedIntoTotals) {
