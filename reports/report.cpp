@@ -301,9 +301,38 @@ std::string gnuplot_quote(const std::string& s) {
   std::string q = "'";
   for (unsigned char c : s) {
     const bool plain = std::isalnum(c) || std::strchr(" ._/:+-()|,=<>[]%#", c) != nullptr;
-    q += plain && c != 0 ? static_cast<char>(c) : '?';
+    if (c == '@') q += "\\@";  // a strategy's name (sphere/far@translate); '@' alone is enhanced text's phantom box
+    else q += plain && c != 0 ? static_cast<char>(c) : '?';
   }
   return q + "'";
+}
+
+// gnuplot's SVG without what draws nothing: its empty groups (a style set
+// and unset per element) and the indentation — a quarter of the report's
+// plots' bytes.
+std::string compact_svg(const std::string& svg) {
+  std::string out;
+  out.reserve(svg.size());
+  for (std::size_t i = 0; i < svg.size();) {
+    if (svg.compare(i, 3, "<g ") == 0) {  // an empty group: "<g ...>", blanks, "</g>"
+      const std::size_t close = svg.find('>', i);
+      std::size_t j = close == std::string::npos ? close : close + 1;
+      while (j < svg.size() && std::isspace(static_cast<unsigned char>(svg[j]))) ++j;
+      if (j != std::string::npos && svg.compare(j, 4, "</g>") == 0) {
+        i = j + 4;
+        while (i < svg.size() && svg[i] == '\n') ++i;
+        continue;
+      }
+    }
+    if (svg[i] == '\n') {  // a line's indentation
+      out += '\n';
+      ++i;
+      while (i < svg.size() && (svg[i] == ' ' || svg[i] == '\t')) ++i;
+      continue;
+    }
+    out += svg[i++];
+  }
+  return out;
 }
 
 // gnuplot run on a script that `write` puts in a fresh folder (its data
@@ -328,6 +357,7 @@ std::string gnuplot_svg(const std::function<void(const std::filesystem::path& di
     ss << in.rdbuf();
     svg = ss.str();
     if (auto p = svg.find("<svg"); p != std::string::npos) svg = svg.substr(p);  // drop the XML prolog
+    svg = compact_svg(svg);
   }
   std::error_code ec;
   fs::remove_all(dir, ec);

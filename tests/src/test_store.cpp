@@ -554,6 +554,10 @@ TEST(Report, ATransformedCampaignSetsTheStrategiesSideBySide) {
   for (const auto& fo : overview(j))
     for (const auto& r : fo.routines) EXPECT_EQ(r.routine.find('@'), std::string::npos) << r.routine;
   for (const auto& m : failure_modes(j)) EXPECT_EQ(m.variant.find('@'), std::string::npos) << m.variant;
+  // A plot's title names the transformed generator as it is spelled: '@'
+  // escaped for gnuplot's enhanced text, not replaced.
+  EXPECT_NE(html.find("plane/uniform@scale"), std::string::npos);
+  EXPECT_EQ(html.find("plane/uniform?scale"), std::string::npos);
 }
 
 }  // namespace
