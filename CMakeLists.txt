@@ -185,6 +185,7 @@ target_link_libraries(graze_host PUBLIC graze_model ${CMAKE_DL_LIBS})
 
 add_library(graze_report STATIC
   reports/report.cpp
+  reports/table.cpp
   reports/overview.cpp)
 target_link_libraries(graze_report PUBLIC graze_campaign)
 # The report's CSS, a file of its own, compiled in (one self-contained HTML).

@@ -2,7 +2,8 @@
 #include "reports/report.hpp"
 
 #include "reports/overview.hpp"
-#include "reports/report_css.hpp"  // generated from reports/resources/report.css
+#include "reports/report_css.hpp"
+#include "reports/table.hpp"  // generated from reports/resources/report.css
 
 #include <unistd.h>
 
@@ -200,20 +201,8 @@ std::string figure_cell(const json& r, const Figure& f) {
 }
 std::string figure_heading(const Figure& f) { return f.label + (f.rate_key.empty() ? "" : " (95% CI)"); }
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;  // attributes here are single-quoted
-      default: o += c;
-    }
-  }
-  return o;
-}
+using report_table::html_escape;
+using report_table::md_cell;
 
 // ---- error images (graze render's summaries)
 
@@ -239,12 +228,6 @@ std::string base64(const std::string& bytes) {
 }
 
 // Text for a Markdown table cell: no pipes, backquotes or line breaks.
-std::string md_cell(const std::string& s) {
-  std::string o;
-  for (char c : s) o += (c == '|' || c == '`' || c == '\n' || c == '\r') ? ' ' : c;
-  return o;
-}
-
 void renders_html(std::ostream& h, const json& renders) {
   h << "<h2 id='images'>Error images</h2>\n<p class='note'>Built-in scenes drawn by <code>graze render</code>, one "
        "pixel ray each: per routine, the exact view (each object its colour, shaded by the exact normal; ties and "
@@ -672,25 +655,145 @@ std::vector<std::string> unknown_routines(const json& report, bool html) {
   return out;
 }
 
+// ---- the tables, built once for the Markdown and the HTML (reports/table.hpp)
+
+namespace rt = report_table;
+
+rt::Table comparison_table(const json& cmp) {
+  rt::Table t;
+  t.head = {"generator", "routine", "verdict", "misclassified now", "before", "change, points (95% CI)",
+            "bits mean now", "before", "bits max now", "before"};
+  for (const auto& r : cmp["rows"]) {
+    const json& m = r["misclassified_rate"];
+    rt::Row row;
+    const bool bad = r["verdict"] == "regression" || r["bits_verdict"] == "more bits lost";
+    const bool good = r["verdict"] == "improvement" || r["bits_verdict"] == "fewer bits lost";
+    row.mark = bad ? rt::Row::Mark::bad : good ? rt::Row::Mark::good : rt::Row::Mark::none;
+    row.cells = {rt::text(r["generator"].get<std::string>()), rt::name(r["routine"].get<std::string>()),
+                 rt::text(r["verdict"].get<std::string>() +
+                          (r["bits_verdict"] == "no change" ? "" : ", " + r["bits_verdict"].get<std::string>())),
+                 rt::number(rate_cell(r["misclassified"]["new"], r["strict"]["new"])),
+                 rt::number(rate_cell(r["misclassified"]["old"], r["strict"]["old"])),
+                 rt::number(fmt("%+.3g", 100 * m["change"].get<double>()) + " [" + fmt("%+.3g", 100 * m["lo"].get<double>()) +
+                            ", " + fmt("%+.3g", 100 * m["hi"].get<double>()) + "]"),
+                 rt::number(fmt("%.2f", r["bits_mean"]["new"])), rt::number(fmt("%.2f", r["bits_mean"]["old"])),
+                 rt::number(fmt("%.2f", r["bits_max"]["new"])), rt::number(fmt("%.2f", r["bits_max"]["old"]))};
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+rt::Table glance_table(const FamilyOverview& f) {
+  rt::Table t;
+  t.head = {"#", "routine", "misclassified, all generators", "on generators", "worst generator", "bits max",
+            "cost per case", "finding"};
+  int rank = 0;
+  for (const auto& r : f.routines) {
+    rt::Row row;
+    const bool bad = r.misclassified > 0 || r.crashes + r.timeouts > 0;
+    row.mark = bad ? rt::Row::Mark::bad : rt::Row::Mark::good;
+    rt::Cell worst = rt::text(r.worst_generator.empty() ? "—" : r.worst_generator);
+    if (!r.worst_generator.empty()) worst.link = r.worst_generator, worst.note = "(" + fmt("%.3g%%", 100 * r.worst_rate) + ")";
+    rt::Cell bits = rt::number(fmt("%.2f", r.max_bits));
+    if (!r.max_bits_generator.empty()) bits.note = "(" + r.max_bits_generator + ")";
+    row.cells = {rt::number(std::to_string(++rank)), rt::name(r.routine),
+                 rt::number(rate_cell(r.misclassified, r.strict) +
+                            (r.crashes + r.timeouts ? ", " + std::to_string(r.crashes) + " crashes, " +
+                                                          std::to_string(r.timeouts) + " timeouts"
+                                                    : "")),
+                 rt::number(std::to_string(r.failing_generators.size()) + " of " +
+                            std::to_string(f.campaigns.size() - r.not_run.size()) +
+                            (r.not_run.empty() ? std::string() : "; not run on " + joined(r.not_run))),
+                 worst, bits, rt::number(ns_cell(r.ns_per_case)), r.finding.empty() ? rt::text("—") : rt::name(r.finding)};
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+rt::Table library_table(const LibraryRows& lr) {
+  rt::Table t;
+  const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
+  t.head = {"routine", "strict", "misclassified (95% CI)", "false hit", "false miss"};
+  for (const Figure& f : figs) t.head.push_back(figure_heading(f));
+  for (const char* h : {"bits mean", "max", "crashes", "timeouts", "fpenv", "outside contract"}) t.head.push_back(h);
+  t.head_title.resize(t.head.size());
+  t.head_title.back() = "cases outside the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid; "
+                        "GRAZE_OUTSIDE_RANGE: beyond its working range), not judged";
+  for (const auto* rows : {&lr.plugin, &lr.builtin})
+    for (const auto& r : *rows) {
+      rt::Row row;
+      if (r["misclassified"].get<double>() > 0) row.mark = rt::Row::Mark::bad;
+      rt::Cell who = rt::name(r["routine"].get<std::string>());
+      if (rows == &lr.builtin) who.note = "(built-in)";
+      row.cells = {who, rt::number(dump_json(r["strict"])), rt::number(pct(r["misclassified_rate"])),
+                   rt::number(dump_json(r["false_hit"])), rt::number(dump_json(r["false_miss"]))};
+      for (const Figure& f : figs) row.cells.push_back(rt::number(figure_cell(r, f)));
+      row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["mean"])));
+      row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["max"])));
+      for (const char* k : {"crashes", "timeouts", "fpenv", "outside_contract"}) row.cells.push_back(rt::number(count_of(r, k)));
+      t.rows.push_back(std::move(row));
+    }
+  return t;
+}
+
+// A campaign's routines: the common figures, the family's own, and the
+// iterations and normals where the campaign has them.
+rt::Table campaign_table(const json& c) {
+  rt::Table t;
+  const Family* fam = campaign_family(c);
+  static const std::vector<Figure> no_figures;
+  const auto& figs = fam ? fam->figures() : no_figures;
+  const bool iters = has_iterations(c), normals = has_normals(c);
+  t.head = {"routine", "strict", "boundary", "misclassified (95% CI)", "false hit", "false miss", "wrong root"};
+  for (const Figure& f : figs) t.head.push_back(figure_heading(f));
+  for (const char* h : {"bits mean", "p99", "max", "cancellation max"}) t.head.push_back(h);
+  if (iters) t.head.push_back("iterations mean / max");
+  if (normals) t.head.push_back("normal p99 / max, flipped");
+  for (const auto& r : c["summary"]["routines"]) {
+    rt::Row row;
+    if (r["misclassified"].get<double>() > 0) row.mark = rt::Row::Mark::bad;
+    row.cells = {rt::name(r["routine"].get<std::string>()), rt::number(dump_json(r["strict"])),
+                 rt::number(dump_json(r["boundary"])), rt::number(pct(r["misclassified_rate"])),
+                 rt::number(dump_json(r["false_hit"])), rt::number(dump_json(r["false_miss"])),
+                 rt::number(dump_json(r["wrong_root"]))};
+    for (const Figure& f : figs) row.cells.push_back(rt::number(figure_cell(r, f)));
+    row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["mean"])));
+    row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["p99"])));
+    row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["max"])));
+    row.cells.push_back(rt::number(fmt("%.1f", r["cancellation_bits"]["max"])));
+    if (iters) row.cells.push_back(rt::number(iterations_cell(r)));
+    if (normals) row.cells.push_back(rt::number(normal_cell(r)));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+rt::Table strategies_table(const StrategyTable& st) {
+  rt::Table t;
+  t.head = {"routine"};
+  for (const auto& x : st.strategies) t.head.push_back(strategy_name(x));
+  for (const auto& name : st.rows) {
+    rt::Row row;
+    row.cells.push_back(rt::name(name));
+    for (const auto& x : st.strategies) {
+      const auto it = st.cells.find({name, x});
+      const json* r = it == st.cells.end() ? nullptr : it->second;
+      rt::Cell cell = rt::number(strategy_cell(r));
+      cell.bad = r && (*r)["misclassified"].get<double>() > 0;
+      row.cells.push_back(cell);
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 std::string report_markdown(const json& report) {
   std::ostringstream md;
   md << "# graze report\n\n";
   const auto ov = overview(report);
   if (report.contains("comparison")) {
     const json& cmp = report["comparison"];
-    md << "## Compared with the baseline\n\n" << kComparisonNote << "\n\n"
-          "| generator | routine | verdict | misclassified now | before | change (95% CI) | bits max now | before |\n"
-          "|---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : cmp["rows"]) {
-      const json& m = r["misclassified_rate"];
-      md << "| " << md_cell(r["generator"].get<std::string>()) << " | `" << md_cell(r["routine"].get<std::string>()) << "` | **"
-         << r["verdict"].get<std::string>() << "**" << (r["bits_verdict"] == "no change" ? "" : ", " + r["bits_verdict"].get<std::string>())
-         << " | " << rate_cell(r["misclassified"]["new"], r["strict"]["new"]) << " | "
-         << rate_cell(r["misclassified"]["old"], r["strict"]["old"]) << " | " << fmt("%+.3g", 100 * m["change"].get<double>())
-         << " pp [" << fmt("%+.3g", 100 * m["lo"].get<double>()) << ", " << fmt("%+.3g", 100 * m["hi"].get<double>())
-         << "] | " << fmt("%.2f", r["bits_max"]["new"]) << " | " << fmt("%.2f", r["bits_max"]["old"]) << " |\n";
-    }
-    md << "\n";
+    md << "## Compared with the baseline\n\n" << kComparisonNote << "\n\n" << rt::markdown(comparison_table(cmp)) << "\n";
     for (const char* k : {"only_new", "only_old"})
       if (!cmp[k].empty()) {
         md << (std::string(k) == "only_new" ? "Only in this campaign" : "Only in the baseline") << ": ";
@@ -711,15 +814,7 @@ std::string report_markdown(const json& report) {
         "generators (\"not run\") is ranked after those that ran them all. Sections below follow the families, the "
         "hardest generator first.\n\n";
   for (const auto& f : ov) {
-    md << "### " << f.family << "\n\n| routine | misclassified (all generators) | worst generator | bits max | cost per "
-          "case | finding |\n|---|---|---|---|---|---|\n";
-    for (const auto& r : f.routines)
-      md << "| `" << r.routine << "` | " << rate_cell(r.misclassified, r.strict)
-         << (r.crashes + r.timeouts ? ", " + std::to_string(r.crashes) + " crashes, " + std::to_string(r.timeouts) + " timeouts" : "")
-         << (r.not_run.empty() ? "" : "; not run on " + joined(r.not_run))
-         << " | " << (r.worst_generator.empty() ? "—" : r.worst_generator + " (" + fmt("%.3g%%", 100 * r.worst_rate) + ")")
-         << " | " << fmt("%.2f", r.max_bits) << " (" << r.max_bits_generator << ") | " << ns_cell(r.ns_per_case) << " | "
-         << (r.finding.empty() ? "—" : "`" + r.finding + "`") << " |\n";
+    md << "### " << f.family << "\n\n" << rt::markdown(glance_table(f));
     md << "\nGenerators, hardest first: ";
     for (std::size_t k = 0; k < f.campaigns.size(); ++k) {
       const auto& c = report["campaigns"][f.campaigns[k]];
@@ -748,22 +843,7 @@ std::string report_markdown(const json& report) {
           "rays from inside a solid; `GRAZE_OUTSIDE_RANGE`, inputs beyond its working range) are counted in their "
           "own column, not judged; both triangles of an edge are double hits only under `GRAZE_PARITY`.\n\n";
     for (const auto& lr : libs) {
-      md << "### " << lr.generator << "\n\n| routine | strict | misclassified (95% CI) | false hit | false miss |";
-      const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
-      for (const Figure& f : figs) md << " " << figure_heading(f) << " |";
-      md << " bits mean | max | crashes | timeouts | fpenv | outside contract |\n|---|---|---|---|---|---|";
-      for (std::size_t i = 0; i < figs.size(); ++i) md << "---|";
-      md << "---|---|---|---|---|---|\n";
-      for (const auto* rows : {&lr.plugin, &lr.builtin})
-        for (const auto& r : *rows) {
-          md << "| `" << r["routine"].get<std::string>() << "`" << (rows == &lr.builtin ? " (built-in)" : "") << " | "
-             << r["strict"] << " | " << pct(r["misclassified_rate"]) << " | " << r["false_hit"] << " | "
-             << r["false_miss"] << " |";
-          for (const Figure& f : figs) md << " " << figure_cell(r, f) << " |";
-          md << " " << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["max"]) << " | "
-             << count_of(r, "crashes") << " | " << count_of(r, "timeouts") << " | " << count_of(r, "fpenv") << " | "
-             << count_of(r, "outside_contract") << " |\n";
-        }
+      md << "### " << lr.generator << "\n\n" << rt::markdown(library_table(lr));
       md << "\n";
     }
   }
@@ -772,47 +852,10 @@ std::string report_markdown(const json& report) {
     md << "## " << c["generator"].get<std::string>() << " — seed " << c["seed"] << ", " << c["cases_done"] << " of "
        << c["count"] << " cases" << (c["complete"].get<bool>() ? "" : " (incomplete: --resume continues)") << "\n\n";
     if (const std::string st = shard_status(c); !st.empty()) md << "**" << st << "**\n\n";  // numbers only
-    const bool iters = has_iterations(c), normals = has_normals(c);
-    md << "| routine | strict | misclassified (95% CI) | false hit | false miss | wrong root | bits mean | p99 | max | "
-          "cancellation max |"
-       << (iters ? " iterations mean / max |" : "") << (normals ? " normal p99 / max, flipped |" : "")
-       << "\n|---|---|---|---|---|---|---|---|---|---|" << (iters ? "---|" : "") << (normals ? "---|" : "") << "\n";
-    for (const auto& r : c["summary"]["routines"]) {
-      md << "| `" << r["routine"].get<std::string>() << "` | " << r["strict"] << " | " << pct(r["misclassified_rate"])
-         << " | " << r["false_hit"] << " | " << r["false_miss"] << " | " << r["wrong_root"] << " | "
-         << fmt("%.2f", r["bits"]["mean"]) << " | " << fmt("%.2f", r["bits"]["p99"]) << " | "
-         << fmt("%.2f", r["bits"]["max"]) << " | " << fmt("%.1f", r["cancellation_bits"]["max"]) << " |"
-         << (iters ? std::string(" ").append(iterations_cell(r)).append(" |") : std::string())
-         << (normals ? std::string(" ").append(normal_cell(r)).append(" |") : std::string()) << "\n";
-    }
-    if (const StrategyTable st = strategy_table(c); !st.rows.empty()) {
-      md << "\nStrategies side by side (mean bits of error, misclassified, the normal's p99 error in ε):\n\n| routine |";
-      for (const auto& x : st.strategies) md << " " << strategy_name(x) << " |";
-      md << "\n|---|";
-      for (std::size_t i = 0; i < st.strategies.size(); ++i) md << "---|";
-      md << "\n";
-      for (const auto& row : st.rows) {
-        md << "| `" << row << "` |";
-        for (const auto& x : st.strategies) {
-          const auto it = st.cells.find({row, x});
-          md << " " << strategy_cell(it == st.cells.end() ? nullptr : it->second) << " |";
-        }
-        md << "\n";
-      }
-    }
-    // The family's own figures, in a table of their own.
-    if (const Family* fam = campaign_family(c); fam && !fam->figures().empty()) {
-      md << "\nThe " << fam->name() << " family's own figures:\n\n| routine |";
-      for (const Figure& f : fam->figures()) md << " " << figure_heading(f) << " |";
-      md << "\n|---|";
-      for (std::size_t i = 0; i < fam->figures().size(); ++i) md << "---|";
-      md << "\n";
-      for (const auto& r : c["summary"]["routines"]) {
-        md << "| `" << r["routine"].get<std::string>() << "` |";
-        for (const Figure& f : fam->figures()) md << " " << figure_cell(r, f) << " |";
-        md << "\n";
-      }
-    }
+    md << rt::markdown(campaign_table(c));
+    if (const StrategyTable st = strategy_table(c); !st.rows.empty())
+      md << "\nStrategies side by side (mean bits of error, misclassified, the normal's p99 error in ε):\n\n"
+         << rt::markdown(strategies_table(st));
     const auto top = top_findings(report, c["generator"], kTopFindings);
     if (!top.empty()) {
       md << "\nWorst findings:\n\n";
@@ -965,23 +1008,7 @@ std::string report_html(const json& report) {
     const json& cmp = report["comparison"];
     h << "<h2 id='comparison'>Compared with the baseline</h2>\n<p class='note'>Baseline "
       << html_escape(cmp.value("baseline", std::string())) << ". " << kComparisonNote << "</p>\n"
-         "<table><tr><th>generator</th><th>routine</th><th>verdict</th><th>misclassified now</th><th>before</th>"
-         "<th>change, points (95% CI)</th><th>bits mean now</th><th>before</th><th>bits max now</th><th>before</th></tr>\n";
-    for (const auto& r : cmp["rows"]) {
-      const json& m = r["misclassified_rate"];
-      const bool bad = r["verdict"] == "regression" || r["bits_verdict"] == "more bits lost";
-      const bool good = r["verdict"] == "improvement" || r["bits_verdict"] == "fewer bits lost";
-      h << "<tr" << (bad ? " class='bad'" : good ? " class='good'" : "") << "><td class='l'>"
-        << html_escape(r["generator"]) << "</td><td class='l'>" << html_escape(r["routine"]) << "</td><td class='l'>"
-        << html_escape(r["verdict"]) << (r["bits_verdict"] == "no change" ? "" : ", " + html_escape(r["bits_verdict"]))
-        << "</td><td>" << html_escape(rate_cell(r["misclassified"]["new"], r["strict"]["new"])) << "</td><td>"
-        << html_escape(rate_cell(r["misclassified"]["old"], r["strict"]["old"])) << "</td><td>"
-        << fmt("%+.3g", 100 * m["change"].get<double>()) << " [" << fmt("%+.3g", 100 * m["lo"].get<double>()) << ", "
-        << fmt("%+.3g", 100 * m["hi"].get<double>()) << "]</td><td>" << fmt("%.2f", r["bits_mean"]["new"]) << "</td><td>"
-        << fmt("%.2f", r["bits_mean"]["old"]) << "</td><td>" << fmt("%.2f", r["bits_max"]["new"]) << "</td><td>"
-        << fmt("%.2f", r["bits_max"]["old"]) << "</td></tr>\n";
-    }
-    h << "</table>\n";
+      << rt::html(comparison_table(cmp));
     for (const char* k : {"only_new", "only_old"})
       if (!cmp[k].empty()) {
         h << "<p class='note'>" << (std::string(k) == "only_new" ? "Only in this campaign" : "Only in the baseline") << ": ";
@@ -1002,28 +1029,8 @@ std::string report_html(const json& report) {
        "The worst generator links to its section; the finding replays with <code>graze replay ID --db "
        "CAMPAIGN.db</code>.</p>\n";
   for (const auto& f : ov) {
-    h << "<h3 id='glance-" << html_escape(f.family) << "'>" << html_escape(f.family) << "</h3>\n<table><tr><th>#</th>"
-         "<th>routine</th><th>misclassified, all generators</th><th>on generators</th><th>worst generator</th>"
-         "<th>bits max</th><th>cost per case</th><th>finding</th></tr>\n";
-    int rank = 0;
-    for (const auto& r : f.routines) {
-      const bool bad = r.misclassified > 0 || r.crashes + r.timeouts > 0;
-      h << "<tr" << (bad ? " class='bad'" : " class='good'") << "><td>" << ++rank << "</td><td class='l'>"
-        << html_escape(r.routine) << "</td><td>" << html_escape(rate_cell(r.misclassified, r.strict))
-        << (r.crashes + r.timeouts ? html_escape(", " + std::to_string(r.crashes) + " crashes, " +
-                                                 std::to_string(r.timeouts) + " timeouts")
-                                   : "")
-        << "</td><td>" << r.failing_generators.size() << " of " << f.campaigns.size() - r.not_run.size()
-        << (r.not_run.empty() ? std::string() : html_escape("; not run on " + joined(r.not_run))) << "</td><td class='l'>";
-      if (r.worst_generator.empty()) h << "—";
-      else
-        h << "<a href='#" << html_escape(r.worst_generator) << "'>" << html_escape(r.worst_generator) << "</a> ("
-          << fmt("%.3g%%", 100 * r.worst_rate) << ")";
-      h << "</td><td>" << fmt("%.2f", r.max_bits) << " <span class='note'>" << html_escape(r.max_bits_generator)
-        << "</span></td><td>" << html_escape(ns_cell(r.ns_per_case)) << "</td><td class='l'><code>"
-        << html_escape(r.finding) << "</code></td></tr>\n";
-    }
-    h << "</table>\n";
+    h << "<h3 id='glance-" << html_escape(f.family) << "'>" << html_escape(f.family) << "</h3>\n"
+      << rt::html(glance_table(f));
     // Is the robust routine worth it? Accuracy against cost, one point per
     // routine: the 95% upper bound of its misclassification rate (never 0,
     // so a routine that never failed is drawn at what the cases prove).
@@ -1065,28 +1072,7 @@ std::string report_html(const json& report) {
          "is honoured: the cases outside it are counted in their own column, not judged, and both triangles of an "
          "edge are a failure (double hits) only under parity, else counted as double reports.</p>\n";
     for (const auto& lr : libs) {
-      const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
-      h << "<h3>" << html_escape(lr.generator) << "</h3>\n<table><tr><th>routine</th><th>strict</th>"
-           "<th>misclassified (95% CI)</th><th>false hit</th><th>false miss</th>";
-      for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
-      h << "<th>bits mean</th><th>max</th><th>crashes</th><th>timeouts</th><th>fpenv</th><th title='cases outside "
-           "the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid; GRAZE_OUTSIDE_RANGE: beyond its "
-           "working range), not judged'>outside contract</th>"
-           "</tr>\n";
-      for (const auto* rows : {&lr.plugin, &lr.builtin})
-        for (const auto& r : *rows) {
-          const bool bad = r["misclassified"].get<double>() > 0;
-          h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"].get<std::string>())
-            << (rows == &lr.builtin ? " <i>(built-in)</i>" : "") << "</td><td>" << r["strict"] << "</td><td>"
-            << pct(r["misclassified_rate"]) << "</td><td>" << r["false_hit"] << "</td><td>" << r["false_miss"]
-            << "</td>";
-          for (const Figure& f : figs) h << "<td>" << html_escape(figure_cell(r, f)) << "</td>";
-          h << "<td>" << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["max"]) << "</td><td>"
-            << html_escape(count_of(r, "crashes")) << "</td><td>" << html_escape(count_of(r, "timeouts")) << "</td><td>"
-            << html_escape(count_of(r, "fpenv")) << "</td><td>" << html_escape(count_of(r, "outside_contract"))
-            << "</td></tr>\n";
-        }
-      h << "</table>\n";
+      h << "<h3>" << html_escape(lr.generator) << "</h3>\n" << rt::html(library_table(lr));
     }
   }
   const auto all_routines = select_routines("*");  // replay keeps those of the case's family
@@ -1098,46 +1084,12 @@ std::string report_html(const json& report) {
       << ", " << c["shards"] << " shard(s)</p>\n";
     if (const std::string st = shard_status(c); !st.empty()) h << "<p class='warn'><b>" << html_escape(st) << "</b></p>\n";
     const Family* fam = campaign_family(c);
-    static const std::vector<Figure> no_figures;
-    const auto& figs = fam ? fam->figures() : no_figures;
-    h << "<table><tr><th>routine</th><th>strict</th><th>boundary</th><th>misclassified (95% CI)</th><th>false hit</th>"
-         "<th>false miss</th><th>wrong root</th>";
-    for (const Figure& f : figs) h << "<th>" << html_escape(figure_heading(f)) << "</th>";
-    h << "<th>bits mean</th><th>p99</th><th>max</th><th>cancellation max</th>";
-    const bool iters = has_iterations(c), normals = has_normals(c);
-    if (iters) h << "<th>iterations mean / max</th>";
-    if (normals) h << "<th>normal p99 / max, flipped</th>";
-    h << "</tr>\n";
-    for (const auto& r : c["summary"]["routines"]) {
-      const bool bad = r["misclassified"].get<double>() > 0;
-      h << "<tr" << (bad ? " class='bad'" : "") << "><td class='l'>" << html_escape(r["routine"]) << "</td><td>"
-        << r["strict"] << "</td><td>" << r["boundary"] << "</td><td>" << pct(r["misclassified_rate"]) << "</td><td>"
-        << r["false_hit"] << "</td><td>" << r["false_miss"] << "</td><td>" << r["wrong_root"] << "</td><td>";
-      for (const Figure& f : figs) h << html_escape(figure_cell(r, f)) << "</td><td>";
-      h << fmt("%.2f", r["bits"]["mean"]) << "</td><td>" << fmt("%.2f", r["bits"]["p99"]) << "</td><td>"
-        << fmt("%.2f", r["bits"]["max"]) << "</td><td>" << fmt("%.1f", r["cancellation_bits"]["max"]) << "</td>";
-      if (iters) h << "<td>" << html_escape(iterations_cell(r)) << "</td>";
-      if (normals) h << "<td>" << html_escape(normal_cell(r)) << "</td>";
-      h << "</tr>\n";
-    }
-    h << "</table>\n";
+    h << rt::html(campaign_table(c));
     if (const StrategyTable st = strategy_table(c); !st.rows.empty()) {
       h << "<h3>Strategies side by side</h3>\n<p class='note'>Each routine under each transform strategy: mean bits "
            "of error, misclassified rate, and the world normal's p99 error in ε of the type (model (plain): M⁻¹ "
-           "computed in the type; see <code>graze list</code>).</p>\n<table><tr><th>routine</th>";
-      for (const auto& x : st.strategies) h << "<th>" << html_escape(strategy_name(x)) << "</th>";
-      h << "</tr>\n";
-      for (const auto& row : st.rows) {
-        h << "<tr><td class='l'>" << html_escape(row) << "</td>";
-        for (const auto& x : st.strategies) {
-          const auto it = st.cells.find({row, x});
-          const json* r = it == st.cells.end() ? nullptr : it->second;
-          const bool bad = r && (*r)["misclassified"].get<double>() > 0;
-          h << "<td" << (bad ? " class='bad'" : "") << ">" << html_escape(strategy_cell(r)) << "</td>";
-        }
-        h << "</tr>\n";
-      }
-      h << "</table>\n";
+           "computed in the type; see <code>graze list</code>).</p>\n"
+        << rt::html(strategies_table(st));
       std::string sweep_name;
       const auto series = strategy_sweep(c, sweep_name);
       const auto svg = plot_svg(gen + ": mean bits of error of the f64 routines, per strategy", "mean bits of error",

@@ -580,14 +580,19 @@ TEST(Report, MarkdownTablesAreWhole) {
   std::istringstream in(md);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
+  // Every table: its header, its separator, then rows (a table's rows
+  // starting with the routine, or with its rank at a glance).
   int tables = 0;
   for (std::size_t i = 0; i + 2 < lines.size(); ++i) {
-    if (lines[i].rfind("| routine |", 0) != 0) continue;
+    if (lines[i].rfind("| ", 0) != 0 || lines[i + 1].rfind("|---|", 0) != 0) continue;
     ++tables;
-    EXPECT_EQ(lines[i + 1].rfind("|---|", 0), 0u) << md;
-    EXPECT_EQ(lines[i + 2].rfind("| `mesh/", 0), 0u) << "a table's header is not followed by its rows:\n" << md;
+    EXPECT_TRUE(lines[i + 2].rfind("| `mesh/", 0) == 0 || lines[i + 2].rfind("| 1 | `mesh/", 0) == 0)
+        << "a table's header is not followed by its rows:\n" << md;
+    if (lines[i].rfind("| routine |", 0) == 0) {  // the campaign's: the mesh family's own figures in it
+      EXPECT_NE(lines[i].find("cracks (95% CI)"), std::string::npos) << lines[i];
+    }
   }
-  EXPECT_EQ(tables, 3);  // at a glance, the common figures and the mesh family's own
+  EXPECT_EQ(tables, 2);  // at a glance, and the campaign's figures with the family's own
   EXPECT_NE(md.find("cracks (95% CI)"), std::string::npos);
 }
 
