@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <tuple>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -71,6 +72,8 @@ inline void add3(std::vector<double*>& v, Vec3d& x) {
 //       v.point("center", s.center);
 //       v.number("radius", s.radius, fields::Rule::positive);
 //     }
+//     // also: v.numbers(k, array), v.rows(k, rows, Search), and
+//     // v.indices(k, rows, bound) for rows of indices into another field
 //   };
 //   class SphereFamily final : public FieldFamily<SphereCase, SphereFields, RayFamily> { ... };
 //
@@ -95,8 +98,28 @@ struct Reader {
   template <std::size_t N> void numbers(const char* k, std::array<double, N>& a) {
     a = fields::numbers<N>(member(obj, k), k);
   }
-  template <std::size_t N> void rows(const char* k, std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
-    v = number_rows<N>(member(obj, k), k);
+  template <class Rows> void rows(const char* k, Rows& v, Search = Search::mutable_) {
+    v = number_rows<std::tuple_size_v<typename Rows::value_type>>(member(obj, k), k);
+  }
+  // Rows of N indices into another field's rows (a mesh's triangles).
+  template <class Rows> void indices(const char* k, Rows& v, std::size_t) {
+    constexpr std::size_t N = std::tuple_size_v<typename Rows::value_type>;
+    const nlohmann::json& t = member(obj, k);
+    const std::string row_form = N == 3 ? "[i,j,k]" : "rows of " + std::to_string(N) + " indices";
+    if (!t.is_array()) throw FieldError(k, "expected an array of " + row_form);
+    std::vector<std::array<long long, N>> out;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const std::string p = std::string(k) + "[" + std::to_string(i) + "]";
+      if (!t[i].is_array() || t[i].size() != N)
+        throw FieldError(p, std::string("expected ") + (N == 3 ? "three" : std::to_string(N).c_str()) + " vertex indices");
+      std::array<long long, N> row{};
+      for (std::size_t j = 0; j < N; ++j) {
+        if (!t[i][j].is_number_integer()) throw FieldError(p, "vertex indices must be integers");
+        row[j] = t[i][j].get<long long>();
+      }
+      out.push_back(row);
+    }
+    v = std::move(out);
   }
 };
 
@@ -106,9 +129,14 @@ struct Writer {
   void point(const char* k, const Vec3d& x, Search = Search::mutable_) { j[k] = hex3(x); }
   void number(const char* k, double x, Rule = Rule::any) { j[k] = hex(x); }
   template <std::size_t N> void numbers(const char* k, const std::array<double, N>& a) { j[k] = hex_array(a); }
-  template <std::size_t N> void rows(const char* k, const std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+  template <class Rows> void rows(const char* k, const Rows& v, Search = Search::mutable_) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& x : v) a.push_back(hex_array(x));
+    j[k] = a;
+  }
+  template <class Rows> void indices(const char* k, const Rows& v, std::size_t) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& x : v) a.push_back(x);
     j[k] = a;
   }
 };
@@ -134,8 +162,14 @@ struct Checker {
     for (double x : a)
       if (!std::isfinite(x)) return fail(not_finite(k));
   }
-  template <std::size_t N> void rows(const char* k, const std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+  template <class Rows> void rows(const char* k, const Rows& v, Search = Search::mutable_) {
     for (const auto& row : v) numbers(k, row);
+  }
+  template <class Rows> void indices(const char* k, const Rows& v, std::size_t bound) {
+    for (const auto& row : v)
+      for (long long i : row)
+        if (i < 0 || i >= static_cast<long long>(bound))
+          return fail(std::string("field \"") + k + "\": vertex index " + std::to_string(i) + " out of range");
   }
 };
 
@@ -147,10 +181,11 @@ struct Rounder {
   template <std::size_t N> void numbers(const char*, std::array<double, N>& a) {
     for (double& x : a) x = rounded_to_f32(x);
   }
-  template <std::size_t N> void rows(const char*, std::vector<std::array<double, N>>& v, Search = Search::mutable_) {
+  template <class Rows> void rows(const char*, Rows& v, Search = Search::mutable_) {
     for (auto& row : v)
       for (double& x : row) x = rounded_to_f32(x);
   }
+  template <class Rows> void indices(const char*, Rows&, std::size_t) {}  // integers
 };
 
 // The numbers a search may mutate (all_fields false) or a scaling move
@@ -166,11 +201,12 @@ struct Pointers {
   template <std::size_t N> void numbers(const char*, std::array<double, N>& a) {
     for (double& x : a) v.push_back(&x);
   }
-  template <std::size_t N> void rows(const char*, std::vector<std::array<double, N>>& rs, Search s = Search::mutable_) {
+  template <class Rows> void rows(const char*, Rows& rs, Search s = Search::mutable_) {
     if (all_fields || s == Search::mutable_)
       for (auto& row : rs)
         for (double& x : row) v.push_back(&x);
   }
+  template <class Rows> void indices(const char*, Rows&, std::size_t) {}  // not numbers
 };
 
 }  // namespace graze::fields

@@ -103,73 +103,51 @@ bool on_shared(const exact::MeshResult& r) {
 // A seam: a shared (not border) edge or vertex that the ray crosses.
 bool is_seam(const exact::MeshResult& r) { return on_shared(r) && !r.border && r.crossing && !r.in_plane; }
 
-class MeshFamily final : public RayFamily {
+// The fields, declared once (src/case_fields.hpp).
+struct MeshFields {
+  template <class V, class C>
+  static void visit(V& v, C& m) {
+    v.ray(m.ray);
+    v.rows("vertices", m.vertices);
+    v.indices("triangles", m.triangles, m.vertices.size());
+  }
+  static std::string checks(const MeshCase& m) {
+    return m.triangles.empty() ? "field \"triangles\": a mesh needs at least one triangle" : std::string();
+  }
+};
+
+class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
  public:
   std::string_view name() const override { return "mesh"; }
   std::string grazing_axis() const override { return "|grazing|: the distance of the hit point from the triangle boundary / the longest edge"; }
 
   Ray* ray(Case& c) const override { return &c.as<MeshCase>().ray; }
+  // A mesh file stands for its vertices and triangles: read from it, and
+  // written as its name while the case still holds the file's mesh.
   std::any read(const json& obj) const override {
+    if (!obj.contains("mesh_file")) return FieldFamily::read(obj);
     MeshCase m;
     m.ray = fields::read_ray(obj);
-    if (obj.contains("mesh_file")) {
-      const json& f = obj["mesh_file"];
-      if (!f.is_string()) throw FieldError("mesh_file", "expected a file name");
-      if (obj.contains("vertices") || obj.contains("triangles"))
-        throw FieldError("mesh_file", "give either \"mesh_file\" or \"vertices\" and \"triangles\", not both");
-      std::string error;
-      const auto file = load_mesh_file(f.get<std::string>(), error);
-      if (!file) throw FieldError("mesh_file", error);
-      m.vertices = file->vertices;
-      m.triangles = file->triangles;
-      m.file = file;
-      return m;
-    }
-    m.vertices = fields::number_rows<3>(fields::member(obj, "vertices"), "vertices");
-    const json& t = fields::member(obj, "triangles");
-    if (!t.is_array()) throw FieldError("triangles", "expected an array of [i,j,k]");
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const std::string p = "triangles[" + std::to_string(i) + "]";
-      if (!t[i].is_array() || t[i].size() != 3) throw FieldError(p, "expected three vertex indices");
-      std::array<long long, 3> tri{};
-      for (int j = 0; j < 3; ++j) {
-        if (!t[i][j].is_number_integer()) throw FieldError(p, "vertex indices must be integers");
-        tri[j] = t[i][j].get<long long>();
-      }
-      m.triangles.push_back(tri);
-    }
+    const json& f = obj["mesh_file"];
+    if (!f.is_string()) throw FieldError("mesh_file", "expected a file name");
+    if (obj.contains("vertices") || obj.contains("triangles"))
+      throw FieldError("mesh_file", "give either \"mesh_file\" or \"vertices\" and \"triangles\", not both");
+    std::string error;
+    const auto file = load_mesh_file(f.get<std::string>(), error);
+    if (!file) throw FieldError("mesh_file", error);
+    m.vertices = file->vertices;
+    m.triangles = file->triangles;
+    m.file = file;
     return m;
-  }
-  std::string validate(const Case& c) const override {
-    const auto& m = c.as<MeshCase>();
-    if (auto e = fields::check_ray(m.ray); !e.empty()) return e;
-    for (const auto& v : m.vertices)
-      if (!fields::finite3(v)) return "field \"vertices\": not finite (NaN or infinity)";
-    if (m.triangles.empty()) return "field \"triangles\": a mesh needs at least one triangle";
-    for (const auto& t : m.triangles)
-      for (long long i : t)
-        if (i < 0 || i >= static_cast<long long>(m.vertices.size()))
-          return "field \"triangles\": vertex index " + std::to_string(i) + " out of range";
-    return {};
   }
   void write(const Case& c, json& j) const override {
     const auto& m = c.as<MeshCase>();
-    j["ray"] = fields::write_ray(m.ray);
     if (const FileMesh* f = unchanged_file(m)) {
+      j["ray"] = fields::write_ray(m.ray);
       j["mesh_file"] = f->path;  // unchanged since it was read: the file's name stands for it
       return;
     }
-    json vs = json::array();
-    for (const auto& v : m.vertices) vs.push_back(fields::hex3(v));
-    j["vertices"] = vs;
-    j["triangles"] = m.triangles;
-  }
-  Case rounded_to_float(const Case& c) const override {
-    Case r = c;
-    auto& m = r.as<MeshCase>();
-    fields::round_ray_to_f32(m.ray);
-    for (auto& v : m.vertices) fields::round_to_f32(v);
-    return r;
+    FieldFamily::write(c, j);
   }
 
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
@@ -327,13 +305,6 @@ class MeshFamily final : public RayFamily {
   }
 
 
-  std::vector<double*> numbers(Case& c) const override {
-    auto& m = c.as<MeshCase>();
-    std::vector<double*> v;
-    fields::add3(v, m.ray.o), fields::add3(v, m.ray.d);
-    for (auto& x : m.vertices) fields::add3(v, x);
-    return v;
-  }
 };
 
 }  // namespace

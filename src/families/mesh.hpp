@@ -19,6 +19,7 @@ namespace graze {
 // reference (as oracles and routines do), it never copies.
 template <class T> class Shared {
  public:
+  using value_type = T;
   Shared() = default;
   Shared(std::vector<T> v) : p_(std::make_shared<std::vector<T>>(std::move(v))) {}
   Shared(std::initializer_list<T> v) : p_(std::make_shared<std::vector<T>>(v)) {}
