@@ -31,6 +31,7 @@ struct AuditArgs {
   std::string out = "graze-audit";
   std::uint64_t count = 2000, seed = 1;
   std::vector<std::string> meshes;
+  std::vector<std::string> cases;  // case files of the user's (JSON Lines), each a campaign of its own
   bool quiet = false;
 };
 
@@ -113,6 +114,21 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     if (!a.quiet) std::cerr << "graze audit: [" << k << "/" << gens.size() << "] " << g << ", " << r.count << " cases\n";
     if (const int rc = run_campaign(r); rc == kUsage) status = kUsage;
   }
+  // The user's case files: each a campaign named by its file (run --cases
+  // --db), the audited routines beside every built-in of the cases' families.
+  for (const auto& f : a.cases) {
+    RunArgs r;
+    r.routines = patterns + ",*";
+    r.cases = f;
+    r.db = db;
+    r.chunk = 1000;
+    r.quiet = true;
+    r.json_out = (fs::path(a.out) / ("cases-" + fs::path(f).stem().string() + ".json")).string();
+    if (!a.quiet) std::cerr << "graze audit: [cases] " << f << "\n";
+    const int rc = run_campaign(r);
+    if (rc == kUsage) status = kUsage;
+    else if (rc == kSomeErrors && status == kOk) status = kSomeErrors;  // bad lines, said on stderr; the rest ran
+  }
   // The failure modes' reproducers, shrunk into the store for the report.
   if (!a.quiet) std::cerr << "graze audit: shrinking each failure mode's example\n";
   if (shrink_store(db) != kOk) return kUsage;
@@ -178,6 +194,9 @@ class Audit : public Command {
         ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}));
     auditc->add_option("--seed", audit_args.seed, "the seed (default 1)");
     auditc->add_option("--mesh", audit_args.meshes, "a mesh file of yours (OFF, PLY, OBJ, STL) as a generator too; repeatable");
+    auditc->add_option("--cases", audit_args.cases, "a JSON Lines file of your cases (graze cases, or your own) as a "
+                                                    "campaign of its own, named by the file; repeatable")
+        ->type_name("FILE");
     auditc->add_flag("--quiet", audit_args.quiet, "no progress lines");
     return auditc;
   }

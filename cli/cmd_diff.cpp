@@ -19,28 +19,11 @@ int cmd_diff(const std::string& old_file, const std::string& new_file, const std
   json s[2];
   const std::string files[2] = {old_file, new_file};
   for (int i = 0; i < 2; ++i) {
-    std::ifstream in(files[i]);
-    if (!in) {
-      std::cerr << "graze diff: cannot open '" << files[i] << "'\n";
+    std::string error;
+    if (!read_run_summary(files[i], s[i], error)) {
+      std::cerr << "graze diff: " << error << '\n';
       return kUsage;
     }
-    try {
-      s[i] = json::parse(in);
-    } catch (const std::exception& e) {
-      std::cerr << "graze diff: '" << files[i] << "' is not JSON: " << e.what() << '\n';
-      return kUsage;
-    }
-    if (!s[i].is_object() || !s[i].contains("schema") || s[i]["schema"] != "graze.run/1" || !s[i].contains("routines") ||
-        !s[i]["routines"].is_array()) {
-      std::cerr << "graze diff: '" << files[i] << "' is not a graze run summary (schema graze.run/1)\n";
-      return kUsage;
-    }
-    const auto& rs = s[i]["routines"];
-    for (std::size_t k = 0; k < rs.size(); ++k)
-      if (!rs[k].is_object() || !rs[k].contains("routine") || !rs[k]["routine"].is_string()) {
-        std::cerr << "graze diff: '" << files[i] << "': routines[" << k << "] is not an object with a \"routine\" name\n";
-        return kUsage;
-      }
   }
   std::vector<Condition> conds;
   try {

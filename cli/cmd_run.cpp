@@ -71,6 +71,9 @@ class Run : public Command {
                                              "and a family's figures (meshes: cracks, crack_rate.rate, double_hits, "
                                              "double_reports; spawned rays: leaks, leak_rate.rate, self_hits); "
                                              "docs/reference.md lists every one");
+    run->add_option("--baseline", ra.baseline,
+                    "an earlier run summary (--json) that --fail-if compares with: +/- values are new − old, and a "
+                    "routine it lacks is new (its relative conditions skipped), as graze diff does");
     plugins_.add_to(run);
     return run;
   }
@@ -95,6 +98,18 @@ int run_campaign(const RunArgs& a) {
   } catch (const std::exception& e) {
     std::cerr << "graze run: --fail-if: " << e.what() << '\n';
     return kUsage;
+  }
+  json baseline = {{"schema", "graze.run/1"}, {"routines", json::array()}};
+  if (!a.baseline.empty()) {
+    std::string error;
+    if (gate.empty()) {
+      std::cerr << "graze run: --baseline needs --fail-if (the conditions to compare by)\n";
+      return kUsage;
+    }
+    if (!read_run_summary(a.baseline, baseline, error)) {
+      std::cerr << "graze run: --baseline: " << error << '\n';
+      return kUsage;
+    }
   }
   try {
     opt.routines = select_routines(a.routines);
@@ -196,7 +211,7 @@ int run_campaign(const RunArgs& a) {
   if (!a.quiet) print_table(summary, std::cout);
   if (!gate.empty()) {
     std::ostringstream ignored;
-    const auto r = diff(json{{"schema", "graze.run/1"}, {"routines", json::array()}}, summary, gate, ignored);
+    const auto r = diff(baseline, summary, gate, ignored);
     for (const auto& e : r.errors) std::cerr << "graze run: " << e << '\n';
     if (!r.errors.empty()) return kUsage;
     for (const auto& v : r.violations) std::cout << "FAIL " << v << '\n';

@@ -56,6 +56,7 @@ struct RunArgs {
   double case_budget = 120;
   std::uint64_t chunk = 5000;
   std::string fail_if;
+  std::string baseline;  // a run summary --fail-if compares with (relative values: new − old)
 };
 int run_campaign(const RunArgs& a);
 

@@ -183,6 +183,32 @@ bool PluginArgs::load(const char* command) const {
   return true;
 }
 
+bool read_run_summary(const std::string& file, nlohmann::json& out, std::string& error) {
+  std::ifstream in(file);
+  if (!in) {
+    error = "cannot open '" + file + "'";
+    return false;
+  }
+  try {
+    out = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    error = "'" + file + "' is not JSON: " + e.what();
+    return false;
+  }
+  if (!out.is_object() || !out.contains("schema") || out["schema"] != "graze.run/1" || !out.contains("routines") ||
+      !out["routines"].is_array()) {
+    error = "'" + file + "' is not a graze run summary (schema graze.run/1)";
+    return false;
+  }
+  const auto& rs = out["routines"];
+  for (std::size_t k = 0; k < rs.size(); ++k)
+    if (!rs[k].is_object() || !rs[k].contains("routine") || !rs[k]["routine"].is_string()) {
+      error = "'" + file + "': routines[" + std::to_string(k) + "] is not an object with a \"routine\" name";
+      return false;
+    }
+  return true;
+}
+
 void add_oracle_option(CLI::App* app, std::string& value) {
   app->add_option("--oracle", value,
                   "exact method: filtered (default: floating-point filters with proven error bounds, the integer "

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <fstream>
@@ -86,6 +87,10 @@ struct PluginArgs {
   // Loads the plugins; false (with the message on stderr) when one is refused.
   bool load(const char* command) const;
 };
+
+// A run summary (schema graze.run/1) read from a file, checked as far as
+// graze diff needs it; false with the message (naming the file) in error.
+bool read_run_summary(const std::string& file, nlohmann::json& out, std::string& error);
 
 // --oracle: the exact method. "integer" was called "fast" before, and is
 // still accepted so (stores name it so too).

@@ -13,3 +13,16 @@ graze_add_audit_test(example_cpp_plane PLUGIN example_cpp ROUTINES "plane/exampl
                      GENERATOR plane/near-parallel COUNT 20000 FAIL_IF "crashes>0,timeouts>0,fpenv>0")
 graze_add_audit_test(example_cpp_sphere PLUGIN example_cpp ROUTINES "sphere/example_cpp.geometric/f64"
                      GENERATOR sphere/far COUNT 20000 FAIL_IF "misclassified_rate.rate>0.05")
+
+# The project's own cases (a JSON Lines file, `graze cases sphere/far` wrote
+# this one): the same gate on given cases.
+graze_add_audit_test(example_cpp_given PLUGIN example_cpp ROUTINES "sphere/example_cpp.geometric/f64"
+                     CASES far-spheres.jsonl FAIL_IF "crashes>0,timeouts>0,bad_returns>0")
+# Against a baseline: the earlier run's summary (here example_cpp_sphere's;
+# in a project, a committed summary such as graze audit's GENERATOR.json),
+# and conditions on the change (+/- values: new − old).
+graze_add_audit_test(example_cpp_sphere_gate PLUGIN example_cpp ROUTINES "sphere/example_cpp.geometric/f64"
+                     GENERATOR sphere/far COUNT 20000 BASELINE ${CMAKE_CURRENT_BINARY_DIR}/example_cpp_sphere.json
+                     FAIL_IF "misclassified>+0,bits.max>+1")
+set_tests_properties(example_cpp_sphere PROPERTIES FIXTURES_SETUP example_cpp_sphere_baseline)
+set_tests_properties(example_cpp_sphere_gate PROPERTIES FIXTURES_REQUIRED example_cpp_sphere_baseline)

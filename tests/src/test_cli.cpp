@@ -260,3 +260,21 @@ TEST(Cli, ReplayTakesAGeneratedCasesId) {
 }
 
 }  // namespace
+
+namespace {
+// run --baseline: --fail-if on the change from an earlier summary. A run of
+// more cases of a routine that misclassifies some misclassifies more (+).
+TEST(Cli, RunFailsAgainstItsBaselineWhenItMisclassifiesMore) {
+  graze::test::TempDir d;
+  const std::string base = (d.path / "base.json").string(), now = (d.path / "now.json").string();
+  const std::string common = "run --generator sphere/far --routines sphere/textbook/f32 --quiet --seed 3 ";
+  ASSERT_EQ(sh(common + "--count 200 --json " + base).status, 0);
+  EXPECT_EQ(sh(common + "--count 200 --baseline " + base + " --fail-if 'misclassified>+0'").status, 0);  // the same
+  const Result more = sh(common + "--count 4000 --baseline " + base + " --fail-if 'misclassified>+0' --json " + now);
+  EXPECT_EQ(more.status, 1) << more.out;
+  EXPECT_NE(more.out.find("FAIL"), std::string::npos) << more.out;
+  // A baseline that is not a summary, or one without conditions to apply: usage errors.
+  EXPECT_EQ(sh(common + "--count 10 --baseline " + std::string(GRAZE_TEST_DATA) + "/mixed.jsonl --fail-if 'crashes>0'").status, 2);
+  EXPECT_EQ(sh(common + "--count 10 --baseline " + base).status, 2);
+}
+}  // namespace

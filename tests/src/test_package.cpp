@@ -106,6 +106,12 @@ TEST(Package, TheCppExampleBuildsAgainstTheInstalledPackageAndMatchesTheBuiltIns
                 log),
             0);
   expect_same_figures(read(d.path / "p.json"), read(build / "example_cpp_plane.json"));  // f32, f64 and f80
+  // The gate on the project's own cases: a campaign named by its file.
+  const auto given = read(build / "example_cpp_given.json");
+  EXPECT_EQ(given["routines"][0]["cases"], 12);
+  // The gate against a baseline ran, and compared the same figures.
+  EXPECT_EQ(read(build / "example_cpp_sphere_gate.json")["routines"][0]["misclassified"],
+            read(build / "example_cpp_sphere.json")["routines"][0]["misclassified"]);
 }
 
 // The README's third section, end to end, as a newcomer walks it: install

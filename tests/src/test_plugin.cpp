@@ -612,6 +612,30 @@ TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
   EXPECT_EQ(again.status, 0) << cmd << ": " << again.err;
 }
 
+// A user's own cases enter the audit: a campaign named by the file, the
+// plugin's routine beside the built-ins, in the report and with a summary.
+TEST(Audit, TakesTheUsersCaseFilesAsCampaignsOfTheirOwn) {
+  TempDir d;
+  const std::string out = d / "audit", cases = d / "far-spheres.jsonl";
+  ASSERT_EQ(sh("cases sphere/far --count 40 --seed 5 > " + cases).status, 0);
+  const Result r = sh("audit --plugin " + plugin("plugin_example_c") + " --routines 'sphere/example_c.textbook/*' --out " +
+                      out + " --count 50 --cases " + cases + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(fs::path(out) / "cases-far-spheres.json");
+  ASSERT_TRUE(in) << r.err;
+  const auto s = nlohmann::json::parse(in);
+  std::set<std::string> names;
+  for (const auto& x : s["routines"]) {
+    names.insert(x["routine"].get<std::string>());
+    EXPECT_EQ(x["cases"], 40) << x["routine"];
+  }
+  EXPECT_TRUE(names.count("sphere/example_c.textbook/f64"));
+  EXPECT_TRUE(names.count("sphere/textbook/f64"));
+  std::ifstream md(fs::path(out) / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("## file:" + cases + "#"), std::string::npos);  // named by the path given
+}
+
 // The report sets a user's plugin apart from the library adapters graze
 // ships: the example plugin's routines are "Your routines", not "Libraries".
 TEST(Audit, TheReportListsTheUsersPluginAsYourRoutines) {
