@@ -150,6 +150,12 @@ void print_replay(const json& r, std::ostream& out) {
   if (e.contains("t1")) out << ", t1 = " << e["t1"].get<std::string>();
   if (e.contains("roots")) out << ", roots " << dump_json(e["roots"]);
   if (e.contains("grazing")) out << ", grazing " << e["grazing"].get<double>();
+  if (e.contains("contact")) {  // a mesh: where the hit is, and of which triangles
+    out << "\n  on a" << (e["contact"] == "edge" ? "n " : " ") << e["contact"].get<std::string>() << " of triangle"
+        << (e["triangles_at_hit"].size() == 1 ? " " : "s ") << dump_json(e["triangles_at_hit"]);
+    if (e.contains("border")) out << ", on the mesh's open border";
+    if (e.contains("crossing")) out << ", where the ray grazes the surface without crossing it";
+  }
   if (e.contains("normal"))
     out << ", normal (" << e["normal"][0].get<std::string>() << ", " << e["normal"][1].get<std::string>() << ", "
         << e["normal"][2].get<std::string>() << ")";

@@ -4,6 +4,7 @@
 // Each quantity is a sum of exact terms; its cancellation is
 // log2(max |term| / |sum|) over the terms of its last subtraction (b² and
 // 4ac for the discriminant), as in the metrics.
+#include <array>
 #include <cmath>
 
 #include "exact/integers.hpp"
@@ -95,6 +96,41 @@ std::vector<Quantity> polygon_intermediates(const PolygonInput& in) {
                                quantity("numerator n.(v0-o)", Q(t0 + t1 + t2), cancellation_of({t0, t1, t2})),
                                quantity("denominator n.u", Q(s0 + s1 + s2), cancellation_of({s0, s1, s2}))};
   if (sgn(Q(s0 + s1 + s2)) != 0) out.push_back(quantity("t", Q(Q(t0 + t1 + t2) / Q(s0 + s1 + s2))));
+  return out;
+}
+
+std::vector<Quantity> mesh_intermediates(const MeshInput& in, const std::vector<int>& triangles) {
+  using V = std::array<Q, 3>;
+  auto sub = [](const V& a, const V& b) { return V{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto cross = [](const V& a, const V& b) {
+    return V{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  auto point = [&](long long i) { return V{Q(in.vertices[i][0]), Q(in.vertices[i][1]), Q(in.vertices[i][2])}; };
+  const V o{Q(in.o[0]), Q(in.o[1]), Q(in.o[2])}, d{Q(in.d[0]), Q(in.d[1]), Q(in.d[2])};
+  const V m = cross(o, d);
+  std::vector<Quantity> out;
+  for (int t : triangles) {
+    if (t < 0 || t >= in.triangle_count) continue;
+    const auto& tri = in.triangles[t];
+    const V v[3] = {point(tri[0]), point(tri[1]), point(tri[2])};
+    const std::string k = "tri[" + std::to_string(t) + "] ";
+    const V e1 = sub(v[1], v[0]), e2 = sub(v[2], v[0]), p = cross(d, e2), w = sub(o, v[0]), q = cross(w, e1);
+    const Q det_terms[3] = {e1[0] * p[0], e1[1] * p[1], e1[2] * p[2]};
+    const Q det = det_terms[0] + det_terms[1] + det_terms[2];
+    out.push_back(quantity(k + "det e1.(d x e2)", det, cancellation_of({det_terms[0], det_terms[1], det_terms[2]})));
+    if (sgn(det) != 0) {
+      out.push_back(quantity(k + "u", Q((w[0] * p[0] + w[1] * p[1] + w[2] * p[2]) / det)));
+      out.push_back(quantity(k + "v", Q((d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) / det)));
+    }
+    for (int e = 0; e < 3; ++e) {
+      const V& a = v[e];
+      const V& b = v[(e + 1) % 3];
+      const V ab = cross(a, b), ba = sub(b, a);
+      const Q t1 = d[0] * ab[0] + d[1] * ab[1] + d[2] * ab[2], t2 = m[0] * ba[0] + m[1] * ba[1] + m[2] * ba[2];
+      out.push_back(quantity(k + "side " + std::to_string(tri[e]) + "-" + std::to_string(tri[(e + 1) % 3]), Q(t1 + t2),
+                             cancellation_of({t1, t2})));
+    }
+  }
   return out;
 }
 

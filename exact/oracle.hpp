@@ -472,6 +472,10 @@ struct Quantity {
   double cancellation_bits = 0;
 };
 std::vector<Quantity> sphere_intermediates(const SphereInput& in);
+// For each of the given triangles of a mesh ("tri[i] ..."): Möller–Trumbore's
+// determinant e1·(d × e2) and barycentrics u, v, and the line's Plücker
+// side of each edge, d·(a × b) + (o × d)·(b − a), whose signs decide a hit.
+std::vector<Quantity> mesh_intermediates(const MeshInput& in, const std::vector<int>& triangles);
 std::vector<Quantity> quadric_intermediates(const QuadricInput& in);
 std::vector<Quantity> quadratic_intermediates(double a, double b, double c);
 std::vector<Quantity> polygon_intermediates(const PolygonInput& in);      // Newell plane

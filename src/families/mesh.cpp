@@ -168,6 +168,62 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
     e.detail = std::move(r);
     return e;
   }
+  // Where the exact hit is: on a face, an edge or a vertex, of which
+  // triangles (replay names them), and whether the ray crosses there.
+  void describe_exact(const ExactAnswer& e, json& j) const override {
+    const auto& m = e.as<exact::MeshResult>();
+    if (!m.hit) return;
+    j["contact"] = std::string(exact::to_string(m.on));
+    j["triangles_at_hit"] = m.first_hits;
+    if (m.border) j["border"] = true;
+    if (!m.crossing) j["crossing"] = false;
+  }
+  // The triangles at the exact hit (at most four), as the routines meet
+  // them: Möller–Trumbore's determinant and barycentrics, and the Plücker
+  // sides of their edges (exact::mesh_intermediates names them).
+  static std::vector<int> replayed_triangles(const MeshCase& mc) {
+    const exact::MeshResult r = exact::mesh(mesh_input(mc), 0, exact::Method::filtered);
+    std::vector<int> v = r.first_hits;
+    if (v.size() > 4) v.resize(4);
+    return v;
+  }
+  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+    const auto& mc = c.as<MeshCase>();
+    return exact::mesh_intermediates(mesh_input(mc), replayed_triangles(mc));
+  }
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar type) const override {
+    const auto& mc = c.as<MeshCase>();
+    const auto tris = replayed_triangles(mc);
+    return adapt::with_type(type, [&]<class T>() {
+      std::vector<FloatQuantity> out;
+      const auto r = adapt::ray<T>(mc.ray);
+      const fp::Vec3<T> m = fp::cross(r.o, r.d);
+      for (int t : tris) {
+        const auto& tri = mc.triangles[static_cast<std::size_t>(t)];
+        fp::Vec3<T> v[3];
+        for (int k = 0; k < 3; ++k) {
+          const auto& x = mc.vertices[static_cast<std::size_t>(tri[k])];
+          v[k] = {static_cast<T>(x[0]), static_cast<T>(x[1]), static_cast<T>(x[2])};
+        }
+        const std::string k = "tri[" + std::to_string(t) + "] ";
+        const auto e1 = v[1] - v[0], e2 = v[2] - v[0], p = fp::cross(r.d, e2), w = r.o - v[0], q = fp::cross(w, e1);
+        const T det = fp::dot(e1, p);
+        out.push_back({k + "det e1.(d x e2)", det});
+        if (det != T(0)) {
+          out.push_back({k + "u", fp::dot(w, p) / det});
+          out.push_back({k + "v", fp::dot(r.d, q) / det});
+        }
+        for (int e = 0; e < 3; ++e) {
+          const auto& a = v[e];
+          const auto& b = v[(e + 1) % 3];
+          out.push_back({k + "side " + std::to_string(tri[e]) + "-" + std::to_string(tri[(e + 1) % 3]),
+                         fp::dot(r.d, fp::cross(a, b)) + fp::dot(m, b - a)});
+        }
+      }
+      return out;
+    });
+  }
+
   void classify(const ExactAnswer& e, json& j) const override {
     RayFamily::classify(e, j);
     const auto& m = e.as<exact::MeshResult>();

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <map>
 #include <algorithm>
 #include <sstream>
 #include <string>
@@ -257,6 +258,30 @@ TEST(Cli, ReplayTakesAGeneratedCasesId) {
   const auto bad = graze::test::graze_command("replay no/such:1:2");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.err.find("no/such"), std::string::npos) << bad.err;
+}
+
+// A mesh replay names the triangles at the hit and shows, per triangle,
+// Möller–Trumbore's determinant and barycentrics and the Plücker sides of its
+// edges in each type. mesh/seams:1:1267 hits the edge 59–64 shared by
+// triangles 117 and 119: that edge's side is exactly 0 in both (the line
+// meets the edge), while f32 gives it ±0x1.8p-21, nonzero, of opposite signs
+// in the two triangles (the edge runs the other way in each).
+TEST(Cli, AMeshReplayNamesTheTrianglesAtTheHitAndTheirEdgeSides) {
+  const auto r = graze::test::graze_command("replay mesh/seams:1:1267 --routines 'mesh/moller-trumbore/f32' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["exact"]["contact"], "edge");
+  EXPECT_EQ(j["exact"]["triangles_at_hit"], nlohmann::json::array({117, 119}));
+  std::map<std::string, nlohmann::json> q;
+  for (const auto& x : j["intermediates"]) q[x["name"].get<std::string>()] = x;
+  ASSERT_TRUE(q.count("tri[117] side 64-59") && q.count("tri[119] side 59-64")) << j["intermediates"].dump();
+  EXPECT_EQ(q["tri[117] side 64-59"]["exact_sign"], 0);
+  EXPECT_EQ(q["tri[119] side 59-64"]["exact_sign"], 0);
+  EXPECT_EQ(q["tri[117] side 64-59"]["f32"], "0x1.8p-21");
+  EXPECT_EQ(q["tri[119] side 59-64"]["f32"], "-0x1.8p-21");
+  EXPECT_TRUE(q.count("tri[117] det e1.(d x e2)") && q.count("tri[117] u") && q.count("tri[117] v"));
+  const auto text = graze::test::graze_command("replay mesh/seams:1:1267 --routines 'mesh/moller-trumbore/f32'");
+  EXPECT_NE(text.out.find("on an edge of triangles [117,119]"), std::string::npos) << text.out;
 }
 
 }  // namespace
