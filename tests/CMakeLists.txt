@@ -118,3 +118,8 @@ add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/tests/layers/check_i
 # The commands the README shows as runnable, run (tests/docs/run_docs.sh).
 add_test(NAME docs.readme_commands
          COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/run_docs.sh $<TARGET_FILE:graze> ${PROJECT_SOURCE_DIR}/README.md)
+# The tutorial's session, command by command as printed (its transcripts:
+# each exit status as shown, its input files made from the `cat` shown).
+add_test(NAME docs.tutorial_commands
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/run_docs.sh $<TARGET_FILE:graze> ${PROJECT_SOURCE_DIR}/docs/tutorial.md)
+set_tests_properties(docs.tutorial_commands PROPERTIES TIMEOUT 900)
