@@ -30,6 +30,7 @@ struct AuditArgs {
   std::string routines;  // default: every plugin routine (every routine without plugins)
   std::string out = "graze-audit";
   std::uint64_t count = 2000, seed = 1;
+  double budget = 0;  // seconds for the whole audit, shared out among its generators (0: --count alone)
   std::vector<std::string> meshes;
   std::vector<std::string> cases;  // case files of the user's (JSON Lines), each a campaign of its own
   bool quiet = false;
@@ -103,6 +104,9 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     }
     r.generator = g;
     r.count = std::to_string(heavy ? std::max<std::uint64_t>(1, a.count / 4) : a.count);
+    // A budget: each generator its share of the time, --count cases at most
+    // (a generator cut short is an incomplete campaign; --resume continues it).
+    if (a.budget > 0) r.time_budget = a.budget / static_cast<double>(gens.size() + a.cases.size());
     r.seed = a.seed;
     r.db = db;
     r.chunk = 1000;
@@ -192,6 +196,11 @@ class Audit : public Command {
     auditc->add_option("--count", audit_args.count, "cases a generator (default 2000; a quarter for implicit surfaces, "
                                                     "scenes and spawned rays)")
         ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}));
+    auditc->add_option("--budget", audit_args.budget,
+                       "seconds for the audit's campaigns (shrinking and the report come after), shared equally among "
+                       "its generators, each stopping at its share or at --count cases (a generator cut short is "
+                       "marked incomplete in the report); default: --count alone")
+        ->check(finite_in(0, 1e7, false));
     auditc->add_option("--seed", audit_args.seed, "the seed (default 1)");
     auditc->add_option("--mesh", audit_args.meshes, "a mesh file of yours (OFF, PLY, OBJ, STL) as a generator too; repeatable");
     auditc->add_option("--cases", audit_args.cases, "a JSON Lines file of your cases (graze cases, or your own) as a "

@@ -636,6 +636,21 @@ TEST(Audit, TakesTheUsersCaseFilesAsCampaignsOfTheirOwn) {
   EXPECT_NE(report.find("## file:" + cases + "#"), std::string::npos);  // named by the path given
 }
 
+// --budget: each generator stops at its share of the time; a generator cut
+// short is an incomplete campaign, not a failed audit.
+TEST(Audit, ABudgetSharesTheTimeAmongTheGenerators) {
+  TempDir d;
+  const std::string out = d / "audit";
+  const Result r = sh("audit --plugin " + plugin("plugin_example_c") + " --routines 'sphere/example_c.textbook/*' --out " +
+                      out + " --count 10000000 --budget 2 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(fs::path(out) / "sphere-grazing.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["complete"], false);
+  EXPECT_LT(s["routines"][0]["cases"].get<std::uint64_t>(), 10000000u);
+  EXPECT_GT(s["routines"][0]["cases"].get<std::uint64_t>(), 0u);
+}
+
 // The report sets a user's plugin apart from the library adapters graze
 // ships: the example plugin's routines are "Your routines", not "Libraries".
 TEST(Audit, TheReportListsTheUsersPluginAsYourRoutines) {
