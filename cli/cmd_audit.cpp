@@ -111,6 +111,7 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     r.db = db;
     r.chunk = 1000;
     r.quiet = true;
+    r.silent = a.quiet;
     std::string file = g;
     for (auto& c : file)
       if (c == '/' || c == ':' || c == '@') c = '-';
@@ -127,6 +128,7 @@ int cmd_audit(const AuditArgs& a, const std::vector<std::string>& plugins) {
     r.db = db;
     r.chunk = 1000;
     r.quiet = true;
+    r.silent = a.quiet;
     r.json_out = (fs::path(a.out) / ("cases-" + fs::path(f).stem().string() + ".json")).string();
     if (!a.quiet) std::cerr << "graze audit: [cases] " << f << "\n";
     const int rc = run_campaign(r);

@@ -199,7 +199,8 @@ int run_campaign(const RunArgs& a) {
   }
   json summary;
   try {
-    summary = run(opt, std::cerr);
+    std::ostringstream unheard;  // an audit's --quiet: its own lines say what runs
+    summary = run(opt, a.silent ? static_cast<std::ostream&>(unheard) : std::cerr);
   } catch (const StoreError& e) {
     std::cerr << "graze run: " << e.what() << '\n';
     return kUsage;

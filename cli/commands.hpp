@@ -48,6 +48,7 @@ struct RunArgs {
   std::string json_out;
   unsigned threads = 0;
   bool quiet = false;
+  bool silent = false;  // not even the run's lines on standard error (an audit's --quiet)
   std::string oracle = "filtered";
   std::string db, shard;
   unsigned shards = 0;  // --shards N, for --shard auto under a Kubernetes Indexed Job

@@ -595,6 +595,7 @@ TEST(Audit, RunsEveryGeneratorOfThePluginsFamiliesIntoOneReport) {
   const std::string out = d / "audit";
   const Result r = sh("audit --plugin " + plugin("plugin_example_c") + " --out " + out + " --count 200 --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("graze run:"), std::string::npos) << r.err;  // --quiet: no run's line either
   for (const char* f : {"campaign.db", "report.html", "report.md", "report.json", "gate.txt", "sphere-grazing.json",
                         "sphere-far.json", "mesh-seams.json"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
