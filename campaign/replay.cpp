@@ -64,9 +64,10 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
   // the world ray: not the quantities any routine forms).
   json im = json::array();
   if (cr.exact64.valid && !c.transform) {
-    const auto ex = c.family->exact_intermediates(c);
-    const auto f32 = c.family->float_intermediates(c, Scalar::f32), f64 = c.family->float_intermediates(c, Scalar::f64),
-               f80 = c.family->float_intermediates(c, Scalar::f80);
+    const auto ex = c.family->exact_intermediates(c, cr.exact64);
+    const auto f32 = c.family->float_intermediates(c, Scalar::f32, cr.exact64),
+               f64 = c.family->float_intermediates(c, Scalar::f64, cr.exact64),
+               f80 = c.family->float_intermediates(c, Scalar::f80, cr.exact64);
     auto find = [](const auto& v, const std::string& name) -> std::optional<long double> {
       for (const auto& q : v)
         if (q.name == name) return q.value;
@@ -150,11 +151,11 @@ void print_replay(const json& r, std::ostream& out) {
   if (e.contains("t1")) out << ", t1 = " << e["t1"].get<std::string>();
   if (e.contains("roots")) out << ", roots " << dump_json(e["roots"]);
   if (e.contains("grazing")) out << ", grazing " << e["grazing"].get<double>();
-  if (e.contains("contact")) {  // a mesh: where the hit is, and of which triangles
-    out << "\n  on a" << (e["contact"] == "edge" ? "n " : " ") << e["contact"].get<std::string>() << " of triangle"
+  if (e.contains("triangles_at_hit")) {  // a mesh: where the hit is, and of which triangles
+    out << "\n  on a" << (e["on"] == "edge" ? "n " : " ") << e["on"].get<std::string>() << " of triangle"
         << (e["triangles_at_hit"].size() == 1 ? " " : "s ") << dump_json(e["triangles_at_hit"]);
-    if (e.contains("border")) out << ", on the mesh's open border";
-    if (e.contains("crossing")) out << ", where the ray grazes the surface without crossing it";
+    if (e["border"] == true) out << ", on the mesh's open border";
+    if (e["crossing"] == false) out << ", where the ray grazes the surface without crossing it";
   }
   if (e.contains("normal"))
     out << ", normal (" << e["normal"][0].get<std::string>() << ", " << e["normal"][1].get<std::string>() << ", "

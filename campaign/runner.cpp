@@ -261,7 +261,7 @@ void with_given_cases(const RunOptions& opt, std::vector<RoutineStats>& stats) {
 
 }  // namespace
 
-nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
+nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs, bool worst_cases) {
   std::map<std::string, RoutineStats> by_routine;
   RunOptions opt;
   std::uint64_t count = 0;
@@ -283,11 +283,13 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs) {
       else it->second.merge(std::move(st));
     }
   }
-  if (opt.generator)
-    for (auto& [name, st] : by_routine)
-      for (auto* list : {&st.worst_errors, &st.worst_misclassified})
+  for (auto& [name, st] : by_routine)
+    for (auto* list : {&st.worst_errors, &st.worst_misclassified}) {
+      if (!worst_cases) list->clear();
+      else if (opt.generator)
         for (auto& w : *list)
           if (!w.item.contains("kind")) w.item = with_generated_case(*opt.generator, opt.seed, w);
+    }
   // The registry's order, so that the summary reads like a run's; then the
   // routines this process has not loaded (a plugin's, in a report made
   // without --plugin), described from their names.

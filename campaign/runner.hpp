@@ -48,9 +48,11 @@ struct RunOptions {
 // Throws StoreError for a store that cannot be used.
 nlohmann::json run(const RunOptions& opt, std::ostream& log);
 
-// The summary of a set of runs (shards of one campaign) in a store.
+// The summary of a set of runs (shards of one campaign) in a store; without
+// worst_cases, its routines' "worst" lists are empty (a report keeps none:
+// their cases are not regenerated for it).
 class Store;
-nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs);
+nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs, bool worst_cases = true);
 
 // A fixed-width table of the summary, for people.
 void print_table(const nlohmann::json& summary, std::ostream& out);

@@ -16,8 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-
-
 class Report : public Command {
  public:
   CLI::App* add(CLI::App& app) override {

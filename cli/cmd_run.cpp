@@ -30,8 +30,6 @@ namespace {
 
 using nlohmann::json;
 
-
-
 class Run : public Command {
  public:
   CLI::App* add(CLI::App& app) override {

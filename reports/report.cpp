@@ -79,7 +79,7 @@ json report_json(Store& store) {
   json campaigns = json::array();
   for (const auto& [key, ids] : groups) {
     const auto& row = first.at(key);
-    json s = summarize(store, ids);
+    json s = summarize(store, ids, /*worst_cases=*/false);
     json c = {{"generator", row.key.generator}, {"seed", row.key.seed}, {"count", row.key.count},
               {"routines", row.key.routines}, {"oracle", row.key.oracle}, {"runs", ids.size()},
               {"shards", shards[key]}};
@@ -115,7 +115,7 @@ json report_json(Store& store) {
   // the findings those the report shows: each routine's most telling one,
   // each generator's worst, each failure mode's example.
   for (auto& c : campaigns)
-    for (auto& r : c["summary"]["routines"]) r.erase("worst");
+    for (auto& r : c["summary"]["routines"]) r.erase("worst");  // empty: summarize kept none
   json rep = {{"schema", "graze.report/1"}, {"campaigns", campaigns}, {"findings", findings}};
   std::set<std::string> shown;
   json modes = json::array();

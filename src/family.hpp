@@ -236,9 +236,10 @@ class Family {
   // Figures beyond the common ones; Outcome::figures has bit i for figures()[i].
   virtual const std::vector<Figure>& figures() const;
 
-  // ---- replay: the quantities where bits are lost
-  virtual std::vector<exact::Quantity> exact_intermediates(const Case&) const { return {}; }
-  virtual std::vector<FloatQuantity> float_intermediates(const Case&, Scalar) const { return {}; }
+  // ---- replay: the quantities where bits are lost (`exact`: the oracle's
+  // answer on the case, for a family whose quantities depend on it)
+  virtual std::vector<exact::Quantity> exact_intermediates(const Case&, const ExactAnswer&) const { return {}; }
+  virtual std::vector<FloatQuantity> float_intermediates(const Case&, Scalar, const ExactAnswer&) const { return {}; }
 
 
   // ---- plugins (include/graze/plugin.h): families with a C ABI

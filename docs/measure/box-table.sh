@@ -7,19 +7,12 @@ set -eu
 default_count=100000
 . "$(dirname "$0")/common.sh"
 gens="uniform edges axis-parallel origin-on flat grazing far"
-for g in $gens; do
-  "$graze" run --generator "box/$g" --count "$count" --seed 1 --routines 'box/*/f32,box/*/f64' --json "$out/$g.json" --quiet
-done
-python3 - "$out" $gens <<'PY'
-import json, sys
-d, gens = sys.argv[1], sys.argv[2:]
-runs = {g: {r["routine"]: r for r in json.load(open(f"{d}/{g}.json"))["routines"]} for g in gens}
-print("| routine | " + " | ".join(f"`{g}`" for g in gens) + " |")
-print("|---|" + "---|" * len(gens))
-for n in runs[gens[0]]:
-    cells = []
-    for g in gens:
-        r = runs[g][n]
-        cells.append("0" if r["false_hit"] + r["false_miss"] == 0 else f"{r['false_hit']} / **{r['false_miss']}**")
-    print(f"| `{n}` | " + " | ".join(cells) + " |")
+run_each box 'box/*/f32,box/*/f64' "$gens"
+python3 - "$(dirname "$0")" "$out" $gens <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+from tables import grid, load
+d, gens = sys.argv[2], sys.argv[3:]
+runs = {g: load(d, g) for g in gens}
+grid(runs, gens, lambda r: "0" if r["false_hit"] + r["false_miss"] == 0 else f"{r['false_hit']} / **{r['false_miss']}**")
 PY

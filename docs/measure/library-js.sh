@@ -24,26 +24,20 @@ done
 for g in uniform near-parallel far; do
   run "plane/$g" 'plane/babylon.*,plane/textbook/f64,plane/compensated/f64' --plugin "$js/babylon.mjs"
 done
-python3 - "$out" <<'PY'
-import json, sys, glob, os
-d = sys.argv[1]
-def load(name):
-    return {r["routine"]: r for r in json.load(open(os.path.join(d, name)))["routines"]}
-m = load("mesh-seams.json")
+python3 - "$(dirname "$0")" "$out" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+from tables import grid, load
+d = sys.argv[2]
+m = load(d, "mesh-seams")
 print("| routine | seams | cracks | false hits | false misses | both triangles reported | bits max |")
 print("|---|---|---|---|---|---|---|")
 for n, r in m.items():
     print(f"| `{n}` | {r['seams']} | {r['cracks']} | {r['false_hit']} | {r['false_miss']} | {r['double_reports']} | {r['bits']['max']:.1f} |")
 print()
 for fam, gens in (("sphere", ["uniform", "grazing", "far", "near-surface"]), ("plane", ["uniform", "near-parallel", "far"])):
-    runs = {g: load(f"{fam}-{g}.json") for g in gens}
-    print("| routine | " + " | ".join(f"`{fam}/{g}`" for g in gens) + " |")
-    print("|---|" + "---|" * len(gens))
-    for n in runs[gens[0]]:
-        cells = []
-        for g in gens:
-            r = runs[g][n]
-            cells.append("0" if r["misclassified"] == 0 else f"{100 * r['misclassified'] / r['strict']:.3g}%")
-        print(f"| `{n}` | " + " | ".join(cells) + " |")
+    runs = {g: load(d, f"{fam}-{g}") for g in gens}
+    grid(runs, gens, lambda r: "0" if r["misclassified"] == 0 else f"{100 * r['misclassified'] / r['strict']:.3g}%",
+         heading=lambda g: f"`{fam}/{g}`")
     print()
 PY

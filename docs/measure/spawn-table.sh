@@ -8,13 +8,13 @@ set -eu
 default_count=10000
 . "$(dirname "$0")/common.sh"
 gens="terminator thin-wall nested plane-far scale"
-for g in $gens; do
-  "$graze" run --generator "spawn/$g" --count "$count" --seed 1 --routines 'spawn/*' --json "$out/$g.json" --quiet
-done
-python3 - "$out" $gens <<'PY'
-import json, sys
-d, gens = sys.argv[1], sys.argv[2:]
-runs = {g: {r["routine"]: r for r in json.load(open(f"{d}/{g}.json"))["routines"]} for g in gens}
+run_each spawn 'spawn/*' "$gens"
+python3 - "$(dirname "$0")" "$out" $gens <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+from tables import load
+d, gens = sys.argv[2], sys.argv[3:]
+runs = {g: load(d, g) for g in gens}
 strategies = []
 for n in runs[gens[0]]:
     s = n.split("/")[1]

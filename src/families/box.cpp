@@ -133,7 +133,7 @@ class BoxFamily final : public FieldFamily<BoxCase, BoxFields, Family> {
     return judge_interval(r, a, ex);
   }
 
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     const auto hs = box_halfspaces(c.as<BoxCase>());
     return exact::polyhedron_intermediates(box_input(c.as<BoxCase>(), hs));
   }

@@ -355,10 +355,10 @@ class ImplicitFamily final : public RayFamily {
 
   // Replay: p(t)'s coefficients, exact and as the closed form expands them
   // in each type (for the given d, not normalised).
-  std::vector<exact::Quantity> exact_intermediates(const Case& cs) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& cs, const ExactAnswer&) const override {
     return exact::implicit_intermediates(implicit_input(cs.as<ImplicitCase>()));
   }
-  std::vector<FloatQuantity> float_intermediates(const Case& cs, Scalar type) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& cs, Scalar type, const ExactAnswer&) const override {
     const auto& c = cs.as<ImplicitCase>();
     return adapt::with_type(type, [&]<class T>() {
       std::vector<FloatQuantity> out;

@@ -168,32 +168,32 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
     e.detail = std::move(r);
     return e;
   }
-  // Where the exact hit is: on a face, an edge or a vertex, of which
-  // triangles (replay names them), and whether the ray crosses there.
-  void describe_exact(const ExactAnswer& e, json& j) const override {
-    const auto& m = e.as<exact::MeshResult>();
-    if (!m.hit) return;
-    j["contact"] = std::string(exact::to_string(m.on));
+  // Where the exact hit is (face, edge or vertex), on which triangles, and
+  // whether the ray crosses there: classify's fields, which replay shows too.
+  static void contact_fields(const exact::MeshResult& m, json& j) {
+    j["on"] = std::string(exact::to_string(m.on));
+    j["border"] = m.border;
+    j["crossing"] = m.crossing;
+    j["triangle"] = m.triangle;
     j["triangles_at_hit"] = m.first_hits;
-    if (m.border) j["border"] = true;
-    if (!m.crossing) j["crossing"] = false;
+  }
+  void describe_exact(const ExactAnswer& e, json& j) const override {
+    if (const auto& m = e.as<exact::MeshResult>(); m.hit) contact_fields(m, j);
   }
   // The triangles at the exact hit (at most four), as the routines meet
   // them: Möller–Trumbore's determinant and barycentrics, and the Plücker
   // sides of their edges (exact::mesh_intermediates names them).
-  static std::vector<int> replayed_triangles(const MeshCase& mc) {
-    const exact::MeshResult r = exact::mesh(mesh_input(mc), 0, exact::Method::filtered);
-    std::vector<int> v = r.first_hits;
+  static std::vector<int> replayed_triangles(const ExactAnswer& ex) {
+    std::vector<int> v = ex.as<exact::MeshResult>().first_hits;
     if (v.size() > 4) v.resize(4);
     return v;
   }
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
-    const auto& mc = c.as<MeshCase>();
-    return exact::mesh_intermediates(mesh_input(mc), replayed_triangles(mc));
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer& ex) const override {
+    return exact::mesh_intermediates(mesh_input(c.as<MeshCase>()), replayed_triangles(ex));
   }
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar type) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar type, const ExactAnswer& ex) const override {
     const auto& mc = c.as<MeshCase>();
-    const auto tris = replayed_triangles(mc);
+    const auto tris = replayed_triangles(ex);
     return adapt::with_type(type, [&]<class T>() {
       std::vector<FloatQuantity> out;
       const auto r = adapt::ray<T>(mc.ray);
@@ -228,13 +228,7 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
     RayFamily::classify(e, j);
     const auto& m = e.as<exact::MeshResult>();
     j["t"] = m.hit ? json(hex(m.t.f64)) : json(nullptr);
-    if (m.hit) {
-      j["on"] = std::string(exact::to_string(m.on));
-      j["border"] = m.border;
-      j["crossing"] = m.crossing;
-      j["triangle"] = m.triangle;
-      j["triangles_at_hit"] = m.first_hits;
-    }
+    if (m.hit) contact_fields(m, j);
     if (m.in_plane) j["in_plane"] = true;
   }
 

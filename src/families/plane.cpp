@@ -99,7 +99,7 @@ class PlaneFamily final : public FieldFamily<PlaneCase, PlaneFields, RayFamily> 
   }
 
   // N = n·o + d, D = n·u and t, as the textbook routine forms them.
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t, const ExactAnswer&) const override {
     const auto& pc = c.as<PlaneCase>();
     return adapt::with_type(t, [&]<class T>() {
       const auto r = adapt::ray<T>(pc.ray);

@@ -133,11 +133,11 @@ class PolygonFamily final : public FieldFamily<PolygonCase, PolygonFields, RayFa
     return judge_first_hit(r.type, a, ex);
   }
 
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     return exact::polygon_intermediates(polygon_input(c.as<PolygonCase>()));
   }
   // Newell's plane, as the routines form it.
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t, const ExactAnswer&) const override {
     const auto& pc = c.as<PolygonCase>();
     return adapt::with_type(t, [&]<class T>() {
       std::vector<FloatQuantity> out;

@@ -263,11 +263,11 @@ class PolyhedronFamily final : public FieldFamily<PolyhedronCase, PolyhedronFiel
     return judge_interval(r, a, ex);
   }
 
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     return exact::polyhedron_intermediates(polyhedron_input(c.as<PolyhedronCase>()));
   }
   // N = H·o and D = H·u per halfspace, and the bound t* = −N/D.
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t, const ExactAnswer&) const override {
     const auto& p = c.as<PolyhedronCase>();
     return adapt::with_type(t, [&]<class T>() {
       std::vector<FloatQuantity> out;

@@ -119,11 +119,11 @@ class QuadraticFamily final : public FieldFamily<QuadraticCase, QuadraticFields,
     return judge_roots(r.type, a, ex);
   }
 
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     const auto& k = c.as<QuadraticCase>().coef;
     return exact::quadratic_intermediates(k[0], k[1], k[2]);
   }
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t, const ExactAnswer&) const override {
     const auto& k = c.as<QuadraticCase>().coef;
     return adapt::with_type(t, [&]<class T>() {
       std::vector<FloatQuantity> out;

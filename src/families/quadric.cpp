@@ -96,10 +96,10 @@ class QuadricFamily final : public FieldFamily<QuadricCase, QuadricFields, RayFa
         [](const auto& r, const auto& q) { return fp::quadric_half_b(r, q); });
   }
 
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     return exact::quadric_intermediates(quadric_input(c.as<QuadricCase>()));
   }
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t, const ExactAnswer&) const override {
     const auto& q = c.as<QuadricCase>();
     return adapt::with_type(t, [&]<class T>() {
       std::vector<FloatQuantity> out;

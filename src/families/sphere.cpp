@@ -114,10 +114,10 @@ class SphereFamily final : public FieldFamily<SphereCase, SphereFields, RayFamil
     return adapt::with_type(t, [&]<class T>() { return world_quadric_view(c, as_quadric<T>(c.as<SphereCase>()).coef); });
   }
 
-  std::vector<exact::Quantity> exact_intermediates(const Case& c) const override {
+  std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     return exact::sphere_intermediates(sphere_input(c.as<SphereCase>()));
   }
-  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t) const override {
+  std::vector<FloatQuantity> float_intermediates(const Case& c, Scalar t, const ExactAnswer&) const override {
     const auto& s = c.as<SphereCase>();
     return adapt::with_type(t, [&]<class T>() {
       std::vector<FloatQuantity> out;

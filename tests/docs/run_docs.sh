@@ -12,8 +12,8 @@
 #                        (the session's input); `$ echo $?` states the exit
 #                        status of the command before it (else 0 is
 #                        expected); "…" elides output.
-# `build/bin/graze` (or a leading `graze`) runs GRAZE, and `build/…` paths
-# reach GRAZE's build folder.
+# `graze` runs GRAZE, and `build/…` paths (build/bin/graze too) reach GRAZE's
+# build folder.
 set -uo pipefail
 GRAZE=$1
 shift
@@ -24,17 +24,13 @@ ln -s "$build" "$work/build"
 status=0
 count=0
 
-graze_cmd() {  # the command as GRAZE runs it
-  local cmd=${1//build\/bin\/graze/\"$GRAZE\"}
-  [[ $cmd == graze\ * ]] && cmd="\"$GRAZE\" ${cmd#graze }"
-  cmd=${cmd//$'\n'graze /$'\n'\"$GRAZE\" }
-  cmd=${cmd//  graze /  \"$GRAZE\" }
-  printf '%s' "$cmd"
-}
+# `graze` in a command is GRAZE: a function, so that it is the same wherever
+# it stands (a loop's body, after a pipe), and `build/` is GRAZE's build.
+graze() { "$GRAZE" "$@"; }
 
 run_one() {  # FILE LINE COMMAND EXPECTED-STATUS
   count=$((count + 1))
-  (cd "$work" && eval "$(graze_cmd "$3")") > "$work/.out" 2>&1
+  (cd "$work" && eval "$3") > "$work/.out" 2>&1
   local got=$?
   if [ "$got" != "$4" ]; then
     echo "run_docs: $1:$2: exit $got, expected $4: $3" >&2

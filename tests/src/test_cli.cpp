@@ -270,7 +270,7 @@ TEST(Cli, AMeshReplayNamesTheTrianglesAtTheHitAndTheirEdgeSides) {
   const auto r = graze::test::graze_command("replay mesh/seams:1:1267 --routines 'mesh/moller-trumbore/f32' --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["exact"]["contact"], "edge");
+  EXPECT_EQ(j["exact"]["on"], "edge");  // classify's contact fields
   EXPECT_EQ(j["exact"]["triangles_at_hit"], nlohmann::json::array({117, 119}));
   std::map<std::string, nlohmann::json> q;
   for (const auto& x : j["intermediates"]) q[x["name"].get<std::string>()] = x;
