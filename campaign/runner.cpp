@@ -83,7 +83,7 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   };
   // Routines that run in batches (plugins, out of process): the chunk's
   // cases of their family in one round trip, before the per-case work.
-  std::vector<std::vector<Answer>> batched(opt.routines.size());
+  std::vector<BatchAnswers> batched(opt.routines.size());
   std::vector<std::vector<std::size_t>> batch_slot(opt.routines.size());  // position − first → answer, or npos
   bool any_batch = false;
   for (const Routine* r : opt.routines) any_batch = any_batch || static_cast<bool>(r->run_batch);
@@ -92,7 +92,8 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   // of the chunk's cases, spread over it (at most 256: the median over
   // chunks needs no more, and the routines' time is not paid twice — a
   // mesh routine over a file mesh costs as much as the judged pass).
-  // Built-in routines only: a plugin's time would include its round trip.
+  // Built-in routines only: a plugin's routine is timed by its worker, over
+  // the batch's calls (its round trip is not the routine's cost).
   bool timed = false;
   for (const Routine* r : opt.routines) timed = timed || (opt.measure_cost && !r->run_batch && part == 0);
   const std::uint64_t stride = std::max<std::uint64_t>(1, (last - first + 255) / 256);
@@ -114,7 +115,13 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
           batch_slot[k][j] = mine.size();
           mine.push_back(&cases[j]);
         }
-      if (!mine.empty()) batched[k] = r->run_batch(mine);
+      if (mine.empty()) continue;
+      batched[k] = r->run_batch(mine);
+      if (opt.measure_cost && part == 0 && batched[k].timed > 0) {
+        const double per = std::round(1000.0 * static_cast<double>(batched[k].routine_ns) /
+                                      static_cast<double>(batched[k].timed));
+        cr_out.stats[k].cost.add_ulps(per, std::log2(1 + per));
+      }
     }
   }
   std::vector<const Answer*> given(opt.routines.size(), nullptr);
@@ -127,7 +134,7 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
       given[k] = nullptr;
       if (!batch_slot[k].empty()) {
         const std::size_t s = batch_slot[k][p - first];
-        if (s != static_cast<std::size_t>(-1)) given[k] = &batched[k][s];
+        if (s != static_cast<std::size_t>(-1)) given[k] = &batched[k].answers[s];
       }
     }
     CaseResult cr;
@@ -221,8 +228,9 @@ nlohmann::json summary_json(const RunOptions& opt, std::uint64_t n, const std::v
   }
   j["routines"] = rs;
   if (!timing.empty())
-    j["timing"] = {{"what", "each routine's own loop over a chunk's cases, away from the oracle: the median over "
-                            "chunks of the time per case; noisy (the machine is shared), not a figure"},
+    j["timing"] = {{"what", "each routine's own time per case, away from the oracle (a built-in's loop over a sample "
+                            "of a chunk's cases, a plugin's calls as its worker timed them): the median over chunks; "
+                            "noisy (the machine is shared), not a figure"},
                    {"routines", timing}};
   return j;
 }

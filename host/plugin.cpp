@@ -234,10 +234,14 @@ class Worker {
   }
 
   // Every case's answer; a case the worker died or hung on gets the fault,
-  // and the worker is restarted for the cases after it.
-  std::vector<Answer> run(std::uint32_t routine, const Encoded& cases) {
+  // and the worker is restarted for the cases after it. The routine's time is
+  // the sum over the requests whose end record says it (a request a worker
+  // died in says nothing: its cases are not in `timed`).
+  BatchAnswers run(std::uint32_t routine, const Encoded& cases) {
     const std::size_t n = cases.offsets.size();
-    std::vector<Answer> out(n);
+    BatchAnswers batch;
+    std::vector<Answer>& out = batch.answers;
+    out.resize(n);
     std::size_t next = 0;
     // A worker that dies in a call of the audited code by a signal graze's
     // handler caught, or by its watchdog, writes a note naming the case, so
@@ -297,6 +301,19 @@ class Worker {
             break;
           }
           status = e.status;
+          if (status & ~(kTimerLeft | kTimed)) {
+            garbled = true;
+            break;
+          }
+          if (status & kTimed) {
+            std::uint64_t ns = 0;
+            if (!in.get(ns) || ns > kMaxRoutineNs) {
+              garbled = true;
+              break;
+            }
+            batch.routine_ns += ns;
+            batch.timed += end - begin;
+          }
           ended = true;
           break;
         } else if (magic == kNoteMagic && next < end) {
@@ -353,7 +370,7 @@ class Worker {
       ++next;
       careful = false;  // the culprit found; the rest as fast as before
     }
-    return out;
+    return batch;
   }
 
  private:
@@ -449,16 +466,19 @@ Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>&
 // cannot be given to an f80 routine, nor a world object of another shape).
 // A batch with the cases that cannot be given answered "not applicable" and
 // the others sent in one request (each case encoded once).
-std::vector<Answer> run_given(const Family& f, Scalar type, const std::vector<const Case*>& cs,
-                              const std::function<std::vector<Answer>(const Encoded&)>& send) {
+BatchAnswers run_given(const Family& f, Scalar type, const std::vector<const Case*>& cs,
+                       const std::function<BatchAnswers(const Encoded&)>& send) {
   std::vector<char> ok;
   const Encoded e = encode_all(f, type, cs, ok);
   if (e.offsets.size() == cs.size()) return send(e);
-  const std::vector<Answer> got = e.offsets.empty() ? std::vector<Answer>{} : send(e);
-  std::vector<Answer> out(cs.size());
+  BatchAnswers got = e.offsets.empty() ? BatchAnswers{} : send(e);
+  BatchAnswers out;
+  out.routine_ns = got.routine_ns;
+  out.timed = got.timed;
+  out.answers.resize(cs.size());
   for (std::size_t i = 0, k = 0; i < cs.size(); ++i) {
-    if (ok[i]) out[i] = got.at(k++);
-    else out[i].applicable = false;
+    if (ok[i]) out.answers[i] = std::move(got.answers.at(k++));
+    else out.answers[i].applicable = false;
   }
   return out;
 }
@@ -529,7 +549,7 @@ std::vector<std::string> load(const std::string& path, const Options& opt) {
       const double timeout = opt.case_timeout;
       const Scalar type = r.type;
       auto send = [path, index, timeout](const Encoded& e) { return thread_worker(path, timeout).run(index, e); };
-      r.run = [f, type, send](const Case& c) { return run_given(*f, type, {&c}, send)[0]; };
+      r.run = [f, type, send](const Case& c) { return run_given(*f, type, {&c}, send).answers[0]; };
       r.run_batch = [f, type, send](const std::vector<const Case*>& cs) { return run_given(*f, type, cs, send); };
       rs.push_back(std::move(r));
     }

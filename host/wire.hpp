@@ -1,5 +1,5 @@
 // host/wire.hpp — the worker protocol's bytes (docs/protocol.md, version
-// 1): the records both ends write and read, and the I/O with deadlines the
+// 1.1): the records both ends write and read, and the I/O with deadlines the
 // parent needs against a worker that hangs or dies. Internal to host/.
 #pragma once
 
@@ -44,6 +44,12 @@ inline constexpr std::size_t kRayOnlyAbove = 64;  // reals: smaller cases are se
 inline constexpr std::uint32_t kCareful = 1;
 // End-of-request status bits.
 inline constexpr std::uint32_t kTimerLeft = 1;  // a timer with graze's handler fired or was left armed
+// Version 1.1: a u64 follows the end record, the nanoseconds the worker spent
+// inside the routine's calls over the request's cases (the clock's own cost
+// taken off). A 1.0 worker never sets the bit.
+inline constexpr std::uint32_t kTimed = 2;
+// More than this over one request is not a time (a garbled record): an hour.
+inline constexpr std::uint64_t kMaxRoutineNs = 3'600'000'000'000ull;
 // Note kinds: what ended the worker on the note's case.
 inline constexpr std::uint32_t kNoteSignal = 1, kNoteTimeout = 2;
 // The longest --case-timeout (a day): past it the watchdog's nanoseconds

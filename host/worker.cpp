@@ -11,13 +11,16 @@
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <limits>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "host/library.hpp"
 #include "host/wire.hpp"
@@ -208,6 +211,22 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
     }
   }).detach();
 
+  // The clock's own cost, taken off each call's time: the mean of many
+  // back-to-back readings (what an empty call would measure on average),
+  // their slowest tenth left out (a preemption is not the clock's cost).
+  // The mean, not the least: a call's time is then unbiased, over many.
+  long long clock_cost = 0;
+  {
+    std::vector<long long> d(4000);
+    for (auto& x : d) {
+      const long long a = now_ns();
+      x = now_ns() - a;
+    }
+    std::sort(d.begin(), d.end());
+    const std::size_t keep = d.size() * 9 / 10;
+    for (std::size_t i = 0; i < keep; ++i) clock_cost += d[i];
+    clock_cost /= static_cast<long long>(keep);
+  }
   const FpEnv clean = fpenv_now();
   std::vector<PluginScratch> scratch(lib.info.routines.size());
   In in{kRequestFd};
@@ -242,6 +261,7 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
     const Family* fam = find_family(r.family);
     PluginCase c;
     long long last_flush = now_ns();
+    long long routine_ns = 0;  // signed: a call faster than the mean clock cost takes off
     for (std::uint32_t i = 0; i < n; ++i) {
       std::uint32_t nr = 0, ni = 0;
       const char* p = batch.data() + at[i];
@@ -261,6 +281,9 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
       g_in_call = true;
       Answer a = call_checked(*fam, r, c, scratch[routine], clean);
       g_in_call = false;
+      // The call's own time: the routine and graze's wrapper around it (the
+      // answer's conversion, the environment's check), as a built-in's is timed.
+      routine_ns += now_ns() - start - clock_cost;
       if (g_forked) _exit(0);  // the audited code forked, and this is the child
       if (flags & kCareful) {
         if (const int sig = timer_left()) {
@@ -279,10 +302,14 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
     EndRecord end;
     end.seq = seq;
     end.count = n;
-    end.status = timer_left() ? kTimerLeft : 0;
+    end.status = (timer_left() ? kTimerLeft : 0) | kTimed;
     std::lock_guard<std::mutex> lock(g_answers_mu);
     flush_answers_raw();
-    write_all(kAnswerFd, &end, sizeof end);
+    const std::uint64_t ns = static_cast<std::uint64_t>(std::max(0LL, routine_ns));
+    char tail[sizeof end + sizeof ns];
+    copy_bytes(tail, &end, sizeof end);
+    copy_bytes(tail + sizeof end, &ns, sizeof ns);
+    write_all(kAnswerFd, tail, sizeof tail);
   }
 }
 

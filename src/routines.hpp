@@ -76,6 +76,15 @@ inline constexpr unsigned kFpenvRounding = 1, kFpenvFtz = 2, kFpenvDaz = 4, kFpe
 // "fpenv:ftz", "fpenv:rounding,ftz", ...
 std::string fpenv_reason(unsigned bits);
 
+// A batch's answers (one a case, in order), and the routine's own time over
+// them as its worker measured it: the calls alone, the clock's own cost taken
+// off, no decoding, encoding or pipe (docs/protocol.md, "timed").
+struct BatchAnswers {
+  std::vector<Answer> answers;
+  std::uint64_t routine_ns = 0;  // inside the routine's calls, over `timed` cases
+  std::uint64_t timed = 0;       // 0: the worker did not say (version 1.0, or it died in the batch)
+};
+
 struct Routine {
   std::string name;     // family/variant/type
   const Family* family = nullptr;
@@ -103,7 +112,7 @@ struct Routine {
   Answer answer(const Case& c) const { return !c.transform && run_untransformed ? run_untransformed(c) : run(c); }
   // Plugins: a batch of cases at once (out of process, one round trip); the
   // runner uses it when set.
-  std::function<std::vector<Answer>(const std::vector<const Case*>&)> run_batch;
+  std::function<BatchAnswers(const std::vector<const Case*>&)> run_batch;
   std::string plugin;  // the plugin's file, for plugin routines
   // The routine can take its family's world-space object (Family::world_view)
   // under the @world strategy (a sphere routine cannot take a quadric).

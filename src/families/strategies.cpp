@@ -153,7 +153,7 @@ std::function<Answer(const Case&)> wrapped(const Family& f, Scalar type, std::fu
 
 // The same for a plugin's batch: every case prepared, the ones to call sent
 // in one batch, each answer finished.
-using Batch = std::function<std::vector<Answer>(const std::vector<const Case*>&)>;
+using Batch = std::function<BatchAnswers(const std::vector<const Case*>&)>;
 Batch wrapped_batch(const Family& f, Scalar type, Batch base, Strategy st) {
   return [&f, type, base = std::move(base), st](const std::vector<const Case*>& cs) {
     return adapt::with_type(type, [&]<class T>() {
@@ -164,11 +164,14 @@ Batch wrapped_batch(const Family& f, Scalar type, Batch base, Strategy st) {
         ps.push_back(prepare<T>(f, type, st, *c));
         if (ps.back().call) calls.push_back(ps.back().direct ? c : &ps.back().v);
       }
-      const std::vector<Answer> got = calls.empty() ? std::vector<Answer>{} : base(calls);
-      std::vector<Answer> out;
-      out.reserve(cs.size());
+      const BatchAnswers got = calls.empty() ? BatchAnswers{} : base(calls);
+      BatchAnswers out;
+      out.routine_ns = got.routine_ns;  // the routine's time is its calls' (the transforms are graze's)
+      out.timed = got.timed;
+      out.answers.reserve(cs.size());
       std::size_t k = 0;
-      for (const auto& p : ps) out.push_back(p.call ? finish<T>(f, type, st, p, got.at(k++), false) : p.early);
+      for (const auto& p : ps)
+        out.answers.push_back(p.call ? finish<T>(f, type, st, p, got.answers.at(k++), false) : p.early);
       return out;
     });
   };

@@ -13,11 +13,13 @@
  * case in 100: no fault), one that arms alarm(1) and handles no SIGALRM,
  * one that starts a sleeping helper process and then segfaults, one that
  * writes into graze's answer channel (fd 4), and one whose description
- * holds terminal escapes and a forged line. Which cases
+ * holds terminal escapes and a forged line; and one that spins for 20 µs a
+ * call before answering (its cost known from below). Which cases
  * is a hash of the inputs' bits, so a replay reproduces it. */
 #define _GNU_SOURCE
 #include <math.h>
 #include <setjmp.h>
+#include <time.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <stdint.h>
@@ -180,6 +182,16 @@ static int writes_pipe(const double *o, const double *d, const double *c, double
   return textbook(o, d, c, r, t);
 }
 
+/* Textbook, after spinning for 20 µs (CLOCK_MONOTONIC): a routine whose
+ * cost is known from below, for the test that workers time their calls. */
+static int slow(const double *o, const double *d, const double *c, double r, double *t) {
+  struct timespec a, b;
+  clock_gettime(CLOCK_MONOTONIC, &a);
+  do clock_gettime(CLOCK_MONOTONIC, &b);
+  while ((b.tv_sec - a.tv_sec) * 1000000000LL + (b.tv_nsec - a.tv_nsec) < 20000);
+  return textbook(o, d, c, r, t);
+}
+
 static const graze_routine routines[] = {
     {"crashy", "sphere", GRAZE_F64, "textbook; SIGSEGV on one case in 1000", 0, (graze_function)crashy, 0, 0, 0},
     {"hangs", "sphere", GRAZE_F64, "textbook; never returns on one case in 500", 0, (graze_function)hangs, 0, 0, 0},
@@ -200,6 +212,7 @@ static const graze_routine routines[] = {
      (graze_function)helper, 0, 0, 0},
     {"writes-pipe", "sphere", GRAZE_F64, "textbook; writes into graze's answer channel on crashy's cases", 0,
      (graze_function)writes_pipe, 0, 0, 0},
+    {"slow", "sphere", GRAZE_F64, "textbook after 20 us of spinning", 0, (graze_function)slow, 0, 0, 0},
     {"escapes", "sphere", GRAZE_F64, "textbook \x1b[31mred\x1b[0m\nsphere/forged.line/f64  a forged line\r\x9b" "2J \xc2\x9b" "2J caf\xc3\xa9", 0,
      (graze_function)textbook, 0, 0, 0},
 };

@@ -109,7 +109,7 @@ TEST(Plugins, APluginsNameSelectsItsRoutines) {
                                           "sphere/faulty.forks/f64", "sphere/faulty.own-handler/f64",
                                           "sphere/faulty.resets-handler/f64", "sphere/faulty.recovers/f64",
                                           "sphere/faulty.alarms/f64", "sphere/faulty.helper/f64",
-                                          "sphere/faulty.writes-pipe/f64", "sphere/faulty.escapes/f64",
+                                          "sphere/faulty.writes-pipe/f64", "sphere/faulty.escapes/f64", "sphere/faulty.slow/f64",
                                           "sphere/textbook/f32", "sphere/textbook/f64", "sphere/textbook/f80"}));
 }
 
@@ -194,7 +194,7 @@ TEST(PluginIsolation, ReplayReproducesACrashFinding) {
                       " " + id + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["routines"].size(), 13u);
+  ASSERT_EQ(j["routines"].size(), 14u);  // faulty.c's routines
   EXPECT_EQ(j["routines"][0]["routine"], "sphere/faulty.crashy/f64");
   EXPECT_EQ(j["routines"][0]["answer"], "crash:SIGSEGV");
   EXPECT_EQ(j["routines"][0]["outcome"], "CRASH:SIGSEGV");
@@ -750,5 +750,45 @@ INSTANTIATE_TEST_SUITE_P(PluginIsolation, JsCulprits,
                                            Culprit{"hangs", "timeout"}, Culprit{"garbles", "crash:garbled answer"},
                                            Culprit{"throws", "crash:exception RangeError"}),
                          [](const auto& info) { return std::string(info.param.routine); });
+
+// ---------------------------------------------------------------- the routine's cost
+
+// A plugin routine's cost is timed inside its worker, over its calls: a
+// routine that spins 20 µs a call costs at least that (less the clock's own
+// cost, which is far less), in each kind of worker. (No upper bound: these
+// machines are shared; the figures are on the performance page.)
+void expect_timed_above(const std::string& plugin_file, const std::string& routine, double at_least_ns) {
+  TempDir d;
+  const auto s = run_json("--plugin " + plugin_file + " --routines '" + routine +
+                              "' --generator sphere/uniform --count 400 --chunk 100 --threads 1",
+                          d);
+  ASSERT_TRUE(s.contains("timing")) << s.dump();
+  const auto& t = s["timing"]["routines"][routine];
+  EXPECT_EQ(t["chunks"], 4);
+  EXPECT_GE(t["ns_per_case"].get<double>(), at_least_ns);
+}
+TEST(PluginCost, TheCWorkerTimesEachCall) { expect_timed_above(plugin("plugin_faulty"), "sphere/faulty.slow/f64", 19000); }
+TEST(PluginCost, APythonWorkerTimesEachCall) {
+  expect_timed_above(worker_dir + "/faulty.py", "sphere/faultypy.slow/f64", 19000);
+}
+TEST(PluginCost, AJsWorkerTimesEachCall) {
+  if (!have_node()) GTEST_SKIP() << "no node";
+  expect_timed_above(worker_dir + "/faulty.mjs", "sphere/faultyjs.slow/f64", 19000);
+}
+// A version 1.0 worker (no time in its end records) is judged as any other
+// and has no cost figure: nothing is made up for it.
+TEST(PluginCost, AVersion10WorkerIsJudgedAndHasNoCostFigure) {
+  TempDir d;
+  const auto s = run_json("--plugin " + worker_dir +
+                              "/version10.py --routines 'sphere/version10.textbook/f64,sphere/textbook/f64' "
+                              "--generator sphere/uniform --count 3000 --seed 4",
+                          d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "wrong_root", "crashes"})
+    EXPECT_EQ(s["routines"][0][k], s["routines"][1][k]) << k;
+  EXPECT_EQ(s["routines"][0]["bits"], s["routines"][1]["bits"]);
+  EXPECT_FALSE(s["timing"]["routines"].contains("sphere/version10.textbook/f64"));
+  EXPECT_TRUE(s["timing"]["routines"].contains("sphere/textbook/f64"));
+}
 
 }  // namespace

@@ -2,7 +2,8 @@
 // whose sphere routines are the textbook test, but misbehave on purpose on
 // the cases faulty.c's crashy picks (the same hash of the inputs' bits): one
 // kills itself with SIGSEGV, one exits, one hangs, one writes garbage into
-// the answer channel, one throws; and one is the textbook test throughout.
+// the answer channel, one throws; one is the textbook test throughout, and
+// one the textbook test after 20 µs of spinning (its cost known from below).
 import fs from 'node:fs';
 const gw = await import(process.env.GRAZE_WORKER_JS);
 
@@ -51,6 +52,11 @@ gw.sphere('garbles', 'f64', "textbook; writes into the answer channel on crashy'
 });
 gw.sphere('throws', 'f64', "textbook; throws a RangeError on crashy's cases", (o, d, c, r) => {
   if (picked(o, d)) throw new RangeError('no');
+  return textbook(o, d, c, r);
+});
+gw.sphere('slow', 'f64', 'textbook after 20 us of spinning', (o, d, c, r) => {
+  const start = performance.now();
+  while (performance.now() - start < 0.02);
   return textbook(o, d, c, r);
 });
 gw.run('faultyjs');

@@ -2,13 +2,15 @@
 whose sphere routines are the textbook test, but misbehave on purpose on
 the cases faulty.c's crashy picks (the same hash of the inputs' bits): one
 dies by SIGSEGV, one exits, one hangs, one writes garbage into the answer
-channel, one raises; and one is the textbook test throughout. The isolation
+channel, one raises; one is the textbook test throughout, and one the textbook
+test after 20 µs of spinning (its cost known from below). The isolation
 tests check that the findings are exactly those cases."""
 
 import math
 import os
 import signal
 import struct
+import time
 
 import graze_worker as gw
 
@@ -80,6 +82,14 @@ def garbles(o, d, c, r):
 def raises(o, d, c, r):
     if picked(o, d):
         raise ValueError("no")
+    return textbook(o, d, c, r)
+
+
+@gw.sphere("slow", "f64", "textbook after 20 us of spinning")
+def slow(o, d, c, r):
+    start = time.perf_counter_ns()
+    while time.perf_counter_ns() - start < 20000:
+        pass
     return textbook(o, d, c, r)
 
 

@@ -25,7 +25,7 @@ import fs from 'node:fs';
 export const NOT_APPLICABLE = Symbol('not applicable');
 export const OUTSIDE_RANGE = Symbol('outside range');
 const TABLE = 0x47525a54, REQUEST = 0x47525a51, ANSWER = 0x47525a41, END = 0x47525a45;
-const RAY_ONLY = 0x80000000, RAY_REALS = 6;
+const RAY_ONLY = 0x80000000, RAY_REALS = 6, TIMED = 2;
 const TYPES = { f32: 1, f64: 2 };
 const routines = [];
 
@@ -236,6 +236,25 @@ function call(r, rays, i, w) {
   return { hit: true, t: round(res) };
 }
 
+// The clock's own cost in ms, taken off each call's time: the mean of many
+// back-to-back readings, run after the calls' loop (when V8 has compiled the
+// clock's calls as it has there), their slowest tenth
+// left out (a collection or a preemption is not the clock's cost). The mean,
+// not the least: performance.now() ticks in tens of nanoseconds, and only
+// the mean keeps the sum over many calls unbiased.
+const deltas = new Float64Array(512);
+function clockCost() {
+  for (let i = 0; i < deltas.length; ++i) {
+    const start = performance.now();
+    deltas[i] = performance.now() - start;
+  }
+  deltas.sort();
+  const keep = Math.floor(deltas.length * 0.9);
+  let sum = 0;
+  for (let i = 0; i < keep; ++i) sum += deltas[i];
+  return sum / keep;
+}
+
 // Lists the registered routines to graze and answers its requests until it closes the pipe.
 export function run(name) {
   const parts = [Buffer.alloc(8)];
@@ -303,31 +322,39 @@ export function run(name) {
     }
     // One view of a case's record, reused (record: unique per whole record).
     const w = { reals, ints, at: 0, n: 0, iat: 0, ni: 0, record: 0 };
-    let last = Date.now();
+    let last = performance.now(), routineMs = 0;
     for (let i = 0; i < count; ++i) {
       w.at = at[i], w.n = n[i], w.iat = iat[i], w.ni = ni[i];
       w.record = requests * 4294967296 + at[i];
       let a;
+      const start = performance.now();
       try {
         a = call(r, rays, i, w);
       } catch (e) {
         a = { fault: 'crash:exception ' + (e && e.constructor ? e.constructor.name : 'Error') };
       }
+      // The call's own time (the routine and the adapter's unpacking of
+      // its arguments, as a built-in's call is timed); the clock's own cost
+      // is taken off after the loop.
+      const now = performance.now();
+      routineMs += now - start;
       // Answers go out at least every tenth of a second (graze's deadline
       // for the next answer is the case timeout and half a second).
       answer(out, seq, i, a);
-      const now = Date.now();
       if (now - last >= 100 || out.len >= kFlushBytes) {
         out.flush();
         last = now;
       }
     }
-    out.room(16);
+    routineMs -= count * clockCost();
+    // The end record, with the routine's time (version 1.1: status bit 2).
+    out.room(24);
     out.view.setUint32(out.len, END, true);
     out.view.setUint32(out.len + 4, seq, true);
     out.view.setUint32(out.len + 8, count, true);
-    out.view.setUint32(out.len + 12, 0, true);
-    out.len += 16;
+    out.view.setUint32(out.len + 12, TIMED, true);
+    out.view.setBigUint64(out.len + 16, BigInt(Math.max(0, Math.round(routineMs * 1e6))), true);
+    out.len += 24;
     out.flush();
   }
 }

@@ -32,12 +32,13 @@ import struct
 import sys
 import time
 
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = "1.1"
 NOT_APPLICABLE = object()
 OUTSIDE_RANGE = object()
 
 _TABLE, _REQUEST, _ANSWER, _END = 0x47525A54, 0x47525A51, 0x47525A41, 0x47525A45
-_RAY_ONLY, _RAY_REALS = 0x80000000, 6
+_RAY_ONLY, _RAY_REALS, _TIMED = 0x80000000, 6, 2
+_clock = time.perf_counter_ns
 _TYPES = {"f32": 1, "f64": 2}
 _routines = []
 
@@ -166,6 +167,19 @@ def _call(r, reals, ints):
     return {"hit": True, "t": _f32(t) if r["type"] == "f32" else t}
 
 
+def _clock_cost():
+    """The clock's own cost in ns, taken off each call's time: the mean of
+    many back-to-back readings, the slowest tenth left out (a preemption is not the clock's
+    cost). The mean, not the least, keeps the sum over many calls unbiased."""
+    deltas = []
+    for _ in range(256):
+        start = _clock()
+        deltas.append(_clock() - start)
+    deltas.sort()
+    kept = deltas[: len(deltas) * 9 // 10]
+    return sum(kept) / len(kept)
+
+
 def run(name):
     """Lists the registered routines to graze and answers its requests until it closes the pipe."""
     out = os.fdopen(4, "wb", buffering=0)
@@ -195,35 +209,44 @@ def run(name):
                 reals = list(struct.unpack("<%dd" % nr, inp.read(8 * nr)))
                 ints = list(struct.unpack("<%dq" % ni, inp.read(8 * ni)))
             cases.append((reals, ints))
-        pending, last = [], time.monotonic()
+        pending, last = [], time.perf_counter_ns()
         f32 = r["type"] == "f32"
         fast = not r.get("mesh")
         call = r["call"]
+        routine_ns = 0
         for i, (reals, ints) in enumerate(cases):
+            a = res = None
+            start = _clock()
             try:
                 if fast:  # a ray routine: t, None, or one of the markers
                     res = call([_f32(x) for x in reals] if f32 else reals)
-                    if res is NOT_APPLICABLE:
-                        a = {"applicable": False}
-                    elif res is OUTSIDE_RANGE:
-                        a = {"outside_range": True}
-                    else:
-                        t = None if res is None else float(res)
-                        pending.append(_ray_answer(seq, i, _f32(t) if f32 and t is not None else t))
-                        a = None
                 else:
                     a = _call(r, reals, ints)
             except Exception as e:  # the routine's own failure: a finding on this case
                 a = {"fault": "crash:exception " + type(e).__name__}
+            # The call's own time (the routine and its arguments' unpacking,
+            # as a built-in's call is timed); the clock's own cost is taken
+            # off after the loop.
+            now = _clock()
+            routine_ns += now - start
+            if fast and a is None:
+                if res is NOT_APPLICABLE:
+                    a = {"applicable": False}
+                elif res is OUTSIDE_RANGE:
+                    a = {"outside_range": True}
+                else:
+                    t = None if res is None else float(res)
+                    pending.append(_ray_answer(seq, i, _f32(t) if f32 and t is not None else t))
             if a is not None:
                 pending.append(_answer(seq, i, **a))
             # Answers go out at least every tenth of a second (graze's deadline
             # for the next answer is the case timeout and half a second).
-            now = time.monotonic()
-            if now - last >= 0.1 or len(pending) >= 512:
+            if now - last >= 100_000_000 or len(pending) >= 512:
                 out.write(b"".join(pending))
                 pending.clear()
                 last = now
-        pending.append(struct.pack("<IIII", _END, seq, n, 0))
+        routine_ns -= n * _clock_cost()
+        # The end record, with the routine's time (version 1.1: status bit 2).
+        pending.append(struct.pack("<IIIIQ", _END, seq, n, _TIMED, max(0, round(routine_ns))))
         out.write(b"".join(pending))
         pending.clear()
