@@ -75,6 +75,12 @@ audit() {
   local count=${GRAZE_AUDIT_COUNT:-100000}
   mkdir -p "$out"
   rm -f "$out/campaign.db" "$out/campaign.db-wal" "$out/campaign.db-shm"
+  # What the figures were measured with (commit, machine, compiler, library
+  # versions): docs/measure/library-results.py heads its page with it.
+  python3 "$ROOT/docs/measure/provenance.py" "$ROOT" "$BUILD" count="$count" \
+    implicit_count="${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}" scene_count="${GRAZE_AUDIT_SCENE_COUNT:-20000}" \
+    transform_count="${GRAZE_AUDIT_TRANSFORM_COUNT:-10000}" mesh_count="${GRAZE_AUDIT_MESH_COUNT:-10000}" \
+    > "$out/provenance.json" || echo "bootstrap: could not write $out/provenance.json (the audit goes on)" >&2
   # Every library plugin that was built (plugins/), beside the built-in routines.
   local plugins=()
   for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
@@ -143,7 +149,7 @@ audit() {
   (cd "$BUILD/meshes" && "$BUILD/bin/graze" report "$out/campaign.db" --html "$out/report.html" --md "$out/report.md" \
     --json "$out/report.json" --render "$out/images")
   echo
-  echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator, images/)"
+  echo "bootstrap: audit written to $out/report.html (also report.md, report.json, campaign.db, one JSON summary per generator, images/, provenance.json)"
 }
 
 # The whole suite again, built with AddressSanitizer and UBSan in a build

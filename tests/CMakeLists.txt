@@ -115,6 +115,9 @@ endif()
 # The layering (CMakeLists.txt): every include goes down.
 add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/tests/layers/check_includes.sh ${PROJECT_SOURCE_DIR})
 
+# The front door's promises: the README at most 250 lines, every docs page
+# linked from it or the docs index, every relative link resolving.
+add_test(NAME docs.links COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/check_links.py ${PROJECT_SOURCE_DIR})
 # The commands the README shows as runnable, run (tests/docs/run_docs.sh).
 add_test(NAME docs.readme_commands
          COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/run_docs.sh $<TARGET_FILE:graze> ${PROJECT_SOURCE_DIR}/README.md)
