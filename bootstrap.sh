@@ -18,8 +18,9 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium libpng-dev
-  # Python 3: workers in Python (workers/python, docs/protocol.md) and their tests.
-  python3
+  # Python 3: workers in Python (workers/python, docs/protocol.md) and their tests;
+  # numpy for its batch routines (graze_worker.batch).
+  python3 python3-numpy
   # mimalloc, the campaigns' allocator (CMakeLists.txt: GMP allocates per operation).
   libmimalloc-dev
   # The libraries audited by plugins/ (each plugin is built when its package is there).

@@ -16,6 +16,17 @@ bool valid_name(const char* s) {
 }
 
 
+std::string flags_problem(const Family& f, unsigned flags) {
+  constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY;
+  if (flags & ~kKnown) return "unknown flags " + std::to_string(flags & ~kKnown);
+  if ((flags & GRAZE_PARITY) && !(flags & GRAZE_REPORTS_HITS)) return "GRAZE_PARITY is for mesh routines with GRAZE_REPORTS_HITS";
+  if ((flags & GRAZE_NO_INSIDE) && !f.has_inside()) return "GRAZE_NO_INSIDE is for sphere, quadric, polyhedron and box routines";
+  if ((flags & GRAZE_REPORTS_HITS) && !f.plugin_prepares()) return "GRAZE_REPORTS_HITS is for mesh routines only";
+  if ((flags & GRAZE_FIRST_SURFACE) && static_cast<Shape>(f.plugin_shape()) != Shape::interval)
+    return "GRAZE_FIRST_SURFACE is for polyhedron and box routines only";
+  return {};
+}
+
 Library open_library(const std::string& path) {
   Library lib;
   // A path with a slash, so that dlopen does not search the library path.
@@ -56,16 +67,7 @@ Library open_library(const std::string& path) {
     } else if (!r.function) {
       throw PluginError(at + "no function");
     }
-    constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY;
-    if (r.flags & ~kKnown) throw PluginError(at + "unknown flags " + std::to_string(r.flags & ~kKnown));
-    if ((r.flags & GRAZE_PARITY) && !(r.flags & GRAZE_REPORTS_HITS))
-      throw PluginError(at + "GRAZE_PARITY is for mesh routines with GRAZE_REPORTS_HITS");
-    if ((r.flags & GRAZE_NO_INSIDE) && !f->has_inside())
-      throw PluginError(at + "GRAZE_NO_INSIDE is for sphere, quadric and polyhedron routines");
-    if ((r.flags & GRAZE_REPORTS_HITS) && !f->plugin_prepares())
-      throw PluginError(at + "GRAZE_REPORTS_HITS is for mesh routines only");
-    if ((r.flags & GRAZE_FIRST_SURFACE) && std::string_view(r.family) != "polyhedron")
-      throw PluginError(at + "GRAZE_FIRST_SURFACE is for polyhedron routines only");
+    if (const std::string why = flags_problem(*f, r.flags); !why.empty()) throw PluginError(at + why);
     RoutineInfo ri{r.name, r.family, r.description ? r.description : "", r.type, r.flags};
     const std::string full =
         ri.family + "/" + lib.info.name + "." + ri.name + "/" + std::string(to_string(plugin_abi::scalar_of(ri.type)));

@@ -15,6 +15,11 @@ namespace graze::plugins {
 // A plugin's or routine's name: [a-z0-9_-]+.
 bool valid_name(const char* s);
 
+// What is wrong with a routine's flags for its family (unknown bits, a
+// contract its family has no use for), or "": the same check for a C
+// plugin's table and an external worker's.
+std::string flags_problem(const Family& f, unsigned flags);
+
 struct RoutineInfo {
   std::string name, family, description;
   graze_scalar type = GRAZE_F64;

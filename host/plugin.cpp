@@ -20,6 +20,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -115,8 +116,14 @@ std::vector<std::string> external_command(const std::string& path) {
     const std::size_t n = std::strlen(e);
     return path.size() > n && path.compare(path.size() - n, n, e) == 0;
   };
-  if (ends(".py")) return {"python3"};
-  if (ends(".mjs") || ends(".js")) return {"node"};
+  // The interpreters: python3 and node from PATH, or GRAZE_PYTHON and
+  // GRAZE_NODE (a program, not a command line: no shell reads it).
+  auto program = [](const char* var, const char* fallback) {
+    const char* v = std::getenv(var);
+    return std::string(v && *v ? v : fallback);
+  };
+  if (ends(".py")) return {program("GRAZE_PYTHON", "python3")};
+  if (ends(".mjs") || ends(".js")) return {program("GRAZE_NODE", "node")};
   return {};
 }
 
@@ -222,10 +229,9 @@ class Worker {
         throw PluginError(path_ + ": the worker sent a malformed table");
       }
       r.type = static_cast<graze_scalar>(type);
-      constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY;
-      if (r.flags & ~kKnown) {
+      if (const std::string why = flags_problem(*find_family(r.family), r.flags); !why.empty()) {
         stop();
-        throw PluginError(path_ + ": the worker sent routine " + printable(r.name) + " with unknown flags");
+        throw PluginError(path_ + ": the worker sent routine " + printable(r.name) + ": " + why);
       }
       t.routines.push_back(r);
     }

@@ -7,9 +7,12 @@
 # last column is the routine's own time a case as the run's summary gives it
 # (`timing`: a built-in timed by graze, a plugin's by its worker, call by
 # call), from one more run of 1 000 000 cases.
+# The numpy routine runs under GRAZE_PYTHON, or Debian's /usr/bin/python3
+# (bootstrap installs python3-numpy for it).
 # Usage: docs/measure/worker-cost.sh [BUILD]
 set -eu
 build=${1:-build}
+export GRAZE_PYTHON=${GRAZE_PYTHON:-/usr/bin/python3}
 graze="$build/bin/graze"
 median() { sort -n | sed -n 2p; }
 wall() {  # plugin (or ""), routine, count
@@ -31,7 +34,8 @@ b10=$(wall "" sphere/textbook/f64 1000000)
 echo "| \`sphere/textbook/f64\` (built in) | $b2 s | $b10 s | — | $(own "" sphere/textbook/f64) |"
 for spec in "$build/tests/plugin_example_c.so|sphere/example_c.textbook/f64|C plugin, graze's worker" \
             "tests/workers/faulty.mjs|sphere/faultyjs.textbook/f64|JavaScript" \
-            "tests/workers/faulty.py|sphere/faultypy.textbook/f64|Python"; do
+            "tests/workers/faulty.py|sphere/faultypy.textbook/f64|Python" \
+            "tests/workers/numpy_sphere.py|sphere/numpy.textbook/f64|Python, numpy over each batch"; do
   p=${spec%%|*}
   rest=${spec#*|}
   r=${rest%%|*}

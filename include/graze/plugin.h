@@ -41,6 +41,11 @@
  *     physics engine's): returns GRAZE_HIT with *t0 the first point of the
  *     polyhedron's surface on the ray (where it enters, or where it leaves
  *     from an origin inside), or GRAZE_MISS; *t1 is not read.
+ *   box         int f(const T o[3], const T d[3], const T lo[3], const T hi[3], T *t0, T *t1)
+ *                 the axis-aligned box lo <= x <= hi (lo = hi on an axis: a
+ *                 flat box); returns and flags as for a polyhedron: a touch
+ *                 (entry = exit: through an edge, a corner, a flat box) is a
+ *                 hit the routine must report.
  *   implicit    int f(const T o[3], const T d[3], int shape, const T *params, int count, T *t)
  *                 shape GRAZE_IMPLICIT_TORUS: params = cx cy cz axis R r
  *                   (axis 0, 1, 2 for x, y, z; ((X²+Y²+Z²) + R² − r²)² −
@@ -125,7 +130,7 @@ typedef void (*graze_function)(void); /* cast to the family's signature above */
 
 typedef struct graze_routine {
   const char *name;        /* the variant, [a-z0-9_-]+, e.g. "fast" */
-  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "quadratic", "mesh", "implicit" */
+  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "box", "quadratic", "mesh", "implicit" */
   graze_scalar type;
   const char *description; /* one line: the formula and where it fails */
   unsigned flags;

@@ -16,8 +16,18 @@
 //       rounding, the user's too).
 //   polygon/three.intersect-triangle-rNNN  the triangle test on a polygon of
 //       three vertices (others: not applicable).
-// Contracts: a first-hit API for the sphere (from inside, three returns the
-// exit); the triangle loop is an enumeration (no parity contract stated).
+//   box/three.intersect-box-rNNN     Ray(o, d).intersectBox(Box3(min, max), target):
+//       the slab test with 1/d (Williams et al.'s sign choice, NaN slabs
+//       skipped); it returns the point closest on the positive side — the
+//       entry, or the exit from inside — so it is declared firstSurface; t
+//       is three's own (Ray.at wrapped), along d as given (no unit needed).
+//   plane/three.intersect-plane-rNNN Ray(o, d).intersectPlane(Plane(n, c), target)
+//       with n = (a, b, c) and the constant d of the case's plane as given
+//       (three's t, -(o·n + c) / (n·d), does not depend on their scale); a
+//       ray in the plane answers 0 there, three's choice.
+// Contracts: a first-hit API for the sphere and the box (from inside, three
+// returns the exit); the triangle loop is an enumeration (no parity
+// contract stated).
 const gw = await import(process.env.GRAZE_WORKER_JS);
 import * as r188 from 'three';
 import * as r185 from 'three-r185';
@@ -25,7 +35,7 @@ import * as r185 from 'three-r185';
 function kit(THREE, tag) {
   const ray = new THREE.Ray(), target = new THREE.Vector3();
   const a = new THREE.Vector3(), b = new THREE.Vector3(), c = new THREE.Vector3();
-  const sph = new THREE.Sphere();
+  const sph = new THREE.Sphere(), box3 = new THREE.Box3(), plane = new THREE.Plane();
   let lastT = null;
   const at = THREE.Ray.prototype.at;
   ray.at = function (t, out) {
@@ -66,6 +76,24 @@ function kit(THREE, tag) {
               lastT = null;
               return ray.intersectSphere(sph, target) === null ? null : lastT / len;
             });
+  gw.box(`intersect-box-${tag}`, 'f64',
+         `three@${THREE.REVISION} Ray.intersectBox: the entry, or the exit from inside`,
+         (o, d, lo, hi) => {
+           ray.origin.set(o[0], o[1], o[2]);
+           ray.direction.set(d[0], d[1], d[2]);
+           box3.min.set(lo[0], lo[1], lo[2]);
+           box3.max.set(hi[0], hi[1], hi[2]);
+           lastT = null;
+           return ray.intersectBox(box3, target) === null ? null : lastT;
+         }, { firstSurface: true });
+  gw.plane(`intersect-plane-${tag}`, 'f64', `three@${THREE.REVISION} Ray.intersectPlane`, (o, d, q) => {
+    ray.origin.set(o[0], o[1], o[2]);
+    ray.direction.set(d[0], d[1], d[2]);
+    plane.normal.set(q[0], q[1], q[2]);
+    plane.constant = q[3];
+    lastT = null;
+    return ray.intersectPlane(plane, target) === null ? null : lastT;
+  });
 }
 
 kit(r185, 'r185');

@@ -18,6 +18,7 @@
 #include "float/box.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/families/polyhedron.hpp"
 #include "src/judgement.hpp"
 
@@ -132,6 +133,37 @@ class BoxFamily final : public FieldFamily<BoxCase, BoxFields, Family> {
     }
     return judge_interval(r, a, ex);
   }
+
+  // int f(const T o[3], const T d[3], const T lo[3], const T hi[3], T* t0, T* t1),
+  // answered as a polyhedron's (include/graze/plugin.h).
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& b = c.as<BoxCase>();
+    p.reals = {b.ray.o[0], b.ray.o[1], b.ray.o[2], b.ray.d[0], b.ray.d[1], b.ray.d[2],
+               b.lo[0],    b.lo[1],    b.lo[2],    b.hi[0],    b.hi[1],    b.hi[2]};
+    p.ints.clear();
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      if (v.size() != 12) return adapt::not_applicable();
+      T t0 = 0, t1 = 0;
+      const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const T*, const T*, T*, T*)>(r);
+      const int k = f(v.data(), v.data() + 3, v.data() + 6, v.data() + 9, &t0, &t1);
+      if (k == GRAZE_NOT_APPLICABLE) return adapt::not_applicable();
+      if (k == GRAZE_OUTSIDE_RANGE) return plugin_abi::outside_range();
+      if (k != GRAZE_MISS && k != GRAZE_HIT && k != GRAZE_INSIDE) return plugin_abi::bad_return(k);
+      Answer a;
+      a.hit = k != GRAZE_MISS;
+      a.inside = k == GRAZE_INSIDE;
+      if (a.hit) {
+        a.t = t0;
+        a.t1 = t1;
+      }
+      return a;
+    });
+  }
+  int plugin_shape() const override { return static_cast<int>(Shape::interval); }
 
   std::vector<exact::Quantity> exact_intermediates(const Case& c, const ExactAnswer&) const override {
     const auto hs = box_halfspaces(c.as<BoxCase>());

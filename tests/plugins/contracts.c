@@ -4,7 +4,9 @@
  * (as Bullet's rayTest does), and a Möller–Trumbore enumeration of every
  * triangle a ray meets, edges included (as an all-hits API does); and a
  * sphere test with a working range (|o_k|, |d_k| <= 2^20, as Embree's
- * ray.valid() has one) that answers GRAZE_OUTSIDE_RANGE beyond it. */
+ * ray.valid() has one) that answers GRAZE_OUTSIDE_RANGE beyond it; and the
+ * box family's slab test through the ABI, as an interval and as a
+ * first-surface ray cast. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,7 +92,42 @@ static void release(void *h) {
   free(m);
 }
 
+/* The box family through the ABI: graze's box/slab-naive written in C, the
+ * same operations in the same order (std::max(a, b) is a < b ? b : a), so
+ * that its figures must be the built-in's bit for bit; and the same answer
+ * as a first-surface ray cast (the entry, or the exit from inside). */
+static int slab_interval(const double *o, const double *d, const double *lo, const double *hi, double *t0,
+                         double *t1) {
+  double a0 = -INFINITY, a1 = INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    double a = (lo[i] - o[i]) / d[i], c = (hi[i] - o[i]) / d[i];
+    if (a > c) {
+      const double x = a;
+      a = c;
+      c = x;
+    }
+    a0 = a0 < a ? a : a0;
+    a1 = c < a1 ? c : a1;
+  }
+  if (!(a1 >= a0) || !(a1 >= 0)) return GRAZE_MISS;
+  *t1 = a1;
+  if (a0 <= 0) {
+    *t0 = 0;
+    return GRAZE_INSIDE;
+  }
+  *t0 = a0;
+  return GRAZE_HIT;
+}
+static int slab_first(const double *o, const double *d, const double *lo, const double *hi, double *t0, double *t1) {
+  const int k = slab_interval(o, d, lo, hi, t0, t1);
+  if (k == GRAZE_INSIDE) *t0 = *t1;
+  return k == GRAZE_MISS ? GRAZE_MISS : GRAZE_HIT;
+}
+
 static const graze_routine routines[] = {
+    {"slab", "box", GRAZE_F64, "box/slab-naive in C through the ABI", 0, (graze_function)slab_interval, 0, 0, 0},
+    {"slab-first", "box", GRAZE_F64, "the same as a first-surface ray cast (GRAZE_FIRST_SURFACE)", GRAZE_FIRST_SURFACE,
+     (graze_function)slab_first, 0, 0, 0},
     {"outside-only", "sphere", GRAZE_F64, "textbook; nothing from inside, and says so (GRAZE_NO_INSIDE)", GRAZE_NO_INSIDE,
      (graze_function)outside_only, 0, 0, 0},
     {"outside-only-unstated", "sphere", GRAZE_F64, "textbook; nothing from inside, unstated", 0,

@@ -376,6 +376,43 @@ TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
     EXPECT_EQ(s.answer, "miss");
 }
 
+// The box test, both versions: head on with a direction that is not unit (t
+// along d), exactly through an edge (a touch, which it must report), from
+// inside (the exit: a first-surface ray cast), a zero direction component
+// with the origin beside the box (a miss), and beside it.
+TEST(ThreePlugin, BoxHeadOnThroughAnEdgeFromInsideAndMiss) {
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  const std::string b = R"("min":[0,0,0],"max":[1,1,1]})";
+  auto each = [&](const std::string& ray) { return answers(replay_js("box/three.*", R"({"kind":"box","ray":)" + ray + "," + b)); };
+  auto s = each(R"({"o":[-1,0.5,0.5],"d":[4,0,0]})");
+  ASSERT_EQ(s.size(), 2u);  // r185 and r188
+  for (const auto& a : s) EXPECT_EQ(a.t, 0.25);
+  for (const auto& a : each(R"({"o":[-1,0,0.5],"d":[1,0,0]})")) {  // along the edge y = 0, z = 1/2: the face's plane
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_EQ(a.t, 1.0);
+  }
+  for (const auto& a : each(R"({"o":[-1,-1,0.5],"d":[1,1,0]})")) {  // through the edge x = y = 0 exactly: a touch
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_EQ(a.t, 1.0);
+  }
+  for (const auto& a : each(R"({"o":[0.5,0.5,0.5],"d":[0,0,2]})")) EXPECT_EQ(a.t, 0.25);  // from inside: the exit
+  for (const auto& a : each(R"({"o":[2,0.5,0.5],"d":[0,1,0]})")) EXPECT_EQ(a.answer, "miss");
+  for (const auto& a : each(R"({"o":[-1,2,0.5],"d":[1,0,0]})")) EXPECT_EQ(a.answer, "miss");
+}
+
+// The plane test: t along d for a plane not of unit normal, a miss behind
+// the origin, and a ray parallel to the plane beside it (a miss).
+TEST(ThreePlugin, PlaneDirectionBehindAndParallel) {
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto s = answers(replay_js("plane/three.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[0,0,4]},"plane":[0,0,2,0]})"));
+  ASSERT_EQ(s.size(), 2u);
+  for (const auto& a : s) EXPECT_EQ(a.t, 0.25);
+  for (const auto& a : answers(replay_js("plane/three.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[0,0,-1]},"plane":[0,0,1,0]})")))
+    EXPECT_EQ(a.answer, "miss");
+  for (const auto& a : answers(replay_js("plane/three.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[1,0,0]},"plane":[0,0,1,0]})")))
+    EXPECT_EQ(a.answer, "miss");
+}
+
 // ---------------------------------------------------------------- Babylon.js, three-mesh-bvh, Rapier (JavaScript workers)
 
 // Babylon's triangle test: head on, a direction that is not unit (t along

@@ -751,6 +751,82 @@ INSTANTIATE_TEST_SUITE_P(PluginIsolation, JsCulprits,
                                            Culprit{"throws", "crash:exception RangeError"}),
                          [](const auto& info) { return std::string(info.param.routine); });
 
+// ---------------------------------------------------------------- boxes through the ABI
+
+// A box routine in C (contracts.c's slab: box/slab-naive's operations in the
+// same order) gives the built-in's figures on every box generator, bit for
+// bit; as a first-surface ray cast it is judged on the first surface point
+// and gives the same verdict counts.
+TEST(Plugins, ABoxRoutineThroughTheAbiGivesTheBuiltInSlabsFigures) {
+  for (const char* gen : {"box/uniform", "box/edges", "box/axis-parallel", "box/origin-on", "box/flat"}) {
+    TempDir d;
+    const auto s = run_json("--plugin " + plugin("plugin_contracts") +
+                                " --routines 'box/contracts.slab/f64,box/slab-naive/f64' --generator " + gen +
+                                " --count 3000 --seed 3",
+                            d);
+    ASSERT_EQ(s["routines"].size(), 2u) << gen;
+    const auto& a = s["routines"][0];
+    const auto& b = s["routines"][1];
+    for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "wrong_root", "crashes"})
+      EXPECT_EQ(a[k], b[k]) << gen << " " << k;
+    EXPECT_EQ(a["bits"], b["bits"]) << gen;
+  }
+}
+TEST(Plugins, AFirstSurfaceBoxRoutineIsJudgedOnTheFirstSurfacePoint) {
+  TempDir d;
+  const std::string f = d / "c.jsonl";
+  std::ofstream(f) << R"({"kind":"box","ray":{"o":[-1,0.5,0.5],"d":[2,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n"
+                      R"({"kind":"box","ray":{"o":[0.5,0.5,0.5],"d":[0,0,4]},"min":[0,0,0],"max":[1,1,1]})" "\n"
+                      R"({"kind":"box","ray":{"o":[2,2,2],"d":[1,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n";
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'box/contracts.slab-first/f64' --cases " + f, d);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["strict"], 3);         // head on (t = 1/2), from inside (the exit, t = 1/8), a miss
+  EXPECT_EQ(r["misclassified"], 0);
+  EXPECT_EQ(r["bits"]["max"], 0.0);  // both t exact in binary
+}
+
+// ---------------------------------------------------------------- numpy batches
+
+// The Python that has numpy: GRAZE_PYTHON if it is set, else Debian's
+// /usr/bin/python3 (bootstrap installs python3-numpy for it), else python3.
+std::string numpy_python() {
+  for (std::string p : {std::string(std::getenv("GRAZE_PYTHON") ? std::getenv("GRAZE_PYTHON") : ""),
+                        std::string("/usr/bin/python3"), std::string("python3")})
+    if (!p.empty() && std::system((p + " -c 'import numpy' >/dev/null 2>&1").c_str()) == 0) return p;
+  return {};
+}
+struct WithPython {
+  explicit WithPython(const std::string& p) { setenv("GRAZE_PYTHON", p.c_str(), 1); }
+  ~WithPython() { unsetenv("GRAZE_PYTHON"); }
+};
+TEST(NumpyWorker, ABatchTextbookGivesTheBuiltInsFiguresBitForBit) {
+  const std::string py = numpy_python();
+  if (py.empty()) GTEST_SKIP() << "no python3 with numpy (apt-get install python3-numpy)";
+  WithPython with(py);
+  expect_textbook_figures("numpy_sphere.py", "numpy");
+}
+TEST(NumpyWorker, ABatchsExceptionIsAFindingOnExactlyItsCases) {
+  const std::string py = numpy_python();
+  if (py.empty()) GTEST_SKIP() << "no python3 with numpy (apt-get install python3-numpy)";
+  WithPython with(py);
+  expect_culprits("numpy_sphere.py", "numpy", Culprit{"raises", "crash:exception ValueError"});
+}
+TEST(NumpyWorker, ABoxBatchAnswersTheFirstSurfacePoint) {
+  const std::string py = numpy_python();
+  if (py.empty()) GTEST_SKIP() << "no python3 with numpy (apt-get install python3-numpy)";
+  WithPython with(py);
+  TempDir d;
+  const std::string f = d / "c.jsonl";
+  std::ofstream(f) << R"({"kind":"box","ray":{"o":[-1,0.5,0.5],"d":[2,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n"
+                      R"({"kind":"box","ray":{"o":[0.5,0.5,0.5],"d":[0,0,4]},"min":[0,0,0],"max":[1,1,1]})" "\n"
+                      R"({"kind":"box","ray":{"o":[2,2,2],"d":[1,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n";
+  const auto s = run_json("--plugin " + worker_dir + "/numpy_sphere.py --routines 'box/numpy.slab/f64' --cases " + f, d);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["strict"], 3);
+  EXPECT_EQ(r["misclassified"], 0);
+  EXPECT_EQ(r["bits"]["max"], 0.0);
+}
+
 // ---------------------------------------------------------------- the routine's cost
 
 // A plugin routine's cost is timed inside its worker, over its calls: a

@@ -3,7 +3,7 @@
 // file descriptors 3 (requests) and 4 (answers); register each routine by
 // family, name and type, then call run():
 //
-//   import * as gw from 'graze-worker.mjs';   // graze puts workers/js on NODE_PATH
+//   const gw = await import(process.env.GRAZE_WORKER_JS);  // graze names this file there
 //   gw.sphere('mine', 'f64', 'my sphere test', (o, d, c, r) => t /* or null for a miss */);
 //   gw.run('myjs');                           // graze run --plugin mine.mjs ...
 //
@@ -11,8 +11,13 @@
 //   sphere(o, d, center, radius)   -> t | null
 //   plane(o, d, plane)             -> t | null
 //   polygon(o, d, vertices)        -> t | null     (vertices: [[x, y, z], ...])
+//   box(o, d, lo, hi)              -> {t0, t1} | {inside: true, t1} | null
+//                                     (with { firstSurface: true }: t | null)
 //   mesh(prepare, intersect)       prepare(vertices, triangles) -> handle;
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
+// Each takes, last, the contract its library states (plugin.h's flags):
+// { firstSurface, noInside, parity } — e.g. { noInside: true } for a ray
+// cast that gives no answer from inside a solid.
 // A routine may return NOT_APPLICABLE, or OUTSIDE_RANGE (the input is
 // outside the library's stated working range: counted outside its
 // contract). "f32" routines see every input rounded by Math.fround and
@@ -33,9 +38,20 @@ const routines = [];
 // whole record (w: w.reals[w.at .. w.at + w.n], w.ints[w.iat .. w.iat + w.ni];
 // the cases of one mesh share one, named by w.record). The arrays handed to
 // a user's routine are reused from case to case: a routine must not keep them.
-function register(family, name, type, description, call, mesh = false) {
+// The contracts a library states (include/graze/plugin.h's flags), given as
+// a routine's last argument: { firstSurface, noInside, parity }.
+const FLAGS = { reportsHits: 2, firstSurface: 4, noInside: 8, parity: 16 };
+function flagsOf(contract) {
+  let f = 0;
+  for (const [k, v] of Object.entries(contract || {})) {
+    if (!(k in FLAGS)) throw new Error(`graze-worker: no contract named ${k} (${Object.keys(FLAGS).join(', ')})`);
+    if (v) f |= FLAGS[k];
+  }
+  return f;
+}
+function register(family, name, type, description, call, mesh = false, contract = {}) {
   if (!(type in TYPES)) throw new Error(`graze-worker: type must be 'f32' or 'f64', not ${type}`);
-  routines.push({ family, name, type, description, call, mesh });
+  routines.push({ family, name, type, description, call, mesh, interval: family === 'box', flags: flagsOf(contract) | (mesh ? 2 : 0) });
 }
 const id = (x) => x;
 const rounding = (type) => (type === 'f32' ? Math.fround : id);
@@ -51,34 +67,49 @@ function rayInto(o, d, rays, i, round) {
   o[0] = round(rays[k]), o[1] = round(rays[k + 1]), o[2] = round(rays[k + 2]);
   d[0] = round(rays[k + 3]), d[1] = round(rays[k + 4]), d[2] = round(rays[k + 5]);
 }
-export function sphere(name, type, description, f) {
+export function sphere(name, type, description, f, contract) {
   const o = [0, 0, 0], d = [0, 0, 0], c = [0, 0, 0], round = rounding(type);
   register('sphere', name, type, description, (rays, i, w) => {
     rayInto(o, d, rays, i, round);
     const r = w.reals, k = w.at;
     c[0] = round(r[k + 6]), c[1] = round(r[k + 7]), c[2] = round(r[k + 8]);
     return f(o, d, c, round(r[k + 9]));
-  });
+  }, false, contract);
 }
-export function plane(name, type, description, f) {
+// An axis-aligned box lo <= x <= hi: f(o, d, lo, hi) returns null (a miss),
+// { t0, t1 } (enters at t0, leaves at t1; a touch has t0 = t1), or
+// { inside: true, t1 } (the origin in the box, leaving at t1). With the
+// contract { firstSurface: true } it returns the first surface point's t
+// alone (or null), as a ray cast that knows no interval does.
+export function box(name, type, description, f, contract) {
+  const o = [0, 0, 0], d = [0, 0, 0], lo = [0, 0, 0], hi = [0, 0, 0], round = rounding(type);
+  register('box', name, type, description, (rays, i, w) => {
+    rayInto(o, d, rays, i, round);
+    const r = w.reals, k = w.at;
+    lo[0] = round(r[k + 6]), lo[1] = round(r[k + 7]), lo[2] = round(r[k + 8]);
+    hi[0] = round(r[k + 9]), hi[1] = round(r[k + 10]), hi[2] = round(r[k + 11]);
+    return f(o, d, lo, hi);
+  }, false, contract);
+}
+export function plane(name, type, description, f, contract) {
   const o = [0, 0, 0], d = [0, 0, 0], q = [0, 0, 0, 0], round = rounding(type);
   register('plane', name, type, description, (rays, i, w) => {
     rayInto(o, d, rays, i, round);
     const r = w.reals, k = w.at;
     q[0] = round(r[k + 6]), q[1] = round(r[k + 7]), q[2] = round(r[k + 8]), q[3] = round(r[k + 9]);
     return f(o, d, q);
-  });
+  }, false, contract);
 }
-export function polygon(name, type, description, f) {
+export function polygon(name, type, description, f, contract) {
   const o = [0, 0, 0], d = [0, 0, 0], round = rounding(type);
   let from = -1, vertices = null;
   register('polygon', name, type, description, (rays, i, w) => {
     rayInto(o, d, rays, i, round);
     if (w.record !== from) vertices = triples(w, round), from = w.record;
     return f(o, d, vertices);
-  });
+  }, false, contract);
 }
-export function mesh(name, type, description, prepare, intersect) {
+export function mesh(name, type, description, prepare, intersect, contract) {
   const o = [0, 0, 0], d = [0, 0, 0], round = rounding(type);
   let from = -1, key = null, handle = null;
   register('mesh', name, type, description, (rays, i, w) => {
@@ -97,7 +128,7 @@ export function mesh(name, type, description, prepare, intersect) {
     }
     rayInto(o, d, rays, i, round);
     return intersect(handle, o, d);
-  }, true);
+  }, true, contract);
 }
 
 // ---------------------------------------------------------------- the wire
@@ -213,10 +244,12 @@ function answer(out, seq, index, a) {
   v.setUint32(at + 4, seq, true);
   v.setUint32(at + 8, index, true);
   v.setUint8(at + 16, a.hit ? 1 : 0);
+  v.setUint8(at + 17, a.inside ? 1 : 0);
   v.setUint8(at + 18, a.applicable === false ? 0 : 1);
   v.setUint8(at + 19, a.outsideRange ? 1 : 0);
   v.setInt32(at + 24, a.triangle ?? -1, true);
   if (a.t) x87(v, at + 32, a.t);  // 0: the zero bytes already there
+  if (a.t1) x87(v, at + 48, a.t1);
   v.setUint32(at + 112, hits.length, true);
   v.setUint32(at + 116, fault ? fault.length : 0, true);
   for (let i = 0; i < hits.length; ++i) v.setInt32(at + 128 + 4 * i, hits[i], true);
@@ -233,6 +266,10 @@ function call(r, rays, i, w) {
   if (res === null || res === undefined) return kMiss;
   const round = r.type === 'f32' ? Math.fround : id;
   if (r.mesh) return { hit: true, t: round(res.t), triangle: res.triangle, hits: res.hits || [] };
+  if (r.interval && typeof res === 'object') {
+    if (res.inside) return { hit: true, inside: true, t: 0, t1: round(res.t1) };
+    return { hit: true, t: round(res.t0), t1: round(res.t1) };
+  }
   return { hit: true, t: round(res) };
 }
 
@@ -270,7 +307,7 @@ export function run(name) {
     t.writeUInt32LE(TYPES[r.type]);
     parts.push(t, str(r.description));
     const f = Buffer.alloc(4);
-    f.writeUInt32LE(r.mesh ? 2 : 0);  // GRAZE_REPORTS_HITS for meshes
+    f.writeUInt32LE(r.flags);  // GRAZE_REPORTS_HITS for meshes, and the stated contracts
     parts.push(f);
   }
   fs.writeSync(4, Buffer.concat(parts));
