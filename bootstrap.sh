@@ -19,8 +19,9 @@ PACKAGES=(
   libgtest-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev zip libsqlite3-dev gnuplot-nox chromium libpng-dev
   # Python 3: workers in Python (workers/python, docs/protocol.md) and their tests;
-  # numpy for its batch routines (graze_worker.batch).
-  python3 python3-numpy
+  # numpy for its batch routines (graze_worker.batch); pip and setuptools for
+  # the test that installs workers/python as a package.
+  python3 python3-numpy python3-pip python3-setuptools
   # mimalloc, the campaigns' allocator (CMakeLists.txt: GMP allocates per operation).
   libmimalloc-dev
   # The libraries audited by plugins/ (each plugin is built when its package is there).
@@ -59,8 +60,17 @@ install_js() {
     [ "$(id -u)" -ne 0 ] && SUDO=sudo
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
   fi
-  [ -d "$ROOT/plugins/js/node_modules/three-r185" ] ||
+  # Installed again when the lock file names packages node_modules lacks
+  # (npm records what it installed in node_modules/.package-lock.json).
+  local want="$ROOT/plugins/js/package-lock.json" have="$ROOT/plugins/js/node_modules/.package-lock.json"
+  if [ ! -f "$have" ] || ! python3 - "$want" "$have" <<'PY'
+import json, sys
+want, have = (json.load(open(p)).get("packages", {}) for p in sys.argv[1:])
+sys.exit(0 if all(have.get(k, {}).get("version") == v.get("version") for k, v in want.items() if k) else 1)
+PY
+  then
     (cd "$ROOT/plugins/js" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
 }
 
 build() {

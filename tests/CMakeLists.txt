@@ -115,6 +115,10 @@ endif()
 # The layering (CMakeLists.txt): every include goes down.
 add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/tests/layers/check_includes.sh ${PROJECT_SOURCE_DIR})
 
+# The worker packages (workers/js, workers/python) installed as a user
+# installs them, and the example in each package's README run by graze.
+add_test(NAME workers.packages COMMAND sh ${PROJECT_SOURCE_DIR}/tests/workers/packages.sh $<TARGET_FILE:graze>
+                                       ${PROJECT_SOURCE_DIR})
 # The front door's promises: the README at most 250 lines, every docs page
 # linked from it or the docs index, every relative link resolving.
 add_test(NAME docs.links COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/check_links.py ${PROJECT_SOURCE_DIR})

@@ -27,7 +27,7 @@ REFERENCE = {
     "plane": ["textbook", "compensated"],
     "polygon": ["moller-trumbore", "watertight"],
     "polyhedron": ["lecture", "division-free"],
-    "box": ["naive-slab", "pbrt"],
+    "box": ["slab-naive", "pbrt"],
     "mesh": ["moller-trumbore", "watertight"],
 }
 TYPES = ["f32", "f64"]

@@ -413,6 +413,56 @@ TEST(ThreePlugin, PlaneDirectionBehindAndParallel) {
     EXPECT_EQ(a.answer, "miss");
 }
 
+// ---------------------------------------------------------------- PlayCanvas and cannon-es (JavaScript workers)
+
+const std::string unit_box = R"("min":[0,0,0],"max":[1,1,1]})";
+std::string box_case(const std::string& ray) { return R"({"kind":"box","ray":)" + ray + "," + unit_box; }
+
+// PlayCanvas's shapes: t along d (the sphere's direction normalised by the
+// adapter), from inside the exit, a miss beside; the box through an edge
+// (a touch) and from inside; the plane parallel (a miss, even in it); the
+// triangle's epsilon stated: t <= 1e-6 is a miss.
+TEST(PlayCanvasPlugin, SphereBoxPlaneAndTriangleHandStated) {
+  if (!have_js("playcanvas")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto pc = [](const std::string& routines, const std::string& c) { return answers(replay_worker("playcanvas.mjs", routines, c)); };
+  auto s = pc("sphere/playcanvas.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,2]},"center":[0,0,0],"radius":1})");
+  EXPECT_EQ(s[0].t, 2.0);
+  EXPECT_EQ(pc("sphere/playcanvas.*", R"({"kind":"sphere","ray":{"o":[0,0,0],"d":[0,0,4]},"center":[0,0,0],"radius":1})")[0].t, 0.25);
+  EXPECT_EQ(pc("sphere/playcanvas.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})")[0].answer, "miss");
+  EXPECT_EQ(pc("box/playcanvas.*", box_case(R"({"o":[-1,0.5,0.5],"d":[4,0,0]})"))[0].t, 0.25);
+  s = pc("box/playcanvas.*", box_case(R"({"o":[-1,-1,0.5],"d":[1,1,0]})"));  // through the edge x = y = 0: a touch
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_EQ(s[0].t, 1.0);
+  EXPECT_EQ(pc("box/playcanvas.*", box_case(R"({"o":[0.5,0.5,0.5],"d":[0,0,2]})"))[0].t, 0.25);  // the exit
+  EXPECT_EQ(pc("box/playcanvas.*", box_case(R"({"o":[2,0.5,0.5],"d":[0,1,0]})"))[0].answer, "miss");
+  EXPECT_EQ(pc("plane/playcanvas.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[0,0,4]},"plane":[0,0,2,0]})")[0].t, 0.25);
+  EXPECT_EQ(pc("plane/playcanvas.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[1,0,0]},"plane":[0,0,1,0]})")[0].answer, "miss");
+  const std::string tri = R"("vertices":[[0,0,0],[1,0,0],[0,1,0]])";
+  EXPECT_EQ(pc("polygon/playcanvas.*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + tri + "}")[0].t, 0.25);
+  EXPECT_EQ(pc("polygon/playcanvas.*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,"-0x1p-21"],"d":[0,0,1]},)" + tri + "}")[0].outcome,
+            "FALSE MISS");  // t = 2^-21 < 1e-6
+  s = pc("mesh/playcanvas.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}");
+  EXPECT_EQ(s[0].answer, "hit");  // through the shared edge
+  EXPECT_EQ(s[0].t, 1.0);
+}
+
+// cannon-es: a segment cast, t = distance / |d| — head on with a direction
+// that is not unit, a miss beside, from inside (the exit), the box head on
+// and from inside, the mesh head on, beside and through the shared edge.
+TEST(CannonPlugin, SphereBoxAndTrimeshHandStated) {
+  if (!have_js("cannon-es")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto cn = [](const std::string& routines, const std::string& c) { return answers(replay_worker("cannon.mjs", routines, c)); };
+  EXPECT_EQ(cn("sphere/cannon.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,2]},"center":[0,0,0],"radius":1})")[0].t, 2.0);
+  EXPECT_EQ(cn("sphere/cannon.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})")[0].answer, "miss");
+  EXPECT_EQ(cn("box/cannon.*", box_case(R"({"o":[-1,0.5,0.5],"d":[4,0,0]})"))[0].t, 0.25);
+  EXPECT_EQ(cn("box/cannon.*", box_case(R"({"o":[2,0.5,0.5],"d":[0,1,0]})"))[0].answer, "miss");
+  auto s = cn("mesh/cannon.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}");
+  EXPECT_EQ(s[0].answer, "hit");
+  EXPECT_EQ(s[0].t, 0.25);
+  EXPECT_EQ(cn("mesh/cannon.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")[0].answer, "miss");
+  EXPECT_EQ(cn("mesh/cannon.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}")[0].answer, "hit");
+}
+
 // ---------------------------------------------------------------- Babylon.js, three-mesh-bvh, Rapier (JavaScript workers)
 
 // Babylon's triangle test: head on, a direction that is not unit (t along
