@@ -35,20 +35,11 @@ function triangle(p, q, r) {
   return info === null ? null : info.distance;
 }
 
-gw.mesh('intersects-triangle', 'f64', `${version} Ray.intersectsTriangle over every triangle (epsilon 0.001), nearest kept`,
-        (vertices, triangles) => ({ vertices, triangles }),
-        (m, o, d) => {
-          aim(o, d);
-          let best = null;
-          const hits = [];
-          m.triangles.forEach((t, i) => {
-            const s = triangle(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
-            if (s === null) return;
-            hits.push(i);
-            if (best === null || s < best.t) best = { t: s, triangle: i };
-          });
-          return best && { ...best, hits };
-        });
+gw.meshOfTriangles('intersects-triangle', 'f64', `${version} Ray.intersectsTriangle over every triangle (epsilon 0.001), nearest kept`,
+                   (o, d, a, b, c) => {
+                     aim(o, d);
+                     return triangle(a, b, c);
+                   });
 gw.polygon('intersects-triangle', 'f64', `${version} Ray.intersectsTriangle (epsilon 0.001)`, (o, d, v) => {
   if (v.length !== 3) return gw.NOT_APPLICABLE;
   aim(o, d);

@@ -72,17 +72,5 @@ const triangle = (o, d, a, b, c) => {
 };
 gw.polygon('tri', 'f64', 'playcanvas Tri.intersectsRay (Möller–Trumbore, EPSILON 1e-6)',
            (o, d, v) => (v.length === 3 ? triangle(o, d, v[0], v[1], v[2]) : gw.NOT_APPLICABLE));
-gw.mesh('tri', 'f64', 'playcanvas Tri.intersectsRay over every triangle, nearest kept',
-        (vertices, triangles) => ({ vertices, triangles }),
-        (m, o, d) => {
-          let best = null;
-          const hits = [];
-          m.triangles.forEach((t, i) => {
-            const s = triangle(o, d, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
-            if (s === null) return;
-            hits.push(i);
-            if (best === null || s < best.t) best = { t: s, triangle: i };
-          });
-          return best && { ...best, hits };
-        });
+gw.meshOfTriangles('tri', 'f64', 'playcanvas Tri.intersectsRay over every triangle, nearest kept', triangle);
 gw.run('playcanvas');

@@ -49,20 +49,8 @@ function kit(THREE, tag) {
     lastT = null;
     return ray.intersectTriangle(a, b, c, false, target) === null ? null : lastT;
   };
-  gw.mesh(`intersect-triangle-${tag}`, 'f64',
-          `three@${THREE.REVISION} Ray.intersectTriangle over every triangle, no culling, nearest kept`,
-          (vertices, triangles) => ({ vertices, triangles }),
-          (m, o, d) => {
-            let best = null;
-            const hits = [];
-            m.triangles.forEach((t, i) => {
-              const s = triangle(o, d, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
-              if (s === null) return;
-              hits.push(i);
-              if (best === null || s < best.t) best = { t: s, triangle: i };
-            });
-            return best && { ...best, hits };
-          });
+  gw.meshOfTriangles(`intersect-triangle-${tag}`, 'f64',
+                     `three@${THREE.REVISION} Ray.intersectTriangle over every triangle, no culling, nearest kept`, triangle);
   gw.polygon(`intersect-triangle-${tag}`, 'f64', `three@${THREE.REVISION} Ray.intersectTriangle, no culling`,
              (o, d, v) => (v.length === 3 ? triangle(o, d, v[0], v[1], v[2]) : gw.NOT_APPLICABLE));
   gw.sphere(`intersect-sphere-${tag}`, 'f64',

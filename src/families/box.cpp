@@ -150,17 +150,7 @@ class BoxFamily final : public FieldFamily<BoxCase, BoxFields, Family> {
       T t0 = 0, t1 = 0;
       const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const T*, const T*, T*, T*)>(r);
       const int k = f(v.data(), v.data() + 3, v.data() + 6, v.data() + 9, &t0, &t1);
-      if (k == GRAZE_NOT_APPLICABLE) return adapt::not_applicable();
-      if (k == GRAZE_OUTSIDE_RANGE) return plugin_abi::outside_range();
-      if (k != GRAZE_MISS && k != GRAZE_HIT && k != GRAZE_INSIDE) return plugin_abi::bad_return(k);
-      Answer a;
-      a.hit = k != GRAZE_MISS;
-      a.inside = k == GRAZE_INSIDE;
-      if (a.hit) {
-        a.t = t0;
-        a.t1 = t1;
-      }
-      return a;
+      return plugin_abi::interval_result(k, t0, t1);
     });
   }
   int plugin_shape() const override { return static_cast<int>(Shape::interval); }

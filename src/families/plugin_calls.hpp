@@ -59,6 +59,24 @@ Answer ray_result(int k, T t) {
   return a;
 }
 
+// A polyhedron's or a box's return (GRAZE_MISS, GRAZE_HIT entering at t0 and
+// leaving at t1, GRAZE_INSIDE leaving at t1, GRAZE_NOT_APPLICABLE,
+// GRAZE_OUTSIDE_RANGE) as an Answer.
+template <class T>
+Answer interval_result(int k, T t0, T t1) {
+  if (k == GRAZE_NOT_APPLICABLE) return adapt::not_applicable();
+  if (k == GRAZE_OUTSIDE_RANGE) return outside_range();
+  if (k != GRAZE_MISS && k != GRAZE_HIT && k != GRAZE_INSIDE) return bad_return(k);
+  Answer a;
+  a.hit = k != GRAZE_MISS;
+  a.inside = k == GRAZE_INSIDE;
+  if (a.hit) {
+    a.t = t0;
+    a.t1 = t1;
+  }
+  return a;
+}
+
 // The case as a plugin routine of type `type` sees it: the family's own
 // numbers (Family::plugin_encode), then, under a transform strategy, the
 // strategy's view in their place — the model-space ray, or the object

@@ -15,6 +15,7 @@
 //                                     (with { firstSurface: true }: t | null)
 //   mesh(prepare, intersect)       prepare(vertices, triangles) -> handle;
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
+//   meshOfTriangles(test)          test(o, d, a, b, c) -> t | null over every triangle
 // Each takes, last, the contract its library states (plugin.h's flags):
 // { firstSurface, noInside, parity } — e.g. { noInside: true } for a ray
 // cast that gives no answer from inside a solid.
@@ -129,6 +130,25 @@ export function mesh(name, type, description, prepare, intersect, contract) {
     rayInto(o, d, rays, i, round);
     return intersect(handle, o, d);
   }, true, contract);
+}
+
+// A mesh routine made of a triangle test, test(o, d, a, b, c) -> t | null:
+// every triangle tested, the nearest hit kept, every triangle hit reported
+// (an enumeration, as a Raycaster without a BVH is: no parity contract
+// unless one is stated).
+export function meshOfTriangles(name, type, description, test, contract) {
+  mesh(name, type, description, (vertices, triangles) => ({ vertices, triangles }), (m, o, d) => {
+    let best = null;
+    const hits = [];
+    for (let i = 0; i < m.triangles.length; ++i) {
+      const t = m.triangles[i];
+      const s = test(o, d, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+      if (s === null) continue;
+      hits.push(i);
+      if (best === null || s < best.t) best = { t: s, triangle: i };
+    }
+    return best && { ...best, hits };
+  }, contract);
 }
 
 // ---------------------------------------------------------------- the wire
