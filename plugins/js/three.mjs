@@ -14,6 +14,14 @@
 //       three.js asks for a unit direction (Raycaster.set), so the adapter
 //       normalises d, as a user does; t along d is three's t / |d| (one more
 //       rounding, the user's too).
+//   mesh/three.raycaster-rNNN        Raycaster.intersectObject(mesh) on a Mesh of a
+//       BufferGeometry with Float32 positions (what three.js users build: the
+//       routine is f32, its inputs float) and an index, MeshBasicMaterial
+//       with side DoubleSide (no culling); the direction normalised, as
+//       Raycaster asks; its bounding-sphere and bounding-box pre-tests
+//       included, as in every scene. t = distance / |d|, the distance being
+//       three's |hit point − origin| (a length from the point), rounded to
+//       f32 as the routine's answer; every intersection's faceIndex reported.
 //   polygon/three.intersect-triangle-rNNN  the triangle test on a polygon of
 //       three vertices (others: not applicable).
 //   box/three.intersect-box-rNNN     Ray(o, d).intersectBox(Box3(min, max), target):
@@ -51,6 +59,25 @@ function kit(THREE, tag) {
   };
   gw.meshOfTriangles(`intersect-triangle-${tag}`, 'f64',
                      `three@${THREE.REVISION} Ray.intersectTriangle over every triangle, no culling, nearest kept`, triangle);
+  const raycaster = new THREE.Raycaster();
+  gw.mesh(`raycaster-${tag}`, 'f32',
+          `three@${THREE.REVISION} Raycaster.intersectObject on a Mesh (Float32 positions, DoubleSide), t = distance / |d|`,
+          (vertices, triangles) => {
+            const g = new THREE.BufferGeometry();
+            g.setAttribute('position', new THREE.Float32BufferAttribute(vertices.flat(), 3));
+            g.setIndex(triangles.flat());
+            const mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ side: THREE.DoubleSide }));
+            mesh.updateMatrixWorld(true);
+            return mesh;
+          },
+          (mesh, o, d) => {
+            const len = Math.hypot(d[0], d[1], d[2]);
+            raycaster.ray.origin.set(o[0], o[1], o[2]);
+            raycaster.ray.direction.set(d[0] / len, d[1] / len, d[2] / len);
+            const found = raycaster.intersectObject(mesh, false);
+            if (found.length === 0) return null;
+            return { t: found[0].distance / len, triangle: found[0].faceIndex, hits: found.map((h) => h.faceIndex) };
+          });
   gw.polygon(`intersect-triangle-${tag}`, 'f64', `three@${THREE.REVISION} Ray.intersectTriangle, no culling`,
              (o, d, v) => (v.length === 3 ? triangle(o, d, v[0], v[1], v[2]) : gw.NOT_APPLICABLE));
   gw.sphere(`intersect-sphere-${tag}`, 'f64',

@@ -348,19 +348,19 @@ nlohmann::json replay_js(const std::string& routines, const std::string& c) { re
 // cases are exact in double: t is exact.
 TEST(ThreePlugin, MeshHeadOnMissSharedEdgeAndDirection) {
   if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
-  const auto both = answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"));
+  const auto both = answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"));
   ASSERT_EQ(both.size(), 2u);
   for (const auto& s : both) {
     EXPECT_EQ(s.answer, "hit");
     EXPECT_EQ(s.t, 1.0);
   }
-  for (const auto& s : answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
     EXPECT_EQ(s.answer, "miss");
-  for (const auto& s : answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
+  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
     EXPECT_EQ(s.answer, "hit");
     EXPECT_EQ(s.t, 1.0);
   }
-  for (const auto& s : answers(replay_js("mesh/three.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
+  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
     EXPECT_EQ(s.t, 0.25);
 }
 
@@ -374,6 +374,23 @@ TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
     EXPECT_EQ(s.t, 1.0);
   for (const auto& s : answers(replay_js("sphere/three.*", R"({"kind":"sphere","ray":{"o":[0,3,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1})")))
     EXPECT_EQ(s.answer, "miss");
+}
+
+// Raycaster.intersectObject on a Mesh (Float32 positions, both versions):
+// head on with a direction that is not unit (t = distance / |d|), beside
+// the quad (its bounding-sphere and bounding-box pre-tests say no), and
+// through the shared edge (a hit, the nearest triangle first).
+TEST(ThreePlugin, RaycasterOnAMeshHeadOnBesideAndSharedEdge) {
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto s = answers(replay_js("mesh/three.raycaster*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  ASSERT_EQ(s.size(), 2u);  // r185 and r188
+  for (const auto& a : s) EXPECT_EQ(a.t, 0.25);
+  for (const auto& a : answers(replay_js("mesh/three.raycaster*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "miss");
+  for (const auto& a : answers(replay_js("mesh/three.raycaster*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_EQ(a.t, 1.0);
+  }
 }
 
 // The box test, both versions: head on with a direction that is not unit (t
