@@ -772,12 +772,18 @@ TEST(Plugins, ABoxRoutineThroughTheAbiGivesTheBuiltInSlabsFigures) {
     EXPECT_EQ(a["bits"], b["bits"]) << gen;
   }
 }
-TEST(Plugins, AFirstSurfaceBoxRoutineIsJudgedOnTheFirstSurfacePoint) {
-  TempDir d;
+// Head on (t = 1/2), from inside (the exit, t = 1/8) and a miss, each t exact
+// in binary: a first-surface box routine answers them all without error.
+std::string first_surface_box_cases(TempDir& d) {
   const std::string f = d / "c.jsonl";
   std::ofstream(f) << R"({"kind":"box","ray":{"o":[-1,0.5,0.5],"d":[2,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n"
                       R"({"kind":"box","ray":{"o":[0.5,0.5,0.5],"d":[0,0,4]},"min":[0,0,0],"max":[1,1,1]})" "\n"
                       R"({"kind":"box","ray":{"o":[2,2,2],"d":[1,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n";
+  return f;
+}
+TEST(Plugins, AFirstSurfaceBoxRoutineIsJudgedOnTheFirstSurfacePoint) {
+  TempDir d;
+  const std::string f = first_surface_box_cases(d);
   const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'box/contracts.slab-first/f64' --cases " + f, d);
   const auto& r = s["routines"][0];
   EXPECT_EQ(r["strict"], 3);         // head on (t = 1/2), from inside (the exit, t = 1/8), a miss
@@ -816,10 +822,7 @@ TEST(NumpyWorker, ABoxBatchAnswersTheFirstSurfacePoint) {
   if (py.empty()) GTEST_SKIP() << "no python3 with numpy (apt-get install python3-numpy)";
   WithPython with(py);
   TempDir d;
-  const std::string f = d / "c.jsonl";
-  std::ofstream(f) << R"({"kind":"box","ray":{"o":[-1,0.5,0.5],"d":[2,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n"
-                      R"({"kind":"box","ray":{"o":[0.5,0.5,0.5],"d":[0,0,4]},"min":[0,0,0],"max":[1,1,1]})" "\n"
-                      R"({"kind":"box","ray":{"o":[2,2,2],"d":[1,0,0]},"min":[0,0,0],"max":[1,1,1]})" "\n";
+  const std::string f = first_surface_box_cases(d);
   const auto s = run_json("--plugin " + worker_dir + "/numpy_sphere.py --routines 'box/numpy.slab/f64' --cases " + f, d);
   const auto& r = s["routines"][0];
   EXPECT_EQ(r["strict"], 3);
