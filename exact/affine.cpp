@@ -119,6 +119,29 @@ int determinant_sign(const Affine& M) {
   return detail::exact_affine(M).det_sign;
 }
 
+int facing(const double d[3], const std::array<double, 3>* ring, const long long* index, int count,
+           const Affine* transform) {
+  using namespace detail;
+  // n = Σ v_i × v_{i+1}: twice the vector area, its direction the winding's
+  // by the right hand (for a triangle (v1 − v0) × (v2 − v0)); every product
+  // and sum exact in dyadics, so the sign is exact.
+  D3 n{};
+  auto at = [&](int i) -> const std::array<double, 3>& { return ring[index ? index[i % count] : i % count]; };
+  for (int i = 0; i < count; ++i) {
+    const D3 a = d3(at(i).data()), b = d3(at(i + 1).data());
+    n[0] = n[0] + (a[1] * b[2] - a[2] * b[1]);
+    n[1] = n[1] + (a[2] * b[0] - a[0] * b[2]);
+    n[2] = n[2] + (a[0] * b[1] - a[1] * b[0]);
+  }
+  if (!transform) return sign(dot(d3(d), n));
+  // The world normal is s adjᵀ n (s = sign det), so d·(s adjᵀ n) = s (adj d)·n.
+  const ExactAffine M = checked_affine(*transform);
+  D3 u;
+  for (int i = 0; i < 3; ++i)
+    u[i] = M.adj[i][0] * dyadic(d[0]) + M.adj[i][1] * dyadic(d[1]) + M.adj[i][2] * dyadic(d[2]);
+  return M.det_sign * sign(dot(u, n));
+}
+
 std::array<Rounded, 12> inverse(const Affine& M, unsigned formats) {
   const auto X = detail::exact_affine(M);
   if (X.det_sign == 0) throw BadInput("field \"transform\": singular (det = 0 exactly)");

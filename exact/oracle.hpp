@@ -140,6 +140,15 @@ int determinant_sign(const Affine& M);
 // The exact inverse x ↦ A⁻¹ x − A⁻¹ b, each entry correctly rounded (what an
 // instancing API that stores both matrices holds). BadInput if singular.
 std::array<Rounded, 12> inverse(const Affine& M, unsigned formats = kAllFormats);
+// Which side of a planar ring (a polygon, or a triangle of a mesh: ring[index[i]]
+// with index, ring[i] without) the ray d meets, by the exact sign of d·n,
+// n = Σ v_i × v_{i+1} (for a triangle (v1 − v0) × (v2 − v0)), in world
+// space under `transform` (the model ring mapped by it): −1 the front (the
+// ray meets the ring against its normal: the winding counter-clockwise seen
+// from the ray's origin), +1 the back, 0 edge-on. What a back-face culling
+// routine's contract is judged by (GRAZE_CULL_BACK).
+int facing(const double d[3], const std::array<double, 3>* ring, const long long* index, int count,
+           const Affine* transform = nullptr);
 
 // The world-space normal at a ray family's first hit, as a unit vector with
 // each component correctly rounded (to the formats asked for with kNormal):

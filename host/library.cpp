@@ -17,10 +17,12 @@ bool valid_name(const char* s) {
 
 
 std::string flags_problem(const Family& f, unsigned flags) {
-  constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY;
+  constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY |
+                             GRAZE_CULL_BACK;
   if (flags & ~kKnown) return "unknown flags " + std::to_string(flags & ~kKnown);
   if ((flags & GRAZE_PARITY) && !(flags & GRAZE_REPORTS_HITS)) return "GRAZE_PARITY is for mesh routines with GRAZE_REPORTS_HITS";
   if ((flags & GRAZE_NO_INSIDE) && !f.has_inside()) return "GRAZE_NO_INSIDE is for sphere, quadric, polyhedron and box routines";
+  if ((flags & GRAZE_CULL_BACK) && !f.has_faces()) return "GRAZE_CULL_BACK is for mesh and polygon routines only";
   if ((flags & GRAZE_REPORTS_HITS) && !f.plugin_prepares()) return "GRAZE_REPORTS_HITS is for mesh routines only";
   if ((flags & GRAZE_FIRST_SURFACE) && static_cast<Shape>(f.plugin_shape()) != Shape::interval)
     return "GRAZE_FIRST_SURFACE is for polyhedron and box routines only";

@@ -503,6 +503,7 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   r.first_surface = (ri.flags & GRAZE_FIRST_SURFACE) != 0;
   r.no_inside = (ri.flags & GRAZE_NO_INSIDE) != 0;
   r.parity = (ri.flags & GRAZE_PARITY) != 0;
+  r.cull_back = (ri.flags & GRAZE_CULL_BACK) != 0;
   r.plugin = path;
   // A sphere routine takes a centre and a radius, not the world quadric of
   // a transformed sphere.

@@ -718,7 +718,8 @@ rt::Table library_table(const LibraryRows& lr) {
   for (const char* h : {"bits mean", "max", "crashes", "timeouts", "fpenv", "outside contract"}) t.head.push_back(h);
   t.head_title.resize(t.head.size());
   t.head_title.back() = "cases outside the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid; "
-                        "GRAZE_OUTSIDE_RANGE: beyond its working range), not judged";
+                        "GRAZE_CULL_BACK: first hits not on a front face; GRAZE_OUTSIDE_RANGE: beyond its working "
+                        "range), not judged";
   for (const auto* rows : {&lr.plugin, &lr.builtin})
     for (const auto& r : *rows) {
       rt::Row row;
@@ -840,8 +841,8 @@ std::string report_markdown(const json& report) {
                      : "## Your routines\n\nThe routines of your plugins")
        << " beside graze's built-in routines of the same "
           "types, on the same cases. A stated contract is honoured: cases outside it (`GRAZE_NO_INSIDE`, "
-          "rays from inside a solid; `GRAZE_OUTSIDE_RANGE`, inputs beyond its working range) are counted in their "
-          "own column, not judged; both triangles of an edge are double hits only under `GRAZE_PARITY`.\n\n";
+          "rays from inside a solid; `GRAZE_CULL_BACK`, first hits not on a front face; `GRAZE_OUTSIDE_RANGE`, "
+          "inputs beyond its working range) are counted in their own column, not judged; both triangles of an edge are double hits only under `GRAZE_PARITY`.\n\n";
     for (const auto& lr : libs) {
       md << "### " << lr.generator << "\n\n" << rt::markdown(library_table(lr));
       md << "\n";
@@ -1068,7 +1069,7 @@ std::string report_html(const json& report) {
                     : "<h2 id='yours'>Your routines</h2>\n<p class='note'>The routines of your plugins")
       << " beside graze's built-in routines of the same types, on the same cases. A stated contract (a plugin flag: "
          "<code>GRAZE_NO_INSIDE</code>, no answer from inside a solid; <code>GRAZE_PARITY</code>, each crossing once; "
-         "or a routine's <code>GRAZE_OUTSIDE_RANGE</code> answer, an input beyond the working range its library states) "
+         "<code>GRAZE_CULL_BACK</code>, back faces culled (first hits not on a front face are not judged); or a routine's <code>GRAZE_OUTSIDE_RANGE</code> answer, an input beyond the working range its library states) "
          "is honoured: the cases outside it are counted in their own column, not judged, and both triangles of an "
          "edge are a failure (double hits) only under parity, else counted as double reports.</p>\n";
     for (const auto& lr : libs) {

@@ -60,7 +60,8 @@ void judge_normal(const Routine& r, const Case& seen, const Answer& a, const Exa
 }  // namespace
 
 Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const ExactAnswer& ex, exact::Method m) {
-  if ((a.outside_range && a.fault.empty()) || (r.no_inside && ex.valid && r.family->origin_inside(ex))) {
+  if ((a.outside_range && a.fault.empty()) || (r.no_inside && ex.valid && r.family->origin_inside(ex)) ||
+      (r.cull_back && ex.valid && r.family->hit_not_on_front(seen, ex))) {
     Outcome o;
     o.outside_contract = true;
     return o;

@@ -260,6 +260,12 @@ class Family {
   // GRAZE_NO_INSIDE contract is checked against it): sphere, quadric, polyhedron.
   virtual bool has_inside() const { return false; }
   virtual bool origin_inside(const ExactAnswer&) const { return false; }
+  // Families with faces that have a front and a back (mesh, polygon: the
+  // GRAZE_CULL_BACK contract), and whether the exact first hit is anywhere
+  // but on front faces (a back face, edge-on, or a point shared with one):
+  // a back-face culling routine is not judged there.
+  virtual bool has_faces() const { return false; }
+  virtual bool hit_not_on_front(const Case&, const ExactAnswer&) const { return false; }
   // The sign of a correctly rounded value, from the first format it holds
   // (0: none held, or it rounded to zero).
   static int sign_of(const exact::Rounded& r) {

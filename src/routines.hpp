@@ -99,9 +99,10 @@ struct Routine {
   // Polyhedra (plugins with GRAZE_FIRST_SURFACE): t is the first surface
   // point on the ray, entry or exit; inside and t1 are not answered.
   bool first_surface = false;
-  // Contracts the routine states (plugin flags GRAZE_NO_INSIDE, GRAZE_PARITY):
-  // no answer from inside a solid; each crossing reported once.
-  bool no_inside = false, parity = false;
+  // Contracts the routine states (plugin flags GRAZE_NO_INSIDE, GRAZE_PARITY,
+  // GRAZE_CULL_BACK): no answer from inside a solid; each crossing reported
+  // once; back faces culled.
+  bool no_inside = false, parity = false, cull_back = false;
   std::function<Answer(const Case&)> run;
   // The same on a case without a transform, where `run` (under the model
   // strategy, src/families/strategies.cpp) calls it and nothing else: the

@@ -104,9 +104,18 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
  *   GRAZE_PARITY: meshes with GRAZE_REPORTS_HITS: every crossing is reported
  *     once (a ray through a shared edge, one triangle), as a renderer's
  *     parity needs; without it an enumeration's both triangles at an edge
- *     are counted as double_reports, not as a failure. */
+ *     are counted as double_reports, not as a failure;
+ *   GRAZE_CULL_BACK: meshes and polygons: back faces are culled (three.js's
+ *     intersectTriangle with backfaceCulling): a face is hit only from its
+ *     front, where the ray meets it against its normal (d·n < 0, n =
+ *     (v1 − v0) × (v2 − v0) for a triangle, the winding's by the right hand
+ *     for a polygon: counter-clockwise seen from the ray's origin). Cases
+ *     whose exact first hit is on a back face or edge-on (any face holding
+ *     the hit point not a front face) are counted as outside_contract, not
+ *     judged; the rest (front-face hits, and misses) are judged as usual. */
 #define GRAZE_NO_INSIDE 8u
 #define GRAZE_PARITY 16u
+#define GRAZE_CULL_BACK 32u
 
 /* Implicit surfaces: the shape argument. */
 #define GRAZE_IMPLICIT_TERMS 0

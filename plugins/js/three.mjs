@@ -14,6 +14,11 @@
 //       three.js asks for a unit direction (Raycaster.set), so the adapter
 //       normalises d, as a user does; t along d is three's t / |d| (one more
 //       rounding, the user's too).
+//   mesh/three.intersect-triangle-cull-rNNN, polygon/…-cull-rNNN  the same with
+//       backfaceCulling = true: a triangle is hit only from its front
+//       (three culls where d·((b − a) × (c − a)) > 0), declared cullBack, so
+//       only cases whose exact first hit is on front faces (and misses) are
+//       judged.
 //   mesh/three.raycaster-rNNN        Raycaster.intersectObject(mesh) on a Mesh of a
 //       BufferGeometry with Float32 positions (what three.js users build: the
 //       routine is f32, its inputs float) and an index, MeshBasicMaterial
@@ -22,6 +27,8 @@
 //       included, as in every scene. t = distance / |d|, the distance being
 //       three's |hit point − origin| (a length from the point), rounded to
 //       f32 as the routine's answer; every intersection's faceIndex reported.
+//   mesh/three.raycaster-front-rNNN  the same with side FrontSide, a material's
+//       default (Raycaster culls back faces there: cullBack).
 //   polygon/three.intersect-triangle-rNNN  the triangle test on a polygon of
 //       three vertices (others: not applicable).
 //   box/three.intersect-box-rNNN     Ray(o, d).intersectBox(Box3(min, max), target):
@@ -50,36 +57,45 @@ function kit(THREE, tag) {
     lastT = t;
     return at.call(this, t, out);
   };
-  const triangle = (o, d, p, q, r) => {
+  const triangleTest = (cull) => (o, d, p, q, r) => {
     ray.origin.set(o[0], o[1], o[2]);
     ray.direction.set(d[0], d[1], d[2]);
     a.set(p[0], p[1], p[2]), b.set(q[0], q[1], q[2]), c.set(r[0], r[1], r[2]);
     lastT = null;
-    return ray.intersectTriangle(a, b, c, false, target) === null ? null : lastT;
+    return ray.intersectTriangle(a, b, c, cull, target) === null ? null : lastT;
   };
+  const triangle = triangleTest(false), culled = triangleTest(true);
   gw.meshOfTriangles(`intersect-triangle-${tag}`, 'f64',
                      `three@${THREE.REVISION} Ray.intersectTriangle over every triangle, no culling, nearest kept`, triangle);
+  gw.meshOfTriangles(`intersect-triangle-cull-${tag}`, 'f64',
+                     `three@${THREE.REVISION} Ray.intersectTriangle over every triangle, backfaceCulling, nearest kept`,
+                     culled, { cullBack: true });
   const raycaster = new THREE.Raycaster();
-  gw.mesh(`raycaster-${tag}`, 'f32',
-          `three@${THREE.REVISION} Raycaster.intersectObject on a Mesh (Float32 positions, DoubleSide), t = distance / |d|`,
-          (vertices, triangles) => {
-            const g = new THREE.BufferGeometry();
-            g.setAttribute('position', new THREE.Float32BufferAttribute(vertices.flat(), 3));
-            g.setIndex(triangles.flat());
-            const mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ side: THREE.DoubleSide }));
-            mesh.updateMatrixWorld(true);
-            return mesh;
-          },
-          (mesh, o, d) => {
-            const len = Math.hypot(d[0], d[1], d[2]);
-            raycaster.ray.origin.set(o[0], o[1], o[2]);
-            raycaster.ray.direction.set(d[0] / len, d[1] / len, d[2] / len);
-            const found = raycaster.intersectObject(mesh, false);
-            if (found.length === 0) return null;
-            return { t: found[0].distance / len, triangle: found[0].faceIndex, hits: found.map((h) => h.faceIndex) };
-          });
+  const raycast = (side, name, about, contract) =>
+    gw.mesh(`${name}-${tag}`, 'f32',
+            `three@${THREE.REVISION} Raycaster.intersectObject on a Mesh (Float32 positions, ${about}), t = distance / |d|`,
+            (vertices, triangles) => {
+              const g = new THREE.BufferGeometry();
+              g.setAttribute('position', new THREE.Float32BufferAttribute(vertices.flat(), 3));
+              g.setIndex(triangles.flat());
+              const mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ side }));
+              mesh.updateMatrixWorld(true);
+              return mesh;
+            },
+            (mesh, o, d) => {
+              const len = Math.hypot(d[0], d[1], d[2]);
+              raycaster.ray.origin.set(o[0], o[1], o[2]);
+              raycaster.ray.direction.set(d[0] / len, d[1] / len, d[2] / len);
+              const found = raycaster.intersectObject(mesh, false);
+              if (found.length === 0) return null;
+              return { t: found[0].distance / len, triangle: found[0].faceIndex, hits: found.map((h) => h.faceIndex) };
+            }, contract);
+  raycast(THREE.DoubleSide, 'raycaster', 'DoubleSide');
+  raycast(THREE.FrontSide, 'raycaster-front', "FrontSide, the material's default: back faces culled", { cullBack: true });
   gw.polygon(`intersect-triangle-${tag}`, 'f64', `three@${THREE.REVISION} Ray.intersectTriangle, no culling`,
              (o, d, v) => (v.length === 3 ? triangle(o, d, v[0], v[1], v[2]) : gw.NOT_APPLICABLE));
+  gw.polygon(`intersect-triangle-cull-${tag}`, 'f64', `three@${THREE.REVISION} Ray.intersectTriangle, backfaceCulling`,
+             (o, d, v) => (v.length === 3 ? culled(o, d, v[0], v[1], v[2]) : gw.NOT_APPLICABLE), { cullBack: true });
   gw.sphere(`intersect-sphere-${tag}`, 'f64',
             `three@${THREE.REVISION} Ray.intersectSphere on the normalised direction, t / |d|`,
             (o, d, cen, r) => {

@@ -150,6 +150,20 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
     FieldFamily::write(c, j);
   }
 
+  bool has_faces() const override { return true; }
+  // Every triangle holding the first hit point must be a front face: at a
+  // fold or silhouette one of them is not, and culling may rightly miss.
+  bool hit_not_on_front(const Case& c, const ExactAnswer& e) const override {
+    const auto& r = e.as<exact::MeshResult>();
+    if (!r.hit) return false;
+    const auto& m = c.as<MeshCase>();
+    for (int t : r.first_hits)
+      if (exact::facing(m.ray.d.data(), m.vertices.data(), m.triangles[static_cast<std::size_t>(t)].data(), 3,
+                        c.transform ? &*c.transform : nullptr) != -1)
+        return true;
+    return false;
+  }
+
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = mesh_input(c.as<MeshCase>());
     set_transform(in, c, formats);

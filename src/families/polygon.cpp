@@ -58,6 +58,14 @@ class PolygonFamily final : public FieldFamily<PolygonCase, PolygonFields, RayFa
 
   Ray* ray(Case& c) const override { return &c.as<PolygonCase>().ray; }
 
+  bool has_faces() const override { return true; }
+  bool hit_not_on_front(const Case& c, const ExactAnswer& e) const override {
+    if (!e.has_t) return false;
+    const auto& p = c.as<PolygonCase>();
+    return exact::facing(p.ray.d.data(), p.vertices.data(), nullptr, static_cast<int>(p.vertices.size()),
+                         c.transform ? &*c.transform : nullptr) != -1;
+  }
+
   ExactAnswer oracle(const Case& c, unsigned formats, exact::Method m) const override {
     auto in = polygon_input(c.as<PolygonCase>());
     set_transform(in, c, formats);

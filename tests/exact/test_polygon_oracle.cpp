@@ -613,4 +613,54 @@ TEST(MeshOracle, CullingKeepsInPlaneAndDegenerateTriangles) {
   EXPECT_NE(d.error.find("triangle 1"), std::string::npos);
 }
 
+// ---------------------------------------------------------------- facing
+
+// The side a ray meets a face from, by the exact sign of d·n (n the
+// winding's normal by the right hand): stated for kTri, whose n is +z.
+TEST(Facing, ARayAgainstTheNormalMeetsTheFront) {
+  const double down[3] = {0, 0, -1}, up[3] = {0, 0, 1}, across[3] = {1, 1, 0};
+  EXPECT_EQ(ex::facing(down, kTri.data(), nullptr, 3), -1);
+  EXPECT_EQ(ex::facing(up, kTri.data(), nullptr, 3), 1);
+  EXPECT_EQ(ex::facing(across, kTri.data(), nullptr, 3), 0);
+}
+
+// A direction barely off the face's plane is told from edge-on, far from
+// the origin (the vertices near 2^30, where Σ v_i × v_{i+1} cancels terms
+// of 2^60 to leave n = +z): d·n = -2^-52, then +2^-1074, exactly.
+TEST(Facing, AnUlpOffThePlaneIsToldExactly) {
+  const std::vector<V> far = {{0x1p30, 0x1p30, 0}, {0x1p30 + 1, 0x1p30, 0}, {0x1p30, 0x1p30 + 1, 0}};
+  const double d[3] = {1, 1, -0x1p-52};
+  EXPECT_EQ(ex::facing(d, far.data(), nullptr, 3), -1);
+  const double e[3] = {1, 1, 0x1p-1074};
+  EXPECT_EQ(ex::facing(e, far.data(), nullptr, 3), 1);
+}
+
+// Through an index (a mesh's triangle), and reversed winding flips it.
+TEST(Facing, AnIndexedTriangleAndItsReversedWinding) {
+  const std::vector<V> vs = {{5, 5, 5}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const long long ccw[3] = {1, 2, 3}, cw[3] = {1, 3, 2};
+  const double down[3] = {0, 0, -1};
+  EXPECT_EQ(ex::facing(down, vs.data(), ccw, 3), -1);
+  EXPECT_EQ(ex::facing(down, vs.data(), cw, 3), 1);
+}
+
+// A polygon's normal is its winding's even where its first corner is
+// reflex: an L-shaped hexagon, counter-clockwise seen from +z, whose
+// corner (1,1) would give the opposite sign from its neighbours alone.
+TEST(Facing, ANonConvexRingFacesByItsWholeWinding) {
+  const std::vector<V> l = {{1, 1, 0}, {1, 2, 0}, {0, 2, 0}, {0, 0, 0}, {2, 0, 0}, {2, 1, 0}};
+  const double down[3] = {0, 0, -1};
+  EXPECT_EQ(ex::facing(down, l.data(), nullptr, 6), -1);
+}
+
+// Under a transform the face is the model face mapped: a mirror (z ↦ −z)
+// turns the front away; a rotation keeps it.
+TEST(Facing, AMirrorTransformTurnsTheFrontAway) {
+  const ex::Affine mirror{{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0}}, turn{{0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 3}};
+  const double down[3] = {0, 0, -1}, up[3] = {0, 0, 1};
+  EXPECT_EQ(ex::facing(up, kTri.data(), nullptr, 3, &mirror), -1);
+  EXPECT_EQ(ex::facing(down, kTri.data(), nullptr, 3, &mirror), 1);
+  EXPECT_EQ(ex::facing(down, kTri.data(), nullptr, 3, &turn), -1);
+}
+
 }  // namespace

@@ -6,7 +6,8 @@
  * sphere test with a working range (|o_k|, |d_k| <= 2^20, as Embree's
  * ray.valid() has one) that answers GRAZE_OUTSIDE_RANGE beyond it; and the
  * box family's slab test through the ABI, as an interval and as a
- * first-surface ray cast. */
+ * first-surface ray cast; and the enumeration culling back faces, stated
+ * (GRAZE_CULL_BACK) and unstated, over a mesh and on a triangle. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,9 +58,10 @@ static void cross3(const double *a, const double *b, double *o) {
 }
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-static int all_hits(void *h, const double *o, const double *d, double *t, int *triangle, int *hits, int max_hits,
-                    int *hit_count) {
-  const mesh *m = h;
+/* Möller–Trumbore's det = e1·(d × e2) = −d·((p1 − p0) × (p2 − p0)): a front
+ * face (met against its normal) has det > 0; culling drops det <= 0. */
+static int hits_of(const mesh *m, int cull, const double *o, const double *d, double *t, int *triangle, int *hits,
+                   int max_hits, int *hit_count) {
   int found = 0;
   *hit_count = 0;
   for (int i = 0; i < m->nt; ++i) {
@@ -69,7 +71,7 @@ static int all_hits(void *h, const double *o, const double *d, double *t, int *t
     sub3(p2, p0, e2);
     cross3(d, e2, p);
     const double det = dot3(e1, p);
-    if (det == 0) continue;
+    if (det == 0 || (cull && det < 0)) continue;
     sub3(o, p0, s);
     const double u = dot3(s, p) / det;
     if (u < 0 || u > 1) continue;
@@ -83,6 +85,22 @@ static int all_hits(void *h, const double *o, const double *d, double *t, int *t
     found = 1;
   }
   return found;
+}
+
+static int all_hits(void *h, const double *o, const double *d, double *t, int *triangle, int *hits, int max_hits,
+                    int *hit_count) {
+  return hits_of(h, 0, o, d, t, triangle, hits, max_hits, hit_count);
+}
+static int front_hits(void *h, const double *o, const double *d, double *t, int *triangle, int *hits, int max_hits,
+                      int *hit_count) {
+  return hits_of(h, 1, o, d, t, triangle, hits, max_hits, hit_count);
+}
+static int front_triangle(const double *o, const double *d, const double *v, int count, double *t) {
+  if (count != 3) return GRAZE_NOT_APPLICABLE;
+  const long long tri[3] = {0, 1, 2};
+  const mesh m = {(double *)v, (long long *)tri, 1};
+  int triangle, hit, n;
+  return hits_of(&m, 1, o, d, t, &triangle, &hit, 1, &n);
 }
 
 static void release(void *h) {
@@ -138,6 +156,13 @@ static const graze_routine routines[] = {
      GRAZE_REPORTS_HITS, 0, (graze_function)prepare, (graze_function)all_hits, (graze_function)release},
     {"all-hits-parity", "mesh", GRAZE_F64, "the same, claiming parity (GRAZE_PARITY)", GRAZE_REPORTS_HITS | GRAZE_PARITY,
      0, (graze_function)prepare, (graze_function)all_hits, (graze_function)release},
+    {"front-hits", "mesh", GRAZE_F64, "the enumeration culling back faces, and saying so (GRAZE_CULL_BACK)",
+     GRAZE_REPORTS_HITS | GRAZE_CULL_BACK, 0, (graze_function)prepare, (graze_function)front_hits,
+     (graze_function)release},
+    {"front-hits-unstated", "mesh", GRAZE_F64, "the same, culling unstated", GRAZE_REPORTS_HITS, 0,
+     (graze_function)prepare, (graze_function)front_hits, (graze_function)release},
+    {"front-triangle", "polygon", GRAZE_F64, "the same on a polygon of three vertices (GRAZE_CULL_BACK)",
+     GRAZE_CULL_BACK, (graze_function)front_triangle, 0, 0, 0},
 };
 
 __attribute__((visibility("default"))) int graze_plugin_entry(unsigned host_abi, graze_plugin *out) {

@@ -348,20 +348,48 @@ nlohmann::json replay_js(const std::string& routines, const std::string& c) { re
 // cases are exact in double: t is exact.
 TEST(ThreePlugin, MeshHeadOnMissSharedEdgeAndDirection) {
   if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
-  const auto both = answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"));
+  const auto both = answers(replay_js("mesh/three.intersect-triangle-r*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"));
   ASSERT_EQ(both.size(), 2u);
   for (const auto& s : both) {
     EXPECT_EQ(s.answer, "hit");
     EXPECT_EQ(s.t, 1.0);
   }
-  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle-r*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
     EXPECT_EQ(s.answer, "miss");
-  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
+  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle-r*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
     EXPECT_EQ(s.answer, "hit");
     EXPECT_EQ(s.t, 1.0);
   }
-  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
+  for (const auto& s : answers(replay_js("mesh/three.intersect-triangle-r*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}")))
     EXPECT_EQ(s.t, 0.25);
+}
+
+// Back-face culling, both versions, the triangle loop and Raycaster on a
+// FrontSide material: the quad's normal is +z, so a ray going down meets
+// its front (a hit at t = 1, judged) and a ray going up its back (three
+// misses it; a first hit on a back face is outside the cullBack contract,
+// not judged). Through the shared edge from the front: a hit.
+TEST(ThreePlugin, BackfaceCullingHitsTheFrontAndIsNotJudgedOnTheBack) {
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  const std::string culling = "mesh/three.intersect-triangle-cull-*,mesh/three.raycaster-front-*";
+  const auto front = answers(replay_js(culling, R"({"kind":"mesh","ray":{"o":[0.25,0.25,1],"d":[0,0,-1]},)" + quad + "}"));
+  ASSERT_EQ(front.size(), 4u);
+  for (const auto& s : front) {
+    EXPECT_EQ(s.answer, "hit");
+    EXPECT_EQ(s.t, 1.0);
+    EXPECT_EQ(s.outcome, "ok");
+  }
+  for (const auto& s : answers(replay_js(culling, R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}"))) {
+    EXPECT_EQ(s.answer, "miss");
+    EXPECT_EQ(s.outcome, "outside contract");
+  }
+  for (const auto& s : answers(replay_js(culling, R"({"kind":"mesh","ray":{"o":[0.5,0.5,1],"d":[0,0,-1]},)" + quad + "}")))
+    EXPECT_EQ(s.answer, "hit");
+  const std::string tri = R"("vertices":[[0,0,0],[1,0,0],[0,1,0]])";
+  for (const auto& s : answers(replay_js("polygon/three.intersect-triangle-cull-*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,1],"d":[0,0,-2]},)" + tri + "}")))
+    EXPECT_EQ(s.t, 0.5);
+  for (const auto& s : answers(replay_js("polygon/three.intersect-triangle-cull-*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + tri + "}")))
+    EXPECT_EQ(s.outcome, "outside contract");
 }
 
 // The sphere test asks for a unit direction: the adapter normalises d and
@@ -382,12 +410,12 @@ TEST(ThreePlugin, SphereDirectionFromInsideAndMiss) {
 // through the shared edge (a hit, the nearest triangle first).
 TEST(ThreePlugin, RaycasterOnAMeshHeadOnBesideAndSharedEdge) {
   if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
-  auto s = answers(replay_js("mesh/three.raycaster*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  auto s = answers(replay_js("mesh/three.raycaster-r*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
   ASSERT_EQ(s.size(), 2u);  // r185 and r188
   for (const auto& a : s) EXPECT_EQ(a.t, 0.25);
-  for (const auto& a : answers(replay_js("mesh/three.raycaster*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+  for (const auto& a : answers(replay_js("mesh/three.raycaster-r*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
     EXPECT_EQ(a.answer, "miss");
-  for (const auto& a : answers(replay_js("mesh/three.raycaster*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
+  for (const auto& a : answers(replay_js("mesh/three.raycaster-r*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))) {
     EXPECT_EQ(a.answer, "hit");
     EXPECT_EQ(a.t, 1.0);
   }

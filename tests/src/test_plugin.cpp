@@ -534,7 +534,7 @@ TEST(Contracts, ADoubleHitIsAFailureOnlyUnderTheParityContract) {
       R"({"kind":"mesh","ray":{"o":[0.5,0.5,1],"d":[0,0,-1]},"vertices":[[0,0,0],[1,0,0],[0,1,0],[1,1,0]],)"
       R"("triangles":[[0,1,2],[1,3,2]]})"
       "\n");
-  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'mesh/contracts.*' --cases " + f, d);
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'mesh/contracts.all-hits*' --cases " + f, d);
   ASSERT_EQ(s["routines"].size(), 2u);
   for (const auto& r : s["routines"]) {
     const bool parity = r["routine"] == "mesh/contracts.all-hits-parity/f64";
@@ -544,6 +544,68 @@ TEST(Contracts, ADoubleHitIsAFailureOnlyUnderTheParityContract) {
     for (const auto& w : r["worst"]) charged = charged || w["graze"]["reason"] == "double_hit";
     EXPECT_EQ(charged, parity) << r["routine"];
   }
+}
+
+// A routine that culls back faces (three.js's intersectTriangle with
+// backfaceCulling) and says so (GRAZE_CULL_BACK) is not judged where the
+// exact first hit is on a back face; a front hit and a miss are judged.
+// Unstated, the back face's case is a false miss. The triangle's normal
+// (1,0,0) × (0,1,0) is +z: a ray going down meets its front.
+const char* kFacingCases =
+    R"({"kind":"mesh","ray":{"o":[0.25,0.25,1],"d":[0,0,-1]},"vertices":[[0,0,0],[1,0,0],[0,1,0]],"triangles":[[0,1,2]]})"
+    "\n"
+    R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},"vertices":[[0,0,0],[1,0,0],[0,1,0]],"triangles":[[0,1,2]]})"
+    "\n"
+    R"({"kind":"mesh","ray":{"o":[2,2,1],"d":[0,0,-1]},"vertices":[[0,0,0],[1,0,0],[0,1,0]],"triangles":[[0,1,2]]})"
+    "\n";
+
+TEST(Contracts, ABackFaceFirstHitIsOutsideACullBackContract) {
+  TempDir d;
+  const std::string f = cases_file(d, "facing.jsonl", kFacingCases);
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'mesh/contracts.front-*' --cases " + f, d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  for (const auto& r : s["routines"]) {
+    const bool stated = r["routine"] == "mesh/contracts.front-hits/f64";
+    EXPECT_EQ(r["outside_contract"], stated ? 1 : 0) << r["routine"];
+    EXPECT_EQ(r["false_miss"], stated ? 0 : 1) << r["routine"];
+    EXPECT_EQ(r["strict"], stated ? 2 : 3) << r["routine"];
+  }
+}
+
+// Behind the back face, a front face: the exact first hit is the back
+// face's, so a culling routine (which rightly answers the front face
+// further on) is not judged there; the mirrored mesh (the ray from the
+// other side) is judged, its first hit a front face.
+TEST(Contracts, ACullingRoutineIsJudgedOnlyWhereTheFirstHitIsAFrontFace) {
+  TempDir d;
+  // Two parallel triangles at z = 0 (normal +z) and z = 1 (normal −z, wound the other way).
+  const std::string mesh = R"("vertices":[[0,0,0],[1,0,0],[0,1,0],[0,0,1],[1,0,1],[0,1,1]],"triangles":[[0,1,2],[3,5,4]]})";
+  const std::string f = cases_file(d, "two.jsonl",
+                                   R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + mesh + "\n" +
+                                       R"({"kind":"mesh","ray":{"o":[0.25,0.25,0.5],"d":[0,0,1]},)" + mesh + "\n");
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'mesh/contracts.front-hits/*' --cases " + f, d);
+  ASSERT_EQ(s["routines"].size(), 1u);
+  const auto& r = s["routines"][0];
+  EXPECT_EQ(r["outside_contract"], 1);
+  EXPECT_EQ(r["strict"], 1);
+  EXPECT_EQ(r["misclassified"], 0);
+}
+
+// The polygon family under the same contract: a triangle met from behind
+// is outside it.
+TEST(Contracts, APolygonMetFromBehindIsOutsideACullBackContract) {
+  TempDir d;
+  const std::string f = cases_file(
+      d, "poly.jsonl",
+      R"({"kind":"polygon","ray":{"o":[0.25,0.25,1],"d":[0,0,-1]},"vertices":[[0,0,0],[1,0,0],[0,1,0]]})"
+      "\n"
+      R"({"kind":"polygon","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},"vertices":[[0,0,0],[1,0,0],[0,1,0]]})"
+      "\n");
+  const auto s = run_json("--plugin " + plugin("plugin_contracts") + " --routines 'polygon/contracts.front-triangle/*' --cases " + f, d);
+  ASSERT_EQ(s["routines"].size(), 1u);
+  EXPECT_EQ(s["routines"][0]["outside_contract"], 1);
+  EXPECT_EQ(s["routines"][0]["strict"], 1);
+  EXPECT_EQ(s["routines"][0]["false_miss"], 0);
 }
 
 // ---------------------------------------------------------------- transforms

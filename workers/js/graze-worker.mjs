@@ -17,8 +17,9 @@
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
 //   meshOfTriangles(test)          test(o, d, a, b, c) -> t | null over every triangle
 // Each takes, last, the contract its library states (plugin.h's flags):
-// { firstSurface, noInside, parity } — e.g. { noInside: true } for a ray
-// cast that gives no answer from inside a solid.
+// { firstSurface, noInside, parity, cullBack } — e.g. { noInside: true }
+// for a ray cast that gives no answer from inside a solid, { cullBack: true }
+// for a triangle test that culls back faces.
 // A routine may return NOT_APPLICABLE, or OUTSIDE_RANGE (the input is
 // outside the library's stated working range: counted outside its
 // contract). "f32" routines see every input rounded by Math.fround and
@@ -40,8 +41,8 @@ const routines = [];
 // the cases of one mesh share one, named by w.record). The arrays handed to
 // a user's routine are reused from case to case: a routine must not keep them.
 // The contracts a library states (include/graze/plugin.h's flags), given as
-// a routine's last argument: { firstSurface, noInside, parity }.
-const FLAGS = { reportsHits: 2, firstSurface: 4, noInside: 8, parity: 16 };
+// a routine's last argument: { firstSurface, noInside, parity, cullBack }.
+const FLAGS = { reportsHits: 2, firstSurface: 4, noInside: 8, parity: 16, cullBack: 32 };
 function flagsOf(contract) {
   let f = 0;
   for (const [k, v] of Object.entries(contract || {})) {

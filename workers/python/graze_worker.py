@@ -21,7 +21,8 @@ The families and their arguments (the same arrays as include/graze/plugin.h):
   mesh(prepare, intersect)            prepare(vertices, triangles) -> handle;
                                       intersect(handle, o, d) -> (t, triangle) | None
 Each takes, as keyword arguments, the contract its library states
-(include/graze/plugin.h's flags): first_surface, no_inside, parity.
+(include/graze/plugin.h's flags): first_surface, no_inside, parity,
+cull_back.
 
 numpy routines over whole requests (one call a batch, so a vectorised
 routine is audited at numpy's speed; needs numpy):
@@ -60,8 +61,8 @@ _routines = []
 
 
 # The contracts a library states (include/graze/plugin.h's flags), given as
-# keyword arguments: first_surface, no_inside, parity.
-_FLAGS = {"first_surface": 4, "no_inside": 8, "parity": 16}
+# keyword arguments: first_surface, no_inside, parity, cull_back.
+_FLAGS = {"first_surface": 4, "no_inside": 8, "parity": 16, "cull_back": 32}
 
 
 def _flags(contract):
