@@ -14,6 +14,11 @@
 //       centre and half extents ((max + min)/2, (max − min)/2: the library's
 //       own rounding of the given bounds); the first surface point the ray
 //       meets (a first-surface ray cast).
+//   polyhedron/cannon.ray-convex   graze's halfspaces made a hull exactly (plugins/js/convex.mjs:
+//       its vertices rounded once), placed as a body is: a ConvexPolyhedron
+//       of the vertices v − c (faces counter-clockwise seen from outside, as
+//       cannon asks) on a body at their mean c; the first surface point the
+//       ray meets. Unbounded polyhedra: not applicable (a hull has vertices).
 //   mesh/cannon.ray-trimesh        a Trimesh(vertices, indices) body (its octree built once
 //       per mesh); the triangle from result.hitFaceIndex.
 // Contracts: a closest-hit query; no answer is promised from inside a solid
@@ -21,6 +26,7 @@
 // a box, the exit, which graze judges as the first surface point).
 const gw = await import(process.env.GRAZE_WORKER_JS);
 import * as CANNON from 'cannon-es';
+import { hull } from './convex.mjs';
 
 const len3 = (v) => Math.hypot(v[0], v[1], v[2]);
 // The closest hit of the segment o -> o + L d in `world`: [t along d, the hit's face index] or null.
@@ -35,8 +41,10 @@ function cast(world, o, d, reach) {
 }
 function worldOf(shape, at) {
   const world = new CANNON.World();
-  const body = new CANNON.Body({ mass: 0, shape });
-  body.position.set(at[0], at[1], at[2]);
+  // The position goes in with the shape: the constructor computes the body's
+  // AABB (updateMassProperties), which the broadphase then trusts until a
+  // step; a position set after it would leave the AABB at the origin.
+  const body = new CANNON.Body({ mass: 0, shape, position: new CANNON.Vec3(at[0], at[1], at[2]) });
   world.addBody(body);
   return world;
 }
@@ -52,6 +60,19 @@ gw.box('ray-box', 'f64', 'cannon-es World.raycastClosest on a Box body (centre, 
          const hit = cast(worldOf(new CANNON.Box(h), c), o, d, Math.max(len3(lo), len3(hi)) * 2);
          return hit && hit[0];
        }, { firstSurface: true });
+gw.polyhedron('ray-convex', 'f64',
+              'cannon-es World.raycastClosest on a ConvexPolyhedron body (the exact hull, vertices rounded once): the first surface point',
+              (o, d, hs) => {
+                const h = hull(hs);
+                if (!h) return gw.NOT_APPLICABLE;
+                const c = [0, 1, 2].map((k) => h.points.reduce((s, p) => s + p[k], 0) / h.points.length);
+                const shape = new CANNON.ConvexPolyhedron({
+                  vertices: h.points.map((p) => new CANNON.Vec3(p[0] - c[0], p[1] - c[1], p[2] - c[2])),
+                  faces: h.faces,
+                });
+                const hit = cast(worldOf(shape, c), o, d, Math.max(...h.points.map(len3)));
+                return hit && hit[0];
+              }, { firstSurface: true });
 gw.mesh('ray-trimesh', 'f64', 'cannon-es World.raycastClosest on a Trimesh body, the triangle from hitFaceIndex',
         (vertices, triangles) => {
           const shape = new CANNON.Trimesh(vertices.flat(), triangles.flat());

@@ -561,6 +561,55 @@ TEST(ThreeMeshBvhPlugin, HeadOnDirectionMissAndSharedEdge) {
 // (hollow), a miss; the trimesh head on; and a seam it cracks on, stated as
 // measured on 0.21.0 (mesh/seams:1:8331, both triangles missed; the
 // watertight test in f32 hits at t = 1/2), so that a fixed Rapier shows here.
+// The cube 10 <= x <= 12, 0 <= y, z <= 2 as halfspaces: away from the origin.
+const std::string far_cube =
+    R"("halfspaces":[[1,0,0,-12],[-1,0,0,10],[0,1,0,-2],[0,-1,0,0],[0,0,1,-2],[0,0,-1,0]]})";
+
+// Away from the origin, as every generator's objects are: a regression test
+// for the adapter's first cannon bodies, positioned after construction,
+// whose AABB (computed by the constructor) stayed at the origin, so that
+// the broadphase dropped rays that hit them. Head on, and from inside the
+// convex body (its exit: a first-surface ray cast).
+TEST(CannonPlugin, BodiesAwayFromTheOriginAreHit) {
+  if (!have_js("cannon-es")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto cn = [](const std::string& routines, const std::string& c) { return answers(replay_worker("cannon.mjs", routines, c)); };
+  // (cannon's sphere t carries its own rounding here: within an ulp or two of 4)
+  EXPECT_NEAR(cn("sphere/cannon.*", R"({"kind":"sphere","ray":{"o":[10,0,-5],"d":[0,0,1]},"center":[10,0,0],"radius":1})")[0].t, 4.0, 1e-14);
+  EXPECT_EQ(cn("box/cannon.*", R"({"kind":"box","ray":{"o":[9,1,1],"d":[1,0,0]},"min":[10,0,0],"max":[12,2,2]})")[0].t, 1.0);
+  EXPECT_EQ(cn("polyhedron/cannon.*", R"({"kind":"polyhedron","ray":{"o":[11,1,-3],"d":[0,0,2]},)" + far_cube)[0].t, 1.5);
+  EXPECT_EQ(cn("polyhedron/cannon.*", R"({"kind":"polyhedron","ray":{"o":[11,1,1],"d":[0,0,4]},)" + far_cube)[0].t, 0.25);
+  EXPECT_EQ(cn("polyhedron/cannon.*", R"({"kind":"polyhedron","ray":{"o":[11,5,-3],"d":[0,0,1]},)" + far_cube)[0].answer, "miss");
+}
+
+// Rapier's Cuboid and ConvexPolyhedron (f32; these cases exact in float):
+// head on with a direction that is not unit, from inside (hollow: the
+// exit), beside; an unbounded polyhedron has no hull: not applicable.
+TEST(RapierPlugin, CuboidAndConvexHeadOnFromInsideAndBeside) {
+  if (!have_js("@dimforge/rapier3d-compat")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto rp = [](const std::string& routines, const std::string& c) { return answers(replay_worker("rapier.mjs", routines, c)); };
+  EXPECT_EQ(rp("box/rapier.*", R"({"kind":"box","ray":{"o":[9,1,1],"d":[2,0,0]},"min":[10,0,0],"max":[12,2,2]})")[0].t, 0.5);
+  EXPECT_EQ(rp("box/rapier.*", R"({"kind":"box","ray":{"o":[11,1,1],"d":[0,1,0]},"min":[10,0,0],"max":[12,2,2]})")[0].t, 1.0);
+  EXPECT_EQ(rp("box/rapier.*", R"({"kind":"box","ray":{"o":[9,5,1],"d":[1,0,0]},"min":[10,0,0],"max":[12,2,2]})")[0].answer, "miss");
+  EXPECT_EQ(rp("polyhedron/rapier.*", R"({"kind":"polyhedron","ray":{"o":[11,1,-3],"d":[0,0,2]},)" + far_cube)[0].t, 1.5);
+  EXPECT_EQ(rp("polyhedron/rapier.*", R"({"kind":"polyhedron","ray":{"o":[11,1,1],"d":[0,0,1]},)" + far_cube)[0].t, 1.0);
+  EXPECT_EQ(rp("polyhedron/rapier.*", R"({"kind":"polyhedron","ray":{"o":[11,5,-3],"d":[0,0,1]},)" + far_cube)[0].answer, "miss");
+  EXPECT_EQ(rp("polyhedron/rapier.*", R"({"kind":"polyhedron","ray":{"o":[0,0,-3],"d":[0,0,1]},"halfspaces":[[0,0,1,0]]})")[0].answer,
+            "not applicable");
+}
+
+// A finding of parry (rapier 0.21): from inside a hollow ConvexPolyhedron
+// (its GJK path, which shifts the origin outside and casts back), the time
+// of impact is about the distance to the exit, not a time along a direction
+// that is not unit: |d| = 4, exit 1 away, t = 0.25 exactly; parry answers
+// 1.00075 (0x1.003128p+0). The Cuboid's own path answers the same case right.
+TEST(RapierPlugin, AHollowConvexFromInsideAnswersADistanceNotAT) {
+  if (!have_js("@dimforge/rapier3d-compat")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto rp = [](const std::string& routines, const std::string& c) { return answers(replay_worker("rapier.mjs", routines, c)); };
+  const double t = rp("polyhedron/rapier.*", R"({"kind":"polyhedron","ray":{"o":[11,1,1],"d":[0,0,4]},)" + far_cube)[0].t;
+  EXPECT_NEAR(t, 1.0, 0.01);
+  EXPECT_EQ(rp("box/rapier.*", R"({"kind":"box","ray":{"o":[11,1,1],"d":[0,0,4]},"min":[10,0,0],"max":[12,2,2]})")[0].t, 0.25);
+}
+
 TEST(RapierPlugin, BallTrimeshAndACrackOf0_21) {
   if (!have_js("@dimforge/rapier3d-compat")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
   auto s = answers(replay_worker("rapier.mjs", "sphere/rapier.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,8]},"center":[0,0,0],"radius":1})"));

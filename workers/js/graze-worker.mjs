@@ -13,6 +13,8 @@
 //   polygon(o, d, vertices)        -> t | null     (vertices: [[x, y, z], ...])
 //   box(o, d, lo, hi)              -> {t0, t1} | {inside: true, t1} | null
 //                                     (with { firstSurface: true }: t | null)
+//   polyhedron(o, d, halfspaces)   the same (halfspaces: [[a, b, c, d], ...] of
+//                                     a x + b y + c z + d <= 0)
 //   mesh(prepare, intersect)       prepare(vertices, triangles) -> handle;
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
 //   meshOfTriangles(test)          test(o, d, a, b, c) -> t | null over every triangle
@@ -53,7 +55,7 @@ function flagsOf(contract) {
 }
 function register(family, name, type, description, call, mesh = false, contract = {}) {
   if (!(type in TYPES)) throw new Error(`graze-worker: type must be 'f32' or 'f64', not ${type}`);
-  routines.push({ family, name, type, description, call, mesh, interval: family === 'box', flags: flagsOf(contract) | (mesh ? 2 : 0) });
+  routines.push({ family, name, type, description, call, mesh, interval: family === 'box' || family === 'polyhedron', flags: flagsOf(contract) | (mesh ? 2 : 0) });
 }
 const id = (x) => x;
 const rounding = (type) => (type === 'f32' ? Math.fround : id);
@@ -91,6 +93,23 @@ export function box(name, type, description, f, contract) {
     lo[0] = round(r[k + 6]), lo[1] = round(r[k + 7]), lo[2] = round(r[k + 8]);
     hi[0] = round(r[k + 9]), hi[1] = round(r[k + 10]), hi[2] = round(r[k + 11]);
     return f(o, d, lo, hi);
+  }, false, contract);
+}
+// A convex polyhedron, the intersection of halfspaces a x + b y + c z + d <= 0
+// (rows [a, b, c, d]; possibly unbounded): f(o, d, halfspaces) answers as a
+// box routine does.
+export function polyhedron(name, type, description, f, contract) {
+  const o = [0, 0, 0], d = [0, 0, 0], round = rounding(type);
+  let from = -1, halfspaces = null;
+  register('polyhedron', name, type, description, (rays, i, w) => {
+    rayInto(o, d, rays, i, round);
+    if (w.record !== from) {
+      halfspaces = [];
+      for (let j = w.at + 6; j + 3 < w.at + w.n; j += 4)
+        halfspaces.push([round(w.reals[j]), round(w.reals[j + 1]), round(w.reals[j + 2]), round(w.reals[j + 3])]);
+      from = w.record;
+    }
+    return f(o, d, halfspaces);
   }, false, contract);
 }
 export function plane(name, type, description, f, contract) {
