@@ -771,6 +771,20 @@ void expect_textbook_figures(const std::string& file, const std::string& name) {
     EXPECT_EQ(a[k], b[k]) << k;
   EXPECT_EQ(a["bits"], b["bits"]);
 }
+// The polyhedron family through a worker: the lecture's clipping written in
+// the worker's language gives the built-in polyhedron/lecture's figures.
+void expect_lecture_figures(const std::string& file, const std::string& name) {
+  TempDir d;
+  const auto s = run_json("--plugin " + worker_dir + "/" + file + " --routines 'polyhedron/" + name +
+                              ".lecture/f64,polyhedron/lecture/f64' --generator polyhedron/uniform --count 2000 --seed 4",
+                          d);
+  ASSERT_EQ(s["routines"].size(), 2u);
+  const auto& a = s["routines"][0];
+  const auto& b = s["routines"][1];
+  for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "crashes"}) EXPECT_EQ(a[k], b[k]) << k;
+  EXPECT_EQ(a["bits"], b["bits"]);
+  EXPECT_GT(a["strict"].get<std::uint64_t>(), 1000u);
+}
 void expect_culprits(const std::string& file, const std::string& name, const Culprit& c) {
   TempDir d;
   const std::uint64_t n = 3000;
@@ -790,6 +804,7 @@ bool have_node() { return std::system("node --version >/dev/null 2>&1") == 0; }
 // Python (workers/python/graze_worker.py).
 TEST(PythonWorker, ATextbookRoutineGivesTheBuiltInsFigures) { expect_textbook_figures("faulty.py", "faultypy"); }
 class PythonCulprits : public ::testing::TestWithParam<Culprit> {};
+TEST(PythonWorker, APolyhedronRoutineGivesTheBuiltInsFigures) { expect_lecture_figures("faulty.py", "faultypy"); }
 TEST_P(PythonCulprits, AreExactlyTheCasesThatFail) { expect_culprits("faulty.py", "faultypy", GetParam()); }
 INSTANTIATE_TEST_SUITE_P(PluginIsolation, PythonCulprits,
                          ::testing::Values(Culprit{"segfaults", "crash:SIGSEGV"}, Culprit{"exits", "crash:exit 3"},
@@ -801,6 +816,10 @@ INSTANTIATE_TEST_SUITE_P(PluginIsolation, PythonCulprits,
 TEST(JsWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
   if (!have_node()) GTEST_SKIP() << "no node";
   expect_textbook_figures("faulty.mjs", "faultyjs");
+}
+TEST(JsWorker, APolyhedronRoutineGivesTheBuiltInsFigures) {
+  if (!have_node()) GTEST_SKIP() << "no node";
+  expect_lecture_figures("faulty.mjs", "faultyjs");
 }
 class JsCulprits : public ::testing::TestWithParam<Culprit> {};
 TEST_P(JsCulprits, AreExactlyTheCasesThatFail) {

@@ -59,4 +59,23 @@ gw.sphere('slow', 'f64', 'textbook after 20 us of spinning', (o, d, c, r) => {
   while (performance.now() - start < 0.02);
   return textbook(o, d, c, r);
 });
+// The lecture's clipping (graze's polyhedron/lecture, float/polyhedron.hpp),
+// the same operations in the same order: the polyhedron family through the
+// worker must give the built-in's figures bit for bit.
+gw.polyhedron('lecture', 'f64', "the lecture's clipping, in JavaScript", (o, d, hs) => {
+  let t0 = 0, t1 = Infinity;
+  for (const h of hs) {
+    const num = h[0] * o[0] + h[1] * o[1] + h[2] * o[2] + h[3], den = h[0] * d[0] + h[1] * d[1] + h[2] * d[2];
+    if (den === 0) {
+      if (num > 0) return null;
+      continue;
+    }
+    const t = -num / den;
+    if (den > 0) t1 = t < t1 ? t : t1;
+    else t0 = t0 < t ? t : t0;
+    if (t0 > t1) return null;
+  }
+  if (!(t0 <= t1)) return null;
+  return t0 > 0 ? { t0, t1 } : { inside: true, t1 };
+});
 gw.run('faultyjs');

@@ -93,4 +93,28 @@ def slow(o, d, c, r):
     return textbook(o, d, c, r)
 
 
+@gw.polyhedron("lecture", "f64", "the lecture's clipping, in Python")
+def lecture(o, d, hs):
+    """graze's polyhedron/lecture (float/polyhedron.hpp), the same operations
+    in the same order: the built-in's figures bit for bit."""
+    t0, t1 = 0.0, math.inf
+    for h in hs:
+        num = h[0] * o[0] + h[1] * o[1] + h[2] * o[2] + h[3]
+        den = h[0] * d[0] + h[1] * d[1] + h[2] * d[2]
+        if den == 0:
+            if num > 0:
+                return None
+            continue
+        t = -num / den
+        if den > 0:
+            t1 = t if t < t1 else t1
+        else:
+            t0 = t if t0 < t else t0
+        if t0 > t1:
+            return None
+    if not t0 <= t1:
+        return None
+    return (t0, t1) if t0 > 0 else ("inside", t1)
+
+
 gw.run("faultypy")

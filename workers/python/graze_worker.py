@@ -18,6 +18,7 @@ The families and their arguments (the same arrays as include/graze/plugin.h):
   plane(o, d, plane)                  -> t | None        (plane: a, b, c, d of a x + b y + c z + d = 0)
   polygon(o, d, vertices)             -> t | None        (vertices: a list of [x, y, z])
   box(o, d, lo, hi)                   -> (t0, t1) | ("inside", t1) | None   (first_surface=True: t | None)
+  polyhedron(o, d, halfspaces)        the same (halfspaces: a list of [a, b, c, d] of a x + b y + c z + d <= 0)
   mesh(prepare, intersect)            prepare(vertices, triangles) -> handle;
                                       intersect(handle, o, d) -> (t, triangle) | None
 Each takes, as keyword arguments, the contract its library states
@@ -113,6 +114,18 @@ def box(name, type_="f64", description="", **contract):
     first_surface=True it returns the first surface point's t alone."""
     def add(f):
         _register("box", name, type_, description, lambda r: f(r[0:3], r[3:6], r[6:9], r[9:12]), contract,
+                  interval=True)
+        return f
+    return add
+
+
+def polyhedron(name, type_="f64", description="", **contract):
+    """A convex polyhedron, the intersection of halfspaces a x + b y + c z +
+    d <= 0 (f(o, d, halfspaces), halfspaces a list of [a, b, c, d]; possibly
+    unbounded): answers as a box routine does."""
+    def add(f):
+        _register("polyhedron", name, type_, description,
+                  lambda r: f(r[0:3], r[3:6], [r[i:i + 4] for i in range(6, len(r) - 3, 4)]), contract,
                   interval=True)
         return f
     return add
