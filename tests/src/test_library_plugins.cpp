@@ -516,12 +516,12 @@ TEST(CannonPlugin, SphereBoxAndTrimeshHandStated) {
 // range) is a hit, 0.01 beyond is a miss.
 TEST(BabylonPlugin, TriangleHeadOnDirectionEdgeAndItsEpsilon) {
   if (!have_js("@babylonjs/core")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
-  auto s = answers(replay_worker("babylon.mjs", "mesh/babylon.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  auto s = answers(replay_worker("babylon.mjs", "mesh/babylon.intersects*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0].answer, "hit");
   EXPECT_EQ(s[0].t, 0.25);
-  EXPECT_EQ(answers(replay_worker("babylon.mjs", "mesh/babylon.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "miss");
-  EXPECT_EQ(answers(replay_worker("babylon.mjs", "mesh/babylon.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "hit");
+  EXPECT_EQ(answers(replay_worker("babylon.mjs", "mesh/babylon.intersects*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "miss");
+  EXPECT_EQ(answers(replay_worker("babylon.mjs", "mesh/babylon.intersects*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}"))[0].answer, "hit");
   const std::string tri = R"("vertices":[[0,0,0],[1,0,0],[0,1,0]])";
   EXPECT_EQ(answers(replay_worker("babylon.mjs", "polygon/babylon.*", R"({"kind":"polygon","ray":{"o":[-0.0005,0.5,-1],"d":[0,0,1]},)" + tri + "}"))[0].outcome,
             "FALSE HIT");
@@ -532,6 +532,19 @@ TEST(BabylonPlugin, TriangleHeadOnDirectionEdgeAndItsEpsilon) {
 // Babylon's plane: t along d for a plane not of unit normal; and its
 // parallel threshold stated: |n.d| = 1e-7 (a plane crossed at t = 1e7) is
 // a miss.
+// Scene.pickWithRay on a Mesh (Float32 positions; these cases exact in
+// float): head on with a direction that is not unit (t = distance / |d|),
+// through the shared edge (a hit, one triangle), beside (its bounding
+// pre-tests say no), from behind (Babylon's picking culls no face).
+TEST(BabylonPlugin, PickHeadOnSharedEdgeBesideAndFromBehind) {
+  if (!have_js("@babylonjs/core")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto bb = [](const std::string& c) { return answers(replay_worker("babylon.mjs", "mesh/babylon.pick*", c))[0]; };
+  EXPECT_EQ(bb(R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}").t, 0.25);
+  EXPECT_EQ(bb(R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}").t, 1.0);
+  EXPECT_EQ(bb(R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}").answer, "miss");
+  EXPECT_EQ(bb(R"({"kind":"mesh","ray":{"o":[0.75,0.25,2],"d":[0,0,-1]},)" + quad + "}").t, 2.0);
+}
+
 TEST(BabylonPlugin, PlaneDirectionAndItsParallelThreshold) {
   if (!have_js("@babylonjs/core")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
   auto s = answers(replay_worker("babylon.mjs", "plane/babylon.*", R"({"kind":"plane","ray":{"o":[0,0,-1],"d":[0,0,4]},"plane":[0,0,2,0]})"));
