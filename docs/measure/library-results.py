@@ -183,11 +183,12 @@ def main():
             lines += mesh_tables(gens, ref)
         else:
             lines += rate_table(gens, fam, ref)
+    lines += versions_table(summaries)
     lines += [
         "",
         "A rate is of the strict cases a routine was judged on (the boundary cases, where the exact answer",
         "is a touch, are not counted against it); a case outside a routine's declared contract",
-        "(`GRAZE_NO_INSIDE`, a range it states) is counted beside it, not judged. `ns a case` is the",
+        "(`GRAZE_NO_INSIDE`, `GRAZE_CULL_BACK`, a range it states) is counted beside it, not judged. `ns a case` is the",
         "routine's own time (a plugin's timed by its worker, call by call; the built-ins by graze), the",
         "median over chunks: noisy, the machine's other work included. — means not run or not measured;",
         "\"not applicable\": the routine applies to none of the generator's cases (a box routine on a",
@@ -216,6 +217,70 @@ def mesh_tables(gens, ref):
                 f"{thousands(num(r, 'crashes'))}, {thousands(num(r, 'timeouts'))}",
                 f"{bits:.1f}" if isinstance(bits, (int, float)) else "—", ns_of(s, r.get("routine"))]) + " |")
     return out
+
+
+def wilson(k, n, z=1.959964):
+    """The Wilson score interval of k of n (95%)."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    den = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / den
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return max(0.0, c - h), min(1.0, c + h)
+
+
+def newcombe(k1, n1, k2, n2):
+    """p1 − p2 and its 95% interval by Newcombe's hybrid score method (his
+    method 10, from the two Wilson intervals), for independent samples."""
+    p1, p2 = k1 / n1, k2 / n2
+    l1, u1 = wilson(k1, n1)
+    l2, u2 = wilson(k2, n2)
+    d = p1 - p2
+    return d, d - math.sqrt((p1 - l1) ** 2 + (u2 - p2) ** 2), d + math.sqrt((u1 - p1) ** 2 + (p2 - l2) ** 2)
+
+
+def versions_table(summaries):
+    """Two versions of one library side by side (routines named …-rNNN that
+    differ in that suffix alone): each failure figure on each generator both
+    ran, with the difference and its interval."""
+    rows = []
+    for s in summaries:
+        by = {}
+        for r in s["routines"]:
+            if not isinstance(r, dict) or not is_library(r):
+                continue
+            m = re.fullmatch(r"(.+)-r(\d+)(/f\d+)", str(r.get("routine", "")))
+            if m:
+                by.setdefault((m.group(1), m.group(3)), []).append((int(m.group(2)), r))
+        for (base, typ), vs in sorted(by.items()):
+            if len(vs) != 2:
+                continue
+            (va, a), (vb, b) = sorted(vs, key=lambda x: x[0])
+            if num(a, "seams") or num(b, "seams"):
+                fig, ka, na, kb, nb = "cracks of seams", num(a, "cracks"), num(a, "seams"), num(b, "cracks"), num(b, "seams")
+            else:
+                fig, ka, na, kb, nb = ("misclassified", num(a, "misclassified"), num(a, "strict"), num(b, "misclassified"),
+                                       num(b, "strict"))
+            if not na or not nb or (ka == 0 and kb == 0):
+                continue
+            d, lo, hi = newcombe(kb, nb, ka, na)
+            pp = lambda x: f"{100 * x:+.3f}"
+            rows.append("| " + " | ".join([
+                code(f"{base}-rNNN{typ}"), code(s.get("generator")), fig,
+                f"{thousands(ka)} of {thousands(na)} ({pct(ka, na)})", f"{thousands(kb)} of {thousands(nb)} ({pct(kb, nb)})",
+                f"{pp(d)} [{pp(lo)}, {pp(hi)}]"]) + " |")
+            names = (va, vb)
+    if not rows:
+        return []
+    return ["", "## One library, two versions", "",
+            f"Where an adapter runs two versions of a library side by side (three.js r{names[0]} and r{names[1]}: "
+            "before and after its watertight triangle test), each figure either version fails on, on the same",
+            "cases, and the change from the older to the newer in percentage points with its 95% interval",
+            "(Newcombe's hybrid score interval for two proportions, from their Wilson intervals: made for",
+            "independent samples, so conservative here, where both versions ran the same cases).", "",
+            f"| routine | generator | figure | r{names[0]} | r{names[1]} | change, points [95%] |",
+            "|---|---|---|---|---|---|"] + rows
 
 
 def rate_table(gens, fam, ref):

@@ -61,9 +61,14 @@ def main():
     try:
         with open(os.path.join(root, "plugins", "js", "package-lock.json"), encoding="utf-8") as f:
             lock = json.load(f)
-        for path, info in sorted(lock.get("packages", {}).items()):
-            if path.count("node_modules/") == 1 and isinstance(info, dict) and "version" in info:
-                npm[path.split("node_modules/", 1)[1]] = info["version"]
+        # The packages the adapters name (package.json's dependencies), not
+        # every package npm installed for them.
+        pkgs = lock.get("packages", {})
+        direct = pkgs.get("", {}).get("dependencies", {}) if isinstance(pkgs.get(""), dict) else {}
+        for name in sorted(direct):
+            info = pkgs.get("node_modules/" + name)
+            if isinstance(info, dict) and "version" in info:
+                npm[name] = info["version"]
     except (OSError, ValueError):
         pass
     out = {

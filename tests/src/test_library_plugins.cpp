@@ -623,6 +623,26 @@ TEST(RapierPlugin, AHollowConvexFromInsideAnswersADistanceNotAT) {
   EXPECT_EQ(rp("box/rapier.*", R"({"kind":"box","ray":{"o":[11,1,1],"d":[0,0,4]},"min":[10,0,0],"max":[12,2,2]})")[0].t, 0.25);
 }
 
+// manifold-3d's rayCast on a closed tetrahedron (f32; these cases exact in
+// float): head on with a direction that is not unit, from inside (the
+// slanted face at z = 0.5: t = 0.25), beside,
+// through the shared edge of the two faces below and in front (one reported);
+// an open quad is not a manifold: not applicable.
+TEST(ManifoldPlugin, TetrahedronHeadOnFromInsideBesideSharedEdgeAndAnOpenQuad) {
+  if (!have_js("manifold-3d")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  const std::string tet = R"("vertices":[[0,0,0],[1,0,0],[0,1,0],[0,0,1]],"triangles":[[0,1,3],[0,2,1],[0,3,2],[1,2,3]]})";
+  auto mf = [](const std::string& c) { return replay_worker("manifold.mjs", "mesh/manifold.*", c)["routines"][0]; };
+  auto a = mf(R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + tet);
+  EXPECT_EQ(a["t"], "0x1p-2");
+  EXPECT_EQ(a["triangle"], 1);
+  EXPECT_EQ(mf(R"({"kind":"mesh","ray":{"o":[0.25,0.25,0.25],"d":[0,0,1]},)" + tet)["t"], "0x1p-2");
+  EXPECT_EQ(mf(R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + tet)["answer"], "miss");
+  a = mf(R"({"kind":"mesh","ray":{"o":[0.5,-1,-1],"d":[0,1,1]},)" + tet);
+  EXPECT_EQ(a["t"], "0x1p+0");
+  EXPECT_EQ(a["triangles_hit"].size(), 2u);  // the edge once (one of faces 0, 1), and the slanted face on the way out
+  EXPECT_EQ(mf(R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,1]},)" + quad + "}")["answer"], "not applicable");
+}
+
 TEST(RapierPlugin, BallTrimeshAndACrackOf0_21) {
   if (!have_js("@dimforge/rapier3d-compat")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
   auto s = answers(replay_worker("rapier.mjs", "sphere/rapier.*", R"({"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,8]},"center":[0,0,0],"radius":1})"));
