@@ -96,7 +96,8 @@ audit() {
   local plugins=()
   for p in "$BUILD"/plugins/*.so; do [ -e "$p" ] && plugins+=(--plugin "$p"); done
   # JavaScript libraries (plugins/js, run by Node through the worker protocol).
-  # (every adapter in plugins/js, once `npm ci` has installed their packages).
+  # (every adapter in plugins/js, once `npm ci` has installed their packages;
+  # plugins/js/lib holds their shared helpers, which are not workers).
   if [ -d "$ROOT/plugins/js/node_modules" ] && command -v node >/dev/null; then
     for p in "$ROOT"/plugins/js/*.mjs; do plugins+=(--plugin "$p"); done
   fi

@@ -577,7 +577,9 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
   std::vector<std::string> extra;
   if (!s["routines"].empty() && s["routines"][0].contains("family") && s["routines"][0]["family"].is_string())
     if (const Family* f = find_family(s["routines"][0]["family"].get<std::string>()))
-      for (const Figure& fig : f->figures()) extra.push_back(fig.count_key);
+      for (const Figure& fig : f->figures())  // a column where some routine counts it
+        if (std::any_of(s["routines"].begin(), s["routines"].end(), [&](const auto& r) { return r.contains(fig.count_key); }))
+          extra.push_back(fig.count_key);
   if (outside) extra.push_back("outside_contract");
   std::snprintf(line, sizeof line, "%-34s %7s %6s %7s %7s %7s %9s %7s %7s %7s", "routine", "strict", "bndry", "f.hit",
                 "f.miss", "w.root", "mis.rate", "bits.mn", "p99", "max");

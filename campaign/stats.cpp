@@ -448,6 +448,7 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
     return it == figures.end() ? std::uint64_t{0} : it->second;
   };
   for (const Figure& f : r.family->figures()) {
+    if (!r.family->counts(r, f)) continue;
     j[f.count_key] = count_of(f.name);
     if (!f.rate_of.empty()) {
       j[f.rate_key] = interval_json(wilson(count_of(f.name), count_of(f.rate_of)));

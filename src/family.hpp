@@ -265,6 +265,10 @@ class Family {
   // but on front faces (a back face, edge-on, or a point shared with one):
   // a back-face culling routine is not judged there.
   virtual bool has_faces() const { return false; }
+  // Whether routine r counts figure f (a summary carries only those): every
+  // figure for every routine, but a family's may say otherwise (a mesh
+  // routine without a BVH has no traversal to miss).
+  virtual bool counts(const Routine&, const Figure&) const { return true; }
   virtual bool hit_not_on_front(const Case&, const ExactAnswer&) const { return false; }
   // The sign of a correctly rounded value, from the first format it holds
   // (0: none held, or it rounded to zero).

@@ -115,6 +115,11 @@ struct Routine {
   // runner uses it when set.
   std::function<BatchAnswers(const std::vector<const Case*>&)> run_batch;
   std::string plugin;  // the plugin's file, for plugin routines
+  // A BVH routine (mesh/bvh-BOX+TRIANGLE): its triangle test alone on one
+  // triangle of the case (its t, NaN for a miss), so that the judgement can
+  // tell a traversal miss — the test would have hit the first triangle, a
+  // box on the ray's path rejected the ray — from the test's own.
+  std::function<long double(const Case&, int)> leaf_test;
   // The routine can take its family's world-space object (Family::world_view)
   // under the @world strategy (a sphere routine cannot take a quadric).
   bool takes_world_object = true;

@@ -14,7 +14,7 @@
 //       centre and half extents ((max + min)/2, (max − min)/2: the library's
 //       own rounding of the given bounds); the first surface point the ray
 //       meets (a first-surface ray cast).
-//   polyhedron/cannon.ray-convex   graze's halfspaces made a hull exactly (plugins/js/convex.mjs:
+//   polyhedron/cannon.ray-convex   graze's halfspaces made a hull exactly (plugins/js/lib/convex.mjs:
 //       its vertices rounded once), placed as a body is: a ConvexPolyhedron
 //       of the vertices v − c (faces counter-clockwise seen from outside, as
 //       cannon asks) on a body at their mean c; the first surface point the
@@ -26,7 +26,7 @@
 // a box, the exit, which graze judges as the first surface point).
 const gw = await import(process.env.GRAZE_WORKER_JS);
 import * as CANNON from 'cannon-es';
-import { hull } from './convex.mjs';
+import { hull } from './lib/convex.mjs';
 
 const len3 = (v) => Math.hypot(v[0], v[1], v[2]);
 // The closest hit of the segment o -> o + L d in `world`: [t along d, the hit's face index] or null.

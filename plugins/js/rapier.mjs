@@ -14,7 +14,7 @@
 //       the wasm call: the library's own representation of a box); hollow, so
 //       from inside the exit: a first-surface ray cast.
 //   polyhedron/rapier.convex-cast-ray graze's halfspaces made a hull exactly
-//       (plugins/js/convex.mjs: its vertices rounded once), placed as a body
+//       (plugins/js/lib/convex.mjs: its vertices rounded once), placed as a body
 //       is: the shape's position the vertices' mean c and its vertices v − c
 //       (in double, then f32); new ConvexPolyhedron(vertices, null) (parry
 //       computes the hull, as ColliderDesc.convexHull does) .castRay(ray, c,
@@ -28,7 +28,7 @@
 // Contracts: first hit; no parity stated.
 const gw = await import(process.env.GRAZE_WORKER_JS);
 import RAPIER from '@dimforge/rapier3d-compat';
-import { hull } from './convex.mjs';
+import { hull } from './lib/convex.mjs';
 
 await RAPIER.init();
 const version = `@dimforge/rapier3d-compat@${RAPIER.version()}`;

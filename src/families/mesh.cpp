@@ -22,6 +22,8 @@
 
 #include <algorithm>
 
+#include "float/box.hpp"
+#include "float/bvh.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
 #include "src/families/ray_family.hpp"
@@ -95,7 +97,35 @@ namespace {
 using nlohmann::json;
 
 // Outcome::figures bits, in the order of figures().
-enum : std::size_t { kSeam, kCrack, kDoubleHit, kDoubleReport };
+enum : std::size_t { kSeam, kCrack, kDoubleHit, kDoubleReport, kTraversalMiss };
+
+// A BVH routine's hierarchy: built once per mesh file and type (the file's
+// vertices rounded to T are the same for every case that holds it
+// unchanged), per case otherwise (generated meshes are small).
+template <class T>
+std::shared_ptr<const fp::Bvh<T>> bvh_of(const Case& c, const MeshCase& m, const std::vector<fp::Vec3<T>>& v) {
+  const FileMesh* f = m.file.get();
+  if (!f || c.view || c.transform || !m.triangles.shares_with(f->triangles) || m.vertices.size() != f->vertices.size())
+    return std::make_shared<const fp::Bvh<T>>(fp::build_bvh(v, m.triangles.get()));
+  static std::mutex mu;
+  static std::map<const FileMesh*, std::shared_ptr<const fp::Bvh<T>>> built;
+  std::lock_guard<std::mutex> lock(mu);
+  auto& h = built[f];
+  if (!h) h = std::make_shared<const fp::Bvh<T>>(fp::build_bvh(v, m.triangles.get()));
+  return h;
+}
+
+// The box tests a BVH routine is built of (the box family's, float/box.hpp).
+template <class Add> void each_box_test(Add&& add) {
+  add("slab-naive", [](const auto& r, const auto& b) { return fp::box_slab_naive(r, b); });
+  add("kay-kajiya", [](const auto& r, const auto& b) { return fp::box_kay_kajiya(r, b); });
+  add("williams", [](const auto& r, const auto& b) { return fp::box_williams(r, b); });
+  add("barnes", [](const auto& r, const auto& b) { return fp::box_barnes(r, b); });
+  add("barnes-nan-safe", [](const auto& r, const auto& b) { return fp::box_barnes_nan_safe(r, b); });
+  add("ize-1ulp", [](const auto& r, const auto& b) { return fp::box_ize(r, b, 1); });
+  add("ize-2ulp", [](const auto& r, const auto& b) { return fp::box_ize(r, b, 2); });
+  add("pbrt", [](const auto& r, const auto& b) { return fp::box_pbrt(r, b); });
+}
 
 bool on_shared(const exact::MeshResult& r) {
   return r.hit && (r.on == exact::Contact::edge || r.on == exact::Contact::vertex);
@@ -151,6 +181,9 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
   }
 
   bool has_faces() const override { return true; }
+  bool counts(const Routine& r, const Figure& f) const override {
+    return f.name != "traversal_miss" || static_cast<bool>(r.leaf_test);
+  }
   // Every triangle holding the first hit point must be a front face: at a
   // fold or silhouette one of them is not, and culling may rightly miss.
   bool hit_not_on_front(const Case& c, const ExactAnswer& e) const override {
@@ -287,11 +320,60 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
         out.back().reports_hits = true;
       });
     });
+    // BVH routines: graze's builder (float/bvh.hpp) with a box test of the
+    // box family at every node and the watertight triangle test at the
+    // leaves, f32 and f64 (a renderer's types). A first-hit answer.
+    each_box_test([&](const char* box, auto box_fn) {
+      auto add = [&]<class T>() {
+        auto tri = [](const auto& r, auto a, auto b, auto c) { return fp::triangle_watertight(r, a, b, c); };
+        out.push_back(make_routine<T>(
+            *this, std::string("bvh-") + box + "+watertight", Shape::ray,
+            std::string("a BVH (median split, exact bounds) with box/") + box +
+                " at every node, mesh/watertight at the leaves, nearest first",
+            [box_fn, tri](const Case& c) {
+              const auto& m = c.as<MeshCase>();
+              const auto v = adapt::points<T>(c, m.vertices);
+              const auto r = adapt::ray<T>(c, m.ray);
+              const auto h = bvh_of<T>(c, m, v);
+              const auto hit = fp::traverse(*h, v, m.triangles.get(), r, box_fn, tri);
+              Answer a;
+              if (hit.hit) a.hit = true, a.t = hit.t, a.triangle = hit.triangle;
+              return a;
+            }));
+        out.back().leaf_test = [tri](const Case& c, int k) -> long double {
+          const auto& m = c.as<MeshCase>();
+          const auto& t = m.triangles[static_cast<std::size_t>(k)];
+          const bool viewed = c.view && !c.view->points.empty();
+          auto at = [&](long long i) {
+            if (!viewed) return adapt::vec<T>(m.vertices[static_cast<std::size_t>(i)]);
+            const auto& p = c.view->points[static_cast<std::size_t>(i)];
+            return fp::Vec3<T>{static_cast<T>(p[0]), static_cast<T>(p[1]), static_cast<T>(p[2])};
+          };
+          const auto s = tri(adapt::ray<T>(c, m.ray), at(t[0]), at(t[1]), at(t[2]));
+          return s ? static_cast<long double>(*s) : std::numeric_limits<long double>::quiet_NaN();
+        };
+      };
+      add.template operator()<float>();
+      add.template operator()<double>();
+    });
   }
-  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+  Outcome judge(const Routine& r, const Case& c, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
     if (auto o = settled_before_comparing(a, ex)) return *o;
     std::uint32_t figures = 0;
     const auto& m = ex.as<exact::MeshResult>();
+    // A BVH routine that took none of the triangles at the first hit where
+    // its own triangle test, alone, hits one of them (nearer than what it
+    // answered): a box on the ray's path rejected the ray there — a
+    // traversal miss.
+    if (r.leaf_test && m.hit && !ex.boundary &&
+        (!a.hit || std::find(m.first_hits.begin(), m.first_hits.end(), a.triangle) == m.first_hits.end()))
+      for (int f : m.first_hits) {
+        const long double s = r.leaf_test(c, f);
+        if (!std::isnan(s) && (!a.hit || s < a.t)) {
+          figures |= 1u << kTraversalMiss;
+          break;
+        }
+      }
     if (is_seam(m)) {
       figures |= 1u << kSeam;
       if (!a.hit) figures |= 1u << kCrack;
@@ -318,6 +400,10 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
         // enumeration of every triangle met (all hits) reports both rightly.
         {"double_report", "double_reports", "both triangles reported (no parity contract)", -1, false, "seam",
          "double_report_rate"},
+        // A BVH routine's first triangle lost to a box test on the ray's path
+        // (its triangle test alone hits it): reported before a crack.
+        {"traversal_miss", "traversal_misses", "traversal misses (a box rejected the ray, the triangle test alone hits)", 8,
+         true, "", ""},
     };
     return f;
   }

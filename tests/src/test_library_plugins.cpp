@@ -343,6 +343,27 @@ nlohmann::json replay_worker(const std::string& file, const std::string& routine
 }
 nlohmann::json replay_js(const std::string& routines, const std::string& c) { return replay_worker("three.mjs", routines, c); }
 
+// Every module in plugins/js is a worker the audit starts (bootstrap.sh
+// passes each *.mjs there as a plugin): it loads and lists routines, so a
+// helper module kept beside them would end the audit (they live in lib/).
+TEST(JsAdapters, EveryModuleInPluginsJsIsAWorkerThatLoads) {
+  if (!have_js("three")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(js_dir)) {
+    if (e.path().extension() != ".mjs") continue;
+    ++n;
+    const std::string cmd = std::string(GRAZE_BINARY) + " list --plugin " + e.path().string() + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    std::size_t k;
+    while ((k = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
+    EXPECT_EQ(pclose(p), 0) << e.path() << ": " << out;
+    EXPECT_NE(out.find(e.path().stem().string() + "."), std::string::npos) << e.path() << " lists no routine of its own";
+  }
+  EXPECT_GE(n, 7);
+}
+
 // three.js r185 and r188: head on, beside, through the shared edge, a
 // direction that is not unit. JavaScript numbers are doubles and these
 // cases are exact in double: t is exact.

@@ -286,8 +286,10 @@ TEST(TransformStrategies, UnderDiag211TheMatrixNormalMissesBy36Point87Degrees) {
 TEST(TransformStrategies, TheIdentityChangesNoRoutinesAnswer) {
   // Under the identity, every strategy but the normalising ones maps the
   // ray and the object exactly (x·1 + y·0 + z·0 = x), so each routine
-  // answers what it answers on the untransformed case, bit for bit. The
-  // generators here give no −0 coordinates, which x + 0 would turn into +0.
+  // answers what it answers on the untransformed case, bit for bit — but
+  // for a −0 coordinate, which x + 0 turns into +0: mesh/seams gives rays
+  // with −0 direction components, to which the BVH routines' slab tests
+  // answer otherwise than to +0 (1/−0 = −∞), so those cases are left out.
   const char* gens[] = {"sphere/grazing", "quadric/grazing", "plane/near-parallel", "polygon/edges",
                         "mesh/seams",     "polyhedron/edges", "implicit/torus-silhouette"};
   for (const char* name : gens) {
@@ -302,6 +304,7 @@ TEST(TransformStrategies, TheIdentityChangesNoRoutinesAnswer) {
     }
     for (int i = 0; i < 30; ++i) {
       const Case c = gen::generate(*g, 9, i);
+      if (to_json_line(c).find("\"-0x0p+0\"") != std::string::npos) continue;
       Case id = c;
       gen::Rng rng(1, 1);
       id.transform = gen::make_transform(gen::TransformKind::identity, rng).m;

@@ -1,4 +1,4 @@
-// plugins/js/convex.mjs — graze's polyhedra (rows [a, b, c, d] of
+// plugins/js/lib/convex.mjs — graze's polyhedra (rows [a, b, c, d] of
 // halfspaces a x + b y + c z + d <= 0) in the form physics engines take: a
 // hull, its vertices and per face the vertices in counter-clockwise order
 // seen from outside. Adapter code, not measured code: the vertices, which

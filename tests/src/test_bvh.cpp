@@ -1,0 +1,117 @@
+// The BVH routines (mesh/bvh-BOX+watertight): graze's builder and traversal
+// (float/bvh.hpp) on hand-stated meshes, and the judgement that tells a
+// traversal miss (a box on the ray's path rejected it, the triangle test
+// alone hits) from the triangle test's own miss.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "float/bvh.hpp"
+#include "src/case.hpp"
+#include "src/evaluate.hpp"
+#include "src/families/mesh.hpp"
+#include "src/reasons.hpp"
+#include "src/routines.hpp"
+
+namespace {
+
+using namespace graze;
+
+Case parse(const std::string& line) {
+  ParsedLine p = parse_case_line(line, 1);
+  EXPECT_TRUE(p.c) << p.error;
+  return *p.c;
+}
+const Routine& named(const std::string& name) {
+  for (const Routine& r : routines())
+    if (r.name == name) return r;
+  ADD_FAILURE() << "no routine " << name;
+  return routines().front();
+}
+
+// Two unit quads side by side in z = 0, x in [0, 1] and [1, 2], two
+// triangles each; the builder splits them at the median of the centroids
+// along x, so each quad is a leaf and the leaves' boxes share the face
+// x = 1, which holds the edge (1,0,0)-(1,1,0) the quads share.
+const std::string strip =
+    R"("vertices":[[0,0,0],[1,0,0],[2,0,0],[0,1,0],[1,1,0],[2,1,0]],"triangles":[[0,1,4],[0,4,3],[1,2,5],[1,5,4]])";
+
+TEST(BvhBuilder, TheStripsQuadsAreLeavesWithExactBounds) {
+  const std::vector<fp::Vec3<double>> v = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}};
+  const std::vector<std::array<long long, 3>> t = {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}};
+  const auto h = fp::build_bvh(v, t);
+  ASSERT_EQ(h.nodes.size(), 3u);
+  const auto& l = h.nodes[static_cast<std::size_t>(h.nodes[0].left)];
+  const auto& r = h.nodes[static_cast<std::size_t>(h.nodes[0].right)];
+  EXPECT_EQ(l.box.lo.x, 0.0);
+  EXPECT_EQ(l.box.hi.x, 1.0);
+  EXPECT_EQ(r.box.lo.x, 1.0);
+  EXPECT_EQ(r.box.hi.x, 2.0);
+  EXPECT_EQ(l.box.lo.z, 0.0);
+  EXPECT_EQ(l.box.hi.z, 0.0);  // flat: the quad lies in z = 0
+}
+
+// Head on into a quad's interior, a direction that is not unit: every BVH
+// routine hits at t = 1/4 (exact); beside the strip, every one misses.
+TEST(BvhRoutines, HeadOnAndBesideEveryBoxTest) {
+  const Case in = parse(R"({"kind":"mesh","ray":{"o":[0.25,0.5,-1],"d":[0,0,4]},)" + strip + "}");
+  const Case out = parse(R"({"kind":"mesh","ray":{"o":[3,0.5,-1],"d":[0,0,1]},)" + strip + "}");
+  int n = 0;
+  for (const Routine& r : routines()) {
+    if (r.variant.rfind("bvh-", 0) != 0 || r.variant.find('@') != std::string::npos) continue;  // no strategy
+    ++n;
+    const Answer a = r.run(in);
+    EXPECT_TRUE(a.hit) << r.name;
+    EXPECT_EQ(a.t, 0.25L) << r.name;
+    EXPECT_FALSE(r.run(out).hit) << r.name;
+  }
+  EXPECT_EQ(n, 16);  // 8 box tests, f32 and f64
+}
+
+// The ray straight down the shared edge's line, its direction's zero
+// components negative (d = (−0, −0, 1)) and its origin in the leaves'
+// common face plane x = 1: the swap-based slab tests compute 0 · (1/−0) =
+// 0 · −∞ = NaN for one slab distance and −∞ for the other, take t1 = −∞
+// and reject both leaves, although the watertight test alone hits the
+// edge. The judgement counts a traversal miss (and the crack it makes), not
+// a miss of the triangle test. Kay–Kajiya's test of a zero component on the
+// origin first, and Barnes's NaN-safe form, keep the leaves.
+TEST(BvhJudgement, ABoxThatRejectsTheRayIsATraversalMissNotATriangleMiss) {
+  const Case c = parse(R"({"kind":"mesh","ray":{"o":[1,0.25,-1],"d":["-0x0p+0","-0x0p+0",1]},)" + strip + "}");
+  const Routine& pbrt = named("mesh/bvh-pbrt+watertight/f64");
+  const Routine& kk = named("mesh/bvh-kay-kajiya+watertight/f64");
+  const Routine& safe = named("mesh/bvh-barnes-nan-safe+watertight/f64");
+  const Routine& brute = named("mesh/watertight/f64");
+  const CaseResult cr = evaluate_case(c, {&pbrt, &kk, &safe, &brute});
+  ASSERT_EQ(cr.per_routine.size(), 4u);
+  EXPECT_FALSE(cr.per_routine[0].answer.hit);
+  EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "traversal_miss");
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_TRUE(cr.per_routine[k].answer.hit) << cr.per_routine[k].routine->name;
+    EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[k].outcome), "") << cr.per_routine[k].routine->name;
+  }
+}
+
+// The same ray with positive zeros: 0 · +∞ = NaN again, but the other slab
+// distance is +∞ and the interval stays open: no traversal miss. The sign
+// of a zero decides.
+TEST(BvhJudgement, WithPositiveZerosThePbrtBoxKeepsTheLeaves) {
+  const Case c = parse(R"({"kind":"mesh","ray":{"o":[1,0.25,-1],"d":[0,0,1]},)" + strip + "}");
+  const Routine& pbrt = named("mesh/bvh-pbrt+watertight/f64");
+  const CaseResult cr = evaluate_case(c, {&pbrt});
+  EXPECT_TRUE(cr.per_routine[0].answer.hit);
+  EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "");
+}
+
+// A triangle test's own miss is not a traversal miss: the brute-force
+// routines never count one, whatever they miss.
+TEST(BvhJudgement, AMissOfTheBruteForceLoopIsNeverATraversalMiss) {
+  const Case c = parse(R"({"kind":"mesh","ray":{"o":[1,0.25,-1],"d":["-0x0p+0","-0x0p+0",1]},)" + strip + "}");
+  for (const Routine& r : routines()) {
+    if (r.family != &MeshCase::family() || r.variant.rfind("bvh-", 0) == 0 || !r.plugin.empty()) continue;
+    const CaseResult cr = evaluate_case(c, {&r});
+    EXPECT_NE(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "traversal_miss") << r.name;
+  }
+}
+
+}  // namespace
