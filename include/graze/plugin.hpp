@@ -45,6 +45,10 @@ class Table {
   template <class F> Table& polyhedron(const char* n, const char* desc, F f, unsigned flags = 0) {
     return each<F>(n, "polyhedron", desc, flags, f, Cast<F, SigPolyhedron>{});
   }
+  // int f(const T o[3], const T d[3], const T lo[3], const T hi[3], T* t0, T* t1) (graze/plugin.h)
+  template <class F> Table& box(const char* n, const char* desc, F f, unsigned flags = 0) {
+    return each<F>(n, "box", desc, flags, f, Cast<F, SigBox>{});
+  }
   // int f(const T o[3], const T d[3], int shape, const T* params, int count, T* t) (graze/plugin.h)
   template <class F> Table& implicit(const char* n, const char* desc, F f, unsigned flags = 0) {
     return each<F>(n, "implicit", desc, flags, f, Cast<F, SigImplicit>{});
@@ -77,6 +81,7 @@ class Table {
   template <class T> using SigPlane = int (*)(const T*, const T*, const T*, T*);
   template <class T> using SigPolygon = int (*)(const T*, const T*, const T*, int, T*);
   template <class T> using SigPolyhedron = int (*)(const T*, const T*, const T*, int, T*, T*);
+  template <class T> using SigBox = int (*)(const T*, const T*, const T*, const T*, T*, T*);
   template <class T> using SigQuadratic = int (*)(T, T, T, T*);
   template <class T> using SigImplicit = int (*)(const T*, const T*, int, const T*, int, T*);
   // F as the family's function pointer for T, callable only where F converts.

@@ -26,6 +26,8 @@
 // raytest-hull-margin0, with setMargin(0). Vertices, centres and extents are
 // computed in long double and rounded to float: one rounding that is the
 // adapter's, not Bullet's.
+// The box family's box/bullet.raytest-box is the same btBoxShape of the
+// case's min and max (a flat box, half extent 0, included: Bullet's answer).
 #include <btBulletCollisionCommon.h>
 
 #include <cmath>
@@ -82,15 +84,25 @@ float far_of(const float* o, const graze_plugins::V3* p, std::size_t n) {
   return static_cast<float>(graze_plugins::reach(o, p, n));
 }
 
-int box(const float* o, const float* d, const float* h, int count, float* t) {
-  graze_plugins::Box b;
-  if (!graze_plugins::as_box(h, count, b)) return GRAZE_NOT_APPLICABLE;
+// A btBoxShape of the box's half extents at its centre (in long double from
+// the float bounds, then to float: Bullet's own representation of a box).
+int box_of(const float* o, const float* d, const graze_plugins::Box& b, float* t) {
   btBoxShape shape(btVector3(static_cast<float>((b.hi[0] - b.lo[0]) / 2), static_cast<float>((b.hi[1] - b.lo[1]) / 2),
                              static_cast<float>((b.hi[2] - b.lo[2]) / 2)));
   const btVector3 at(static_cast<float>((b.lo[0] + b.hi[0]) / 2), static_cast<float>((b.lo[1] + b.hi[1]) / 2),
                      static_cast<float>((b.lo[2] + b.hi[2]) / 2));
   const graze_plugins::V3 corners[2] = {b.lo, b.hi};
   return cast_convex(shape, at, o, d, far_of(o, corners, 2), t);
+}
+int box(const float* o, const float* d, const float* h, int count, float* t) {
+  graze_plugins::Box b;
+  if (!graze_plugins::as_box(h, count, b)) return GRAZE_NOT_APPLICABLE;
+  return box_of(o, d, b, t);
+}
+int box_family(const float* o, const float* d, const float* lo, const float* hi, float* t) {
+  graze_plugins::Box b;
+  for (int k = 0; k < 3; ++k) b.lo[k] = lo[k], b.hi[k] = hi[k];
+  return box_of(o, d, b, t);
 }
 
 int hull(const float* o, const float* d, const float* h, int count, bool margin0, float* t) {
@@ -187,6 +199,11 @@ GRAZE_PLUGIN("bullet") {
   table.polyhedron("raytest-box", "Bullet 3.24 rayTest, btBoxShape (boxes only; first surface point; t = fraction * L)",
                    [](const float* o, const float* d, const float* h, int n, float* t0, float*) { return box(o, d, h, n, t0); },
                    GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE);
+  table.box("raytest-box", "Bullet 3.24 rayTest, btBoxShape of the box's centre and half extents (first surface point)",
+            [](const float* o, const float* d, const float* lo, const float* hi, float* t0, float*) {
+              return box_family(o, d, lo, hi, t0);
+            },
+            GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE);
   table.polyhedron("raytest-hull",
                    "Bullet 3.24 rayTest, btConvexHullShape, default margin 0.04 (first surface point)",
                    [](const float* o, const float* d, const float* h, int n, float* t0, float*) {

@@ -29,7 +29,8 @@
 // plugins/common/convex.hpp (N/A for unbounded polyhedra), the geom at the
 // vertices' centroid (ODE asks that its planes contain the geom's origin)
 // and points and planes relative to it — roundings of the adapter's own,
-// like the box's.
+// like the box's. The box family's box/ode.ray-box is the same dCreateBox
+// of the case's min and max (a flat box, side 0, included: ODE's answer).
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -101,9 +102,9 @@ double reach_of(const double* o, const graze_plugins::V3* p, std::size_t n) {
   return static_cast<double>(graze_plugins::reach(o, p, n));
 }
 
-int box(const double* o, const double* d, const double* h, int count, double* t) {
-  graze_plugins::Box b;
-  if (!graze_plugins::as_box(h, count, b)) return GRAZE_NOT_APPLICABLE;
+// dCreateBox of the box's sides at its centre (in long double from the
+// bounds, then to double: ODE's own representation of a box).
+int box_of(const double* o, const double* d, const graze_plugins::Box& b, double* t) {
   init_thread();
   dGeomID g = dCreateBox(nullptr, static_cast<double>(b.hi[0] - b.lo[0]), static_cast<double>(b.hi[1] - b.lo[1]),
                          static_cast<double>(b.hi[2] - b.lo[2]));
@@ -113,6 +114,16 @@ int box(const double* o, const double* d, const double* h, int count, double* t)
   const int k = cast(g, o, d, reach_of(o, corners, 2), t);
   dGeomDestroy(g);
   return k;
+}
+int box(const double* o, const double* d, const double* h, int count, double* t) {
+  graze_plugins::Box b;
+  if (!graze_plugins::as_box(h, count, b)) return GRAZE_NOT_APPLICABLE;
+  return box_of(o, d, b, t);
+}
+int box_family(const double* o, const double* d, const double* lo, const double* hi, double* t) {
+  graze_plugins::Box b;
+  for (int k = 0; k < 3; ++k) b.lo[k] = lo[k], b.hi[k] = hi[k];
+  return box_of(o, d, b, t);
 }
 
 int convex(const double* o, const double* d, const double* h, int count, double* t) {
@@ -223,6 +234,11 @@ GRAZE_PLUGIN("ode") {
                      return box(o, d, h, n, t0);
                    },
                    GRAZE_FIRST_SURFACE);
+  table.box("ray-box", "ODE 0.16 dCollide of a ray geom and dCreateBox of the box's sides at its centre (first surface point)",
+            [](const double* o, const double* d, const double* lo, const double* hi, double* t0, double*) {
+              return box_family(o, d, lo, hi, t0);
+            },
+            GRAZE_FIRST_SURFACE);
   table.polyhedron("ray-convex",
                    "ODE 0.16 dCollide of a ray geom and dCreateConvex (double; unit planes; first surface point)",
                    [](const double* o, const double* d, const double* h, int n, double* t0, double*) {

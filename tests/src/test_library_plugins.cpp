@@ -5,6 +5,8 @@
 // A plugin whose Debian package is not installed is skipped (bootstrap.sh
 // installs them all).
 #include <gtest/gtest.h>
+
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -277,6 +279,30 @@ TEST(OdePlugin, ConvexHeadOnAndTheOffNormalFindingsOf0_16) {
   s = only(replay("ode", "polyhedron/ode.ray-convex/*", poly(R"({"o":[0,0,0],"d":[0,0,2]})", octahedron)));
   EXPECT_EQ(s.answer, "hit");
   EXPECT_NEAR(s.t, 1 / (2 * std::sqrt(3.0)), 1e-12);
+}
+
+// The box family through the C plugins' own box primitives (the box
+// [0, 2] × [0, 1] × [0, 2] as min and max): head on, through an edge at 45°,
+// from inside (ODE: the way out; Bullet: nothing, outside its stated
+// contract), beside.
+TEST(OdePlugin, BoxFamilyHeadOnThroughAnEdgeFromInsideAndBeside) {
+  if (!have("ode") || !have("bullet")) GTEST_SKIP() << "libode-dev or libbullet-dev not installed";
+  const std::string b = R"("min":[0,0,0],"max":[2,1,2]})";
+  auto bx = [&](const char* plugin, const char* r, const std::string& ray) {
+    return only(replay(plugin, r, R"({"kind":"box","ray":)" + ray + "," + b));
+  };
+  for (const auto& [plugin, r, eps] : {std::tuple{"ode", "box/ode.*", 1e-15}, std::tuple{"bullet", "box/bullet.*", 1e-6}}) {
+    auto s = bx(plugin, r, R"({"o":[1,0.5,-1],"d":[0,0,2]})");
+    EXPECT_EQ(s.answer, "hit") << r;
+    EXPECT_NEAR(s.t, 0.5, eps) << r;
+    s = bx(plugin, r, R"({"o":[-1,0.5,-1],"d":[2,0,2]})");
+    EXPECT_EQ(s.answer, "hit") << r;
+    EXPECT_NEAR(s.t, 0.5, eps) << r;
+    EXPECT_EQ(bx(plugin, r, R"({"o":[5,5,-1],"d":[0,0,1]})").answer, "miss") << r;
+  }
+  const auto in = bx("ode", "box/ode.*", R"({"o":[1,0.5,0.5],"d":[0,0,2]})");
+  EXPECT_NEAR(in.t, 0.75, 1e-15);
+  EXPECT_EQ(bx("bullet", "box/bullet.*", R"({"o":[1,0.5,0.5],"d":[0,0,2]})").outcome, "outside contract");
 }
 
 TEST(BulletPlugin, BoxAndHullHandStatedCases) {
