@@ -148,8 +148,10 @@ std::vector<const Routine*> select_routines(std::string_view patterns) {
 }
 
 bool is_shipped_library(std::string_view plugin_name) {
-  static constexpr std::string_view kShipped[] = {"embree", "bullet", "ode",           "cgal",    "osg",
-                                                  "three",  "three-mesh-bvh", "babylon", "rapier"};
+  // Every adapter in plugins/ and plugins/js (JsAdapters.* checks the latter).
+  static constexpr std::string_view kShipped[] = {"embree", "bullet",  "ode",        "cgal",   "osg",
+                                                  "three",  "three-mesh-bvh", "babylon", "rapier", "playcanvas",
+                                                  "cannon", "manifold"};
   for (auto n : kShipped)
     if (n == plugin_name) return true;
   return false;

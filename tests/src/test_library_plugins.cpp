@@ -9,6 +9,8 @@
 #include <tuple>
 #include <nlohmann/json.hpp>
 
+#include "src/routines.hpp"
+
 #include <sys/wait.h>
 
 #include <cmath>
@@ -386,6 +388,8 @@ TEST(JsAdapters, EveryModuleInPluginsJsIsAWorkerThatLoads) {
     while ((k = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
     EXPECT_EQ(pclose(p), 0) << e.path() << ": " << out;
     EXPECT_NE(out.find(e.path().stem().string() + "."), std::string::npos) << e.path() << " lists no routine of its own";
+    // and the report sets it among the libraries graze ships, not the user's routines
+    EXPECT_TRUE(graze::is_shipped_library(e.path().stem().string())) << e.path();
   }
   EXPECT_GE(n, 7);
 }
