@@ -188,6 +188,10 @@ add_library(graze_report STATIC
   reports/table.cpp
   reports/overview.cpp)
 target_link_libraries(graze_report PUBLIC graze_campaign)
+# GCC 12 at -O3 warns of an overlapping memcpy inside std::string's own
+# replace, inlined into the table writer's appends (-Wrestrict, GCC bug
+# 105329, a false positive in libstdc++'s headers): silenced in that unit.
+set_source_files_properties(reports/table.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 # The report's CSS, a file of its own, compiled in (one self-contained HTML).
 set(GRAZE_REPORT_CSS_HPP ${PROJECT_BINARY_DIR}/generated/reports/report_css.hpp)
 add_custom_command(OUTPUT ${GRAZE_REPORT_CSS_HPP}

@@ -15,6 +15,12 @@
 //       the library's own rounding of the given bounds); slabs by division,
 //       a zero direction component by the origin's side; the entry, or the
 //       exit from inside: a first-surface ray cast.
+//   box/playcanvas.oriented-box         new OrientedBox(Mat4().setTranslate(centre), half extents)
+//       .intersectsRay(Ray(o, d), point): the ray taken into the box's frame by
+//       the inverse of its world matrix (a Mat4 is a Float32Array: the centre
+//       as the matrix holds it, rounded to float — the library's own
+//       representation), then the bounding box's test there; the t recorded as
+//       for the bounding box, in the box's frame (a translation: the same t).
 //   plane/playcanvas.plane              Plane(n, d).intersectsRay(Ray(o, d), point), the case's
 //       a b c as n and d as the distance (t = −(n·o + d)/(n·d) does not
 //       depend on their scale); n·d = 0 is a miss, even in the plane.
@@ -25,7 +31,7 @@
 //       triangle hit reported (an enumeration: no parity contract stated).
 // Contracts: first-hit for the sphere and the box (the exit from inside).
 const gw = await import(process.env.GRAZE_WORKER_JS);
-import { Vec3, Ray, BoundingBox, BoundingSphere, Plane, Tri } from 'playcanvas';
+import { Vec3, Mat4, Ray, BoundingBox, BoundingSphere, OrientedBox, Plane, Tri } from 'playcanvas';
 
 const ray = new Ray(), point = new Vec3();
 let lastT = null;
@@ -55,6 +61,16 @@ gw.box('bounding-box', 'f64', 'playcanvas BoundingBox.setMinMax, intersectsRay: 
          box.setMinMax(set(lo, min), set(hi, max));
          lastT = null;
          return box.intersectsRay(ray, point) ? lastT : null;
+       }, { firstSurface: true });
+gw.box('oriented-box', 'f64', 'playcanvas OrientedBox(Mat4 translation to the centre, half extents).intersectsRay: the entry, or the exit from inside',
+       (o, d, min, max) => {
+         set(ray.origin, o);
+         set(ray.direction, d);
+         const c = [(min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 2];
+         const h = new Vec3((max[0] - min[0]) / 2, (max[1] - min[1]) / 2, (max[2] - min[2]) / 2);
+         const obb = new OrientedBox(new Mat4().setTranslate(c[0], c[1], c[2]), h);
+         lastT = null;
+         return obb.intersectsRay(ray, point) ? lastT : null;
        }, { firstSurface: true });
 gw.plane('plane', 'f64', 'playcanvas Plane.intersectsRay', (o, d, q) => {
   set(ray.origin, o);

@@ -545,6 +545,20 @@ TEST(PlayCanvasPlugin, SphereBoxPlaneAndTriangleHandStated) {
 // cannon-es: a segment cast, t = distance / |d| — head on with a direction
 // that is not unit, a miss beside, from inside (the exit), the box head on
 // and from inside, the mesh head on, beside and through the shared edge.
+// PlayCanvas's OrientedBox (a Float32 world matrix: a translation here)
+// away from the origin, these cases exact in float: head on with a
+// direction that is not unit, from inside (the exit), beside.
+TEST(PlayCanvasPlugin, OrientedBoxHeadOnFromInsideAndBeside) {
+  if (!have_js("playcanvas")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto pc = [](const std::string& ray) {
+    return answers(replay_worker("playcanvas.mjs", "box/playcanvas.oriented-box/*",
+                                 R"({"kind":"box","ray":)" + ray + R"(,"min":[10,0,0],"max":[12,2,2]})"))[0];
+  };
+  EXPECT_EQ(pc(R"({"o":[9,1,1],"d":[2,0,0]})").t, 0.5);
+  EXPECT_EQ(pc(R"({"o":[11,1,1],"d":[0,4,0]})").t, 0.25);
+  EXPECT_EQ(pc(R"({"o":[9,5,1],"d":[1,0,0]})").answer, "miss");
+}
+
 TEST(CannonPlugin, SphereBoxAndTrimeshHandStated) {
   if (!have_js("cannon-es")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
   auto cn = [](const std::string& routines, const std::string& c) { return answers(replay_worker("cannon.mjs", routines, c)); };
