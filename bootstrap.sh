@@ -146,11 +146,15 @@ audit() {
   mkdir -p "$out/images"
   local scenes
   scenes=$("$BUILD/bin/graze" list | awk '/^scenes/{s=1; next} s && NF {print $1}')
+  # The symmetric sphere at the origin also by every BVH routine: the holes
+  # its box tests leave in the traversal (Ize's figure), drawn apart.
   for s in $scenes; do
     for scale in "" 20; do
+      local bvh=
+      [ "$s" = symmetric-sphere ] && [ -z "$scale" ] && bvh=',mesh/bvh-*'
       echo
       "$BUILD/bin/graze" render "builtin:$s" ${scale:+--scale "$scale"} --png "$out/images" \
-        --routines scene/naive/f32,scene/robust/f32,scene/naive/f64,scene/robust/f64 \
+        --routines "scene/naive/f32,scene/robust/f32,scene/naive/f64,scene/robust/f64$bvh" \
         --json "$out/images/$s${scale:+-2^$scale}.json"
     done
   done

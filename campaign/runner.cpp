@@ -624,6 +624,11 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
                     r["routine"].get<std::string>().c_str(), static_cast<unsigned long long>(n("over_budget")));
       out << line;
     }
+    if (n("nan_answers") > 0) {
+      std::snprintf(line, sizeof line, "%s: %llu answers hold a NaN (a hit's t, an exit t1 or a root)\n",
+                    r["routine"].get<std::string>().c_str(), static_cast<unsigned long long>(n("nan_answers")));
+      out << line;
+    }
     if (n("crashes") + n("timeouts") + n("bad_returns") + n("fpenv") == 0) continue;
     std::snprintf(line, sizeof line, "%s: %llu crashes, %llu timeouts, %llu bad returns, %llu left the fp environment changed\n",
                   r["routine"].get<std::string>().c_str(), static_cast<unsigned long long>(n("crashes")),

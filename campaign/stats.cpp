@@ -314,6 +314,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
   ++cases;
   if (!c.sweep_name.empty() && sweep_name != c.sweep_name) sweep_name = c.sweep_name;
   fpenv += o.fpenv != 0;
+  nan_answers += o.nan_answer;
   if (o.has_normal) {
     ++normal_cases;
     normal_flipped += o.normal_flipped;

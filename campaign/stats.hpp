@@ -186,6 +186,7 @@ struct RoutineStats {
   // Audited code: no answer (a signal or an exit, the timeout, a return value
   // outside the ABI), and the environment left changed.
   std::uint64_t crashes = 0, timeouts = 0, bad_returns = 0, fpenv = 0;
+  std::uint64_t nan_answers = 0;  // answers holding a NaN (Outcome::nan_answer), any class
   // Cases the exact oracle did not decide within --case-budget (no verdict).
   std::uint64_t over_budget = 0;
   // Cases outside the routine's stated contract (GRAZE_NO_INSIDE): not judged.
@@ -254,6 +255,7 @@ inline constexpr Counter kCounters[] = {
     {"timeouts", &RoutineStats::timeouts, true},
     {"bad_returns", &RoutineStats::bad_returns, true},
     {"fpenv", &RoutineStats::fpenv, true},
+    {"nan_answers", &RoutineStats::nan_answers, true},
     {"over_budget", &RoutineStats::over_budget, true},
     {"outside_contract", &RoutineStats::outside_contract, true},
     {"iteration_cases", &RoutineStats::iteration_cases, false},  // under iterations

@@ -64,7 +64,7 @@ class Run : public Command {
     run->add_option("--fail-if", ra.fail_if, "exit 1 when a condition holds for a routine of this run, e.g. "
                                              "'crashes>0,misclassified>0' (graze diff's language). Names: a routine's "
                                              "numbers in the summary, dotted: misclassified, false_hit, false_miss, "
-                                             "wrong_root, strict, crashes, timeouts, bad_returns, fpenv, over_budget, "
+                                             "wrong_root, strict, crashes, timeouts, bad_returns, fpenv, nan_answers, over_budget, "
                                              "outside_contract, bits.mean, bits.p99, bits.max, misclassified_rate.rate, "
                                              "and a family's figures (meshes: cracks, crack_rate.rate, double_hits, "
                                              "double_reports; spawned rays: leaks, leak_rate.rate, self_hits); "

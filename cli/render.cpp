@@ -42,6 +42,7 @@ const char* to_string(PixelClass c) {
     case PixelClass::wrong_root: return "wrong_root";
     case PixelClass::fault: return "fault";
     case PixelClass::invalid: return "invalid";
+    case PixelClass::traversal_miss: return "traversal_miss";
   }
   return "?";
 }
@@ -108,6 +109,7 @@ Rgb class_colour(PixelClass c) {
     case PixelClass::wrong_root: return {255, 210, 0};
     case PixelClass::fault: return kWhite;
     case PixelClass::invalid: return {70, 0, 70};
+    case PixelClass::traversal_miss: return {0, 230, 220};
     case PixelClass::correct: break;
   }
   return {};
@@ -151,7 +153,7 @@ const unsigned short* glyph(char ch) {
       {'6', {3, 4, 7, 5, 7}}, {'7', {7, 1, 2, 2, 2}}, {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 6}},
       {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}}, {'/', {1, 1, 2, 4, 4}}, {':', {0, 2, 0, 2, 0}},
       {'^', {2, 5, 0, 0, 0}}, {'=', {0, 7, 0, 7, 0}}, {'(', {1, 2, 2, 2, 1}}, {')', {4, 2, 2, 2, 4}},
-      {'@', {7, 5, 7, 4, 7}},
+      {'@', {7, 5, 7, 4, 7}}, {'+', {0, 2, 7, 2, 0}},
   };
   for (const auto& f : font)
     if (f.c == ch) return f.rows;
@@ -208,15 +210,28 @@ struct Pixel {
   std::vector<float> bits;  // NaN: not measured
 };
 
-PixelClass classify_pixel(const Outcome& o) {
+// `traversal_bit`: the bit of the family's traversal_miss figure in
+// Outcome::figures for a BVH routine (−1: none). A traversal miss is a miss
+// (or a farther hit) a box test caused: drawn apart from the triangle
+// test's own misses, as Ize's figure shows the holes.
+PixelClass classify_pixel(const Outcome& o, int traversal_bit) {
   if (o.cls == Outcome::faulted) return PixelClass::fault;
   if (o.cls == Outcome::invalid) return PixelClass::invalid;
   if (o.cls == Outcome::boundary) return PixelClass::boundary;
+  if (traversal_bit >= 0 && (o.figures >> traversal_bit & 1u)) return PixelClass::traversal_miss;
   if (o.false_hit) return PixelClass::false_hit;
   if (o.false_miss) return PixelClass::false_miss;
   if (o.wrong_other) return PixelClass::wrong_object;
   if (o.wrong_root) return PixelClass::wrong_root;
   return PixelClass::correct;
+}
+
+// The bit of figure `name` in a routine's Outcome::figures, if it counts it.
+int figure_bit(const Routine& r, const char* name) {
+  const auto& fs = r.family->figures();
+  for (std::size_t i = 0; i < fs.size(); ++i)
+    if (fs[i].name == std::string_view(name)) return r.family->counts(r, fs[i]) ? static_cast<int>(i) : -1;
+  return -1;
 }
 
 int precision_of(Scalar s) { return s == Scalar::f32 ? 24 : s == Scalar::f64 ? 53 : 64; }
@@ -278,9 +293,25 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
   } catch (const std::invalid_argument& e) {
     throw RenderError(std::string("--routines: ") + e.what());
   }
-  rs.erase(std::remove_if(rs.begin(), rs.end(), [](const Routine* r) { return r->family != &SceneCase::family(); }),
-           rs.end());
-  if (rs.empty()) throw RenderError("--routines: no scene routine (scene/naive/f64, scene/robust/f32, ...) among them");
+  // Scene routines draw any scene; a scene of one object can be drawn by
+  // its family's routines too (a mesh by the BVH routines), judged on the
+  // object's own case with the pixel ray.
+  const Family* object_family = scene.objects.size() == 1 ? scene.objects[0].family : nullptr;
+  std::vector<const Routine*> scene_rs, object_rs;
+  for (const Routine* r : rs)
+    if (r->family == &SceneCase::family())
+      scene_rs.push_back(r);
+    else if (object_family && r->family == object_family)
+      object_rs.push_back(r);
+  rs = scene_rs;
+  rs.insert(rs.end(), object_rs.begin(), object_rs.end());
+  if (rs.empty())
+    throw RenderError(std::string("--routines: no scene routine (scene/naive/f64, scene/robust/f32, ...)") +
+                      (object_family ? " and no " + std::string(object_family->name()) +
+                                           " routine (the scene's one object's family) among them"
+                                     : " among them (routines of an object's family draw a scene of one object only)"));
+  std::vector<int> traversal_bit;
+  for (const Routine* r : rs) traversal_bit.push_back(figure_bit(*r, "traversal_miss"));
   std::error_code ec;
   std::filesystem::create_directories(opt.png_dir, ec);
   if (ec) throw RenderError("cannot make '" + opt.png_dir + "': " + ec.message());
@@ -305,12 +336,26 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
         for (int i = 0; i < W; ++i) {
           set_ray(c, pixel_ray(cam, i, j));
           Pixel& px = pixels[static_cast<std::size_t>(H - 1 - j) * W + i];  // row 0 of the image is the top
-          const CaseResult cr = evaluate_case(c, rs, opt.method, nullptr, exact::kNormal);
+          // The scene's oracle when a scene routine is drawn; else only the
+          // object's (a large mesh's oracle is the render's cost).
+          CaseResult cr;
+          int nearest = -1;
+          if (!scene_rs.empty()) {
+            cr = evaluate_case(c, scene_rs, opt.method, nullptr, exact::kNormal);
+            nearest = cr.exact64.as<SceneResult>().nearest;
+          }
+          if (!object_rs.empty()) {
+            CaseResult co = evaluate_case(c.as<SceneCase>().objects[0], object_rs, opt.method, nullptr, exact::kNormal);
+            if (scene_rs.empty()) {
+              nearest = co.exact64.has_t ? 0 : -1;
+              cr.exact64 = std::move(co.exact64);
+            }
+            for (auto& pr : co.per_routine) cr.per_routine.push_back(std::move(pr));
+          }
           const ExactAnswer& e = cr.exact64;
-          const auto& sr = e.as<SceneResult>();
           if (e.boundary) {
             px.exact = kWhite;
-          } else if (sr.nearest >= 0) {
+          } else if (nearest >= 0) {
             const Ray& r = c.as<SceneCase>().ray;
             double shade = 0.6;
             if (e.normal.has_normal) {
@@ -321,10 +366,11 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
               shade = 0.2 + 0.8 * std::fabs((n[0] * r.d[0] + n[1] * r.d[1] + n[2] * r.d[2]) / len);
               if (!std::isfinite(shade)) shade = 0.6;  // a direction too long for its square in double
             }
-            px.exact = scaled(kPalette[sr.nearest % 7], shade);
+            px.exact = scaled(kPalette[nearest % 7], shade);
           }
-          for (const auto& pr : cr.per_routine) {
-            px.cls.push_back(classify_pixel(pr.outcome));
+          for (std::size_t k = 0; k < cr.per_routine.size(); ++k) {
+            const auto& pr = cr.per_routine[k];
+            px.cls.push_back(classify_pixel(pr.outcome, traversal_bit[k]));
             const bool measured = pr.outcome.cls == Outcome::strict && !pr.outcome.misclassified() && pr.outcome.has_error;
             px.bits.push_back(measured ? static_cast<float>(pr.outcome.err.bits) : NAN);
           }
@@ -355,8 +401,29 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
   for (std::size_t k = 0; k < rs.size(); ++k) {
     const Routine& r = *rs[k];
     const int p = precision_of(r.type);
-    Image im(3 * pw + 4 * gap, H + 2 * gap + band);
-    long counts[8] = {0};
+    std::vector<PixelClass> shown;  // the legend's classes, this routine's
+    if (traversal_bit[k] >= 0) shown.push_back(PixelClass::traversal_miss);
+    for (PixelClass c : {PixelClass::false_hit, PixelClass::false_miss, PixelClass::wrong_object, PixelClass::wrong_root,
+                         PixelClass::boundary, PixelClass::fault, PixelClass::invalid})
+      if (c != PixelClass::wrong_object || r.family == &SceneCase::family()) shown.push_back(c);
+    auto label_of = [](PixelClass c) {
+      std::string label = to_string(c);
+      std::replace(label.begin(), label.end(), '_', ' ');
+      return label;
+    };
+    // The legend's rows, wrapped at the image's width (each entry a 10-pixel
+    // swatch, its label and a gap).
+    const int iw = 3 * pw + 4 * gap;
+    std::vector<std::pair<int, int>> at;  // x, row
+    for (int x = gap, row = 0; PixelClass c : shown) {
+      const int need = 14 + 8 * static_cast<int>(label_of(c).size()) + 10;
+      if (x > gap && x + need > iw) x = gap, ++row;
+      at.emplace_back(x, row);
+      x += need;
+    }
+    const int rows = at.empty() ? 1 : at.back().second + 1;
+    Image im(iw, H + 2 * gap + band + 14 * (rows - 1));
+    long counts[9] = {0};
     double bits_sum = 0, bits_max = 0;
     long measured = 0;
     for (int y = 0; y < H; ++y)
@@ -388,26 +455,26 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
       im.text(std::clamp(tx - lw / 2, bx, bx + bw - lw), ly + 16, lab, {200, 200, 200});
     }
     im.text(bx - 8 * 14, ly + 16, "BITS OF ERROR", {200, 200, 200});
-    int lx = gap;
-    for (PixelClass c : {PixelClass::false_hit, PixelClass::false_miss, PixelClass::wrong_object, PixelClass::wrong_root,
-                         PixelClass::boundary, PixelClass::fault, PixelClass::invalid}) {
-      im.rect(lx, ly + 36, 10, 10, class_colour(c));
-      std::string label = to_string(c);
-      std::replace(label.begin(), label.end(), '_', ' ');
-      lx = im.text(lx + 14, ly + 36, label, {200, 200, 200}) + 10;
+    for (std::size_t q = 0; q < shown.size(); ++q) {
+      const int lrow = ly + 36 + 14 * at[q].second;
+      im.rect(at[q].first, lrow, 10, 10, class_colour(shown[q]));
+      im.text(at[q].first + 14, lrow, label_of(shown[q]), {200, 200, 200});
     }
     const std::string file = file_part(scene.name) + "__" + file_part(r.name) + ".png";
     if (auto e = write_png(im, (std::filesystem::path(opt.png_dir) / file).string()); !e.empty()) throw RenderError(e);
     json jr = {{"routine", r.name}, {"png", file}};
     for (int c = 0; c < 8; ++c) jr["pixels"][to_string(static_cast<PixelClass>(c))] = counts[c];
+    if (traversal_bit[k] >= 0) jr["pixels"]["traversal_miss"] = counts[static_cast<int>(PixelClass::traversal_miss)];
     jr["bits"] = {{"measured", measured},
                   {"mean", measured ? json(bits_sum / measured) : json(nullptr)},
                   {"max", measured ? json(bits_max) : json(nullptr)}};
     out["routines"].push_back(jr);
-    log << "  " << r.name << ": " << counts[static_cast<int>(PixelClass::false_hit)] << " false hits, "
-        << counts[static_cast<int>(PixelClass::false_miss)] << " false misses, "
-        << counts[static_cast<int>(PixelClass::wrong_object)] << " wrong objects, "
-        << counts[static_cast<int>(PixelClass::wrong_root)] << " wrong roots, "
+    log << "  " << r.name << ": ";
+    if (traversal_bit[k] >= 0) log << counts[static_cast<int>(PixelClass::traversal_miss)] << " traversal misses, ";
+    log << counts[static_cast<int>(PixelClass::false_hit)] << " false hits, "
+        << counts[static_cast<int>(PixelClass::false_miss)] << (traversal_bit[k] >= 0 ? " other" : "") << " false misses, ";
+    if (r.family == &SceneCase::family()) log << counts[static_cast<int>(PixelClass::wrong_object)] << " wrong objects, ";
+    log << counts[static_cast<int>(PixelClass::wrong_root)] << " wrong roots, "
         << counts[static_cast<int>(PixelClass::boundary)] << " boundary of " << W * H << " pixels -> " << file << "\n";
   }
   return out;

@@ -37,7 +37,9 @@ struct RenderOptions {
 nlohmann::json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& log);
 
 // The pixel classes, as the error maps colour them.
-enum class PixelClass { correct, boundary, false_hit, false_miss, wrong_object, wrong_root, fault, invalid };
+// traversal_miss: a BVH routine's box test rejected the ray where its
+// triangle test hits (the mesh family's traversal_miss figure).
+enum class PixelClass { correct, boundary, false_hit, false_miss, wrong_object, wrong_root, fault, invalid, traversal_miss };
 const char* to_string(PixelClass c);
 
 }  // namespace graze

@@ -367,6 +367,100 @@ Case mesh_seams(Rng& g) {
   return c;
 }
 
+// ---------------------------------------------------------------- mesh/node-faces
+
+// Axis-aligned quads (each split into two triangles along a diagonal): a
+// flat grid, or a floor and a wall meeting along an edge. Every triangle's
+// bounds are flat on the grid's normal axis and touch their neighbours'
+// along the grid lines, so a BVH's nodes have faces exactly there — the
+// worst case of a slab test that is not widened (Ize 2013): a ray that
+// meets the mesh on or beside a grid line has its entry and exit on two
+// axes equal, or a hair apart, and the rounded slab distances decide which
+// node keeps the hit.
+struct QuadMesh {
+  std::vector<V> v;
+  std::vector<std::array<long long, 3>> t;
+  std::map<std::array<double, 3>, long long> index;
+  long long at(V p) {
+    auto [it, fresh] = index.emplace(p, static_cast<long long>(v.size()));
+    if (fresh) v.push_back(p);
+    return it->second;
+  }
+  // The quad a, a + u, a + u + w, a + w, split along its diagonal 0–2 or 1–3.
+  void quad(V a, V u, V w, bool other_diagonal) {
+    const long long p0 = at(a), p1 = at(add(a, u)), p2 = at(add(add(a, u), w)), p3 = at(add(a, w));
+    if (other_diagonal) {
+      t.push_back({p0, p1, p3});
+      t.push_back({p1, p2, p3});
+    } else {
+      t.push_back({p0, p1, p2});
+      t.push_back({p0, p2, p3});
+    }
+  }
+};
+
+// A coordinate cycle: (x, y, z) → (y, z, x) r times, so each axis is the
+// flat one in turn.
+V cycle(V p, int r) {
+  for (int i = 0; i < r; ++i) p = {p[2], p[0], p[1]};
+  return p;
+}
+
+Case mesh_node_faces(Rng& g) {
+  const bool fold = g.below(3) == 0;  // a floor and a wall; else a flat grid
+  const int r = static_cast<int>(g.below(3));
+  const int n = static_cast<int>(g.range(2, 8)), m = static_cast<int>(g.range(2, 8));
+  const double s = std::ldexp(1.0, -static_cast<int>(g.range(0, 3)));  // the spacing: 1 .. 1/8
+  const double x0 = g.range(-8, 8) * 0.125, y0 = g.range(-8, 8) * 0.125, c = fine(g);
+  QuadMesh q;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j)
+      q.quad({x0 + i * s, y0 + j * s, c}, {s, 0, 0}, {0, s, 0}, g.coin());
+  const double xe = x0 + n * s;  // the fold's edge: x = xe, z = c
+  if (fold)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < 2; ++k) q.quad({xe, y0 + j * s, c + k * s}, {0, s, 0}, {0, 0, s}, g.coin());
+  // The target: on a grid line (or the fold's edge), 2^-k of the spacing
+  // beside it (k = 1..52) or exactly on it (k = 0), a sixteenth-step along it.
+  const long k = g.below(4) == 0 ? 0 : g.range(1, 52);
+  const double along = y0 + (static_cast<double>(g.below(static_cast<std::uint64_t>(m))) + g.range(1, 15) / 16.0) * s;
+  V P;
+  if (fold && g.coin()) {
+    P = {xe, along, c};
+    if (k) {  // onto the floor or up the wall
+      const double off = std::ldexp(s, -static_cast<int>(k));
+      if (g.coin()) P[0] = xe - off; else P[2] = c + off;
+    }
+  } else {
+    const int line = static_cast<int>(g.range(1, n - 1));  // an interior line x = x0 + line·s
+    P = {x0 + line * s, along, c};
+    if (k) P[0] += g.sign() * std::ldexp(s, -static_cast<int>(k));
+  }
+  if (g.coin()) {  // or the same along the other axis: the line y = y0 + j·s
+    const double across = x0 + (static_cast<double>(g.below(static_cast<std::uint64_t>(n))) + g.range(1, 15) / 16.0) * s;
+    if (!fold || P[2] == c) {
+      const int line = static_cast<int>(g.range(1, m - 1));
+      P = {across, y0 + line * s, c};
+      if (k) P[1] += g.sign() * std::ldexp(s, -static_cast<int>(k));
+    }
+  }
+  // The eye: on the grid side of the plane (for the fold, in front of both
+  // faces), 2^j away (j = 0..12), on a 2^-15 grid so that d = P − o is exact
+  // when P is on a grid line.
+  const double dist = std::ldexp(1.0, static_cast<int>(g.range(0, 12)));
+  auto coord = [&](double lo, double hi) { return std::round(g.uniform(lo, hi) * 32768.0) / 32768.0; };
+  V o = {coord(x0 - dist, xe + dist), coord(y0 - dist, y0 + m * s + dist), c + coord(dist / 8, dist)};
+  if (fold) o[0] = std::min(o[0], xe - coord(dist / 8, dist));
+  else if (g.coin()) o[2] = c - (o[2] - c);  // from below
+  for (auto& vtx : q.v) vtx = cycle(vtx, r);
+  P = cycle(P, r);
+  o = cycle(o, r);
+  Case cs = mesh_case({o, sub(P, o)}, std::move(q.v), std::move(q.t));
+  cs.sweep_name = "offset_k";  // 0: exactly on a grid line; k: 2^-k of the spacing beside it
+  cs.sweep = static_cast<double>(k);
+  return cs;
+}
+
 // ---------------------------------------------------------------- mesh/file
 
 // A ray exactly through P: d0 = −u ⊙ P with u in [1/8, 1] (or, one time in
@@ -490,6 +584,10 @@ std::vector<Generator> mesh_generators() {
        "split quads, closed vertex fans, tessellated spheres; rays exactly through shared edges and vertices, "
        "and 1-4 ulps off",
        mesh_seams},
+      {"mesh/node-faces", &MeshCase::family(),
+       "axis-aligned split quads (a flat grid, or a floor meeting a wall): rays exactly on the grid lines where a "
+       "BVH's flat node boxes touch, and 2^-k (k = 1..52) of the spacing beside them; sweep offset_k (0: on a line)",
+       mesh_node_faces},
   };
 }
 

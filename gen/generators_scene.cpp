@@ -381,7 +381,10 @@ namespace {
 // A pixel of a built-in scene (any of them, at the origin or 2^k from it,
 // k = 0..40): the scenes `graze render` draws, as a campaign samples them.
 Case scene_pictures(Rng& g) {
-  const auto names = builtin_scene_names();
+  // The six scenes its summary names (the later ones are drawn, not sampled:
+  // a scene added to the list leaves this generator's cases as they are).
+  const auto all = builtin_scene_names();
+  const std::vector<std::pair<std::string, std::string>> names(all.begin(), all.begin() + 6);
   const std::string& n = names[g.below(names.size())].first;
   const long k = g.range(-1, 40);
   const BuiltinScene b = *builtin_scene(n, k < 0 ? std::nullopt : std::optional<int>(static_cast<int>(k)));
@@ -403,6 +406,8 @@ std::vector<std::pair<std::string, std::string>> builtin_scene_names() {
       {"box-edge-on", "a box turned 45 degrees, an edge towards the eye, the eye in its top face's plane"},
       {"torus", "a torus (R = 1, r = 0.4) seen from above its plane: the quartic's grazing silhouette and hole"},
       {"two-spheres", "two unit spheres 2^-20 apart: the nearest object decided by bits near their contact"},
+      {"symmetric-sphere", "the tessellated sphere, the eye in its symmetry planes x = 0 and y = 0: the middle pixel "
+                           "column's and row's rays lie in them, where a BVH's nodes have faces"},
   };
 }
 
@@ -423,6 +428,13 @@ std::optional<BuiltinScene> builtin_scene(const std::string& name, std::optional
   } else if (name == "tessellated-sphere") {
     b.objects.push_back(tessellated_sphere(at({0, 0, 0}), 1, 2));
     b.camera = axis_camera(at({0, 0, -4}), 3, 0x1p-7, 256, 192);
+  } else if (name == "symmetric-sphere") {
+    // The pixel centres of column 128 and row 96 are the eye's x and y, so
+    // their directions have an exact 0 component, and the eye lies in the
+    // planes x = 0 and y = 0 that hold vertices (the octahedron's own great
+    // circles): the faces of BVH nodes that split there.
+    b.objects.push_back(tessellated_sphere(at({0, 0, 0}), 1, 2));
+    b.camera = axis_camera(at({0, 0, -4}), 3, 0x1p-7, 257, 193);
   } else if (name == "wall") {
     b.objects.push_back(wall(at({-2, 0, 0}), {4, 0, 0}, {0, 0, 16}, 8));
     b.camera = axis_camera(at({0, 0.25, -1}), 1, 0x1p-7, 256, 192, -64);

@@ -207,6 +207,17 @@ using report_table::md_cell;
 // ---- error images (graze render's summaries)
 
 const char* const kPixelClasses[] = {"false_hit", "false_miss", "wrong_object", "wrong_root", "boundary", "fault", "invalid"};
+// A BVH routine's class, in a summary only for the routines that count it:
+// its column only where one of the scene's routines does.
+constexpr const char* kTraversalMiss = "traversal_miss";
+bool has_traversal(const json& render) {
+  for (const auto& x : render["routines"])
+    if (x["pixels"].contains(kTraversalMiss)) return true;
+  return false;
+}
+std::string pixel_cell(const json& x, const char* c, const char* absent) {
+  return x["pixels"].contains(c) ? std::to_string(x["pixels"].value(c, 0L)) : std::string(absent);
+}
 
 std::string base64(const std::string& bytes) {
   static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -232,16 +243,20 @@ void renders_html(std::ostream& h, const json& renders) {
   h << "<h2 id='images'>Error images</h2>\n<p class='note'>Built-in scenes drawn by <code>graze render</code>, one "
        "pixel ray each: per routine, the exact view (each object its colour, shaded by the exact normal; ties and "
        "boundaries white), the routine's error map (false hit red, false miss blue, wrong object magenta, wrong root "
-       "yellow, boundary grey, over the exact view in grey where it is right) and its bits of error on the hits it got "
-       "right (dark is good; the bar runs from 0 to the type's precision).</p>\n";
+       "yellow, boundary grey, over the exact view in grey where it is right; for a BVH routine, a traversal miss cyan: "
+       "a box on the ray's path rejected it where the triangle test alone hits) and its bits of error on the hits it "
+       "got right (dark is good; the bar runs from 0 to the type's precision).</p>\n";
   for (const auto& r : renders) {
     h << "<h3>" << html_escape(r.value("scene", std::string())) << "</h3>\n<p class='note'>"
       << html_escape(r.value("summary", std::string())) << " (" << r.value("width", 0) << " × " << r.value("height", 0)
       << " pixels)</p>\n<table><tr><th>routine</th>";
+    const bool traversal = has_traversal(r);
+    if (traversal) h << "<th>" << kTraversalMiss << "</th>";
     for (const char* c : kPixelClasses) h << "<th>" << html_escape(std::string(c)) << "</th>";
     h << "<th>bits mean</th><th>bits max</th></tr>\n";
     for (const auto& x : r["routines"]) {
       h << "<tr><td class='l'>" << html_escape(x.value("routine", std::string())) << "</td>";
+      if (traversal) h << "<td>" << pixel_cell(x, kTraversalMiss, "—") << "</td>";
       for (const char* c : kPixelClasses) h << "<td>" << x["pixels"].value(c, 0L) << "</td>";
       const json& b = x["bits"];
       h << "<td>" << (b["mean"].is_number() ? fmt("%.2f", b["mean"].get<double>()) : "—") << "</td><td>"
@@ -261,12 +276,15 @@ void renders_markdown(std::ostream& md, const json& renders) {
   md << "## Error images\n\nPixels of each class per routine (`graze render`; the images are in the HTML report).\n\n";
   for (const auto& r : renders) {
     md << "### " << md_cell(r.value("scene", std::string())) << "\n\n| routine |";
+    const bool traversal = has_traversal(r);
+    if (traversal) md << " " << kTraversalMiss << " |";
     for (const char* c : kPixelClasses) md << " " << c << " |";
     md << " bits mean |\n|---|";
-    for (std::size_t i = 0; i < std::size(kPixelClasses); ++i) md << "---|";
+    for (std::size_t i = 0; i < std::size(kPixelClasses) + traversal; ++i) md << "---|";
     md << "---|\n";
     for (const auto& x : r["routines"]) {
       md << "| `" << md_cell(x.value("routine", std::string())) << "` |";
+      if (traversal) md << " " << pixel_cell(x, kTraversalMiss, "—") << " |";
       for (const char* c : kPixelClasses) md << " " << x["pixels"].value(c, 0L) << " |";
       const json& b = x["bits"];
       md << " " << (b["mean"].is_number() ? fmt("%.2f", b["mean"].get<double>()) : "—") << " |\n";
@@ -715,7 +733,8 @@ rt::Table library_table(const LibraryRows& lr) {
   const auto& figs = lr.family ? lr.family->figures() : std::vector<Figure>{};
   t.head = {"routine", "strict", "misclassified (95% CI)", "false hit", "false miss"};
   for (const Figure& f : figs) t.head.push_back(figure_heading(f));
-  for (const char* h : {"bits mean", "max", "crashes", "timeouts", "fpenv", "outside contract"}) t.head.push_back(h);
+  for (const char* h : {"bits mean", "max", "crashes", "timeouts", "fpenv", "NaN answers", "outside contract"})
+    t.head.push_back(h);
   t.head_title.resize(t.head.size());
   t.head_title.back() = "cases outside the routine's stated contract (GRAZE_NO_INSIDE: rays from inside a solid; "
                         "GRAZE_CULL_BACK: first hits not on a front face; GRAZE_OUTSIDE_RANGE: beyond its working "
@@ -731,7 +750,8 @@ rt::Table library_table(const LibraryRows& lr) {
       for (const Figure& f : figs) row.cells.push_back(rt::number(figure_cell(r, f)));
       row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["mean"])));
       row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["max"])));
-      for (const char* k : {"crashes", "timeouts", "fpenv", "outside_contract"}) row.cells.push_back(rt::number(count_of(r, k)));
+      for (const char* k : {"crashes", "timeouts", "fpenv", "nan_answers", "outside_contract"})
+        row.cells.push_back(rt::number(count_of(r, k)));
       t.rows.push_back(std::move(row));
     }
   return t;
@@ -935,6 +955,7 @@ json load_renders(const std::string& dir, bool with_images, std::vector<std::str
       for (const auto& x : j.at("routines")) {
         json y = {{"routine", valid_utf8(x.at("routine").get<std::string>())}, {"pixels", json::object()}};
         for (const char* c : kPixelClasses) y["pixels"][c] = x.at("pixels").value(c, 0L);
+        if (x.at("pixels").contains(kTraversalMiss)) y["pixels"][kTraversalMiss] = x.at("pixels").value(kTraversalMiss, 0L);
         y["pixels"]["correct"] = x.at("pixels").value("correct", 0L);
         const json& b = x.at("bits");
         y["bits"] = {{"measured", b.value("measured", 0L)},

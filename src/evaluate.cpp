@@ -72,6 +72,18 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
     o.fault = a.fault;
   }
   o.fpenv = a.fpenv;
+  if (a.fault.empty() && a.applicable) {
+    switch (r.shape) {
+      case Shape::ray: o.nan_answer = a.hit && std::isnan(a.t); break;
+      case Shape::interval:
+        o.nan_answer = (a.inside && !r.first_surface) ? std::isnan(a.t1) : a.hit && std::isnan(a.t);
+        break;
+      case Shape::roots:
+        for (int i = 0; i < std::min(a.root_count, 2); ++i) o.nan_answer |= std::isnan(a.roots[i]);
+        break;
+      case Shape::expression: break;  // NaN can be the expression's exact value (a square root of a negative)
+    }
+  }
   o.iterations = a.iterations;
   judge_normal(r, seen, a, ex, o);
   return o;

@@ -186,7 +186,7 @@ struct Reason {
 };
 constexpr Reason kReasons[] = {
     {"crash", true, 0, false},     {"timeout", false, 1, false},      {"return:", true, 2, false},
-    {"fpenv:", true, 5, false},    {"false_hit", false, 20, true},    {"false_miss", false, 30, true},
+    {"fpenv:", true, 5, false},    {"nan_t", false, 6, false},        {"false_hit", false, 20, true},    {"false_miss", false, 30, true},
     {"wrong_root", false, 40, true}, {kErrorReason, false, 100, false},
 };
 constexpr int kFirstNonFaultRank = 5, kUnknownRank = 1000;
@@ -209,6 +209,7 @@ std::string failure_reason(const Family& family, const Outcome& o) {
   if (o.cls == Outcome::faulted) return o.fault;
   if (o.over_budget) return std::string(kOverBudgetReason);
   if (o.fpenv) return fpenv_reason(o.fpenv);
+  if (o.nan_answer) return "nan_t";
   // Neither misclassified nor with a figure: no reason (most outcomes; this
   // runs per routine and case).
   if (!o.misclassified() && !o.figures) return {};

@@ -52,6 +52,10 @@ struct Outcome {
   double normal_angle = 0, normal_ulps = 0;
   bool normal_flipped = false;
   unsigned fpenv = 0;         // the call left the floating-point environment changed (kFpenv* bits)
+  // The answer holds a NaN where it gives a number: a hit's t, an inside
+  // answer's exit t1, a root, an expression's value. A finding whatever the
+  // exact answer (a renderer compares it with nothing and keeps going).
+  bool nan_answer = false;
   // invalid because the exact oracle did not decide the case within the
   // campaign's --case-budget (exact/budget.hpp): no verdict, never a guess.
   bool over_budget = false;

@@ -361,14 +361,28 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
     if (auto o = settled_before_comparing(a, ex)) return *o;
     std::uint32_t figures = 0;
     const auto& m = ex.as<exact::MeshResult>();
-    // A BVH routine that took none of the triangles at the first hit where
-    // its own triangle test, alone, hits one of them (nearer than what it
-    // answered): a box on the ray's path rejected the ray there — a
-    // traversal miss.
-    if (r.leaf_test && m.hit && !ex.boundary &&
-        (!a.hit || std::find(m.first_hits.begin(), m.first_hits.end(), a.triangle) == m.first_hits.end()))
+    // A BVH routine that answered a miss, or a triangle away from the first
+    // hit (none of the triangles there, nor one sharing a vertex with them:
+    // the surface behind a hole), where its own triangle test, run on every
+    // triangle without the hierarchy, hits one nearer than what it answered:
+    // a box on the ray's path rejected the ray there — a traversal miss.
+    // (Every triangle, not only the exact first ones: beside a shared edge
+    // the test may put the hit in the neighbour, whose node is then the one
+    // that must keep the ray; and a hit on that neighbour is no hole.)
+    const auto& mc = c.as<MeshCase>();
+    auto at_first_hit = [&](int k) {
+      if (k < 0 || static_cast<std::size_t>(k) >= mc.triangles.size()) return false;
+      const auto& t = mc.triangles[static_cast<std::size_t>(k)];
       for (int f : m.first_hits) {
-        const long double s = r.leaf_test(c, f);
+        const auto& u = mc.triangles[static_cast<std::size_t>(f)];
+        for (long long x : t)
+          if (x == u[0] || x == u[1] || x == u[2]) return true;
+      }
+      return false;
+    };
+    if (r.leaf_test && m.hit && !ex.boundary && (!a.hit || !at_first_hit(a.triangle)))
+      for (std::size_t f = 0; f < mc.triangles.size(); ++f) {
+        const long double s = r.leaf_test(c, static_cast<int>(f));
         if (!std::isnan(s) && (!a.hit || s < a.t)) {
           figures |= 1u << kTraversalMiss;
           break;

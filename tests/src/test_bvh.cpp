@@ -6,7 +6,11 @@
 
 #include <string>
 
+#include <cmath>
+
+#include "exact/oracle.hpp"
 #include "float/bvh.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/evaluate.hpp"
 #include "src/families/mesh.hpp"
@@ -112,6 +116,113 @@ TEST(BvhJudgement, AMissOfTheBruteForceLoopIsNeverATraversalMiss) {
     const CaseResult cr = evaluate_case(c, {&r});
     EXPECT_NE(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "traversal_miss") << r.name;
   }
+}
+
+// Regression: mesh/node-faces:1:4823's ray meets the grid's f32 inputs
+// 2^-15 of the spacing beside a grid line, in triangle 88; the watertight
+// test on those f32 inputs puts the hit in the neighbour 106, whose leaf the
+// dividing slab test rejects. The triangle test alone hits (106), so the miss
+// is a traversal miss; the judgement first asked only about the exact first
+// triangles (88, which the test misses) and filed it as the test's own. (A
+// generated case: 80 vertices, 126 triangles, pinned by the generator's
+// determinism test.)
+TEST(BvhJudgement, AHitTheTriangleTestPutsInTheNeighbourIsATraversalMissToo) {
+  const auto* g = gen::find_generator("mesh/node-faces");
+  ASSERT_NE(g, nullptr);
+  const Case c = gen::generate(*g, 1, 4823);
+  const Routine& slab = named("mesh/bvh-slab-naive+watertight/f32");
+  const Routine& brute = named("mesh/watertight/f32");
+  const CaseResult cr = evaluate_case(c, {&slab, &brute});
+  ASSERT_EQ(cr.per_routine.size(), 2u);
+  EXPECT_FALSE(cr.per_routine[0].answer.hit);
+  EXPECT_TRUE(cr.per_routine[1].answer.hit);
+  EXPECT_EQ(cr.per_routine[1].answer.triangle, 106);
+  EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "traversal_miss");
+}
+
+// mesh/node-faces: every triangle lies in an axis plane (its three vertices
+// share a coordinate), so every leaf box is flat on that axis.
+TEST(MeshNodeFaces, EveryTriangleLiesInAnAxisPlane) {
+  const auto* g = gen::find_generator("mesh/node-faces");
+  ASSERT_NE(g, nullptr);
+  for (std::uint64_t i = 0; i < 300; ++i) {
+    const Case c = gen::generate(*g, 7, i);
+    const auto& m = c.as<MeshCase>();
+    for (const auto& t : m.triangles) {
+      const auto &a = m.vertices[static_cast<std::size_t>(t[0])], &b = m.vertices[static_cast<std::size_t>(t[1])],
+                 &d = m.vertices[static_cast<std::size_t>(t[2])];
+      bool flat = false;
+      for (int k = 0; k < 3; ++k) flat |= a[k] == b[k] && b[k] == d[k];
+      ASSERT_TRUE(flat) << "case " << i;
+    }
+  }
+}
+
+// Its rays with offset_k = 0 meet a grid line exactly: the exact first hit
+// is on an edge two triangles share (a seam), never inside one triangle.
+TEST(MeshNodeFaces, ARayOnAGridLineMeetsASharedEdge) {
+  const auto* g = gen::find_generator("mesh/node-faces");
+  ASSERT_NE(g, nullptr);
+  int on_line = 0;
+  for (std::uint64_t i = 0; i < 400; ++i) {
+    const Case c = gen::generate(*g, 7, i);
+    if (c.sweep != 0) continue;
+    ++on_line;
+    const ExactAnswer e = oracle(c, exact::kF64);
+    const auto& m = e.as<exact::MeshResult>();
+    ASSERT_TRUE(m.hit) << "case " << i;
+    EXPECT_GE(m.first_hits.size(), 2u) << "case " << i;
+  }
+  EXPECT_GT(on_line, 50);
+}
+
+// Ize's observation, as measured on mesh/node-faces (docs/concepts.md): the
+// reciprocal slab form of Williams et al. loses hits beside the flat nodes'
+// shared faces, and 1 ulp of widening on t1 (Ize's test) loses none of them.
+TEST(MeshNodeFaces, TheReciprocalFormLosesHitsThatOneUlpOfWideningKeeps) {
+  const auto* g = gen::find_generator("mesh/node-faces");
+  ASSERT_NE(g, nullptr);
+  const Routine& williams = named("mesh/bvh-williams+watertight/f32");
+  const Routine& ize = named("mesh/bvh-ize-1ulp+watertight/f32");
+  int lost = 0, lost_widened = 0;
+  for (std::uint64_t i = 0; i < 3000; ++i) {
+    const CaseResult cr = evaluate_case(gen::generate(*g, 1, i), {&williams, &ize});
+    lost += failure_reason(MeshCase::family(), cr.per_routine[0].outcome) == "traversal_miss";
+    lost_widened += failure_reason(MeshCase::family(), cr.per_routine[1].outcome) == "traversal_miss";
+  }
+  EXPECT_GT(lost, 10);
+  EXPECT_EQ(lost_widened, 0);
+}
+
+// A routine's answer holding a NaN where it gives a number (a hit's t) is
+// counted and is a finding of its own, ranked after the faults and before
+// every misclassification, whatever the exact answer.
+TEST(NanAnswers, AHitWithANaNtIsAFindingOfItsOwn) {
+  const Case c = parse(R"({"kind":"mesh","ray":{"o":[0.25,0.5,-1],"d":[0,0,4]},)" + strip + "}");
+  Routine r = named("mesh/watertight/f64");
+  r.run_untransformed = nullptr;
+  r.run = [](const Case&) {
+    Answer a;
+    a.hit = true;
+    a.t = std::numeric_limits<long double>::quiet_NaN();
+    return a;
+  };
+  const CaseResult cr = evaluate_case(c, {&r});
+  EXPECT_TRUE(cr.per_routine[0].outcome.nan_answer);
+  EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "nan_t");
+  EXPECT_LT(reason_rank("nan_t"), reason_rank("false_hit"));
+  EXPECT_GT(reason_rank("nan_t"), reason_rank("timeout"));
+}
+
+// A miss is no NaN answer, whatever its unused t holds.
+TEST(NanAnswers, AMissWithANaNtIsNone) {
+  const Case c = parse(R"({"kind":"mesh","ray":{"o":[3,0.5,-1],"d":[0,0,1]},)" + strip + "}");
+  Routine r = named("mesh/watertight/f64");
+  r.run_untransformed = nullptr;
+  r.run = [](const Case&) { return Answer{}; };  // hit = false, t = NaN
+  const CaseResult cr = evaluate_case(c, {&r});
+  EXPECT_FALSE(cr.per_routine[0].outcome.nan_answer);
+  EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "");
 }
 
 }  // namespace

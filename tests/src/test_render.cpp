@@ -121,6 +121,67 @@ TEST(Render, ASceneFileIsDrawn) {
   EXPECT_LT(s["routines"][0]["bits"]["measured"].get<long>(), 64);
 }
 
+// A scene of one object is drawn by its family's routines too: a mesh
+// file's two triangles (a square facing the eye) by the watertight test,
+// judged on the mesh case itself, without a scene routine.
+TEST(Render, ASceneOfOneMeshIsDrawnByTheMeshRoutines) {
+  TempDir d;
+  {
+    std::ofstream m(d / "square.off");
+    m << "OFF\n4 2 0\n-2 -2 4\n2 -2 4\n2 2 4\n-2 2 4\n3 0 1 2\n3 0 2 3\n";
+    std::ofstream f(d / "square.json");
+    f << R"({"objects":[{"kind":"mesh","mesh_file":")" + d / "square.off" +
+             R"("}],"camera":{"eye":[0,0,0],"corner":[-1,-1,1],"right":[0.25,0,0],"up":[0,0.25,0],"width":8,"height":8}})";
+  }
+  const auto r = graze_command("render " + d / "square.json" + " --png " + d / "img" +
+                               " --routines mesh/watertight/f64 --json " + d / "s.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = read_json(d / "s.json");
+  ASSERT_EQ(s["routines"].size(), 1u);
+  EXPECT_EQ(s["routines"][0]["routine"], "mesh/watertight/f64");
+  // The pixel centres at ±1/8, ±3/8, ... of the screen at z = 1 are ±1/2,
+  // ±3/2, ±5/2, ±7/2 at z = 4: the middle 4 × 4 pixels hit the square
+  // [−2, 2]², whose border no centre meets.
+  EXPECT_EQ(s["routines"][0]["pixels"]["correct"], 64);
+  EXPECT_EQ(s["routines"][0]["bits"]["measured"], 16);
+  EXPECT_FALSE(s["routines"][0]["pixels"].contains("traversal_miss"));  // no BVH: no class
+}
+
+// Routines of another family than the one object's are refused by name.
+TEST(Render, RoutinesOfAnotherFamilyThanTheObjectsAreRefused) {
+  TempDir d;
+  const auto r = graze_command("render builtin:far-sphere --png " + d / "img" + " --routines mesh/watertight/f64");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no sphere routine"), std::string::npos) << r.err;
+}
+
+// The symmetric sphere's eye lies in the planes x = 0 and y = 0 that hold
+// the octahedron's great circles, and only its middle column's and row's
+// pixel rays have a zero direction component (the pixel centre at the
+// eye's x or y): the only rays on which a slab distance can be 0 · ∞. The
+// form of Williams et al., whose near and far planes follow the sign of
+// 1/d, loses hits there — at most those 257 + 193 − 1 pixels — and the
+// forms that test a zero component first, or widen by 2 ulps, lose none;
+// the triangle test alone loses none either.
+TEST(Render, TheSymmetricSpheresTraversalHolesAreOnItsZeroComponentRaysOnly) {
+  TempDir d;
+  const auto r = graze_command("render builtin:symmetric-sphere --png " + d / "img" +
+                               " --routines 'mesh/bvh-williams+watertight/f64,mesh/bvh-kay-kajiya+watertight/f64,"
+                               "mesh/bvh-ize-2ulp+watertight/f64,mesh/watertight/f64' --json " + d / "s.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = read_json(d / "s.json");
+  ASSERT_EQ(s["routines"].size(), 4u);
+  const auto& williams = s["routines"][0]["pixels"];
+  EXPECT_GT(williams["traversal_miss"].get<long>(), 0);
+  EXPECT_LE(williams["traversal_miss"].get<long>(), 257 + 193 - 1);
+  EXPECT_EQ(s["routines"][1]["pixels"]["traversal_miss"], 0);
+  EXPECT_EQ(s["routines"][2]["pixels"]["traversal_miss"], 0);
+  EXPECT_EQ(s["routines"][3]["pixels"]["false_miss"], 0);
+  long total = 0;
+  for (const auto& [k, v] : williams.items()) total += v.get<long>();
+  EXPECT_EQ(total, 257 * 193);
+}
+
 // The report shows a folder's images (inlined) and leaves out a summary
 // whose image name leaves the folder, saying so.
 TEST(Render, TheReportInlinesImagesAndRefusesPathsOutOfTheFolder) {

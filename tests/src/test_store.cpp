@@ -252,7 +252,7 @@ TEST(StoreVersions, AFormat1StoreReadsAsGraze01ReadIt) {
       if (j.contains("rate") && j.contains("hi") && j["rate"] == 1.0) j["hi"] = 1.0;
       // Counters graze 0.1 did not have (audited code's faults) read as 0.
       if (j.contains("routine") && j.contains("misclassified"))
-        for (const char* k : {"crashes", "timeouts", "bad_returns", "fpenv", "over_budget", "outside_contract"})
+        for (const char* k : {"crashes", "timeouts", "bad_returns", "fpenv", "nan_answers", "over_budget", "outside_contract"})
           if (!j.contains(k)) j[k] = 0;
       // A mesh routine's double reports (both triangles at an edge without a
       // parity contract), split from double hits since: none in graze 0.1,
