@@ -92,7 +92,8 @@ add_library(graze_exact STATIC
   exact/affine.cpp
   exact/real.cpp
   exact/filter.cpp
-  exact/predicates.cpp)
+  exact/predicates.cpp
+  exact/point_in_polygon.cpp)
 add_library(graze::exact ALIAS graze_exact)
 # The filters' error-free products (exact/filter.hpp: 2Prod) by one fused
 # multiply-add where the machine that builds graze has the instruction (it
@@ -138,6 +139,7 @@ add_library(graze_model STATIC
   src/families/mesh.cpp
   src/families/polyhedron.cpp
   src/families/box.cpp
+  src/families/point_in_polygon.cpp
   src/families/plane.cpp
   src/families/scene.cpp
   src/families/spawn.cpp
@@ -159,6 +161,7 @@ add_library(graze_gen STATIC
   gen/generators_polygon.cpp
   gen/generators_polyhedron.cpp
   gen/generators_box.cpp
+  gen/generators_pip.cpp
   gen/generators_plane.cpp
   gen/generators_scene.cpp
   gen/generators_implicit.cpp

@@ -112,6 +112,8 @@ json replay(const Case& c, const std::vector<const Routine*>& all) {
       json roots = json::array();
       for (int i = 0; i < an.root_count; ++i) roots.push_back(hex_in(r.type, an.roots[i]));
       a["answer"] = roots;
+    } else if (r.shape == Shape::region) {
+      a["answer"] = an.on_boundary ? "boundary" : an.hit ? "inside" : "outside";
     } else if (r.shape == Shape::interval) {
       a["answer"] = !an.hit ? "miss" : an.inside ? "inside" : "hit";
       if (an.hit && !an.inside) a["t0"] = hex_in(r.type, an.t);

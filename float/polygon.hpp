@@ -15,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "float/point_in_polygon.hpp"
 #include "float/vec.hpp"
 
 namespace graze::fp {
@@ -164,11 +165,7 @@ inline std::optional<T> polygon_crossing(const Ray<T>& r, const Polygon<T>& v) {
   if (!hit) return std::nullopt;
   const auto [t, k, p] = *hit;
   bool in = false;
-  const std::size_t m = v.size();
-  for (std::size_t i = 0, j = m - 1; i < m; j = i++) {
-    const auto a = detail::drop(v[i], k), b = detail::drop(v[j], k);
-    if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
-  }
+  crossing_flips<T>(p, v.size(), [&, k = k](std::size_t i) { return detail::drop(v[i], k); }, in);
   return in ? std::optional<T>(t) : std::nullopt;
 }
 
@@ -180,16 +177,7 @@ inline std::optional<T> polygon_winding(const Ray<T>& r, const Polygon<T>& v) {
   if (!hit) return std::nullopt;
   const auto [t, k, p] = *hit;
   int wn = 0;
-  const std::size_t m = v.size();
-  for (std::size_t i = 0; i < m; ++i) {
-    const auto a = detail::drop(v[i], k), b = detail::drop(v[(i + 1) % m], k);
-    const T left = (b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1]);
-    if (a[1] <= p[1]) {
-      if (b[1] > p[1] && left > T(0)) ++wn;
-    } else if (b[1] <= p[1] && left < T(0)) {
-      --wn;
-    }
-  }
+  winding_add<T>(p, v.size(), [&, k = k](std::size_t i) { return detail::drop(v[i], k); }, wn);
   return wn != 0 ? std::optional<T>(t) : std::nullopt;
 }
 
@@ -201,15 +189,8 @@ inline std::optional<T> polygon_edge_function(const Ray<T>& r, const Polygon<T>&
   const auto hit = detail::newell_plane_point(r, v);
   if (!hit) return std::nullopt;
   const auto [t, k, p] = *hit;
-  bool pos = false, neg = false;
-  const std::size_t m = v.size();
-  for (std::size_t i = 0; i < m; ++i) {
-    const auto a = detail::drop(v[i], k), b = detail::drop(v[(i + 1) % m], k);
-    const T e = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-    pos = pos || e > T(0);
-    neg = neg || e < T(0);
-  }
-  return (pos && neg) ? std::nullopt : std::optional<T>(t);
+  const bool in = edge_function_inside<T>(p, v.size(), [&, k = k](std::size_t i) { return detail::drop(v[i], k); });
+  return in ? std::optional<T>(t) : std::nullopt;
 }
 
 // ---------------------------------------------------------------- triangles

@@ -25,6 +25,7 @@ const std::vector<FamilyGenerators>& family_generators() {
       {"quadric", quadric_generators, nullptr},     {"plane", plane_generators, nullptr},
       {"polygon", polygon_generators, nullptr},     {"mesh", mesh_generators, mesh_with_argument},
       {"polyhedron", polyhedron_generators, nullptr}, {"box", box_generators, nullptr},
+      {"point-in-polygon", pip_generators, nullptr},
       {"implicit", implicit_generators, nullptr},
       {"scene", scene_generators, nullptr},         {"spawn", spawn_generators, nullptr},
   };

@@ -40,6 +40,7 @@ std::vector<Generator> polygon_generators();     // gen/generators_polygon.cpp
 std::vector<Generator> mesh_generators();        // gen/generators_polygon.cpp
 std::vector<Generator> polyhedron_generators();  // gen/generators_polyhedron.cpp
 std::vector<Generator> box_generators();         // gen/generators_box.cpp
+std::vector<Generator> pip_generators();         // gen/generators_pip.cpp
 std::vector<Generator> implicit_generators();    // gen/generators_implicit.cpp
 std::vector<Generator> scene_generators();       // gen/generators_scene.cpp
 std::vector<Generator> spawn_generators();       // gen/generators_scene.cpp

@@ -2,6 +2,7 @@
 // (only IEEE-exact operations, so that cases are the same on every machine).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -41,5 +42,41 @@ inline double ulp_step(double x, long n) {
 // sphere (rounded), scaled by r about centre. Closed: no border.
 // (gen/generators_polygon.cpp)
 void sphere_mesh(int levels, double r, V centre, std::vector<V>& vs, std::vector<std::array<long long, 3>>& ts);
+
+// ---- 2D: grid points, hulls and star-shaped rings (the polygon and
+// point-in-polygon generators)
+using P2 = std::array<double, 2>;
+
+inline double cross2(P2 o, P2 a, P2 b) { return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]); }
+
+// Convex hull of grid points (Andrew's monotone chain; exact on the grid).
+inline std::vector<P2> hull(std::vector<P2> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<P2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross2(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// Points sorted by angle around the origin (exact: half-plane, then cross
+// product): a simple, in general concave, polygon.
+inline std::vector<P2> star(std::vector<P2> p) {
+  auto half = [](P2 a) { return a[1] < 0 || (a[1] == 0 && a[0] < 0); };
+  std::sort(p.begin(), p.end(), [&](P2 a, P2 b) {
+    if (half(a) != half(b)) return half(a) < half(b);
+    return cross2({0, 0}, a, b) > 0;
+  });
+  return p;
+}
 
 }  // namespace graze::gen::geom

@@ -81,6 +81,7 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
       case Shape::roots:
         for (int i = 0; i < std::min(a.root_count, 2); ++i) o.nan_answer |= std::isnan(a.roots[i]);
         break;
+      case Shape::region:  // a location, no number
       case Shape::expression: break;  // NaN can be the expression's exact value (a square root of a negative)
     }
   }

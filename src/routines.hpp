@@ -34,6 +34,7 @@ enum class Shape {
   roots,       // the real roots of a quadratic (quadratic solvers)
   expression,  // one value of a fixed expression (Herbie's quadp, quadm)
   interval,    // miss, hit at t0 (leaving at t1), or inside (leaving at t1) — polyhedra
+  region,      // where a point lies: inside (hit), outside, or on the boundary (on_boundary) — point in polygon
 };
 
 struct Answer {
@@ -43,6 +44,7 @@ struct Answer {
   long double roots[2] = {0, 0};
   long double value = std::numeric_limits<long double>::quiet_NaN();  // expression
   bool inside = false;  // interval: the origin is inside (then t is unused)
+  bool on_boundary = false;  // region: the routine says the point is on the boundary (three-valued tests)
   long double t1 = std::numeric_limits<long double>::quiet_NaN();  // interval: where it leaves
   bool applicable = true;  // false: the routine does not apply to this case (slabs on a non-box)
   bool outside_range = false;  // the input is outside the routine's stated working range (GRAZE_OUTSIDE_RANGE)

@@ -4,6 +4,7 @@
 #include "src/families/implicit.hpp"
 #include "src/families/mesh.hpp"
 #include "src/families/plane.hpp"
+#include "src/families/point_in_polygon.hpp"
 #include "src/families/polygon.hpp"
 #include "src/families/polyhedron.hpp"
 #include "src/families/quadratic.hpp"
@@ -20,6 +21,7 @@ const std::vector<const Family*>& families() {
       &QuadraticCase::family(), &SphereCase::family(),  &QuadricCase::family(),
       &PolygonCase::family(),   &MeshCase::family(),    &PolyhedronCase::family(), &BoxCase::family(),
       &PlaneCase::family(),     &ImplicitCase::family(), &SceneCase::family(), &SpawnCase::family(),
+      &PointInPolygonCase::family(),
   };
   return all;
 }

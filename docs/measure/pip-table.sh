@@ -1,0 +1,25 @@
+#!/bin/sh
+# docs/measure/pip-table.sh — the point-in-polygon family's table of
+# docs/concepts.md: each routine's misclassified cases of its strict ones
+# (for a two-valued test the boundary points are not judged; for
+# Hormann–Agathos, three-valued, they are: a wrong boundary answer counts)
+# on each generator.
+# Usage: docs/measure/pip-table.sh [BUILD] [COUNT]
+set -eu
+default_count=20000
+. "$(dirname "$0")/common.sh"
+gens="uniform edges level beside holes gis spikes"
+run_each point-in-polygon 'point-in-polygon/*' "$gens"
+python3 - "$(dirname "$0")" "$out" $gens <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+from tables import grid, load
+d, gens = sys.argv[2], sys.argv[3:]
+runs = {g: load(d, g) for g in gens}
+def cell(r):
+    if r is None or r["strict"] == 0:
+        return "—"
+    m = r["misclassified"]
+    return f"{m} of {r['strict']}" if m == 0 else f"**{m}** of {r['strict']}"
+grid(runs, gens, cell, heading=lambda g: f"`{g}`")
+PY

@@ -1,0 +1,282 @@
+// src/families/point_in_polygon.cpp — the point-in-polygon family, whole: a
+// 2D point against an outer ring and its holes.
+//
+//   case      {"kind":"point-in-polygon","point":[x,y],"polygon":[[x,y],…],
+//             "holes":[[[x,y],…],…],"rule":"even-odd"|"nonzero"} (rings
+//             closed implicitly; holes and rule optional: without a rule the
+//             rings must be simple and not meet, and even-odd holds)
+//   oracle    exact::point_in_polygon (exact/point_in_polygon.cpp): the
+//             crossing and winding numbers from exact orientation signs
+//   routines  float/point_in_polygon.hpp (the polygon family's ring tests,
+//             Hormann–Agathos, the angle sum)
+//   judgement inside/outside against the exact location; a point on the
+//             boundary is boundary for a two-valued test and judged for a
+//             three-valued one (which must say boundary)
+//   generators gen/generators_pip.cpp
+#include "src/families/point_in_polygon.hpp"
+
+#include <cmath>
+
+#include "float/point_in_polygon.hpp"
+#include "src/case_fields.hpp"
+#include "src/families/adapters.hpp"
+#include "src/judgement.hpp"
+
+namespace graze {
+
+std::vector<exact::PipRing> PointInPolygonCase::rings() const {
+  std::vector<exact::PipRing> r;
+  r.reserve(1 + holes.size());
+  r.push_back(polygon);
+  for (const auto& h : holes) r.push_back(h);
+  return r;
+}
+
+namespace {
+
+using nlohmann::json;
+
+// Routine::param bits: correct on one convex ring only (judged there
+// alone); three-valued (says boundary).
+constexpr int kConvexOnly = 1, kThreeValued = 2;
+
+// Outcome::figures bits, in the order of figures().
+enum : std::size_t { kMissedBoundary, kFalseBoundary };
+
+// What the oracle keeps beyond ExactAnswer's common terms.
+struct PipDetail {
+  exact::PointInPolygonResult r;
+  bool convex = false;  // one simple ring, no holes, convex
+};
+
+struct PipFields {
+  template <class V, class C> static void visit(V& v, C& c) {
+    v.numbers("point", c.point);
+    v.rows("polygon", c.polygon, fields::Search::fixed);
+  }
+};
+
+const char* rule_name(exact::PipRule r) { return r == exact::PipRule::nonzero ? "nonzero" : "even-odd"; }
+
+class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFields, Family> {
+  using Base = FieldFamily<PointInPolygonCase, PipFields, Family>;
+
+ public:
+  std::string_view name() const override { return "point-in-polygon"; }
+  std::string grazing_axis() const override {
+    return "|grazing|: the nearest edge's distance over the longest edge (negative inside)";
+  }
+
+  // The fields visit() cannot say: holes (rings of rows) and the rule.
+  std::any read(const json& obj) const override {
+    auto c = std::any_cast<PointInPolygonCase>(Base::read(obj));
+    if (obj.contains("holes")) {
+      const json& h = obj["holes"];
+      if (!h.is_array()) throw FieldError("holes", "expected an array of rings [[[x,y],...],...]");
+      for (std::size_t i = 0; i < h.size(); ++i) {
+        const std::string k = "holes[" + std::to_string(i) + "]";
+        c.holes.push_back(fields::number_rows<2>(h[i], k));
+      }
+    }
+    if (obj.contains("rule")) {
+      const json& r = obj["rule"];
+      if (r == "even-odd") c.rule = exact::PipRule::even_odd;
+      else if (r == "nonzero") c.rule = exact::PipRule::nonzero;
+      else throw FieldError("rule", "expected \"even-odd\" or \"nonzero\"");
+    }
+    return c;
+  }
+  void write(const Case& c, json& j) const override {
+    Base::write(c, j);
+    const auto& p = c.as<PointInPolygonCase>();
+    if (!p.holes.empty()) {
+      json h = json::array();
+      for (const auto& ring : p.holes) {
+        json r = json::array();
+        for (const auto& v : ring) r.push_back(fields::hex_array(v));
+        h.push_back(std::move(r));
+      }
+      j["holes"] = std::move(h);
+    }
+    if (p.rule) j["rule"] = rule_name(*p.rule);
+  }
+  std::string validate(const Case& c) const override {
+    if (std::string e = Base::validate(c); !e.empty()) return e;
+    const auto& p = c.as<PointInPolygonCase>();
+    for (std::size_t i = 0; i < p.holes.size(); ++i)
+      for (std::size_t j = 0; j < p.holes[i].size(); ++j)
+        for (double x : p.holes[i][j])
+          if (!std::isfinite(x))
+            return "field \"holes[" + std::to_string(i) + "][" + std::to_string(j) + "]\": not finite (NaN or infinity)";
+    return exact::rings_error(p.rings(), !p.rule);
+  }
+  Case rounded_to_float(const Case& c) const override {
+    Case r = Base::rounded_to_float(c);
+    for (auto& ring : r.as<PointInPolygonCase>().holes)
+      for (auto& v : ring)
+        for (double& x : v) x = static_cast<double>(static_cast<float>(x));
+    return r;
+  }
+  std::vector<double*> geometry(Case& c) const override {
+    auto v = Base::geometry(c);
+    for (auto& ring : c.as<PointInPolygonCase>().holes)
+      for (auto& p : ring)
+        for (double& x : p) v.push_back(&x);
+    return v;
+  }
+
+  ExactAnswer oracle(const Case& c, unsigned, exact::Method) const override {
+    const auto& p = c.as<PointInPolygonCase>();
+    ExactAnswer e;
+    const auto rings = p.rings();
+    // The f32 roundings of a valid case may not be one (two vertices
+    // rounded together, an edge moved across another).
+    if (std::string why = exact::rings_error(rings, !p.rule); !why.empty()) {
+      e.valid = false;
+      e.error = why;
+      e.verdict = "invalid";
+      return e;
+    }
+    PipDetail d;
+    d.r = exact::point_in_polygon(p.point, rings, p.fill());
+    d.convex = !p.rule && p.holes.empty() && exact::ring_turns_one_way(p.polygon);
+    e.verdict = exact::to_string(d.r.location);
+    e.boundary = d.r.location == exact::PipLocation::boundary;
+    e.grazing = d.r.grazing;
+    e.detail = d;
+    return e;
+  }
+  void classify(const ExactAnswer& e, json& j) const override {
+    if (!e.detail.has_value()) return;
+    const auto& d = e.as<PipDetail>();
+    if (d.r.location == exact::PipLocation::boundary) {
+      j["on"] = exact::to_string(d.r.on);
+      j["ring"] = d.r.ring == 0 ? json("polygon") : json("holes[" + std::to_string(d.r.ring - 1) + "]");
+      j["index"] = d.r.index;
+    } else {
+      j["winding"] = d.r.winding;
+      j["crossings"] = d.r.crossings;
+    }
+    j["convex"] = d.convex;
+  }
+
+  void add_routines(std::vector<Routine>& out) const override {
+    // Each routine reads the rings through an accessor that rounds a
+    // vertex to its type as it reads it.
+    auto add = [&](const std::string& variant, const std::string& summary, int param, auto test) {
+      each_type([&]<class T>() {
+        out.push_back(make_routine<T>(
+            *this, variant, Shape::region, summary,
+            [test](const Case& c) {
+              const auto& p = c.as<PointInPolygonCase>();
+              const fp::P2<T> q{static_cast<T>(p.point[0]), static_cast<T>(p.point[1])};
+              return test.template operator()<T>(q, p);
+            },
+            param));
+      });
+    };
+    auto ring_at = []<class T>(const std::vector<std::array<double, 2>>& ring) {
+      return [&ring](std::size_t i) { return fp::P2<T>{static_cast<T>(ring[i][0]), static_cast<T>(ring[i][1])}; };
+    };
+    auto each_ring = [](const PointInPolygonCase& p, auto f) {
+      f(p.polygon);
+      for (const auto& h : p.holes) f(h);
+    };
+    auto inside_by = [](const PointInPolygonCase& p, int winding) {
+      return p.fill() == exact::PipRule::nonzero ? winding != 0 : (winding % 2) != 0;
+    };
+    add("crossing", "Franklin's pnpoly: the even-odd crossing number, half-open rule, one division an edge (even-odd only)",
+        0, [=]<class T>(const fp::P2<T>& q, const PointInPolygonCase& p) {
+          if (p.fill() != exact::PipRule::even_odd) return adapt::not_applicable();
+          bool in = false;
+          each_ring(p, [&](const auto& ring) { fp::crossing_flips<T>(q, ring.size(), ring_at.template operator()<T>(ring), in); });
+          Answer a;
+          a.hit = in;
+          return a;
+        });
+    add("winding", "Sunday's winding number: isLeft cross products, no division (the rule from its parity or value)", 0,
+        [=]<class T>(const fp::P2<T>& q, const PointInPolygonCase& p) {
+          int wn = 0;
+          each_ring(p, [&](const auto& ring) { fp::winding_add<T>(q, ring.size(), ring_at.template operator()<T>(ring), wn); });
+          Answer a;
+          a.hit = inside_by(p, wn);
+          return a;
+        });
+    add("hormann-agathos", "Hormann-Agathos 2001, Algorithm 7: the winding number with the boundary detected (three-valued)",
+        kThreeValued, [=]<class T>(const fp::P2<T>& q, const PointInPolygonCase& p) {
+          int wn = 0;
+          bool off = true;
+          each_ring(p, [&](const auto& ring) {
+            if (off) off = fp::hormann_agathos_add<T>(q, ring.size(), ring_at.template operator()<T>(ring), wn);
+          });
+          Answer a;
+          a.on_boundary = !off;
+          a.hit = off && inside_by(p, wn);
+          return a;
+        });
+    add("angle-sum", "the angle sum: atan2 of each edge's angle at the point, the winding number its sum over 2 pi", 0,
+        [=]<class T>(const fp::P2<T>& q, const PointInPolygonCase& p) {
+          int wn = 0;
+          each_ring(p, [&](const auto& ring) { wn += fp::angle_winding<T>(q, ring.size(), ring_at.template operator()<T>(ring)); });
+          Answer a;
+          a.hit = inside_by(p, wn);
+          return a;
+        });
+    add("edge-function", "the edge functions, all >= 0 or all <= 0 (closed half planes: convex rings only, judged there)",
+        kConvexOnly, [=]<class T>(const fp::P2<T>& q, const PointInPolygonCase& p) {
+          if (!p.holes.empty()) return adapt::not_applicable();
+          Answer a;
+          a.hit = fp::edge_function_inside<T>(q, p.polygon.size(), ring_at.template operator()<T>(p.polygon));
+          return a;
+        });
+  }
+
+  Outcome judge(const Routine& r, const Case&, const Answer& a, const ExactAnswer& ex, exact::Method) const override {
+    if (!a.applicable || !ex.valid || !ex.detail.has_value()) return Outcome{};  // invalid
+    const auto& d = ex.as<PipDetail>();
+    if ((r.param & kConvexOnly) && !d.convex) return Outcome{};  // outside what it is correct for: not judged
+    const bool three = r.param & kThreeValued;
+    Outcome o;
+    if (d.r.location == exact::PipLocation::boundary) {
+      if (!three) {
+        o.cls = Outcome::boundary;  // either answer is right
+        o.boundary_hit = a.hit;
+        return o;
+      }
+      o.cls = Outcome::strict;
+      if (!a.on_boundary) o.wrong_other = true, o.figures |= 1u << kMissedBoundary;
+      return o;
+    }
+    o.cls = Outcome::strict;
+    if (a.on_boundary) {
+      o.wrong_other = true;
+      o.figures |= 1u << kFalseBoundary;
+      return o;
+    }
+    const bool in = d.r.location == exact::PipLocation::inside;
+    o.false_hit = a.hit && !in;
+    o.false_miss = !a.hit && in;
+    return o;
+  }
+  const std::vector<Figure>& figures() const override {
+    // A three-valued routine's wrong boundary answers: misclassifications,
+    // reported after false "inside" and "outside" answers.
+    static const std::vector<Figure> f = {
+        {"missed_boundary", "missed_boundaries", "boundary points answered inside or outside (three-valued routines)", 32,
+         true, "", ""},
+        {"false_boundary", "false_boundaries", "points off the boundary answered boundary (three-valued routines)", 33,
+         true, "", ""},
+    };
+    return f;
+  }
+  bool counts(const Routine& r, const Figure&) const override { return (r.param & kThreeValued) != 0; }
+};
+
+}  // namespace
+
+const Family& PointInPolygonCase::family() {
+  static const PointInPolygonFamily f;
+  return f;
+}
+
+}  // namespace graze

@@ -1,0 +1,28 @@
+// src/families/point_in_polygon.hpp — the point-in-polygon family (a 2D
+// point against a ring and its holes: the inside test alone, as map, CAD,
+// game and GIS code calls it): its case struct. Everything else of the
+// family is in src/families/point_in_polygon.cpp.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "exact/point_in_polygon.hpp"
+#include "src/family.hpp"
+
+namespace graze {
+
+struct PointInPolygonCase {
+  std::array<double, 2> point{};
+  std::vector<std::array<double, 2>> polygon;               // the outer ring, closed implicitly
+  std::vector<std::vector<std::array<double, 2>>> holes;    // optional
+  // "rule": absent, the rings must be simple and the even-odd rule holds;
+  // given ("even-odd" or "nonzero"), the rings may self-intersect.
+  std::optional<exact::PipRule> rule;
+  exact::PipRule fill() const { return rule.value_or(exact::PipRule::even_odd); }
+  std::vector<exact::PipRing> rings() const;
+  static const Family& family();
+};
+
+}  // namespace graze
