@@ -187,6 +187,17 @@ std::string rings_error(const std::vector<PipRing>& rings, bool simple) {
     }
   }
   if (first != none) return why;
+  // Rings that do not meet are nested or apart: every hole must lie inside
+  // the outer ring and outside every other hole (a polygon with holes, as
+  // OGC's simple features define it), tested by its first vertex.
+  for (std::size_t k = 1; k < rings.size(); ++k) {
+    const PipPoint& v = rings[k][0];
+    if (point_in_polygon(v, {rings[0]}, PipRule::even_odd).location != PipLocation::inside)
+      return ring_name(k) + ": not inside the polygon (a hole lies inside the outer ring)";
+    for (std::size_t j = 1; j < rings.size(); ++j)
+      if (j != k && point_in_polygon(v, {rings[j]}, PipRule::even_odd).location == PipLocation::inside)
+        return ring_name(k) + ": inside " + ring_name(j) + " (holes may not nest)";
+  }
   return {};
 }
 

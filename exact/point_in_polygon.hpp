@@ -53,7 +53,8 @@ PointInPolygonResult point_in_polygon(const PipPoint& q, const std::vector<PipRi
 // `simple`: no two edges of the rings meet except consecutive edges of one
 // ring at their shared vertex, and those do not fold back over each other —
 // checked by a sweep in x (only edges whose x ranges overlap are compared);
-// the first offending pair in (ring, edge) order is named.
+// the first offending pair in (ring, edge) order is named; and every hole
+// lies inside the outer ring and outside the other holes.
 std::string rings_error(const std::vector<PipRing>& rings, bool simple);
 
 // Whether one ring (no holes) is convex: every turn of consecutive

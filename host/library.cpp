@@ -17,9 +17,14 @@ bool valid_name(const char* s) {
 
 
 std::string flags_problem(const Family& f, unsigned flags) {
+  constexpr unsigned kBoundary = GRAZE_BOUNDARY_CLOSED | GRAZE_BOUNDARY_OPEN | GRAZE_BOUNDARY_REPORTED;
   constexpr unsigned kKnown = GRAZE_THREAD_SAFE | GRAZE_REPORTS_HITS | GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE | GRAZE_PARITY |
-                             GRAZE_CULL_BACK;
+                             GRAZE_CULL_BACK | kBoundary;
   if (flags & ~kKnown) return "unknown flags " + std::to_string(flags & ~kKnown);
+  if ((flags & kBoundary) && f.name() != "point-in-polygon")
+    return "GRAZE_BOUNDARY_CLOSED, _OPEN and _REPORTED are for point-in-polygon routines only";
+  const unsigned b = flags & kBoundary;
+  if (b & (b - 1)) return "at most one of GRAZE_BOUNDARY_CLOSED, _OPEN and _REPORTED";
   if ((flags & GRAZE_PARITY) && !(flags & GRAZE_REPORTS_HITS)) return "GRAZE_PARITY is for mesh routines with GRAZE_REPORTS_HITS";
   if ((flags & GRAZE_NO_INSIDE) && !f.has_inside()) return "GRAZE_NO_INSIDE is for sphere, quadric, polyhedron and box routines";
   if ((flags & GRAZE_CULL_BACK) && !f.has_faces()) return "GRAZE_CULL_BACK is for mesh and polygon routines only";

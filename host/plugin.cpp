@@ -2,6 +2,7 @@
 // routines, the workers that run them (one per runner thread), batches,
 // deadlines, and the careful mode that finds the case a worker died on.
 #include "host/plugin.hpp"
+#include "src/families/point_in_polygon.hpp"
 
 #include <dlfcn.h>
 #include <malloc.h>
@@ -504,6 +505,7 @@ Routine routine_of(const TableInfo& t, std::size_t i, const std::string& path, c
   r.no_inside = (ri.flags & GRAZE_NO_INSIDE) != 0;
   r.parity = (ri.flags & GRAZE_PARITY) != 0;
   r.cull_back = (ri.flags & GRAZE_CULL_BACK) != 0;
+  r.param = point_in_polygon_param(ri.flags);
   r.plugin = path;
   // A sphere routine takes a centre and a radius, not the world quadric of
   // a transformed sphere.

@@ -67,7 +67,7 @@ void encode_answer(Out& o, const Answer& a, std::uint32_t seq, std::uint32_t ind
   r.index = index;
   r.fpenv = a.fpenv;
   r.hit = a.hit;
-  r.inside = a.inside;
+  r.inside = static_cast<std::uint8_t>((a.inside ? 1 : 0) | (a.on_boundary ? 2 : 0));
   r.applicable = a.applicable;
   r.outside_range = a.outside_range;
   r.root_count = a.root_count;
@@ -86,7 +86,8 @@ bool decode_answer(In& in, Answer& a, AnswerRecord& r) {
     return false;
   a = Answer{};
   a.fpenv = r.fpenv;
-  a.hit = r.hit, a.inside = r.inside, a.applicable = r.applicable, a.outside_range = r.outside_range != 0;
+  a.hit = r.hit, a.inside = (r.inside & 1) != 0, a.applicable = r.applicable, a.outside_range = r.outside_range != 0;
+  a.on_boundary = (r.inside & 2) != 0;
   a.root_count = r.root_count;
   a.triangle = r.triangle;
   a.t = r.t, a.t1 = r.t1, a.value = r.value, a.roots[0] = r.r0, a.roots[1] = r.r1;

@@ -61,5 +61,14 @@ endif()
 graze_library_plugin(cgal cgal_aabb/cgal_aabb.cpp)
 target_link_libraries(graze_cgal PRIVATE CGAL::CGAL)
 
+# Boost.Geometry (libboost-dev, header-only): within and covered_by, points in polygons.
+find_package(Boost 1.71 QUIET)
+if(Boost_FOUND)
+  graze_library_plugin(boost boost_geometry/boost_geometry.cpp)
+  target_link_libraries(graze_boost PRIVATE Boost::boost)
+else()
+  message(STATUS "graze: Boost not found (libboost-dev): no boost plugin")
+endif()
+
 set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
 message(STATUS "graze: library plugins: ${GRAZE_LIBRARY_PLUGINS}")

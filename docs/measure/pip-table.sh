@@ -3,13 +3,17 @@
 # docs/concepts.md: each routine's misclassified cases of its strict ones
 # (for a two-valued test the boundary points are not judged; for
 # Hormann–Agathos, three-valued, they are: a wrong boundary answer counts)
-# on each generator.
+# on each generator; with the library plugins of BUILD that have such
+# routines (CGAL's bounded_side_2, Boost.Geometry's within and covered_by),
+# each judged by the boundary contract it states.
 # Usage: docs/measure/pip-table.sh [BUILD] [COUNT]
 set -eu
 default_count=20000
 . "$(dirname "$0")/common.sh"
 gens="uniform edges level beside holes gis spikes"
-run_each point-in-polygon 'point-in-polygon/*' "$gens"
+set --
+for p in cgal boost; do [ -e "$build/plugins/$p.so" ] && set -- "$@" --plugin "$build/plugins/$p.so"; done
+run_each point-in-polygon 'point-in-polygon/*' "$gens" "$@"
 python3 - "$(dirname "$0")" "$out" $gens <<'PY'
 import sys
 sys.path.insert(0, sys.argv[1])

@@ -60,6 +60,21 @@
  *                 count is the number of terms (0 for the named shapes).
  *     returns 1 and sets *t (the first root t >= 0), 0 for a miss, or
  *     GRAZE_NOT_APPLICABLE (a routine for tori only returns it for the rest).
+ *   point-in-polygon
+ *               int f(const T point[2], const T *xy, const int *ring_sizes, int ring_count, int rule)
+ *                 xy: every ring's vertices as rows of x y, the outer ring
+ *                 first, then each hole, ring k of ring_sizes[k] vertices
+ *                 (closed implicitly: the first is not repeated); rule
+ *                 GRAZE_EVEN_ODD or GRAZE_NONZERO (the rings may then
+ *                 self-intersect);
+ *     returns GRAZE_HIT (inside), GRAZE_MISS (outside), GRAZE_BOUNDARY (on
+ *     an edge or at a vertex, for a routine with GRAZE_BOUNDARY_REPORTED) or
+ *     GRAZE_NOT_APPLICABLE (a rule or holes it does not handle). Its
+ *     contract on the boundary is a flag: GRAZE_BOUNDARY_CLOSED (a boundary
+ *     point is inside: Boost.Geometry's covered_by), GRAZE_BOUNDARY_OPEN (it
+ *     is outside: within) or GRAZE_BOUNDARY_REPORTED (it says
+ *     GRAZE_BOUNDARY); without one it promises nothing there and boundary
+ *     points are not judged.
  *   quadratic   int f(T a, T b, T c, T roots[2])
  *     returns the number of real roots (0, 1 or 2), smaller first.
  *   mesh        three functions, so that an acceleration structure is built
@@ -116,6 +131,14 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
 #define GRAZE_NO_INSIDE 8u
 #define GRAZE_PARITY 16u
 #define GRAZE_CULL_BACK 32u
+/* Points in polygons: the routine's answer on the boundary (at most one). */
+#define GRAZE_BOUNDARY_CLOSED 64u
+#define GRAZE_BOUNDARY_OPEN 128u
+#define GRAZE_BOUNDARY_REPORTED 256u
+
+/* Points in polygons: the fill rule argument. */
+#define GRAZE_EVEN_ODD 0
+#define GRAZE_NONZERO 1
 
 /* Implicit surfaces: the shape argument. */
 #define GRAZE_IMPLICIT_TERMS 0
@@ -127,6 +150,7 @@ typedef enum graze_scalar { GRAZE_F32 = 1, GRAZE_F64 = 2, GRAZE_F80 = 3 } graze_
 #define GRAZE_MISS 0
 #define GRAZE_HIT 1
 #define GRAZE_INSIDE 2
+#define GRAZE_BOUNDARY 3 /* points in polygons: on the boundary */
 #define GRAZE_NOT_APPLICABLE (-1)
 /* Any routine but the expression family's may also return
  * GRAZE_OUTSIDE_RANGE: the input is outside the working range the library
@@ -139,7 +163,8 @@ typedef void (*graze_function)(void); /* cast to the family's signature above */
 
 typedef struct graze_routine {
   const char *name;        /* the variant, [a-z0-9_-]+, e.g. "fast" */
-  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "box", "quadratic", "mesh", "implicit" */
+  const char *family;      /* "sphere", "quadric", "plane", "polygon", "polyhedron", "box", "quadratic", "mesh", "implicit",
+                              "point-in-polygon" */
   graze_scalar type;
   const char *description; /* one line: the formula and where it fails */
   unsigned flags;

@@ -53,6 +53,10 @@ class Table {
   template <class F> Table& implicit(const char* n, const char* desc, F f, unsigned flags = 0) {
     return each<F>(n, "implicit", desc, flags, f, Cast<F, SigImplicit>{});
   }
+  // int f(const T point[2], const T* xy, const int* ring_sizes, int ring_count, int rule) (graze/plugin.h)
+  template <class F> Table& point_in_polygon(const char* n, const char* desc, F f, unsigned flags = 0) {
+    return each<F>(n, "point-in-polygon", desc, flags, f, Cast<F, SigPointInPolygon>{});
+  }
   template <class F> Table& quadratic(const char* n, const char* desc, F f, unsigned flags = 0) {
     return each<F>(n, "quadratic", desc, flags, f, Cast<F, SigQuadratic>{});
   }
@@ -84,6 +88,7 @@ class Table {
   template <class T> using SigBox = int (*)(const T*, const T*, const T*, const T*, T*, T*);
   template <class T> using SigQuadratic = int (*)(T, T, T, T*);
   template <class T> using SigImplicit = int (*)(const T*, const T*, int, const T*, int, T*);
+  template <class T> using SigPointInPolygon = int (*)(const T*, const T*, const int*, int, int);
   // F as the family's function pointer for T, callable only where F converts.
   template <class F, template <class> class Sig>
   struct Cast {

@@ -16,11 +16,21 @@
 // largest (one subtraction and one division, in double, on CGAL's point).
 // Routines are f64. Left out: Epeck (exact constructions: graze's own
 // oracle is the exact answer), other primitives.
+//
+// Points in polygons: CGAL::bounded_side_2(begin, end, point, traits) on
+// each ring (ON_BOUNDED_SIDE, ON_BOUNDARY, ON_UNBOUNDED_SIDE: three-valued,
+// GRAZE_BOUNDARY_REPORTED), the rings composed as a polygon with holes is:
+// on any ring's boundary is boundary, else inside the outer ring and
+// outside every hole. bounded_side_2 wants a simple ring, so a case with a
+// fill rule (rings that may self-intersect) is not applicable. Kernels:
+// Simple_cartesian<T> in f32, f64 and f80 (its orientation a rounded
+// determinant) and Epick in f64 (exact predicates: it should score zero).
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/Polygon_2_algorithms.h>
 
 #include <cmath>
 #include <iterator>
@@ -83,6 +93,25 @@ void release(void* h) {
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Cartesian = CGAL::Simple_cartesian<double>;
 
+// The point against the rings by bounded_side_2 in kernel K.
+template <class K, class T>
+int bounded_side(const T* q, const T* xy, const int* sizes, int rings, int rule) {
+  if (rule != GRAZE_EVEN_ODD) return GRAZE_NOT_APPLICABLE;
+  using P = typename K::Point_2;
+  const P point(q[0], q[1]);
+  bool inside = false;
+  std::vector<P> ring;
+  for (int k = 0; k < rings; ++k) {
+    ring.clear();
+    for (int i = 0; i < sizes[k]; ++i, xy += 2) ring.emplace_back(xy[0], xy[1]);
+    const CGAL::Bounded_side b = CGAL::bounded_side_2(ring.begin(), ring.end(), point, K());
+    if (b == CGAL::ON_BOUNDARY) return GRAZE_BOUNDARY;
+    if (k == 0) inside = b == CGAL::ON_BOUNDED_SIDE;
+    else if (b == CGAL::ON_BOUNDED_SIDE) inside = false;
+  }
+  return inside ? GRAZE_HIT : GRAZE_MISS;
+}
+
 }  // namespace
 
 GRAZE_PLUGIN("cgal") {
@@ -99,4 +128,18 @@ GRAZE_PLUGIN("cgal") {
                return intersect<Cartesian>(h, o, d, t, f, hs, m, c);
              },
              [](void* h) { release<Cartesian>(h); }, flags);
+  const unsigned pip = GRAZE_THREAD_SAFE | GRAZE_BOUNDARY_REPORTED;
+  table.point_in_polygon("bounded-side-cartesian",
+                         "CGAL 5.5 bounded_side_2, Simple_cartesian<T> (rounded orientation); holes composed",
+                         [](const auto* q, const auto* xy, const int* n, int rings, int rule) {
+                           using T = std::remove_cv_t<std::remove_pointer_t<decltype(q)>>;
+                           return bounded_side<CGAL::Simple_cartesian<T>, T>(q, xy, n, rings, rule);
+                         },
+                         pip);
+  table.point_in_polygon("bounded-side-epick",
+                         "CGAL 5.5 bounded_side_2, Exact_predicates_inexact_constructions_kernel; holes composed",
+                         [](const double* q, const double* xy, const int* n, int rings, int rule) {
+                           return bounded_side<Epick, double>(q, xy, n, rings, rule);
+                         },
+                         pip);
 }

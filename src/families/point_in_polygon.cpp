@@ -20,9 +20,15 @@
 #include "float/point_in_polygon.hpp"
 #include "src/case_fields.hpp"
 #include "src/families/adapters.hpp"
+#include "src/families/plugin_calls.hpp"
 #include "src/judgement.hpp"
 
 namespace graze {
+
+int point_in_polygon_param(unsigned f) {
+  return (f & GRAZE_BOUNDARY_REPORTED ? kPipReported : 0) | (f & GRAZE_BOUNDARY_CLOSED ? kPipClosed : 0) |
+         (f & GRAZE_BOUNDARY_OPEN ? kPipOpen : 0);
+}
 
 std::vector<exact::PipRing> PointInPolygonCase::rings() const {
   std::vector<exact::PipRing> r;
@@ -36,9 +42,7 @@ namespace {
 
 using nlohmann::json;
 
-// Routine::param bits: correct on one convex ring only (judged there
-// alone); three-valued (says boundary).
-constexpr int kConvexOnly = 1, kThreeValued = 2;
+constexpr int kConvexOnly = kPipConvexOnly, kThreeValued = kPipReported;
 
 // Outcome::figures bits, in the order of figures().
 enum : std::size_t { kMissedBoundary, kFalseBoundary };
@@ -238,13 +242,15 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
     const bool three = r.param & kThreeValued;
     Outcome o;
     if (d.r.location == exact::PipLocation::boundary) {
-      if (!three) {
-        o.cls = Outcome::boundary;  // either answer is right
+      if (!(r.param & (kThreeValued | kPipClosed | kPipOpen))) {
+        o.cls = Outcome::boundary;  // no promise there: either answer is right
         o.boundary_hit = a.hit;
         return o;
       }
+      // Judged by its contract: boundary said, or inside (closed), or outside (open).
       o.cls = Outcome::strict;
-      if (!a.on_boundary) o.wrong_other = true, o.figures |= 1u << kMissedBoundary;
+      const bool kept = three ? a.on_boundary : (r.param & kPipClosed) ? a.hit && !a.on_boundary : !a.hit && !a.on_boundary;
+      if (!kept) o.wrong_other = true, o.figures |= 1u << kMissedBoundary;
       return o;
     }
     o.cls = Outcome::strict;
@@ -262,14 +268,58 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
     // A three-valued routine's wrong boundary answers: misclassifications,
     // reported after false "inside" and "outside" answers.
     static const std::vector<Figure> f = {
-        {"missed_boundary", "missed_boundaries", "boundary points answered inside or outside (three-valued routines)", 32,
-         true, "", ""},
+        {"missed_boundary", "missed_boundaries",
+         "boundary points answered against the routine's contract (three-valued: boundary; closed: inside; open: outside)",
+         32, true, "", ""},
         {"false_boundary", "false_boundaries", "points off the boundary answered boundary (three-valued routines)", 33,
          true, "", ""},
     };
     return f;
   }
-  bool counts(const Routine& r, const Figure&) const override { return (r.param & kThreeValued) != 0; }
+  bool counts(const Routine& r, const Figure& f) const override {
+    // missed_boundary for any boundary contract; false_boundary for a routine that says boundary
+    return f.name == "false_boundary" ? (r.param & kThreeValued) != 0 : (r.param & (kThreeValued | kPipClosed | kPipOpen)) != 0;
+  }
+
+  // int f(const T point[2], const T* xy, const int* ring_sizes, int ring_count, int rule):
+  // reals the point then every ring's vertices; integers the rule, then
+  // each ring's size.
+  bool plugin_encode(const Case& c, PluginCase& p) const override {
+    const auto& q = c.as<PointInPolygonCase>();
+    p.reals = {q.point[0], q.point[1]};
+    p.ints = {q.fill() == exact::PipRule::nonzero ? GRAZE_NONZERO : GRAZE_EVEN_ODD};
+    auto add = [&](const std::vector<std::array<double, 2>>& ring) {
+      for (const auto& v : ring) p.reals.insert(p.reals.end(), v.begin(), v.end());
+      p.ints.push_back(static_cast<long long>(ring.size()));
+    };
+    add(q.polygon);
+    for (const auto& h : q.holes) add(h);
+    return true;
+  }
+  Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch&) const override {
+    return plugin_abi::with_type(r.type, [&]<class T>() {
+      const auto v = plugin_abi::as<T>(in.reals);
+      if (v.size() < 2 || in.ints.empty()) return adapt::not_applicable();
+      std::vector<int> sizes;
+      std::size_t total = 0;
+      for (std::size_t i = 1; i < in.ints.size(); ++i) {
+        sizes.push_back(static_cast<int>(in.ints[i]));
+        total += static_cast<std::size_t>(in.ints[i]);
+      }
+      if (2 + 2 * total != v.size()) return adapt::not_applicable();
+      const auto f = plugin_abi::function_of<int (*)(const T*, const T*, const int*, int, int)>(r);
+      const int k = f(v.data(), v.data() + 2, sizes.data(), static_cast<int>(sizes.size()), static_cast<int>(in.ints[0]));
+      if (k == GRAZE_NOT_APPLICABLE) return adapt::not_applicable();
+      if (k == GRAZE_OUTSIDE_RANGE) return plugin_abi::outside_range();
+      if (k != GRAZE_MISS && k != GRAZE_HIT && !(k == GRAZE_BOUNDARY && (r.flags & GRAZE_BOUNDARY_REPORTED)))
+        return plugin_abi::bad_return(k);
+      Answer a;
+      a.hit = k == GRAZE_HIT;
+      a.on_boundary = k == GRAZE_BOUNDARY;
+      return a;
+    });
+  }
+  int plugin_shape() const override { return static_cast<int>(Shape::region); }
 };
 
 }  // namespace

@@ -13,6 +13,16 @@
 
 namespace graze {
 
+// A point-in-polygon routine's Routine::param: bits of what it promises.
+// kPipConvexOnly: correct on one convex ring only (judged there alone); the
+// boundary contract: kPipReported (it says boundary: three-valued),
+// kPipClosed (a boundary point is inside), kPipOpen (it is outside); none:
+// no promise, boundary points not judged.
+inline constexpr int kPipConvexOnly = 1, kPipReported = 2, kPipClosed = 4, kPipOpen = 8;
+// The param of a plugin routine from its flags (GRAZE_BOUNDARY_*; 0 for
+// other flags, and for every other family's routines).
+int point_in_polygon_param(unsigned plugin_flags);
+
 struct PointInPolygonCase {
   std::array<double, 2> point{};
   std::vector<std::array<double, 2>> polygon;               // the outer ring, closed implicitly

@@ -143,6 +143,43 @@ TEST(EmbreePlugin, TriangleAsAPolygon) {
     EXPECT_EQ(s.answer, "not applicable");
 }
 
+// Points in polygons: CGAL's bounded_side_2 (both kernels) on the unit
+// square: inside, outside, on an edge (boundary: three-valued), and inside
+// a hole is outside.
+TEST(CgalPlugin, PointInPolygonInsideOutsideBoundaryAndAHole) {
+  if (!have("cgal")) GTEST_SKIP() << "the cgal plugin was not built";
+  auto at = [](const std::string& p, const std::string& holes = "") {
+    return replay("cgal", "point-in-polygon/cgal.*/f64",
+                  R"({"kind":"point-in-polygon","point":)" + p + R"(,"polygon":[[0,0],[4,0],[4,4],[0,4]])" + holes + "}");
+  };
+  for (const auto& s : answers(at("[1,1]"))) EXPECT_EQ(s.answer, "inside");
+  for (const auto& s : answers(at("[5,1]"))) EXPECT_EQ(s.answer, "outside");
+  for (const auto& s : answers(at("[4,1]"))) {
+    EXPECT_EQ(s.answer, "boundary");
+    EXPECT_EQ(s.outcome, "ok");  // judged (three-valued) and right
+  }
+  for (const auto& s : answers(at("[2,2]", R"(,"holes":[[[1,1],[3,1],[3,3],[1,3]]])"))) EXPECT_EQ(s.answer, "outside");
+}
+
+// Boost.Geometry: within is the interior (a point on an edge is outside,
+// and judged so), covered_by the closure (inside); a point inside either way.
+TEST(BoostPlugin, WithinIsOpenAndCoveredByIsClosed) {
+  if (!have("boost")) GTEST_SKIP() << "the boost plugin was not built";
+  const std::string edge = R"({"kind":"point-in-polygon","point":[4,1],"polygon":[[0,0],[4,0],[4,4],[0,4]]})";
+  const auto w = answers(replay("boost", "point-in-polygon/boost.within/f64", edge));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].answer, "outside");
+  EXPECT_EQ(w[0].outcome, "ok");
+  const auto c = answers(replay("boost", "point-in-polygon/boost.covered-by/f64", edge));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].answer, "inside");
+  EXPECT_EQ(c[0].outcome, "ok");
+  // Clockwise input is corrected (bg::correct): still inside.
+  for (const auto& s : answers(replay("boost", "point-in-polygon/boost.*",
+                                      R"({"kind":"point-in-polygon","point":[1,1],"polygon":[[0,0],[0,4],[4,4],[4,0]]})")))
+    EXPECT_EQ(s.answer, "inside");
+}
+
 }  // namespace
 
 namespace {

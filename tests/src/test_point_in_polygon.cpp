@@ -114,6 +114,12 @@ TEST(PipOracle, RingErrorsNameTheRingAndVertices) {
   e = parse_error(
       R"({"kind":"point-in-polygon","point":[0,0],"polygon":[[0,0],[4,0],[4,4],[0,4]],"holes":[[[3,1],[5,1],[5,2]]]})");
   EXPECT_NE(e.find("holes[0]"), std::string::npos) << e;
+  e = parse_error(
+      R"({"kind":"point-in-polygon","point":[0,0],"polygon":[[0,0],[4,0],[4,4],[0,4]],"holes":[[[5,1],[6,1],[6,2]]]})");
+  EXPECT_NE(e.find("holes[0]: not inside the polygon"), std::string::npos) << e;
+  e = parse_error(R"({"kind":"point-in-polygon","point":[0,0],"polygon":[[0,0],[8,0],[8,8],[0,8]],)"
+                  R"("holes":[[[1,1],[5,1],[5,5],[1,5]],[[2,2],[3,2],[3,3]]]})");
+  EXPECT_NE(e.find("holes[1]: inside holes[0]"), std::string::npos) << e;
   e = parse_error(R"({"kind":"point-in-polygon","point":[0,0],"polygon":[[0,0],[1,0]]})");
   EXPECT_NE(e.find("at least 3"), std::string::npos) << e;
   e = parse_error(R"({"kind":"point-in-polygon","point":[0,0],"polygon":[[0,0],[1,0],[1,1]],"rule":"winding"})");
