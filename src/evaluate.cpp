@@ -72,7 +72,10 @@ Outcome judge_answer(const Routine& r, const Case& seen, const Answer& a, const 
     o.fault = a.fault;
   }
   o.fpenv = a.fpenv;
-  if (a.fault.empty() && a.applicable) {
+  // Counted on the cases judged (strict or boundary): an invalid case's
+  // inputs are not a valid case in the routine's type, and nothing is judged
+  // there.
+  if (a.fault.empty() && a.applicable && o.cls != Outcome::invalid) {
     switch (r.shape) {
       case Shape::ray: o.nan_answer = a.hit && std::isnan(a.t); break;
       case Shape::interval:

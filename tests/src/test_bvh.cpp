@@ -14,6 +14,7 @@
 #include "src/case.hpp"
 #include "src/evaluate.hpp"
 #include "src/families/mesh.hpp"
+#include "src/families/polygon.hpp"
 #include "src/reasons.hpp"
 #include "src/routines.hpp"
 
@@ -212,6 +213,30 @@ TEST(NanAnswers, AHitWithANaNtIsAFindingOfItsOwn) {
   EXPECT_EQ(failure_reason(MeshCase::family(), cr.per_routine[0].outcome), "nan_t");
   EXPECT_LT(reason_rank("nan_t"), reason_rank("false_hit"));
   EXPECT_GT(reason_rank("nan_t"), reason_rank("timeout"));
+}
+
+// The watertight test in f32 on a triangle 2^74 from the origin
+// (polygon/scale:1:12, which the ray misses): its edge functions' products
+// pass float's range, inf − inf makes them NaN, its sign tests (U < 0 ||
+// ...) are all false for NaN, and it answers a hit at t = NaN. In f64 it
+// misses, as the exact answer does. The NaN answer is counted and is the
+// case's finding.
+TEST(NanAnswers, TheWatertightTestInF32AnswersAHitAtNaNPastFloatsRange) {
+  const Case c = parse(
+      R"({"kind":"polygon","ray":{"d":["0x1.32be3c35d7c2ap+76","-0x1.891dde6da5e2ep+75","-0x1.3bdc9a2e7d2fcp+75"],)"
+      R"("o":["-0x1.86dc538c72299p+76","0x1.676b57f3ed933p+76","0x1.480a5a6d3ed8ep+75"]},)"
+      R"("vertices":[["-0x1.af8p+74","0x1.1p+72","0x1.46p+75"],["-0x1.5p+70","-0x1.68p+74","0x1.3p+73"],)"
+      R"(["-0x1.3dp+74","0x1.6cp+75","-0x1.2p+72"]]})");
+  const Routine& f32 = named("polygon/watertight/f32");
+  const Routine& f64 = named("polygon/watertight/f64");
+  const CaseResult cr = evaluate_case(c, {&f32, &f64});
+  ASSERT_EQ(cr.per_routine.size(), 2u);
+  EXPECT_TRUE(cr.per_routine[0].answer.hit);
+  EXPECT_TRUE(std::isnan(cr.per_routine[0].answer.t));
+  EXPECT_TRUE(cr.per_routine[0].outcome.nan_answer);
+  EXPECT_EQ(failure_reason(PolygonCase::family(), cr.per_routine[0].outcome), "nan_t");
+  EXPECT_FALSE(cr.per_routine[1].answer.hit);
+  EXPECT_FALSE(cr.per_routine[1].outcome.nan_answer);
 }
 
 // A miss is no NaN answer, whatever its unused t holds.
