@@ -16,10 +16,6 @@ namespace {
 
 using namespace geom;
 
-// A coordinate on the 2^-15 grid in [−4, 4] (18 bits: an edge point
-// a + (b − a) j/16 is exact in a double).
-double fine(Rng& g) { return g.range(-131072, 131072) / 32768.0; }
-
 // A star ring of 3..max vertices around c: points at radius 0.5..r sorted
 // by angle (exact), on the grid; valid (simple, no collinear ring).
 std::vector<P2> star_ring(Rng& g, P2 c, double r, int max) {
@@ -27,7 +23,7 @@ std::vector<P2> star_ring(Rng& g, P2 c, double r, int max) {
     const int m = static_cast<int>(g.range(3, max));
     std::vector<P2> rim;
     while (static_cast<int>(rim.size()) < m) {
-      const P2 p = {std::round(g.uniform(-r, r) * 32768.0) / 32768.0, std::round(g.uniform(-r, r) * 32768.0) / 32768.0};
+      const P2 p = {on_grid(g, -r, r), on_grid(g, -r, r)};
       if (std::fabs(p[0]) + std::fabs(p[1]) >= 0.25 * r) rim.push_back(p);
     }
     rim = star(rim);

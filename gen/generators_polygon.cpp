@@ -266,10 +266,6 @@ Case mesh_case(Ray r, std::vector<V> vs, std::vector<std::array<long long, 3>> t
 }
 
 
-// A fine grid coordinate: a multiple of 2^-15 in [−4, 4] (18 bits), so that
-// seam points P = a + (b − a) j/16 still fit in a float's 24 bits while the
-// routines' products round.
-double fine(Rng& g) { return g.range(-131072, 131072) / 32768.0; }
 V fine3(Rng& g) { return {fine(g), fine(g), fine(g)}; }
 
 Case mesh_seams(Rng& g) {
@@ -415,7 +411,7 @@ Case mesh_node_faces(Rng& g) {
   // faces), 2^j away (j = 0..12), on a 2^-15 grid so that d = P − o is exact
   // when P is on a grid line.
   const double dist = std::ldexp(1.0, static_cast<int>(g.range(0, 12)));
-  auto coord = [&](double lo, double hi) { return std::round(g.uniform(lo, hi) * 32768.0) / 32768.0; };
+  auto coord = [&](double lo, double hi) { return on_grid(g, lo, hi); };
   V o = {coord(x0 - dist, xe + dist), coord(y0 - dist, y0 + m * s + dist), c + coord(dist / 8, dist)};
   if (fold) o[0] = std::min(o[0], xe - coord(dist / 8, dist));
   else if (g.coin()) o[2] = c - (o[2] - c);  // from below

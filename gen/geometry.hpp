@@ -43,6 +43,15 @@ inline double ulp_step(double x, long n) {
 // (gen/generators_polygon.cpp)
 void sphere_mesh(int levels, double r, V centre, std::vector<V>& vs, std::vector<std::array<long long, 3>>& ts);
 
+// ---- the 2^-15 grid the polygon, mesh and point-in-polygon generators share
+
+// A fine grid coordinate: a multiple of 2^-15 in [−4, 4] (18 bits), so that
+// seam points P = a + (b − a) j/16 still fit in a float's 24 bits while the
+// routines' products round.
+inline double fine(Rng& g) { return g.range(-131072, 131072) / 32768.0; }
+// A uniform value in [lo, hi) rounded to the 2^-15 grid (exact: a power-of-two scaling and a rounding).
+inline double on_grid(Rng& g, double lo, double hi) { return std::round(g.uniform(lo, hi) * 32768.0) / 32768.0; }
+
 // ---- 2D: grid points, hulls and star-shaped rings (the polygon and
 // point-in-polygon generators)
 using P2 = std::array<double, 2>;

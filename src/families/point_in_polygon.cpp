@@ -118,7 +118,7 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
     Case r = Base::rounded_to_float(c);
     for (auto& ring : r.as<PointInPolygonCase>().holes)
       for (auto& v : ring)
-        for (double& x : v) x = static_cast<double>(static_cast<float>(x));
+        for (double& x : v) x = fields::rounded_to_f32(x);
     return r;
   }
   std::vector<double*> geometry(Case& c) const override {
