@@ -592,13 +592,17 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
       not_applicable.append(" ").append(r["routine"].get<std::string>());
       continue;
     }
-    std::snprintf(line, sizeof line, "%-34s %7llu %6llu %7llu %7llu %7llu %9.2e %7.2f %7.2f %7.2f",
-                  r["routine"].get<std::string>().c_str(), r["strict"].get<unsigned long long>(),
-                  r["boundary"].get<unsigned long long>(), r["false_hit"].get<unsigned long long>(),
-                  r["false_miss"].get<unsigned long long>(), r["wrong_root"].get<unsigned long long>(),
-                  r["misclassified_rate"]["rate"].get<double>(), r["bits"]["mean"].get<double>(),
-                  r["bits"]["p99"].get<double>(), r["bits"]["max"].get<double>());
+    std::snprintf(line, sizeof line, "%-34s %7llu %6llu %7llu %7llu %7llu %9.2e", r["routine"].get<std::string>().c_str(),
+                  r["strict"].get<unsigned long long>(), r["boundary"].get<unsigned long long>(),
+                  r["false_hit"].get<unsigned long long>(), r["false_miss"].get<unsigned long long>(),
+                  r["wrong_root"].get<unsigned long long>(), r["misclassified_rate"]["rate"].get<double>());
     out << line;
+    // No error measured (a family without a t, or no hit judged): no bits figure, not 0.00.
+    const bool measured = !r.contains("errors_measured") || r["errors_measured"] != 0;
+    for (const char* k : {"mean", "p99", "max"}) {
+      if (measured) std::snprintf(line, sizeof line, " %7.2f", r["bits"][k].get<double>());
+      out << (measured ? line : "       \u2014");
+    }
     for (const auto& k : extra)
       out << ' ' << std::setw(static_cast<int>(std::max<std::size_t>(7, k.size())))
           << (r.contains(k) && r[k].is_number_unsigned() ? std::to_string(r[k].get<std::uint64_t>()) : std::string("—"));

@@ -70,5 +70,14 @@ else()
   message(STATUS "graze: Boost not found (libboost-dev): no boost plugin")
 endif()
 
+# GEOS (libgeos-dev: its C API, as shapely and PostGIS call it): points in polygons.
+pkg_check_modules(GRAZE_GEOS QUIET IMPORTED_TARGET geos)
+if(GRAZE_GEOS_FOUND)
+  graze_library_plugin(geos geos/geos.cpp)
+  target_link_libraries(graze_geos PRIVATE PkgConfig::GRAZE_GEOS)
+else()
+  message(STATUS "graze: GEOS not found (libgeos-dev): no geos plugin")
+endif()
+
 set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
 message(STATUS "graze: library plugins: ${GRAZE_LIBRARY_PLUGINS}")

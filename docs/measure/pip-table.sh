@@ -4,15 +4,22 @@
 # (for a two-valued test the boundary points are not judged; for
 # Hormann–Agathos, three-valued, they are: a wrong boundary answer counts)
 # on each generator; with the library plugins of BUILD that have such
-# routines (CGAL's bounded_side_2, Boost.Geometry's within and covered_by),
-# each judged by the boundary contract it states.
+# routines (CGAL's bounded_side_2, Boost.Geometry's within and covered_by,
+# GEOS's prepared contains and covers and its relate) and, when Node.js and
+# the npm packages (plugins/js: npm ci) are there, the JavaScript libraries
+# (point-in-polygon, Turf.js, d3-polygon, robust-point-in-polygon), each
+# judged by the boundary contract it states.
 # Usage: docs/measure/pip-table.sh [BUILD] [COUNT]
 set -eu
 default_count=20000
 . "$(dirname "$0")/common.sh"
 gens="uniform edges level beside holes gis spikes"
 set --
-for p in cgal boost; do [ -e "$build/plugins/$p.so" ] && set -- "$@" --plugin "$build/plugins/$p.so"; done
+for p in cgal boost geos; do [ -e "$build/plugins/$p.so" ] && set -- "$@" --plugin "$build/plugins/$p.so"; done
+js="$(dirname "$0")/../../plugins/js"
+if command -v node >/dev/null && [ -d "$js/node_modules/point-in-polygon" ]; then
+  for p in pip turf d3-polygon robust-pip; do set -- "$@" --plugin "$js/$p.mjs"; done
+fi
 run_each point-in-polygon 'point-in-polygon/*' "$gens" "$@"
 python3 - "$(dirname "$0")" "$out" $gens <<'PY'
 import sys

@@ -762,3 +762,91 @@ TEST(RapierPlugin, BallTrimeshAndACrackOf0_21) {
 }
 
 }  // namespace
+
+namespace {
+
+// GEOS: prepared contains is the interior (a point on an edge is outside,
+// and judged so), prepared covers the closure (inside), relate reports the
+// boundary — at an edge and at a vertex; a point in a hole is outside.
+TEST(GeosPlugin, ContainsIsOpenCoversIsClosedAndRelateReportsTheBoundary) {
+  if (!have("geos")) GTEST_SKIP() << "libgeos-dev not installed";
+  const std::string square = R"("polygon":[[0,0],[4,0],[4,4],[0,4]])";
+  auto at = [&](const std::string& routine, const std::string& p, const std::string& holes = "") {
+    const auto a = answers(replay("geos", "point-in-polygon/geos." + routine + "/f64",
+                                  R"({"kind":"point-in-polygon","point":)" + p + "," + square + holes + "}"));
+    EXPECT_EQ(a.size(), 1u);
+    return a.empty() ? Seen{} : a[0];
+  };
+  for (const char* p : {"[4,1]", "[4,4]"}) {
+    EXPECT_EQ(at("prepared-contains", p).answer, "outside") << p;
+    EXPECT_EQ(at("prepared-covers", p).answer, "inside") << p;
+    EXPECT_EQ(at("relate", p).answer, "boundary") << p;
+    for (const char* r : {"prepared-contains", "prepared-covers", "relate"}) EXPECT_EQ(at(r, p).outcome, "ok") << r << " " << p;
+  }
+  for (const char* r : {"prepared-contains", "prepared-covers", "relate"}) {
+    EXPECT_EQ(at(r, "[1,1]").answer, "inside") << r;
+    EXPECT_EQ(at(r, "[5,1]").answer, "outside") << r;
+    EXPECT_EQ(at(r, "[2,2]", R"(,"holes":[[[1,1],[3,1],[3,3],[1,3]]])").answer, "outside") << r;
+  }
+}
+
+// The npm point-in-polygon tests through the JavaScript worker: inside,
+// outside, a hole (the adapters' parity over rings), and each library's
+// boundary as it declares it (turf closed by default, open with
+// ignoreBoundary; robust-point-in-polygon reports it).
+nlohmann::json replay_pip(const std::string& file, const std::string& routines, const std::string& point, const std::string& more = "") {
+  return replay_worker(file, routines,
+                       R"({"kind":"point-in-polygon","point":)" + point + R"(,"polygon":[[0,0],[4,0],[4,4],[0,4]])" + more + "}");
+}
+const std::string hole = R"(,"holes":[[[1,1],[3,1],[3,3],[1,3]]])";
+
+TEST(JsPointInPolygon, InsideOutsideAndAHoleForEveryPackage) {
+  if (!have_js("point-in-polygon")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  for (const char* f : {"pip.mjs", "d3-polygon.mjs", "turf.mjs", "robust-pip.mjs"}) {
+    for (const auto& s : answers(replay_pip(f, "point-in-polygon/*.*", "[0.5,0.5]"))) EXPECT_EQ(s.answer, "inside") << f;
+    for (const auto& s : answers(replay_pip(f, "point-in-polygon/*.*", "[5,1]"))) EXPECT_EQ(s.answer, "outside") << f;
+    for (const auto& s : answers(replay_pip(f, "point-in-polygon/*.*", "[2,2]", hole))) EXPECT_EQ(s.answer, "outside") << f;
+    for (const auto& s : answers(replay_pip(f, "point-in-polygon/*.*", "[0.5,2]", hole))) EXPECT_EQ(s.answer, "inside") << f;
+  }
+}
+
+TEST(JsPointInPolygon, TurfIsClosedByDefaultAndOpenIgnoringTheBoundary) {
+  if (!have_js("@turf/boolean-point-in-polygon")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  const auto closed = answers(replay_pip("turf.mjs", "point-in-polygon/turf.boolean-point-in-polygon/f64", "[4,1]"));
+  ASSERT_EQ(closed.size(), 1u);
+  EXPECT_EQ(closed[0].answer, "inside");
+  EXPECT_EQ(closed[0].outcome, "ok");
+  const auto open = answers(replay_pip("turf.mjs", "point-in-polygon/turf.boolean-point-in-polygon-ignore-boundary/f64", "[4,1]"));
+  ASSERT_EQ(open.size(), 1u);
+  EXPECT_EQ(open[0].answer, "outside");
+  EXPECT_EQ(open[0].outcome, "ok");
+}
+
+// pnpoly's packages promise nothing on the boundary: an edge point is not judged.
+TEST(JsPointInPolygon, PnpolyPackagesAreNotJudgedOnTheBoundary) {
+  if (!have_js("point-in-polygon")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  for (const char* f : {"pip.mjs", "d3-polygon.mjs"})
+    for (const auto& s : answers(replay_pip(f, "point-in-polygon/*.*", "[4,1]"))) EXPECT_EQ(s.outcome, "boundary") << f;
+}
+
+// robust-point-in-polygon reports an edge point as boundary, but answers
+// some vertices outside: its issue #2 (open since 2016), here on the
+// triangle (0,0), (4,1), (1,3), whose first and last vertices it puts
+// outside. graze judges that a missed boundary; the middle vertex is right.
+TEST(JsPointInPolygon, RobustPipMissesTheBoundaryAtSomeVertices) {
+  if (!have_js("robust-point-in-polygon")) GTEST_SKIP() << "plugins/js not installed (npm ci --prefix plugins/js)";
+  auto at = [](const std::string& p) {
+    const auto a = answers(replay_worker("robust-pip.mjs", "point-in-polygon/robust-pip.classify/f64",
+                                         R"({"kind":"point-in-polygon","point":)" + p + R"(,"polygon":[[0,0],[4,1],[1,3]]})"));
+    EXPECT_EQ(a.size(), 1u);
+    return a.empty() ? Seen{} : a[0];
+  };
+  EXPECT_EQ(at("[2,0.5]").answer, "boundary");
+  EXPECT_EQ(at("[4,1]").answer, "boundary");
+  for (const char* v : {"[0,0]", "[1,3]"}) {
+    EXPECT_EQ(at(v).answer, "outside") << v;
+    EXPECT_EQ(at(v).outcome, "MISSED BOUNDARY") << v;
+  }
+}
+
+}  // namespace

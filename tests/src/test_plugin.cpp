@@ -785,6 +785,33 @@ void expect_lecture_figures(const std::string& file, const std::string& name) {
   EXPECT_EQ(a["bits"], b["bits"]);
   EXPECT_GT(a["strict"].get<std::uint64_t>(), 1000u);
 }
+// The point-in-polygon family through a worker: Sunday's winding number
+// written in the worker's language gives the built-in point-in-polygon/winding's
+// figures on rings with holes and on points at edges and vertices; and a
+// three-valued routine's BOUNDARY answer reaches graze (every case judged).
+void expect_winding_figures(const std::string& file, const std::string& name) {
+  for (const char* g : {"holes", "edges"}) {
+    TempDir d;
+    const auto s = run_json("--plugin " + worker_dir + "/" + file + " --routines 'point-in-polygon/" + name +
+                                ".winding/f64,point-in-polygon/winding/f64' --generator point-in-polygon/" + g +
+                                " --count 2000 --seed 4",
+                            d);
+    ASSERT_EQ(s["routines"].size(), 2u);
+    const auto& a = s["routines"][0];
+    const auto& b = s["routines"][1];
+    for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "crashes"}) EXPECT_EQ(a[k], b[k]) << g << " " << k;
+    EXPECT_GT(a["strict"].get<std::uint64_t>(), 500u) << g;
+  }
+}
+void expect_boundary_answer(const std::string& file, const std::string& name) {
+  const Result out = sh("replay --json --plugin " + worker_dir + "/" + file + " --routines 'point-in-polygon/" + name +
+                        R"(.winding-vertices/f64' '{"kind":"point-in-polygon","point":[4,0],"polygon":[[0,0],[4,0],[4,4],[0,4]]}')");
+  ASSERT_EQ(out.status, 0) << out.err;
+  const auto r = nlohmann::json::parse(out.out);
+  ASSERT_EQ(r["routines"].size(), 1u) << r.dump();
+  EXPECT_EQ(r["routines"][0]["answer"], "boundary");
+  EXPECT_EQ(r["routines"][0]["outcome"], "ok");
+}
 void expect_culprits(const std::string& file, const std::string& name, const Culprit& c) {
   TempDir d;
   const std::uint64_t n = 3000;
@@ -806,6 +833,8 @@ TEST(PythonWorker, ATextbookRoutineGivesTheBuiltInsFigures) { expect_textbook_fi
 class PythonCulprits : public ::testing::TestWithParam<Culprit> {};
 TEST(PythonWorker, APolyhedronRoutineGivesTheBuiltInsFigures) { expect_lecture_figures("faulty.py", "faultypy"); }
 TEST_P(PythonCulprits, AreExactlyTheCasesThatFail) { expect_culprits("faulty.py", "faultypy", GetParam()); }
+TEST(PythonWorker, APointInPolygonRoutineGivesTheBuiltInsFigures) { expect_winding_figures("faulty.py", "faultypy"); }
+TEST(PythonWorker, ABoundaryAnswerReachesGraze) { expect_boundary_answer("faulty.py", "faultypy"); }
 INSTANTIATE_TEST_SUITE_P(PluginIsolation, PythonCulprits,
                          ::testing::Values(Culprit{"segfaults", "crash:SIGSEGV"}, Culprit{"exits", "crash:exit 3"},
                                            Culprit{"hangs", "timeout"}, Culprit{"garbles", "crash:garbled answer"},
@@ -820,6 +849,14 @@ TEST(JsWorker, ATextbookRoutineGivesTheBuiltInsFigures) {
 TEST(JsWorker, APolyhedronRoutineGivesTheBuiltInsFigures) {
   if (!have_node()) GTEST_SKIP() << "no node";
   expect_lecture_figures("faulty.mjs", "faultyjs");
+}
+TEST(JsWorker, APointInPolygonRoutineGivesTheBuiltInsFigures) {
+  if (!have_node()) GTEST_SKIP() << "no node";
+  expect_winding_figures("faulty.mjs", "faultyjs");
+}
+TEST(JsWorker, ABoundaryAnswerReachesGraze) {
+  if (!have_node()) GTEST_SKIP() << "no node";
+  expect_boundary_answer("faulty.mjs", "faultyjs");
 }
 class JsCulprits : public ::testing::TestWithParam<Culprit> {};
 TEST_P(JsCulprits, AreExactlyTheCasesThatFail) {

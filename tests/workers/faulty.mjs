@@ -78,4 +78,27 @@ gw.polyhedron('lecture', 'f64', "the lecture's clipping, in JavaScript", (o, d, 
   if (!(t0 <= t1)) return null;
   return t0 > 0 ? { t0, t1 } : { inside: true, t1 };
 });
+// Sunday's winding number (graze's point-in-polygon/winding,
+// float/point_in_polygon.hpp), the same operations in the same order: the
+// family through the worker must give the built-in's figures bit for bit.
+const winding = (p, rings, rule) => {
+  let wn = 0;
+  for (const ring of rings) {
+    for (let i = 0; i < ring.length; ++i) {
+      const a = ring[i], b = ring[(i + 1) % ring.length];
+      const left = (b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1]);
+      if (a[1] <= p[1]) {
+        if (b[1] > p[1] && left > 0) ++wn;
+      } else if (b[1] <= p[1] && left < 0) {
+        --wn;
+      }
+    }
+  }
+  return rule === 'nonzero' ? wn !== 0 : wn % 2 !== 0;
+};
+gw.pointInPolygon('winding', 'f64', "Sunday's winding number, in JavaScript", winding);
+// The same, saying BOUNDARY for a point equal to a vertex (three-valued).
+const atVertex = (p, rings) => rings.some((ring) => ring.some((v) => v[0] === p[0] && v[1] === p[1]));
+gw.pointInPolygon('winding-vertices', 'f64', 'the winding number; a vertex is boundary',
+                  (p, rings, rule) => (atVertex(p, rings) ? gw.BOUNDARY : winding(p, rings, rule)), { boundaryReported: true });
 gw.run('faultyjs');

@@ -117,4 +117,28 @@ def lecture(o, d, hs):
     return (t0, t1) if t0 > 0 else ("inside", t1)
 
 
+@gw.point_in_polygon("winding", "f64", "Sunday's winding number, in Python")
+def winding(p, rings, rule):
+    """graze's point-in-polygon/winding (float/point_in_polygon.hpp), the
+    same operations in the same order: the built-in's figures bit for bit."""
+    wn = 0
+    for ring in rings:
+        for i, a in enumerate(ring):
+            b = ring[(i + 1) % len(ring)]
+            left = (b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])
+            if a[1] <= p[1]:
+                if b[1] > p[1] and left > 0:
+                    wn += 1
+            elif b[1] <= p[1] and left < 0:
+                wn -= 1
+    return wn != 0 if rule == "nonzero" else wn % 2 != 0
+
+
+@gw.point_in_polygon("winding-vertices", "f64", "the winding number; a vertex is boundary", boundary_reported=True)
+def winding_vertices(p, rings, rule):
+    if any(v[0] == p[0] and v[1] == p[1] for ring in rings for v in ring):
+        return gw.BOUNDARY
+    return winding(p, rings, rule)
+
+
 gw.run("faultypy")

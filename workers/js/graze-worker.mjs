@@ -18,10 +18,17 @@
 //   mesh(prepare, intersect)       prepare(vertices, triangles) -> handle;
 //                                  intersect(handle, o, d) -> {t, triangle, hits?} | null
 //   meshOfTriangles(test)          test(o, d, a, b, c) -> t | null over every triangle
+//   pointInPolygon(point, rings, rule) -> true (inside) | false (outside) | BOUNDARY
+//                                  (rings: [[[x, y], ...], ...], the outer ring
+//                                  first, then the holes, each closed implicitly;
+//                                  rule: 'even-odd' or 'nonzero')
 // Each takes, last, the contract its library states (plugin.h's flags):
 // { firstSurface, noInside, parity, cullBack } — e.g. { noInside: true }
 // for a ray cast that gives no answer from inside a solid, { cullBack: true }
-// for a triangle test that culls back faces.
+// for a triangle test that culls back faces; a point-in-polygon routine's
+// boundary contract: { boundaryClosed } (a point on an edge or a vertex is
+// inside), { boundaryOpen } (outside), { boundaryReported } (it answers
+// BOUNDARY), or none (no promise: boundary points are not judged).
 // A routine may return NOT_APPLICABLE, or OUTSIDE_RANGE (the input is
 // outside the library's stated working range: counted outside its
 // contract). "f32" routines see every input rounded by Math.fround and
@@ -33,6 +40,7 @@ import fs from 'node:fs';
 
 export const NOT_APPLICABLE = Symbol('not applicable');
 export const OUTSIDE_RANGE = Symbol('outside range');
+export const BOUNDARY = Symbol('boundary');
 const TABLE = 0x47525a54, REQUEST = 0x47525a51, ANSWER = 0x47525a41, END = 0x47525a45;
 const RAY_ONLY = 0x80000000, RAY_REALS = 6, TIMED = 2;
 const TYPES = { f32: 1, f64: 2 };
@@ -44,7 +52,8 @@ const routines = [];
 // a user's routine are reused from case to case: a routine must not keep them.
 // The contracts a library states (include/graze/plugin.h's flags), given as
 // a routine's last argument: { firstSurface, noInside, parity, cullBack }.
-const FLAGS = { reportsHits: 2, firstSurface: 4, noInside: 8, parity: 16, cullBack: 32 };
+const FLAGS = { reportsHits: 2, firstSurface: 4, noInside: 8, parity: 16, cullBack: 32,
+                boundaryClosed: 64, boundaryOpen: 128, boundaryReported: 256 };
 function flagsOf(contract) {
   let f = 0;
   for (const [k, v] of Object.entries(contract || {})) {
@@ -55,7 +64,8 @@ function flagsOf(contract) {
 }
 function register(family, name, type, description, call, mesh = false, contract = {}) {
   if (!(type in TYPES)) throw new Error(`graze-worker: type must be 'f32' or 'f64', not ${type}`);
-  routines.push({ family, name, type, description, call, mesh, interval: family === 'box' || family === 'polyhedron', flags: flagsOf(contract) | (mesh ? 2 : 0) });
+  routines.push({ family, name, type, description, call, mesh, interval: family === 'box' || family === 'polyhedron',
+                  region: family === 'point-in-polygon', flags: flagsOf(contract) | (mesh ? 2 : 0) });
 }
 const id = (x) => x;
 const rounding = (type) => (type === 'f32' ? Math.fround : id);
@@ -150,6 +160,34 @@ export function mesh(name, type, description, prepare, intersect, contract) {
     rayInto(o, d, rays, i, round);
     return intersect(handle, o, d);
   }, true, contract);
+}
+
+// A 2D point against rings (the outer ring, then its holes), under a fill
+// rule ('even-odd', or 'nonzero' for a case whose rings may self-intersect):
+// f(point, rings, rule) returns true (inside), false (outside), or BOUNDARY
+// (on an edge or at a vertex; only with the contract { boundaryReported }).
+// The record: the point, then every ring's vertices; its integers the rule
+// (0 even-odd, 1 nonzero), then each ring's size.
+export function pointInPolygon(name, type, description, f, contract) {
+  const point = [0, 0], round = rounding(type);
+  let from = -1, rings = null, rule = 'even-odd';
+  register('point-in-polygon', name, type, description, (rays, i, w) => {
+    if (w.record !== from) {
+      const r = w.reals, ints = w.ints;
+      rule = ints[w.iat] === 1 ? 'nonzero' : 'even-odd';
+      rings = [];
+      let k = w.at + 2;
+      for (let j = 1; j < w.ni; ++j) {
+        const ring = [];
+        for (let v = 0; v < ints[w.iat + j]; ++v, k += 2) ring.push([round(r[k]), round(r[k + 1])]);
+        rings.push(ring);
+      }
+      if (k !== w.at + w.n) throw new Error('graze-worker: a point-in-polygon record whose ring sizes do not add up');
+      from = w.record;
+    }
+    point[0] = round(w.reals[w.at]), point[1] = round(w.reals[w.at + 1]);
+    return f(point, rings, rule);
+  }, false, contract);
 }
 
 // A mesh routine made of a triangle test, test(o, d, a, b, c) -> t | null:
@@ -284,7 +322,7 @@ function answer(out, seq, index, a) {
   v.setUint32(at + 4, seq, true);
   v.setUint32(at + 8, index, true);
   v.setUint8(at + 16, a.hit ? 1 : 0);
-  v.setUint8(at + 17, a.inside ? 1 : 0);
+  v.setUint8(at + 17, (a.inside ? 1 : 0) | (a.boundary ? 2 : 0));
   v.setUint8(at + 18, a.applicable === false ? 0 : 1);
   v.setUint8(at + 19, a.outsideRange ? 1 : 0);
   v.setInt32(at + 24, a.triangle ?? -1, true);
@@ -304,6 +342,14 @@ function call(r, rays, i, w) {
   if (res === NOT_APPLICABLE) return { applicable: false };
   if (res === OUTSIDE_RANGE) return { outsideRange: true };
   if (res === null || res === undefined) return kMiss;
+  if (r.region) {
+    if (res === BOUNDARY) {
+      if (!(r.flags & FLAGS.boundaryReported)) throw new Error('BOUNDARY answered by a routine without the boundaryReported contract');
+      return { boundary: true };
+    }
+    if (typeof res !== 'boolean') throw new TypeError('a point-in-polygon routine answers true, false or BOUNDARY');
+    return res ? { hit: true } : kMiss;
+  }
   const round = r.type === 'f32' ? Math.fround : id;
   if (r.mesh) return { hit: true, t: round(res.t), triangle: res.triangle, hits: res.hits || [] };
   if (r.interval && typeof res === 'object') {

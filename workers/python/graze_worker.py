@@ -21,9 +21,16 @@ The families and their arguments (the same arrays as include/graze/plugin.h):
   polyhedron(o, d, halfspaces)        the same (halfspaces: a list of [a, b, c, d] of a x + b y + c z + d <= 0)
   mesh(prepare, intersect)            prepare(vertices, triangles) -> handle;
                                       intersect(handle, o, d) -> (t, triangle) | None
+  point_in_polygon(point, rings, rule) -> True (inside) | False (outside) | gw.BOUNDARY
+                                      (rings: lists of [x, y], the outer ring first, then
+                                      the holes, each closed implicitly; rule: "even-odd"
+                                      or "nonzero")
 Each takes, as keyword arguments, the contract its library states
 (include/graze/plugin.h's flags): first_surface, no_inside, parity,
-cull_back.
+cull_back; a point-in-polygon routine's boundary contract boundary_closed
+(a point on an edge or at a vertex is inside), boundary_open (outside) or
+boundary_reported (it answers gw.BOUNDARY); without one, boundary points
+are not judged.
 
 numpy routines over whole requests (one call a batch, so a vectorised
 routine is audited at numpy's speed; needs numpy):
@@ -53,6 +60,7 @@ except ImportError:
 PROTOCOL_VERSION = "1.1"
 NOT_APPLICABLE = object()
 OUTSIDE_RANGE = object()
+BOUNDARY = object()
 
 _TABLE, _REQUEST, _ANSWER, _END = 0x47525A54, 0x47525A51, 0x47525A41, 0x47525A45
 _RAY_ONLY, _RAY_REALS, _TIMED = 0x80000000, 6, 2
@@ -62,8 +70,10 @@ _routines = []
 
 
 # The contracts a library states (include/graze/plugin.h's flags), given as
-# keyword arguments: first_surface, no_inside, parity, cull_back.
-_FLAGS = {"first_surface": 4, "no_inside": 8, "parity": 16, "cull_back": 32}
+# keyword arguments: first_surface, no_inside, parity, cull_back, and a
+# point-in-polygon routine's boundary_closed, boundary_open, boundary_reported.
+_FLAGS = {"first_surface": 4, "no_inside": 8, "parity": 16, "cull_back": 32,
+          "boundary_closed": 64, "boundary_open": 128, "boundary_reported": 256}
 
 
 def _flags(contract):
@@ -143,6 +153,31 @@ def mesh(name, prepare, intersect, type_="f64", description="", **contract):
         return intersect(state["handle"], r[0:3], r[3:6])
     _register("mesh", name, type_, description, call, contract, mesh=True)
     _routines[-1]["flags"] |= 2  # GRAZE_REPORTS_HITS: a mesh routine may list every triangle it hits
+
+
+def point_in_polygon(name, type_="f64", description="", **contract):
+    """A 2D point against rings (the outer ring, then its holes) under a fill
+    rule: f(point, rings, rule) returns True (inside), False (outside) or
+    gw.BOUNDARY (on an edge or at a vertex; only with boundary_reported=True).
+    The record: the point, then every ring's vertices; its integers the rule
+    (0 even-odd, 1 nonzero), then each ring's size."""
+    def add(f):
+        state = {"key": None, "rings": None}
+
+        def call(r, ints):
+            key = (tuple(r[2:]), tuple(ints))
+            if state["key"] != key:
+                rings, k = [], 2
+                for size in ints[1:]:
+                    rings.append([r[i:i + 2] for i in range(k, k + 2 * size, 2)])
+                    k += 2 * size
+                if k != len(r):
+                    raise ValueError("graze_worker: a point-in-polygon record whose ring sizes do not add up")
+                state["rings"], state["key"] = rings, key
+            return f(r[0:2], state["rings"], "nonzero" if ints and ints[0] == 1 else "even-odd")
+        _register("point-in-polygon", name, type_, description, call, contract, mesh=True, region=True)
+        return f
+    return add
 
 
 # ---------------------------------------------------------------- numpy batches
@@ -226,7 +261,7 @@ _ZERO_X87 = b"\0" * 16
 def _answer(seq, index, hit=False, t=0.0, applicable=True, triangle=-1, hits=(), fault="", outside_range=False,
             inside=False, t1=0.0):
     f = fault.encode("utf-8")[:4096] if fault else b""
-    head = _HEAD.pack(_ANSWER, seq, index, 0, 1 if hit else 0, 1 if inside else 0, 1 if applicable else 0,
+    head = _HEAD.pack(_ANSWER, seq, index, 0, 1 if hit else 0, int(inside), 1 if applicable else 0,
                       1 if outside_range else 0, 0, triangle)
     body = ((_x87(t) if t else _ZERO_X87) + (_x87(t1) if t1 else _ZERO_X87) + _ZERO_X87 * 3 +
             _TAIL.pack(len(hits), len(f)))
@@ -264,6 +299,14 @@ def _call(r, reals, ints):
         return {"outside_range": True}
     if result is None:
         return {}
+    if r.get("region"):
+        if result is BOUNDARY:
+            if not r["flags"] & _FLAGS["boundary_reported"]:
+                raise ValueError("BOUNDARY answered by a routine without the boundary_reported contract")
+            return {"inside": 2}
+        if not isinstance(result, bool):
+            raise TypeError("a point-in-polygon routine answers True, False or gw.BOUNDARY")
+        return {"hit": True} if result else {}
     rnd = _f32 if r["type"] == "f32" else float
     if r.get("mesh"):
         t, tri = result[0], result[1]
