@@ -217,9 +217,9 @@ target_include_directories(graze_plugin_headers INTERFACE ${PROJECT_SOURCE_DIR}/
 # `graze render` writes PNG images (libpng): in the executable only, so that
 # the installed library asks nothing more of the projects that link it.
 find_package(PNG REQUIRED)
-add_executable(graze cli/main.cpp cli/common.cpp cli/render.cpp
+add_executable(graze cli/main.cpp cli/common.cpp cli/image.cpp cli/render.cpp cli/ulpmap.cpp
   cli/cmd_list.cpp cli/cmd_classify.cpp cli/cmd_run.cpp cli/cmd_audit.cpp cli/cmd_cases.cpp cli/cmd_replay.cpp
-  cli/cmd_render.cpp cli/cmd_search.cpp cli/cmd_shrink.cpp cli/cmd_diff.cpp cli/cmd_merge.cpp cli/cmd_report.cpp)
+  cli/cmd_render.cpp cli/cmd_ulpmap.cpp cli/cmd_search.cpp cli/cmd_shrink.cpp cli/cmd_diff.cpp cli/cmd_merge.cpp cli/cmd_report.cpp)
 target_link_libraries(graze PRIVATE graze::core CLI11::CLI11 PNG::PNG)
 
 # The allocator of the executables that run campaigns: the exact stages'

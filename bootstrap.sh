@@ -158,6 +158,12 @@ audit() {
         --json "$out/images/$s${scale:+-2^$scale}.json"
     done
   done
+  # ULP maps (graze ulpmap): each point-in-polygon, polygon and mesh routine's
+  # first misclassification, its inputs over the 64 x 64 grid of adjacent
+  # numbers around it (Kettner et al.'s figure), for the report.
+  echo
+  (cd "$BUILD/meshes" && "$BUILD/bin/graze" ulpmap "${plugins[@]}" --db "$out/campaign.db" \
+    --routines 'point-in-polygon/*,polygon/*,mesh/*' --size 64 --png "$out/images" --json "$out/images/ulpmaps.json")
   # Each failure mode's reproducer, shrunk into the store (the report only reads them).
   echo
   # (Built-in routines only, as before: a plugin's modes are shown as found.)

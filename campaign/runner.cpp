@@ -603,9 +603,12 @@ void print_table(const nlohmann::json& s, std::ostream& out) {
       if (measured) std::snprintf(line, sizeof line, " %7.2f", r["bits"][k].get<double>());
       out << (measured ? line : "       \u2014");
     }
-    for (const auto& k : extra)
-      out << ' ' << std::setw(static_cast<int>(std::max<std::size_t>(7, k.size())))
-          << (r.contains(k) && r[k].is_number_unsigned() ? std::to_string(r[k].get<std::uint64_t>()) : std::string("—"));
+    for (const auto& k : extra) {
+      const int width = static_cast<int>(std::max<std::size_t>(7, k.size()));
+      // "—" is one column in three bytes: padded by hand, not by setw's bytes.
+      if (r.contains(k) && r[k].is_number_unsigned()) out << ' ' << std::setw(width) << r[k].get<std::uint64_t>();
+      else out << ' ' << std::string(static_cast<std::size_t>(width - 1), ' ') << "\u2014";
+    }
     if (r.contains("iterations")) {
       std::snprintf(line, sizeof line, " %7.1f", r["iterations"]["mean"].get<double>());
       out << line;

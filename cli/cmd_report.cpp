@@ -73,6 +73,10 @@ int write_report(const ReportArgs& a) {
     }
     std::vector<std::string> problems;
     if (!renders.empty()) r["renders"] = load_renders(renders, false, problems);
+    if (!renders.empty()) {
+      json maps = load_ulpmaps(renders, false, problems);
+      if (!maps.empty()) r["ulpmaps"] = std::move(maps);
+    }
     for (const auto& p : problems) std::cerr << "graze report: --render: " << p << '\n';
     std::string e;
     if (e.empty() && out_csv.wanted()) e = out_csv.write_and_close(report_csv(r));
@@ -82,6 +86,7 @@ int write_report(const ReportArgs& a) {
       if (!renders.empty()) {  // the images too, for the HTML alone
         std::vector<std::string> again;
         r["renders"] = load_renders(renders, true, again);
+        if (r.contains("ulpmaps")) r["ulpmaps"] = load_ulpmaps(renders, true, again);
       }
       e = out_html.write_and_close(report_html(r));
     }

@@ -32,6 +32,7 @@ std::unique_ptr<Command> audit_command();
 std::unique_ptr<Command> cases_command();
 std::unique_ptr<Command> replay_command();
 std::unique_ptr<Command> render_command();
+std::unique_ptr<Command> ulpmap_command();
 std::unique_ptr<Command> search_command();
 std::unique_ptr<Command> shrink_command();
 std::unique_ptr<Command> diff_command();

@@ -145,7 +145,9 @@ std::string OutputFile::write_and_close(const std::string& text) {
 void PluginArgs::add_to(CLI::App* app) {
   app->add_option("--plugin", paths, "a plugin (a shared library, include/graze/plugin.h) whose routines to add; "
                                      "repeatable")
-      ->type_name("LIB");
+      ->type_name("LIB")
+      // One path an occurrence: a case or scene given after it is not a second plugin.
+      ->allow_extra_args(false);
   app->add_flag("--in-process", in_process, "run plugin routines inside graze (trusted code: faster, but a crash "
                                             "ends graze) instead of in worker processes");
   app->add_option("--case-timeout", case_timeout,

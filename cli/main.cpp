@@ -17,7 +17,7 @@ namespace graze::cli {
 std::vector<std::unique_ptr<Command>> all_commands() {
   std::vector<std::unique_ptr<Command>> v;
   for (auto make : {list_command, classify_command, run_command, audit_command, cases_command, replay_command,
-                    render_command, search_command, shrink_command, diff_command, merge_command, report_command})
+                    render_command, ulpmap_command, search_command, shrink_command, diff_command, merge_command, report_command})
     v.push_back(make());
   return v;
 }

@@ -11,14 +11,12 @@
 // precision, with its scale bar). PNG by libpng's simplified API.
 #include "cli/render.hpp"
 
-#include <png.h>
+#include "cli/image.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -92,14 +90,8 @@ void set_ray(Case& scene, const Ray& r) {
   for (Case& o : s.objects) *o.family->ray(o) = r;
 }
 
-// ---- pixels and colours
+// ---- pixels and colours (cli/image.hpp)
 
-struct Rgb {
-  unsigned char r = 0, g = 0, b = 0;
-};
-constexpr Rgb kBackground{24, 24, 32}, kWhite{255, 255, 255};
-constexpr Rgb kPalette[] = {{230, 159, 0}, {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
-                            {0, 114, 178}, {213, 94, 0},   {204, 121, 167}};
 Rgb class_colour(PixelClass c) {
   switch (c) {
     case PixelClass::boundary: return {110, 110, 110};
@@ -111,94 +103,6 @@ Rgb class_colour(PixelClass c) {
     case PixelClass::invalid: return {70, 0, 70};
     case PixelClass::traversal_miss: return {0, 230, 220};
     case PixelClass::correct: break;
-  }
-  return {};
-}
-Rgb scaled(Rgb c, double s) {
-  auto f = [s](unsigned char v) { return static_cast<unsigned char>(std::clamp(v * s, 0.0, 255.0)); };
-  return {f(c.r), f(c.g), f(c.b)};
-}
-Rgb grey(Rgb c, double s) {
-  const double y = (0.3 * c.r + 0.59 * c.g + 0.11 * c.b) * s;
-  const auto v = static_cast<unsigned char>(std::clamp(y, 0.0, 255.0));
-  return {v, v, v};
-}
-// A heat colour for x in [0, 1]: black, purple, red, orange, pale yellow
-// (an inferno-like ramp: dark is good).
-Rgb heat(double x) {
-  static const Rgb stops[] = {{0, 0, 4}, {87, 16, 110}, {188, 55, 84}, {249, 142, 9}, {252, 255, 164}};
-  x = (x >= 0 ? std::min(x, 1.0) : 0.0) * 4;  // NaN as 0: an index, never undefined
-  const int i = std::min(3, static_cast<int>(x));
-  const double f = x - i;
-  auto mix = [f](unsigned char a, unsigned char b) { return static_cast<unsigned char>(a + (b - a) * f + 0.5); };
-  return {mix(stops[i].r, stops[i + 1].r), mix(stops[i].g, stops[i + 1].g), mix(stops[i].b, stops[i + 1].b)};
-}
-
-// ---- a 3×5 font for the legends (uppercase, digits and a few signs)
-
-const unsigned short* glyph(char ch) {
-  // Each glyph: 5 rows of 3 bits, the top row first, the left pixel the high bit.
-  static const struct {
-    char c;
-    unsigned short rows[5];
-  } font[] = {
-      {'A', {2, 5, 7, 5, 5}}, {'B', {6, 5, 6, 5, 6}}, {'C', {3, 4, 4, 4, 3}}, {'D', {6, 5, 5, 5, 6}},
-      {'E', {7, 4, 6, 4, 7}}, {'F', {7, 4, 6, 4, 4}}, {'G', {3, 4, 5, 5, 3}}, {'H', {5, 5, 7, 5, 5}},
-      {'I', {7, 2, 2, 2, 7}}, {'J', {1, 1, 1, 5, 2}}, {'K', {5, 5, 6, 5, 5}}, {'L', {4, 4, 4, 4, 7}},
-      {'M', {5, 7, 7, 5, 5}}, {'N', {6, 5, 5, 5, 5}}, {'O', {2, 5, 5, 5, 2}}, {'P', {6, 5, 6, 4, 4}},
-      {'Q', {2, 5, 5, 6, 3}}, {'R', {6, 5, 6, 5, 5}}, {'S', {3, 4, 2, 1, 6}}, {'T', {7, 2, 2, 2, 2}},
-      {'U', {5, 5, 5, 5, 7}}, {'V', {5, 5, 5, 5, 2}}, {'W', {5, 5, 7, 7, 5}}, {'X', {5, 5, 2, 5, 5}},
-      {'Y', {5, 5, 2, 2, 2}}, {'Z', {7, 1, 2, 4, 7}}, {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}},
-      {'2', {6, 1, 2, 4, 7}}, {'3', {6, 1, 2, 1, 6}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 6, 1, 6}},
-      {'6', {3, 4, 7, 5, 7}}, {'7', {7, 1, 2, 2, 2}}, {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 6}},
-      {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}}, {'/', {1, 1, 2, 4, 4}}, {':', {0, 2, 0, 2, 0}},
-      {'^', {2, 5, 0, 0, 0}}, {'=', {0, 7, 0, 7, 0}}, {'(', {1, 2, 2, 2, 1}}, {')', {4, 2, 2, 2, 4}},
-      {'@', {7, 5, 7, 4, 7}}, {'+', {0, 2, 7, 2, 0}},
-  };
-  for (const auto& f : font)
-    if (f.c == ch) return f.rows;
-  return nullptr;
-}
-
-struct Image {
-  int w, h;
-  std::vector<unsigned char> px;
-  Image(int w_, int h_, Rgb fill = {12, 12, 16}) : w(w_), h(h_), px(static_cast<std::size_t>(w_) * h_ * 3) {
-    for (int i = 0; i < w * h; ++i) px[3 * i] = fill.r, px[3 * i + 1] = fill.g, px[3 * i + 2] = fill.b;
-  }
-  void set(int x, int y, Rgb c) {
-    if (x < 0 || y < 0 || x >= w || y >= h) return;
-    unsigned char* p = &px[3 * (static_cast<std::size_t>(y) * w + x)];
-    p[0] = c.r, p[1] = c.g, p[2] = c.b;
-  }
-  void rect(int x, int y, int rw, int rh, Rgb c) {
-    for (int j = 0; j < rh; ++j)
-      for (int i = 0; i < rw; ++i) set(x + i, y + j, c);
-  }
-  // Text at (x, y), each font pixel s × s; returns the x after it.
-  int text(int x, int y, const std::string& s, Rgb c, int scale = 2) {
-    for (char ch : s) {
-      const char u = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      if (const unsigned short* g = glyph(u))
-        for (int r = 0; r < 5; ++r)
-          for (int b = 0; b < 3; ++b)
-            if (g[r] & (4 >> b)) rect(x + b * scale, y + r * scale, scale, scale, c);
-      x += 4 * scale;
-    }
-    return x;
-  }
-};
-
-std::string write_png(const Image& im, const std::string& path) {
-  png_image p{};
-  p.version = PNG_IMAGE_VERSION;
-  p.width = static_cast<png_uint_32>(im.w);
-  p.height = static_cast<png_uint_32>(im.h);
-  p.format = PNG_FORMAT_RGB;
-  if (!png_image_write_to_file(&p, path.c_str(), 0, im.px.data(), 0, nullptr)) {
-    std::string e = "cannot write '" + path + "': " + p.message;
-    png_image_free(&p);
-    return e;
   }
   return {};
 }
@@ -235,12 +139,6 @@ int figure_bit(const Routine& r, const char* name) {
 }
 
 int precision_of(Scalar s) { return s == Scalar::f32 ? 24 : s == Scalar::f64 ? 53 : 64; }
-
-std::string file_part(const std::string& name) {
-  std::string s;
-  for (char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
-  return s;
-}
 
 }  // namespace
 
@@ -325,67 +223,52 @@ json render(const BuiltinScene& scene, const RenderOptions& opt, std::ostream& l
     for (int i = 0; i < W; ++i) checked_pixel_ray(cam, i, j);
   const Case base = scene_of(scene.objects, pixel_ray(cam, 0, 0));
   const unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::atomic<int> next_row{0};
-  std::atomic<bool> failed{false};
-  std::string failure;
-  std::mutex failure_lock;
-  auto work = [&] {
+  for_each_parallel(static_cast<std::size_t>(H), threads, [&](std::size_t row) {
     Case c = base;
-    for (int j; (j = next_row++) < H && !failed;) {
-      try {
-        for (int i = 0; i < W; ++i) {
-          set_ray(c, pixel_ray(cam, i, j));
-          Pixel& px = pixels[static_cast<std::size_t>(H - 1 - j) * W + i];  // row 0 of the image is the top
-          // The scene's oracle when a scene routine is drawn; else only the
-          // object's (a large mesh's oracle is the render's cost).
-          CaseResult cr;
-          int nearest = -1;
-          if (!scene_rs.empty()) {
-            cr = evaluate_case(c, scene_rs, opt.method, nullptr, exact::kNormal);
-            nearest = cr.exact64.as<SceneResult>().nearest;
-          }
-          if (!object_rs.empty()) {
-            CaseResult co = evaluate_case(c.as<SceneCase>().objects[0], object_rs, opt.method, nullptr, exact::kNormal);
-            if (scene_rs.empty()) {
-              nearest = co.exact64.has_t ? 0 : -1;
-              cr.exact64 = std::move(co.exact64);
-            }
-            for (auto& pr : co.per_routine) cr.per_routine.push_back(std::move(pr));
-          }
-          const ExactAnswer& e = cr.exact64;
-          if (e.boundary) {
-            px.exact = kWhite;
-          } else if (nearest >= 0) {
-            const Ray& r = c.as<SceneCase>().ray;
-            double shade = 0.6;
-            if (e.normal.has_normal) {
-              // f80 is always rounded for a scene (its oracle asks for it).
-              const double n[3] = {static_cast<double>(e.normal.n[0].f80), static_cast<double>(e.normal.n[1].f80),
-                                   static_cast<double>(e.normal.n[2].f80)};
-              const double len = std::sqrt(r.d[0] * r.d[0] + r.d[1] * r.d[1] + r.d[2] * r.d[2]);
-              shade = 0.2 + 0.8 * std::fabs((n[0] * r.d[0] + n[1] * r.d[1] + n[2] * r.d[2]) / len);
-              if (!std::isfinite(shade)) shade = 0.6;  // a direction too long for its square in double
-            }
-            px.exact = scaled(kPalette[nearest % 7], shade);
-          }
-          for (std::size_t k = 0; k < cr.per_routine.size(); ++k) {
-            const auto& pr = cr.per_routine[k];
-            px.cls.push_back(classify_pixel(pr.outcome, traversal_bit[k]));
-            const bool measured = pr.outcome.cls == Outcome::strict && !pr.outcome.misclassified() && pr.outcome.has_error;
-            px.bits.push_back(measured ? static_cast<float>(pr.outcome.err.bits) : NAN);
-          }
+    const int j = static_cast<int>(row);
+    for (int i = 0; i < W; ++i) {
+      set_ray(c, pixel_ray(cam, i, j));
+      Pixel& px = pixels[static_cast<std::size_t>(H - 1 - j) * W + i];  // row 0 of the image is the top
+      // The scene's oracle when a scene routine is drawn; else only the
+      // object's (a large mesh's oracle is the render's cost).
+      CaseResult cr;
+      int nearest = -1;
+      if (!scene_rs.empty()) {
+        cr = evaluate_case(c, scene_rs, opt.method, nullptr, exact::kNormal);
+        nearest = cr.exact64.as<SceneResult>().nearest;
+      }
+      if (!object_rs.empty()) {
+        CaseResult co = evaluate_case(c.as<SceneCase>().objects[0], object_rs, opt.method, nullptr, exact::kNormal);
+        if (scene_rs.empty()) {
+          nearest = co.exact64.has_t ? 0 : -1;
+          cr.exact64 = std::move(co.exact64);
         }
-      } catch (const std::exception& ex) {
-        std::lock_guard<std::mutex> l(failure_lock);
-        failure = ex.what();
-        failed = true;
+        for (auto& pr : co.per_routine) cr.per_routine.push_back(std::move(pr));
+      }
+      const ExactAnswer& e = cr.exact64;
+      if (e.boundary) {
+        px.exact = kWhite;
+      } else if (nearest >= 0) {
+        const Ray& r = c.as<SceneCase>().ray;
+        double shade = 0.6;
+        if (e.normal.has_normal) {
+          // f80 is always rounded for a scene (its oracle asks for it).
+          const double n[3] = {static_cast<double>(e.normal.n[0].f80), static_cast<double>(e.normal.n[1].f80),
+                               static_cast<double>(e.normal.n[2].f80)};
+          const double len = std::sqrt(r.d[0] * r.d[0] + r.d[1] * r.d[1] + r.d[2] * r.d[2]);
+          shade = 0.2 + 0.8 * std::fabs((n[0] * r.d[0] + n[1] * r.d[1] + n[2] * r.d[2]) / len);
+          if (!std::isfinite(shade)) shade = 0.6;  // a direction too long for its square in double
+        }
+        px.exact = scaled(kPalette[nearest % 7], shade);
+      }
+      for (std::size_t k = 0; k < cr.per_routine.size(); ++k) {
+        const auto& pr = cr.per_routine[k];
+        px.cls.push_back(classify_pixel(pr.outcome, traversal_bit[k]));
+        const bool measured = pr.outcome.cls == Outcome::strict && !pr.outcome.misclassified() && pr.outcome.has_error;
+        px.bits.push_back(measured ? static_cast<float>(pr.outcome.err.bits) : NAN);
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
-  if (failed) throw std::logic_error("graze render: " + failure);
+  }, "graze render: ");
 
   // The summary and the images.
   json out = {{"schema", "graze.render/1"}, {"scene", scene.name}, {"summary", scene.summary},

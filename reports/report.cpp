@@ -194,6 +194,13 @@ const Family* campaign_family(const json& c) {
 }
 
 // A family figure's cell: its count, and its rate with the 95% interval.
+// A routine's bits of error, or "—" where none was measured (a family
+// without a t, as the point-in-polygon test, or no hit judged): not 0.00.
+std::string bits_cell(const json& r, const char* k) {
+  if (r.contains("errors_measured") && r["errors_measured"] == 0) return "\u2014";
+  return fmt("%.2f", r["bits"][k]);
+}
+
 std::string figure_cell(const json& r, const Figure& f) {
   std::string s = r.contains(f.count_key) ? dump_json(r[f.count_key]) : "";
   if (!f.rate_key.empty() && r.contains(f.rate_key)) s += " · " + pct(r[f.rate_key]);
@@ -236,6 +243,58 @@ std::string base64(const std::string& bytes) {
     o += '=';
   }
   return o;
+}
+
+// ---- ulp maps (graze ulpmap's summaries)
+
+const char* const kUlpCells[] = {"correct", "false_hit", "false_miss", "wrong_boundary", "boundary", "fault", "invalid"};
+
+void ulpmaps_html(std::ostream& h, const json& maps) {
+  h << "<h2 id='ulpmaps'>ULP maps</h2>\n<p class='note'>Each routine's first misclassification (<code>graze ulpmap "
+       "--db</code>), its two inputs — a point's x and y, or a ray origin across its direction — stepped over the grid "
+       "of adjacent floating-point numbers around it (floats for an f32 routine, doubles otherwise), the case in the "
+       "middle (white ticks). Per routine: the exact answers (inside or hit blue, outside or miss dark, boundary white), "
+       "the routine's answers, and its errors over the exact map in grey (false hit red, false miss blue, a wrong "
+       "boundary magenta, boundary points a two-valued routine is not judged on grey).</p>\n";
+  for (const auto& m : maps) {
+    h << "<h3>" << html_escape(m.value("case", std::string())) << "</h3>\n<p class='note'>";
+    for (const auto& a : m["axes"])
+      h << html_escape(a.value("name", std::string())) << " around <code>" << html_escape(a.value("center", std::string()))
+        << "</code>; ";
+    h << m.value("size", 0) << " × " << m.value("size", 0) << " grid points</p>\n<table><tr><th>routine</th><th>grid</th>";
+    for (const char* c : kUlpCells) h << "<th>" << c << "</th>";
+    h << "</tr>\n";
+    for (const auto& x : m["routines"]) {
+      h << "<tr><td class='l'>" << html_escape(x.value("routine", std::string())) << "</td><td>"
+        << html_escape(x.value("grid", std::string())) << "</td>";
+      for (const char* c : kUlpCells) h << "<td>" << x["pixels"].value(c, 0L) << "</td>";
+      h << "</tr>\n";
+    }
+    h << "</table>\n<div style='display:flex;flex-wrap:wrap;gap:8px;margin:1em 0'>\n";
+    for (const auto& x : m["routines"])
+      if (x.contains("png_base64"))
+        h << "<img alt='" << html_escape(x.value("routine", std::string())) << " around "
+          << html_escape(m.value("case", std::string())) << "' src='data:image/png;base64,"
+          << x["png_base64"].get<std::string>() << "'>\n";
+    h << "</div>\n";
+  }
+}
+
+void ulpmaps_markdown(std::ostream& md, const json& maps) {
+  md << "## ULP maps\n\nEach routine's first misclassification, its inputs over the grid of adjacent numbers around it "
+        "(`graze ulpmap --db`; the images are in the HTML report).\n\n| case | routine | grid |";
+  for (const char* c : kUlpCells) md << " " << c << " |";
+  md << "\n|---|---|---|";
+  for (std::size_t i = 0; i < std::size(kUlpCells); ++i) md << "---|";
+  md << "\n";
+  for (const auto& m : maps)
+    for (const auto& x : m["routines"]) {
+      md << "| `" << md_cell(m.value("case", std::string())) << "` | `" << md_cell(x.value("routine", std::string()))
+         << "` | " << md_cell(x.value("grid", std::string())) << " |";
+      for (const char* c : kUlpCells) md << " " << x["pixels"].value(c, 0L) << " |";
+      md << "\n";
+    }
+  md << "\n";
 }
 
 // Text for a Markdown table cell: no pipes, backquotes or line breaks.
@@ -748,8 +807,8 @@ rt::Table library_table(const LibraryRows& lr) {
       row.cells = {who, rt::number(dump_json(r["strict"])), rt::number(pct(r["misclassified_rate"])),
                    rt::number(dump_json(r["false_hit"])), rt::number(dump_json(r["false_miss"]))};
       for (const Figure& f : figs) row.cells.push_back(rt::number(figure_cell(r, f)));
-      row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["mean"])));
-      row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["max"])));
+      row.cells.push_back(rt::number(bits_cell(r, "mean")));
+      row.cells.push_back(rt::number(bits_cell(r, "max")));
       for (const char* k : {"crashes", "timeouts", "fpenv", "nan_answers", "outside_contract"})
         row.cells.push_back(rt::number(count_of(r, k)));
       t.rows.push_back(std::move(row));
@@ -778,9 +837,7 @@ rt::Table campaign_table(const json& c) {
                  rt::number(dump_json(r["false_hit"])), rt::number(dump_json(r["false_miss"])),
                  rt::number(dump_json(r["wrong_root"]))};
     for (const Figure& f : figs) row.cells.push_back(rt::number(figure_cell(r, f)));
-    row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["mean"])));
-    row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["p99"])));
-    row.cells.push_back(rt::number(fmt("%.2f", r["bits"]["max"])));
+    for (const char* k : {"mean", "p99", "max"}) row.cells.push_back(rt::number(bits_cell(r, k)));
     row.cells.push_back(rt::number(fmt("%.1f", r["cancellation_bits"]["max"])));
     if (iters) row.cells.push_back(rt::number(iterations_cell(r)));
     if (normals) row.cells.push_back(rt::number(normal_cell(r)));
@@ -888,6 +945,7 @@ std::string report_markdown(const json& report) {
     md << "\n";
   }
   if (report.contains("renders") && !report["renders"].empty()) renders_markdown(md, report["renders"]);
+  if (report.contains("ulpmaps") && !report["ulpmaps"].empty()) ulpmaps_markdown(md, report["ulpmaps"]);
   return md.str();
 }
 
@@ -917,77 +975,130 @@ std::string read_bounded(const std::filesystem::path& p, std::uintmax_t cap, std
 
 }  // namespace
 
-json load_renders(const std::string& dir, bool with_images, std::vector<std::string>& problems) {
-  // Budgets: a summary of 16 MiB at most, an image of 16 MiB, and 256 MiB of
-  // images in all, each image inlined once.
-  constexpr std::uintmax_t kSummaryCap = 16u << 20, kImageCap = 16u << 20, kImagesCap = 256u << 20;
-  json out = json::array();
+namespace {
+
+// The images a report inlines, each once, within its budgets: an image of
+// 16 MiB at most and 256 MiB of images in all.
+class ImageBudget {
+ public:
+  ImageBudget(std::string dir, bool with_images) : dir_(std::move(dir)), with_images_(with_images) {}
+  // Checks image `png` (a plain file name, shown nowhere else) and puts it
+  // in y ("png", and "png_base64" when images are inlined); throws the problem.
+  void take(const std::string& png, const std::string& here, json& y) {
+    constexpr std::uintmax_t kImageCap = 16u << 20, kImagesCap = 256u << 20;
+    if (!plain_name(png)) throw std::runtime_error("image name '" + valid_utf8(png) + "' is not a plain file name");
+    if (const auto it = shown_.find(png); it != shown_.end())
+      throw std::runtime_error("image '" + png + "' is already shown (" + it->second + ")");
+    shown_[png] = here;
+    y["png"] = png;
+    if (!with_images_) return;
+    std::string why;
+    const std::string bytes = read_bounded(std::filesystem::path(dir_) / png, kImageCap, why);
+    if (!why.empty()) throw std::runtime_error("image '" + png + "': " + why);
+    if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) throw std::runtime_error("'" + png + "' is not a PNG image");
+    if (inlined_ + bytes.size() > kImagesCap)
+      throw std::runtime_error("image '" + png + "' would take the report's images past 256 MiB");
+    inlined_ += bytes.size();
+    y["png_base64"] = base64(bytes);
+  }
+
+ private:
+  static bool plain_name(const std::string& n) {
+    if (n.empty() || n.size() > 200 || n[0] == '.') return false;
+    for (unsigned char c : n)
+      if (!std::isalnum(c) && c != '_' && c != '-' && c != '.') return false;
+    return true;
+  }
+  std::string dir_;
+  bool with_images_;
+  std::map<std::string, std::string> shown_;  // image -> where it is shown
+  std::uintmax_t inlined_ = 0;
+};
+
+// The summaries (*.json) of folder dir, sorted, each read within 16 MiB and
+// parsed; fn(file, summary) takes the ones it knows, a problem thrown
+// leaving that file out (and said).
+void each_summary(const std::string& dir, std::vector<std::string>& problems, const char* what,
+                  const std::function<void(const json&)>& fn) {
+  constexpr std::uintmax_t kSummaryCap = 16u << 20;
   std::vector<std::filesystem::path> files;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
     if (e.path().extension() == ".json") files.push_back(e.path());
   if (ec) {
     problems.push_back(valid_utf8(dir) + ": " + ec.message());
-    return out;
+    return;
   }
   std::sort(files.begin(), files.end());
-  auto plain_name = [](const std::string& n) {
-    if (n.empty() || n.size() > 200 || n[0] == '.') return false;
-    for (unsigned char c : n)
-      if (!std::isalnum(c) && c != '_' && c != '-' && c != '.') return false;
-    return true;
-  };
-  std::map<std::string, std::string> shown;  // image -> where it is shown
-  std::uintmax_t inlined = 0;
   for (const auto& f : files) {
-    const std::string where = valid_utf8(f.string());
     try {
       std::string problem;
       const std::string text = read_bounded(f, kSummaryCap, problem);
       if (!problem.empty()) throw std::runtime_error(problem);
-      const json j = json::parse(text);
-      if (!j.is_object() || j.value("schema", std::string()) != "graze.render/1") continue;  // not a render summary
-      json r = {{"scene", valid_utf8(j.at("scene").get<std::string>())},
-                {"summary", valid_utf8(j.value("summary", std::string()))},
-                {"width", j.at("width").get<int>()},
-                {"height", j.at("height").get<int>()},
-                {"routines", json::array()}};
-      for (const auto& x : j.at("routines")) {
-        json y = {{"routine", valid_utf8(x.at("routine").get<std::string>())}, {"pixels", json::object()}};
-        for (const char* c : kPixelClasses) y["pixels"][c] = x.at("pixels").value(c, 0L);
-        if (x.at("pixels").contains(kTraversalMiss)) y["pixels"][kTraversalMiss] = x.at("pixels").value(kTraversalMiss, 0L);
-        y["pixels"]["correct"] = x.at("pixels").value("correct", 0L);
-        const json& b = x.at("bits");
-        y["bits"] = {{"measured", b.value("measured", 0L)},
-                     {"mean", b["mean"].is_number() ? b["mean"] : json(nullptr)},
-                     {"max", b["max"].is_number() ? b["max"] : json(nullptr)}};
-        const std::string png = x.at("png").get<std::string>();
-        if (!plain_name(png)) throw std::runtime_error("image name '" + valid_utf8(png) + "' is not a plain file name");
-        const std::string here = r["scene"].get<std::string>() + ", " + y["routine"].get<std::string>();
-        if (const auto it = shown.find(png); it != shown.end())
-          throw std::runtime_error("image '" + png + "' is already shown (" + it->second + ")");
-        shown[png] = here;
-        y["png"] = png;
-        if (with_images) {
-          std::string why;
-          const std::string bytes = read_bounded(std::filesystem::path(dir) / png, kImageCap, why);
-          if (!why.empty()) throw std::runtime_error("image '" + png + "': " + why);
-          if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) throw std::runtime_error("'" + png + "' is not a PNG image");
-          if (inlined + bytes.size() > kImagesCap)
-            throw std::runtime_error("image '" + png + "' would take the report's images past 256 MiB");
-          inlined += bytes.size();
-          y["png_base64"] = base64(bytes);
-        }
-        r["routines"].push_back(std::move(y));
-      }
-      out.push_back(std::move(r));
+      fn(json::parse(text));
     } catch (const std::exception& e) {
-      problems.push_back(where + ": not a render summary graze can read (" + valid_utf8(e.what()) + "); left out");
+      problems.push_back(valid_utf8(f.string()) + ": not " + what + " graze can read (" + valid_utf8(e.what()) + "); left out");
     }
   }
+}
+
+}  // namespace
+
+json load_renders(const std::string& dir, bool with_images, std::vector<std::string>& problems) {
+  json out = json::array();
+  ImageBudget images(dir, with_images);
+  each_summary(dir, problems, "a render summary", [&](const json& j) {
+    if (!j.is_object() || j.value("schema", std::string()) != "graze.render/1") return;  // not a render summary
+    json r = {{"scene", valid_utf8(j.at("scene").get<std::string>())},
+              {"summary", valid_utf8(j.value("summary", std::string()))},
+              {"width", j.at("width").get<int>()},
+              {"height", j.at("height").get<int>()},
+              {"routines", json::array()}};
+    for (const auto& x : j.at("routines")) {
+      json y = {{"routine", valid_utf8(x.at("routine").get<std::string>())}, {"pixels", json::object()}};
+      for (const char* c : kPixelClasses) y["pixels"][c] = x.at("pixels").value(c, 0L);
+      if (x.at("pixels").contains(kTraversalMiss)) y["pixels"][kTraversalMiss] = x.at("pixels").value(kTraversalMiss, 0L);
+      y["pixels"]["correct"] = x.at("pixels").value("correct", 0L);
+      const json& b = x.at("bits");
+      y["bits"] = {{"measured", b.value("measured", 0L)},
+                   {"mean", b["mean"].is_number() ? b["mean"] : json(nullptr)},
+                   {"max", b["max"].is_number() ? b["max"] : json(nullptr)}};
+      images.take(x.at("png").get<std::string>(), r["scene"].get<std::string>() + ", " + y["routine"].get<std::string>(), y);
+      r["routines"].push_back(std::move(y));
+    }
+    out.push_back(std::move(r));
+  });
   // By scene name: a scene at the origin before its copies far from it.
   std::stable_sort(out.begin(), out.end(), [](const json& a, const json& b) {
     return a["scene"].get<std::string>() < b["scene"].get<std::string>();
+  });
+  return out;
+}
+
+json load_ulpmaps(const std::string& dir, bool with_images, std::vector<std::string>& problems) {
+  json out = json::array();
+  ImageBudget images(dir, with_images);
+  each_summary(dir, problems, "an ulp-map summary", [&](const json& j) {
+    if (!j.is_object() || j.value("schema", std::string()) != "graze.ulpmaps/1") return;
+    for (const auto& m : j.at("maps")) {
+      json r = {{"case", valid_utf8(m.at("case").get<std::string>())},
+                {"family", valid_utf8(m.at("family").get<std::string>())},
+                {"size", m.at("size").get<int>()},
+                {"axes", json::array()},
+                {"routines", json::array()}};
+      for (const auto& a : m.at("axes"))
+        r["axes"].push_back({{"name", valid_utf8(a.at("name").get<std::string>())},
+                             {"center", valid_utf8(a.at("center").get<std::string>())}});
+      for (const auto& x : m.at("routines")) {
+        json y = {{"routine", valid_utf8(x.at("routine").get<std::string>())},
+                  {"grid", valid_utf8(x.at("grid").get<std::string>())},
+                  {"pixels", json::object()}};
+        for (const char* c : kUlpCells) y["pixels"][c] = x.at("pixels").value(c, 0L);
+        images.take(x.at("png").get<std::string>(), r["case"].get<std::string>() + ", " + y["routine"].get<std::string>(), y);
+        r["routines"].push_back(std::move(y));
+      }
+      out.push_back(std::move(r));
+    }
   });
   return out;
 }
@@ -1011,6 +1122,8 @@ std::string report_html(const json& report) {
   h << "</li>";
   if (report.contains("renders") && !report["renders"].empty())
     h << "<li><a href='#images'>Error images</a> (" << report["renders"].size() << " scenes)</li>";
+  if (report.contains("ulpmaps") && !report["ulpmaps"].empty())
+    h << "<li><a href='#ulpmaps'>ULP maps</a> (" << report["ulpmaps"].size() << " cases)</li>";
   if (!modes.empty()) h << "<li><a href='#modes'>Failure modes</a> (" << modes.size() << ")</li>";
   if (!library_rows(report, false).empty()) h << "<li><a href='#yours'>Your routines</a></li>";
   if (!library_rows(report).empty()) h << "<li><a href='#libraries'>Libraries</a></li>";
@@ -1070,6 +1183,7 @@ std::string report_html(const json& report) {
     }
   }
   if (report.contains("renders") && !report["renders"].empty()) renders_html(h, report["renders"]);
+  if (report.contains("ulpmaps") && !report["ulpmaps"].empty()) ulpmaps_html(h, report["ulpmaps"]);
   if (!modes.empty()) {
     h << "<h2 id='modes'>Failure modes</h2>\n<p class='note'>Each variant of a family failing one way, over its types "
          "and generators, with one reproducer, shrunk by graze's shrinker (<code>graze shrink --db</code>, which the "

@@ -38,5 +38,8 @@ std::string report_html(const nlohmann::json& report);
 // With images, each image is carried as base64 ("png_base64") for the HTML
 // report, which shows them; JSON and Markdown take the figures alone.
 nlohmann::json load_renders(const std::string& dir, bool with_images, std::vector<std::string>& problems);
+// The ulp maps of the same folder (graze ulpmap's --json, schema
+// graze.ulpmaps/1), for report["ulpmaps"], checked alike.
+nlohmann::json load_ulpmaps(const std::string& dir, bool with_images, std::vector<std::string>& problems);
 
 }  // namespace graze

@@ -17,7 +17,7 @@ graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exac
            exact/test_filter.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp src/test_hostile.cpp
            src/test_diff.cpp src/test_store.cpp src/test_plane.cpp src/test_shard.cpp src/test_slurm.cpp src/test_overview.cpp
-           src/test_implicit.cpp src/test_transform.cpp src/test_scene.cpp src/test_render.cpp src/test_spawn.cpp src/test_box.cpp src/test_point_in_polygon.cpp
+           src/test_implicit.cpp src/test_transform.cpp src/test_scene.cpp src/test_render.cpp src/test_spawn.cpp src/test_box.cpp src/test_point_in_polygon.cpp src/test_ulpmap.cpp
            src/test_oracle_methods.cpp src/test_bvh.cpp)
 add_dependencies(test_src graze)
 if(GRAZE_FMA)  # the filter's own tests see the header as the oracle's units do

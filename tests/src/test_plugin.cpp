@@ -989,3 +989,18 @@ TEST(PluginCost, AVersion10WorkerIsJudgedAndHasNoCostFigure) {
 }
 
 }  // namespace
+
+namespace {
+
+// --plugin takes one path an occurrence: a case given after it is the
+// case, not a second plugin (it was read as one, and the command then said
+// no case was given).
+TEST(PluginArgs, ACaseAfterAPluginIsTheCaseNotASecondPlugin) {
+  const auto r = graze::test::graze_command(
+      "replay --plugin " + std::string(GRAZE_PLUGIN_DIR) +
+      R"(/plugin_faulty.so '{"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1}')");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sphere/faulty.crashy/f64"), std::string::npos) << r.out;
+}
+
+}  // namespace

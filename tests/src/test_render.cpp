@@ -11,30 +11,12 @@
 namespace {
 
 using graze::test::graze_command;
+using graze::test::head;
+using graze::test::png_size;
 using graze::test::TempDir;
+using graze::test::read_json;
 using nlohmann::json;
 
-json read_json(const std::string& f) {
-  std::ifstream in(f);
-  return json::parse(in);
-}
-std::string head(const std::string& f, std::size_t n) {
-  std::ifstream in(f, std::ios::binary);
-  std::string s(n, '\0');
-  in.read(s.data(), static_cast<std::streamsize>(n));
-  s.resize(static_cast<std::size_t>(in.gcount()));
-  return s;
-}
-// A PNG's width and height from its IHDR chunk (bytes 16-23, big endian).
-std::pair<unsigned, unsigned> png_size(const std::string& f) {
-  const std::string h = head(f, 24);
-  auto be = [&](int at) {
-    unsigned v = 0;
-    for (int i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(h[at + i]);
-    return v;
-  };
-  return {be(16), be(20)};
-}
 
 // The far sphere: the textbook kit in f32 misclassifies a ring at the
 // silhouette (the discriminant's cancellation at L/r = 2^10), the robust

@@ -23,6 +23,7 @@
 namespace {
 
 const std::string kSource = GRAZE_SOURCE_DIR;
+using graze::test::read_json;
 using graze::test::shell;
 
 // The cluster for one test: started, and stopped whatever the test does.
@@ -36,10 +37,6 @@ struct Cluster {
   }
 };
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 // The figures of a report's one campaign, without what depends on how it
 // was run (its layout in runs and shards, timings).

@@ -13,7 +13,10 @@
 #include <sstream>
 
 #include <filesystem>
+
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 namespace graze::test {
 
@@ -93,6 +96,31 @@ inline CommandResult graze_command(const std::string& args) {
   r.err = ss.str();
   std::filesystem::remove(errfile);
   return r;
+}
+
+// The first n bytes of file f.
+inline std::string head(const std::string& f, std::size_t n) {
+  std::ifstream in(f, std::ios::binary);
+  std::string s(n, '\0');
+  in.read(s.data(), static_cast<std::streamsize>(n));
+  s.resize(static_cast<std::size_t>(in.gcount()));
+  return s;
+}
+// A PNG's width and height from its IHDR chunk (bytes 16-23, big endian).
+inline std::pair<unsigned, unsigned> png_size(const std::string& f) {
+  const std::string h = head(f, 24);
+  auto be = [&](int at) {
+    unsigned v = 0;
+    for (int i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(h[at + i]);
+    return v;
+  };
+  return {be(16), be(20)};
+}
+
+// The JSON document in file f (a summary a command wrote).
+inline nlohmann::json read_json(const std::string& f) {
+  std::ifstream in(f);
+  return nlohmann::json::parse(in);
 }
 
 }  // namespace graze::test
