@@ -91,6 +91,7 @@ audit() {
   python3 "$ROOT/docs/measure/provenance.py" "$ROOT" "$BUILD" count="$count" \
     implicit_count="${GRAZE_AUDIT_IMPLICIT_COUNT:-20000}" scene_count="${GRAZE_AUDIT_SCENE_COUNT:-20000}" \
     transform_count="${GRAZE_AUDIT_TRANSFORM_COUNT:-10000}" mesh_count="${GRAZE_AUDIT_MESH_COUNT:-10000}" \
+    coastline_count="${GRAZE_AUDIT_COASTLINE_COUNT:-1000}" \
     > "$out/provenance.json" || echo "bootstrap: could not write $out/provenance.json (the audit goes on)" >&2
   # Every library plugin that was built (plugins/), beside the built-in routines.
   local plugins=()
@@ -113,6 +114,9 @@ audit() {
     # tessellated spheres among them): fewer cases, as for implicit surfaces.
     # Spawned rays likewise (two scene queries per case and routine).
     case "${g%%/*}" in scene | spawn) n=${GRAZE_AUDIT_SCENE_COUNT:-20000}; chunk=5000 ;; esac
+    # The coastline: every routine walks its 196 608 edges a point (a few
+    # hundred microseconds to milliseconds each): a thousand points.
+    if [ "$g" = point-in-polygon/coastline ]; then n=${GRAZE_AUDIT_COASTLINE_COUNT:-1000}; chunk=250; fi
     echo
     "$BUILD/bin/graze" run "${plugins[@]}" --routines "${g%%/*}/*" --generator "$g" --count "$n" --seed 1 \
       --db "$out/campaign.db" --chunk "$chunk" --json "$out/$f.json"

@@ -53,23 +53,32 @@ std::string edge_name(std::size_t r, std::size_t e, std::size_t n) {
          std::to_string((e + 1) % n) + ")";
 }
 
-// Distance of q from segment ab, in long double.
-long double distance(const PipPoint& q, const PipPoint& a, const PipPoint& b) {
+// The squared distance of q from segment ab, in long double (whose range
+// holds the square of any double's difference: no hypot needed; the root is
+// taken once, of the least).
+long double distance2(const PipPoint& q, const PipPoint& a, const PipPoint& b) {
   const long double ux = static_cast<long double>(b[0]) - a[0], uy = static_cast<long double>(b[1]) - a[1];
   const long double wx = static_cast<long double>(q[0]) - a[0], wy = static_cast<long double>(q[1]) - a[1];
   const long double uu = ux * ux + uy * uy;
   long double s = uu > 0 ? (wx * ux + wy * uy) / uu : 0;
   s = std::clamp(s, 0.0L, 1.0L);
-  return std::hypot(wx - s * ux, wy - s * uy);
+  const long double dx = wx - s * ux, dy = wy - s * uy;
+  return dx * dx + dy * dy;
 }
 
 }  // namespace
 
 PointInPolygonResult point_in_polygon(const PipPoint& q, const std::vector<PipRing>& rings, PipRule rule) {
+  std::vector<const PipRing*> held;
+  for (const PipRing& ring : rings) held.push_back(&ring);
+  return point_in_polygon(q, held, rule);
+}
+
+PointInPolygonResult point_in_polygon(const PipPoint& q, const std::vector<const PipRing*>& rings, PipRule rule) {
   PointInPolygonResult r;
-  long double nearest = std::numeric_limits<long double>::infinity(), longest = 0;
+  long double nearest2 = std::numeric_limits<long double>::infinity(), longest2 = 0;
   for (std::size_t k = 0; k < rings.size(); ++k) {
-    const PipRing& ring = rings[k];
+    const PipRing& ring = *rings[k];
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
       const PipPoint &a = ring[i], &b = ring[(i + 1) % n];
@@ -84,22 +93,29 @@ PointInPolygonResult point_in_polygon(const PipPoint& q, const std::vector<PipRi
       };
       if (same(q, a)) return on(PipContact::vertex, i);
       if (same(q, b)) return on(PipContact::vertex, (i + 1) % n);
-      const int o = orient(a, b, q);
-      if (o == 0 && in_box(a, b, q)) return on(PipContact::edge, i);
-      // Sunday's rule with exact signs: an upward edge (a.y <= q.y < b.y)
-      // with q strictly left counts +1, a downward one with q strictly
-      // right −1; off the boundary each is a crossing of the ray to +x.
-      if (a[1] <= q[1]) {
-        if (b[1] > q[1] && o > 0) ++r.winding, ++r.crossings;
-      } else if (b[1] <= q[1] && o < 0) {
-        --r.winding, ++r.crossings;
+      // The orientation is asked only of an edge it can decide something
+      // for: one whose box holds q (q on it?) or whose y range straddles
+      // q's (a crossing?) — exact comparisons both, so nothing is guessed,
+      // and a ring of 10^5 edges costs a few orientations a point.
+      const bool upward = a[1] <= q[1] && b[1] > q[1], downward = a[1] > q[1] && b[1] <= q[1];
+      const bool boxed = in_box(a, b, q);
+      if (upward || downward || boxed) {
+        const int o = orient(a, b, q);
+        if (o == 0 && boxed) return on(PipContact::edge, i);
+        // Sunday's rule with exact signs: an upward edge (a.y <= q.y < b.y)
+        // with q strictly left counts +1, a downward one with q strictly
+        // right −1; off the boundary each is a crossing of the ray to +x.
+        if (upward && o > 0) ++r.winding, ++r.crossings;
+        else if (downward && o < 0) --r.winding, ++r.crossings;
       }
-      nearest = std::min(nearest, distance(q, a, b));
-      longest = std::max(longest, std::hypot(static_cast<long double>(b[0]) - a[0], static_cast<long double>(b[1]) - a[1]));
+      nearest2 = std::min(nearest2, distance2(q, a, b));
+      const long double ux = static_cast<long double>(b[0]) - a[0], uy = static_cast<long double>(b[1]) - a[1];
+      longest2 = std::max(longest2, ux * ux + uy * uy);
     }
   }
   const bool inside = rule == PipRule::nonzero ? r.winding != 0 : (r.crossings % 2) != 0;
   r.location = inside ? PipLocation::inside : PipLocation::outside;
+  const long double nearest = std::sqrt(nearest2), longest = std::sqrt(longest2);
   r.grazing = longest > 0 ? static_cast<double>((inside ? -nearest : nearest) / longest) : 0.0;
   return r;
 }

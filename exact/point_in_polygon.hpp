@@ -45,6 +45,8 @@ struct PointInPolygonResult {
 // The point against the rings under the rule. The rings are assumed valid
 // (rings_error empty).
 PointInPolygonResult point_in_polygon(const PipPoint& q, const std::vector<PipRing>& rings, PipRule rule);
+// The same on rings held elsewhere (a large shared ring is not copied).
+PointInPolygonResult point_in_polygon(const PipPoint& q, const std::vector<const PipRing*>& rings, PipRule rule);
 
 // The first problem of the rings, named ("polygon", "holes[2]") with the
 // vertices or edges involved; empty when they are valid. Always: at least 3

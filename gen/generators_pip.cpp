@@ -1,7 +1,8 @@
 // gen/generators_pip.cpp — the point-in-polygon family's generators: star
 // rings on a grid, points on their edges and vertices, level with a
 // vertex, a hair beside an edge, rings with holes, and rings at map
-// magnitudes (UTM, web-Mercator, longitude/latitude).
+// magnitudes (UTM, web-Mercator, longitude/latitude), and a coastline's
+// size of ring (the Koch snowflake of level 8).
 #include <algorithm>
 #include <cmath>
 
@@ -212,6 +213,50 @@ Case pip_spikes(Rng& g) {
   }
 }
 
+// Points against the Koch snowflake of level 8 (196 608 vertices, a
+// coastline's size; shared by every case, named "koch:8" in the case
+// format): uniform over its box, at a vertex, 2^-k (k = 1..52) of an edge's
+// length beside the edge's middle, or level with a vertex 2^-k of an edge
+// beside it in x. What it measures is the cost of a point against a large
+// ring as much as the answers (docs/concepts.md states both).
+Case pip_coastline(Rng& g) {
+  const NamedRing& koch = *find_named_ring("koch:8");
+  const std::vector<P2>& ring = koch.ring;
+  const std::size_t n = ring.size(), i = g.below(n);
+  const P2 a = ring[i], b = ring[(i + 1) % n];
+  PointInPolygonCase c;
+  c.polygon = koch.ring;
+  Case out;
+  switch (g.below(4)) {
+    case 0: {
+      c.point = {g.uniform(-1, 1), g.uniform(-1.2, 1.2)};
+      out = Case::of(c);
+      break;
+    }
+    case 1: {
+      c.point = a;
+      out = Case::of(c);
+      break;
+    }
+    case 2: {
+      const long k = g.range(1, 52);
+      const double t = g.sign() * std::ldexp(1.0, static_cast<int>(-k));
+      c.point = {(a[0] + b[0]) / 2 + (b[1] - a[1]) * t, (a[1] + b[1]) / 2 - (b[0] - a[0]) * t};
+      out = Case::of(c);
+      out.sweep_name = "log2_offset";
+      out.sweep = static_cast<double>(-k);
+      break;
+    }
+    default: {
+      const long k = g.range(1, 52);
+      c.point = {a[0] + g.sign() * std::ldexp(std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]), static_cast<int>(-k)), a[1]};
+      out = Case::of(c);
+      break;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Generator> pip_generators() {
@@ -229,6 +274,9 @@ std::vector<Generator> pip_generators() {
                                   "points on edges (rounded), at vertices, beside, uniform; sweep log2_magnitude", pip_gis},
       {"point-in-polygon/spikes", f, "spikes 2^-4..2^-40 wide and collinear (straight) vertices; points near them",
        pip_spikes},
+      {"point-in-polygon/coastline", f, "the Koch snowflake of level 8 (196 608 vertices, \"koch:8\"): points uniform, "
+                                        "at vertices, 2^-k of an edge beside it, level with a vertex; sweep log2_offset",
+       pip_coastline},
   };
 }
 

@@ -20,6 +20,13 @@ import { evenOdd } from './lib/rings.mjs';
 
 gw.pointInPolygon('inside-nested', 'f64', 'point-in-polygon@1.1.0 inside(point, ring) (pnpoly), holes by parity',
                   (p, rings, rule) => (rule !== 'even-odd' ? gw.NOT_APPLICABLE : evenOdd(rings, (ring) => inside(p, ring))));
+// The flat arrays made once per polygon (the worker hands the same rings
+// to every case of one polygon), as a user of the flat form keeps them.
+let from = null, flat = null;
+const flatRings = (rings) => {
+  if (rings !== from) flat = rings.map((ring) => ring.flat()), from = rings;
+  return flat;
+};
 gw.pointInPolygon('inside-flat', 'f64', 'point-in-polygon@1.1.0 inside.flat(point, [x0, y0, ...]) (pnpoly), holes by parity',
-                  (p, rings, rule) => (rule !== 'even-odd' ? gw.NOT_APPLICABLE : evenOdd(rings, (ring) => inside.flat(p, ring.flat()))));
+                  (p, rings, rule) => (rule !== 'even-odd' ? gw.NOT_APPLICABLE : evenOdd(flatRings(rings), (ring) => inside.flat(p, ring))));
 gw.run('pip');

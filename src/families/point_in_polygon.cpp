@@ -16,6 +16,10 @@
 #include "src/families/point_in_polygon.hpp"
 
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
 
 #include "float/point_in_polygon.hpp"
 #include "src/case_fields.hpp"
@@ -28,6 +32,90 @@ namespace graze {
 int point_in_polygon_param(unsigned f) {
   return (f & GRAZE_BOUNDARY_REPORTED ? kPipReported : 0) | (f & GRAZE_BOUNDARY_CLOSED ? kPipClosed : 0) |
          (f & GRAZE_BOUNDARY_OPEN ? kPipOpen : 0);
+}
+
+namespace {
+
+// The Koch snowflake of level L, counter-clockwise: the triangle (0, 1),
+// (−√3/2, −1/2), (√3/2, −1/2), each edge p → q replaced L times by p, its
+// third, the peak outside its middle third, its two thirds. Correctly
+// rounded operations only: the same doubles on every machine.
+std::vector<std::array<double, 2>> koch(int level) {
+  const double h = std::sqrt(3.0) / 2;
+  std::vector<std::array<double, 2>> ring = {{0, 1}, {-h, -0.5}, {h, -0.5}};
+  const double peak = std::sqrt(3.0) / 6;
+  for (int l = 0; l < level; ++l) {
+    std::vector<std::array<double, 2>> next;
+    next.reserve(4 * ring.size());
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const auto p = ring[i], q = ring[(i + 1) % ring.size()];
+      const double dx = q[0] - p[0], dy = q[1] - p[1];
+      next.push_back(p);
+      next.push_back({p[0] + dx / 3, p[1] + dy / 3});
+      // Outside a counter-clockwise ring: the edge's right, (dy, −dx).
+      next.push_back({(p[0] + q[0]) / 2 + peak * dy, (p[1] + q[1]) / 2 - peak * dx});
+      next.push_back({p[0] + 2 * dx / 3, p[1] + 2 * dy / 3});
+    }
+    ring = std::move(next);
+  }
+  return ring;
+}
+
+std::unique_ptr<NamedRing> make_named(const std::string& name, std::vector<std::array<double, 2>> v) {
+  auto n = std::make_unique<NamedRing>();
+  n->name = name;
+  std::vector<std::array<double, 2>> v32 = v;
+  for (auto& p : v32)
+    for (double& x : p) x = fields::rounded_to_f32(x);
+  if (std::string e = exact::rings_error({v}, true); !e.empty())
+    throw std::logic_error("the built-in ring " + name + " is not valid: " + e);
+  n->error32 = exact::rings_error({v32}, true);
+  n->convex = exact::ring_turns_one_way(v);
+  n->convex32 = exact::ring_turns_one_way(v32);
+  n->ring = std::move(v);
+  n->ring32 = std::move(v32);
+  return n;
+}
+
+}  // namespace
+
+namespace {
+
+// The named rings made so far (never removed: cases point into them).
+struct NamedRings {
+  std::mutex lock;
+  std::map<std::string, std::unique_ptr<NamedRing>, std::less<>> made;
+};
+NamedRings& named_rings() {
+  static NamedRings r;
+  return r;
+}
+
+}  // namespace
+
+const NamedRing* find_named_ring(std::string_view name) {
+  if (name.substr(0, 5) != "koch:" || name.size() != 6 || name[5] < '1' || name[5] > '8') return nullptr;
+  NamedRings& r = named_rings();
+  std::lock_guard<std::mutex> l(r.lock);
+  auto& slot = r.made[std::string(name)];
+  if (!slot) slot = make_named(std::string(name), koch(name[5] - '0'));
+  return slot.get();
+}
+
+const NamedRing* named_ring_of(const PointInPolygonCase& c, bool* f32) {
+  NamedRings& r = named_rings();
+  std::lock_guard<std::mutex> l(r.lock);
+  for (const auto& [name, n] : r.made) {
+    if (c.polygon.shares_with(n->ring)) {
+      if (f32) *f32 = false;
+      return n.get();
+    }
+    if (c.polygon.shares_with(n->ring32)) {
+      if (f32) *f32 = true;
+      return n.get();
+    }
+  }
+  return nullptr;
 }
 
 std::vector<exact::PipRing> PointInPolygonCase::rings() const {
@@ -73,7 +161,20 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
 
   // The fields visit() cannot say: holes (rings of rows) and the rule.
   std::any read(const json& obj) const override {
-    auto c = std::any_cast<PointInPolygonCase>(Base::read(obj));
+    // "polygon": a built-in ring's name stands for its vertices.
+    const NamedRing* named = nullptr;
+    PointInPolygonCase c;
+    if (obj.contains("polygon") && obj["polygon"].is_string()) {
+      const std::string n = obj["polygon"].get<std::string>();
+      named = find_named_ring(n);
+      if (!named) throw FieldError("polygon", "a name must be a built-in ring's (koch:1 to koch:8)");
+      json rest = obj;
+      rest["polygon"] = json::array();
+      c = std::any_cast<PointInPolygonCase>(Base::read(rest));
+      c.polygon = named->ring;
+    } else {
+      c = std::any_cast<PointInPolygonCase>(Base::read(obj));
+    }
     if (obj.contains("holes")) {
       const json& h = obj["holes"];
       if (!h.is_array()) throw FieldError("holes", "expected an array of rings [[[x,y],...],...]");
@@ -91,8 +192,17 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
     return c;
   }
   void write(const Case& c, json& j) const override {
-    Base::write(c, j);
     const auto& p = c.as<PointInPolygonCase>();
+    bool f32 = false;
+    if (const NamedRing* n = named_ring_of(p, &f32); n && !f32) {
+      // Written by name: its vertices are not formatted (2·10^5 of them for koch:8).
+      Case light = c;
+      light.as<PointInPolygonCase>().polygon = std::vector<std::array<double, 2>>{};
+      Base::write(light, j);
+      j["polygon"] = n->name;
+    } else {
+      Base::write(c, j);
+    }
     if (!p.holes.empty()) {
       json h = json::array();
       for (const auto& ring : p.holes) {
@@ -112,9 +222,26 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
         for (double x : p.holes[i][j])
           if (!std::isfinite(x))
             return "field \"holes[" + std::to_string(i) + "][" + std::to_string(j) + "]\": not finite (NaN or infinity)";
+    return rings_problem(p);
+  }
+  // What is wrong with the rings ("" when valid); a named ring's verdict (and
+  // its float rounding's) was made once, with the ring.
+  static std::string rings_problem(const PointInPolygonCase& p) {
+    bool f32 = false;
+    if (p.holes.empty())
+      if (const NamedRing* n = named_ring_of(p, &f32)) return f32 ? n->error32 : std::string();
     return exact::rings_error(p.rings(), !p.rule);
   }
   Case rounded_to_float(const Case& c) const override {
+    bool named32 = false;
+    const NamedRing* n = named_ring_of(c.as<PointInPolygonCase>(), &named32);
+    if (n && !named32) {  // the named ring's rounding, made once, in place of a copy rounded here
+      Case light = c;
+      light.as<PointInPolygonCase>().polygon = std::vector<std::array<double, 2>>{};
+      Case r = rounded_to_float(light);
+      r.as<PointInPolygonCase>().polygon = n->ring32;
+      return r;
+    }
     Case r = Base::rounded_to_float(c);
     for (auto& ring : r.as<PointInPolygonCase>().holes)
       for (auto& v : ring)
@@ -132,18 +259,22 @@ class PointInPolygonFamily final : public FieldFamily<PointInPolygonCase, PipFie
   ExactAnswer oracle(const Case& c, unsigned, exact::Method) const override {
     const auto& p = c.as<PointInPolygonCase>();
     ExactAnswer e;
-    const auto rings = p.rings();
     // The f32 roundings of a valid case may not be one (two vertices
     // rounded together, an edge moved across another).
-    if (std::string why = exact::rings_error(rings, !p.rule); !why.empty()) {
+    if (std::string why = rings_problem(p); !why.empty()) {
       e.valid = false;
       e.error = why;
       e.verdict = "invalid";
       return e;
     }
     PipDetail d;
+    std::vector<const exact::PipRing*> rings = {&p.polygon.get()};
+    for (const auto& h : p.holes) rings.push_back(&h);
     d.r = exact::point_in_polygon(p.point, rings, p.fill());
-    d.convex = !p.rule && p.holes.empty() && exact::ring_turns_one_way(p.polygon);
+    bool f32 = false;
+    const NamedRing* named = named_ring_of(p, &f32);
+    d.convex = !p.rule && p.holes.empty() &&
+               (named ? (f32 ? named->convex32 : named->convex) : exact::ring_turns_one_way(p.polygon));
     e.verdict = exact::to_string(d.r.location);
     e.boundary = d.r.location == exact::PipLocation::boundary;
     e.grazing = d.r.grazing;

@@ -6,10 +6,13 @@
 
 #include <array>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "exact/point_in_polygon.hpp"
 #include "src/family.hpp"
+#include "src/shared.hpp"
 
 namespace graze {
 
@@ -25,7 +28,9 @@ int point_in_polygon_param(unsigned plugin_flags);
 
 struct PointInPolygonCase {
   std::array<double, 2> point{};
-  std::vector<std::array<double, 2>> polygon;               // the outer ring, closed implicitly
+  // The outer ring, closed implicitly; shared between the cases of a large
+  // ring (a coastline) until one of them changes it.
+  Shared<std::array<double, 2>> polygon;
   std::vector<std::vector<std::array<double, 2>>> holes;    // optional
   // "rule": absent, the rings must be simple and the even-odd rule holds;
   // given ("even-odd" or "nonzero"), the rings may self-intersect.
@@ -34,5 +39,25 @@ struct PointInPolygonCase {
   std::vector<exact::PipRing> rings() const;
   static const Family& family();
 };
+
+// A built-in ring a case may name instead of listing its vertices
+// ("polygon": "koch:8"): made once, checked valid once, and shared by every
+// case that names it or is generated on it. "koch:L" (L = 1..8) is the Koch
+// snowflake of level L, 3·4^L vertices (koch:8: 196 608, a coastline's
+// size) in [−1, 1]², computed by correctly rounded +, −, ×, / and √ only
+// (the same numbers on every machine).
+struct NamedRing {
+  std::string name;
+  Shared<std::array<double, 2>> ring;
+  // Its vertices rounded to float, and what is wrong with that ring (empty:
+  // valid), for the f32 routines: made once too.
+  Shared<std::array<double, 2>> ring32;
+  std::string error32;
+  bool convex = false, convex32 = false;  // exact::ring_turns_one_way of each
+};
+const NamedRing* find_named_ring(std::string_view name);  // nullptr for a name that is none
+// The named ring the case's outer ring still is (shared with it, not changed
+// since; *f32 says whether it is its float rounding), or nullptr.
+const NamedRing* named_ring_of(const PointInPolygonCase& c, bool* f32 = nullptr);
 
 }  // namespace graze

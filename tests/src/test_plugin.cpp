@@ -789,18 +789,21 @@ void expect_lecture_figures(const std::string& file, const std::string& name) {
 // written in the worker's language gives the built-in point-in-polygon/winding's
 // figures on rings with holes and on points at edges and vertices; and a
 // three-valued routine's BOUNDARY answer reaches graze (every case judged).
+// On the coastline (one ring of 196 608 vertices) the cases after a
+// request's first are sent as their point alone (the ring is the previous
+// record's): the worker must read each case's own point.
 void expect_winding_figures(const std::string& file, const std::string& name) {
-  for (const char* g : {"holes", "edges"}) {
+  for (const auto& [g, count] : {std::pair{"holes", 2000}, {"edges", 2000}, {"coastline", 60}}) {
     TempDir d;
     const auto s = run_json("--plugin " + worker_dir + "/" + file + " --routines 'point-in-polygon/" + name +
                                 ".winding/f64,point-in-polygon/winding/f64' --generator point-in-polygon/" + g +
-                                " --count 2000 --seed 4",
+                                " --count " + std::to_string(count) + " --seed 4",
                             d);
     ASSERT_EQ(s["routines"].size(), 2u);
     const auto& a = s["routines"][0];
     const auto& b = s["routines"][1];
     for (const char* k : {"strict", "boundary", "misclassified", "false_hit", "false_miss", "crashes"}) EXPECT_EQ(a[k], b[k]) << g << " " << k;
-    EXPECT_GT(a["strict"].get<std::uint64_t>(), 500u) << g;
+    EXPECT_GT(a["strict"].get<std::uint64_t>(), static_cast<std::uint64_t>(count / 4)) << g;
   }
 }
 void expect_boundary_answer(const std::string& file, const std::string& name) {

@@ -8,9 +8,12 @@
 #include <fstream>
 #include <string>
 
+#include <gmpxx.h>
+
 #include <nlohmann/json.hpp>
 
 #include "exact/point_in_polygon.hpp"
+#include "gen/generators.hpp"
 #include "src/case.hpp"
 #include "src/evaluate.hpp"
 #include "src/families/point_in_polygon.hpp"
@@ -227,6 +230,92 @@ TEST(PipHeldOut, TheOracleAgreesWithIndependentRationalsOnEveryCase) {
     ++n;
   }
   EXPECT_EQ(n, 400);
+}
+
+// ---------------------------------------------------------------- named rings, a coastline
+
+// The Koch snowflake of level L has 3·4^L vertices and is a valid ring (made
+// and checked once), and its float rounding is checked too.
+TEST(PipNamedRing, KochRingsHaveTheirVertexCountsAndAreValid) {
+  for (int l : {1, 3, 8}) {
+    const NamedRing* n = find_named_ring("koch:" + std::to_string(l));
+    ASSERT_NE(n, nullptr) << l;
+    EXPECT_EQ(n->ring.size(), 3u << (2 * l)) << l;
+    EXPECT_EQ(n->ring32.size(), n->ring.size()) << l;
+    EXPECT_FALSE(n->convex) << l;
+  }
+  EXPECT_EQ(find_named_ring("koch:9"), nullptr);
+  EXPECT_EQ(find_named_ring("koch"), nullptr);
+}
+
+// A case naming a ring reads as that ring, shared (not copied), and is
+// written by its name; one whose ring was changed is written as vertices.
+TEST(PipNamedRing, ACaseNamingARingSharesItAndIsWrittenByName) {
+  Case c = parse(R"({"kind":"point-in-polygon","point":[0,0],"polygon":"koch:2"})");
+  const auto& p = c.as<PointInPolygonCase>();
+  ASSERT_EQ(p.polygon.size(), 48u);
+  EXPECT_TRUE(p.polygon.shares_with(find_named_ring("koch:2")->ring));
+  EXPECT_EQ(to_json(c)["polygon"], "koch:2");
+  EXPECT_EQ(exact_of(c).verdict, "inside");
+  c.as<PointInPolygonCase>().polygon[0][0] = 0.125;  // the copy's own now
+  EXPECT_TRUE(to_json(c)["polygon"].is_array());
+  EXPECT_TRUE(find_named_ring("koch:2")->ring[0][0] == 0.0);  // the named ring is unchanged
+}
+
+TEST(PipNamedRing, AnUnknownNameIsAnErrorNamingTheField) {
+  const std::string e = parse_error(R"({"kind":"point-in-polygon","point":[0,0],"polygon":"koch:12"})");
+  EXPECT_NE(e.find("field \"polygon\""), std::string::npos) << e;
+  EXPECT_NE(e.find("koch:1 to koch:8"), std::string::npos) << e;
+}
+
+// The oracle on a large ring against an independent exact answer: the
+// crossing parity of the ray to +x with GMP rationals (an edge crossing
+// where exactly one end is above the point, the crossing's x computed
+// exactly), on koch:4 (768 vertices) and coastline points off the boundary.
+TEST(PipNamedRing, TheOracleAgreesWithRationalParityOnACoastline) {
+  const NamedRing* n = find_named_ring("koch:4");
+  const auto& ring = n->ring.get();
+  int checked = 0;
+  for (int k = 0; k < 400; ++k) {
+    // Points on a 2^-6 grid over the box, and 2^-40 beside vertices.
+    const double x = -1 + (k % 20) / 10.0 + 0x1p-6, y = -1.2 + (k / 20) / 8.0 + 0x1p-7;
+    const std::string line = R"({"kind":"point-in-polygon","point":[)" + std::to_string(x) + "," + std::to_string(y) +
+                             R"(],"polygon":"koch:4"})";
+    const Case c = parse(line);
+    const auto& q = c.as<PointInPolygonCase>().point;
+    bool inside = false, on = false;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const auto& a = ring[i];
+      const auto& b = ring[(i + 1) % ring.size()];
+      const mpq_class ax(a[0]), ay(a[1]), bx(b[0]), by(b[1]), qx(q[0]), qy(q[1]);
+      const mpq_class cross = (bx - ax) * (qy - ay) - (qx - ax) * (by - ay);
+      if (cross == 0 && std::min(a[0], b[0]) <= q[0] && q[0] <= std::max(a[0], b[0]) &&
+          std::min(a[1], b[1]) <= q[1] && q[1] <= std::max(a[1], b[1]))
+        on = true;
+      if ((ay > qy) != (by > qy)) {
+        const mpq_class xi = ax + (qy - ay) * (bx - ax) / (by - ay);
+        if (qx < xi) inside = !inside;
+      }
+    }
+    const ExactAnswer e = exact_of(c);
+    if (on) {
+      EXPECT_EQ(e.verdict, "boundary") << line;
+      continue;
+    }
+    EXPECT_EQ(e.verdict, inside ? "inside" : "outside") << line;
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+}
+
+// The coastline's cases share one ring: 10^3 of them hold one copy of its
+// 196 608 vertices, and each is written in a line.
+TEST(PipNamedRing, CoastlineCasesShareTheirRing) {
+  const auto* g = gen::find_generator("point-in-polygon/coastline");
+  ASSERT_NE(g, nullptr);
+  const Case a = gen::generate(*g, 1, 0), b = gen::generate(*g, 1, 1);
+  EXPECT_TRUE(a.as<PointInPolygonCase>().polygon.shares_with(b.as<PointInPolygonCase>().polygon));
+  EXPECT_LT(to_json_line(a).size(), 200u);
 }
 
 }  // namespace

@@ -185,7 +185,9 @@ export function pointInPolygon(name, type, description, f, contract) {
       if (k !== w.at + w.n) throw new Error('graze-worker: a point-in-polygon record whose ring sizes do not add up');
       from = w.record;
     }
-    point[0] = round(w.reals[w.at]), point[1] = round(w.reals[w.at + 1]);
+    // The point from the case's own first reals (a record that repeats the
+    // previous case's rings carries only those: w is the whole record's).
+    point[0] = round(rays[6 * i]), point[1] = round(rays[6 * i + 1]);
     return f(point, rings, rule);
   }, false, contract);
 }
