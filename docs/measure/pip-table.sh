@@ -8,7 +8,8 @@
 # GEOS's prepared contains and covers and its relate) and, when Node.js and
 # the npm packages (plugins/js: npm ci) are there, the JavaScript libraries
 # (point-in-polygon, Turf.js, d3-polygon, robust-point-in-polygon), each
-# judged by the boundary contract it states.
+# judged by the boundary contract it states; then, for the routines that
+# state none, what they answer on the boundary.
 # Usage: docs/measure/pip-table.sh [BUILD] [COUNT]
 set -eu
 default_count=20000
@@ -33,4 +34,16 @@ def cell(r):
     m = r["misclassified"]
     return f"{m} of {r['strict']}" if m == 0 else f"**{m}** of {r['strict']}"
 grid(runs, gens, cell, heading=lambda g: f"`{g}`")
+# The routines that promise nothing on the boundary: what they answer there
+# (boundary_hits: answered inside) on the points exactly on edges and at
+# vertices of `edges`, and on `holes` (a hole's edges and vertices).
+print()
+print("| routine (no boundary contract) | `edges`: boundary points answered inside | `holes`: the same |")
+print("|---|---|---|")
+for n, r in runs["edges"].items():
+    if r["boundary"] == 0:
+        continue
+    h = runs["holes"].get(n)
+    cells = [f"{x['boundary_hits']} of {x['boundary']}" if x and x["boundary"] else "—" for x in (r, h)]
+    print(f"| `{n}` | {cells[0]} | {cells[1]} |")
 PY
