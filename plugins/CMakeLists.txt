@@ -79,5 +79,14 @@ else()
   message(STATUS "graze: GEOS not found (libgeos-dev): no geos plugin")
 endif()
 
+# VTK 9 (libvtk9-dev): its cell locators' line queries on meshes.
+find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel FiltersGeneral FiltersFlowPaths)
+if(VTK_FOUND)
+  graze_library_plugin(vtk vtk/vtk.cpp)
+  target_link_libraries(graze_vtk PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral VTK::FiltersFlowPaths)
+else()
+  message(STATUS "graze: VTK 9 not found (libvtk9-dev): no vtk plugin")
+endif()
+
 set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
 message(STATUS "graze: library plugins: ${GRAZE_LIBRARY_PLUGINS}")

@@ -850,3 +850,34 @@ TEST(JsPointInPolygon, RobustPipMissesTheBoundaryAtSomeVertices) {
 }
 
 }  // namespace
+
+namespace {
+
+// VTK's locators, every tolerance: head on with a direction that is not
+// unit (t along d as given), beside, from behind, and from inside a closed
+// tetrahedron (the exit face, t > 0); through the shared edge with a
+// tolerance above 0 (a hit on one of the two triangles; at 0 VTK's triangle
+// test may miss both, the finding the flagship measures).
+TEST(VtkPlugin, MeshHeadOnMissBehindInsideAndSharedEdge) {
+  if (!have("vtk")) GTEST_SKIP() << "libvtk9-dev not installed";
+  auto s = answers(replay("vtk", "mesh/vtk.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  EXPECT_EQ(s.size(), 21u);
+  for (const auto& a : s) {
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_NEAR(a.t, 0.25, 0x1p-48);
+  }
+  for (const auto& a : answers(replay("vtk", "mesh/vtk.*", R"({"kind":"mesh","ray":{"o":[2,2,-1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "miss");
+  for (const auto& a : answers(replay("vtk", "mesh/vtk.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,1],"d":[0,0,1]},)" + quad + "}")))
+    EXPECT_EQ(a.answer, "miss");
+  const std::string tetra = R"("vertices":[[0,0,0],[4,0,0],[0,4,0],[0,0,4]],"triangles":[[0,2,1],[0,1,3],[0,3,2],[1,2,3]])";
+  for (const auto& a : answers(replay("vtk", "mesh/vtk.*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,0.5],"d":[0,0,-1]},)" + tetra + "}"))) {
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_NEAR(a.t, 0.5, 0x1p-48);
+  }
+  const auto edge = replay("vtk", "mesh/vtk.*-tol-1e-*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}");
+  ASSERT_EQ(edge["routines"].size(), 16u);
+  for (const auto& a : edge["routines"]) EXPECT_EQ(a["answer"], "hit") << a.dump();
+}
+
+}  // namespace

@@ -1,0 +1,34 @@
+#!/bin/sh
+# docs/measure/library-vtk.sh — the VTK table of docs/libraries.md: every
+# locator of the vtk plugin at each tolerance (relative to the model's size)
+# on mesh/seams (rays through shared edges and vertices), mesh/node-faces
+# (axis-aligned split quads, rays on and 2^-k beside the grid lines) and
+# CGAL's elephant (build/meshes/elephant.off, which ./bootstrap.sh puts
+# there): its cracks (a ray through a seam answered a miss), false hits
+# (rays the exact oracle says miss) and false misses, of its strict rays.
+# Usage: docs/measure/library-vtk.sh [BUILD] [COUNT]   (the elephant: COUNT / 4 rays)
+set -eu
+default_count=20000
+. "$(dirname "$0")/common.sh"
+vtk="$build/plugins/vtk.so"
+[ -f "$vtk" ] || { echo "library-vtk.sh: no $vtk (libvtk9-dev not installed?)" >&2; exit 1; }
+for g in seams node-faces; do
+  "$graze" run --plugin "$vtk" --generator "mesh/$g" --routines 'mesh/vtk.*' --count "$count" --seed 1 \
+    --json "$out/$g.json" --quiet
+done
+(cd "$build/meshes" && "$graze" run --plugin "$vtk" --generator mesh/file:elephant.off --routines 'mesh/vtk.*' \
+  --count "$((count / 4))" --seed 1 --json "$out/elephant.json" --quiet)
+python3 - "$out" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+runs = {g: {r["routine"]: r for r in json.load(open(os.path.join(d, g + ".json")))["routines"]}
+        for g in ("seams", "node-faces", "elephant")}
+print("| routine | `mesh/seams`: cracks, false hits, false misses | `mesh/node-faces` | elephant |")
+print("|---|---|---|---|")
+for name, r in runs["seams"].items():
+    cells = []
+    for g in ("seams", "node-faces", "elephant"):
+        x = runs[g][name]
+        cells.append(f"{x['cracks']}, {x['false_hit']}, {x['false_miss']} of {x['strict']}")
+    print(f"| `{name}` | " + " | ".join(cells) + " |")
+PY
