@@ -25,7 +25,7 @@ PACKAGES=(
   # mimalloc, the campaigns' allocator (CMakeLists.txt: GMP allocates per operation).
   libmimalloc-dev
   # The libraries audited by plugins/ (each plugin is built when its package is there).
-  libembree-dev libbullet-dev libode-dev libopenscenegraph-dev libboost-dev libgeos-dev libvtk9-dev
+  libembree-dev libbullet-dev libode-dev libopenscenegraph-dev libboost-dev libgeos-dev libvtk9-dev libopen3d-dev
   # CGAL's demo data: the audit's real mesh (data/meshes/elephant.off) comes from it.
   libcgal-demo
   # A single-node Slurm for the suite's cluster test (tests/slurm/cluster.sh, deploy/slurm/).

@@ -88,5 +88,17 @@ else()
   message(STATUS "graze: VTK 9 not found (libvtk9-dev): no vtk plugin")
 endif()
 
+# Open3D (libopen3d-dev): its RaycastingScene on meshes.
+# Open3D's exported targets name Eigen's and fmt's without finding them.
+find_package(Eigen3 QUIET NO_MODULE)
+find_package(fmt QUIET)
+find_package(Open3D QUIET)
+if(Open3D_FOUND)
+  graze_library_plugin(open3d open3d/open3d.cpp)
+  target_link_libraries(graze_open3d PRIVATE Open3D::Open3D)
+else()
+  message(STATUS "graze: Open3D not found (libopen3d-dev): no open3d plugin")
+endif()
+
 set(GRAZE_LIBRARY_PLUGINS ${GRAZE_LIBRARY_PLUGINS} PARENT_SCOPE)
 message(STATUS "graze: library plugins: ${GRAZE_LIBRARY_PLUGINS}")

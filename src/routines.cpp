@@ -151,7 +151,7 @@ bool is_shipped_library(std::string_view plugin_name) {
   // Every adapter in plugins/ and plugins/js (JsAdapters.* checks the latter).
   static constexpr std::string_view kShipped[] = {"embree", "bullet",  "ode",        "cgal",   "osg",
                                                   "three",  "three-mesh-bvh", "babylon", "rapier", "playcanvas",
-                                                  "cannon", "manifold", "boost", "geos", "vtk", "pip", "turf", "d3-polygon", "robust-pip"};
+                                                  "cannon", "manifold", "boost", "geos", "vtk", "open3d", "pip", "turf", "d3-polygon", "robust-pip"};
   for (auto n : kShipped)
     if (n == plugin_name) return true;
   return false;

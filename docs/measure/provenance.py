@@ -53,7 +53,7 @@ def main():
     mem_kb = first_line("/proc/meminfo", "MemTotal").split()[0] if first_line("/proc/meminfo", "MemTotal") else ""
     packages = {}
     for p in ("libembree-dev", "libbullet-dev", "libode-dev", "libopenscenegraph-dev", "libcgal-dev", "libgmp-dev",
-              "libmpfr-dev", "libboost-dev", "libgeos-dev", "nodejs", "python3"):
+              "libmpfr-dev", "libboost-dev", "libgeos-dev", "libvtk9-dev", "libopen3d-dev", "nodejs", "python3"):
         v = run("dpkg-query", "-W", "-f=${Version}", p)
         if v:
             packages[p] = v

@@ -881,3 +881,20 @@ TEST(VtkPlugin, MeshHeadOnMissBehindInsideAndSharedEdge) {
 }
 
 }  // namespace
+
+namespace {
+
+// Open3D 0.16 as Debian 12 builds it: RaycastingScene::CastRays finds no
+// hit, even head on at a quad (its rays' mask is 0 and Debian's Embree
+// honours ray masks). The adapter's mapping cannot be checked while the
+// library answers nothing; this states what it answers, so that a fixed
+// package is noticed (and the mapping's tests then written).
+TEST(Open3dPlugin, DebiansRaycastingSceneFindsNoHitEvenHeadOn) {
+  if (!have("open3d")) GTEST_SKIP() << "libopen3d-dev not installed";
+  const auto s = answers(replay("open3d", "mesh/open3d.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].answer, "miss");
+  EXPECT_EQ(s[0].outcome, "FALSE MISS");
+}
+
+}  // namespace
