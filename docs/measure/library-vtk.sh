@@ -32,3 +32,28 @@ for name, r in runs["seams"].items():
         cells.append(f"{x['cracks']}, {x['false_hit']}, {x['false_miss']} of {x['strict']}")
     print(f"| `{name}` | " + " | ".join(cells) + " |")
 PY
+# VTK's single primitives beside the built-ins of their families, on the
+# generators where their tests fail: misclassified of strict, and bits max.
+python3 - "$graze" "$vtk" "$count" <<'PY'
+import json, subprocess, sys, tempfile, os
+graze, vtk, n = sys.argv[1], sys.argv[2], sys.argv[3]
+rows = [("polygon/edges", "polygon/vtk.*,polygon/watertight/f64"),
+        ("polygon/near-parallel", "polygon/vtk.*,polygon/watertight/f64"),
+        ("plane/near-parallel", "plane/vtk.*,plane/textbook/f64"),
+        ("plane/far", "plane/vtk.*,plane/textbook/f64"),
+        ("box/edges", "box/vtk.*,box/williams/f64"),
+        ("box/grazing", "box/vtk.*,box/williams/f64"),
+        ("point-in-polygon/edges", "point-in-polygon/vtk.*,point-in-polygon/crossing/f64"),
+        ("point-in-polygon/gis", "point-in-polygon/vtk.*,point-in-polygon/crossing/f64")]
+print("\n| generator | routine | misclassified of strict | bits max |")
+print("|---|---|---|---|")
+with tempfile.TemporaryDirectory() as d:
+    for gen, routines in rows:
+        f = os.path.join(d, "s.json")
+        subprocess.run([graze, "run", "--plugin", vtk, "--generator", gen, "--routines", routines, "--count", n,
+                        "--seed", "1", "--json", f, "--quiet"], check=True, stderr=subprocess.DEVNULL)
+        for r in json.load(open(f))["routines"]:
+            bits = r["bits"]["max"] if r.get("errors_measured") else None
+            print(f"| `{gen}` | `{r['routine']}` | {r['misclassified']} of {r['strict']} | "
+                  f"{'—' if bits is None else f'{bits:.1f}'} |")
+PY

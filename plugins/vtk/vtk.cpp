@@ -22,8 +22,25 @@
 // Mapping: VTK intersects segments: p1 = o, p2 = o + L d with L twice the
 // farthest vertex's distance (in units of |d|) plus one, so that every hit
 // t >= 0 is inside; graze's t = t_segment · L. VTK works in double: f64.
-// Omitted so far: the single primitives (vtkTriangle, vtkPolygon, vtkPlane,
-// vtkBox::IntersectBox, vtkPolygon::PointInPolygon).
+//
+// Single primitives, each on the segment o → o + L d (L from the
+// primitive's farthest point as above; t = t_segment · L):
+//   polygon/vtk.triangle       vtkTriangle::IntersectWithLine(p1, p2, tol = 0, ...) on a
+//                              polygon of three vertices (others: not applicable);
+//   polygon/vtk.polygon        vtkPolygon::IntersectWithLine(p1, p2, tol = 0, ...);
+//   plane/vtk.plane            vtkPlane::IntersectWithLine(p1, p2, n, p0, t, x) with
+//                              n = (a, b, c) and p0 = −d n / n·n (rounded: the
+//                              plane as VTK takes it, a normal and a point), on
+//                              a segment 2^64 times longer (a plane has no far
+//                              side: a near-parallel ray meets it far away);
+//   box/vtk.intersect-box      vtkBox::IntersectBox(bounds, o, L d, coord, t): the
+//                              first surface point; from inside it answers the
+//                              origin itself (t = 0), not the exit: GRAZE_NO_INSIDE;
+//   point-in-polygon/vtk.point-in-polygon  vtkPolygon::PointInPolygon(x, n, pts,
+//                              bounds, normal (0, 0, 1)) on each ring at z = 0,
+//                              holes by parity (inside the outer ring and no
+//                              hole); VTK states nothing on the boundary (and
+//                              answers −1 for a degenerate ring: not applicable).
 #include <vtkCellArray.h>
 #include <vtkCellLocator.h>
 #include <vtkGenericCell.h>
@@ -31,7 +48,11 @@
 #include <vtkModifiedBSPTree.h>
 #include <vtkNew.h>
 #include <vtkOBBTree.h>
+#include <vtkBox.h>
+#include <vtkPlane.h>
 #include <vtkPoints.h>
+#include <vtkPolygon.h>
+#include <vtkTriangle.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStaticCellLocator.h>
@@ -39,6 +60,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <graze/plugin.hpp>
 
@@ -134,6 +156,80 @@ int every_hit(void* h, const double* o, const double* d, double* t, int* tri, in
 
 void release(void* h) { delete static_cast<Mesh*>(h); }
 
+// ---- single primitives
+
+double norm(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+// The segment length for a primitive whose points are within `far` of the origin.
+double length_for(double far, const double* o, const double* d) { return 2 * (norm(o) + far) / norm(d) + 1; }
+
+int polygon_hit(const double* o, const double* d, const double* v, int n, double* t, bool triangle_only) {
+  if (triangle_only && n != 3) return GRAZE_NOT_APPLICABLE;
+  double far = 0;
+  for (int i = 0; i < n; ++i) far = std::max(far, norm(v + 3 * i));
+  const double L = length_for(far, o, d);
+  const double p2[3] = {o[0] + L * d[0], o[1] + L * d[1], o[2] + L * d[2]};
+  vtkSmartPointer<vtkCell> cell;
+  if (triangle_only) cell = vtkSmartPointer<vtkTriangle>::New();
+  else cell = vtkSmartPointer<vtkPolygon>::New();
+  cell->GetPointIds()->SetNumberOfIds(n);
+  cell->GetPoints()->SetNumberOfPoints(n);
+  for (int i = 0; i < n; ++i) {
+    cell->GetPointIds()->SetId(i, i);
+    cell->GetPoints()->SetPoint(i, v + 3 * i);
+  }
+  double s = 0, x[3], pcoords[3];
+  int sub = 0;
+  double p1[3] = {o[0], o[1], o[2]};
+  if (!cell->IntersectWithLine(p1, p2, 0.0, s, x, pcoords, sub)) return GRAZE_MISS;
+  *t = s * L;
+  return GRAZE_HIT;
+}
+
+int plane_hit(const double* o, const double* d, const double* q, double* t) {
+  double n[3] = {q[0], q[1], q[2]};
+  const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+  if (nn == 0) return GRAZE_NOT_APPLICABLE;
+  double p0[3] = {-q[3] * n[0] / nn, -q[3] * n[1] / nn, -q[3] * n[2] / nn};
+  // A plane has no farthest point: a ray at 2^-k to it meets it 2^k of its
+  // height away. The segment reaches 2^64 times the scene's size (a hit
+  // beyond is missed: stated), VTK's parameter along it is t / L.
+  const double L = 0x1p64 * length_for(norm(p0), o, d);
+  double p1[3] = {o[0], o[1], o[2]}, p2[3] = {o[0] + L * d[0], o[1] + L * d[1], o[2] + L * d[2]}, s = 0, x[3];
+  if (!vtkPlane::IntersectWithLine(p1, p2, n, p0, s, x)) return GRAZE_MISS;
+  *t = s * L;
+  return GRAZE_HIT;
+}
+
+int box_hit(const double* o, const double* d, const double* lo, const double* hi, double* t0) {
+  double bounds[6] = {lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]};
+  const double far = std::max(norm(lo), norm(hi));
+  const double L = length_for(far, o, d);
+  double origin[3] = {o[0], o[1], o[2]}, dir[3] = {L * d[0], L * d[1], L * d[2]}, coord[3], s = 0;
+  if (!vtkBox::IntersectBox(bounds, origin, dir, coord, s)) return GRAZE_MISS;
+  *t0 = s * L;
+  return GRAZE_HIT;
+}
+
+int point_in_polygon(const double* q, const double* xy, const int* sizes, int rings, int rule) {
+  if (rule != GRAZE_EVEN_ODD) return GRAZE_NOT_APPLICABLE;
+  double x[3] = {q[0], q[1], 0}, normal[3] = {0, 0, 1};
+  bool inside = false;
+  std::vector<double> pts;
+  for (int k = 0; k < rings; xy += 2 * sizes[k], ++k) {
+    pts.assign(3 * static_cast<std::size_t>(sizes[k]), 0.0);
+    double bounds[6] = {INFINITY, -INFINITY, INFINITY, -INFINITY, 0, 0};
+    for (int i = 0; i < sizes[k]; ++i) {
+      pts[3 * i] = xy[2 * i], pts[3 * i + 1] = xy[2 * i + 1];
+      bounds[0] = std::min(bounds[0], xy[2 * i]), bounds[1] = std::max(bounds[1], xy[2 * i]);
+      bounds[2] = std::min(bounds[2], xy[2 * i + 1]), bounds[3] = std::max(bounds[3], xy[2 * i + 1]);
+    }
+    const int r = vtkPolygon::PointInPolygon(x, sizes[k], pts.data(), bounds, normal);
+    if (r < 0) return GRAZE_NOT_APPLICABLE;
+    if (r == 1) inside = !inside;
+  }
+  return inside ? GRAZE_HIT : GRAZE_MISS;
+}
+
 const char* kNames[] = {"obbtree", "cell-locator", "static-cell-locator", "bsp-tree"};
 const char* kClasses[] = {"vtkOBBTree", "vtkCellLocator", "vtkStaticCellLocator", "vtkModifiedBSPTree"};
 const char* kTolNames[] = {"0", "1e-12", "1e-9", "1e-6", "1e-3"};
@@ -170,4 +266,19 @@ GRAZE_PLUGIN("vtk") {
                return every_hit(h, o, d, t, f, hs, m, c);
              },
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
+  table.polygon("triangle", "VTK 9.1 vtkTriangle::IntersectWithLine(p1, p2, tol = 0, ...) (three vertices only)",
+                [](const double* o, const double* d, const double* v, int n, double* t) { return polygon_hit(o, d, v, n, t, true); });
+  table.polygon("polygon", "VTK 9.1 vtkPolygon::IntersectWithLine(p1, p2, tol = 0, ...)",
+                [](const double* o, const double* d, const double* v, int n, double* t) { return polygon_hit(o, d, v, n, t, false); });
+  table.plane("plane", "VTK 9.1 vtkPlane::IntersectWithLine(p1, p2, n, p0, t, x), p0 = -d n / n.n",
+              [](const double* o, const double* d, const double* q, double* t) { return plane_hit(o, d, q, t); });
+  table.box("intersect-box", "VTK 9.1 vtkBox::IntersectBox(bounds, o, L d, coord, t) (first surface point)",
+            [](const double* o, const double* d, const double* lo, const double* hi, double* t0, double*) {
+              return box_hit(o, d, lo, hi, t0);
+            },
+            GRAZE_FIRST_SURFACE | GRAZE_NO_INSIDE);
+  table.point_in_polygon("point-in-polygon", "VTK 9.1 vtkPolygon::PointInPolygon on each ring at z = 0, holes by parity",
+                         [](const double* q, const double* xy, const int* n, int rings, int rule) {
+                           return point_in_polygon(q, xy, n, rings, rule);
+                         });
 }

@@ -861,7 +861,7 @@ namespace {
 TEST(VtkPlugin, MeshHeadOnMissBehindInsideAndSharedEdge) {
   if (!have("vtk")) GTEST_SKIP() << "libvtk9-dev not installed";
   auto s = answers(replay("vtk", "mesh/vtk.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
-  EXPECT_EQ(s.size(), 21u);
+  EXPECT_EQ(s.size(), 21u);  // the 20 first-hit routines and obbtree-all
   for (const auto& a : s) {
     EXPECT_EQ(a.answer, "hit");
     EXPECT_NEAR(a.t, 0.25, 0x1p-48);
@@ -895,6 +895,41 @@ TEST(Open3dPlugin, DebiansRaycastingSceneFindsNoHitEvenHeadOn) {
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0].answer, "miss");
   EXPECT_EQ(s[0].outcome, "FALSE MISS");
+}
+
+}  // namespace
+
+namespace {
+
+// VTK's single primitives, head on with d = (0, 0, 4) (t along d as given)
+// and beside; a point in the square and in its hole.
+TEST(VtkPlugin, SinglePrimitivesHeadOnBesideAndAHole) {
+  if (!have("vtk")) GTEST_SKIP() << "libvtk9-dev not installed";
+  auto one = [](const std::string& routines, const std::string& c) {
+    const auto a = answers(replay("vtk", routines, c));
+    EXPECT_EQ(a.size(), routines.find('*') == std::string::npos ? 1u : 2u) << c;
+    return a;
+  };
+  const std::string tri = R"("vertices":[[0,0,0],[1,0,0],[0,1,0]])";
+  for (const auto& a : one("polygon/vtk.*", R"({"kind":"polygon","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + tri + "}")) {
+    EXPECT_EQ(a.answer, "hit");
+    EXPECT_NEAR(a.t, 0.25, 0x1p-50);
+  }
+  for (const auto& a : one("polygon/vtk.*", R"({"kind":"polygon","ray":{"o":[0.75,0.75,-1],"d":[0,0,4]},)" + tri + "}"))
+    EXPECT_EQ(a.answer, "miss");
+  const auto p = one("plane/vtk.plane/f64", R"({"kind":"plane","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},"plane":[0,0,2,-1]})");
+  EXPECT_EQ(p[0].answer, "hit");
+  EXPECT_NEAR(p[0].t, 0.375, 0x1p-50);
+  const auto b = one("box/vtk.intersect-box/f64", R"({"kind":"box","ray":{"o":[0.5,0.5,-1],"d":[0,0,4]},"min":[0,0,0],"max":[1,1,1]})");
+  EXPECT_EQ(b[0].answer, "hit");
+  EXPECT_NEAR(b[0].t, 0.25, 0x1p-50);
+  EXPECT_EQ(one("box/vtk.intersect-box/f64", R"({"kind":"box","ray":{"o":[2,2,-1],"d":[0,0,1]},"min":[0,0,0],"max":[1,1,1]})")[0].answer,
+            "miss");
+  const std::string square = R"("polygon":[[0,0],[4,0],[4,4],[0,4]],"holes":[[[2,2],[3,2],[3,3],[2,3]]])";
+  EXPECT_EQ(one("point-in-polygon/vtk.point-in-polygon/f64", R"({"kind":"point-in-polygon","point":[1,1],)" + square + "}")[0].answer,
+            "inside");
+  EXPECT_EQ(one("point-in-polygon/vtk.point-in-polygon/f64", R"({"kind":"point-in-polygon","point":[2.5,2.5],)" + square + "}")[0].answer,
+            "outside");
 }
 
 }  // namespace
