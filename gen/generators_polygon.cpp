@@ -424,6 +424,46 @@ Case mesh_node_faces(Rng& g) {
   return cs;
 }
 
+// ---------------------------------------------------------------- mesh/rim
+
+// The same flat grid of split quads, the ray's target 2^-k of the spacing
+// (k = 1..52) beside the grid's outer edge — outside it (an exact miss) or
+// inside it (a hit) — or exactly on it (k = 0), a sixteenth-step along it:
+// where a tolerant test trades cracks for false hits (a locator's tolerance
+// t hits every ray that passes within t of the rim).
+Case mesh_rim(Rng& g) {
+  const int r = static_cast<int>(g.below(3));
+  const int n = static_cast<int>(g.range(2, 8)), m = static_cast<int>(g.range(2, 8));
+  const double s = std::ldexp(1.0, -static_cast<int>(g.range(0, 3)));
+  const double x0 = g.range(-8, 8) * 0.125, y0 = g.range(-8, 8) * 0.125, c = fine(g);
+  QuadMesh q;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j)
+      q.quad({x0 + i * s, y0 + j * s, c}, {s, 0, 0}, {0, s, 0}, g.coin());
+  const double xe = x0 + n * s, ye = y0 + m * s;
+  const long k = g.below(8) == 0 ? 0 : g.range(1, 52);
+  const bool outside = g.coin();
+  const double off = k ? std::ldexp(s, -static_cast<int>(k)) : 0.0;
+  V P;
+  switch (g.below(4)) {  // which side of the rim: x = x0, x = xe, y = y0, y = ye
+    case 0: P = {x0 + (outside ? -off : off), y0 + (g.below(static_cast<std::uint64_t>(m)) + g.range(1, 15) / 16.0) * s, c}; break;
+    case 1: P = {xe + (outside ? off : -off), y0 + (g.below(static_cast<std::uint64_t>(m)) + g.range(1, 15) / 16.0) * s, c}; break;
+    case 2: P = {x0 + (g.below(static_cast<std::uint64_t>(n)) + g.range(1, 15) / 16.0) * s, y0 + (outside ? -off : off), c}; break;
+    default: P = {x0 + (g.below(static_cast<std::uint64_t>(n)) + g.range(1, 15) / 16.0) * s, ye + (outside ? off : -off), c}; break;
+  }
+  // The eye above or below the grid, 2^j away (j = 0..12), on a 2^-15 grid.
+  const double dist = std::ldexp(1.0, static_cast<int>(g.range(0, 12)));
+  V o = {on_grid(g, x0 - dist, xe + dist), on_grid(g, y0 - dist, ye + dist), c + on_grid(g, dist / 8, dist)};
+  if (g.coin()) o[2] = c - (o[2] - c);
+  for (auto& vtx : q.v) vtx = cycle(vtx, r);
+  P = cycle(P, r);
+  o = cycle(o, r);
+  Case cs = mesh_case({o, sub(P, o)}, std::move(q.v), std::move(q.t));
+  cs.sweep_name = "offset_k";  // 0: exactly on the rim; k: 2^-k of the spacing outside or inside it
+  cs.sweep = static_cast<double>(k);
+  return cs;
+}
+
 // ---------------------------------------------------------------- mesh/file
 
 // A ray exactly through P: d0 = −u ⊙ P with u in [1/8, 1] (or, one time in
@@ -551,6 +591,10 @@ std::vector<Generator> mesh_generators() {
        "axis-aligned split quads (a flat grid, or a floor meeting a wall): rays exactly on the grid lines where a "
        "BVH's flat node boxes touch, and 2^-k (k = 1..52) of the spacing beside them; sweep offset_k (0: on a line)",
        mesh_node_faces},
+      {"mesh/rim", &MeshCase::family(),
+       "a flat grid of split quads: rays exactly on its outer edge, and 2^-k (k = 1..52) of the spacing outside it "
+       "(misses) or inside it (hits); sweep offset_k (0: on the rim)",
+       mesh_rim},
   };
 }
 

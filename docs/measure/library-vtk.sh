@@ -32,6 +32,22 @@ for name, r in runs["seams"].items():
         cells.append(f"{x['cracks']}, {x['false_hit']}, {x['false_miss']} of {x['strict']}")
     print(f"| `{name}` | " + " | ".join(cells) + " |")
 PY
+# The tolerance's price: mesh/rim (rays 2^-k of the spacing outside a flat
+# grid's outer edge, exact misses, and inside it), every locator, the false
+# hits and the offsets at which rays outside the rim are answered a hit.
+"$graze" run --plugin "$vtk" --generator mesh/rim --routines 'mesh/vtk.*,mesh/watertight/f64' --count "$count" \
+  --seed 1 --json "$out/rim.json" --quiet
+python3 - "$out/rim.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+print("\n| routine | false hits (rays outside the rim) | cracks, false misses | rays outside it answered a hit, at offsets |")
+print("|---|---|---|---|")
+for r in d["routines"]:
+    b = {int(x["value"]): x for x in r["by_sweep"]["buckets"]}
+    ks = [k for k, x in sorted(b.items()) if x["false_hit"] > 0]
+    span = "none" if not ks else f"2^-{min(ks)} to 2^-{max(ks)} of the spacing"
+    print(f"| `{r['routine']}` | {r['false_hit']} of {r['strict']} | {r['cracks']}, {r['false_miss']} | {span} |")
+PY
 # VTK's single primitives beside the built-ins of their families, on the
 # generators where their tests fail: misclassified of strict, and bits max.
 python3 - "$graze" "$vtk" "$count" <<'PY'
