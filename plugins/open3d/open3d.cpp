@@ -9,10 +9,9 @@
 // [o, d]: t_hit (along d as given: Open3D uses d's length as its unit) and
 // primitive_ids, the triangle hit (INVALID_ID and t_hit = inf: a miss).
 // Open3D's scene is Embree's (RTC_SCENE_FLAG_ROBUST, set by Open3D). On
-// Debian 12 it finds no hit at all: Open3D's CastRays and CountIntersections
-// give every ray mask 0, and Debian's Embree is built with EMBREE_RAY_MASK
-// on (Open3D's own build bundles an Embree without it), so no ray meets any
-// geometry (docs/libraries.md). Omitted so far: CountIntersections (the
+// Debian 12 it finds no hit at all, likely because Open3D's CastRays and
+// CountIntersections give every ray mask 0 and Debian's Embree is built with
+// EMBREE_RAY_MASK on, where such a ray meets no geometry (docs/libraries.md). Omitted so far: CountIntersections (the
 // crossing count its occupancy and signed distance rest on: the mesh
 // family's answer lists triangles, and the count gives none; on Debian it
 // is 0 for every ray) and TestOcclusions.

@@ -885,7 +885,7 @@ TEST(VtkPlugin, MeshHeadOnMissBehindInsideAndSharedEdge) {
 namespace {
 
 // Open3D 0.16 as Debian 12 builds it: RaycastingScene::CastRays finds no
-// hit, even head on at a quad (its rays' mask is 0 and Debian's Embree
+// hit, even head on at a quad (likely: its rays' mask is 0 and Debian's Embree
 // honours ray masks). The adapter's mapping cannot be checked while the
 // library answers nothing; this states what it answers, so that a fixed
 // package is noticed (and the mapping's tests then written).
