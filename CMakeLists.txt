@@ -84,6 +84,7 @@ add_library(graze_exact STATIC
   exact/polygon.cpp
   exact/polygon_filtered.cpp
   exact/mesh.cpp
+  exact/mesh_index.cpp
   exact/plane.cpp
   exact/implicit.cpp
   exact/mesh_file.cpp

@@ -144,6 +144,19 @@ audit() {
   (cd "$BUILD/meshes" && "$BUILD/bin/graze" run "${plugins[@]}" --routines "mesh/*" --generator mesh/file:elephant.off \
     --count "${GRAZE_AUDIT_MESH_COUNT:-10000}" --seed 1 --db "$out/campaign.db" --chunk 5000 \
     --json "$out/mesh-file-elephant.json")
+  # Larger models from the same data (52 000 to 88 928 triangles): the
+  # oracle's index makes its cost per ray nearly flat in the triangles, but
+  # the built-in routines and several libraries' loops go over every
+  # triangle of every case (some JavaScript ones rebuild per case, cannon.js
+  # times out on some rays), so a few hundred rays each.
+  for m in armadillo bunny00 refined_elephant; do
+    [ -s "$BUILD/meshes/$m.off" ] ||
+      tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -O "data/meshes/$m.off" > "$BUILD/meshes/$m.off"
+    echo
+    (cd "$BUILD/meshes" && "$BUILD/bin/graze" run "${plugins[@]}" --routines "mesh/*" --generator "mesh/file:$m.off" \
+      --count "${GRAZE_AUDIT_BIG_MESH_COUNT:-300}" --seed 1 --db "$out/campaign.db" --chunk 150 \
+      --json "$out/mesh-file-$m.json")
+  done
   # Error images: every built-in scene at the origin and 2^20 from it, the
   # naive and the robust kit in f32 and f64 (graze render), for the report.
   rm -rf "$out/images"

@@ -35,9 +35,10 @@ namespace polygon_stage {
 // fold test (two), as both the exact and the filtered stage take them.
 int edge_thirds(const MeshInput& in, std::pair<long long, long long> e, long long third[2]) {
   int uses = 0;
-  for (int i = 0; i < in.triangle_count; ++i)
+  const TriangleRange around = triangles_at(in, e.first);
+  for (int n = 0; n < around.size; ++n)
     for (int k = 0; k < 3; ++k) {
-      const auto& t = in.triangles[i];
+      const auto& t = in.triangles[around[n]];
       const long long a = t[k], b = t[(k + 1) % 3];
       if (std::min(a, b) != e.first || std::max(a, b) != e.second) continue;
       if (uses < 2) third[uses] = t[(k + 2) % 3];
@@ -48,8 +49,10 @@ int edge_thirds(const MeshInput& in, std::pair<long long, long long> e, long lon
 // Mesh vertex vtx lies on the mesh's open border: an edge at it has one use.
 bool vertex_on_border(const MeshInput& in, long long vtx) {
   long long third[2];
-  for (int i = 0; i < in.triangle_count; ++i)
+  const TriangleRange around = triangles_at(in, vtx);
+  for (int n = 0; n < around.size; ++n)
     for (int k = 0; k < 3; ++k) {
+      const int i = around[n];
       const long long a = in.triangles[i][k], b = in.triangles[i][(k + 1) % 3];
       if ((a == vtx || b == vtx) && edge_thirds(in, {std::min(a, b), std::max(a, b)}, third) == 1) return true;
     }
@@ -96,31 +99,55 @@ using namespace polygon_stage;
 std::vector<int> degenerate_triangles(const std::array<double, 3>* vertices, int vertex_count,
                                       const std::array<long long, 3>* triangles, int triangle_count) {
   const double zero[3] = {0, 0, 0};
-  const ScaledGeometry s = scale_all(zero, zero, vertices, vertex_count);  // exact: zero area is scale-free
+  std::optional<ScaledGeometry> s;  // made only for a triangle the double filter cannot prove
   std::vector<int> out;
   for (int i = 0; i < triangle_count; ++i) {
     const auto& t = triangles[i];
-    if (is_zero(cross3(sub3(s.vertex(t[1]), s.vertex(t[0])), sub3(s.vertex(t[2]), s.vertex(t[0])))))
+    if (proven_nondegenerate(vertices[t[0]], vertices[t[1]], vertices[t[2]])) continue;
+    if (!s) s = scale_all(zero, zero, vertices, vertex_count);  // exact: zero area is scale-free
+    if (is_zero(cross3(sub3(s->vertex(t[1]), s->vertex(t[0])), sub3(s->vertex(t[2]), s->vertex(t[0])))))
       out.push_back(i);
   }
   return out;
 }
 
-MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
-  pre::ray(in.o, in.d);
-  if (in.triangle_count < 1) throw BadInput("field \"triangles\": a mesh needs at least one triangle");
-  for (int i = 0; i < in.vertex_count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
-  for (int i = 0; i < in.triangle_count; ++i)
-    for (long long k : in.triangles[i])
-      if (k < 0 || k >= in.vertex_count)
-        throw BadInput("field \"triangles\": vertex index " + std::to_string(k) + " out of range");
+MeshResult mesh(const MeshInput& given, unsigned formats, Method m) {
+  pre::ray(given.o, given.d);
+  if (given.triangle_count < 1) throw BadInput("field \"triangles\": a mesh needs at least one triangle");
+  // An index is used only where it was made of these very arrays; its
+  // making checked their vertices and indices once.
+  MeshInput in = given;
+  const MeshIndex* ix = in.index;
+  if (ix && !(ix->vertices == in.vertices && ix->vertex_count == in.vertex_count && ix->triangles == in.triangles &&
+              ix->triangle_count == in.triangle_count))
+    ix = in.index = nullptr;
+  if (!ix) {
+    for (int i = 0; i < in.vertex_count; ++i) pre::finite3(in.vertices[i].data(), "vertices");
+    for (int i = 0; i < in.triangle_count; ++i)
+      for (long long k : in.triangles[i])
+        if (k < 0 || k >= in.vertex_count)
+          throw BadInput("field \"triangles\": vertex index " + std::to_string(k) + " out of range");
+  }
+  // The triangles tried: the index's candidates where triangles it passes
+  // over need nothing (culled, untransformed, no degeneracy check left), else
+  // all. Either way the answer is the same: a passed-over triangle is one
+  // the ray provably misses, which the Plücker cull would have culled or the
+  // exact stage found missed.
+  thread_local std::vector<int> candidates;
+  const std::vector<int>* tried = nullptr;
+  if (ix && in.cull && !in.transform && in.checked_nondegenerate) {
+    mesh_candidates(*ix, in.o, in.d, candidates);
+    tried = &candidates;
+  }
+  const int tried_count = tried ? static_cast<int>(tried->size()) : in.triangle_count;
   MeshResult r;
-  std::vector<std::array<int, 3>> filter_sides;  // the filtered stage's, where it got to
-  if (m == Method::filtered && !in.transform && in.cull && filtered_mesh(in, formats, r, filter_sides)) return r;
+  std::vector<std::array<int, 3>> filter_sides;  // the filtered stage's, where it got to, in tried order
+  if (m == Method::filtered && !in.transform && in.cull && filtered_mesh(in, tried, formats, r, filter_sides)) return r;
   std::optional<detail::ExactAffine> X;
   if (in.transform) X = detail::checked_affine(*in.transform);
-  const ScaledGeometry s = X ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
-                     : scale_all(in.o, in.d, in.vertices, in.vertex_count);
+  const ScaledGeometry s = X    ? scale_transformed(in.o, in.d, in.vertices, in.vertex_count, *X, in.space)
+                           : ix ? scale_indexed(in.o, in.d, *ix)
+                                : scale_all(in.o, in.d, in.vertices, in.vertex_count);
   const bool cull = in.cull && !X;
   struct Hit {
     int tri;
@@ -134,13 +161,14 @@ MeshResult mesh(const MeshInput& in, unsigned formats, Method m) {
   std::optional<SideFilter> dw_sides;
   if (m == Method::filtered && filter::all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2]))
     dw_sides.emplace(in.o, in.d);
-  for (int i = 0; i < in.triangle_count; ++i) {
+  for (int j = 0; j < tried_count; ++j) {
+    const int i = tried ? (*tried)[j] : j;
     const auto& t = in.triangles[i];
     // The line's sides of the edges, where the filter proves them: by the
     // double bound (every method), then in double-word (the filtered one).
     int sg[3] = {2, 2, 2};
-    if (cull && static_cast<std::size_t>(i) < filter_sides.size()) {  // the filtered stage's signs, already taken
-      for (int k = 0; k < 3; ++k) sg[k] = filter_sides[i][k];
+    if (cull && static_cast<std::size_t>(j) < filter_sides.size()) {  // the filtered stage's signs, already taken
+      for (int k = 0; k < 3; ++k) sg[k] = filter_sides[j][k];
     } else if (cull) {
       const auto &v0 = in.vertices[t[0]], &v1 = in.vertices[t[1]], &v2 = in.vertices[t[2]];
       if (dw_sides && filter::all_in_range(v0[0], v0[1], v0[2], v1[0], v1[1], v1[2], v2[0], v2[1], v2[2])) {

@@ -334,6 +334,51 @@ PolygonResult polygon(const PolygonInput& in, unsigned formats = kAllFormats, Me
 // Finite vertices (BadInput otherwise).
 bool polygon_valid(const std::array<double, 3>* vertices, int count, std::string* error = nullptr);
 
+// An acceleration structure over a mesh's triangles, built once per mesh
+// (a mesh file's, when it is read) and shared by every ray, so that the
+// oracle's cost per ray grows with the triangles near the ray, not with all
+// of them. Its culling is provably conservative: a node's box holds its
+// triangles' vertices (min and max of doubles, exact, checked when the
+// index is made), and a box is passed over only where the slab test in
+// outward-rounded arithmetic proves that the ray (t ≥ 0) misses the closed
+// box — so a triangle the ray meets exactly, even at a vertex or in its
+// plane, is never passed over. It also lists the triangles at each vertex
+// (an edge's uses, a vertex's link, without a walk over the mesh), and what
+// the oracle checks of every vertex once (finite, in the filter's range,
+// the vertices' common power of two).
+struct MeshIndex {
+  struct Node {
+    double lo[3], hi[3];
+    int left = -1, right = -1;  // children (inner nodes)
+    int first = 0, count = 0;   // order[first .. first + count) (leaves)
+  };
+  std::vector<Node> nodes;  // nodes[0] the root
+  std::vector<int> order;   // triangle indices, grouped by leaf
+  std::vector<int> at_start, at;  // at[at_start[v] .. at_start[v + 1]): the triangles with vertex v, ascending
+  // What it indexes (MeshInput's arrays must be these for it to be used).
+  const std::array<double, 3>* vertices = nullptr;
+  int vertex_count = 0;
+  const std::array<long long, 3>* triangles = nullptr;
+  int triangle_count = 0;
+  bool in_filter_range = false;  // every vertex within filter::all_in_range
+  bool any_nonzero = false;      // a nonzero coordinate, and the least exponent of their low bits
+  long low_exponent = 0;
+};
+// The index of a mesh over a tree the caller built (nodes and order: a
+// bounding volume hierarchy over the triangles, any shape); the tree is
+// checked — every triangle in exactly one leaf, every node's box holding
+// its triangles' vertices — and the vertices (finite) and triangles
+// (indices in range). A tree or mesh that fails a check gives nullptr and
+// `error`, naming what failed.
+std::shared_ptr<const MeshIndex> index_mesh(const std::array<double, 3>* vertices, int vertex_count,
+                                            const std::array<long long, 3>* triangles, int triangle_count,
+                                            std::vector<MeshIndex::Node> nodes, std::vector<int> order,
+                                            std::string& error);
+// The triangles whose boxes the ray o + t d (t ≥ 0) may meet, ascending:
+// every triangle the ray meets is among them (the slab test's arithmetic
+// rounded outward, so a box it passes over is missed exactly).
+void mesh_candidates(const MeshIndex& index, const double o[3], const double d[3], std::vector<int>& out);
+
 // An indexed triangle mesh; shared vertices are shared by index.
 struct MeshInput {
   double o[3], d[3];
@@ -352,6 +397,11 @@ struct MeshInput {
   bool checked_nondegenerate = false;
   const Affine* transform = nullptr;  // the cull is off under a transform
   Space space = Space::model;
+  // Where given, and made of these very arrays: the triangles the exact
+  // stages try are the index's candidates (with the cull, untransformed,
+  // checked_nondegenerate), the triangles at a vertex its lists. Answers
+  // are the same as without it (tests compare the two).
+  const MeshIndex* index = nullptr;
 };
 
 // The triangles of a mesh whose three vertices are exactly collinear (zero

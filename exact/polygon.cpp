@@ -60,6 +60,27 @@ ScaledGeometry scale_all(const double o[3], const double d[3], const std::array<
   s.cache.resize(static_cast<std::size_t>(n));
   return s;
 }
+ScaledGeometry scale_indexed(const double o[3], const double d[3], const MeshIndex& index) {
+  ScaledGeometry s;
+  // scale_all's E: the least low-bit exponent over o's and the vertices'
+  // nonzero coordinates (0 where all are zero), the vertices' from the index.
+  bool any = index.any_nonzero;
+  s.E = index.low_exponent;
+  for (int k = 0; k < 3; ++k)
+    if (o[k] != 0) {
+      const long e = detail::low_exponent(o[k]);
+      s.E = any ? std::min(s.E, e) : e;
+      any = true;
+    }
+  s.Eu = detail::common_exponent({d[0], d[1], d[2]});
+  for (int k = 0; k < 3; ++k) {
+    s.o[k] = detail::scaled(o[k], s.E);
+    s.u[k] = detail::scaled(d[k], s.Eu);
+  }
+  s.src = index.vertices;
+  s.sparse = true;
+  return s;
+}
 // Under a transform (exact/affine.hpp): the model path's ray adj(o − b),
 // adj d against the vertices det·v, or the world path's ray against A v + b,
 // every vertex made integers at once, over the points' power of two (the

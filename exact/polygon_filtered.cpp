@@ -610,18 +610,25 @@ bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::str
 // in-plane triangle (three zero sides), an origin on a plane and inputs
 // beyond the filter's range go to the exact stage; so does a first hit
 // whose figures even its exact plane (ExactPlane) cannot round.
-bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::vector<std::array<int, 3>>& sides) {
+bool filtered_mesh(const MeshInput& in, const std::vector<int>* tried, unsigned formats, MeshResult& r,
+                   std::vector<std::array<int, 3>>& sides) {
   using namespace filter;
   if (formats & (kExactT | kNormal)) return false;
   if (!all_in_range(in.o[0], in.o[1], in.o[2], in.d[0], in.d[1], in.d[2])) return decided(decision::mesh_first, false);
-  sides.reserve(static_cast<std::size_t>(in.triangle_count));
-  for (int i = 0; i < in.vertex_count; ++i)  // once per vertex, not at each of its triangles
-    if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2]))
-      return decided(decision::triangle_crossing, false);
+  const int tried_count = tried ? static_cast<int>(tried->size()) : in.triangle_count;
+  sides.reserve(static_cast<std::size_t>(tried_count));
+  if (in.index) {  // checked once, when the index was made
+    if (!in.index->in_filter_range) return decided(decision::triangle_crossing, false);
+  } else {
+    for (int i = 0; i < in.vertex_count; ++i)  // once per vertex, not at each of its triangles
+      if (!all_in_range(in.vertices[i][0], in.vertices[i][1], in.vertices[i][2]))
+        return decided(decision::triangle_crossing, false);
+  }
   std::vector<Crossing> hits;
   unsigned long long culled = 0, proven_area = 0;
   const SideFilter side_filter(in.o, in.d);
-  for (int i = 0; i < in.triangle_count; ++i) {
+  for (int j = 0; j < tried_count; ++j) {
+    const int i = tried ? (*tried)[j] : j;
     const auto& t = in.triangles[i];
     const std::array<double, 3>* v[3] = {&in.vertices[t[0]], &in.vertices[t[1]], &in.vertices[t[2]]};
     // The sides by the double bound, then (unless two already differ)

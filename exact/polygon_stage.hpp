@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -120,7 +121,16 @@ struct ScaledGeometry {
   long E = 0, Eu = 0;
   const std::array<double, 3>* src = nullptr;
   mutable std::vector<std::optional<Z3>> cache;
+  // A large indexed mesh's vertices, by index (a slot per vertex would cost
+  // every ray the whole mesh); a node's value does not move either.
+  bool sparse = false;
+  mutable std::unordered_map<long long, Z3> sparse_cache;
   const Z3& vertex(long long i) const {
+    if (sparse) {
+      auto [it, made] = sparse_cache.try_emplace(i);
+      if (made) it->second = Z3{detail::scaled(src[i][0], E), detail::scaled(src[i][1], E), detail::scaled(src[i][2], E)};
+      return it->second;
+    }
     auto& c = cache[static_cast<std::size_t>(i)];
     if (!c) c = Z3{detail::scaled(src[i][0], E), detail::scaled(src[i][1], E), detail::scaled(src[i][2], E)};
     return *c;
@@ -128,6 +138,9 @@ struct ScaledGeometry {
 };
 
 ScaledGeometry scale_all(const double o[3], const double d[3], const std::array<double, 3>* vs, int n);
+// The same over an index's vertices: their common exponent taken from it
+// (the same E as scale_all's), the vertices cached sparsely.
+ScaledGeometry scale_indexed(const double o[3], const double d[3], const MeshIndex& index);
 // Under a transform (exact/affine.hpp): the model path's ray adj(o − b),
 // adj d against the vertices det·v, or the world path's ray against A v + b.
 ScaledGeometry scale_transformed(const double o[3], const double d[3], const std::array<double, 3>* vs, int n,
@@ -188,6 +201,21 @@ struct PlaneHit {
   double grazing = std::numeric_limits<double>::quiet_NaN();
 };
 
+// Some of a mesh's triangles by position: a list's (ascending), or all
+// of them (list = nullptr).
+struct TriangleRange {
+  const int* list = nullptr;
+  int size = 0;
+  int operator[](int k) const { return list ? list[k] : k; }
+};
+// The triangles that may have mesh vertex vtx, ascending: the index's list,
+// or every triangle. The caller tests each for vtx either way.
+inline TriangleRange triangles_at(const MeshInput& in, long long vtx) {
+  if (!in.index) return {nullptr, in.triangle_count};
+  const int b = in.index->at_start[vtx], e = in.index->at_start[vtx + 1];
+  return {in.index->at.data() + b, e - b};
+}
+
 // The link of mesh vertex vtx — the opposite edges x → y of the triangles
 // around it, in triangle order — where every one of those triangles faces
 // the same way along the ray (`face(x, y)`: the sign of (x − V)·((y − V) ×
@@ -197,8 +225,9 @@ template <class Face>
 int vertex_link(const MeshInput& in, long long vtx, Face face, std::vector<std::pair<long long, long long>>& link,
                 int& sign) {
   sign = 0;
-  for (int i = 0; i < in.triangle_count; ++i) {
-    const auto& t = in.triangles[i];
+  const TriangleRange around = triangles_at(in, vtx);
+  for (int n = 0; n < around.size; ++n) {
+    const auto& t = in.triangles[around[n]];
     for (int j = 0; j < 3; ++j)
       if (t[j] == vtx) {
         const long long x = t[(j + 1) % 3], y = t[(j + 2) % 3];
@@ -245,6 +274,9 @@ bool filtered_triangle(const PolygonInput& in, unsigned formats, PolygonResult& 
 bool filtered_polygon(const PolygonInput& in, unsigned formats, PolygonResult& out,
                       std::optional<bool>& valid_convex);
 bool valid_by_doubles(const std::array<double, 3>* vertices, int count, std::string* error, bool& decided);
-bool filtered_mesh(const MeshInput& in, unsigned formats, MeshResult& r, std::vector<std::array<int, 3>>& sides);
+// `tried`: the triangles to try, ascending (an index's candidates), or
+// nullptr for all; `sides` are given in that order.
+bool filtered_mesh(const MeshInput& in, const std::vector<int>* tried, unsigned formats, MeshResult& r,
+                   std::vector<std::array<int, 3>>& sides);
 
 }  // namespace graze::exact::polygon_stage

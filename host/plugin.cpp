@@ -435,8 +435,25 @@ Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>&
   thread_local PluginCase last;
   e.whole.reserve(cs.size());
   ok.assign(cs.size(), 1);
+  const void* last_key = nullptr;  // the family's key of `last`, where it has one
+  auto ray_only = [&](const double* ray) {
+    e.whole.push_back(e.whole.back());
+    const std::uint32_t nr = kRayReals | kRayOnly, ni = 0;
+    const std::size_t at = e.bytes.size();
+    e.bytes.resize(at + 8 + kRayReals * sizeof(double));
+    copy_bytes(e.bytes.data() + at, &nr, 4);
+    copy_bytes(e.bytes.data() + at + 4, &ni, 4);
+    copy_bytes(e.bytes.data() + at + 8, ray, kRayReals * sizeof(double));
+  };
   for (std::size_t i = 0; i < cs.size(); ++i) {
     const Case* c = cs[i];
+    double ray[kRayReals];
+    const void* key = c->view ? nullptr : f.plugin_body_key(*c, ray);
+    if (key && key == last_key && !e.offsets.empty()) {  // the same body as the last whole record's
+      e.offsets.push_back(e.bytes.size());
+      ray_only(ray);
+      continue;
+    }
     if (!plugin_abi::encode_seen(f, type, *c, pc)) {
       ok[i] = 0;
       continue;
@@ -445,17 +462,12 @@ Encoded encode_all(const Family& f, Scalar type, const std::vector<const Case*>&
     e.offsets.push_back(e.bytes.size());
     if (index > 0 && pc.reals.size() > kRayOnlyAbove && pc.reals.size() == last.reals.size() && pc.ints == last.ints &&
         std::equal(pc.reals.begin() + kRayReals, pc.reals.end(), last.reals.begin() + kRayReals)) {
-      e.whole.push_back(e.whole.back());
-      const std::uint32_t nr = kRayReals | kRayOnly, ni = 0;
-      const std::size_t at = e.bytes.size();
-      e.bytes.resize(at + 8 + kRayReals * sizeof(double));
-      copy_bytes(e.bytes.data() + at, &nr, 4);
-      copy_bytes(e.bytes.data() + at + 4, &ni, 4);
-      copy_bytes(e.bytes.data() + at + 8, pc.reals.data(), kRayReals * sizeof(double));
+      ray_only(pc.reals.data());
       continue;
     }
     e.whole.push_back(index);
     std::swap(last, pc);
+    last_key = key;
     const PluginCase& cur = last;
     const std::uint32_t nr = static_cast<std::uint32_t>(cur.reals.size()), ni = static_cast<std::uint32_t>(cur.ints.size());
     const std::size_t at = e.bytes.size();

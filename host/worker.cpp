@@ -267,6 +267,7 @@ int worker_main(const std::string& path, double case_timeout, long parent) {
       const char* p = batch.data() + at[i];
       copy_bytes(&nr, p, 4);
       copy_bytes(&ni, p + 4, 4);
+      c.same_body = (nr & kRayOnly) != 0;
       if (nr & kRayOnly) {  // the previous case's mesh, this case's ray
         copy_bytes(c.reals.data(), p + 8, kRayReals * sizeof(double));
       } else {

@@ -153,6 +153,11 @@ enum class Scalar { f32, f64, f80 };
 struct PluginCase {
   std::vector<double> reals;
   std::vector<long long> ints;
+  // Set where the caller knows that everything after the ray (reals past
+  // the first six, and the integers) is the previous call's for this
+  // routine (a worker's ray-only record): a prepared mesh is then not
+  // compared again.
+  bool same_body = false;
 };
 // What a plugin routine keeps between calls in one process: a mesh's
 // prepared handle, rebuilt only when the mesh changes.
@@ -162,6 +167,7 @@ struct PluginScratch {
   void* handle = nullptr;
   void (*release)(void*) = nullptr;
   bool prepared = false;
+  std::vector<int> hits;  // the every-hit buffer, kept between calls
   void reset() {
     if (handle && release) release(handle);
     handle = nullptr;
@@ -246,6 +252,12 @@ class Family {
   // The case's numbers as the family's ABI function reads them; false: the
   // family has no plugin ABI.
   virtual bool plugin_encode(const Case&, PluginCase&) const { return false; }
+  // An identity of everything plugin_encode gives after the ray, where the
+  // case holds it in an object that never changes (a mesh file's arrays),
+  // with the ray's six reals in `ray`; nullptr otherwise. Cases of one key
+  // encode alike past the ray, so that the host sends a batch's later ones
+  // as their rays alone without encoding the rest again.
+  virtual const void* plugin_body_key(const Case&, double /*ray*/[6]) const { return nullptr; }
   // One call of a plugin routine of this family, in the process that loaded
   // it: the numbers rounded to the routine's type, its function called, its
   // answer (a return value outside the ABI's is the fault "return:N").

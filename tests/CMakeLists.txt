@@ -14,7 +14,7 @@ endfunction()
 graze_test(test_float float/test_format.cpp float/test_quadratic.cpp float/test_quadric.cpp float/test_polyhedron.cpp float/test_polygon.cpp float/test_implicit.cpp)
 graze_test(test_exact exact/test_quadric_oracle.cpp exact/test_rounding.cpp exact/test_methods.cpp
            exact/test_polyhedron_oracle.cpp exact/test_polygon_oracle.cpp exact/test_implicit_oracle.cpp
-           exact/test_filter.cpp)
+           exact/test_filter.cpp exact/test_mesh_index.cpp)
 graze_test(test_src src/test_case_io.cpp src/test_metrics.cpp src/test_runner.cpp src/test_cli.cpp src/test_hostile.cpp
            src/test_diff.cpp src/test_store.cpp src/test_plane.cpp src/test_shard.cpp src/test_slurm.cpp src/test_overview.cpp
            src/test_implicit.cpp src/test_transform.cpp src/test_scene.cpp src/test_render.cpp src/test_spawn.cpp src/test_box.cpp src/test_point_in_polygon.cpp src/test_ulpmap.cpp

@@ -22,6 +22,13 @@
 // Mapping: VTK intersects segments: p1 = o, p2 = o + L d with L twice the
 // farthest vertex's distance (in units of |d|) plus one, so that every hit
 // t >= 0 is inside; graze's t = t_segment · L. VTK works in double: f64.
+// The environment variable GRAZE_VTK_SEGMENT_SCALE (a number >= 1, read
+// once) multiplies every L, so that the length's effect can be measured
+// (docs/measure/library-vtk-segment.sh): VTK's parameter along a longer
+// segment is a smaller number, and its tolerance and t are relative to it.
+// vtk.obbtree-all-tol-X are the every-hit query with the tree's own
+// Tolerance (SetTolerance, before BuildLocator) set to X of the model's
+// size, X swept as for the first-hit routines.
 //
 // Single primitives, each on the segment o → o + L d (L from the
 // primitive's farthest point as above; t = t_segment · L):
@@ -59,6 +66,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -87,7 +95,19 @@ vtkSmartPointer<vtkAbstractCellLocator> locator_of(Kind k) {
   return nullptr;
 }
 
-void* prepare(const double* v, int nv, const long long* tri, int nt, Kind k) {
+// GRAZE_VTK_SEGMENT_SCALE, or 1 where it is not set or not a number >= 1.
+double segment_scale() {
+  static const double scale = [] {
+    const char* e = std::getenv("GRAZE_VTK_SEGMENT_SCALE");
+    if (!e) return 1.0;
+    char* end = nullptr;
+    const double x = std::strtod(e, &end);
+    return end != e && *end == 0 && x >= 1 && std::isfinite(x) ? x : 1.0;
+  }();
+  return scale;
+}
+
+void* prepare(const double* v, int nv, const long long* tri, int nt, Kind k, double tree_tolerance = -1) {
   auto* m = new Mesh;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -108,6 +128,7 @@ void* prepare(const double* v, int nv, const long long* tri, int nt, Kind k) {
   m->data->SetPoints(points);
   m->data->SetPolys(cells);
   m->locator = locator_of(k);
+  if (tree_tolerance >= 0) m->locator->SetTolerance(tree_tolerance * m->size);
   m->locator->SetDataSet(m->data);
   m->locator->BuildLocator();
   m->cell = vtkSmartPointer<vtkGenericCell>::New();
@@ -117,7 +138,7 @@ void* prepare(const double* v, int nv, const long long* tri, int nt, Kind k) {
 // The segment o → o + L d every hit at t >= 0 lies in.
 double segment_length(const Mesh& m, const double* o, const double* d) {
   const double lo = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]), ld = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  return 2 * (lo + m.far) / ld + 1;
+  return segment_scale() * (2 * (lo + m.far) / ld + 1);
 }
 
 int first_hit(void* h, const double* o, const double* d, double* t, int* tri, double relative_tol) {
@@ -160,7 +181,9 @@ void release(void* h) { delete static_cast<Mesh*>(h); }
 
 double norm(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 // The segment length for a primitive whose points are within `far` of the origin.
-double length_for(double far, const double* o, const double* d) { return 2 * (norm(o) + far) / norm(d) + 1; }
+double length_for(double far, const double* o, const double* d) {
+  return segment_scale() * (2 * (norm(o) + far) / norm(d) + 1);
+}
 
 int polygon_hit(const double* o, const double* d, const double* v, int n, double* t, bool triangle_only) {
   if (triangle_only && n != 3) return GRAZE_NOT_APPLICABLE;
@@ -250,6 +273,21 @@ template <int K, int T> void add(graze::plugin::Table& table) {
 template <int K> void add_sweep(graze::plugin::Table& table) {
   add<K, 0>(table), add<K, 1>(table), add<K, 2>(table), add<K, 3>(table), add<K, 4>(table);
 }
+// vtkOBBTree's every-hit query at its own Tolerance = kTolerances[T] of the model's size.
+template <int T> void add_every_hit(graze::plugin::Table& table) {
+  static const std::string name = std::string("obbtree-all-tol-") + kTolNames[T];
+  static const std::string about = std::string("VTK 9.1 vtkOBBTree::IntersectWithLine(p1, p2, points, cellIds), the "
+                                               "tree's Tolerance = ") +
+                                   kTolNames[T] + " of the model's size: every hit, the first the answer";
+  table.mesh(name.c_str(), about.c_str(),
+             [](const double* v, int nv, const long long* tri, int nt) {
+               return prepare(v, nv, tri, nt, kObb, kTolerances[T]);
+             },
+             [](void* h, const double* o, const double* d, double* t, int* f, int* hs, int m, int* c) {
+               return every_hit(h, o, d, t, f, hs, m, c);
+             },
+             [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
+}
 
 }  // namespace
 
@@ -266,6 +304,8 @@ GRAZE_PLUGIN("vtk") {
                return every_hit(h, o, d, t, f, hs, m, c);
              },
              [](void* h) { release(h); }, GRAZE_REPORTS_HITS);
+  add_every_hit<0>(table), add_every_hit<1>(table), add_every_hit<2>(table), add_every_hit<3>(table),
+      add_every_hit<4>(table);
   table.polygon("triangle", "VTK 9.1 vtkTriangle::IntersectWithLine(p1, p2, tol = 0, ...) (three vertices only)",
                 [](const double* o, const double* d, const double* v, int n, double* t) { return polygon_hit(o, d, v, n, t, true); });
   table.polygon("polygon", "VTK 9.1 vtkPolygon::IntersectWithLine(p1, p2, tol = 0, ...)",

@@ -33,6 +33,54 @@
 
 namespace graze {
 
+// The oracle's index of a file's mesh: the BVH routines' builder's tree
+// over the doubles (its bounds are min and max of the vertices, exact),
+// handed to the oracle, which checks it and walks it with its own
+// conservative test. Given `shape` (the file's own index, for its rounded
+// twin: the same triangles), its tree is kept and only the boxes are made
+// again, leaves from their triangles' vertices and each parent from its
+// children (which the builder puts after it).
+static std::shared_ptr<const exact::MeshIndex> index_of(const FileMesh& m, std::string& error,
+                                                        const exact::MeshIndex* shape = nullptr) {
+  std::vector<exact::MeshIndex::Node> nodes;
+  std::vector<int> order;
+  if (shape) {
+    nodes = shape->nodes, order = shape->order;
+    const auto& vs = m.vertices.get();
+    const auto& ts = m.triangles.get();
+    for (std::size_t i = nodes.size(); i-- > 0;) {
+      auto& n = nodes[i];
+      for (int k = 0; k < 3; ++k) n.lo[k] = INFINITY, n.hi[k] = -INFINITY;
+      auto grow = [&](const double* lo, const double* hi) {
+        for (int k = 0; k < 3; ++k) n.lo[k] = std::min(n.lo[k], lo[k]), n.hi[k] = std::max(n.hi[k], hi[k]);
+      };
+      if (n.left < 0) {
+        for (int j = n.first; j < n.first + n.count; ++j)
+          for (long long v : ts[static_cast<std::size_t>(order[j])]) grow(vs[v].data(), vs[v].data());
+      } else {
+        grow(nodes[n.left].lo, nodes[n.left].hi);
+        grow(nodes[n.right].lo, nodes[n.right].hi);
+      }
+    }
+  } else {
+    std::vector<fp::Vec3<double>> v;
+    v.reserve(m.vertices.size());
+    for (const auto& p : m.vertices.get()) v.push_back({p[0], p[1], p[2]});
+    fp::Bvh<double> tree = fp::build_bvh(v, m.triangles.get());
+    nodes.resize(tree.nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const auto& t = tree.nodes[i];
+      auto& n = nodes[i];
+      n.lo[0] = t.box.lo.x, n.lo[1] = t.box.lo.y, n.lo[2] = t.box.lo.z;
+      n.hi[0] = t.box.hi.x, n.hi[1] = t.box.hi.y, n.hi[2] = t.box.hi.z;
+      n.left = t.left, n.right = t.right, n.first = t.first, n.count = t.count;
+    }
+    order = std::move(tree.order);
+  }
+  return exact::index_mesh(m.vertices.data(), static_cast<int>(m.vertices.size()), m.triangles.data(),
+                           static_cast<int>(m.triangles.size()), std::move(nodes), std::move(order), error);
+}
+
 std::shared_ptr<const FileMesh> load_mesh_file(const std::string& path, std::string& error) {
   static std::mutex mu;
   static std::map<std::string, std::shared_ptr<const FileMesh>> loaded;
@@ -56,21 +104,58 @@ std::shared_ptr<const FileMesh> load_mesh_file(const std::string& path, std::str
     error = path + ": every triangle is degenerate";
     return nullptr;
   }
-  std::map<std::pair<long long, long long>, int> edges;
+  // The edges, sorted (each once per use), and the seams: those of exactly two uses.
+  std::vector<std::array<long long, 2>> edges;
+  edges.reserve(3 * f.triangles.size());
   std::vector<char> used(f.vertices.size(), 0);
   for (const auto& t : f.triangles)
     for (int i = 0; i < 3; ++i) {
       used[t[i]] = 1;
-      ++edges[{std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])}];
+      edges.push_back({std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])});
     }
-  for (const auto& [e, n] : edges)
-    if (n == 2) m->seams.push_back({e.first, e.second});
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 2) m->seams.push_back(edges[i]);
+    i = j;
+  }
   for (std::size_t i = 0; i < used.size(); ++i)
     if (used[i]) m->used.push_back(static_cast<long long>(i));
   m->vertices = std::move(f.vertices);
   m->triangles = std::move(f.triangles);
+  m->index = index_of(*m, error);
+  if (!m->index) {
+    error = path + ": " + error;
+    return nullptr;
+  }
   loaded[path] = m;
   return m;
+}
+
+const FileMesh* FileMesh::as_float() const {
+  std::call_once(twin_made_, [this] {
+    auto t = std::make_shared<FileMesh>();
+    t->path = path;
+    t->rounded = true;
+    t->fanned = fanned, t->degenerate = degenerate, t->seams = seams, t->used = used;
+    std::vector<Vec3d> v = vertices.get();
+    for (auto& p : v)
+      for (double& x : p) {
+        x = fields::rounded_to_f32(x);  // as fields::Rounder rounds a case's rows
+        if (!std::isfinite(x)) return;                 // overflows float: the cases keep their own copies
+      }
+    t->vertices = std::move(v);
+    t->triangles = triangles;  // the same indices, shared
+    if (!exact::degenerate_triangles(t->vertices.data(), static_cast<int>(t->vertices.size()), t->triangles.data(),
+                                     static_cast<int>(t->triangles.size()))
+             .empty())
+      return;  // a triangle rounds to zero area: the oracle must meet it case by case
+    std::string error;
+    t->index = index_of(*t, error, index.get());
+    if (t->index) twin_ = std::move(t);
+  });
+  return twin_.get();
 }
 
 const FileMesh* unchanged_file(const MeshCase& c) {
@@ -88,7 +173,9 @@ exact::MeshInput mesh_input(const MeshCase& c) {
   in.vertex_count = static_cast<int>(c.vertices.size());
   in.triangles = c.triangles.data();
   in.triangle_count = static_cast<int>(c.triangles.size());
-  in.checked_nondegenerate = unchanged_file(c) != nullptr;  // checked when the file was read
+  const FileMesh* f = unchanged_file(c);
+  in.checked_nondegenerate = f != nullptr;  // checked when the file was read
+  if (f) in.index = f->index.get();
   return in;
 }
 
@@ -172,12 +259,42 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
   }
   void write(const Case& c, json& j) const override {
     const auto& m = c.as<MeshCase>();
-    if (const FileMesh* f = unchanged_file(m)) {
+    if (const FileMesh* f = unchanged_file(m); f && !f->rounded) {
       j["ray"] = fields::write_ray(m.ray);
       j["mesh_file"] = f->path;  // unchanged since it was read: the file's name stands for it
       return;
     }
     FieldFamily::write(c, j);
+  }
+
+  // A file's case rounded for the f32 routines: the file's rounded twin
+  // (made once, FileMesh::as_float), not a copy per case — the same numbers
+  // fields::Rounder gives, and the oracle's index over them.
+  Case rounded_to_float(const Case& c) const override {
+    const auto& m = c.as<MeshCase>();
+    if (const FileMesh* f = unchanged_file(m); f && !f->rounded)
+      if (const FileMesh* t = f->as_float()) {
+        MeshCase r;
+        r.ray = m.ray;
+        fields::round_ray_to_f32(r.ray);
+        r.vertices = t->vertices;
+        r.triangles = t->triangles;
+        r.file = std::shared_ptr<const FileMesh>(c.as<MeshCase>().file, t);  // owned with the file
+        Case out = c;
+        out.data = std::move(r);
+        return out;
+      }
+    return FieldFamily::rounded_to_float(c);
+  }
+  // A case that still holds its file's mesh (or the file's rounded twin):
+  // its vertices and indices were checked when the file was read; the ray
+  // is checked here.
+  std::string validate(const Case& c) const override {
+    const auto& m = c.as<MeshCase>();
+    if (!unchanged_file(m)) return FieldFamily::validate(c);
+    fields::Checker k;
+    k.ray(m.ray);
+    return k.error;
   }
 
   bool has_faces() const override { return true; }
@@ -432,17 +549,31 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
     for (const auto& t : m.triangles) p.ints.insert(p.ints.end(), t.begin(), t.end());
     return true;
   }
+  // A case holding its file's arrays (or their rounded twin) is keyed by
+  // the file: its vertices and triangles never change.
+  const void* plugin_body_key(const Case& c, double ray[6]) const override {
+    const auto& m = c.as<MeshCase>();
+    const FileMesh* f = unchanged_file(m);
+    if (!f) return nullptr;
+    for (int k = 0; k < 3; ++k) ray[k] = m.ray.o[k], ray[3 + k] = m.ray.d[k];
+    return f;
+  }
   bool plugin_prepares() const override { return true; }
   Answer plugin_call(const graze_routine& r, const PluginCase& in, PluginScratch& s) const override {
     return plugin_abi::with_type(r.type, [&]<class T>() {
-      const auto v = plugin_abi::as<T>(in.reals);
+      // The ray in T per call; the mesh only when it is prepared.
+      T ray[6];
+      for (int k = 0; k < 6; ++k) ray[k] = static_cast<T>(in.reals[k]);
       // The mesh is everything but the ray; prepared again only when it
-      // changes (compared in place: no copy per ray).
+      // changes (compared in place: no copy per ray; not at all where the
+      // caller knows it is the last call's).
       const auto mesh_begin = in.reals.begin() + 6;
-      const bool same = s.prepared && s.mesh_ints == in.ints &&
-                        std::equal(mesh_begin, in.reals.end(), s.mesh_reals.begin(), s.mesh_reals.end());
+      const bool same = s.prepared && (in.same_body || (s.mesh_ints == in.ints &&
+                                                        std::equal(mesh_begin, in.reals.end(), s.mesh_reals.begin(),
+                                                                   s.mesh_reals.end())));
       if (!same) {
         s.reset();
+        const auto v = plugin_abi::as<T>(in.reals);
         const auto prepare = reinterpret_cast<void* (*)(const T*, int, const long long*, int)>(r.prepare);
         s.handle = prepare(v.data() + 6, static_cast<int>((in.reals.size() - 6) / 3), in.ints.data(),
                            static_cast<int>(in.ints.size() / 3));
@@ -454,10 +585,11 @@ class MeshFamily final : public FieldFamily<MeshCase, MeshFields, RayFamily> {
       if (!s.handle) return adapt::not_applicable();
       const auto intersect = reinterpret_cast<int (*)(void*, const T*, const T*, T*, int*, int*, int, int*)>(r.intersect);
       const int triangles = static_cast<int>(in.ints.size() / 3);
-      std::vector<int> hits(static_cast<std::size_t>(triangles));
+      std::vector<int>& hits = s.hits;
+      hits.resize(static_cast<std::size_t>(triangles));
       T t = 0;
       int first = -1, count = 0;
-      const int k = intersect(s.handle, v.data(), v.data() + 3, &t, &first, hits.data(), triangles, &count);
+      const int k = intersect(s.handle, ray, ray + 3, &t, &first, hits.data(), triangles, &count);
       Answer a = plugin_abi::ray_result(k, t);
       if (a.hit && first >= 0 && first < triangles) a.triangle = first;
       if (a.fault.empty() && (r.flags & GRAZE_REPORTS_HITS)) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <initializer_list>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,17 @@ struct FileMesh {
   std::vector<long long> used;                  // vertices some triangle uses
   int fanned = 0;                               // faces of more than three vertices, fanned
   int degenerate = 0;                           // zero-area triangles, left out
+  std::shared_ptr<const exact::MeshIndex> index;  // the oracle's, over vertices and triangles
+  // The twin an f32 routine's case holds (every vertex rounded to float, the
+  // same triangles), made once on first use, or nullptr where rounding
+  // overflows or flattens a triangle. A twin is never written as the
+  // file's name (`rounded`).
+  const FileMesh* as_float() const;
+  bool rounded = false;
+
+ private:
+  mutable std::once_flag twin_made_;
+  mutable std::shared_ptr<const FileMesh> twin_;
 };
 // nullptr and `error` (naming the path and the problem) when it does not read.
 std::shared_ptr<const FileMesh> load_mesh_file(const std::string& path, std::string& error);

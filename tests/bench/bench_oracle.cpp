@@ -18,11 +18,15 @@
 #include <CGAL/intersections.h>
 #include <gmpxx.h>
 
+#include <cstdlib>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "exact/oracle.hpp"
 #include "float/quadric.hpp"
 #include "src/families/implicit.hpp"
+#include "src/families/mesh.hpp"
 #include "src/families/sphere.hpp"
 #include "host/plugin.hpp"
 #include "gen/generators.hpp"
@@ -40,6 +44,7 @@ const std::vector<graze::Case>& cases(const char* generator) {
   auto& v = cache[generator];
   if (v.empty()) {
     const auto* g = graze::gen::find_generator(generator);
+    if (!g) return v;  // the caller says why (generator_error)
     for (int i = 0; i < 1024; ++i) v.push_back(graze::gen::generate(*g, 1, i));
   }
   return v;
@@ -225,6 +230,35 @@ void implicit_cgal_solve(benchmark::State& st, const char* gen) {
     benchmark::DoNotOptimize(roots.size());
   }
 }
+
+// The mesh oracle on real models (mesh/file:), per ray, with its index: the
+// files are read from $GRAZE_BENCH_MESHES (default ./meshes, where
+// bootstrap.sh puts CGAL's elephant; docs/measure/mesh-oracle-scale.sh
+// fetches the others and a subdivided model of 1.4 million triangles). A
+// file that is not there is skipped, not failed. The file's loading and
+// index are made before the loop.
+void mesh_file_oracle(benchmark::State& st, const char* file) {
+  const char* dir = std::getenv("GRAZE_BENCH_MESHES");
+  const std::string path = std::string(dir ? dir : "meshes") + "/" + file;
+  if (!std::ifstream(path)) {
+    st.SkipWithError(("no " + path).c_str());
+    return;
+  }
+  const std::string name = "mesh/file:" + path;
+  const auto& cs = cases_of(name.c_str());
+  if (cs.empty()) {
+    st.SkipWithError(graze::gen::generator_error().c_str());
+    return;
+  }
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(graze::oracle(cs[i++ & 1023], graze::exact::kF64 | graze::exact::kF32));
+  st.counters["triangles"] = static_cast<double>(cs[0].as<graze::MeshCase>().triangles.size());
+}
+BENCHMARK_CAPTURE(mesh_file_oracle, elephant, "elephant.off");
+BENCHMARK_CAPTURE(mesh_file_oracle, armadillo, "armadillo.off");
+BENCHMARK_CAPTURE(mesh_file_oracle, bunny00, "bunny00.off");
+BENCHMARK_CAPTURE(mesh_file_oracle, refined_elephant, "refined_elephant.off");
+BENCHMARK_CAPTURE(mesh_file_oracle, refined_elephant_x16, "refined_elephant-x16.off");
 
 BENCHMARK_CAPTURE(family_oracle, implicit_torus_uniform, "implicit/torus-uniform");
 BENCHMARK_CAPTURE(implicit_cgal_solve, torus_uniform, "implicit/torus-uniform");

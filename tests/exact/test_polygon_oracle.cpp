@@ -407,6 +407,7 @@ TEST(MeshOracle, TheMollerTrumboreCrackIsASeamHit) {
 #include "campaign/runner.hpp"
 #include "campaign/stats.hpp"
 #include "src/families/mesh.hpp"
+#include "tests/exact/mesh_results.hpp"
 
 namespace {
 
@@ -423,21 +424,7 @@ TEST(MeshOracle, CullingChangesNothing) {
     const auto a = ex::mesh(in);
     in.cull = false;
     const auto b = ex::mesh(in);
-    const std::string what = graze::to_json_line(cs);
-    ASSERT_EQ(a.valid, b.valid) << what;
-    ASSERT_EQ(a.hit, b.hit) << what;
-    if (a.hit) {
-      EXPECT_EQ(a.t.f64, b.t.f64) << what;
-      EXPECT_EQ(a.t.f32, b.t.f32) << what;
-    }
-    EXPECT_EQ(a.on, b.on) << what;
-    EXPECT_EQ(a.border, b.border) << what;
-    EXPECT_EQ(a.crossing, b.crossing) << what;
-    EXPECT_EQ(a.triangle, b.triangle) << what;
-    EXPECT_EQ(a.first_hits, b.first_hits) << what;
-    EXPECT_EQ(a.in_plane, b.in_plane) << what;
-    EXPECT_TRUE(a.cancellation_bits == b.cancellation_bits ||
-                (std::isnan(a.cancellation_bits) && std::isnan(b.cancellation_bits))) << what;
+    graze::test::expect_same_mesh_result(a, b, graze::to_json_line(cs));
     culled_cases += c.triangles.size() > 2;
   }
   EXPECT_GT(culled_cases, 500);

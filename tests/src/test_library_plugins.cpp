@@ -861,7 +861,7 @@ namespace {
 TEST(VtkPlugin, MeshHeadOnMissBehindInsideAndSharedEdge) {
   if (!have("vtk")) GTEST_SKIP() << "libvtk9-dev not installed";
   auto s = answers(replay("vtk", "mesh/vtk.*", R"({"kind":"mesh","ray":{"o":[0.25,0.25,-1],"d":[0,0,4]},)" + quad + "}"));
-  EXPECT_EQ(s.size(), 21u);  // the 20 first-hit routines and obbtree-all
+  EXPECT_EQ(s.size(), 26u);  // the 20 first-hit routines, obbtree-all and its 5 tree tolerances
   for (const auto& a : s) {
     EXPECT_EQ(a.answer, "hit");
     EXPECT_NEAR(a.t, 0.25, 0x1p-48);
@@ -876,8 +876,24 @@ TEST(VtkPlugin, MeshHeadOnMissBehindInsideAndSharedEdge) {
     EXPECT_NEAR(a.t, 0.5, 0x1p-48);
   }
   const auto edge = replay("vtk", "mesh/vtk.*-tol-1e-*", R"({"kind":"mesh","ray":{"o":[0.5,0.5,-1],"d":[0,0,1]},)" + quad + "}");
-  ASSERT_EQ(edge["routines"].size(), 16u);
+  ASSERT_EQ(edge["routines"].size(), 20u);
   for (const auto& a : edge["routines"]) EXPECT_EQ(a["answer"], "hit") << a.dump();
+}
+
+// vtkOBBTree's every-hit query at its own Tolerance (SetTolerance, a
+// fraction of the model's size, the unit quad's diagonal √2 here): a ray
+// 1e-6 beside the quad's edge x = 1 is a hit from the tree tolerance 1e-6
+// up (1.4e-6 of distance), and a miss below.
+TEST(VtkPlugin, TheOBBTreesOwnToleranceReachesPastTheEdge) {
+  if (!have("vtk")) GTEST_SKIP() << "libvtk9-dev not installed";
+  const auto s = replay("vtk", "mesh/vtk.obbtree-all-tol-*",
+                        R"({"kind":"mesh","ray":{"o":[1.000001,0.5,-1],"d":[0,0,1]},)" + quad + "}");
+  ASSERT_EQ(s["routines"].size(), 5u);
+  for (const auto& a : s["routines"]) {
+    const std::string r = a["routine"];
+    const bool reaches = r.find("tol-1e-6") != std::string::npos || r.find("tol-1e-3") != std::string::npos;
+    EXPECT_EQ(a["answer"], reaches ? "hit" : "miss") << r;
+  }
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "gen/generators.hpp"
+#include "gen/geometry.hpp"
 #include "src/families/sphere.hpp"
 #include "host/plugin.hpp"
 #include "campaign/runner.hpp"
@@ -1004,6 +1005,26 @@ TEST(PluginArgs, ACaseAfterAPluginIsTheCaseNotASecondPlugin) {
       R"(/plugin_faulty.so '{"kind":"sphere","ray":{"o":[0,0,-5],"d":[0,0,1]},"center":[0,0,0],"radius":1}')");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("sphere/faulty.crashy/f64"), std::string::npos) << r.out;
+}
+
+// A mesh file's cases go to a worker as one whole record and then their rays
+// alone, keyed by the file (Family::plugin_body_key), without encoding or
+// comparing the mesh again, and the worker's routine is not given the mesh
+// to compare either (PluginCase::same_body): its figures are those of the
+// same routine run in graze's process, where every case is encoded whole.
+TEST(PluginMesh, AFilesRaysAloneGiveTheFiguresOfWholeCases) {
+  TempDir d;
+  std::vector<std::array<double, 3>> vs;
+  std::vector<std::array<long long, 3>> ts;
+  gen::geom::sphere_mesh(2, 1.0, {0.5, 0.25, -0.125}, vs, ts);  // 66 vertices: sent ray-only
+  std::ofstream(d / "sphere.off") << test::off_text(vs, ts);
+  const std::string args = "--plugin " + plugin("plugin_contracts") + " --routines 'mesh/contracts.all-hits/f64' " +
+                           "--generator mesh/file:" + (d / "sphere.off") + " --count 600 --seed 3";
+  const auto worker = run_json(args, d);
+  const auto in_process = run_json(args + " --in-process", d);
+  ASSERT_EQ(worker["routines"].size(), 1u);
+  EXPECT_EQ(worker["routines"], in_process["routines"]);
+  EXPECT_GT(worker["routines"][0]["strict"].get<long long>(), 300);  // judged, not skipped
 }
 
 }  // namespace

@@ -123,4 +123,19 @@ inline nlohmann::json read_json(const std::string& f) {
   return nlohmann::json::parse(in);
 }
 
+// A triangle mesh as an OFF file's text, each double in 17 significant
+// digits (read back exactly).
+template <class Vs, class Ts>
+std::string off_text(const Vs& vs, const Ts& ts) {
+  std::ostringstream f;
+  f << "OFF\n" << vs.size() << ' ' << ts.size() << " 0\n";
+  char line[200];
+  for (const auto& v : vs) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", v[0], v[1], v[2]);
+    f << line;
+  }
+  for (const auto& t : ts) f << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return f.str();
+}
+
 }  // namespace graze::test
