@@ -72,7 +72,7 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
   // case by its index and annotation only (regenerated when it is read), so
   // its inputs' JSON is not built while the chunk runs.
   // (Given cases in a store keep theirs: no generator can make them again.)
-  if (opt.generator ? !opt.db.empty() : opt.db.empty())
+  if (opt.generator || opt.db.empty())
     for (auto& st : cr_out.stats) st.keep_case_json = false;
   const std::uint64_t chunk_first = chunk * opt.chunk, chunk_last = std::min(positions, chunk_first + opt.chunk);
   const std::uint64_t len = chunk_last - chunk_first;
@@ -178,8 +178,9 @@ ChunkResult compute_chunk(const RunOptions& opt, std::uint64_t chunk, std::uint6
 // item, which is untrusted, stays null).
 nlohmann::json with_generated_case(const gen::Generator& g, std::uint64_t seed, const WorstCase& w) {
   nlohmann::json item = to_json(gen::generate(g, seed, w.index));
-  const auto it = w.item.is_object() ? w.item.find("graze") : w.item.end();
-  item["graze"] = it != w.item.end() ? *it : nlohmann::json();
+  const nlohmann::json& kept = w.item_json();
+  const auto it = kept.is_object() ? kept.find("graze") : kept.end();
+  item["graze"] = it != kept.end() ? *it : nlohmann::json();
   return item;
 }
 
@@ -192,7 +193,7 @@ std::vector<Finding> findings_of(const RunOptions& opt, const ChunkResult& cr, c
   std::vector<Finding> out;
   std::map<std::uint64_t, nlohmann::json> made;
   auto with_case = [&](const WorstCase& w) {
-    if (!opt.generator) return w.item;
+    if (!opt.generator) return w.item_json();
     auto it = made.find(w.index);
     if (it == made.end()) it = made.emplace(w.index, with_generated_case(*opt.generator, opt.seed, w)).first;
     return it->second;
@@ -248,7 +249,7 @@ void with_given_cases(const RunOptions& opt, std::vector<RoutineStats>& stats) {
   for (auto& st : stats)
     for (auto* list : {&st.worst_errors, &st.worst_misclassified})
       for (auto& w : *list) {
-        if (w.item.contains("kind") || w.index >= opt.cases.size()) continue;
+        if (w.item_json().contains("kind") || w.index >= opt.cases.size()) continue;
         auto it = made.find(w.index);
         if (it == made.end()) {
           nlohmann::json c = to_json(opt.cases[w.index]);
@@ -263,6 +264,24 @@ void with_given_cases(const RunOptions& opt, std::vector<RoutineStats>& stats) {
         }
         nlohmann::json item = it->second;
         item["graze"] = std::move(w.item["graze"]);
+        w.item = std::move(item);
+      }
+}
+
+// A generated run without a store likewise: each worst case's inputs made
+// again from its index once the chunks are merged (once per case), not
+// written out for every candidate while the chunks run.
+void with_generated_cases(const RunOptions& opt, std::vector<RoutineStats>& stats) {
+  std::map<std::uint64_t, nlohmann::json> made;  // by index: the case's JSON, without an annotation
+  for (auto& st : stats)
+    for (auto* list : {&st.worst_errors, &st.worst_misclassified})
+      for (auto& w : *list) {
+        const nlohmann::json& kept = w.item_json();
+        if (kept.contains("kind")) continue;
+        auto it = made.find(w.index);
+        if (it == made.end()) it = made.emplace(w.index, to_json(gen::generate(*opt.generator, opt.seed, w.index))).first;
+        nlohmann::json item = it->second;
+        item["graze"] = kept.contains("graze") ? kept["graze"] : nlohmann::json();
         w.item = std::move(item);
       }
 }
@@ -296,7 +315,7 @@ nlohmann::json summarize(Store& store, const std::vector<std::int64_t>& runs, bo
       if (!worst_cases) list->clear();
       else if (opt.generator)
         for (auto& w : *list)
-          if (!w.item.contains("kind")) w.item = with_generated_case(*opt.generator, opt.seed, w);
+          if (!w.item_json().contains("kind")) w.item = with_generated_case(*opt.generator, opt.seed, w);
     }
   // The registry's order, so that the summary reads like a run's; then the
   // routines this process has not loaded (a plugin's, in a report made
@@ -539,6 +558,7 @@ nlohmann::json run(const RunOptions& opt, std::ostream& log) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (!opt.generator) with_given_cases(opt, total);
+  else if (!store) with_generated_cases(opt, total);
   nlohmann::json j = store ? summarize(*store, {run_id}) : summary_json(opt, n, total, opt.routines, skipped);
   j["oracle"]["decisions"] = decisions_since(decisions_before);
   if (store) {

@@ -228,6 +228,23 @@ Hist Hist::from_state(const nlohmann::json& j) {
   return h;
 }
 
+const nlohmann::json& WorstCase::item_json() const {
+  if (const Routine* r = note.routine) {
+    nlohmann::json why = {{"routine", r->name}, {"reason", reason}, {"verdict", note.verdict}};
+    if (note.has_error) {
+      why["bits"] = note.bits;
+      why["ulps"] = note.ulps;
+      why["routine_t"] = hex_in(r->type, note.routine_t);
+      why["exact_t"] = hex_in(r->type, note.exact_t);
+    }
+    if (std::isfinite(note.cancellation_bits)) why["cancellation_bits"] = note.cancellation_bits;
+    if (!std::isnan(note.grazing)) why["grazing"] = note.grazing;
+    item["graze"] = std::move(why);
+    note = {};
+  }
+  return item;
+}
+
 void Bucket::add(const Outcome& o) {
   ++cases;
   if (o.cls == Outcome::boundary) {
@@ -377,16 +394,7 @@ void RoutineStats::add(std::uint64_t index, const Case& c, const Outcome& o, con
     w.bits = o.has_error ? o.err.bits : 0;
     w.reason = std::string(reason);
     w.item = keep_case_json ? to_json(c) : nlohmann::json::object();
-    nlohmann::json why = {{"routine", r.name}, {"reason", w.reason}, {"verdict", ex.verdict}};
-    if (o.has_error) {
-      why["bits"] = o.err.bits;
-      why["ulps"] = o.err.ulps;
-      why["routine_t"] = hex_in(r.type, o.routine_t);
-      why["exact_t"] = hex_in(r.type, o.exact_t);
-    }
-    if (std::isfinite(ex.cancellation_bits)) why["cancellation_bits"] = ex.cancellation_bits;
-    if (!std::isnan(ex.grazing)) why["grazing"] = ex.grazing;
-    w.item["graze"] = why;
+    w.note = {&r, ex.verdict, o.has_error, o.err.bits, o.err.ulps, o.routine_t, o.exact_t, ex.cancellation_bits, ex.grazing};
     return w;
   };
   // The case's JSON is built only when it will be kept (a third of the cases
@@ -484,8 +492,8 @@ nlohmann::json RoutineStats::summary(const Routine& r) const {
     j["by_sweep"] = {{"name", sweep_name}, {"buckets", s}};
   }
   json w = json::array();
-  for (const auto& x : worst_misclassified) w.push_back(x.item);
-  for (const auto& x : worst_errors) w.push_back(x.item);
+  for (const auto& x : worst_misclassified) w.push_back(x.item_json());
+  for (const auto& x : worst_errors) w.push_back(x.item_json());
   j["worst"] = w;
   return j;
 }

@@ -174,7 +174,22 @@ struct WorstCase {
   std::uint64_t index = 0;  // order of the case in the run: ties go to the first
   double bits = 0;
   std::string reason;  // src/reasons.hpp
-  nlohmann::json item;
+  // The case's JSON (when kept) and its "graze" annotation. A candidate
+  // keeps the annotation's figures (`note`) until it is read (item_json):
+  // most candidates are displaced before their chunk ends, and building
+  // JSON for each was a campaign's largest allocation (perf).
+  mutable nlohmann::json item;
+  struct Note {
+    const Routine* routine = nullptr;  // set while the annotation is not made
+    std::string verdict;
+    bool has_error = false;
+    double bits = 0, ulps = 0;
+    long double routine_t = 0, exact_t = 0;
+    double cancellation_bits = 0, grazing = 0;
+  };
+  mutable Note note;
+  // `item` with its annotation made (once).
+  const nlohmann::json& item_json() const;
 };
 
 struct RoutineStats {

@@ -53,14 +53,14 @@ Bucket bucket_from(const json& j, int format) {
 void write_worst(JsonOut& out, const std::vector<WorstCase>& v) {
   out.begin_array();
   for (const auto& w : v)
-    out.begin_object().field("index", w.index).field("bits", w.bits).field("reason", w.reason).field("item", w.item).end_object();
+    out.begin_object().field("index", w.index).field("bits", w.bits).field("reason", w.reason).field("item", w.item_json()).end_object();
   out.end_array();
 }
 std::vector<WorstCase> worst_from(const json& a) {
   std::vector<WorstCase> v;
   for (const auto& w : a)
     v.push_back({w.at("index").get<std::uint64_t>(), w.at("bits").get<double>(), w.at("reason").get<std::string>(),
-                 w.at("item")});
+                 w.at("item"), {}});
   return v;
 }
 

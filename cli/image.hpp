@@ -16,6 +16,12 @@ struct Rgb {
   unsigned char r = 0, g = 0, b = 0;
 };
 constexpr Rgb kBackground{24, 24, 32}, kWhite{255, 255, 255};
+// The judgement classes' colours, one palette for every picture (graze
+// render's error images, graze ulpmap's maps), so that their legends agree.
+namespace palette {
+constexpr Rgb kFalseHit{255, 40, 40}, kFalseMiss{40, 120, 255}, kWrongOther{255, 0, 255}, kWrongRoot{255, 210, 0},
+    kFault = kWhite, kInvalid{70, 0, 70}, kNotJudged{110, 110, 110}, kTraversalMiss{0, 230, 220};
+}  // namespace palette
 constexpr Rgb kPalette[] = {{230, 159, 0}, {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
                             {0, 114, 178}, {213, 94, 0},   {204, 121, 167}};
 inline Rgb scaled(Rgb c, double s) {

@@ -94,14 +94,14 @@ void set_ray(Case& scene, const Ray& r) {
 
 Rgb class_colour(PixelClass c) {
   switch (c) {
-    case PixelClass::boundary: return {110, 110, 110};
-    case PixelClass::false_hit: return {255, 40, 40};
-    case PixelClass::false_miss: return {40, 120, 255};
-    case PixelClass::wrong_object: return {255, 0, 255};
-    case PixelClass::wrong_root: return {255, 210, 0};
-    case PixelClass::fault: return kWhite;
-    case PixelClass::invalid: return {70, 0, 70};
-    case PixelClass::traversal_miss: return {0, 230, 220};
+    case PixelClass::boundary: return palette::kNotJudged;
+    case PixelClass::false_hit: return palette::kFalseHit;
+    case PixelClass::false_miss: return palette::kFalseMiss;
+    case PixelClass::wrong_object: return palette::kWrongOther;
+    case PixelClass::wrong_root: return palette::kWrongRoot;
+    case PixelClass::fault: return palette::kFault;
+    case PixelClass::invalid: return palette::kInvalid;
+    case PixelClass::traversal_miss: return palette::kTraversalMiss;
     case PixelClass::correct: break;
   }
   return {};

@@ -58,19 +58,19 @@ Cell cell_of(const Outcome& o) {
 }
 Rgb cell_colour(Cell c) {
   switch (c) {
-    case Cell::false_hit: return {255, 40, 40};
-    case Cell::false_miss: return {40, 120, 255};
-    case Cell::wrong_boundary: return {255, 0, 255};
-    case Cell::fault: return kWhite;
-    case Cell::invalid: return {70, 0, 70};
-    case Cell::boundary: return {110, 110, 110};
+    case Cell::false_hit: return palette::kFalseHit;
+    case Cell::false_miss: return palette::kFalseMiss;
+    case Cell::wrong_boundary: return palette::kWrongOther;
+    case Cell::fault: return palette::kFault;
+    case Cell::invalid: return palette::kInvalid;
+    case Cell::boundary: return palette::kNotJudged;
     case Cell::correct: break;
   }
   return {};
 }
 // An answer's colour (the exact one's or a routine's): inside or hit blue,
 // outside or miss dark, on the boundary white.
-constexpr Rgb kInside{0, 114, 178}, kOutside{40, 40, 52}, kOn{255, 255, 255}, kNoAnswer{70, 0, 70};
+constexpr Rgb kInside{0, 114, 178}, kOutside{40, 40, 52}, kOn = kWhite, kNoAnswer = palette::kInvalid;
 
 // One routine's map: its grid type's exact colours and its own.
 struct Map {

@@ -33,6 +33,7 @@
 #include "src/judgement.hpp"
 #include "campaign/runner.hpp"
 #include "campaign/stats.hpp"
+#include "src/evaluate.hpp"
 #include "src/routines.hpp"
 
 namespace {
@@ -259,6 +260,50 @@ BENCHMARK_CAPTURE(mesh_file_oracle, armadillo, "armadillo.off");
 BENCHMARK_CAPTURE(mesh_file_oracle, bunny00, "bunny00.off");
 BENCHMARK_CAPTURE(mesh_file_oracle, refined_elephant, "refined_elephant.off");
 BENCHMARK_CAPTURE(mesh_file_oracle, refined_elephant_x16, "refined_elephant-x16.off");
+
+// The campaign's bookkeeping per routine and case, apart from the routine
+// and the oracle: judging an answer against the exact one (judge_answer),
+// and adding the outcome to the routine's figures (RoutineStats::add, a
+// chunk's statistics: counters, histograms, buckets, worst cases), over
+// 1 024 sphere/uniform cases the textbook routine answered beforehand.
+struct Judged {
+  std::vector<graze::CaseResult> results;  // the oracle's answers and the routine's, per case
+  const graze::Routine* routine = nullptr;
+};
+const Judged& judged() {
+  static const Judged j = [] {
+    Judged out;
+    out.routine = graze::select_routines("sphere/textbook/f64").front();
+    for (const auto& c : cases_of("sphere/uniform"))
+      out.results.push_back(graze::evaluate_case(c, {out.routine}, graze::exact::Method::filtered));
+    return out;
+  }();
+  return j;
+}
+void bookkeeping_judge(benchmark::State& st) {
+  const auto& j = judged();
+  const auto& cs = cases_of("sphere/uniform");
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const std::size_t k = i++ & 1023;
+    benchmark::DoNotOptimize(graze::judge_answer(*j.routine, cs[k], j.results[k].per_routine[0].answer,
+                                                 j.results[k].exact64, graze::exact::Method::filtered));
+  }
+}
+void bookkeeping_add(benchmark::State& st) {
+  const auto& j = judged();
+  const auto& cs = cases_of("sphere/uniform");
+  graze::RoutineStats stats;
+  stats.keep_case_json = false;  // as a campaign's chunk keeps them
+  std::uint64_t i = 0;
+  for (auto _ : st) {
+    const std::size_t k = i & 1023;
+    stats.add(i++, cs[k], j.results[k].per_routine[0].outcome, j.results[k].exact64, *j.routine);
+  }
+  benchmark::DoNotOptimize(stats.cases);
+}
+BENCHMARK(bookkeeping_judge);
+BENCHMARK(bookkeeping_add);
 
 BENCHMARK_CAPTURE(family_oracle, implicit_torus_uniform, "implicit/torus-uniform");
 BENCHMARK_CAPTURE(implicit_cgal_solve, torus_uniform, "implicit/torus-uniform");
