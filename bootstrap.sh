@@ -147,8 +147,8 @@ audit() {
   # Larger models from the same data (52 000 to 88 928 triangles): the
   # oracle's index makes its cost per ray nearly flat in the triangles, but
   # the built-in routines and several libraries' loops go over every
-  # triangle of every case (some JavaScript ones rebuild per case, cannon.js
-  # times out on some rays), so a few hundred rays each.
+  # triangle of every case (Rapier's adapter 40-63 ms a ray on these), so a
+  # few hundred rays each.
   for m in armadillo bunny00 refined_elephant; do
     [ -s "$BUILD/meshes/$m.off" ] ||
       tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -O "data/meshes/$m.off" > "$BUILD/meshes/$m.off"
